@@ -1,0 +1,274 @@
+"""Register the grid world's solvers, domain and unstated choices with the engine's registry.
+
+This is the only module of the domain that knows the registry exists; everything else in
+``audit.gridworld`` is plain functions over maps and arrays.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from audit.gridworld.maps import GridMap, map_label, resolve_map
+from audit.registry import Choice, DomainInfo, SolverInfo, register_domain, register_solver
+
+__all__ = ["CHOICES", "RULE_DEFAULTS", "choices"]
+
+DOMAIN = "gridworld"
+
+# Rules parameters every model-based or learning solver accepts (model.Rules defaults).
+RULE_DEFAULTS: dict[str, Any] = {
+    "collision": "recoverable",
+    "slip": 0.0,
+    "corner": "free",
+    "turn_penalty": 0.5,
+    "collision_penalty": 10.0,
+    "goal_reward": 0.0,
+    "turn_penalty_mode": "flat",
+}
+
+# Every choice the papers leave open, fixed once here with its reason (docs/choices.md has
+# the long form). `name` is the solver parameter it sets; `--sensitivity` tries each
+# alternative in turn.
+CHOICES: tuple[Choice, ...] = (
+    Choice(
+        "turn_penalty",
+        0.5,
+        "The original publishes a direction-change term but not its size; half a cardinal "
+        "move is the smallest step of the published reward scale (-1, -1.5).",
+        (0.25, 1.0),
+    ),
+    Choice(
+        "collision_penalty",
+        10.0,
+        "Unpublished size of the collision penalty; ten moves' cost dominates any single "
+        "move while keeping values well scaled.",
+        (5.0, 100.0),
+    ),
+    Choice(
+        "goal_reward",
+        0.0,
+        "The published reward lists movement, collision and direction terms only; reaching "
+        "the goal ends the costs, which is the incentive. No term is added.",
+        (10.0, 100.0),
+    ),
+    Choice(
+        "collision",
+        "recoverable",
+        "Unstated (the [Re] paper, §5.2): a collision costs the penalty and a wasted step; the "
+        "[Re] paper evaluates both readings (§7.3).",
+        ("terminal",),
+    ),
+    Choice(
+        "corner",
+        "free",
+        "Unstated: a diagonal move checks only its target cell. The simplest reading, and "
+        "the one under which two-bar layouts reproduce Table 1's A*(4) 24.00 / A*(8) 18.73 "
+        "pair (the strict rule cannot, docs/maps.md).",
+        ("loose", "strict"),
+    ),
+    Choice(
+        "turn_penalty_mode",
+        "flat",
+        "Unstated: every change of heading costs the same, matching the [Re] paper's turn "
+        "definition (a change of heading).",
+        ("angle",),
+    ),
+    Choice(
+        "turn_definition",
+        "change",
+        "The [Re] paper's definition (§5.2): one turn per change of heading between "
+        "consecutive moves; it notes angle weighting would give other counts.",
+        ("angle",),
+    ),
+    Choice(
+        "theta",
+        1e-6,
+        "Unpublished policy-evaluation threshold (max |dV|); 1e-6 is the customary small "
+        "threshold of textbook policy iteration.",
+        (1e-3, 1e-9),
+    ),
+    Choice(
+        "tie_break",
+        "low_h",
+        "Unpublished A* tie-breaking: among equal f, the node nearer the goal first, then "
+        "insertion order.",
+        ("high_h", "fifo"),
+    ),
+)
+
+
+def choices() -> list[Choice]:
+    """Return the grid world's unstated choices in force (learners' hyperparameters included)."""
+    out = list(CHOICES)
+    try:
+        from audit.gridworld.qlearning import choices as ql_choices
+    except ImportError:
+        return out
+    return out + list(ql_choices())
+
+
+def _rules_from(params: Mapping[str, Any]):
+    """Return the model Rules named by a solver's parameters."""
+    from audit.gridworld.model import Rules
+
+    return Rules(**{k: params[k] for k in RULE_DEFAULTS if k in params})
+
+
+def _capabilities(actions: int | str, model: str, information: str = "full-map"):
+    """Return a capabilities function with fixed values (the action set may be a param)."""
+
+    def capabilities(params: Mapping[str, Any]) -> dict[str, Any]:
+        acts = params.get("actions", 8) if actions == "param" else actions
+        return {"actions": int(acts), "model": model, "information": information}
+
+    return capabilities
+
+
+# ---- solvers -----------------------------------------------------------------------------
+
+
+def run_astar(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+    """Run A* (4 or 8 actions) and return its metrics."""
+    from audit.gridworld.astar import astar
+
+    return astar(
+        grid,
+        int(params.get("actions", 8)),
+        tie_break=params.get("tie_break", "low_h"),
+        corner=params.get("corner", "free"),
+        turn_definition=params.get("turn_definition", "change"),
+    ).to_metrics()
+
+
+def run_policy_iteration(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+    """Run policy iteration over the full model and return its metrics."""
+    from audit.gridworld.dp import policy_iteration
+
+    return policy_iteration(
+        grid,
+        float(params.get("gamma", 0.99)),
+        theta=float(params.get("theta", 1e-6)),
+        rules=_rules_from(params),
+        turn_definition=params.get("turn_definition", "change"),
+    ).to_metrics()
+
+
+def run_value_iteration(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+    """Run value iteration over the full model and return its metrics."""
+    from audit.gridworld.dp import value_iteration
+
+    return value_iteration(
+        grid,
+        float(params.get("gamma", 0.99)),
+        rules=_rules_from(params),
+        turn_definition=params.get("turn_definition", "change"),
+    ).to_metrics()
+
+
+def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+    """Plan with ``planner`` and track its path with the Lyapunov controller."""
+    from dataclasses import fields
+
+    from audit.gridworld.tracking import TrackingConfig, track_path
+
+    planner = params.get("planner", "policy_iteration")
+    planners = {"policy_iteration": run_policy_iteration, "astar": run_astar}
+    if planner not in planners:
+        raise ValueError(f"'planner' must be one of {sorted(planners)} (got {planner!r})")
+    plan_params = {
+        k: v
+        for k, v in params.items()
+        if k in RULE_DEFAULTS or k in ("actions", "gamma", "theta", "tie_break", "turn_definition")
+    }
+    planned = planners[planner](grid, seed=seed, **plan_params)
+    if not planned["success"]:
+        raise ValueError(f"'planner' {planner} found no path to track")
+    names = {f.name for f in fields(TrackingConfig)}
+    config = TrackingConfig(**{k: float(v) for k, v in params.items() if k in names})
+    tracked = track_path(planned["path"], config)
+    out = {f"path_{k}": planned[k] for k in ("distance", "turns")}
+    return {**tracked.to_metrics(), **out, "path": planned["path"]}
+
+
+register_domain(
+    DomainInfo(
+        name=DOMAIN,
+        load_map=resolve_map,
+        map_digest=lambda grid: grid.digest(),
+        map_label=map_label,
+        choices=choices,
+    )
+)
+
+_A = {"tie_break": "low_h", "corner": "free", "turn_definition": "change"}
+register_solver(
+    SolverInfo(
+        name="astar",
+        fn=run_astar,
+        domain=DOMAIN,
+        deterministic=True,
+        capabilities=_capabilities("param", "model-based"),
+        metrics=("distance", "turns", "expanded", "success"),
+        defaults={"actions": 8, **_A},
+        description="A* with 4 (Manhattan) or 8 (octile) actions, unit/√2 costs",
+    )
+)
+_DP = {"gamma": 0.99, "turn_definition": "change", **RULE_DEFAULTS}
+register_solver(
+    SolverInfo(
+        name="policy_iteration",
+        fn=run_policy_iteration,
+        domain=DOMAIN,
+        deterministic=True,
+        capabilities=_capabilities(8, "model-based"),
+        metrics=("distance", "turns", "success", "sweeps", "iterations"),
+        defaults={**_DP, "theta": 1e-6},
+        description="Policy iteration over the full transition model (the original study's method)",
+    )
+)
+register_solver(
+    SolverInfo(
+        name="value_iteration",
+        fn=run_value_iteration,
+        domain=DOMAIN,
+        deterministic=True,
+        capabilities=_capabilities(8, "model-based"),
+        metrics=("distance", "turns", "success", "sweeps", "iterations"),
+        defaults=_DP,
+        description="Value iteration over the full model (policy iteration's cross-check)",
+    )
+)
+register_solver(
+    SolverInfo(
+        name="tracking",
+        fn=run_tracking,
+        domain=DOMAIN,
+        deterministic=True,
+        capabilities=lambda p: {
+            "actions": int(p.get("actions", 8)),
+            "model": "model-based",
+            "information": "full-map",
+        },
+        metrics=(
+            "time_to_goal",
+            "peak_error",
+            "mean_error",
+            "heading_change",
+            "effort",
+            "reached",
+            "path_distance",
+            "path_turns",
+        ),
+        defaults={
+            "planner": "policy_iteration",
+            "actions": 8,
+            **RULE_DEFAULTS,
+            "v_max": 0.5,
+            "omega_max": 1.5707963267948966,
+            "a_max": 0.5,
+            "alpha_max": 3.141592653589793,
+        },
+        description="A planner's path tracked by a Lyapunov (Kanayama) controller on a unicycle",
+    )
+)

@@ -1,0 +1,318 @@
+"""Registry of solvers, domains and figures: the engine's only view of a domain.
+
+A domain module registers its solvers with `register_solver` and itself with
+`register_domain`. Built-in domains are imported lazily on the first lookup so that
+`audit --help` never imports NumPy-heavy code. Third-party solvers plug in either as
+`package.module:function` in a claim's `solver:` field (dotted module names only) or
+through the entry-point group `audit.solvers`.
+"""
+
+from __future__ import annotations
+
+import difflib
+import importlib
+import re
+import threading
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from audit.errors import PluginError, UnknownNameError
+
+__all__ = [
+    "BUILTIN_MODULES",
+    "ENTRY_POINT_GROUP",
+    "Choice",
+    "DomainInfo",
+    "SolverInfo",
+    "domains",
+    "get_domain",
+    "get_figure",
+    "get_solver",
+    "figures",
+    "is_plugin_reference",
+    "load_plugin_module",
+    "register_domain",
+    "register_figure",
+    "register_solver",
+    "solvers",
+    "unregister",
+]
+
+#: Modules imported on the first registry lookup; each registers its solvers and domain.
+BUILTIN_MODULES: tuple[str, ...] = ("audit.gridworld.solvers",)
+#: Modules that register figures, imported on the first figure lookup.
+FIGURE_MODULES: tuple[str, ...] = ("audit.report.figures",)
+#: Entry-point group through which installed packages provide solvers.
+ENTRY_POINT_GROUP = "audit.solvers"
+
+# A plugin reference names importable code, never a file: `a.b.c:attr`.
+_PLUGIN_RE = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*$")
+_MODULE_RE = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
+
+
+def _no_capabilities(params: Mapping[str, Any]) -> dict[str, Any]:
+    """Return no declared capabilities."""
+    return {}
+
+
+@dataclass(frozen=True)
+class SolverInfo:
+    """Describe one solver: its callable and the metadata the engine relies on."""
+
+    name: str
+    fn: Callable[..., dict]
+    domain: str
+    deterministic: bool
+    capabilities: Callable[[dict], dict] = _no_capabilities
+    metrics: tuple[str, ...] = ()
+    defaults: Mapping[str, Any] = field(default_factory=dict)
+    batch: Callable[..., list[dict]] | None = None
+    version: str = "1"
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Choice:
+    """Describe one unstated choice a domain had to fix, and its reasonable alternatives."""
+
+    name: str
+    value: Any
+    reason: str
+    alternatives: tuple[Any, ...] = ()
+
+
+@dataclass(frozen=True)
+class DomainInfo:
+    """Describe a domain: how to load, hash and label the maps claims refer to."""
+
+    name: str
+    load_map: Callable[[Any], Any]
+    map_digest: Callable[[Any], str]
+    map_label: Callable[[Any], str]
+    choices: Callable[[], list[Choice]] = list
+
+
+_lock = threading.RLock()
+_solvers: dict[str, SolverInfo] = {}
+_domains: dict[str, DomainInfo] = {}
+_figures: dict[str, Callable[..., Any]] = {}
+_loaded: set[str] = set()  # builtin modules and entry points already attempted
+
+
+def register_solver(info: SolverInfo, *, replace: bool = False) -> SolverInfo:
+    """Register a solver under `info.name`; refuse a different solver of the same name."""
+    if not isinstance(info, SolverInfo):
+        raise TypeError(f"'info' must be a SolverInfo (got {info!r})")
+    if not info.name or ":" in info.name:
+        raise ValueError(f"'name' must be a non-empty name without ':' (got {info.name!r})")
+    if not isinstance(info.metrics, tuple):
+        object.__setattr__(info, "metrics", tuple(info.metrics))
+    with _lock:
+        old = _solvers.get(info.name)
+        if old is not None and old != info and not replace:
+            raise ValueError(f"'name' must be unique among solvers (got {info.name!r} twice)")
+        _solvers[info.name] = info
+    return info
+
+
+def register_domain(info: DomainInfo, *, replace: bool = True) -> DomainInfo:
+    """Register a domain under `info.name`."""
+    if not isinstance(info, DomainInfo):
+        raise TypeError(f"'info' must be a DomainInfo (got {info!r})")
+    with _lock:
+        if info.name in _domains and not replace and _domains[info.name] != info:
+            raise ValueError(f"'name' must be unique among domains (got {info.name!r} twice)")
+        _domains[info.name] = info
+    return info
+
+
+def register_figure(name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Register a figure function `fn(runs, claim, **options) -> Figure` under `name`."""
+    if not callable(fn):
+        raise TypeError(f"'fn' must be callable (got {fn!r})")
+    with _lock:
+        _figures[name] = fn
+    return fn
+
+
+def unregister(name: str) -> None:
+    """Remove a solver (tests use it to keep the registry clean)."""
+    with _lock:
+        _solvers.pop(name, None)
+
+
+def _import_builtins(modules: Iterable[str]) -> None:
+    """Import each built-in module once; a missing one is simply not available yet."""
+    for module in modules:
+        if module in _loaded:
+            continue
+        _loaded.add(module)
+        try:
+            importlib.import_module(module)
+        except ImportError as exc:
+            # Only a missing module is tolerated; a broken import inside it must surface.
+            if exc.name is None or not module.startswith(exc.name):
+                raise
+
+
+def _register_loaded(obj: Any, origin: str) -> list[SolverInfo]:
+    """Register what a plugin attribute provides: a SolverInfo, or a factory of them."""
+    if isinstance(obj, SolverInfo):
+        return [register_solver(obj, replace=True)]
+    if callable(obj):
+        try:
+            produced = obj()
+        except Exception as exc:
+            raise PluginError(
+                f"'{origin}' must be a SolverInfo or a zero-argument function returning one "
+                f"(got {type(exc).__name__}: {exc})"
+            ) from exc
+        if produced is None:  # the function registered its solvers itself
+            return []
+        if isinstance(produced, SolverInfo):
+            return [register_solver(produced, replace=True)]
+        if isinstance(produced, Iterable):
+            out = []
+            for item in produced:
+                if not isinstance(item, SolverInfo):
+                    raise PluginError(
+                        f"'{origin}' must return SolverInfo objects (got {item!r})"
+                    )
+                out.append(register_solver(item, replace=True))
+            return out
+        raise PluginError(f"'{origin}' must return a SolverInfo (got {produced!r})")
+    raise PluginError(f"'{origin}' must be a SolverInfo or a function returning one (got {obj!r})")
+
+
+def _load_entry_points() -> None:
+    """Load every solver provider of the `audit.solvers` entry-point group, once."""
+    marker = "entry-points:" + ENTRY_POINT_GROUP
+    if marker in _loaded:
+        return
+    _loaded.add(marker)
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        try:
+            _register_loaded(ep.load(), f"{ep.name} = {ep.value}")
+        except Exception as exc:
+            raise PluginError(
+                f"'entry point {ep.name}' must load cleanly (got {type(exc).__name__}: {exc})"
+            ) from exc
+
+
+def is_plugin_reference(name: str) -> bool:
+    """Return whether `name` is a `package.module:function` plugin reference."""
+    return ":" in name
+
+
+def load_plugin_module(module: str) -> None:
+    """Import a module that registers solvers; accept dotted module names only."""
+    if not _MODULE_RE.match(module):
+        raise PluginError(
+            f"'plugin' must be a dotted module name such as 'mypkg.solvers' (got {module!r})"
+        )
+    try:
+        importlib.import_module(module)
+    except ImportError as exc:
+        raise PluginError(f"'plugin' must be importable (got {module!r}: {exc})") from exc
+
+
+def _load_plugin(ref: str) -> SolverInfo:
+    """Import `package.module:function` and return the solver it provides."""
+    # File paths (`./x.py`, `/tmp/x:y`) are refused: a claim names code, never a path.
+    if not _PLUGIN_RE.match(ref):
+        raise PluginError(
+            f"'solver' must be a registered name or 'package.module:function' (got {ref!r})"
+        )
+    module_name, attr = ref.split(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise PluginError(f"'solver' must name an importable module (got {ref!r}: {exc})") from exc
+    try:
+        obj = getattr(module, attr)
+    except AttributeError as exc:
+        raise PluginError(f"'solver' must name an attribute of {module_name} (got {ref!r})") from exc
+    infos = _register_loaded(obj, ref)
+    if len(infos) != 1:
+        raise PluginError(f"'solver' must provide exactly one SolverInfo (got {len(infos)})")
+    info = infos[0]
+    # Register under the reference too, so the claim's spelling resolves from now on.
+    with _lock:
+        _solvers[ref] = info
+    return info
+
+
+def _suggest(name: str, known: Iterable[str]) -> str:
+    """Return a ' (did you mean ...?)' hint or ''."""
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def get_solver(name: str) -> SolverInfo:
+    """Return the solver registered as `name`, importing builtins or plugins as needed."""
+    with _lock:
+        if name in _solvers:
+            return _solvers[name]
+    if is_plugin_reference(name):
+        return _load_plugin(name)
+    _import_builtins(BUILTIN_MODULES)
+    if name not in _solvers:
+        _load_entry_points()
+    with _lock:
+        if name in _solvers:
+            return _solvers[name]
+        known = sorted(_solvers)
+    raise UnknownNameError(
+        f"'solver' must be one of {known} (got {name!r}){_suggest(name, known)}"
+    )
+
+
+def solvers() -> dict[str, SolverInfo]:
+    """Return every registered solver by name (builtins and entry points included)."""
+    _import_builtins(BUILTIN_MODULES)
+    _load_entry_points()
+    with _lock:
+        return dict(_solvers)
+
+
+def get_domain(name: str) -> DomainInfo:
+    """Return the domain registered as `name`."""
+    with _lock:
+        if name in _domains:
+            return _domains[name]
+    _import_builtins(BUILTIN_MODULES)
+    with _lock:
+        if name in _domains:
+            return _domains[name]
+        known = sorted(_domains)
+    raise UnknownNameError(f"'domain' must be one of {known} (got {name!r}){_suggest(name, known)}")
+
+
+def domains() -> dict[str, DomainInfo]:
+    """Return every registered domain by name."""
+    _import_builtins(BUILTIN_MODULES)
+    with _lock:
+        return dict(_domains)
+
+
+def get_figure(name: str) -> Callable[..., Any]:
+    """Return the figure function registered as `name`."""
+    with _lock:
+        if name in _figures:
+            return _figures[name]
+    _import_builtins(BUILTIN_MODULES + FIGURE_MODULES)
+    with _lock:
+        if name in _figures:
+            return _figures[name]
+        known = sorted(_figures)
+    raise UnknownNameError(f"'figure' must be one of {known} (got {name!r}){_suggest(name, known)}")
+
+
+def figures() -> dict[str, Callable[..., Any]]:
+    """Return every registered figure function by name."""
+    _import_builtins(BUILTIN_MODULES + FIGURE_MODULES)
+    with _lock:
+        return dict(_figures)
