@@ -1,0 +1,54 @@
+"""The reproducibility report: HTML, Markdown, JSON, CSV and JUnit from one results dict.
+
+Data flows one way: results dict + runs table -> view-models (viewmodels.py) -> one renderer
+per format -> files written atomically by output.py. The report reads nothing else.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from audit.report.csvreport import render_csv
+from audit.report.figures import FigureError, render_figure
+from audit.report.html import render_html
+from audit.report.jsonreport import FORMAT_VERSION, render_json
+from audit.report.junit import render_junit
+from audit.report.markdown import render_markdown
+from audit.report.output import write_atomic
+from audit.report.viewmodels import ReportVM, build_report
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = [
+    "FORMAT_VERSION",
+    "REPORT_FILES",
+    "FigureError",
+    "ReportVM",
+    "build_report",
+    "render_figure",
+    "write_atomic",
+    "write_report",
+]
+
+REPORT_FILES = ("results.json", "runs.csv", "junit.xml", "report.md", "index.html")
+
+
+def write_report(results: dict[str, Any], runs: pd.DataFrame, out_dir: Path) -> list[Path]:
+    """Render every report format and write them into out_dir; return the paths written.
+
+    Everything is rendered in memory before the first file is touched, and each file is
+    replaced atomically, so a render that fails (or is interrupted) leaves the previous
+    report as it was.
+    """
+    out_dir = Path(out_dir)
+    vm = build_report(results, runs)
+    rendered = {
+        "results.json": render_json(results),
+        "runs.csv": render_csv(runs),
+        "junit.xml": render_junit(vm, results),
+        "report.md": render_markdown(vm),
+        "index.html": render_html(vm),
+    }
+    return [write_atomic(out_dir / name, rendered[name]) for name in REPORT_FILES]

@@ -1,0 +1,16 @@
+"""Render runs.csv: the tidy runs table, one row per run."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["render_csv"]
+
+
+def render_csv(runs: pd.DataFrame) -> str:
+    """Serialise the runs table to CSV text without the index."""
+    # "\n" line endings whatever the platform, so the file is byte-identical everywhere.
+    return runs.to_csv(index=False, lineterminator="\n")

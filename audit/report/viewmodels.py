@@ -1,0 +1,686 @@
+"""View-models: the results dict and runs table turned into what the templates display.
+
+Templates receive only these dataclasses, with every number already formatted, so the
+formats (HTML, Markdown, JUnit) agree on what a value looks like and templates hold no logic
+beyond layout. The only markup a view-model carries is the SVG that figures.py generated.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from datetime import datetime
+from typing import TYPE_CHECKING, Any
+
+from markupsafe import Markup
+
+from audit.report import figures as figs
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = [
+    "FINDING_LABELS",
+    "VERDICTS",
+    "Badge",
+    "ChoiceVM",
+    "ClaimRowVM",
+    "ClaimVM",
+    "EvidenceRow",
+    "FigureVM",
+    "FindingCountVM",
+    "FindingVM",
+    "HeaderVM",
+    "MetaItem",
+    "ReportVM",
+    "SummaryVM",
+    "TableVM",
+    "VerdictCountVM",
+    "badge_for",
+    "build_report",
+    "fmt_band",
+    "fmt_duration",
+    "fmt_num",
+    "fmt_value",
+]
+
+VERDICTS = ("reproduced", "not reproduced", "inconclusive", "error")
+_VERDICT_CSS = {"reproduced": "ok", "not reproduced": "bad", "inconclusive": "warn", "error": "err"}
+_VERDICT_ICON = {"reproduced": "🟢", "not reproduced": "🔴", "inconclusive": "🟡", "error": "⚪"}
+
+# Ordered by how much a reader should care: a finding that changes what a claim means comes
+# before one that only qualifies how sure we are.
+FINDING_LABELS: dict[str, str] = {
+    "baseline_mismatch": "baseline mismatch",
+    "fragile_spec": "fragile specification",
+    "effect_within_seed_variation": "effect within seed variation",
+    "underpowered": "underpowered",
+    "unstable_p": "unstable p-value",
+    "multiple_testing": "multiple testing",
+    "zero_variance": "zero variance",
+}
+_FINDING_RANK = {kind: rank for rank, kind in enumerate(FINDING_LABELS)}
+TOP_FINDINGS = 6
+MAX_TABLE_ROWS = 200
+# Columns of the runs table that are bookkeeping rather than something to read per claim.
+_RUN_HIDDEN = frozenset({"claim_ids", "path", "curve"})
+_ITEM_COLUMNS = ("label", "map", "seed", "condition", "value")
+
+
+# --------------------------------------------------------------------------- formatting
+
+
+def _is_missing(x: Any) -> bool:
+    """Return True for None and NaN (what pandas gives for an empty CSV cell)."""
+    return x is None or (isinstance(x, float) and math.isnan(x))
+
+
+def fmt_num(x: Any, digits: int = 4) -> str:
+    """Format a number for display: integers exactly, floats to `digits` significant digits."""
+    if _is_missing(x):
+        return "—"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if hasattr(x, "item") and not isinstance(x, str | bytes):  # numpy scalars
+        x = x.item()
+    if isinstance(x, int):
+        return f"{x:,}"
+    if isinstance(x, float):
+        if math.isinf(x):
+            return "∞" if x > 0 else "−∞"
+        if x.is_integer() and abs(x) < 1e15:
+            return f"{int(x):,}"
+        if abs(x) >= 10 ** digits:
+            return f"{x:,.0f}"
+        text = f"{x:.{digits}g}"
+        return text.replace("e-0", "e-").replace("e+0", "e+")
+    return str(x)
+
+
+def _with_unit(text: str, unit: str | None) -> str:
+    """Append a unit to a formatted number, unless there is no number."""
+    return text if not unit or text == "—" else f"{text} {unit}"
+
+
+def fmt_value(x: Any, unit: str | None = None) -> str:
+    """Format a published or observed value: a number, or a [lo, hi] range, with its unit."""
+    if isinstance(x, list | tuple):
+        if len(x) == 2:
+            return _with_unit(f"{fmt_num(x[0])}–{fmt_num(x[1])}", unit)
+        return ", ".join(fmt_num(v) for v in x)
+    return _with_unit(fmt_num(x), unit)
+
+
+def fmt_band(band: Any, unit: str | None = None) -> str:
+    """Format a tolerance band, showing an open end as ≥ or ≤."""
+    if not isinstance(band, list | tuple) or len(band) != 2:
+        return "—"
+    lo, hi = band
+    if _is_missing(lo) and _is_missing(hi):
+        return "—"
+    if _is_missing(hi):
+        return _with_unit(f"≥ {fmt_num(lo)}", unit)
+    if _is_missing(lo):
+        return _with_unit(f"≤ {fmt_num(hi)}", unit)
+    if lo == hi:
+        return _with_unit(f"= {fmt_num(lo)}", unit)
+    return _with_unit(f"[{fmt_num(lo)}, {fmt_num(hi)}]", unit)
+
+
+def fmt_duration(seconds: Any) -> str:
+    """Format a wall time in seconds for people."""
+    if _is_missing(seconds):
+        return "—"
+    s = float(seconds)
+    if s < 60:
+        return f"{s:.1f} s"
+    minutes, sec = divmod(round(s), 60)
+    if minutes < 60:
+        return f"{minutes} min {sec} s"
+    hours, minutes = divmod(minutes, 60)
+    return f"{hours} h {minutes} min"
+
+
+def _fmt_tolerance(tol: Any, unit: str | None) -> str:
+    """Format a claim's tolerance spec (absolute, relative or range)."""
+    if not isinstance(tol, Mapping):
+        return "—"
+    if "absolute" in tol:
+        return _with_unit(f"± {fmt_num(tol['absolute'])}", unit)
+    if "relative" in tol:
+        # Relative tolerances are fractions of the published value.
+        return f"± {fmt_num(float(tol['relative']) * 100, 3)} % (relative)"
+    if "range" in tol:
+        return "range " + fmt_value(tol["range"], unit)
+    return "—"
+
+
+def _fmt_cell(x: Any) -> str:
+    """Format a table cell: numbers via fmt_num, structures as compact JSON."""
+    if isinstance(x, Mapping | list | tuple):
+        return json.dumps(x, ensure_ascii=False, separators=(", ", ": "), default=str)
+    return fmt_num(x)
+
+
+def _fmt_date(created: Any) -> str:
+    """Format the results' ISO-8601 creation time as 'YYYY-MM-DD HH:MM UTC±hh:mm'."""
+    if not created:
+        return "—"
+    try:
+        dt = datetime.fromisoformat(str(created))
+    except ValueError:
+        return str(created)
+    zone = dt.strftime("%Z") if dt.tzinfo else ""
+    return f"{dt:%Y-%m-%d %H:%M}" + (f" {zone}" if zone else "")
+
+
+def _plain_value(x: Any) -> str:
+    """Format a choice's value the way a claim file would spell it."""
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, list | tuple):
+        return ", ".join(_plain_value(v) for v in x) or "—"
+    if isinstance(x, float):
+        return fmt_num(x, 6)
+    return "—" if x is None else str(x)
+
+
+# --------------------------------------------------------------------------- view-models
+
+
+@dataclass(frozen=True)
+class Badge:
+    """A verdict badge: colour class plus whether the verdict was expected."""
+
+    verdict: str
+    css: str
+    note: str = ""   # "", "expected" or "unexpected"
+    title: str = ""  # hover text: the expected verdict and its reason
+    icon: str = ""
+
+    @property
+    def label(self) -> str:
+        """Return the badge text, e.g. 'not reproduced · expected'."""
+        return f"{self.verdict} · {self.note}" if self.note else self.verdict
+
+
+def badge_for(verdict: str, expected: str | None, as_expected: bool, reason: str | None) -> Badge:
+    """Build the badge for a verdict and its expected outcome."""
+    css = _VERDICT_CSS.get(verdict, "err")
+    if verdict == "error":
+        note = ""
+    elif not as_expected:
+        note = "unexpected"
+    elif verdict != "reproduced":
+        note = "expected"  # xfail-like: known not to hold, and it does not
+    else:
+        note = ""
+    title = f"expected: {expected}" if expected else ""
+    if reason:
+        title += f" — {reason}"
+    return Badge(verdict=verdict, css=css, note=note, title=title,
+                 icon=_VERDICT_ICON.get(verdict, "⚪"))
+
+
+@dataclass(frozen=True)
+class MetaItem:
+    """One label/value pair of the report header."""
+
+    label: str
+    value: str
+    title: str = ""
+
+
+@dataclass(frozen=True)
+class HeaderVM:
+    """The report header: what was audited, when, with what."""
+
+    papers: tuple[str, ...]
+    date: str
+    meta: tuple[MetaItem, ...]
+    packages: tuple[tuple[str, str], ...]
+    audit_version: str
+    format_version: str
+
+
+@dataclass(frozen=True)
+class VerdictCountVM:
+    """How many claims got one verdict."""
+
+    verdict: str
+    css: str
+    icon: str
+    count: int
+
+
+@dataclass(frozen=True)
+class FindingVM:
+    """One audit finding, with the claim it belongs to."""
+
+    kind: str
+    label: str
+    message: str
+    claim_id: str
+    anchor: str
+    rank: int
+
+
+@dataclass(frozen=True)
+class FindingCountVM:
+    """How many findings of one kind the audit made."""
+
+    kind: str
+    label: str
+    count: int
+
+
+@dataclass(frozen=True)
+class ClaimRowVM:
+    """One row of the claims table (and of the Markdown/JUnit summaries)."""
+
+    id: str
+    anchor: str
+    title: str
+    statement: str
+    paper: str
+    location: str
+    badge: Badge
+    observed: str
+    published: str
+    tolerance: str
+    band: str
+    as_expected: bool
+
+
+@dataclass(frozen=True)
+class EvidenceRow:
+    """One line of a claim's evidence list."""
+
+    label: str
+    value: str
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class TableVM:
+    """A table of formatted cells; `total` counts rows before truncation."""
+
+    columns: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+    total: int
+
+    @property
+    def truncated(self) -> bool:
+        """Return True if rows were left out."""
+        return self.total > len(self.rows)
+
+
+@dataclass(frozen=True)
+class FigureVM:
+    """A rendered figure (inline SVG) or the reason it could not be drawn."""
+
+    kind: str
+    title: str
+    caption: str
+    svg: Markup | None
+    error: str | None
+    claim_id: str
+    anchor: str
+
+
+@dataclass(frozen=True)
+class ChoiceVM:
+    """An unstated choice in force, with the reason it was made."""
+
+    name: str
+    value: str
+    reason: str
+    alternatives: str
+
+
+@dataclass(frozen=True)
+class ClaimVM:
+    """Everything the per-claim section shows."""
+
+    row: ClaimRowVM
+    kind: str
+    file: str
+    yaml: str
+    tags: tuple[str, ...]
+    metric: str
+    expected_verdict: str
+    expected_reason: str
+    error: str
+    tolerance_reason: str
+    evidence: tuple[EvidenceRow, ...]
+    items: TableVM
+    plot: FigureVM | None
+    findings: tuple[FindingVM, ...]
+    runs: TableVM
+    run_ids: tuple[str, ...]
+    missing_runs: int
+    figures: tuple[FigureVM, ...] = ()
+
+
+@dataclass(frozen=True)
+class SummaryVM:
+    """The at-a-glance summary."""
+
+    total: int
+    counts: tuple[VerdictCountVM, ...]
+    as_expected: int
+    unexpected: int
+    finding_counts: tuple[FindingCountVM, ...]
+    top_findings: tuple[FindingVM, ...]
+    all_findings: tuple[FindingVM, ...]
+    unexpected_rows: tuple[ClaimRowVM, ...]
+    cache: str
+
+
+@dataclass(frozen=True)
+class ReportVM:
+    """The whole report."""
+
+    header: HeaderVM
+    summary: SummaryVM
+    claims: tuple[ClaimVM, ...]
+    choices: tuple[ChoiceVM, ...]
+    figures: tuple[FigureVM, ...] = field(default=())
+
+
+# --------------------------------------------------------------------------- building
+
+
+class _Anchors:
+    """Hand out unique, HTML-id-safe anchors for claim ids (ids are user text)."""
+
+    def __init__(self) -> None:
+        self._used: set[str] = set()
+
+    def __call__(self, claim_id: str) -> str:
+        base = "claim-" + (re.sub(r"[^A-Za-z0-9_-]+", "-", claim_id).strip("-") or "x")
+        anchor, n = base, 2
+        while anchor in self._used:
+            anchor, n = f"{base}-{n}", n + 1
+        self._used.add(anchor)
+        return anchor
+
+
+def _header(results: Mapping[str, Any]) -> HeaderVM:
+    env = results.get("environment") or {}
+    seeds = results.get("seeds") or {}
+    seed_text = f"{fmt_num(seeds.get('default'))} per stochastic claim"
+    if not _is_missing(seeds.get("override")):
+        seed_text = f"{fmt_num(seeds['override'])} (overridden on the command line)"
+    commit = str(env.get("git_commit") or "—")
+    machine = " · ".join(
+        str(v) for v in (env.get("platform"), env.get("machine"),
+                         f"{env['cpu_count']} CPUs" if env.get("cpu_count") else None) if v
+    ) or "—"
+    cache = results.get("cache") or {}
+    meta = (
+        MetaItem("Date", _fmt_date(results.get("created"))),
+        MetaItem("audit", str(results.get("audit_version") or "—")),
+        MetaItem("Commit", commit[:12], title=commit),
+        MetaItem("Python", str(env.get("python") or "—")),
+        MetaItem("Machine", machine),
+        MetaItem("Wall time", fmt_duration(results.get("wall_time_s"))),
+        MetaItem("Seeds", seed_text),
+        MetaItem("Cache", f"{fmt_num(cache.get('hits', 0))} hits · "
+                          f"{fmt_num(cache.get('misses', 0))} misses"),
+    )
+    packages = tuple(sorted((str(k), str(v)) for k, v in (env.get("packages") or {}).items()))
+    return HeaderVM(
+        papers=tuple(str(p) for p in results.get("papers") or ()),
+        date=_fmt_date(results.get("created")),
+        meta=meta,
+        packages=packages,
+        audit_version=str(results.get("audit_version") or "—"),
+        format_version=str(results.get("format", "—")),
+    )
+
+
+def _row(claim: Mapping[str, Any], anchor: str) -> ClaimRowVM:
+    source = claim.get("source") or {}
+    unit = claim.get("unit")
+    verdict = str(claim.get("verdict") or "error")
+    as_expected = bool(claim.get("as_expected", verdict == "reproduced"))
+    return ClaimRowVM(
+        id=str(claim.get("id", "")),
+        anchor=anchor,
+        title=str(claim.get("title") or ""),
+        statement=str(claim.get("statement") or ""),
+        paper=str(source.get("paper") or ""),
+        location=str(source.get("location") or ""),
+        badge=badge_for(verdict, claim.get("expected_verdict"), as_expected,
+                        claim.get("expected_reason")),
+        observed=fmt_value(claim.get("observed"), unit),
+        published=fmt_value(claim.get("published"), unit),
+        tolerance=_fmt_tolerance(claim.get("tolerance"), unit),
+        band=fmt_band(claim.get("band"), unit),
+        as_expected=as_expected,
+    )
+
+
+_EVIDENCE_KNOWN = frozenset({
+    "aggregate", "ci", "ci_level", "statistic", "statistic_name", "p_value", "p_mc_se",
+    "p_adjusted", "effect_size", "power", "seeds_run", "seeds_needed", "n", "deterministic",
+    "alpha",
+})
+
+
+def _evidence(claim: Mapping[str, Any]) -> tuple[EvidenceRow, ...]:
+    ev = claim.get("evidence") or {}
+    unit = claim.get("unit")
+    rows: list[EvidenceRow] = []
+    if not _is_missing(ev.get("aggregate")):
+        note = ""
+        ci = ev.get("ci")
+        if isinstance(ci, list | tuple) and len(ci) == 2:
+            level = ev.get("ci_level")
+            level_text = f"{fmt_num(float(level) * 100, 3)} % CI" if level else "CI"
+            note = f"{level_text} [{fmt_num(ci[0])}, {fmt_num(ci[1])}]"
+        rows.append(EvidenceRow("Aggregate", fmt_value(ev["aggregate"], unit), note))
+    observed = claim.get("observed")
+    if not _is_missing(observed) and observed != ev.get("aggregate"):
+        rows.append(EvidenceRow("Observed", fmt_value(observed, unit)))
+    rows.append(EvidenceRow("Published", fmt_value(claim.get("published"), unit)))
+    rows.append(EvidenceRow("Band", fmt_band(claim.get("band"), unit),
+                            _fmt_tolerance(claim.get("tolerance"), unit)))
+    if not _is_missing(ev.get("statistic")):
+        rows.append(EvidenceRow("Test statistic", fmt_num(ev["statistic"]),
+                                str(ev.get("statistic_name") or "")))
+    if not _is_missing(ev.get("p_value")):
+        note = ""
+        if not _is_missing(ev.get("p_mc_se")):
+            note = f"± {fmt_num(ev['p_mc_se'], 2)} Monte-Carlo s.e."
+        if not _is_missing(ev.get("alpha")):
+            note = (note + " · " if note else "") + f"α = {fmt_num(ev['alpha'])}"
+        rows.append(EvidenceRow("p-value", fmt_num(ev["p_value"], 3), note))
+    adjusted = ev.get("p_adjusted")
+    if isinstance(adjusted, Mapping) and adjusted:
+        names = {"holm": "Holm", "bh": "BH"}
+        rows.append(EvidenceRow("Adjusted p", " · ".join(
+            f"{names.get(k, k)} {fmt_num(v, 3)}" for k, v in adjusted.items())))
+    effect = ev.get("effect_size")
+    if isinstance(effect, Mapping) and not _is_missing(effect.get("value")):
+        rows.append(EvidenceRow("Effect size", fmt_num(effect["value"], 3),
+                                str(effect.get("name") or "")))
+    if not _is_missing(ev.get("power")):
+        needed = ev.get("seeds_needed")
+        rows.append(EvidenceRow("Power", fmt_num(ev["power"], 2),
+                                "" if _is_missing(needed) else f"seeds needed: {fmt_num(needed)}"))
+    seeds = ev.get("seeds_run")
+    if not _is_missing(seeds) or not _is_missing(ev.get("n")):
+        parts = []
+        if not _is_missing(seeds):
+            parts.append(f"{fmt_num(seeds)} seed{'' if seeds == 1 else 's'}")
+        if not _is_missing(ev.get("n")):
+            parts.append(f"n = {fmt_num(ev['n'])}")
+        rows.append(EvidenceRow("Sample", " · ".join(parts),
+                                "deterministic" if ev.get("deterministic") else "stochastic"))
+    for key, value in ev.items():
+        if key not in _EVIDENCE_KNOWN and not _is_missing(value):
+            rows.append(EvidenceRow(key.replace("_", " "), _fmt_cell(value)))
+    return tuple(rows)
+
+
+def _items_table(claim: Mapping[str, Any]) -> TableVM:
+    items = [i for i in claim.get("items") or [] if isinstance(i, Mapping)]
+    keys = list(_ITEM_COLUMNS)
+    for item in items:
+        keys.extend(k for k in item if k not in keys)
+    keys = [k for k in keys if any(not _is_missing(i.get(k)) for i in items)]
+    unit = claim.get("unit")
+    headers = tuple(f"value ({unit})" if k == "value" and unit else k for k in keys)
+    rows = tuple(tuple(_fmt_cell(i.get(k)) for k in keys) for i in items[:MAX_TABLE_ROWS])
+    return TableVM(columns=headers, rows=rows, total=len(items))
+
+
+def _runs_table(claim: Mapping[str, Any], runs: pd.DataFrame) -> tuple[TableVM, int]:
+    """Return the rows of the runs table the claim used, and how many of its ids are absent."""
+    ids = [str(r) for r in claim.get("runs") or []]
+    if not ids or runs is None or "run_id" not in runs.columns:
+        return TableVM((), (), 0), len(ids)
+    sub = runs[runs["run_id"].astype(str).isin(ids)]
+    # Keep the claim's own order of runs, which the engine chose.
+    order = {rid: n for n, rid in enumerate(ids)}
+    sub = sub.iloc[sorted(range(len(sub)), key=lambda n: order[str(sub["run_id"].iloc[n])])]
+    cols = [c for c in sub.columns if c not in _RUN_HIDDEN and sub[c].notna().any()]
+    rows = tuple(
+        tuple(_fmt_cell(v) for v in rec)
+        for rec in sub[cols].head(MAX_TABLE_ROWS).itertuples(index=False, name=None)
+    )
+    return TableVM(columns=tuple(cols), rows=rows, total=len(sub)), len(set(ids)) - len(sub)
+
+
+def _findings(claim: Mapping[str, Any], anchor: str) -> tuple[FindingVM, ...]:
+    out = []
+    for f in claim.get("findings") or []:
+        kind = str(f.get("kind", ""))
+        out.append(FindingVM(
+            kind=kind,
+            label=FINDING_LABELS.get(kind, kind.replace("_", " ")),
+            message=str(f.get("message", "")),
+            claim_id=str(claim.get("id", "")),
+            anchor=anchor,
+            rank=_FINDING_RANK.get(kind, len(_FINDING_RANK)),
+        ))
+    return tuple(out)
+
+
+def _error_text(exc: BaseException) -> str:
+    """Return a one-line description of why a figure failed."""
+    return f"{type(exc).__name__}: {exc}" if not isinstance(exc, figs.FigureError) else str(exc)
+
+
+def _band_plot(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str) -> FigureVM | None:
+    claim_id = str(claim.get("id", ""))
+    try:
+        svg = figs.render_band_plot(runs, claim)
+    except Exception as exc:  # a broken plot must not take the whole report down
+        return FigureVM("band", "", "", None, _error_text(exc), claim_id, anchor)
+    if svg is None:
+        return None
+    return FigureVM("band", "", "", Markup(svg), None, claim_id, anchor)
+
+
+def _claim_figures(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str
+                   ) -> tuple[FigureVM, ...]:
+    out = []
+    claim_id = str(claim.get("id", ""))
+    for request in claim.get("figures") or []:
+        kind = str(request.get("kind", ""))
+        options = dict(request.get("options") or {})
+        title = str(options.get("title") or f"{kind} — {claim_id}")
+        caption = str(options.get("caption") or "")
+        try:
+            svg, error = Markup(figs.render_figure(kind, runs, claim, options)), None
+        except Exception as exc:  # noted in the report; the other figures go on
+            svg, error = None, _error_text(exc)
+        out.append(FigureVM(kind, title, caption, svg, error, claim_id, anchor))
+    return tuple(out)
+
+
+def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM]) -> SummaryVM:
+    given = results.get("summary") or {}
+    computed: dict[str, int] = {}
+    for c in claims:
+        computed[c.row.badge.verdict] = computed.get(c.row.badge.verdict, 0) + 1
+    counts = given.get("counts") or computed
+    verdicts = list(VERDICTS) + [v for v in counts if v not in VERDICTS]
+    findings = [f for c in claims for f in c.findings]
+    kinds: dict[str, int] = dict(given.get("findings") or {})
+    if not kinds:
+        for f in findings:
+            kinds[f.kind] = kinds.get(f.kind, 0) + 1
+    finding_counts = tuple(sorted(
+        (FindingCountVM(k, FINDING_LABELS.get(k, k.replace("_", " ")), int(n))
+         for k, n in kinds.items() if n),
+        key=lambda fc: (_FINDING_RANK.get(fc.kind, len(_FINDING_RANK)), fc.kind),
+    ))
+    # Stable sort: within a kind, findings keep the claims' order.
+    ranked = tuple(sorted(findings, key=lambda f: f.rank))
+    cache = results.get("cache") or {}
+    return SummaryVM(
+        total=len(claims),
+        counts=tuple(VerdictCountVM(v, _VERDICT_CSS.get(v, "err"), _VERDICT_ICON.get(v, "⚪"),
+                                    int(counts.get(v, 0))) for v in verdicts),
+        as_expected=int(given.get("as_expected", sum(c.row.as_expected for c in claims))),
+        unexpected=int(given.get("unexpected", sum(not c.row.as_expected for c in claims))),
+        finding_counts=finding_counts,
+        top_findings=ranked[:TOP_FINDINGS],
+        all_findings=ranked,
+        unexpected_rows=tuple(c.row for c in claims if not c.row.as_expected),
+        cache=f"{fmt_num(cache.get('hits', 0))} runs from cache · "
+              f"{fmt_num(cache.get('misses', 0))} computed",
+    )
+
+
+def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: bool = True
+                 ) -> ReportVM:
+    """Build the report's view-models from the results dict and the runs table."""
+    anchors = _Anchors()
+    claims: list[ClaimVM] = []
+    for claim in results.get("claims") or []:
+        anchor = anchors(str(claim.get("id", "")))
+        row = _row(claim, anchor)
+        runs_table, missing = _runs_table(claim, runs)
+        tolerance = claim.get("tolerance") or {}
+        claims.append(ClaimVM(
+            row=row,
+            kind=str(claim.get("kind") or ""),
+            file=str(claim.get("file") or ""),
+            yaml=str(claim.get("yaml") or ""),
+            tags=tuple(str(t) for t in claim.get("tags") or ()),
+            metric=str(claim.get("metric") or ""),
+            expected_verdict=str(claim.get("expected_verdict") or ""),
+            expected_reason=str(claim.get("expected_reason") or ""),
+            error=str(claim.get("error") or ""),
+            tolerance_reason=str(tolerance.get("reason") or "") if isinstance(tolerance, Mapping)
+            else "",
+            evidence=_evidence(claim),
+            items=_items_table(claim),
+            plot=_band_plot(claim, runs, anchor) if figures else None,
+            findings=_findings(claim, anchor),
+            runs=runs_table,
+            run_ids=tuple(str(r) for r in claim.get("runs") or ()),
+            missing_runs=missing,
+            figures=_claim_figures(claim, runs, anchor) if figures else (),
+        ))
+    choices = tuple(
+        ChoiceVM(name=str(ch.get("name", "")), value=_plain_value(ch.get("value")),
+                 reason=str(ch.get("reason") or ""),
+                 alternatives=_plain_value(ch.get("alternatives") or []))
+        for ch in results.get("choices") or ()
+    )
+    return ReportVM(
+        header=_header(results),
+        summary=_summary(results, claims),
+        claims=tuple(claims),
+        choices=choices,
+        figures=tuple(f for c in claims for f in c.figures),
+    )

@@ -1,0 +1,499 @@
+"""Tests for audit.report: gold files, injection, atomic writes, JUnit semantics, figures."""
+
+from __future__ import annotations
+
+import copy
+import importlib
+import json
+import os
+import re
+import sys
+import time
+import types
+import xml.etree.ElementTree as ET
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import audit.report
+from audit.report import REPORT_FILES, build_report, render_figure, write_atomic, write_report
+from audit.report import html as html_mod
+from audit.report.figures import FigureError
+from audit.report.markdown import md_escape
+
+DATA = Path(__file__).parent / "data"
+GOLD = DATA / "report_gold"
+RESULTS = DATA / "report_fixture_results.json"
+RUNS = DATA / "report_fixture_runs.csv"
+INJECTED_ID = 'inject-<b>&"x"</b>'
+SCRIPT = '<script>window.__pwned=1;document.title="PWNED";alert(1)</script>'
+
+
+def load_results() -> dict:
+    return json.loads(RESULTS.read_text(encoding="utf-8"))
+
+
+def load_runs() -> pd.DataFrame:
+    return pd.read_csv(RUNS)
+
+
+@pytest.fixture(scope="module")
+def report_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("report")
+    write_report(load_results(), load_runs(), out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def page(report_dir: Path) -> str:
+    return (report_dir / "index.html").read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def markdown(report_dir: Path) -> str:
+    return (report_dir / "report.md").read_text(encoding="utf-8")
+
+
+# --------------------------------------------------------------------------- gold files
+
+_SCRUBS = [
+    # Inline SVG depends on the matplotlib and FreeType versions; its determinism is tested
+    # separately, so the gold file keeps only where each figure goes.
+    (re.compile(r"<svg\b.*?</svg>", re.S), "<svg/>"),
+    # The unknown-figure message lists whatever figures the domains have registered.
+    (re.compile(r"(could not be drawn: )[^<]*"), r"\1<FIGURE-ERROR>"),
+    (re.compile(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d+)?([+-]\d\d:\d\d|Z)?"), "<ISO-DATE>"),
+    (re.compile(r"\d{4}-\d\d-\d\d \d\d:\d\d( UTC[+-]?[\d:]*)?"), "<DATE>"),
+    (re.compile(r"\b\d+(\.\d+)? s\b|\b\d+ min \d+ s\b|\b\d+ h \d+ min\b"), "<DURATION>"),
+    (re.compile(r"\b\d+\.\d+\.\d+(\.\w+)*\b"), "<VERSION>"),
+    (re.compile(r"\b[0-9a-f]{40}\b|\b[0-9a-f]{12}\b"), "<COMMIT>"),
+]
+
+
+def scrub(text: str) -> str:
+    """Replace the volatile parts of a report (dates, durations, versions, commit, SVG)."""
+    for pattern, replacement in _SCRUBS:
+        text = pattern.sub(replacement, text)
+    return text
+
+
+def check_gold(name: str, actual: str) -> None:
+    gold = GOLD / name
+    actual = scrub(actual)
+    if os.environ.get("UPDATE_GOLD") == "1":
+        gold.parent.mkdir(parents=True, exist_ok=True)
+        gold.write_text(actual, encoding="utf-8")
+        return
+    assert gold.exists(), f"no gold file {gold}; run with UPDATE_GOLD=1 to create it"
+    expected = gold.read_text(encoding="utf-8")
+    if actual != expected:
+        import difflib
+
+        diff = "".join(list(difflib.unified_diff(
+            expected.splitlines(keepends=True), actual.splitlines(keepends=True),
+            "gold", "actual"))[:80])
+        pytest.fail(f"{name} differs from its gold file (UPDATE_GOLD=1 to accept):\n{diff}")
+
+
+def test_html_matches_gold(page: str) -> None:
+    check_gold("index.html", page)
+
+
+def test_markdown_matches_gold(markdown: str) -> None:
+    check_gold("report.md", markdown)
+
+
+def test_scrub_removes_volatile_parts() -> None:
+    text = "2025-01-15T10:30:00+00:00 · 2025-01-15 10:30 UTC · 12.3 s · 3.11.7 · " + "a" * 40
+    assert scrub(text) == "<ISO-DATE> · <DATE> · <DURATION> · <VERSION> · <COMMIT>"
+
+
+def test_gold_is_stable_when_volatile_fields_change() -> None:
+    results = load_results()
+    results["created"] = "2031-12-31T23:59:59+00:00"
+    results["wall_time_s"] = 4321.0
+    results["audit_version"] = "9.8.7"
+    results["environment"]["git_commit"] = "f" * 40
+    results["environment"]["python"] = "3.13.1"
+    vm = build_report(results, load_runs(), figures=False)
+    again = build_report(load_results(), load_runs(), figures=False)
+    assert scrub(html_mod.render_html(vm)) == scrub(html_mod.render_html(again))
+
+
+# --------------------------------------------------------------------------- content
+
+
+def test_write_report_writes_every_format(tmp_path: Path) -> None:
+    paths = write_report(load_results(), load_runs(), tmp_path)
+    assert [p.name for p in paths] == list(REPORT_FILES)
+    assert all(p.stat().st_size > 0 for p in paths)
+    assert not list(tmp_path.glob(".*.tmp")), "temporary files left behind"
+
+
+class _Rows(HTMLParser):
+    """Collect the text of each <tr class="claim-row"> of the claims table."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rows: list[str] = []
+        self._in = False
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        if tag == "tr" and ("class", "claim-row") in attrs:
+            self._in = True
+            self.rows.append("")
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag == "tr":
+            self._in = False
+
+    def handle_data(self, data: str) -> None:
+        if self._in:
+            self.rows[-1] += data
+
+
+def test_every_claim_id_appears_in_the_claims_table(page: str) -> None:
+    parser = _Rows()
+    parser.feed(page)
+    ids = [c["id"] for c in load_results()["claims"]]
+    assert len(parser.rows) == len(ids)
+    for claim_id, row in zip(ids, parser.rows, strict=True):
+        assert claim_id in row
+
+
+def test_markdown_table_lists_every_claim(markdown: str) -> None:
+    for claim in load_results()["claims"]:
+        assert md_escape(claim["id"]) in markdown
+
+
+def test_page_shows_header_summary_choices_and_figures(page: str) -> None:
+    results = load_results()
+    for paper in results["papers"]:
+        assert str(html_escape(paper)) in page
+    for choice in results["choices"]:
+        assert choice["name"] in page
+    for label in ("Summary", "Findings that matter most", "Unstated choices in force", "Figures"):
+        assert label in page
+    assert "not reproduced<span class=\"note\"> · expected</span>" in page
+    assert "inconclusive<span class=\"note\"> · unexpected</span>" in page
+    # Figures 2-4 are drawn by the generic kinds; the unknown kind becomes a note.
+    assert page.count('<figure class="card"') == 4
+    # One band plot per claim with something to plot (all but the errored one), plus Figs 2-4.
+    assert page.count('class="plot"') == 13 + 3
+    assert "could not be drawn" in page
+    assert "0123456789ab" in page and "12.3 s" in page
+
+
+def test_page_is_self_contained(page: str) -> None:
+    assert not re.search(r"<(script|link|iframe|object|embed|img)\b", page, re.I)
+    assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", page, re.I)
+    assert "@import" not in page and "url(http" not in page
+    assert "<?xml" not in page
+    assert "Content-Security-Policy" in page
+
+
+def test_svg_ids_are_unique_across_the_page(page: str) -> None:
+    ids = re.findall(r'\bid="([^"]+)"', page)
+    assert len(ids) == len(set(ids))
+
+
+# --------------------------------------------------------------------------- injection
+
+
+class _Tags(HTMLParser):
+    """Collect every tag and attribute name the browser would build."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tags: set[str] = set()
+        self.attrs: set[str] = set()
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        self.tags.add(tag)
+        self.attrs.update(name for name, _ in attrs)
+
+
+def html_escape(text: str) -> str:
+    from markupsafe import escape
+
+    return str(escape(text))
+
+
+def test_injection_is_inert_in_html(page: str) -> None:
+    parser = _Tags()
+    parser.feed(page)
+    assert not parser.tags & {"script", "img", "iframe", "object", "embed"}
+    assert not {a for a in parser.attrs if a.startswith("on")}
+    assert html_escape(SCRIPT) in page
+    assert html_escape(INJECTED_ID) in page
+    # The claim file's own "</pre><script>" cannot close the <pre> it is shown in.
+    assert "&lt;/pre&gt;&lt;script&gt;window.__pwned=3" in page
+
+
+def test_injection_is_inert_in_markdown(markdown: str) -> None:
+    assert "<script" not in markdown and "<img" not in markdown and "<b>" not in markdown
+    assert "&lt;script&gt;" in markdown
+    assert "\\*\\*bold\\*\\*" in markdown and "**bold**" not in markdown
+    assert "@someone" not in markdown  # no @-mention from claim text in a PR comment
+    # Every claims-table row has exactly seven cells: no claim text adds a column.
+    rows = [ln for ln in markdown.splitlines() if ln.startswith("| **")]
+    assert len(rows) == len(load_results()["claims"])
+    for row in rows:
+        assert len(re.findall(r"(?<!\\)\|", row)) == 8, row
+
+
+def test_injection_is_inert_in_junit(report_dir: Path) -> None:
+    root = ET.parse(report_dir / "junit.xml").getroot()
+    cases = {c.get("name"): c for c in root.iter("testcase")}
+    case = cases[INJECTED_ID]
+    out = case.find("system-out").text
+    assert SCRIPT in out and "]]>" in out and '"quoted"' in out
+    assert case.get("classname").endswith("claims/replication/<evil>&.yaml")
+
+
+def test_injection_round_trips_in_json_and_csv(report_dir: Path) -> None:
+    assert json.loads((report_dir / "results.json").read_text(encoding="utf-8")) == load_results()
+    pd.testing.assert_frame_equal(pd.read_csv(report_dir / "runs.csv"), load_runs())
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text())
+def test_md_escape_never_leaves_markup(text: str) -> None:
+    out = md_escape(text)
+    assert "\n" not in out and "<" not in out and ">" not in out
+    assert not re.search(r"(?<!\\)[|*_`\[\]]", out.replace("\\\\", ""))
+
+
+# --------------------------------------------------------------------------- JUnit semantics
+
+
+def test_junit_maps_verdicts_to_outcomes(report_dir: Path) -> None:
+    root = ET.parse(report_dir / "junit.xml").getroot()
+    suite = root.find("testsuite")
+    claims = {c["id"]: c for c in load_results()["claims"]}
+    assert int(suite.get("tests")) == len(claims)
+    for case in suite.iter("testcase"):
+        claim = claims[case.get("name")]
+        children = {child.tag for child in case} - {"system-out"}
+        if claim["verdict"] == "error":
+            assert children == {"error"}
+        elif not claim["as_expected"]:
+            assert children == {"failure"}
+        elif claim["verdict"] != "reproduced":
+            assert children == {"skipped"}
+            assert claim["expected_reason"] in case.find("skipped").get("message")
+        else:
+            assert children == set()
+    assert suite.get("failures") == "2" and suite.get("errors") == "1"
+    assert suite.get("skipped") == "3"
+
+
+# --------------------------------------------------------------------------- atomic writes
+
+
+def test_failed_render_leaves_previous_report_intact(tmp_path: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    write_report(load_results(), load_runs(), tmp_path)
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+
+    from jinja2 import ChoiceLoader, DictLoader, Environment
+
+    def boom() -> str:
+        raise RuntimeError("template failed mid-way")
+
+    real = html_mod.environment()
+    env = Environment(autoescape=True, loader=ChoiceLoader([
+        DictLoader({html_mod.TEMPLATE: "<html>{{ r.header.date }} half a page {{ boom() }}"}),
+        real.loader,
+    ]))
+    env.globals["boom"] = boom
+    monkeypatch.setattr(html_mod, "environment", lambda: env)
+    changed = load_results()
+    changed["claims"][0]["title"] = "a different title"
+    with pytest.raises(RuntimeError, match="mid-way"):
+        write_report(changed, load_runs(), tmp_path)
+    after = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    assert after == before
+
+
+def test_write_atomic_keeps_old_file_when_a_stream_fails(tmp_path: Path) -> None:
+    target = tmp_path / "index.html"
+    target.write_text("old report", encoding="utf-8")
+
+    def chunks():
+        yield "new report, first half"
+        raise OSError("disk full")
+
+    with pytest.raises(OSError, match="disk full"):
+        write_atomic(target, chunks())
+    assert target.read_text(encoding="utf-8") == "old report"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["index.html"]
+
+
+def test_write_atomic_cleans_up_on_interrupt(tmp_path: Path) -> None:
+    target = tmp_path / "report.md"
+    target.write_text("old", encoding="utf-8")
+
+    def chunks():
+        yield b"partial"
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        write_atomic(target, chunks())
+    assert target.read_text(encoding="utf-8") == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["report.md"]
+
+
+def test_write_atomic_replaces_and_is_readable(tmp_path: Path) -> None:
+    target = tmp_path / "sub" / "runs.csv"
+    write_atomic(target, "a,b\n")
+    write_atomic(target, b"c,d\n")
+    assert target.read_bytes() == b"c,d\n"
+    assert target.stat().st_mode & 0o777 == 0o644
+
+
+# --------------------------------------------------------------------------- figures
+
+
+@pytest.mark.parametrize(("claim_id", "kind"), [
+    ("table3-distance-consistency", "bars"),
+    ("heuristic-init-100", "curve"),
+    ("break-even-80", "break_even"),
+])
+def test_generic_figures_render_deterministic_svg(claim_id: str, kind: str) -> None:
+    claim = next(c for c in load_results()["claims"] if c["id"] == claim_id)
+    options = claim["figures"][0]["options"]
+    first = render_figure(kind, load_runs(), claim, options)
+    second = render_figure(kind, load_runs(), claim, options)
+    assert first.startswith("<svg ") and first.endswith("</svg>")
+    assert "<?xml" not in first and "<metadata" not in first and "<!DOCTYPE" not in first
+    assert first == second
+
+
+def test_unknown_figure_kind_raises_figure_error() -> None:
+    with pytest.raises(FigureError, match="no_such"):
+        render_figure("no_such", load_runs(), {"id": "x"}, {})
+
+
+def test_figure_lookup_without_registry(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "audit.registry", None)  # import now raises ImportError
+    with pytest.raises(FigureError, match="no figure registry"):
+        render_figure("routes", load_runs(), {"id": "x"}, {})
+
+
+def test_figure_lookup_through_registry(monkeypatch: pytest.MonkeyPatch) -> None:
+    from matplotlib.figure import Figure
+
+    seen = {}
+
+    def routes(runs: pd.DataFrame, claim: dict, **options: object) -> Figure:
+        seen.update(options)
+        fig = Figure(figsize=(2, 2))
+        fig.add_subplot().plot([0, 1], [1, 0])
+        return fig
+
+    fake = types.ModuleType("audit.registry")
+    fake.get_figure = lambda kind: {"routes": routes}[kind]
+    monkeypatch.setitem(sys.modules, "audit.registry", fake)
+    svg = render_figure("routes", load_runs(), {"id": "x"}, {"maps": [1], "caption": "c"})
+    assert svg.startswith("<svg ")
+    assert seen == {"maps": [1]}  # presentation options stay with the report
+
+
+def test_a_failing_figure_becomes_a_note(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    from audit.report import figures
+
+    def broken(runs: pd.DataFrame, claim: dict, **options: object) -> None:
+        raise ValueError("cannot draw <this>")
+
+    monkeypatch.setitem(figures.BUILTIN_FIGURES, "bars", broken)
+    write_report(load_results(), load_runs(), tmp_path)
+    page = (tmp_path / "index.html").read_text(encoding="utf-8")
+    assert "ValueError: cannot draw &lt;this&gt;" in page
+
+
+# --------------------------------------------------------------------------- robustness
+
+
+def test_minimal_results_render(tmp_path: Path) -> None:
+    results = {"format": 1, "claims": []}
+    write_report(results, pd.DataFrame(), tmp_path)
+    assert "0 claims" in (tmp_path / "index.html").read_text(encoding="utf-8")
+    assert ET.parse(tmp_path / "junit.xml").getroot().get("tests") == "0"
+
+
+def test_claim_with_missing_optional_fields_renders(tmp_path: Path) -> None:
+    results = {"format": 1, "claims": [{"id": "bare", "verdict": "error", "error": "boom"}]}
+    write_report(results, pd.DataFrame(columns=["run_id"]), tmp_path)
+    assert "boom" in (tmp_path / "index.html").read_text(encoding="utf-8")
+
+
+def test_json_report_is_strict(tmp_path: Path) -> None:
+    import numpy as np
+
+    results = load_results()
+    results["claims"][0]["observed"] = float("nan")
+    results["claims"][0]["evidence"]["n"] = np.int64(4)
+    write_report(results, load_runs(), tmp_path)
+    text = (tmp_path / "results.json").read_text(encoding="utf-8")
+    data = json.loads(text)
+    assert data["claims"][0]["observed"] is None and data["claims"][0]["evidence"]["n"] == 4
+    assert "NaN" not in text
+
+
+def test_rendering_forty_claims_takes_seconds(tmp_path: Path) -> None:
+    results = load_results()
+    claims = []
+    for k in range(3):
+        for claim in results["claims"]:
+            claim = copy.deepcopy(claim)
+            claim["id"] = f"{claim['id']}-{k}"
+            claims.append(claim)
+    results["claims"] = claims[:40]
+    start = time.perf_counter()
+    write_report(results, load_runs(), tmp_path)
+    elapsed = time.perf_counter() - start
+    # About 3 s on a 2-core machine; the bound only catches a pathological slowdown.
+    assert elapsed < 30, f"rendering 40 claims took {elapsed:.1f} s"
+
+
+def test_badges_mark_expected_and_unexpected_outcomes() -> None:
+    vm = build_report(load_results(), load_runs(), figures=False)
+    labels = {c.row.id: c.row.badge.label for c in vm.claims}
+    assert labels["pi-sweeps-550"] == "reproduced"
+    assert labels["distance-reduction-range"] == "not reproduced · expected"
+    assert labels["heuristic-init-250-slip"] == "inconclusive · unexpected"
+    assert labels["dqn-training-time"] == "error"
+    counts = {c.verdict: c.count for c in vm.summary.counts}
+    assert counts == {"reproduced": 8, "not reproduced": 2, "inconclusive": 3, "error": 1}
+    assert vm.summary.top_findings[0].kind == "baseline_mismatch"
+
+
+def test_templates_ship_as_package_data() -> None:
+    from importlib.resources import files
+
+    names = {p.name for p in files("audit.report").joinpath("templates").iterdir()}
+    assert {"index.html.j2", "report.md.j2", "report.css.j2"} <= names
+
+
+@pytest.mark.parametrize("module", [
+    "audit.report", "audit.report.output", "audit.report.viewmodels", "audit.report.html",
+    "audit.report.markdown", "audit.report.jsonreport", "audit.report.csvreport",
+    "audit.report.junit", "audit.report.figures",
+])
+def test_public_names_are_curated(module: str) -> None:
+    mod = importlib.import_module(module)
+    assert len(mod.__all__) == len(set(mod.__all__))
+    for name in mod.__all__:
+        assert hasattr(mod, name), f"{module}.__all__ names missing {name!r}"
+
+
+def test_write_report_signature() -> None:
+    import inspect
+
+    params = list(inspect.signature(audit.report.write_report).parameters)
+    assert params == ["results", "runs", "out_dir"]

@@ -1,0 +1,175 @@
+"""Open the HTML report in headless Chromium: visible, offline, inert, phone-sized."""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import shutil
+from collections.abc import Iterator
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from audit.report import write_report
+
+pytestmark = pytest.mark.browser
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMEDRIVER = Path("/usr/bin/chromedriver")
+DATA = Path(__file__).parent / "data"
+
+# In CI the browser is installed by .ci/run, so a missing one must fail the run there rather
+# than quietly skip the only test that proves the page works in a browser.
+if not CHROMIUM.exists() and not os.environ.get("CI"):
+    pytest.skip("headless Chromium is not installed (apt-get install chromium chromium-driver)",
+                allow_module_level=True)
+
+if not os.environ.get("CI"):
+    pytest.importorskip("selenium")
+from selenium import webdriver  # noqa: E402  (after the skip: CI must import it or fail)
+from selenium.common.exceptions import NoAlertPresentException  # noqa: E402
+from selenium.webdriver.chrome.service import Service  # noqa: E402
+from selenium.webdriver.common.by import By  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("browser-report")
+    results = json.loads((DATA / "report_fixture_results.json").read_text(encoding="utf-8"))
+    write_report(results, pd.read_csv(DATA / "report_fixture_runs.csv"), out)
+    return out / "index.html"
+
+
+@pytest.fixture(scope="module")
+def claims() -> list[dict]:
+    return json.loads((DATA / "report_fixture_results.json").read_text(encoding="utf-8"))["claims"]
+
+
+@pytest.fixture()
+def browser(tmp_path: Path) -> Iterator[webdriver.Chrome]:
+    options = webdriver.ChromeOptions()
+    options.binary_location = str(CHROMIUM)
+    for arg in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                "--no-first-run", "--disable-background-networking",
+                "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage",
+                f"--user-data-dir={tmp_path / 'profile'}", "--window-size=1280,900"):
+        options.add_argument(arg)
+    # The performance log records every request the page makes (Network.* events).
+    options.set_capability("goog:loggingPrefs", {"performance": "ALL"})
+    service = Service(str(CHROMEDRIVER)) if CHROMEDRIVER.exists() else Service()
+    driver = webdriver.Chrome(options=options, service=service)
+    try:
+        yield driver
+    finally:
+        driver.quit()
+
+
+def _emulate(driver: webdriver.Chrome, width: int, height: int = 900) -> None:
+    """Set the viewport exactly; headless windows have a minimum width above phone size."""
+    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
+        "width": width, "height": height, "deviceScaleFactor": 1, "mobile": width < 600})
+
+
+def _screenshot(driver: webdriver.Chrome, path: Path, width: int, max_height: int = 6000) -> Path:
+    """Save a screenshot of the top of the full page (beyond the viewport) as PNG."""
+    height = min(driver.execute_script("return document.documentElement.scrollHeight"),
+                 max_height)
+    shot = driver.execute_cdp_cmd("Page.captureScreenshot", {
+        "format": "png", "captureBeyondViewport": True,
+        "clip": {"x": 0, "y": 0, "width": width, "height": height, "scale": 1}})
+    path.write_bytes(base64.b64decode(shot["data"]))
+    # Keep a copy outside pytest's tmp dir when asked (e.g. to attach to a CI run).
+    if os.environ.get("REPORT_SCREENSHOT_DIR"):
+        keep = Path(os.environ["REPORT_SCREENSHOT_DIR"])
+        keep.mkdir(parents=True, exist_ok=True)
+        shutil.copy(path, keep / path.name)
+    return path
+
+
+# Chromium's own pages (the new-tab page it starts on) log requests too; they are not the
+# report's and are told apart by the document that made them.
+_BROWSER_INTERNAL = ("chrome://", "chrome-untrusted://", "chrome-search://", "devtools://")
+
+
+def _requested_urls(driver: webdriver.Chrome) -> list[str]:
+    """Return the URL of every request logged since the last call, except Chromium's own."""
+    urls = []
+    for entry in driver.get_log("performance"):
+        message = json.loads(entry["message"])["message"]
+        if message.get("method") == "Network.requestWillBeSent":
+            params = message["params"]
+            if not str(params.get("documentURL", "")).startswith(_BROWSER_INTERNAL):
+                urls.append(params["request"]["url"])
+    return urls
+
+
+def test_desktop_page_is_visible_offline_and_inert(browser: webdriver.Chrome, report: Path,
+                                                   claims: list[dict], tmp_path: Path) -> None:
+    _emulate(browser, 1280)
+    url = report.as_uri()
+    _requested_urls(browser)  # drain what the browser logged before it opened the report
+    browser.get(url)
+    shot = _screenshot(browser, tmp_path / "report-desktop.png", 1280)
+    assert shot.stat().st_size > 10_000
+    print(f"desktop screenshot: {shot}")
+
+    # The summary and every claim row are on screen for a reader, not just in the DOM.
+    assert browser.find_element(By.ID, "summary").is_displayed()
+    cards = browser.find_elements(By.CSS_SELECTOR, "#summary .stat")
+    assert cards and all(c.is_displayed() for c in cards)
+    rows = browser.find_elements(By.CSS_SELECTOR, "table.claims tr.claim-row")
+    assert len(rows) == len(claims)
+    for row, claim in zip(rows, claims, strict=True):
+        assert row.is_displayed()
+        assert claim["id"] in row.text
+
+    # No network: nothing but the page itself was fetched, and no resource at all loaded.
+    resources = browser.execute_script(
+        "return performance.getEntriesByType('resource').map(e => e.name)")
+    assert all(name.startswith("data:") for name in resources), resources
+    requested = _requested_urls(browser)
+    assert url in requested
+    others = [u for u in requested if u != url and not u.startswith("data:")]
+    assert others == []
+
+    # The claim text that carries script and HTML is shown as text and never ran.
+    with pytest.raises(NoAlertPresentException):
+        _ = browser.switch_to.alert.text
+    assert browser.execute_script("return window.__pwned") is None
+    assert "PWNED" not in browser.title
+    assert browser.execute_script("return document.scripts.length") == 0
+    assert browser.execute_script("return document.images.length") == 0
+    text = browser.execute_script("return document.body.textContent")
+    assert '<script>window.__pwned=1;document.title="PWNED";alert(1)</script>' in text
+    assert '<img src=x onerror="window.__pwned=2">' in text
+
+
+def test_drill_down_needs_no_javascript(browser: webdriver.Chrome, report: Path) -> None:
+    _emulate(browser, 1280)
+    browser.get(report.as_uri())
+    article = browser.find_element(By.CSS_SELECTOR, "article.claim")
+    summary = article.find_element(By.XPATH, ".//details[summary[starts-with(., 'Claim file')]]")
+    pre = summary.find_element(By.TAG_NAME, "pre")
+    assert not pre.is_displayed()
+    summary.find_element(By.TAG_NAME, "summary").click()
+    assert pre.is_displayed() and "id: pi-sweeps-550" in pre.text
+
+
+def test_phone_width_has_no_horizontal_overflow(browser: webdriver.Chrome, report: Path,
+                                                tmp_path: Path) -> None:
+    _emulate(browser, 375, 812)
+    browser.get(report.as_uri())
+    inner, scroll, body = browser.execute_script(
+        "return [window.innerWidth, document.documentElement.scrollWidth,"
+        " document.body.scrollWidth]")
+    assert inner == 375
+    assert scroll <= inner and body <= inner, (inner, scroll, body)
+    shot = _screenshot(browser, tmp_path / "report-phone.png", 375)
+    print(f"phone screenshot: {shot}")
+    assert browser.find_element(By.ID, "summary").is_displayed()
+    # Wide tables scroll inside their own box instead of widening the page.
+    wrap = browser.find_element(By.CSS_SELECTOR, "#claims .table-wrap")
+    assert browser.execute_script("return arguments[0].scrollWidth > arguments[0].clientWidth",
+                                  wrap)
