@@ -67,7 +67,7 @@ class SpecError(AuditError, ValueError):
         where = f"{self.file}:{self.line}" if self.line is not None else f"{self.file}:?"
         # One line, always: a newline in user text would break grep-ability and CI logs.
         text = f"{where}: {self.field}: expected {self.expected}, got {self.got}"
-        return " ".join(text.split("\n"))
+        return " ".join(text.splitlines())
 
     def sort_key(self) -> tuple[str, int, str]:
         """Return a key ordering errors by file, then line, then field."""

@@ -26,10 +26,10 @@ __all__ = [
     "DomainInfo",
     "SolverInfo",
     "domains",
+    "figures",
     "get_domain",
     "get_figure",
     "get_solver",
-    "figures",
     "is_plugin_reference",
     "load_plugin_module",
     "register_domain",
@@ -234,7 +234,9 @@ def _load_plugin(ref: str) -> SolverInfo:
     try:
         obj = getattr(module, attr)
     except AttributeError as exc:
-        raise PluginError(f"'solver' must name an attribute of {module_name} (got {ref!r})") from exc
+        raise PluginError(
+            f"'solver' must name an attribute of {module_name} (got {ref!r})"
+        ) from exc
     infos = _register_loaded(obj, ref)
     if len(infos) != 1:
         raise PluginError(f"'solver' must provide exactly one SolverInfo (got {len(infos)})")
@@ -298,16 +300,29 @@ def domains() -> dict[str, DomainInfo]:
         return dict(_domains)
 
 
+def _module_figures() -> dict[str, Callable[..., Any]]:
+    """Return the figures figure modules declare in a BUILTIN_FIGURES mapping."""
+    import sys
+
+    out: dict[str, Callable[..., Any]] = {}
+    for module in FIGURE_MODULES:
+        declared = getattr(sys.modules.get(module), "BUILTIN_FIGURES", None)
+        if isinstance(declared, Mapping):
+            out.update(declared)
+    return out
+
+
 def get_figure(name: str) -> Callable[..., Any]:
-    """Return the figure function registered as `name`."""
+    """Return the figure function registered (or built into the report) as `name`."""
     with _lock:
         if name in _figures:
             return _figures[name]
     _import_builtins(BUILTIN_MODULES + FIGURE_MODULES)
     with _lock:
-        if name in _figures:
-            return _figures[name]
-        known = sorted(_figures)
+        known_all = {**_module_figures(), **_figures}
+        if name in known_all:
+            return known_all[name]
+        known = sorted(known_all)
     raise UnknownNameError(f"'figure' must be one of {known} (got {name!r}){_suggest(name, known)}")
 
 
@@ -315,4 +330,4 @@ def figures() -> dict[str, Callable[..., Any]]:
     """Return every registered figure function by name."""
     _import_builtins(BUILTIN_MODULES + FIGURE_MODULES)
     with _lock:
-        return dict(_figures)
+        return {**_module_figures(), **_figures}

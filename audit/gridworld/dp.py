@@ -6,6 +6,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from audit.gridworld.maps import Cell, GridMap
 from audit.gridworld.metrics import path_distance, path_turns
@@ -82,13 +83,43 @@ def evaluate_policy(
     live = ~model.terminal
     v = np.zeros(model.n_states) if values is None else values.copy()
     v[~live] = 0.0
+    # Thousands of sweeps of a few microseconds each: compiled, the loop costs ~1 ms where
+    # NumPy's per-call overhead cost ~50 ms; the arithmetic is the same, term for term.
+    sweeps = _sweeps(nxt, prob, rew, live, v, float(gamma), float(theta), int(max_sweeps))
+    return v, sweeps
+
+
+@njit(cache=True)
+def _sweeps(nxt, prob, rew, live, v, gamma, theta, max_sweeps):  # pragma: no cover - compiled
+    """Run Jacobi sweeps on ``v`` (S,) in place until max |ΔV| < theta; return the count.
+
+    Bit for bit the NumPy expression ``where(live, rew + gamma * (prob * v[nxt]).sum(1), 0)``:
+    the K terms are summed left to right, as NumPy's reduction over a short axis does.
+    Terminal states stay 0, so only live states are swept, from compacted copies of their
+    rows (contiguous, 4x faster than indexing the full arrays); two buffers swap roles.
+    """
+    states = np.flatnonzero(live)
+    n_live, n_out = states.size, nxt.shape[1]
+    nxt_l, prob_l, rew_l = nxt[states], prob[states], rew[states]  # (n, K), (n, K), (n,)
+    cur = v.copy()
+    new = v.copy()  # terminal entries are 0 in both and never written
     for sweep in range(1, max_sweeps + 1):
-        new = np.where(live, rew + gamma * (prob * v[nxt]).sum(axis=1), 0.0)
-        delta = np.abs(new - v).max()
-        v = new
+        delta = 0.0
+        for i in range(n_live):
+            acc = prob_l[i, 0] * cur[nxt_l[i, 0]]
+            for k in range(1, n_out):
+                acc += prob_l[i, k] * cur[nxt_l[i, k]]
+            value = rew_l[i] + gamma * acc
+            s = states[i]
+            diff = abs(value - cur[s])
+            delta = diff if diff > delta else delta
+            new[s] = value
+        cur, new = new, cur
         if delta < theta:
-            return v, sweep
-    return v, max_sweeps
+            v[:] = cur
+            return sweep
+    v[:] = cur
+    return max_sweeps
 
 
 def _greedy(q: np.ndarray, old: np.ndarray | None = None, tol: float = 1e-9) -> np.ndarray:

@@ -132,26 +132,28 @@ def run_astar(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Run A* (4 or 8 actions) and return its metrics."""
     from audit.gridworld.astar import astar
 
-    return astar(
+    metrics = astar(
         grid,
         int(params.get("actions", 8)),
         tie_break=params.get("tie_break", "low_h"),
         corner=params.get("corner", "free"),
         turn_definition=params.get("turn_definition", "change"),
     ).to_metrics()
+    return {**metrics, "effort": metrics["expanded"]}
 
 
 def run_policy_iteration(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Run policy iteration over the full model and return its metrics."""
     from audit.gridworld.dp import policy_iteration
 
-    return policy_iteration(
+    metrics = policy_iteration(
         grid,
         float(params.get("gamma", 0.99)),
         theta=float(params.get("theta", 1e-6)),
         rules=_rules_from(params),
         turn_definition=params.get("turn_definition", "change"),
     ).to_metrics()
+    return {**metrics, "effort": metrics["sweeps"]}
 
 
 def run_value_iteration(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
@@ -164,6 +166,88 @@ def run_value_iteration(grid: GridMap, *, seed: int | None = None, **params: Any
         rules=_rules_from(params),
         turn_definition=params.get("turn_definition", "change"),
     ).to_metrics()
+
+
+def _ql_kwargs(params: Mapping[str, Any]) -> dict[str, Any]:
+    """Split q_learning's parameters into its keywords, Rules and QLConfig overrides."""
+    from audit.gridworld.model import Rules
+
+    rules = {k: params[k] for k in RULE_DEFAULTS if k in params and k not in ("slip", "collision")}
+    hyper = {k: params[k] for k in QL_HYPER if k in params}
+    return {
+        "episodes": int(params.get("episodes", QL_DEFAULTS["episodes"])),
+        "init": params.get("init", "zero"),
+        "slip": float(params.get("slip", 0.0)),
+        "collision": params.get("collision", "recoverable"),
+        "rules": Rules(**rules),
+        "turn_definition": params.get("turn_definition", "change"),
+        "observation": params.get("observation", "state"),
+        **hyper,
+    }
+
+
+def _with_effort(metrics: dict, key: str) -> dict:
+    """Add §5.3's hardware-independent effort (visits or expanded nodes) under one name."""
+    return {**metrics, "effort": metrics[key]}
+
+
+def run_q_learning(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+    """Train tabular Q-learning and return its evaluation metrics."""
+    from audit.gridworld.qlearning import q_learning
+
+    result = q_learning(grid, seed=int(seed or 0), **_ql_kwargs(params))
+    return _with_effort(result.to_metrics(), "visits")
+
+
+def batch_q_learning(grids: list[GridMap], seeds: list[int], **params: Any) -> list[dict]:
+    """Train many (map, seed) pairs at once; equal to run_q_learning on each."""
+    from audit.gridworld.qlearning import q_learning_batch
+
+    results = q_learning_batch(grids, [int(s or 0) for s in seeds], **_ql_kwargs(params))
+    return [_with_effort(r.to_metrics(), "visits") for r in results]
+
+
+def run_astar_under_slip(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+    """Execute A*(8) under slip, planning once or replanning every step."""
+    from audit.gridworld.execution import astar_under_slip
+
+    result = astar_under_slip(
+        grid,
+        slip=float(params.get("slip", 0.0)),
+        strategy=params.get("strategy", "replan"),
+        seed=int(seed or 0),
+        trials=int(params.get("trials", 20)),
+        corner=params.get("corner", "free"),
+    )
+    return _with_effort(result.to_metrics(), "expanded")
+
+
+def run_optimistic_replanning(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+    """Drive an initially unknown map, assuming unseen cells free, replanning on discovery."""
+    from audit.gridworld.execution import optimistic_replanning
+
+    result = optimistic_replanning(
+        grid,
+        sensor_range=int(params.get("sensor_range", 1)),
+        trigger=params.get("trigger", "blocked"),
+        corner=params.get("corner", "free"),
+    )
+    return _with_effort(result.to_metrics(), "expanded")
+
+
+def run_dqn(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+    """Train the original study's deep Q-network and return its evaluation metrics."""
+    from audit.gridworld.dqn import dqn
+
+    result = dqn(
+        grid,
+        seed=int(seed or 0),
+        episodes=int(params.get("episodes", 1000)),
+        slip=float(params.get("slip", 0.0)),
+        collision=params.get("collision", "recoverable"),
+        turn_definition=params.get("turn_definition", "change"),
+    )
+    return _with_effort(result.to_metrics(), "visits")
 
 
 def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
@@ -190,6 +274,20 @@ def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> di
     out = {f"path_{k}": planned[k] for k in ("distance", "turns")}
     return {**tracked.to_metrics(), **out, "path": planned["path"]}
 
+
+# Q-learning's defaults, duplicated as plain data so registering costs no Numba import;
+# tests/test_solvers.py checks they equal qlearning.QLConfig's.
+QL_DEFAULTS: dict[str, Any] = {
+    "gamma": 0.99,
+    "alpha": 0.1,
+    "epsilon_start": 1.0,
+    "epsilon_decay": 0.995,
+    "epsilon_min": 0.01,
+    "episodes": 1000,
+    "step_cap_factor": 4,
+    "eval_rollouts": 20,
+}
+QL_HYPER = tuple(k for k in QL_DEFAULTS if k != "episodes")
 
 register_domain(
     DomainInfo(
@@ -272,3 +370,39 @@ register_solver(
         description="A planner's path tracked by a Lyapunov (Kanayama) controller on a unicycle",
     )
 )
+register_solver(SolverInfo(
+    name="q_learning", fn=run_q_learning, domain=DOMAIN, deterministic=False,
+    capabilities=_capabilities(8, "model-free"),
+    metrics=("success", "distance", "turns", "reached", "visits", "episodes", "train_success",
+             "effort"),
+    defaults={**QL_DEFAULTS, "init": "zero", "observation": "state", "turn_definition": "change",
+              **RULE_DEFAULTS},
+    batch=batch_q_learning,
+    description="Tabular Q-learning on the policy-iteration state and reward (the [Re] §7.2)",
+))
+register_solver(SolverInfo(
+    name="astar_under_slip", fn=run_astar_under_slip, domain=DOMAIN, deterministic=False,
+    capabilities=_capabilities(8, "model-based"),
+    metrics=("success", "expanded", "steps", "trials", "effort"),
+    defaults={"slip": 0.0, "strategy": "replan", "trials": 20, "corner": "free"},
+    description="A*(8) executed under slip: planned once, or replanned after every step",
+))
+register_solver(SolverInfo(
+    name="optimistic_replanning", fn=run_optimistic_replanning, domain=DOMAIN,
+    deterministic=True,
+    capabilities=_capabilities(8, "model-based", "unknown-map"),
+    metrics=("success", "expanded", "replans", "steps", "collisions", "distance", "turns",
+             "effort"),
+    defaults={"sensor_range": 1, "trigger": "blocked", "corner": "free"},
+    description="A*(8) on an unknown map: unseen cells assumed free, replan on discovery",
+))
+register_solver(SolverInfo(
+    name="dqn", fn=run_dqn, domain=DOMAIN, deterministic=False,
+    capabilities=_capabilities(8, "model-free"),
+    metrics=("success", "distance", "turns", "reached", "visits", "updates", "episodes",
+             "final_return", "effort"),
+    defaults={"episodes": 1000, "slip": 0.0, "collision": "recoverable",
+              "turn_definition": "change"},
+    description="The original study's deep Q-network (NumPy, two hidden layers of 64)",
+))
+from audit.gridworld import figures as _figures  # noqa: E402,F401  registers the domain's figures

@@ -12,6 +12,7 @@ The generic kinds need no domain code:
 
 from __future__ import annotations
 
+import fnmatch
 import hashlib
 import io
 import json
@@ -302,11 +303,17 @@ def _column(df: pd.DataFrame, key: str) -> pd.Series:
 
 def _claim_runs(runs: pd.DataFrame, claim: Mapping[str, Any], options: Mapping[str, Any]
                 ) -> pd.DataFrame:
-    """Select the runs a figure draws: the claim's own, unless `scope: all`; then by solver."""
+    """Select the runs a figure draws: the claim's own unless `scope: all`; by claim and solver."""
     df = runs
     ids = claim.get("runs") or []
     if options.get("scope", "claim") != "all" and ids and "run_id" in df.columns:
         df = df[df["run_id"].isin(ids)]
+    if options.get("claims") and "claim_ids" in df.columns:
+        # `claims: "re-t7-*"` draws the runs of every claim whose id matches a pattern.
+        patterns = options["claims"]
+        patterns = [patterns] if isinstance(patterns, str) else list(patterns)
+        df = df[df["claim_ids"].map(lambda cell: any(
+            fnmatch.fnmatchcase(cid, pat) for cid in str(cell).split(";") for pat in patterns))]
     if options.get("solver") and "solver" in df.columns:
         df = df[df["solver"] == options["solver"]]
     if df.empty:

@@ -1,0 +1,10 @@
+"""Run the command line: `python -m audit`."""
+
+from __future__ import annotations
+
+from audit.cli import main
+
+__all__: list[str] = []
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,437 @@
+"""Audit findings no other tool makes, one small function each.
+
+A check is `fn(result, ctx) -> list[{"kind", "message"}]`, registered with `@check(kind)`:
+`result` is one ClaimResult dict (after its verdict), `ctx` a `CheckContext` holding the
+runs table, the plan (resolved conditions, hence the registry's metadata) and every
+result of the verification (for family-wide checks such as multiple testing).
+
+Two findings need runs the claims themselves do not ask for; `plan_variants` adds them to
+the plan: the matched baseline of a comparison whose method and baseline differ in
+capability, and (with `--sensitivity`) each claim re-run under each alternative of the
+domain's unstated choices (`fragile_spec`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+from audit import registry
+from audit.spec import blocks
+
+__all__ = [
+    "CHECKS",
+    "POWER_TARGET",
+    "CheckContext",
+    "Finding",
+    "adjust_family",
+    "capabilities",
+    "capability_differences",
+    "check",
+    "matched_override",
+    "plan_variants",
+    "run_checks",
+]
+
+Finding = dict[str, str]
+CheckFn = Callable[[dict[str, Any], "CheckContext"], list[Finding]]
+CHECKS: dict[str, CheckFn] = {}
+POWER_TARGET = 0.8
+
+
+def check(kind: str) -> Callable[[CheckFn], CheckFn]:
+    """Register a check function under the finding kind it reports."""
+
+    def deco(fn: CheckFn) -> CheckFn:
+        CHECKS[kind] = fn
+        return fn
+
+    return deco
+
+
+@dataclass
+class CheckContext:
+    """What checks may consult besides the claim result itself."""
+
+    runs: Any  # pandas.DataFrame, the runs table
+    plan: Any  # audit.engine.Plan
+    results: list[dict[str, Any]] = field(default_factory=list)
+    alpha: float = 0.05
+
+    def claim_plan(self, claim_id: str) -> Any:
+        """Return the ClaimPlan of a claim id, or None."""
+        for cp in self.plan.claims:
+            if cp.claim.id == claim_id:
+                return cp
+        return None
+
+
+def _block_evidence(result: dict[str, Any]) -> Iterator[tuple[int, dict[str, Any], str]]:
+    """Yield (block index, block outcome dict, label) for a claim or each part of it."""
+    if result["kind"] == "all":
+        for i, part in enumerate(result["evidence"].get("parts", [])):
+            yield i, part, part["label"]
+    else:
+        yield 0, result, result["id"]
+
+
+def _prefix(result: dict[str, Any], label: str) -> str:
+    """Return 'part X: ' for a part of an `all` claim, else ''."""
+    return f"{label}: " if result["kind"] == "all" else ""
+
+
+# --------------------------------------------------------------------------- capabilities
+
+def capabilities(rc: Any) -> dict[str, Any]:
+    """Return the registry's capabilities of a resolved condition's solver with its params."""
+    try:
+        return dict(rc.info.capabilities(dict(rc.params)) or {})
+    except Exception:  # a capabilities function that cannot answer declares nothing
+        return {}
+
+
+def capability_differences(method: Any, baseline: Any) -> dict[str, tuple[Any, Any]]:
+    """Return capability -> (method's, baseline's) for every capability that differs."""
+    cm, cb = capabilities(method), capabilities(baseline)
+    return {k: (cm.get(k), cb.get(k)) for k in sorted(set(cm) | set(cb))
+            if cm.get(k) != cb.get(k)}
+
+
+def matched_override(method: Any, baseline: Any) -> dict[str, Any] | None:
+    """Return the baseline parameters that match the method's capabilities, or None."""
+    diffs = capability_differences(method, baseline)
+    override = {k: m for k, (m, _) in diffs.items()
+                if k in baseline.info.defaults and m is not None}
+    if not override:
+        return None
+    trial = type(baseline)(**{**baseline.__dict__, "params": {**baseline.params, **override}})
+    after = capabilities(trial)
+    if any(after.get(k) != v for k, v in override.items()):
+        return None  # the parameter exists but does not control that capability
+    return override
+
+
+def plan_variants(cp: Any, planner: Any, *, sensitivity: bool = False) -> list[Any]:
+    """Return the variants a claim needs: matched baselines, and choices under --sensitivity."""
+    from audit.engine import Variant
+
+    claim = cp.claim.spec
+    out: list[Any] = []
+    claim_blocks = blocks(claim)
+    for i, (label, block) in enumerate(claim_blocks):
+        if block.kind != "comparison":
+            continue
+        names = [block.baseline] if isinstance(block.baseline, str) else list(block.baseline)
+        method = cp.samples[i][block.method]
+        replace, meta = {}, {}
+        for name in names:
+            base = cp.samples[i][name]
+            override = matched_override(method, base)
+            if override is None:
+                continue
+            replace[name] = planner.with_params(base, claim, f"{name} (matched)", override)
+            meta[name] = {"solver": base.solver, "override": override}
+        if replace:
+            per_block = [replace if j == i else {} for j in range(len(claim_blocks))]
+            out.append(Variant("matched_baseline", f"{label}: matched baseline", per_block,
+                               {"block": label, "baselines": meta}, blocks=[i]))
+    if sensitivity:
+        out.extend(_choice_variants(cp, planner))
+    return out
+
+
+def _choice_variants(cp: Any, planner: Any) -> list[Any]:
+    """Return one variant per (unstated choice, alternative) the claim's solvers accept."""
+    from audit.engine import Variant
+
+    claim = cp.claim.spec
+    claim_blocks = blocks(claim)
+    domains = sorted({rc.info.domain for per in cp.samples for rc in per.values()})
+    out = []
+    for dname in domains:
+        for choice in registry.get_domain(dname).choices():
+            for alt in choice.alternatives:
+                per_block: list[dict[str, Any]] = []
+                for (_, block), conds in zip(claim_blocks, cp.samples, strict=True):
+                    swapped = {}
+                    for sname, rc in conds.items():
+                        pinned = choice.name in rc.pinned or (
+                            block.kind == "sensitivity" and block.parameter == choice.name)
+                        if choice.name in rc.info.defaults and not pinned:
+                            swapped[sname] = planner.with_params(rc, claim, rc.name,
+                                                                 {choice.name: alt})
+                    per_block.append(swapped)
+                if any(per_block):
+                    out.append(Variant("fragile_spec", f"{choice.name}={alt!r}", per_block,
+                                       {"choice": choice.name, "value": choice.value,
+                                        "alternative": alt, "reason": choice.reason}))
+    return out
+
+
+# --------------------------------------------------------------------------- helpers
+
+def _values(ctx: CheckContext, rc: Any, metric: str) -> list[list[float]]:
+    """Return a resolved condition's metric values per map, from the runs table."""
+    df = ctx.runs
+    if df is None or metric not in getattr(df, "columns", ()):
+        return []
+    lookup = dict(zip(df["run_id"], df[metric], strict=True))
+    out = []
+    for keys in rc.keys:
+        vals = []
+        for k in keys:
+            v = lookup.get(k[:16])
+            if v is not None and isinstance(v, int | float | bool) and math.isfinite(float(v)):
+                vals.append(float(v))
+        out.append(vals)
+    return out
+
+
+def _within_sd(ctx: CheckContext, conds: list[Any], metric: str) -> float | None:
+    """Return the run-to-run sd: root mean within-(condition, map) variance of stochastic runs."""
+    import numpy as np
+
+    variances = [float(np.var(v, ddof=1)) for rc in conds if not rc.info.deterministic
+                 for v in _values(ctx, rc, metric) if len(v) > 1]
+    return math.sqrt(sum(variances) / len(variances)) if variances else None
+
+
+def _published_effect(block: Any, outcome: dict[str, Any]) -> float | None:
+    """Return a comparison's published effect in metric units (method minus baseline)."""
+    pub = outcome.get("published")
+    if pub is None:
+        return None
+    pub = (pub[0] + pub[1]) / 2 if isinstance(pub, list) else float(pub)
+    b = outcome["evidence"].get("mean_baseline")
+    how = block.difference
+    if how == "absolute":
+        return pub
+    if b is None:
+        return None
+    if how == "relative_reduction":
+        return -pub / 100.0 * b
+    if how == "relative_increase":
+        return pub / 100.0 * b
+    return (pub - 1.0) * b  # ratio
+
+
+def _block(ctx: CheckContext, result: dict[str, Any], index: int) -> tuple[Any, Any]:
+    """Return (block spec, ClaimPlan) of a result's block."""
+    cp = ctx.claim_plan(result["id"])
+    if cp is None or not cp.samples:
+        return None, cp
+    return blocks(cp.claim.spec)[index][1], cp
+
+
+# --------------------------------------------------------------------------- checks
+
+@check("zero_variance")
+def zero_variance(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+    """Flag a stochastic condition whose metric never varies across seeds."""
+    out = []
+    for i, _outcome, label in _block_evidence(result):
+        block, cp = _block(ctx, result, i)
+        if block is None or block.kind == "consistency":
+            continue
+        for rc in cp.samples[i].values():
+            if rc.info.deterministic or len(rc.seeds) < 2:
+                continue
+            per_map = _values(ctx, rc, block.metric)
+            if per_map and all(len(v) > 1 and max(v) == min(v) for v in per_map):
+                out.append({"kind": "zero_variance", "message": (
+                    f"{_prefix(result, label)}'{block.metric}' of {rc.name} does not vary across "
+                    f"its {len(rc.seeds)} seeds on any map; it was compared exactly")})
+    return out
+
+
+@check("underpowered")
+def underpowered(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+    """Flag single-run claims and stochastic claims with under 80 % power for their effect."""
+    from audit import stats
+
+    out = []
+    for i, outcome, label in _block_evidence(result):
+        block, cp = _block(ctx, result, i)
+        ev = outcome.get("evidence") or {}
+        if block is None or block.kind == "consistency" or ev.get("deterministic", True):
+            continue
+        conds = list(cp.samples[i].values())
+        stochastic = [rc for rc in conds if not rc.info.deterministic]
+        if any(len(rc.seeds) == 1 for rc in stochastic):
+            out.append({"kind": "underpowered", "message": (
+                f"{_prefix(result, label)}rests on a single run per map of a stochastic solver; "
+                "its effect cannot be separated from seed variation")})
+            continue
+        effect, what = None, "observed"
+        sd = _within_sd(ctx, conds, block.metric)
+        if block.kind == "comparison":
+            pub = _published_effect(block, outcome)
+            if pub is not None and sd:
+                effect, what = abs(pub) / sd, "published"
+        elif block.kind == "sensitivity" and sd:
+            effect, what = float(block.min_difference) / sd, "stated minimum"
+        if effect is None:
+            es = (ev.get("effect_size") or {}).get("value")
+            effect = abs(es) if es is not None else None
+        if effect is None or not math.isfinite(effect) or block.kind == "value":
+            continue
+        n = min(len(rc.seeds) for rc in stochastic) * max(1, len(stochastic[0].labels))
+        alpha = getattr(block, "alpha", ctx.alpha)
+        pw = stats.power(effect, max(n, 2), alpha=alpha)
+        need = stats.seeds_for_power(effect, alpha=alpha, target=POWER_TARGET)
+        n_maps = max(1, len(stochastic[0].labels))
+        need_maps = None if need is None else math.ceil(need / n_maps)
+        ev["power"], ev["power_effect"] = pw, what
+        ev["seeds_needed_power"] = need_maps
+        if pw < POWER_TARGET:
+            tail = (f"about {need_maps} seeds per map are needed for {POWER_TARGET:.0%}"
+                    if need_maps else f"no feasible number of seeds reaches {POWER_TARGET:.0%}")
+            out.append({"kind": "underpowered", "message": (
+                f"{_prefix(result, label)}power {pw:.2f} at {len(stochastic[0].seeds)} seeds per "
+                f"map to detect the {what} effect (standardised {effect:.2f}); {tail}")})
+    return out
+
+
+@check("effect_within_seed_variation")
+def effect_within_seed_variation(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+    """Flag a published (or observed) effect smaller than the run-to-run standard deviation."""
+    out = []
+    for i, outcome, label in _block_evidence(result):
+        block, cp = _block(ctx, result, i)
+        if block is None or block.kind not in ("comparison", "significance", "sensitivity"):
+            continue
+        sd = _within_sd(ctx, list(cp.samples[i].values()), block.metric)
+        if not sd:
+            continue
+        ev = outcome.get("evidence") or {}
+        if block.kind == "comparison":
+            effect, what = _published_effect(block, outcome), "published"
+        elif block.kind == "significance":
+            effect, what = ev.get("statistic"), "observed"
+        else:
+            effect, what = ev.get("aggregate"), "observed"
+        if effect is None or not math.isfinite(effect):
+            continue
+        if abs(effect) < sd:
+            out.append({"kind": "effect_within_seed_variation", "message": (
+                f"{_prefix(result, label)}the {what} effect {abs(effect):.3g} on "
+                f"'{block.metric}' is smaller than its run-to-run sd {sd:.3g}")})
+    return out
+
+
+@check("unstable_p")
+def unstable_p(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+    """Flag a permutation p-value whose Monte-Carlo interval straddled alpha."""
+    out = []
+    for _i, outcome, label in _block_evidence(result):
+        ev = outcome.get("evidence") or {}
+        tried = ev.get("permutations_tried") or []
+        if outcome.get("kind", result["kind"]) != "significance" or (
+                not ev.get("unstable_p") and len(tried) < 2):
+            continue
+        lo, hi = ev.get("p_interval") or (None, None)
+        settled = "still straddles" if ev.get("unstable_p") else "was settled by raising"
+        out.append({"kind": "unstable_p", "message": (
+            f"{_prefix(result, label)}p = {ev['p_value']:.4g} with Monte-Carlo interval "
+            f"[{lo:.4g}, {hi:.4g}] around alpha = {ev['alpha']}; {settled} the permutations "
+            f"({' -> '.join(str(t) for t in tried)})")})
+    return out
+
+
+def adjust_family(results: list[dict[str, Any]]) -> list[tuple[dict[str, Any], dict[str, Any]]]:
+    """Adjust every significance p-value of the verification (Holm, BH); store p_adjusted."""
+    from audit import stats
+
+    family = [(res, outcome) for res in results if res["verdict"] != "error"
+              for _i, outcome, _l in _block_evidence(res)
+              if outcome.get("kind", res["kind"]) == "significance"
+              and (outcome.get("evidence") or {}).get("p_value") is not None]
+    if not family:
+        return family
+    ps = [o["evidence"]["p_value"] for _, o in family]
+    holm, bh = stats.adjust_pvalues(ps, "holm"), stats.adjust_pvalues(ps, "bh")
+    for (_res, outcome), h, b in zip(family, holm, bh, strict=True):
+        outcome["evidence"]["p_adjusted"] = {"holm": h, "bh": b, "family_size": len(ps)}
+    return family
+
+
+@check("multiple_testing")
+def multiple_testing(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+    """Flag a significance verdict that changes under Holm or BH adjustment."""
+    out = []
+    for _i, outcome, label in _block_evidence(result):
+        ev = outcome.get("evidence") or {}
+        adj = ev.get("p_adjusted") or {}
+        if outcome.get("kind", result["kind"]) != "significance" or not adj:
+            continue
+        alpha, p = ev["alpha"], ev["p_value"]
+        changed = [f"{name} (p = {adj[key]:.4g})" for key, name in (("holm", "Holm"),
+                   ("bh", "Benjamini–Hochberg")) if (adj[key] < alpha) != (p < alpha)]
+        if changed:
+            out.append({"kind": "multiple_testing", "message": (
+                f"{_prefix(result, label)}{'significant' if p < alpha else 'not significant'} "
+                f"at alpha = {alpha} unadjusted (p = {p:.4g}) but not after "
+                f"{' or '.join(changed)} across the {adj['family_size']} significance tests "
+                "of this verification")})
+    return out
+
+
+@check("baseline_mismatch")
+def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+    """Flag a comparison whose method and baseline differ in declared capability."""
+    out = []
+    matched = {m.get("block"): m for m in result["evidence"].get("matched_baseline", [])}
+    for i, _outcome, label in _block_evidence(result):
+        block, cp = _block(ctx, result, i)
+        if block is None or block.kind != "comparison":
+            continue
+        block_label = blocks(cp.claim.spec)[i][0]
+        names = [block.baseline] if isinstance(block.baseline, str) else list(block.baseline)
+        method = cp.samples[i][block.method]
+        for name in names:
+            diffs = capability_differences(method, cp.samples[i][name])
+            if not diffs:
+                continue
+            what = ", ".join(f"{k} {m!r} vs {b!r}" for k, (m, b) in diffs.items())
+            msg = (f"{_prefix(result, label)}method {block.method} and baseline {name} differ in "
+                   f"capability: {what}")
+            entry = matched.get(block_label)
+            if entry and name in entry.get("baselines", {}):
+                override = entry["baselines"][name]["override"]
+                obs = entry.get("observed")
+                shown = f"{obs:.4g}" if isinstance(obs, int | float) else "n/a"
+                how = ", ".join(f"{k}={v!r}" for k, v in override.items())
+                msg += (f"; against the matched baseline ({how}) the verdict is "
+                        f"{entry['verdict']} (observed {shown})")
+            out.append({"kind": "baseline_mismatch", "message": msg})
+    return out
+
+
+@check("fragile_spec")
+def fragile_spec(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+    """Flag a claim whose verdict changes under an alternative of an unstated choice."""
+    out = []
+    for v in result["evidence"].get("sensitivity", []):
+        if v.get("verdict") in (None, "error") or v["verdict"] == result["verdict"]:
+            continue
+        out.append({"kind": "fragile_spec", "message": (
+            f"the verdict changes from {result['verdict']} to {v['verdict']} when the unstated "
+            f"choice {v['choice']} is {v['alternative']!r} instead of {v['value']!r}")})
+    return out
+
+
+def run_checks(results: list[dict[str, Any]], ctx: CheckContext) -> None:
+    """Adjust p-values across the family, then add every check's findings to each result."""
+    ctx.results = results
+    adjust_family(results)
+    for res in results:
+        if res["verdict"] == "error":
+            continue
+        for kind, fn in CHECKS.items():
+            try:
+                res["findings"].extend(fn(res, ctx))
+            except Exception as exc:  # a broken check must not cost the claim its verdict
+                res["findings"].append({"kind": "check_error",
+                                        "message": f"{kind} failed: {type(exc).__name__}: {exc}"})

@@ -1,0 +1,559 @@
+"""The command line: `audit verify | validate | list | new | schema | solve | maps`.
+
+Start-up stays fast: NumPy, pandas and the statistics stack are imported inside the
+commands that need them. `main` catches every `AuditError` and prints it as one line
+(exit 2 for spec and usage errors); SIGINT exits 130 and SIGTERM 143, and a verification
+writes its report into a staging folder first, so an interrupted run leaves the previous
+report intact.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import shutil
+import signal
+import sys
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from audit.errors import AuditError, ExitCode, Interrupted, SpecErrors, UsageError
+
+__all__ = ["app", "main", "starter_claim"]
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Statistical reproducibility audits: YAML claims in, verdicts and a report out.",
+)
+
+PathsArg = Annotated[list[Path], typer.Argument(help="Claim files or folders of *.yaml files.")]
+PluginOpt = Annotated[
+    list[str] | None,
+    typer.Option("--plugin", help="Import this dotted module first (it registers solvers)."),
+]
+
+
+def _err(text: str) -> None:
+    """Print one line to stderr."""
+    print(text, file=sys.stderr, flush=True)
+
+
+def _load_plugins(plugins: list[str] | None) -> None:
+    """Import plugin modules named on the command line or in AUDIT_PLUGINS."""
+    from audit.registry import load_plugin_module
+
+    names = list(plugins or [])
+    names += [n for n in os.environ.get("AUDIT_PLUGINS", "").split(",") if n.strip()]
+    for name in names:
+        load_plugin_module(name.strip())
+
+
+def _load(paths: list[Path], plugins: list[str] | None) -> list[Any]:
+    """Load and validate the claims under `paths`; fail with usage if there are none."""
+    from audit.spec import load_claims
+
+    _load_plugins(plugins)
+    claims = load_claims(paths)
+    if not claims:
+        raise UsageError(f"'PATH' must contain claim files (got none under "
+                         f"{', '.join(map(str, paths))})")
+    return claims
+
+
+# --------------------------------------------------------------------------- verify
+
+@contextlib.contextmanager
+def _deferred_signals() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM while files are swapped into place, then deliver them."""
+    pending: list[int] = []
+
+    def hold(signum: int, frame: Any) -> None:
+        pending.append(signum)
+
+    try:
+        old = {s: signal.signal(s, hold) for s in (signal.SIGINT, signal.SIGTERM)}
+    except ValueError:  # not the main thread: nothing can be deferred
+        yield
+        return
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        if pending:
+            os.kill(os.getpid(), pending[0])
+
+
+def _publish(staging: Path, out: Path) -> None:
+    """Move every entry of `staging` into `out`, each replaced atomically."""
+    out.mkdir(parents=True, exist_ok=True)
+    with _deferred_signals():
+        for entry in sorted(staging.iterdir()):
+            target = out / entry.name
+            if entry.is_dir() and target.exists():
+                old = out / f".{entry.name}.old-{os.getpid()}"
+                os.replace(target, old)
+                os.replace(entry, target)
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.replace(entry, target)
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+def _write_outputs(results: dict[str, Any], runs: Any, out: Path) -> None:
+    """Write the report (or results.json and runs.csv without it) via a staging folder."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = out.parent / f".{out.name}.partial-{os.getpid()}"
+    shutil.rmtree(staging, ignore_errors=True)
+    staging.mkdir(parents=True)
+    try:
+        try:
+            from audit.report import write_report
+        except ImportError as exc:
+            if exc.name is not None and not exc.name.startswith("audit.report"):
+                raise
+            from audit.engine import write_results
+
+            write_results(results, runs, staging)
+        else:
+            write_report(results, runs, staging)
+        _publish(staging, out)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+class _Progress:
+    """A rich progress bar on stderr (only on a terminal: logs stay clean)."""
+
+    def __init__(self) -> None:
+        self._bar: Any = None
+        self._task: Any = None
+
+    def __enter__(self) -> _Progress:
+        if sys.stderr.isatty():
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+            self._bar = Progress("[progress.description]{task.description}", BarColumn(),
+                                 MofNCompleteColumn(), TimeElapsedColumn(),
+                                 console=Console(stderr=True), transient=True)
+            self._bar.__enter__()
+            self._task = self._bar.add_task("runs", total=None)
+        return self
+
+    def __call__(self, done: int, total: int) -> None:
+        if self._bar is not None:
+            self._bar.update(self._task, completed=done, total=total)
+
+    def __exit__(self, *exc: Any) -> None:
+        if self._bar is not None:
+            self._bar.__exit__(*exc)
+
+
+_STYLE = {"reproduced": "green", "not reproduced": "red", "inconclusive": "yellow",
+          "error": "bold magenta"}
+
+
+def _summary_table(results: dict[str, Any], out: Path) -> None:
+    """Print the table of verdicts and a one-line summary."""
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(soft_wrap=False, width=max(120, shutil.get_terminal_size().columns))
+    table = Table(title="audit verdicts", show_lines=False)
+    for col in ("claim", "kind", "verdict", "expected", "observed", "findings"):
+        table.add_column(col, overflow="fold")
+    for c in results["claims"]:
+        obs = c["observed"]
+        shown = f"{obs:.4g}" if isinstance(obs, int | float) else "—"
+        verdict = f"[{_STYLE.get(c['verdict'], '')}]{c['verdict']}[/]"
+        mark = "" if c["as_expected"] else " [bold red](unexpected)[/]"
+        table.add_row(c["id"], c["kind"], verdict + mark, c["expected_verdict"], shown,
+                      ", ".join(sorted({f["kind"] for f in c["findings"]})) or "—")
+    console.print(table)
+    s = results["summary"]
+    counts = ", ".join(f"{n} {v}" for v, n in s["counts"].items() if n)
+    console.print(f"{len(results['claims'])} claims: {counts}; {s['as_expected']} as expected, "
+                  f"{s['unexpected']} unexpected; runs: {results['cache']['hits']} cached, "
+                  f"{results['cache']['misses']} computed; report in {out}/", highlight=False)
+    for c in results["claims"]:
+        if c["verdict"] == "error":
+            console.print(f"[magenta]error[/] {c['id']}: {c['error']}", highlight=False)
+
+
+@app.command()
+def verify(
+    paths: PathsArg,
+    out: Annotated[Path, typer.Option("--out", help="Report folder.")] = Path("reports"),
+    jobs: Annotated[int | None, typer.Option(
+        "--jobs", "-j", help="Local worker processes (default: all cores).")] = None,
+    seeds: Annotated[int | None, typer.Option("--seeds", help="Override every stochastic "
+                                              "condition's seeds per map.")] = None,
+    select: Annotated[list[str] | None, typer.Option("--select", "-k",
+                      help="Only claims whose id or a tag matches this glob.")] = None,
+    no_cache: Annotated[bool, typer.Option("--no-cache", help="Ignore and do not fill the "
+                                           "run cache.")] = False,
+    cache_dir: Annotated[Path | None, typer.Option("--cache-dir", help="Cache folder (default: "
+                         "$AUDIT_CACHE_DIR or .audit-cache).")] = None,
+    scheduler: Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address, "
+                         "or 'local' to start a local cluster.")] = None,
+    sensitivity: Annotated[bool, typer.Option("--sensitivity", help="Re-evaluate claims under "
+                           "each alternative of the domain's unstated choices.")] = False,
+    timeout: Annotated[float | None, typer.Option("--timeout", help="Seconds each claim's runs "
+                       "may take; over it, the claim's verdict is error.")] = None,
+    plugin: PluginOpt = None,
+) -> int:
+    """Run the claims' runs and statistics and write the report; exit 1 if any is unexpected."""
+    from audit.cache import Cache, CacheWarning
+    from audit.engine import verify as run_verify
+    from audit.spec import select_claims
+
+    if jobs is not None and jobs < -1:
+        raise UsageError(f"'--jobs' must be a positive number, 0 or -1 for all (got {jobs})")
+    if timeout is not None and timeout <= 0:
+        raise UsageError(f"'--timeout' must be positive (got {timeout})")
+    claims = _load(paths, plugin)
+    chosen = select_claims(claims, select or [])
+    if not chosen:
+        raise UsageError(f"'--select' must match a claim id or tag (got {select!r})")
+    cache = Cache(cache_dir, enabled=not no_cache)
+    with warnings.catch_warnings(record=True) as caught, _Progress() as progress:
+        warnings.simplefilter("always", CacheWarning)
+        results, runs = run_verify(chosen, cache=cache, jobs=jobs, seeds=seeds,
+                                   scheduler=scheduler, sensitivity=sensitivity,
+                                   timeout=timeout, on_progress=progress)
+    for w in caught:
+        if issubclass(w.category, CacheWarning):
+            _err(f"audit: warning: {w.message}")
+    _write_outputs(results, runs, out)
+    _summary_table(results, out)
+    return ExitCode.OK if results["summary"]["unexpected"] == 0 else ExitCode.UNEXPECTED
+
+
+# --------------------------------------------------------------------------- other commands
+
+@app.command()
+def validate(paths: PathsArg, plugin: PluginOpt = None) -> int:
+    """Check claim files without running anything; list every defect."""
+    claims = _load(paths, plugin)
+    files = len({c.file for c in claims})
+    print(f"{len(claims)} claims in {files} files are valid")
+    return ExitCode.OK
+
+
+@app.command("list")
+def list_claims(paths: PathsArg, plugin: PluginOpt = None) -> int:
+    """List the claims under PATH: id, kind, source, expected outcome and tags."""
+    from rich.console import Console
+    from rich.table import Table
+
+    claims = _load(paths, plugin)
+    table = Table(title=f"{len(claims)} claims")
+    for col in ("id", "kind", "source", "expected", "tags", "title"):
+        table.add_column(col, overflow="fold")
+    for c in claims:
+        s = c.spec
+        table.add_row(s.id, s.kind, f"{s.source.paper} {s.source.location}",
+                      s.expected.verdict if s.expected else "reproduced", ", ".join(s.tags),
+                      s.title)
+    Console(width=max(120, shutil.get_terminal_size().columns)).print(table)
+    return ExitCode.OK
+
+
+@app.command()
+def schema(
+    out: Annotated[Path | None, typer.Option("--out", help="Write to this file.")] = None,
+) -> int:
+    """Print the JSON Schema of a claim file (for editors and CI)."""
+    from audit.spec import claim_json_schema
+
+    text = json.dumps(claim_json_schema(), indent=2) + "\n"
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        out.write_text(text, encoding="utf-8")
+    return ExitCode.OK
+
+
+def _pick_solvers() -> tuple[tuple[str, str, dict], tuple[str, str, dict]]:
+    """Return (name, metric, defaults) of a deterministic and a stochastic solver."""
+    from audit import registry
+
+    try:
+        known = registry.solvers()
+    except AuditError:
+        known = {}
+    det = [i for i in known.values() if i.deterministic]
+    sto = [i for i in known.values() if not i.deterministic]
+    prefer = {"astar": 0, "policy_iteration": 1, "q_learning": 0}
+
+    def first(infos: list[Any], fallback: str) -> tuple[str, str, dict]:
+        if not infos:
+            return (fallback, "distance", {})
+        info = sorted(infos, key=lambda i: (prefer.get(i.name, 9), i.name))[0]
+        return (info.name, (info.metrics or ("distance",))[0], dict(info.defaults))
+
+    return first(det, "astar"), first(sto, "q_learning")
+
+
+def starter_claim(claim_id: str, kind: str) -> str:
+    """Return the text of a commented starter claim file of `kind` that validates."""
+    (det, det_metric, _), (sto, sto_metric, sto_defaults) = _pick_solvers()
+    head = f"""# A claim for `audit verify` (see docs/claims.md for every field).
+# Validate with: audit validate {claim_id}.yaml
+id: {claim_id}
+title: "One line saying what is claimed"
+source:
+  paper: "paper-id"           # the paper the claim comes from
+  location: "Table 1"         # where in the paper
+statement: >-
+  The published sentence, verbatim.
+tags: [starter]
+# expected:                   # uncomment if the outcome is known (counted like xfail)
+#   verdict: not reproduced
+#   reason: "Why it is known not to hold."
+"""
+    det_cond = f"""conditions:
+  method:                     # a name for a set of runs
+    solver: {det}             # a registered solver
+    maps: [1]                 # map specs of the solver's domain
+    params: {{}}                # solver parameters; the rest take their defaults
+  baseline:
+    solver: {det}
+    maps: [1]
+"""
+    sto_cond = f"""seeds: 15                     # seeds per map for stochastic solvers
+conditions:
+  a:
+    solver: {sto}
+    maps: [1]
+  b:
+    solver: {sto}
+    maps: [1]
+"""
+    bodies = {
+        "value": det_cond + f"""kind: value
+condition: method
+metric: {det_metric}
+aggregate: mean               # mean | median | min | max | sum
+expect:
+  value: 0.0                  # the published value ...
+  tolerance: {{absolute: 0.5}}  # ... and its tolerance (absolute or relative)
+  reason: "Why this tolerance, e.g. the table rounds to one decimal."
+""",
+        "comparison": det_cond + f"""kind: comparison
+method: method
+baseline: baseline            # a condition name, or a list of them
+metric: {det_metric}
+difference: relative_reduction  # (b - m) / b * 100 | relative_increase | absolute | ratio
+per: map                      # map: per map, then aggregated | pooled
+require: aggregate            # aggregate | every (every map inside the band)
+expect:
+  range: [0.0, 50.0]          # or value + tolerance
+  reason: "The published range."
+""",
+        "significance": sto_cond + f"""kind: significance
+a: a
+b: b
+metric: {sto_metric}
+test: permutation
+alternative: two-sided        # two-sided | greater | less
+permutations: 20000
+alpha: 0.05
+expect: not significant       # significant | not significant
+# direction: greater          # with expect: significant, mean(a) > mean(b)
+""",
+        "consistency": """kind: consistency
+items:                        # the published per-item numbers
+  - {label: "map 1", value: 36.9}
+  - {label: "map 2", value: 26.1}
+aggregate: mean
+published: 31.5               # the published aggregate
+decimals: 1                   # decimals of the items (and of `published`, unless
+                              # published_decimals says otherwise)
+""",
+    }
+    param = next(iter(sto_defaults), None)
+    if param is not None:
+        default = sto_defaults[param]
+        bodies["sensitivity"] = sto_cond + f"""kind: sensitivity
+condition: a
+metric: {sto_metric}
+parameter: {param}
+settings: [{json.dumps(default)}, {json.dumps(default)}]   # the two settings compared
+min_difference: 0.0           # |agg(first) - agg(second)| must be at least this
+"""
+    bodies["all"] = """kind: all                     # reproduced when every part is
+parts:
+  - kind: consistency
+    label: "first figure"
+    items: {"map 1": 36.9, "map 2": 26.1}
+    aggregate: max
+    published: 36.9
+    decimals: 1
+  - kind: consistency
+    label: "second figure"
+    items: {"map 1": 0.0, "map 2": 4.2}
+    aggregate: mean
+    published: 2.1
+    decimals: 1
+"""
+    if kind not in bodies:
+        raise UsageError(f"'--kind' must be one of {sorted(bodies)} (got {kind!r})")
+    return head + bodies[kind]
+
+
+@app.command()
+def new(
+    claim_id: Annotated[str, typer.Argument(metavar="ID", help="The new claim's id (a slug).")],
+    kind: Annotated[str, typer.Option("--kind", help="value | comparison | significance | "
+                                      "consistency | sensitivity | all")] = "value",
+    directory: Annotated[Path, typer.Option("--dir", help="Folder to write ID.yaml in.")] = (
+        Path(".")),
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
+) -> int:
+    """Write a commented starter claim file ID.yaml."""
+    import re
+
+    if not re.fullmatch(r"[a-z0-9][a-z0-9._-]*", claim_id):
+        raise UsageError(f"'ID' must be a lower-case slug such as 'orig-turns' (got {claim_id!r})")
+    path = directory / f"{claim_id}.yaml"
+    if path.exists() and not force:
+        raise UsageError(f"'ID' must not name an existing file (got {str(path)!r}; use --force)")
+    text = starter_claim(claim_id, kind)
+    directory.mkdir(parents=True, exist_ok=True)
+    path.write_text(text, encoding="utf-8")
+    print(f"wrote {path}")
+    return ExitCode.OK
+
+
+def _parse_value(text: str, what: str) -> Any:
+    """Parse a command-line value as YAML (so 8 is an int, {a: 1} a mapping)."""
+    from audit.spec import parse_yaml
+
+    try:
+        return parse_yaml(text, what)
+    except AuditError as exc:
+        raise UsageError(f"'{what}' must be a YAML value (got {text!r}: {exc})") from None
+
+
+@app.command()
+def solve(
+    solver: Annotated[str, typer.Argument(help="A registered solver name.")],
+    map_spec: Annotated[str, typer.Option("--map", help="A map spec: 1, or a YAML mapping.")],
+    param: Annotated[list[str] | None, typer.Option("--param", "-p",
+                     help="KEY=VALUE solver parameter (repeatable).")] = None,
+    seed: Annotated[int | None, typer.Option("--seed", help="Seed of a stochastic solver.")] = 0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the metrics as JSON.")] = False,
+    plugin: PluginOpt = None,
+) -> int:
+    """Run one registered solver on one map and print its metrics."""
+    from audit import registry
+    from audit.engine import sanitize
+
+    _load_plugins(plugin)
+    info = registry.get_solver(solver)
+    domain = registry.get_domain(info.domain)
+    params: dict[str, Any] = {}
+    for item in param or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise UsageError(f"'--param' must be KEY=VALUE (got {item!r})")
+        if key not in info.defaults:
+            raise UsageError(f"'--param' must name a parameter of {solver}: "
+                             f"{sorted(info.defaults)} (got {key!r})")
+        params[key] = _parse_value(value, f"--param {key}")
+    spec = _parse_value(map_spec, "--map")
+    try:
+        map_obj = domain.load_map(spec)
+    except (ValueError, TypeError, KeyError) as exc:
+        raise UsageError(f"'--map' must be a {info.domain} map (got {map_spec!r}: {exc})") from None
+    metrics = info.fn(map_obj, seed=None if info.deterministic else seed,
+                      **{**dict(info.defaults), **params})
+    clean = sanitize(metrics)
+    if as_json:
+        print(json.dumps(clean, indent=2))
+        return ExitCode.OK
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{solver} on {domain.map_label(spec)}")
+    table.add_column("metric")
+    table.add_column("value", overflow="fold")
+    for k, v in clean.items():
+        text = json.dumps(v) if not isinstance(v, str) else v
+        table.add_row(k, text if len(text) <= 200 else text[:197] + "...")
+    Console().print(table)
+    return ExitCode.OK
+
+
+@app.command()
+def maps() -> int:
+    """Draw the four built-in grid-world maps in the terminal."""
+    try:
+        from audit.gridworld.maps import load_map, render_text
+    except ImportError as exc:
+        raise UsageError(f"'maps' needs the grid-world domain (got {exc})") from None
+    for i in range(1, 5):
+        print(f"map {i}")
+        print(render_text(load_map(i)))
+        print()
+    return ExitCode.OK
+
+
+# --------------------------------------------------------------------------- main
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    """Turn SIGTERM into an exception so clean-up code runs."""
+    raise Interrupted(signum)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line and return its exit code."""
+    from typer import Abort, Exit
+
+    try:
+        from typer._click.exceptions import ClickException
+    except ImportError:  # typer releases that use click itself
+        from click import ClickException
+
+    try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread (embedded use): keep the default
+        previous = None
+    try:
+        code = app(args=argv, prog_name="audit", standalone_mode=False)
+        return int(code) if isinstance(code, int) else ExitCode.OK
+    except SpecErrors as exc:
+        for line in exc.lines():
+            _err(line)
+        n = len(exc.errors)
+        _err(f"audit: {n} error{'s' if n != 1 else ''} in claim files; nothing was run")
+        return ExitCode.USAGE
+    except AuditError as exc:
+        _err(f"audit: error: {' '.join(str(exc).split())}")
+        return int(exc.exit_code)
+    except Exit as exc:
+        return int(getattr(exc, "exit_code", getattr(exc, "code", 0)) or 0)
+    except Abort:
+        _err("audit: interrupted")
+        return ExitCode.INTERRUPTED_INT
+    except ClickException as exc:
+        exc.show()  # click's usage line and message, no traceback
+        return ExitCode.USAGE
+    except KeyboardInterrupt:
+        _err("audit: interrupted")
+        return ExitCode.INTERRUPTED_INT
+    except Interrupted:
+        _err("audit: terminated")
+        return ExitCode.INTERRUPTED_TERM
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)

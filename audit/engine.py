@@ -1,0 +1,777 @@
+"""The audit engine: plan runs from claims, execute them (cached, in parallel), decide verdicts.
+
+`plan` turns claims into `RunRequest`s, sharing identical requests across claims.
+`execute` looks each request up in the cache, groups the misses by (solver, params) into
+chunks of many runs each, and runs the chunks in-process, on local processes (joblib loky)
+or on a Dask cluster. A run's random stream depends on its own (solver, map, params, seed)
+only, so every backend gives the same numbers. `verify` does both, evaluates each claim in
+isolation (an exception gives that claim `error`), runs the checks and returns the
+results dict of docs/architecture.md with the tidy runs table.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import math
+import os
+import platform
+import signal
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from audit import __version__, registry
+from audit.cache import Cache, canonical_json, digest, to_jsonable
+from audit.errors import AuditError, ClaimTimeout, EvaluationError, RunFailed, UsageError
+from audit.spec import DEFAULT_SEEDS, LoadedClaim, blocks
+
+__all__ = [
+    "RESULTS_FORMAT",
+    "ClaimPlan",
+    "Plan",
+    "ResolvedCondition",
+    "RunRequest",
+    "Variant",
+    "build_runs_table",
+    "evaluate_claim",
+    "execute",
+    "plan",
+    "run_key",
+    "sanitize",
+    "verify",
+    "write_results",
+]
+
+RESULTS_FORMAT = 1
+ProgressFn = Callable[[int, int], None]
+
+
+# --------------------------------------------------------------------------- planning
+
+@dataclass(frozen=True)
+class RunRequest:
+    """One run: a solver on one map with fully resolved parameters and one seed."""
+
+    key: str
+    solver: str
+    map_spec: Any
+    map_label: str
+    map_digest: str
+    params: dict[str, Any]
+    seed: int | None
+
+    @property
+    def run_id(self) -> str:
+        """Return the short run id shown in tables."""
+        return self.key[:16]
+
+
+@dataclass
+class ResolvedCondition:
+    """A claim's condition with its solver, merged parameters, maps and seeds resolved."""
+
+    name: str
+    solver: str
+    info: registry.SolverInfo
+    params: dict[str, Any]
+    pinned: frozenset[str]  # parameters the claim file sets explicitly
+    maps: list[Any]
+    labels: list[str]
+    digests: list[str]
+    seeds: list[int | None]
+    keys: list[list[str]] = field(default_factory=list)  # per map, per seed
+    source: str = ""  # the claim file's condition this one derives from
+
+    def all_keys(self) -> list[str]:
+        """Return every run key of this condition."""
+        return [k for per_map in self.keys for k in per_map]
+
+
+@dataclass
+class Variant:
+    """The claim re-evaluated with some conditions replaced (matched baseline, a choice)."""
+
+    kind: str  # "matched_baseline" | "fragile_spec"
+    label: str
+    replace: list[dict[str, ResolvedCondition]]  # per block: sample name -> condition
+    meta: dict[str, Any] = field(default_factory=dict)
+    blocks: list[int] | None = None  # block indexes evaluated; None: all
+
+
+@dataclass
+class ClaimPlan:
+    """Everything needed to evaluate one claim once its runs are done."""
+
+    claim: LoadedClaim
+    samples: list[dict[str, ResolvedCondition]]  # per block: sample name -> condition
+    variants: list[Variant] = field(default_factory=list)
+    error: str | None = None
+
+    def run_keys(self, *, variants: bool = True) -> list[str]:
+        """Return the run keys of the claim's blocks (and of its variants)."""
+        out: list[str] = []
+        for per_block in self.samples:
+            for cond in per_block.values():
+                out.extend(cond.all_keys())
+        if variants:
+            for v in self.variants:
+                for per_block in v.replace:
+                    for cond in per_block.values():
+                        out.extend(cond.all_keys())
+        return list(dict.fromkeys(out))
+
+
+@dataclass
+class Plan:
+    """Run requests deduplicated across claims, and the per-claim plans that use them."""
+
+    claims: list[ClaimPlan]
+    requests: dict[str, RunRequest]
+    maps: dict[str, Any]  # map digest -> map object
+    seeds_override: int | None = None
+
+    def claim_ids_by_key(self) -> dict[str, list[str]]:
+        """Return, per run key, the ids of the claims that need it."""
+        out: dict[str, list[str]] = {}
+        for cp in self.claims:
+            for k in cp.run_keys():
+                out.setdefault(k, []).append(cp.claim.id)
+        return out
+
+
+def run_key(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],
+            seed: int | None) -> str:
+    """Return the content address of a run: solver, its version, map content, params, seed."""
+    return digest({"solver": info.name, "solver_version": info.version, "map": map_digest,
+                   "params": params, "seed": seed, "audit_version": __version__})
+
+
+class _Planner:
+    """Resolve conditions once each, loading each map once, registering every request."""
+
+    def __init__(self, seeds_override: int | None) -> None:
+        self.seeds_override = seeds_override
+        self.requests: dict[str, RunRequest] = {}
+        self.maps: dict[str, Any] = {}
+        self._map_cache: dict[tuple[str, str], tuple[Any, str, str]] = {}
+
+    def load_map(self, domain: registry.DomainInfo, spec: Any) -> tuple[Any, str, str]:
+        """Return (map object, digest, label) of a map spec, loading it once."""
+        ck = (domain.name, canonical_json(spec))
+        if ck not in self._map_cache:
+            obj = domain.load_map(spec)
+            d = str(domain.map_digest(obj))
+            self._map_cache[ck] = (obj, d, str(domain.map_label(spec)))
+            self.maps.setdefault(d, obj)
+        return self._map_cache[ck]
+
+    def resolve(self, name: str, cond: Any, claim: Any,
+                override: dict[str, Any] | None = None) -> ResolvedCondition:
+        """Resolve one condition (with parameter overrides) and register its requests."""
+        info = registry.get_solver(cond.solver)
+        domain = registry.get_domain(info.domain)
+        params = {**dict(info.defaults), **cond.params, **(override or {})}
+        if info.deterministic:
+            seeds: list[int | None] = [None]  # seeds are ignored: one run per map
+        else:
+            n = self.seeds_override or cond.seeds or claim.seeds or DEFAULT_SEEDS
+            seeds = list(range(n))
+        rc = ResolvedCondition(name, cond.solver, info, params, frozenset(cond.params), [], [],
+                               [], seeds, source=name)
+        for spec in cond.maps:
+            _, d, label = self.load_map(domain, spec)
+            rc.maps.append(spec)
+            rc.labels.append(label)
+            rc.digests.append(d)
+            per_map = []
+            for s in seeds:
+                key = run_key(info, d, params, s)
+                per_map.append(key)
+                if key not in self.requests:
+                    self.requests[key] = RunRequest(key, cond.solver, spec, label, d, params, s)
+            rc.keys.append(per_map)
+        return rc
+
+    def with_params(self, rc: ResolvedCondition, claim: Any, name: str,
+                    override: dict[str, Any]) -> ResolvedCondition:
+        """Return a copy of a resolved condition with some parameters replaced."""
+        source = rc.source or rc.name
+        cond = claim.conditions[source]
+        out = self.resolve(source, cond, claim, {**_overrides(rc, cond), **override})
+        out.name = name
+        return out
+
+
+def _overrides(rc: ResolvedCondition, cond: Any) -> dict[str, Any]:
+    """Return the parameters of a resolved condition that differ from its claim file's."""
+    base = {**dict(rc.info.defaults), **cond.params}
+    return {k: v for k, v in rc.params.items() if base.get(k) != v}
+
+
+def _block_samples(planner: _Planner, claim: Any, block: Any,
+                   base: dict[str, ResolvedCondition]) -> dict[str, ResolvedCondition]:
+    """Return the conditions a block reads, by the sample name `evaluate_block` expects."""
+    if block.kind == "consistency":
+        return {}
+    if block.kind == "sensitivity":
+        rc = base[block.condition]
+        p, (sx, sy) = block.parameter, block.settings
+        return {
+            "x": planner.with_params(rc, claim, f"{rc.name} ({p}={sx!r})", {p: sx}),
+            "y": planner.with_params(rc, claim, f"{rc.name} ({p}={sy!r})", {p: sy}),
+        }
+    if block.kind == "value":
+        names = [block.condition]
+    elif block.kind == "comparison":
+        names = [block.method, *([block.baseline] if isinstance(block.baseline, str)
+                                 else block.baseline)]
+    else:
+        names = [block.a, block.b]
+    return {n: base[n] for n in names}
+
+
+def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
+         sensitivity: bool = False) -> Plan:
+    """Turn claims into deduplicated run requests and per-claim evaluation plans."""
+    from audit import checks
+
+    if seeds is not None and not 1 <= seeds <= 1000:
+        raise UsageError(f"'--seeds' must be between 1 and 1000 (got {seeds!r})")
+    planner = _Planner(seeds)
+    out: list[ClaimPlan] = []
+    for lc in claims:
+        claim = lc.spec
+        try:
+            base = {name: planner.resolve(name, cond, claim)
+                    for name, cond in claim.conditions.items()}
+            samples = [_block_samples(planner, claim, block, base) for _, block in blocks(claim)]
+            cp = ClaimPlan(lc, samples)
+            cp.variants = checks.plan_variants(cp, planner, sensitivity=sensitivity)
+        except Exception as exc:  # a map or solver that fails at planning: this claim only
+            cp = ClaimPlan(lc, [], error=_describe(exc))
+        out.append(cp)
+    return Plan(out, planner.requests, planner.maps, seeds)
+
+
+def _describe(exc: BaseException) -> str:
+    """Return an exception as one line `Type: message`."""
+    msg = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {msg}" if msg else type(exc).__name__
+
+
+# --------------------------------------------------------------------------- execution
+
+@contextlib.contextmanager
+def _deadline(seconds: float | None) -> Iterator[None]:
+    """Raise ClaimTimeout inside the block after `seconds` (main thread, POSIX only)."""
+    usable = (seconds is not None and seconds > 0 and hasattr(signal, "SIGALRM")
+              and threading.current_thread() is threading.main_thread())
+    if not usable:
+        yield
+        return
+
+    def on_alarm(signum: int, frame: Any) -> None:
+        raise ClaimTimeout(f"'run' must finish within {seconds:g} s (got longer)")
+
+    previous = signal.signal(signal.SIGALRM, on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _scalarise(metrics: Any) -> dict[str, Any]:
+    """Return a solver's metrics dict as JSON-friendly values, or raise if it is not a dict."""
+    if not isinstance(metrics, dict):
+        raise TypeError(f"'metrics' must be a dict (got {type(metrics).__name__})")
+    return to_jsonable(metrics)
+
+
+def _run_chunk(fn: Callable[..., dict], batch: Callable[..., list[dict]] | None,
+               params: dict[str, Any], items: list[tuple[str, Any, int | None]],
+               timeout: float | None) -> list[tuple[str, dict | None, str | None, float]]:
+    """Run many runs of one (solver, params) in a worker; return (key, metrics, error, s)."""
+    out: list[tuple[str, dict | None, str | None, float]] = []
+    if batch is not None and len(items) > 1:
+        start = time.perf_counter()
+        try:
+            with _deadline(timeout * len(items) if timeout else None):
+                results = batch([m for _, m, _ in items], [s for _, _, s in items], **params)
+            if len(results) != len(items):
+                raise ValueError(f"'batch' must return {len(items)} results (got {len(results)})")
+            each = (time.perf_counter() - start) / len(items)
+            return [(k, _scalarise(r), None, each) for (k, _, _), r in
+                    zip(items, results, strict=True)]
+        except Exception:
+            pass  # isolate the failure: fall back to one run at a time
+    for key, map_obj, seed in items:
+        start = time.perf_counter()
+        try:
+            with _deadline(timeout):
+                metrics = _scalarise(fn(map_obj, seed=seed, **params))
+            out.append((key, metrics, None, time.perf_counter() - start))
+        except Exception as exc:
+            out.append((key, None, _describe(exc), time.perf_counter() - start))
+    return out
+
+
+def _chunks(misses: list[RunRequest], jobs: int) -> list[list[RunRequest]]:
+    """Group misses by (solver, params), then cut groups so each worker gets several chunks."""
+    groups: dict[tuple[str, str], list[RunRequest]] = {}
+    for r in misses:
+        groups.setdefault((r.solver, canonical_json(r.params)), []).append(r)
+    # About four chunks per worker balances load without paying per-run overhead.
+    size = max(1, math.ceil(len(misses) / (max(jobs, 1) * 4)))
+    out = []
+    for group in groups.values():
+        for i in range(0, len(group), size):
+            out.append(group[i : i + size])
+    return out
+
+
+def _resolve_jobs(jobs: int | None) -> int:
+    """Return the worker count: `jobs`, or every core when None or 0."""
+    if jobs is None or jobs == 0:
+        return os.cpu_count() or 1
+    if jobs < 0:
+        return max(1, (os.cpu_count() or 1) + 1 + jobs)  # joblib's convention: -1 = all
+    return jobs
+
+
+def execute(
+    requests: dict[str, RunRequest],
+    maps: dict[str, Any],
+    *,
+    cache: Cache,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    timeout: float | None = None,
+    on_progress: ProgressFn | None = None,
+) -> dict[str, dict[str, Any]]:
+    """Run every request not in the cache; return key -> {metrics, error, seconds, cache_hit}."""
+    results: dict[str, dict[str, Any]] = {}
+    misses: list[RunRequest] = []
+    for key, req in requests.items():
+        payload = cache.get(key)
+        if payload is not None and isinstance(payload.get("metrics"), dict):
+            results[key] = {"metrics": payload["metrics"], "error": None,
+                            "seconds": float(payload.get("seconds", 0.0)), "cache_hit": True}
+        else:
+            misses.append(req)
+    total, done = len(requests), len(results)
+    if on_progress:
+        on_progress(done, total)
+    if not misses:
+        return results
+    n_jobs = _resolve_jobs(jobs)
+    chunks = _chunks(misses, 1 if scheduler is None and n_jobs == 1 else n_jobs)
+    tasks = []
+    for chunk in chunks:
+        info = registry.get_solver(chunk[0].solver)
+        items = [(r.key, maps[r.map_digest], r.seed) for r in chunk]
+        tasks.append((info.fn, info.batch, dict(chunk[0].params), items, timeout))
+
+    def collect(chunk_result: list[tuple[str, dict | None, str | None, float]]) -> None:
+        nonlocal done
+        for key, metrics, error, seconds in chunk_result:
+            results[key] = {"metrics": metrics, "error": error, "seconds": seconds,
+                            "cache_hit": False}
+            if metrics is not None:
+                req = requests[key]
+                cache.put(key, {"metrics": metrics, "seconds": seconds, "solver": req.solver,
+                                "map": req.map_label, "map_digest": req.map_digest,
+                                "params": req.params, "seed": req.seed})
+        done += len(chunk_result)
+        if on_progress:
+            on_progress(done, total)
+
+    if scheduler:
+        _execute_dask(tasks, scheduler, n_jobs, collect)
+    elif n_jobs == 1 or len(tasks) == 1:
+        for t in tasks:
+            collect(_run_chunk(*t))
+    else:
+        from joblib import Parallel, delayed
+
+        parallel = Parallel(n_jobs=min(n_jobs, len(tasks)), backend="loky",
+                            return_as="generator_unordered")
+        for chunk_result in parallel(delayed(_run_chunk)(*t) for t in tasks):
+            collect(chunk_result)
+    return results
+
+
+def _execute_dask(tasks: list[tuple], scheduler: str, n_jobs: int,
+                  collect: Callable[[list], None]) -> None:
+    """Run chunk tasks on a Dask cluster: `local` starts one, anything else is an address."""
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError as exc:
+        raise UsageError(f"'--scheduler' needs dask.distributed installed (got {exc})") from exc
+    with contextlib.ExitStack() as stack:
+        if scheduler == "local":
+            cluster = stack.enter_context(LocalCluster(
+                n_workers=n_jobs, threads_per_worker=1, processes=True,
+                dashboard_address=None, silence_logs=40))
+            client = stack.enter_context(Client(cluster))
+        else:
+            try:
+                client = stack.enter_context(Client(scheduler, timeout="10s"))
+            except OSError as exc:
+                raise UsageError(f"'--scheduler' must be a reachable Dask scheduler "
+                                 f"(got {scheduler!r}: {exc})") from exc
+        futures = [client.submit(_run_chunk, *t, pure=False) for t in tasks]
+        for fut in as_completed(futures):
+            collect(fut.result())
+
+
+# --------------------------------------------------------------------------- evaluation
+
+def _rng(*parts: str) -> Any:
+    """Return a generator seeded from text, so a claim's stream depends on it alone."""
+    import numpy as np
+
+    h = hashlib.sha256("\x1f".join(parts).encode("utf-8")).digest()
+    return np.random.default_rng(np.random.SeedSequence(int.from_bytes(h[:16], "big")))
+
+
+def _sample(rc: ResolvedCondition, metric: str, results: dict[str, dict[str, Any]]) -> Any:
+    """Return a condition's metric values as a CellSample (runs must have succeeded)."""
+    import numpy as np
+
+    from audit.verdict import CellSample
+
+    values, ids, dropped, seen_metric = [], [], 0, False
+    for label, keys in zip(rc.labels, rc.keys, strict=True):
+        vals, map_ids = [], []
+        for k in keys:
+            res = results[k]
+            if res["error"] is not None:
+                raise RunFailed(f"run {k[:16]} ({rc.solver} on {label}, seed "
+                                f"{_seed_text(rc, keys, k)}) failed: {res['error']}")
+            v = res["metrics"].get(metric)
+            seen_metric = seen_metric or metric in res["metrics"]
+            if isinstance(v, bool):
+                v = float(v)
+            if isinstance(v, int | float) and math.isfinite(v):
+                vals.append(float(v))
+                map_ids.append(k[:16])
+            else:
+                dropped += 1
+        if not vals:
+            if not seen_metric:
+                raise EvaluationError(f"'metric' must be returned by {rc.solver} "
+                                      f"(got no {metric!r} in its runs)")
+            raise EvaluationError(f"'{metric}' must be finite in some run on {label} "
+                                  f"(got none of {len(keys)})")
+        values.append(np.asarray(vals))
+        ids.append(map_ids)
+    return CellSample(rc.name, rc.info.deterministic, list(rc.labels), values, ids,
+                      [list(rc.seeds) for _ in rc.labels], dropped)
+
+
+def _seed_text(rc: ResolvedCondition, keys: list[str], key: str) -> str:
+    """Return the seed of a run key in a condition, as text."""
+    return str(rc.seeds[keys.index(key)])
+
+
+def _outcome_dict(label: str, block: Any, outcome: Any) -> dict[str, Any]:
+    """Return the ClaimResult fields an Outcome fills."""
+    return {"label": label, "kind": block.kind, "verdict": outcome.verdict,
+            "observed": outcome.observed, "published": outcome.published, "band": outcome.band,
+            "tolerance": outcome.tolerance, "evidence": outcome.evidence,
+            "items": outcome.items, "reason": outcome.reason, "metric": block.metric}
+
+
+def evaluate_claim(cp: ClaimPlan, results: dict[str, dict[str, Any]],
+                   replace: list[dict[str, ResolvedCondition]] | None = None,
+                   only: list[int] | None = None, stream: str = "") -> list[dict[str, Any]]:
+    """Evaluate a claim's blocks from run results; return one outcome dict per block."""
+    from audit.verdict import evaluate_block
+
+    claim = cp.claim.spec
+    out = []
+    for i, (label, block) in enumerate(blocks(claim)):
+        if only is not None and i not in only:
+            continue
+        conds = {**cp.samples[i], **(replace[i] if replace else {})}
+        samples = {name: _sample(rc, block.metric, results) for name, rc in conds.items()}
+        outcome = evaluate_block(block, samples, _rng(claim.id, label, stream))
+        out.append(_outcome_dict(label, block, outcome))
+    return out
+
+
+def _claim_result(cp: ClaimPlan, *, plan_obj: Plan) -> dict[str, Any]:
+    """Return the ClaimResult skeleton of a claim (before its verdict)."""
+    from audit.verdict import expected_of
+
+    lc, claim = cp.claim, cp.claim.spec
+    expected, reason = expected_of(claim)
+    run_ids = [k[:16] for k in cp.run_keys()]
+    return {
+        "id": claim.id, "title": claim.title, "kind": claim.kind, "file": lc.file,
+        "line": lc.line, "yaml": lc.yaml,
+        "source": {"paper": claim.source.paper, "location": claim.source.location},
+        "statement": claim.statement, "tags": list(claim.tags),
+        "verdict": None, "expected_verdict": expected, "expected_reason": reason,
+        "as_expected": False, "observed": None, "published": None, "band": None,
+        "tolerance": None, "metric": claim.metric,
+        "unit": claim.unit, "evidence": {}, "items": [], "findings": [], "runs": run_ids,
+        "figures": [f.model_dump() for f in claim.figures], "error": None, "reason": "",
+        "conditions": {
+            name: {"solver": c.solver, "label": c.label, "params": c.params,
+                   "maps": [to_jsonable(m) for m in c.maps]}
+            for name, c in claim.conditions.items()
+        },
+    }
+
+
+def _fill(result: dict[str, Any], parts: list[dict[str, Any]], kind: str) -> None:
+    """Fill a ClaimResult from its block outcomes (one for simple claims, many for `all`)."""
+    from audit.verdict import combine
+
+    if kind != "all":
+        p = parts[0]
+        for k in ("verdict", "observed", "published", "band", "tolerance", "evidence", "items",
+                  "reason"):
+            result[k] = p[k]
+        result["metric"] = p["metric"] or result["metric"]
+        return
+    result["verdict"] = combine([p["verdict"] for p in parts])
+    result["evidence"] = {
+        "parts": parts,
+        "deterministic": all(p["evidence"].get("deterministic", True) for p in parts),
+        "seeds_run": min((p["evidence"]["seeds_run"] for p in parts
+                          if p["evidence"].get("seeds_run") is not None), default=None),
+        "n": sum(p["evidence"].get("n") or 0 for p in parts),
+    }
+    result["items"] = [{**it, "part": p["label"]} for p in parts for it in p["items"]]
+    result["reason"] = "; ".join(f"{p['label']}: {p['verdict']}" for p in parts)
+
+
+def _timeout_error(cp: ClaimPlan, results: dict[str, dict[str, Any]],
+                   timeout: float | None) -> str | None:
+    """Return why a claim exceeded its time limit, or None."""
+    if not timeout:
+        return None
+    total = sum(results[k]["seconds"] for k in cp.run_keys(variants=False) if k in results)
+    if total > timeout:
+        return (f"ClaimTimeout: 'runs' must finish within {timeout:g} s per claim "
+                f"(got {total:.3g} s)")
+    return None
+
+
+def _evaluate_all(plan_obj: Plan, results: dict[str, dict[str, Any]],
+                  timeout: float | None) -> list[dict[str, Any]]:
+    """Evaluate every claim in isolation; return its ClaimResult."""
+    out = []
+    for cp in plan_obj.claims:
+        res = _claim_result(cp, plan_obj=plan_obj)
+        try:
+            if cp.error:
+                raise RunFailed(cp.error)
+            err = _timeout_error(cp, results, timeout)
+            if err:
+                raise ClaimTimeout(err)
+            parts = evaluate_claim(cp, results)
+            _fill(res, parts, cp.claim.spec.kind)
+            _evaluate_variants(cp, results, res)
+        except Exception as exc:  # isolation: this claim errs, the others go on
+            msg = str(exc) if isinstance(exc, AuditError) else _describe(exc)
+            res.update({"verdict": "error", "error": msg, "reason": msg})
+        res["as_expected"] = res["verdict"] == res["expected_verdict"]
+        out.append(res)
+    return out
+
+
+def _evaluate_variants(cp: ClaimPlan, results: dict[str, dict[str, Any]],
+                       res: dict[str, Any]) -> None:
+    """Evaluate a claim's variants and store them in its evidence."""
+    from audit.verdict import combine
+
+    for v in cp.variants:
+        entry: dict[str, Any] = {"label": v.label, **v.meta}
+        try:
+            parts = evaluate_claim(cp, results, v.replace, v.blocks, stream=v.label)
+            entry["verdict"] = combine([p["verdict"] for p in parts])
+            entry["parts"] = [{k: p[k] for k in ("label", "verdict", "observed", "band",
+                                                 "reason", "items")}
+                              | {"ci": p["evidence"].get("ci")} for p in parts]
+            if len(parts) == 1:
+                entry.update({k: parts[0][k] for k in ("observed", "band", "reason", "items")})
+                entry["ci"] = parts[0]["evidence"].get("ci")
+        except Exception as exc:
+            entry.update({"verdict": "error", "error": str(exc) if isinstance(exc, AuditError)
+                          else _describe(exc)})
+        if v.kind == "matched_baseline":
+            res["evidence"].setdefault("matched_baseline", []).append(entry)
+        else:
+            res["evidence"].setdefault("sensitivity", []).append(entry)
+
+
+# --------------------------------------------------------------------------- outputs
+
+def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
+    """Return the tidy runs table: one row per run, one column per scalar metric."""
+    import json
+
+    import pandas as pd
+
+    by_key = plan_obj.claim_ids_by_key()
+    scalar_cols: dict[str, None] = {}
+    json_cols: dict[str, None] = {}
+    rows = []
+    for key, req in plan_obj.requests.items():
+        res = results.get(key, {"metrics": None, "error": "not run", "seconds": 0.0,
+                                "cache_hit": False})
+        row: dict[str, Any] = {
+            "run_id": req.run_id, "claim_ids": ";".join(sorted(set(by_key.get(key, [])))),
+            "solver": req.solver, "map": req.map_label, "params": canonical_json(req.params),
+            "seed": req.seed, "cache_hit": bool(res["cache_hit"]), "map_digest": req.map_digest,
+            "seconds": float(res["seconds"]), "error": res["error"],
+        }
+        for name, value in (res["metrics"] or {}).items():
+            if isinstance(value, bool | int | float) or value is None:
+                scalar_cols.setdefault(name, None)
+                row[name] = value
+            else:
+                json_cols.setdefault(name, None)
+                row[name] = json.dumps(value, separators=(",", ":"))
+        rows.append(row)
+    base = ["run_id", "claim_ids", "solver", "map", "params", "seed", "cache_hit", "map_digest",
+            "seconds", "error"]
+    extra_json = [c for c in json_cols if c != "path"]
+    columns = base + sorted(c for c in scalar_cols if c not in base) + extra_json + ["path"]
+    df = pd.DataFrame(rows, columns=columns)
+    df["seed"] = df["seed"].astype("Int64")
+    return df
+
+
+def sanitize(value: Any) -> Any:
+    """Return `value` as strict JSON data: NumPy made plain, NaN and infinities as None."""
+    value = to_jsonable(value)
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: sanitize(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [sanitize(v) for v in value]
+    return value
+
+
+def _environment() -> dict[str, Any]:
+    """Return the versions and machine facts a result depends on."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    packages = {}
+    for name in ("audit", "numpy", "scipy", "pandas", "statsmodels", "pingouin", "pydantic",
+                 "pyyaml", "joblib", "dask", "distributed", "numba", "gymnasium"):
+        try:
+            packages[name] = version(name)
+        except PackageNotFoundError:
+            packages[name] = None
+    return {"python": sys.version.split()[0], "platform": platform.platform(),
+            "machine": platform.machine(), "cpu_count": os.cpu_count(),
+            "git_commit": _git_commit(), "packages": packages}
+
+
+def _git_commit() -> str | None:
+    """Return the checked-out commit of the source tree, if it is a git work tree."""
+    import subprocess
+
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                             timeout=5, cwd=Path(__file__).resolve().parent, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    text = out.stdout.strip()
+    return text if out.returncode == 0 and text else None
+
+
+def _choices(plan_obj: Plan) -> list[dict[str, Any]]:
+    """Return the unstated choices of every domain the verification used."""
+    names = {rc.info.domain for cp in plan_obj.claims for per in cp.samples
+             for rc in per.values()}
+    out = []
+    for name in sorted(names):
+        try:
+            domain = registry.get_domain(name)
+        except AuditError:
+            continue
+        for c in domain.choices():
+            out.append({"domain": name, "name": c.name, "value": c.value, "reason": c.reason,
+                        "alternatives": list(c.alternatives)})
+    return out
+
+
+def _summary(claims: list[dict[str, Any]]) -> dict[str, Any]:
+    """Return verdict counts, expected/unexpected counts and finding counts."""
+    counts = {v: 0 for v in ("reproduced", "not reproduced", "inconclusive", "error")}
+    findings: dict[str, int] = {}
+    for c in claims:
+        counts[c["verdict"]] = counts.get(c["verdict"], 0) + 1
+        for f in c["findings"]:
+            findings[f["kind"]] = findings.get(f["kind"], 0) + 1
+    expected = sum(1 for c in claims if c["as_expected"])
+    return {"counts": counts, "as_expected": expected, "unexpected": len(claims) - expected,
+            "findings": findings}
+
+
+def verify(
+    claims: Sequence[LoadedClaim],
+    *,
+    cache: Cache | None = None,
+    jobs: int | None = None,
+    seeds: int | None = None,
+    scheduler: str | None = None,
+    sensitivity: bool = False,
+    timeout: float | None = None,
+    on_progress: ProgressFn | None = None,
+) -> tuple[dict[str, Any], Any]:
+    """Plan, execute and evaluate claims; return (results dict, runs DataFrame)."""
+    from audit import checks
+
+    start = time.perf_counter()
+    cache = cache if cache is not None else Cache()
+    plan_obj = plan(claims, seeds=seeds, sensitivity=sensitivity)
+    results = execute(plan_obj.requests, plan_obj.maps, cache=cache, jobs=jobs,
+                      scheduler=scheduler, timeout=timeout, on_progress=on_progress)
+    runs = build_runs_table(plan_obj, results)
+    claim_results = _evaluate_all(plan_obj, results, timeout)
+    checks.run_checks(claim_results, checks.CheckContext(runs=runs, plan=plan_obj))
+    out = {
+        "format": RESULTS_FORMAT,
+        "audit_version": __version__,
+        "created": datetime.now(UTC).isoformat(timespec="seconds"),
+        "wall_time_s": time.perf_counter() - start,
+        "environment": _environment(),
+        "papers": sorted({c["source"]["paper"] for c in claim_results}),
+        "seeds": {"default": DEFAULT_SEEDS, "override": seeds},
+        "choices": _choices(plan_obj),
+        "summary": _summary(claim_results),
+        "claims": claim_results,
+        "cache": {"hits": sum(1 for r in results.values() if r["cache_hit"]),
+                  "misses": sum(1 for r in results.values() if not r["cache_hit"])},
+        "sensitivity": sensitivity,
+    }
+    return sanitize(out), runs
+
+
+def write_results(results: dict[str, Any], runs: Any, out_dir: str | Path) -> list[Path]:
+    """Write results.json and runs.csv into `out_dir` (the fallback without the report)."""
+    import json
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [out / "results.json", out / "runs.csv"]
+    paths[0].write_text(json.dumps(sanitize(results), indent=2, sort_keys=False,
+                                   allow_nan=False) + "\n", encoding="utf-8")
+    runs.to_csv(paths[1], index=False)
+    return paths

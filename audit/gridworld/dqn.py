@@ -1,0 +1,738 @@
+"""A deep Q-network on the grid world, in plain NumPy: the original study's second method.
+
+The published configuration ([Re] paper §4) is 1000 episodes, Adam with learning rate
+1e-3, ε decaying from 1.0 to 0.01 by ×0.995 per episode, a target network copied every 10
+steps, a replay memory of 10 000 transitions, two fully connected hidden layers of 64 units
+and discount 0.99. Everything else is unpublished and fixed once in `DQNConfig`, each value
+with its reason (docs/dqn.md). The environment is the tabular `Model` used as a simulator:
+the agent only ever sees sampled (s, a) -> (s', r, done), never the obstacle map.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import numbers
+import time
+from dataclasses import dataclass, field, fields, replace
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from audit.gridworld.dp import greedy_path
+from audit.gridworld.maps import Cell, GridMap
+from audit.gridworld.metrics import TURN_DEFINITIONS, path_distance, path_turns
+from audit.gridworld.model import N_HEADINGS, Model, Rules, build_model
+
+__all__ = [
+    "ENCODINGS",
+    "LOSSES",
+    "DQNConfig",
+    "DQNResult",
+    "adam_step",
+    "backward",
+    "config_choices",
+    "dqn",
+    "encode_states",
+    "forward",
+    "greedy_policy",
+    "init_params",
+    "layer_sizes",
+    "loss_and_grad",
+    "rollout_success",
+    "sparse_rows",
+    "unpack",
+]
+
+N_ACTIONS = 8
+ENCODINGS = ("onehot", "coords")
+LOSSES = ("huber", "mse")
+INITS = ("he", "glorot")
+
+
+def _choice(default: Any, reason: str, *, published: bool = False) -> Any:
+    """Declare a config field whose reason (and whether it is published) travels with it."""
+    return field(default=default, metadata={"reason": reason, "published": published})
+
+
+@dataclass(frozen=True)
+class DQNConfig:
+    """Fix every DQN hyperparameter in one place: the published ones and our choices."""
+
+    # ---- published ([Re] paper §4, quoting the original study) ----------------------------
+    learning_rate: float = _choice(1e-3, "Published: learning rate 10^-3.", published=True)
+    epsilon_start: float = _choice(1.0, "Published: ε starts at 1.0.", published=True)
+    epsilon_end: float = _choice(0.01, "Published: ε floor 0.01.", published=True)
+    epsilon_decay: float = _choice(
+        0.995, "Published: ε multiplied by 0.995 after every episode.", published=True
+    )
+    target_update: int = _choice(
+        10,
+        "Published: target network updated every 10 steps; read as a hard copy every 10 "
+        "environment steps (one gradient step per environment step, so also every 10 updates).",
+        published=True,
+    )
+    memory: int = _choice(
+        10_000, "Published: replay memory of 10 000 transitions (FIFO ring).", published=True
+    )
+    hidden: int = _choice(
+        64, "Published: two fully connected hidden layers of 64 units.", published=True
+    )
+    gamma: float = _choice(
+        0.99, "Published for the study (policy iteration's discount, §4).", published=True
+    )
+
+    # ---- unpublished: our choices, fixed once ----------------------------------------------
+    batch_size: int = _choice(
+        64,
+        "A common minibatch size for small DQNs; equal to the layer width, so every update "
+        "is a few (64, n) x (n, 64) matrix products.",
+    )
+    loss: str = _choice(
+        "huber",
+        "Huber (δ = 1) as in Mnih et al. 2015 (their TD-error clipping): a -10 collision or "
+        "an early bootstrap error of ~20 cannot produce an outsized step.",
+    )
+    huber_delta: float = _choice(1.0, "Mnih et al. 2015's clipping range [-1, 1].")
+    adam_beta1: float = _choice(0.9, "Kingma & Ba's default, as in PyTorch and Keras.")
+    adam_beta2: float = _choice(0.999, "Kingma & Ba's default, as in PyTorch and Keras.")
+    adam_eps: float = _choice(1e-8, "Kingma & Ba's default (PyTorch's).")
+    grad_clip: float = _choice(
+        0.0,
+        "No gradient-norm clipping (0 = off): Huber already bounds each sample's output "
+        "gradient by δ and Adam normalises the step size, so a clip would be a further knob.",
+    )
+    train_every: int = _choice(
+        1, "One gradient step per environment step, the simplest reading of 'every 10 steps'."
+    )
+    learning_starts: int = _choice(
+        64, "Updates begin as soon as the memory holds one minibatch: the budget is small."
+    )
+    max_steps: int = _choice(
+        0,
+        "Episode step cap; 0 means 4 x rows x cols x period, the cap dp.greedy_path uses, so "
+        "training episodes, evaluation rollouts and the other solvers share one horizon. A "
+        "capped episode is truncated, not terminal: its last transition still bootstraps.",
+    )
+    init: str = _choice(
+        "he",
+        "He-normal weights for the ReLU layers (He et al. 2015, variance-preserving for "
+        "ReLU), Glorot-uniform for the linear output layer, zero biases.",
+    )
+    encoding: str = _choice(
+        "onehot",
+        "One-hot cell + one-hot previous heading (9) + one-hot phase on a dynamic map: "
+        "exactly the tabular state, no geometric prior; 'coords' is the alternative.",
+    )
+    eval_episodes: int = _choice(
+        100,
+        "Greedy rollouts under the training slip for .success (Monte-Carlo sd <= 0.05); "
+        "with slip 0 the rollout is deterministic and one suffices.",
+    )
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(f.default, str):
+                continue
+            kind = int if isinstance(f.default, int) else numbers.Real
+            if isinstance(value, bool) or not isinstance(value, kind):
+                noun = "an integer" if kind is int else "a real number"
+                raise ValueError(f"'{f.name}' must be {noun} (got {value!r})")
+            if kind is not int and not math.isfinite(value):
+                raise ValueError(f"'{f.name}' must be finite (got {value!r})")
+        for name in ("learning_rate", "huber_delta", "adam_eps"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"'{name}' must be > 0 (got {getattr(self, name)!r})")
+        for name in ("target_update", "memory", "hidden", "batch_size", "train_every",
+                     "eval_episodes"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"'{name}' must be >= 1 (got {getattr(self, name)!r})")
+        for name in ("learning_starts", "max_steps"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"'{name}' must be >= 0 (got {getattr(self, name)!r})")
+        if self.grad_clip < 0:
+            raise ValueError(f"'grad_clip' must be >= 0 (got {self.grad_clip!r})")
+        for name in ("epsilon_start", "epsilon_end", "epsilon_decay", "gamma"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"'{name}' must be in [0, 1] (got {getattr(self, name)!r})")
+        for name in ("adam_beta1", "adam_beta2"):
+            if not 0.0 <= getattr(self, name) < 1.0:
+                raise ValueError(f"'{name}' must be in [0, 1) (got {getattr(self, name)!r})")
+        if self.batch_size > self.memory:
+            raise ValueError(
+                f"'batch_size' must be <= memory ({self.memory}) (got {self.batch_size!r})"
+            )
+        for name, allowed in (("loss", LOSSES), ("init", INITS), ("encoding", ENCODINGS)):
+            if getattr(self, name) not in allowed:
+                raise ValueError(f"'{name}' must be one of {allowed} (got {getattr(self, name)!r})")
+
+
+def config_choices(config: DQNConfig | None = None) -> list[dict[str, Any]]:
+    """List each config value with its reason and whether it is published, for the report."""
+    config = DQNConfig() if config is None else config
+    return [
+        {
+            "name": f.name,
+            "value": getattr(config, f.name),
+            "published": f.metadata["published"],
+            "reason": f.metadata["reason"],
+        }
+        for f in fields(config)
+    ]
+
+
+# ----------------------------------------------------------------------------- state encoding
+
+
+def encode_states(model: Model, encoding: str = "onehot") -> np.ndarray:
+    """Return the (S, n_in) float64 network input of every state index.
+
+    ``"onehot"``: one-hot cell (rows*cols), one-hot previous heading (9, the last meaning
+    "no move yet"), one-hot phase (period) only on a dynamic map. ``"coords"``: row and col
+    scaled to [0, 1] in place of the cell one-hot. The absorbing crash state is all zeros;
+    it is terminal, so its value never enters a target.
+    """
+    if encoding not in ENCODINGS:
+        raise ValueError(f"'encoding' must be one of {ENCODINGS} (got {encoding!r})")
+    n_rows, n_cols = model.grid.shape
+    period = model.grid.period
+    idx = np.arange(model.n_states - 1)
+    heading = idx % N_HEADINGS
+    rest = idx // N_HEADINGS
+    col = rest % n_cols
+    row = (rest // n_cols) % n_rows
+    phase = rest // (n_cols * n_rows)
+    n = len(idx)
+    if encoding == "onehot":
+        where = np.zeros((n, n_rows * n_cols))
+        where[idx, row * n_cols + col] = 1.0
+    else:
+        # max(.., 1) keeps a one-row or one-column grid finite
+        where = np.column_stack([row / max(n_rows - 1, 1), col / max(n_cols - 1, 1)])
+    blocks = [where, np.eye(N_HEADINGS)[heading]]
+    if period > 1:
+        blocks.append(np.eye(period)[phase])
+    feats = np.hstack(blocks)
+    return np.vstack([feats, np.zeros((1, feats.shape[1]))])
+
+
+# ----------------------------------------------------------------------------- the network
+
+
+def layer_sizes(n_in: int, hidden: int = 64) -> tuple[int, int, int, int]:
+    """Return the widths (n_in, hidden, hidden, 8) of the two-hidden-layer Q-network."""
+    return (n_in, hidden, hidden, N_ACTIONS)
+
+
+def _n_params(sizes: tuple[int, ...]) -> int:
+    """Return the number of weights and biases of a dense network of these widths."""
+    return sum(a * b + b for a, b in itertools.pairwise(sizes))
+
+
+def unpack(theta: np.ndarray, sizes: tuple[int, ...]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Return [(W (n_i, n_o), b (n_o,)), ...] as views into the flat parameter vector.
+
+    One flat vector lets Adam and the target copy touch every parameter in one operation.
+    """
+    layers, at = [], 0
+    for n_i, n_o in itertools.pairwise(sizes):
+        w = theta[at : at + n_i * n_o].reshape(n_i, n_o)
+        at += n_i * n_o
+        b = theta[at : at + n_o]
+        at += n_o
+        layers.append((w, b))
+    return layers
+
+
+def init_params(sizes: tuple[int, ...], rng: np.random.Generator, init: str = "he") -> np.ndarray:
+    """Draw a flat parameter vector (n_params,): ReLU layers He or Glorot, output Glorot."""
+    if init not in INITS:
+        raise ValueError(f"'init' must be one of {INITS} (got {init!r})")
+    theta = np.zeros(_n_params(sizes))
+    layers = unpack(theta, sizes)
+    for i, (w, _) in enumerate(layers):
+        n_i, n_o = w.shape
+        if init == "he" and i < len(layers) - 1:
+            w[...] = rng.normal(0.0, math.sqrt(2.0 / n_i), size=w.shape)
+        else:
+            limit = math.sqrt(6.0 / (n_i + n_o))
+            w[...] = rng.uniform(-limit, limit, size=w.shape)
+    return theta
+
+
+def forward(
+    layers: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    """Return Q (B, 8) for inputs x (B, n_in), and the activations [x, h1, h2] for backward."""
+    acts = [x]
+    h = x
+    for w, b in layers[:-1]:
+        h = h @ w
+        h += b
+        np.maximum(h, 0.0, out=h)
+        acts.append(h)
+    w, b = layers[-1]
+    q = h @ w
+    q += b
+    return q, acts
+
+
+def backward(
+    layers: list[tuple[np.ndarray, np.ndarray]],
+    acts: list[np.ndarray],
+    dq: np.ndarray,
+    grads: list[tuple[np.ndarray, np.ndarray]],
+) -> None:
+    """Write dL/dW, dL/db into ``grads`` (views of a flat vector) given dL/dQ (B, 8)."""
+    delta = dq
+    for i in range(len(layers) - 1, -1, -1):
+        gw, gb = grads[i]
+        np.matmul(acts[i].T, delta, out=gw)
+        np.sum(delta, axis=0, out=gb)
+        if i:
+            delta = delta @ layers[i][0].T
+            delta *= acts[i] > 0.0  # ReLU: the gradient passes where the unit was active
+
+
+def loss_and_grad(
+    q_sa: np.ndarray, target: np.ndarray, loss: str, delta: float
+) -> tuple[float, np.ndarray]:
+    """Return the mean loss over the batch and its gradient (B,) with respect to q_sa (B,)."""
+    td = q_sa - target
+    n = td.shape[0]
+    if loss == "mse":
+        return float(0.5 * (td @ td) / n), td / n
+    mag = np.abs(td)
+    quad = np.minimum(mag, delta)
+    value = float((0.5 * quad * quad + delta * (mag - quad)).sum() / n)
+    return value, np.clip(td, -delta, delta) / n
+
+
+def adam_step(
+    theta: np.ndarray,
+    grad: np.ndarray,
+    m: np.ndarray,
+    v: np.ndarray,
+    t: int,
+    lr: float,
+    beta1: float = 0.9,
+    beta2: float = 0.999,
+    eps: float = 1e-8,
+) -> None:
+    """Apply Adam step ``t`` (1-based) in place to theta, m and v, all of shape (n_params,).
+
+    Kingma & Ba, Algorithm 1, with the bias corrections folded into the step size as in
+    their §2 (and PyTorch): theta -= lr * sqrt(1-b2^t)/(1-b1^t) * m / (sqrt(v) + eps').
+    Here eps' = eps * sqrt(1-b2^t) so the update equals m_hat / (sqrt(v_hat) + eps) exactly.
+    """
+    m *= beta1
+    m += (1.0 - beta1) * grad
+    v *= beta2
+    v += (1.0 - beta2) * (grad * grad)
+    c2 = math.sqrt(1.0 - beta2**t)
+    step = lr * c2 / (1.0 - beta1**t)
+    theta -= step * m / (np.sqrt(v) + eps * c2)
+
+
+# ----------------------------------------------------------------------------- evaluation
+
+
+def greedy_policy(theta: np.ndarray, sizes: tuple[int, ...], feats: np.ndarray) -> np.ndarray:
+    """Return the greedy action (S,) of every state under the network, one batched pass."""
+    q, _ = forward(unpack(theta, sizes), feats)
+    return q.argmax(axis=1)
+
+
+def rollout_success(
+    model: Model, policy: np.ndarray, n: int, max_steps: int, rng: np.random.Generator
+) -> float:
+    """Return the fraction of ``n`` rollouts of ``policy`` (S,) reaching the goal, under slip.
+
+    All rollouts advance together, one vectorised step at a time; finished ones stay put.
+    """
+    state = np.full(n, model.start_state, dtype=np.int64)
+    cum = np.cumsum(model.prob, axis=2)  # (S, 8, K)
+    for _ in range(max_steps):
+        live = ~model.terminal[state]
+        if not live.any():
+            break
+        s, a = state[live], policy[state[live]]
+        k = (rng.random(s.shape[0])[:, None] >= cum[s, a, :-1]).sum(axis=1)
+        state[live] = model.next_state[s, a, k]
+    return float(model.goal[state].mean())
+
+
+# ----------------------------------------------------------------------------- results
+
+
+@dataclass(frozen=True)
+class DQNResult:
+    """A DQN run: the greedy policy's success and path, the training effort and curve."""
+
+    success: float  # fraction of greedy rollouts under the training slip reaching the goal
+    distance: float  # Euclidean length of the noiseless greedy path (inf if it fails)
+    turns: float  # turns of the noiseless greedy path (inf if it fails)
+    path: list[Cell]
+    reached: bool  # the noiseless greedy path reaches the goal
+    visits: int  # environment steps taken during training
+    updates: int  # gradient steps
+    episodes: int
+    curve: np.ndarray = field(repr=False)  # (episodes,) undiscounted return of each episode
+    wall_time: float = 0.0  # s; the only field that is not a pure function of the seed
+    params: np.ndarray = field(default=None, repr=False)  # (n_params,) the trained network
+
+    def to_metrics(self) -> dict:
+        """Return the solver-registry metrics dict."""
+        return {
+            "success": self.success,
+            "distance": self.distance,
+            "turns": self.turns,
+            "reached": float(self.reached),
+            "visits": self.visits,
+            "updates": self.updates,
+            "episodes": self.episodes,
+            "final_return": float(self.curve[-1]) if len(self.curve) else float("nan"),
+            "wall_time": self.wall_time,
+            "path": [list(c) for c in self.path],
+            "curve": [float(x) for x in self.curve],
+        }
+
+
+# ----------------------------------------------------------------------------- training
+
+
+def _check_args(grid: Any, seed: Any, episodes: Any, turn_definition: Any) -> None:
+    """Raise ValueError for arguments outside their domain, in the project's message form."""
+    if not isinstance(grid, GridMap):
+        raise ValueError(f"'grid' must be a GridMap (got {type(grid).__name__})")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"'seed' must be a non-negative integer (got {seed!r})")
+    if isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral) or episodes < 1:
+        raise ValueError(f"'episodes' must be an integer >= 1 (got {episodes!r})")
+    if turn_definition not in TURN_DEFINITIONS:
+        raise ValueError(
+            f"'turn_definition' must be one of {TURN_DEFINITIONS} (got {turn_definition!r})"
+        )
+
+
+def _split_hyper(hyper: dict[str, Any]) -> tuple[Rules, DQNConfig]:
+    """Split keyword hyperparameters into reward/dynamics Rules and the DQNConfig."""
+    rules, rest = Rules.from_params(hyper)
+    names = {f.name for f in fields(DQNConfig)}
+    unknown = sorted(set(rest) - names)
+    if unknown:
+        raise ValueError(
+            f"'hyper' must name Rules or DQNConfig fields (got unknown {', '.join(unknown)})"
+        )
+    return rules, replace(DQNConfig(), **rest)
+
+
+def sparse_rows(feats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return (idx, val), each (S, n_active): each row's non-zero columns and their values.
+
+    Rows with fewer non-zeros are padded with (0, 0.0), which contribute nothing. With the
+    one-hot encoding a state has 2-3 active inputs, so the first layer is a sum of 2-3 rows
+    of W1 rather than a (B, n_in) x (n_in, 64) product.
+    """
+    nonzero = feats != 0.0
+    n_active = max(int(nonzero.sum(axis=1).max(initial=0)), 1)
+    order = np.argsort(~nonzero, axis=1, kind="stable")[:, :n_active]  # non-zeros first
+    val = np.take_along_axis(feats, order, axis=1)
+    idx = np.where(val != 0.0, order, 0)
+    return np.ascontiguousarray(idx, dtype=np.int64), np.ascontiguousarray(val)
+
+
+# The training loop runs in compiled kernels. Measured on map 1 (docs/dqn.md): the same loop
+# over the NumPy functions above took ~360 µs per environment step, mostly call overhead on
+# arrays this small and a dense first layer; the kernels take ~110 µs, most of it the four
+# (64, 64) x (64, 64) BLAS products of each update. The NumPy functions stay as the tested
+# reference the kernels must match (tests/test_dqn.py).
+
+
+@njit(cache=True, error_model="numpy")
+def _views(theta, sizes):  # pragma: no cover - compiled
+    n0, n1, n2, n3 = sizes[0], sizes[1], sizes[2], sizes[3]
+    o = 0
+    w1 = theta[o : o + n0 * n1].reshape((n0, n1))
+    o += n0 * n1
+    b1 = theta[o : o + n1]
+    o += n1
+    w2 = theta[o : o + n1 * n2].reshape((n1, n2))
+    o += n1 * n2
+    b2 = theta[o : o + n2]
+    o += n2
+    w3 = theta[o : o + n2 * n3].reshape((n2, n3))
+    o += n2 * n3
+    b3 = theta[o : o + n3]
+    return w1, b1, w2, b2, w3, b3
+
+
+@njit(cache=True, error_model="numpy")
+def _forward_k(theta, sizes, fidx, fval, states):  # pragma: no cover - compiled
+    w1, b1, w2, b2, w3, b3 = _views(theta, sizes)
+    n, n1 = states.shape[0], sizes[1]
+    h1 = np.empty((n, n1))
+    # explicit loops: a row slice expression here would allocate a temporary per row
+    for i in range(n):
+        s = states[i]
+        for c in range(n1):
+            h1[i, c] = b1[c]
+        for j in range(fidx.shape[1]):
+            x = fval[s, j]
+            if x != 0.0:
+                f = fidx[s, j]
+                for c in range(n1):
+                    h1[i, c] += x * w1[f, c]
+        for c in range(n1):
+            h1[i, c] = max(h1[i, c], 0.0)
+    h2 = h1 @ w2
+    for i in range(n):
+        for c in range(h2.shape[1]):
+            h2[i, c] = max(h2[i, c] + b2[c], 0.0)
+    q = h2 @ w3
+    for i in range(n):
+        for c in range(q.shape[1]):
+            q[i, c] += b3[c]
+    return q, h1, h2
+
+
+# Explicit loops rather than slice assignments, array expressions and axis reductions: in
+# numba 0.68 one `out[:, :] = x` alone costs ~4 s of cold compile (measured); a loop, 0.2 s.
+@njit(cache=True, error_model="numpy")
+def _colsum_k(a, out):  # pragma: no cover - compiled
+    out.fill(0.0)
+    for i in range(a.shape[0]):
+        for c in range(a.shape[1]):
+            out[c] += a[i, c]
+
+
+@njit(cache=True, error_model="numpy")
+def _transpose_k(a):  # pragma: no cover - compiled
+    out = np.empty((a.shape[1], a.shape[0]))
+    for i in range(a.shape[0]):
+        for c in range(a.shape[1]):
+            out[c, i] = a[i, c]
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _copy_k(src, dst):  # pragma: no cover - compiled
+    for i in range(src.shape[0]):
+        for c in range(src.shape[1]):
+            dst[i, c] = src[i, c]
+
+
+@njit(cache=True, error_model="numpy")
+def _relu_back_k(delta, h):  # pragma: no cover - compiled
+    for i in range(delta.shape[0]):
+        for c in range(delta.shape[1]):
+            if h[i, c] <= 0.0:
+                delta[i, c] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _update_k(theta, target, grad, m, v, t, sizes, fidx, fval, s_b, a_b, r_b, s2_b, c_b,
+              hp, huber):  # pragma: no cover - compiled
+    lr, beta1, beta2, adam_eps, delta, clip = hp[0], hp[1], hp[2], hp[3], hp[4], hp[5]
+    n = s_b.shape[0]
+    q_next, _, _ = _forward_k(target, sizes, fidx, fval, s2_b)
+    q, h1, h2 = _forward_k(theta, sizes, fidx, fval, s_b)
+    # dL/dQ has one non-zero per row (the taken action): keep it as a vector
+    dq = np.empty(n)
+    for i in range(n):
+        best = q_next[i, 0]
+        for k in range(1, q_next.shape[1]):
+            best = max(best, q_next[i, k])
+        td = q[i, a_b[i]] - (r_b[i] + c_b[i] * best)
+        if huber:
+            td = min(max(td, -delta), delta)
+        dq[i] = td / n
+    _, _, w2, _, w3, _ = _views(theta, sizes)
+    g1, gb1, g2, gb2, g3, gb3 = _views(grad, sizes)
+    g3.fill(0.0)
+    gb3.fill(0.0)
+    d2 = np.empty_like(h2)
+    for i in range(n):
+        a, g = a_b[i], dq[i]
+        gb3[a] += g
+        for c in range(h2.shape[1]):
+            g3[c, a] += h2[i, c] * g
+            d2[i, c] = g * w3[c, a] if h2[i, c] > 0.0 else 0.0
+    # Only C-contiguous (n, k) @ (k, m) products, the one specialisation forward compiles
+    # too: every other layout combination of `@` costs seconds of cold compile.
+    _copy_k(_transpose_k(h1) @ d2, g2)
+    _colsum_k(d2, gb2)
+    d1 = d2 @ _transpose_k(w2)
+    _relu_back_k(d1, h1)
+    _colsum_k(d1, gb1)
+    g1.fill(0.0)
+    for i in range(n):
+        s = s_b[i]
+        for j in range(fidx.shape[1]):
+            x = fval[s, j]
+            if x != 0.0:
+                f = fidx[s, j]
+                for c in range(g1.shape[1]):
+                    g1[f, c] += x * d1[i, c]
+    if clip > 0.0:
+        total = 0.0
+        for p in range(grad.shape[0]):
+            total += grad[p] * grad[p]
+        norm = np.sqrt(total)
+        if norm > clip:
+            for p in range(grad.shape[0]):
+                grad[p] *= clip / norm
+    c2 = np.sqrt(1.0 - beta2**t)
+    _adam_k(theta, grad, m, v, lr * c2 / (1.0 - beta1**t), beta1, beta2, adam_eps * c2)
+
+
+# No NaN/inf/signed-zero assumptions let LLVM vectorise sqrt and division (4x faster,
+# measured); they do not reassociate, so finite results equal `adam_step`'s to rounding.
+@njit(cache=True, error_model="numpy", fastmath={"nnan", "ninf", "nsz"})
+def _adam_k(theta, grad, m, v, step, beta1, beta2, eps_hat):  # pragma: no cover - compiled
+    for p in range(theta.shape[0]):
+        g = grad[p]
+        mp = beta1 * m[p] + (1.0 - beta1) * g
+        vp = beta2 * v[p] + (1.0 - beta2) * (g * g)
+        m[p], v[p] = mp, vp
+        theta[p] -= step * mp / (np.sqrt(vp) + eps_hat)
+
+
+@njit(cache=True, error_model="numpy")
+def _greedy_k(theta, sizes, fidx, fval, s):  # pragma: no cover - compiled
+    states = np.empty(1, dtype=np.int64)
+    states[0] = s
+    q, _, _ = _forward_k(theta, sizes, fidx, fval, states)
+    return np.argmax(q[0])
+
+
+@njit(cache=True, error_model="numpy")
+def _run_k(theta, target, grad, m, v, sizes, fidx, fval, next_state, reward, cum, terminal,
+           mem_s, mem_a, mem_r, mem_s2, mem_c, uni, pos, ctr, fl, hp, ip):  # pragma: no cover
+    # ctr = [state, step in episode, env steps, updates, filled]; fl = [epsilon, return]
+    # ip = [batch, learning_starts, train_every, target_update, max_steps, huber]
+    batch, starts, every, t_upd, cap_steps, huber = ip[0], ip[1], ip[2], ip[3], ip[4], ip[5]
+    cap = mem_s.shape[0]
+    need = 3 + batch
+    gamma = hp[6]
+    n_cut = cum.shape[2]
+    b_s, b_a, b_s2 = np.empty(batch, np.int64), np.empty(batch, np.int64), np.empty(batch, np.int64)
+    b_r, b_c = np.empty(batch), np.empty(batch)  # the minibatch, gathered from the memory
+    while True:
+        if pos + need > uni.shape[0]:
+            return pos, False
+        s = ctr[0]
+        u_eps, u_act, u_slip = uni[pos], uni[pos + 1], uni[pos + 2]
+        # floor(u * 8) of a 53-bit uniform is exactly uniform over the 8 actions
+        a = int(u_act * 8.0) if u_eps < fl[0] else _greedy_k(theta, sizes, fidx, fval, s)
+        k = 0
+        for j in range(n_cut):
+            if u_slip >= cum[s, a, j]:
+                k += 1
+        s2 = next_state[s, a, k]
+        r = reward[s, a, k]
+        done = terminal[s2]
+        slot = ctr[2] % cap
+        mem_s[slot], mem_a[slot], mem_r[slot], mem_s2[slot] = s, a, r, s2
+        mem_c[slot] = 0.0 if done else gamma
+        ctr[2] += 1
+        ctr[4] = min(ctr[4] + 1, cap)
+        fl[1] += r
+        if ctr[4] >= max(starts, batch) and ctr[2] % every == 0:
+            for i in range(batch):
+                j = int(uni[pos + 3 + i] * ctr[4])
+                b_s[i], b_a[i], b_r[i], b_s2[i], b_c[i] = (
+                    mem_s[j], mem_a[j], mem_r[j], mem_s2[j], mem_c[j])
+            ctr[3] += 1
+            _update_k(theta, target, grad, m, v, ctr[3], sizes, fidx, fval, b_s, b_a, b_r,
+                      b_s2, b_c, hp, huber)
+        if ctr[2] % t_upd == 0:
+            for p in range(theta.shape[0]):
+                target[p] = theta[p]
+        pos += need  # a fixed draw count per step keeps the stream aligned whatever happens
+        ctr[0] = s2
+        ctr[1] += 1
+        if done or ctr[1] >= cap_steps:
+            return pos, True
+
+
+def dqn(
+    grid: GridMap,
+    *,
+    seed: int,
+    episodes: int = 1000,
+    slip: float = 0.0,
+    collision: str = "recoverable",
+    turn_definition: str = "change",
+    **hyper: Any,
+) -> DQNResult:
+    """Train a DQN on ``grid`` with the published configuration and evaluate its greedy policy.
+
+    ``hyper`` may override any `DQNConfig` field or `Rules` field (reward constants, corner
+    rule). One `np.random.Generator` seeded by ``seed`` drives everything: the weight init,
+    then blocks of uniforms of which every environment step takes 3 + batch_size (the ε
+    draw, the exploratory action, the slip outcome, the minibatch indices), then the
+    evaluation rollouts.
+    """
+    started = time.perf_counter()
+    _check_args(grid, seed, episodes, turn_definition)
+    rules, cfg = _split_hyper(hyper)
+    rules = replace(rules, slip=slip, collision=collision)
+    model = build_model(grid, rules)
+    rng = np.random.default_rng(int(seed))
+
+    n_rows, n_cols = grid.shape
+    max_steps = cfg.max_steps or 4 * n_rows * n_cols * grid.period
+    feats = encode_states(model, cfg.encoding)  # (S, n_in)
+    fidx, fval = sparse_rows(feats)
+    sizes = layer_sizes(feats.shape[1], cfg.hidden)
+    theta = init_params(sizes, rng, cfg.init)
+    target = theta.copy()
+    grad, m, v = np.zeros_like(theta), np.zeros_like(theta), np.zeros_like(theta)
+
+    cum = np.ascontiguousarray(np.cumsum(model.prob, axis=2)[:, :, :-1])  # (S, 8, K-1)
+    memory = (np.zeros(cfg.memory, dtype=np.int64), np.zeros(cfg.memory, dtype=np.int64),
+              np.zeros(cfg.memory), np.zeros(cfg.memory, dtype=np.int64), np.zeros(cfg.memory))
+    ctr = np.zeros(5, dtype=np.int64)
+    fl = np.array([cfg.epsilon_start, 0.0])
+    hp = np.array([cfg.learning_rate, cfg.adam_beta1, cfg.adam_beta2, cfg.adam_eps,
+                   cfg.huber_delta, cfg.grad_clip, cfg.gamma])
+    ip = np.array([cfg.batch_size, cfg.learning_starts, cfg.train_every, cfg.target_update,
+                   max_steps, cfg.loss == "huber"], dtype=np.int64)
+    sizes_arr = np.array(sizes, dtype=np.int64)
+    block = (3 + cfg.batch_size) * 512
+    uni, pos = np.empty(0), 0
+    curve = np.zeros(episodes)
+    for episode in range(episodes):
+        ctr[0], ctr[1], fl[1] = model.start_state, 0, 0.0
+        while True:
+            pos, ended = _run_k(theta, target, grad, m, v, sizes_arr, fidx, fval,
+                                model.next_state, model.reward, cum, model.terminal, *memory,
+                                uni, pos, ctr, fl, hp, ip)
+            if ended:
+                break
+            uni, pos = rng.random(block), 0
+        curve[episode] = fl[1]
+        fl[0] = max(cfg.epsilon_end, fl[0] * cfg.epsilon_decay)
+
+    policy = greedy_policy(theta, sizes, feats)
+    path, reached = greedy_path(model, policy, max_steps)
+    if slip > 0:
+        success = rollout_success(model, policy, cfg.eval_episodes, max_steps, rng)
+    else:
+        success = float(reached)  # deterministic execution: every rollout is this one
+    return DQNResult(
+        success=success,
+        distance=path_distance(path) if reached else math.inf,
+        turns=path_turns(path, turn_definition) if reached else math.inf,
+        path=path,
+        reached=reached,
+        visits=int(ctr[2]),
+        updates=int(ctr[3]),
+        episodes=episodes,
+        curve=curve,
+        wall_time=time.perf_counter() - started,
+        params=theta.copy(),
+    )

@@ -1,0 +1,973 @@
+"""Claim files: the pydantic model, safe YAML loading with line numbers, and the JSON Schema.
+
+A claim file holds one claim (a mapping) or a list of claims. Loading reports every defect
+of every file at once, each as one line `FILE:LINE: FIELD: expected ..., got ...`.
+Validation covers the YAML itself (safe loader, no tags, bounded aliases, size and depth),
+the model (unknown keys with a "did you mean"), and the references a claim makes to the
+registry (solver, metric and parameter names, map specs).
+"""
+
+from __future__ import annotations
+
+import difflib
+import fnmatch
+import math
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+import yaml
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    TypeAdapter,
+    ValidationError,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
+
+from audit.errors import SpecError, SpecErrors
+
+__all__ = [
+    "DEFAULT_SEEDS",
+    "KINDS",
+    "MAX_FILE_BYTES",
+    "PARAM_BOUNDS",
+    "AllClaim",
+    "Block",
+    "Claim",
+    "ComparisonBlock",
+    "ComparisonClaim",
+    "Condition",
+    "ConsistencyBlock",
+    "ConsistencyClaim",
+    "Expect",
+    "Expected",
+    "Figure",
+    "Item",
+    "LoadedClaim",
+    "SensitivityBlock",
+    "SensitivityClaim",
+    "SignificanceBlock",
+    "SignificanceClaim",
+    "Source",
+    "Tolerance",
+    "ValueBlock",
+    "ValueClaim",
+    "blocks",
+    "claim_json_schema",
+    "collect_paths",
+    "load_claims",
+    "load_file",
+    "parse_yaml",
+    "select_claims",
+]
+
+KINDS = ("value", "comparison", "significance", "consistency", "sensitivity", "all")
+DEFAULT_SEEDS = 15  # the [Re] paper's protocol; overridable per claim, condition or CLI
+
+# Limits that keep a claim file from exhausting memory or time before anything runs.
+MAX_FILE_BYTES = 1_000_000
+MAX_DEPTH = 40
+MAX_ALIASES = 200
+MAX_EXPANDED_NODES = 200_000  # counted with aliases expanded: stops "billion laughs"
+MAX_RUNS_PER_CLAIM = 200_000
+MAX_SEEDS = 1000
+MAX_PERMUTATIONS = 1_000_000
+#: Bounds on well-known numeric parameters, wherever they appear in params or map specs.
+PARAM_BOUNDS: dict[str, tuple[float, float]] = {
+    "episodes": (1, 1_000_000),
+    "max_steps": (1, 1_000_000),
+    "steps": (1, 1_000_000),
+    "size": (2, 200),
+    "width": (2, 200),
+    "height": (2, 200),
+    "permutations": (1, MAX_PERMUTATIONS),
+    "memory": (1, 10_000_000),
+    "batch_size": (1, 100_000),
+}
+
+
+# --------------------------------------------------------------------------- the model
+
+class _Model(BaseModel):
+    # strict: YAML already gives typed scalars, so "15" for an int is a mistake to report.
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+
+Slug = Annotated[str, StringConstraints(pattern=r"^[a-z0-9][a-z0-9._-]*$", max_length=100)]
+Name = Annotated[
+    str, StringConstraints(pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.:+@-]*$", max_length=200)
+]
+Text = Annotated[str, StringConstraints(min_length=1, max_length=20_000)]
+Short = Annotated[str, StringConstraints(min_length=1, max_length=500)]
+Aggregate = Literal["mean", "median", "min", "max", "sum", "std"]
+Scalar = Union[bool, int, float, str]  # noqa: UP007 - pydantic needs the runtime union
+ParamValue = Union[Scalar, None, Annotated[list[Scalar], Field(max_length=1000)]]  # noqa: UP007
+MapSpec = Union[int, str, dict[str, Any]]  # noqa: UP007
+Seeds = Annotated[int, Field(ge=1, le=MAX_SEEDS)]
+NonNeg = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+def _spec_error(expected: str, got: Any) -> PydanticCustomError:
+    """Return a validation error that keeps the expected/got pair for the one-line message."""
+    return PydanticCustomError(
+        "audit_spec", "expected {expected}, got {got}", {"expected": expected, "got": _show(got)}
+    )
+
+
+class Source(_Model):
+    """Where the claim is published."""
+
+    paper: Short = Field(description="Paper the claim comes from, e.g. 're-2025' or a DOI.")
+    location: Short = Field(description="Where in the paper, e.g. 'Table 2' or 'Abstract'.")
+
+
+class Tolerance(_Model):
+    """An absolute or a relative tolerance around a published value."""
+
+    absolute: NonNeg | None = Field(None, description="Band is value +/- absolute.")
+    relative: NonNeg | None = Field(None, description="Band is value +/- relative*|value|.")
+
+    @model_validator(mode="after")
+    def _one(self) -> Tolerance:
+        if (self.absolute is None) == (self.relative is None):
+            raise _spec_error("exactly one of 'absolute' or 'relative'", self.model_dump())
+        return self
+
+
+class Expect(_Model):
+    """A numeric expectation: a published value with a tolerance, or a published range."""
+
+    value: Finite | None = Field(None, description="Published value.")
+    range: Annotated[list[Finite], Field(min_length=2, max_length=2)] | None = Field(
+        None, description="Published range [lo, hi]."
+    )
+    tolerance: Tolerance | None = Field(None, description="Required with 'value'; widens 'range'.")
+    reason: Text = Field(description="Why this tolerance: what the published figure allows.")
+
+    @model_validator(mode="after")
+    def _shape(self) -> Expect:
+        if (self.value is None) == (self.range is None):
+            shown = self.model_dump(exclude={"reason"})
+            raise _spec_error("exactly one of 'value' or 'range'", shown)
+        if self.value is not None and self.tolerance is None:
+            raise _spec_error("a 'tolerance' with 'value'", "no tolerance")
+        if self.range is not None and self.range[0] > self.range[1]:
+            raise _spec_error("a range [lo, hi] with lo <= hi", self.range)
+        return self
+
+
+class Expected(_Model):
+    """The outcome a claim is known to have (counted as expected, like pytest's xfail)."""
+
+    verdict: Literal["reproduced", "not reproduced", "inconclusive"]
+    reason: Text
+
+
+class Figure(_Model):
+    """A figure the report draws for this claim."""
+
+    kind: Slug
+    options: dict[str, Any] = Field(default_factory=dict)
+
+
+class Condition(_Model):
+    """A named set of runs: one solver on some maps with fixed parameters."""
+
+    solver: Name = Field(description="Registered solver name or 'package.module:function'.")
+    maps: Annotated[list[MapSpec], Field(min_length=1, max_length=100)] = Field(
+        description="Map specs understood by the solver's domain."
+    )
+    params: Annotated[dict[Name, ParamValue], Field(max_length=100)] = Field(
+        default_factory=dict, description="Solver parameters; the rest take their defaults."
+    )
+    seeds: Seeds | None = Field(None, description="Seeds per map (stochastic solvers only).")
+    label: Short | None = Field(None, description="Human label, e.g. 'A* (8 actions)'.")
+
+
+class Item(_Model):
+    """One published per-item number (consistency claims)."""
+
+    label: Short
+    value: Finite
+
+
+class _BlockBase(_Model):
+    metric: Name | None = Field(None, description="Metric the block aggregates.")
+    aggregate: Aggregate | None = Field(None, description="How values are aggregated.")
+    label: Short | None = Field(None, description="Label of a part of an 'all' claim.")
+
+
+class ValueBlock(_BlockBase):
+    """A condition's aggregated metric against a published value or range."""
+
+    kind: Literal["value"]
+    condition: Name
+    expect: Expect
+
+
+class ComparisonBlock(_BlockBase):
+    """The difference between a method and one or more baselines."""
+
+    kind: Literal["comparison"]
+    method: Name
+    baseline: Name | Annotated[list[Name], Field(min_length=1, max_length=10)]
+    difference: Literal["relative_reduction", "relative_increase", "absolute", "ratio"] = (
+        "relative_reduction"
+    )
+    per: Literal["map", "pooled"] = "map"
+    require: Literal["aggregate", "every"] = "aggregate"
+    expect: Expect
+
+
+class SignificanceBlock(_BlockBase):
+    """A permutation test between two conditions' per-run samples."""
+
+    kind: Literal["significance"]
+    a: Name
+    b: Name
+    test: Literal["permutation"] = "permutation"
+    alternative: Literal["two-sided", "greater", "less"] = "two-sided"
+    permutations: Annotated[int, Field(ge=100, le=MAX_PERMUTATIONS)] = 20_000
+    alpha: Annotated[float, Field(gt=0, lt=1)] = 0.05
+    expect: Literal["significant", "not significant"]
+    direction: Literal["greater", "less"] | None = None
+
+
+class ConsistencyBlock(_BlockBase):
+    """A published aggregate recomputed from published per-item numbers, allowing rounding."""
+
+    kind: Literal["consistency"]
+    items: (
+        Annotated[list[Item], Field(min_length=1, max_length=1000)]
+        | Annotated[dict[Short, Finite], Field(min_length=1, max_length=1000)]
+    )
+    published: Finite
+    decimals: Annotated[int, Field(ge=0, le=12)]
+    published_decimals: Annotated[int, Field(ge=0, le=12)] | None = None
+    check: Literal["aggregate", "item"] = "aggregate"
+    item: Short | None = None
+    tolerance: Tolerance | None = None
+    reason: Text | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _labels_as_text(cls, data: Any) -> Any:
+        # A mapping `{1: 36.9}` has int keys in YAML; labels are text.
+        if isinstance(data, dict) and isinstance(data.get("items"), dict):
+            items = data["items"]
+            if any(not isinstance(k, str) for k in items):
+                data = dict(data)
+                data["items"] = {str(k): v for k, v in items.items()}
+        return data
+
+    @model_validator(mode="after")
+    def _item_given(self) -> ConsistencyBlock:
+        if self.check == "item" and self.item is None:
+            raise _spec_error("an 'item' label with check: item", None)
+        if self.tolerance is not None and self.reason is None:
+            raise _spec_error("a 'reason' with 'tolerance'", None)
+        if self.aggregate == "std":
+            # Interval arithmetic needs an aggregate monotone in every item; sd is not.
+            raise _spec_error("mean, median, min, max or sum for a consistency check", "std")
+        return self
+
+    def item_list(self) -> list[Item]:
+        """Return the items as a list of `Item`."""
+        if isinstance(self.items, dict):
+            return [Item(label=k, value=v) for k, v in self.items.items()]
+        return list(self.items)
+
+
+class SensitivityBlock(_BlockBase):
+    """The same runs under two settings of one parameter differ by at least an amount."""
+
+    kind: Literal["sensitivity"]
+    condition: Name
+    parameter: Name
+    settings: Annotated[list[ParamValue], Field(min_length=2, max_length=2)]
+    min_difference: NonNeg
+    direction: Literal["greater", "less"] | None = None
+
+
+Block = Annotated[
+    Union[ValueBlock, ComparisonBlock, SignificanceBlock, ConsistencyBlock, SensitivityBlock],  # noqa: UP007
+    Field(discriminator="kind"),
+]
+
+
+class _ClaimBase(_Model):
+    id: Slug = Field(description="Unique identifier, a lower-case slug.")
+    title: Short
+    source: Source
+    statement: Text = Field(description="The published words, verbatim.")
+    conditions: Annotated[dict[Name, Condition], Field(max_length=50)] = Field(
+        default_factory=dict
+    )
+    seeds: Seeds | None = Field(None, description="Default seeds per map for this claim.")
+    expected: Expected | None = None
+    tags: Annotated[list[Slug], Field(max_length=50)] = Field(default_factory=list)
+    figures: Annotated[list[Figure], Field(max_length=20)] = Field(default_factory=list)
+    unit: Short | None = None
+    notes: Text | None = None
+
+
+class ValueClaim(_ClaimBase, ValueBlock):
+    """A value claim."""
+
+
+class ComparisonClaim(_ClaimBase, ComparisonBlock):
+    """A comparison claim."""
+
+
+class SignificanceClaim(_ClaimBase, SignificanceBlock):
+    """A significance claim."""
+
+
+class ConsistencyClaim(_ClaimBase, ConsistencyBlock):
+    """A consistency claim."""
+
+
+class SensitivityClaim(_ClaimBase, SensitivityBlock):
+    """A sensitivity claim."""
+
+
+class AllClaim(_ClaimBase):
+    """A conjunction: reproduced when every part is."""
+
+    kind: Literal["all"]
+    parts: Annotated[list[Block], Field(min_length=1, max_length=50)]
+    metric: Name | None = None
+    aggregate: Aggregate | None = None
+
+
+Claim = Annotated[
+    Union[  # noqa: UP007
+        ValueClaim, ComparisonClaim, SignificanceClaim, ConsistencyClaim, SensitivityClaim, AllClaim
+    ],
+    Field(discriminator="kind"),
+]
+_CLAIM = TypeAdapter(Claim)
+_CLAIM_FILE = TypeAdapter(Union[Claim, Annotated[list[Claim], Field(min_length=1)]])  # noqa: UP007
+
+_MODELS: tuple[type[BaseModel], ...] = (
+    Source, Tolerance, Expect, Expected, Figure, Condition, Item, ValueClaim, ComparisonClaim,
+    SignificanceClaim, ConsistencyClaim, SensitivityClaim, AllClaim,
+)
+_FIELD_NAMES = sorted({name for m in _MODELS for name in m.model_fields})
+
+
+def blocks(claim: Any) -> list[tuple[str, Any]]:
+    """Return the (label, block) pairs a claim evaluates: its parts, or itself."""
+    if claim.kind == "all":
+        return [(p.label or f"part {i + 1}", p) for i, p in enumerate(claim.parts)]
+    return [(claim.label or claim.id, claim)]
+
+
+def claim_json_schema() -> dict[str, Any]:
+    """Return the JSON Schema of a claim file (one claim or a list of claims)."""
+    schema = _CLAIM_FILE.json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "audit claim file"
+    schema["description"] = "One claim, or a list of claims, of the audit toolkit."
+    return schema
+
+
+# --------------------------------------------------------------------------- YAML
+
+class _LineDict(dict):
+    """A mapping that remembers its line and the line of each key."""
+
+    line: int = 0
+    key_lines: dict
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.key_lines = {}
+
+
+class _LineList(list):
+    """A sequence that remembers its line and the line of each item."""
+
+    line: int = 0
+    item_lines: list
+
+
+class _Fail(Exception):
+    """Carry a YAML-level defect out of the loader."""
+
+    def __init__(self, line: int | None, field: str, expected: str, got: str) -> None:
+        super().__init__(field)
+        self.args4 = (line, field, expected, got)
+
+
+_ALLOWED_TAGS = {
+    "tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "seq", "map")
+}
+
+
+class _Loader(yaml.SafeLoader):
+    """A SafeLoader that bounds aliases and depth, refuses tags and duplicate keys, keeps lines."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._aliases = 0
+        self._depth = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            self._aliases += 1
+            if self._aliases > MAX_ALIASES:
+                mark = self.peek_event().start_mark
+                raise _Fail(mark.line + 1, "yaml", f"at most {MAX_ALIASES} aliases",
+                            f"{self._aliases}")
+            return super().compose_node(parent, index)
+        event = self.peek_event()
+        tag = getattr(event, "tag", None)
+        if tag not in (None, "!") and tag not in _ALLOWED_TAGS:
+            raise _Fail(event.start_mark.line + 1, "yaml", "plain YAML without tags",
+                        f"the tag {tag!r}")
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise _Fail(event.start_mark.line + 1, "yaml",
+                            f"nesting at most {MAX_DEPTH} levels deep", "deeper nesting")
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+
+def _construct_map(loader: _Loader, node: yaml.MappingNode) -> Any:
+    data = _LineDict()
+    data.line = node.start_mark.line + 1
+    yield data
+    seen: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        if isinstance(key_node, yaml.ScalarNode) and key_node.tag != "tag:yaml.org,2002:merge":
+            key = loader.construct_object(key_node)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise _Fail(line, str(key), "each key once per mapping",
+                            f"a duplicate of line {seen[key]}")
+            seen[key] = line
+    loader.flatten_mapping(node)
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            hash(key)
+        except TypeError:
+            raise _Fail(key_node.start_mark.line + 1, "yaml", "a scalar key",
+                        "a mapping or list used as a key") from None
+        data[key] = loader.construct_object(value_node, deep=True)
+        data.key_lines[key] = key_node.start_mark.line + 1
+
+
+def _construct_seq(loader: _Loader, node: yaml.SequenceNode) -> Any:
+    data = _LineList()
+    data.line = node.start_mark.line + 1
+    data.item_lines = [n.start_mark.line + 1 for n in node.value]
+    yield data
+    data.extend(loader.construct_object(n, deep=True) for n in node.value)
+
+
+def _reject_undefined(loader: _Loader, node: yaml.Node) -> Any:
+    raise _Fail(node.start_mark.line + 1, "yaml", "plain YAML without tags",
+                f"the tag {node.tag!r}")
+
+
+_Loader.add_constructor("tag:yaml.org,2002:map", _construct_map)
+_Loader.add_constructor("tag:yaml.org,2002:seq", _construct_seq)
+_Loader.add_constructor(None, _reject_undefined)
+for _tag in ("binary", "timestamp", "set", "omap", "pairs"):
+    _Loader.add_constructor(f"tag:yaml.org,2002:{_tag}", _reject_undefined)
+
+
+def _expanded_size(node: yaml.Node) -> int:
+    """Return the node count with aliases expanded; refuse cycles and huge expansions."""
+    memo: dict[int, int] = {}
+    active: set[int] = set()
+
+    def size(n: yaml.Node) -> int:
+        key = id(n)
+        if key in memo:
+            return memo[key]
+        if key in active:
+            raise _Fail(n.start_mark.line + 1, "yaml", "no recursive aliases", "a cycle")
+        active.add(key)
+        if isinstance(n, yaml.SequenceNode):
+            total = 1 + sum(size(c) for c in n.value)
+        elif isinstance(n, yaml.MappingNode):
+            total = 1 + sum(size(k) + size(v) for k, v in n.value)
+        else:
+            total = 1
+        active.discard(key)
+        if total > MAX_EXPANDED_NODES:
+            raise _Fail(n.start_mark.line + 1, "yaml",
+                        f"at most {MAX_EXPANDED_NODES} nodes with aliases expanded",
+                        f"more than {MAX_EXPANDED_NODES} (an alias bomb?)")
+        memo[key] = total
+        return total
+
+    return size(node)
+
+
+def parse_yaml(text: str, file: str = "<string>") -> Any:
+    """Parse YAML text safely into plain data that remembers its line numbers."""
+    errors = _tab_errors(text, file)
+    if errors:
+        raise SpecErrors(errors)
+    try:
+        loader = _Loader(text)
+    except yaml.reader.ReaderError as exc:
+        line = text[: exc.position].count("\n") + 1
+        raise SpecError(file, line, "yaml", "printable text",
+                        f"the control character #x{exc.character:04x}") from None
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _expanded_size(node)
+        return loader.construct_document(node)
+    except _Fail as fail:
+        raise SpecError(file, *fail.args4) from None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else None
+        problem = " ".join(str(exc.problem or exc.context or "a syntax error").split())
+        raise SpecError(file, line, "yaml", "valid YAML", problem) from None
+    except yaml.reader.ReaderError as exc:
+        line = text[: exc.position].count("\n") + 1
+        raise SpecError(file, line, "yaml", "printable text",
+                        f"the control character #x{exc.character:04x}") from None
+    except yaml.YAMLError as exc:
+        raise SpecError(file, None, "yaml", "valid YAML", " ".join(str(exc).split())) from None
+    except RecursionError:
+        raise SpecError(file, None, "yaml", f"nesting at most {MAX_DEPTH} levels deep",
+                        "deeper nesting") from None
+    finally:
+        loader.dispose()
+
+
+def _tab_errors(text: str, file: str) -> list[SpecError]:
+    """Return an error for each line indented with a tab (YAML indents with spaces only)."""
+    out = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        indent = line[: len(line) - len(line.lstrip(" \t"))]
+        if "\t" in indent:
+            out.append(SpecError(file, number, "indentation", "spaces", "a tab character"))
+            if len(out) >= 20:
+                break
+    return out
+
+
+def _read_text(path: Path, file: str) -> str:
+    """Read a claim file as UTF-8 text within the size limit."""
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise SpecError(file, None, "file", "a readable file", exc.strerror or str(exc)) from None
+    if size > MAX_FILE_BYTES:
+        raise SpecError(file, None, "file", f"at most {MAX_FILE_BYTES} bytes", f"{size} bytes")
+    data = path.read_bytes()
+    if b"\x00" in data:
+        line = data[: data.index(b"\x00")].count(b"\n") + 1
+        raise SpecError(file, line, "file", "UTF-8 text", "a NUL byte (a binary file?)")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise SpecError(file, line, "file", "UTF-8 text",
+                        f"the byte 0x{data[exc.start]:02x} (not UTF-8)") from None
+
+
+# --------------------------------------------------------------------------- errors
+
+def _show(value: Any, limit: int = 60) -> str:
+    """Return a short repr of a user value for an error message."""
+    if isinstance(value, _LineDict):
+        value = dict(value)
+    elif isinstance(value, _LineList):
+        value = list(value)
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _walk(raw: Any, loc: Sequence[Any], missing: bool) -> tuple[list[Any], int | None]:
+    """Follow a pydantic location through the loaded data; return the path and its line."""
+    node, line, path = raw, getattr(raw, "line", None), []
+    for i, part in enumerate(loc):
+        last = i == len(loc) - 1
+        if isinstance(node, dict) and part in node:
+            line = node.key_lines.get(part, line) if isinstance(node, _LineDict) else line
+            node = node[part]
+            path.append(part)
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            if isinstance(node, _LineList):
+                line = node.item_lines[part]
+            node = node[part]
+            path.append(part)
+        elif last and missing:
+            path.append(part)
+        # Anything else is a union tag or member name pydantic inserts: not a field.
+    return path, line
+
+
+def format_path(path: Sequence[Any]) -> str:
+    """Return a dotted field path, `conditions.pi.maps[0]`."""
+    out = ""
+    for part in path:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif re.fullmatch(r"[\w.:+@-]+", str(part)):
+            out += ("." if out else "") + str(part)
+        else:  # a key with spaces or control characters would break the one-line format
+            out += f"[{str(part)!r}]"
+    return out
+
+
+def _expected_got(err: dict[str, Any]) -> tuple[str, str]:
+    """Turn one pydantic error into its (expected, got) phrases."""
+    kind, ctx, value = err["type"], err.get("ctx") or {}, err.get("input")
+    if kind == "audit_spec":
+        return ctx["expected"], ctx["got"]
+    if kind == "missing":
+        return "a value (required field)", "nothing"
+    if kind == "extra_forbidden":
+        name = str(err["loc"][-1]) if err["loc"] else "?"
+        close = difflib.get_close_matches(name, _FIELD_NAMES, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        return f"a known field{hint}", f"unknown field {name!r}"
+    if kind == "union_tag_invalid":
+        return f"one of {ctx.get('expected_tags')}", _show(ctx.get("tag"))
+    if kind == "union_tag_not_found":
+        return "a 'kind': " + ", ".join(repr(k) for k in KINDS), "nothing"
+    if kind == "literal_error":
+        return f"one of {ctx.get('expected')}", _show(value)
+    msg = err.get("msg", "")
+    if msg.startswith("Input should be "):
+        return msg.removeprefix("Input should be "), _show(value)
+    if msg.startswith("Value error, "):
+        return msg.removeprefix("Value error, "), _show(value)
+    return msg[0].lower() + msg[1:] if msg else "a valid value", _show(value)
+
+
+def _pydantic_errors(exc: ValidationError, raw: Any, file: str, prefix: str) -> list[SpecError]:
+    """Convert a ValidationError into one SpecError per field (union branches merged)."""
+    merged: dict[str, tuple[int | None, list[str], str]] = {}
+    for err in exc.errors(include_url=False):
+        loc = list(err["loc"])
+        if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
+            loc.append("kind")
+        path, line = _walk(raw, loc, missing=err["type"] in ("missing", "union_tag_not_found",
+                                                              "union_tag_invalid"))
+        field = prefix + format_path(path) if path else (prefix.rstrip(".") or "(claim)")
+        expected, got = _expected_got(err)
+        if field in merged:
+            _, exps, _ = merged[field]
+            if expected not in exps:
+                exps.append(expected)
+        else:
+            merged[field] = (line, [expected], got)
+    return [
+        SpecError(file, line, field, " or ".join(exps), got)
+        for field, (line, exps, got) in merged.items()
+    ]
+
+
+# --------------------------------------------------------------------------- loading
+
+@dataclass
+class LoadedClaim:
+    """A validated claim with where it came from."""
+
+    spec: Any  # one of the *Claim models
+    file: str
+    line: int
+    yaml: str
+    raw: Any
+
+    @property
+    def id(self) -> str:
+        """Return the claim id."""
+        return self.spec.id
+
+
+def collect_paths(paths: Iterable[str | Path]) -> list[Path]:
+    """Return the claim files named by `paths` (directories searched for *.yaml, *.yml)."""
+    out: list[Path] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            out.extend(sorted(q for q in p.rglob("*") if q.suffix in (".yaml", ".yml")
+                              and q.is_file()))
+        elif p.exists():
+            out.append(p)
+        else:
+            raise SpecError(str(p), None, "path", "an existing file or directory", "nothing there")
+    return out
+
+
+def _claim_text(text: str, start: int, end: int | None) -> str:
+    """Return the lines [start, end) of a file (1-based) holding one claim."""
+    lines = text.splitlines(keepends=True)
+    return "".join(lines[start - 1 : (end - 1) if end else None]).rstrip() + "\n"
+
+
+def load_file(path: str | Path, *, check_registry: bool = True) -> list[LoadedClaim]:
+    """Load and validate one claim file; raise SpecErrors listing every defect."""
+    path = Path(path)
+    file = str(path)
+    try:
+        text = _read_text(path, file)
+        raw = parse_yaml(text, file)
+    except SpecError as err:
+        raise SpecErrors([err]) from None
+    if raw is None:
+        raise SpecErrors([SpecError(file, 1, "(document)", "a claim mapping or a list of claims",
+                                    "an empty file")])
+    if isinstance(raw, dict):
+        entries, prefixes = [raw], [""]
+    elif isinstance(raw, list) and raw:
+        entries, prefixes = list(raw), [f"[{i}]." for i in range(len(raw))]
+    else:
+        raise SpecErrors([SpecError(file, getattr(raw, "line", 1), "(document)",
+                                    "a claim mapping or a list of claims", _show(raw))])
+    errors: list[SpecError] = []
+    claims: list[LoadedClaim] = []
+    starts = [getattr(e, "line", 1) or 1 for e in entries]
+    for i, (entry, prefix) in enumerate(zip(entries, prefixes, strict=True)):
+        if not isinstance(entry, dict):
+            line = raw.item_lines[i] if isinstance(raw, _LineList) else None
+            errors.append(SpecError(file, line, prefix.rstrip(".") or "(claim)",
+                                    "a claim mapping", _show(entry)))
+            continue
+        try:
+            model = _CLAIM.validate_python(entry)
+        except ValidationError as exc:
+            errors.extend(_pydantic_errors(exc, entry, file, prefix))
+            continue
+        model = _inherit(model)
+        if check_registry:
+            errors.extend(_check_claim(model, entry, file, prefix))
+        end = starts[i + 1] if i + 1 < len(starts) else None
+        start = 1 if len(entries) == 1 else starts[i]
+        claims.append(LoadedClaim(model, file, starts[i], _claim_text(text, start, end), entry))
+    if errors:
+        raise SpecErrors(errors)
+    return claims
+
+
+def load_claims(
+    paths: Iterable[str | Path], *, check_registry: bool = True
+) -> list[LoadedClaim]:
+    """Load every claim under `paths`; raise SpecErrors with the defects of all files."""
+    errors: list[SpecError] = []
+    claims: list[LoadedClaim] = []
+    try:
+        files = collect_paths(paths)
+    except SpecError as err:
+        raise SpecErrors([err]) from None
+    for path in files:
+        try:
+            claims.extend(load_file(path, check_registry=check_registry))
+        except SpecErrors as exc:
+            errors.extend(exc.errors)
+    seen: dict[str, LoadedClaim] = {}
+    for c in claims:
+        if c.id in seen:
+            first = seen[c.id]
+            line = c.raw.key_lines.get("id", c.line) if isinstance(c.raw, _LineDict) else c.line
+            errors.append(SpecError(c.file, line, "id", "an id unique across claim files",
+                                    f"{c.id!r}, already used at {first.file}:{first.line}"))
+        else:
+            seen[c.id] = c
+    if errors:
+        raise SpecErrors(errors)
+    return claims
+
+
+def select_claims(claims: Sequence[LoadedClaim], patterns: Sequence[str]) -> list[LoadedClaim]:
+    """Return the claims whose id or a tag matches one of the glob `patterns`."""
+    if not patterns:
+        return list(claims)
+    return [
+        c for c in claims
+        if any(fnmatch.fnmatchcase(name, pat) for pat in patterns
+               for name in (c.id, *c.spec.tags))
+    ]
+
+
+def _inherit(model: Any) -> Any:
+    """Fill each part's metric and aggregate from its claim, and the default aggregate."""
+    agg = model.aggregate or "mean"
+    if model.kind != "all":
+        return model.model_copy(update={"aggregate": agg})
+    parts = [
+        p.model_copy(update={"metric": p.metric or model.metric, "aggregate": p.aggregate or agg})
+        for p in model.parts
+    ]
+    return model.model_copy(update={"parts": parts, "aggregate": agg})
+
+
+# --------------------------------------------------------------------------- registry checks
+
+def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError]:
+    """Return the errors in the claim's references to solvers, metrics, parameters and maps."""
+    from audit import registry
+    from audit.errors import AuditError
+
+    errors: list[SpecError] = []
+
+    def err(path: Sequence[Any], expected: str, got: str) -> None:
+        _, line = _walk(raw, list(path), missing=False)
+        errors.append(SpecError(file, line, prefix + format_path(path), expected, got))
+
+    infos: dict[str, Any] = {}
+    total_runs = 0
+    for name, cond in model.conditions.items():
+        base = ["conditions", name]
+        try:
+            info = registry.get_solver(cond.solver)
+        except AuditError as exc:
+            err([*base, "solver"], "a registered solver", _reason(exc))
+            continue
+        infos[name] = info
+        for key, value in cond.params.items():
+            _check_param(info, key, value, [*base, "params", key], err)
+        try:
+            domain = registry.get_domain(info.domain)
+        except AuditError as exc:
+            err([*base, "solver"], "a solver whose domain is registered", _reason(exc))
+            continue
+        for i, spec in enumerate(cond.maps):
+            for bad in _bound_errors(spec):
+                err([*base, "maps", i], *bad)
+            try:
+                domain.load_map(spec)
+            except (ValueError, TypeError, KeyError) as exc:
+                err([*base, "maps", i], f"a {info.domain} map", _reason(exc))
+        seeds = 1 if info.deterministic else (cond.seeds or model.seeds or DEFAULT_SEEDS)
+        total_runs += len(cond.maps) * seeds
+    if total_runs > MAX_RUNS_PER_CLAIM:
+        err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim", f"{total_runs} runs")
+
+    part_paths = (
+        [["parts", i] for i in range(len(model.parts))] if model.kind == "all" else [[]]
+    )
+    for (_, block), bpath in zip(blocks(model), part_paths, strict=True):
+        _check_block(block, bpath, model, infos, err)
+    for i, fig in enumerate(model.figures):
+        known = registry.figures()
+        if known and fig.kind not in known:
+            close = difflib.get_close_matches(fig.kind, list(known), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            err(["figures", i, "kind"], f"a registered figure{hint}", repr(fig.kind))
+    return errors
+
+
+def _reason(exc: BaseException) -> str:
+    """Return an exception's message on one line."""
+    text = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
+    return " ".join(text.split()) or type(exc).__name__
+
+
+def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> None:
+    """Check one solver parameter: known name, compatible type, within bounds."""
+    defaults = dict(info.defaults)
+    if key not in defaults:
+        close = difflib.get_close_matches(key, list(defaults), n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        err(path, f"a parameter of {info.name}: {sorted(defaults)}{hint}", repr(key))
+        return
+    default = defaults[key]
+    if not _type_compatible(default, value):
+        err(path, f"a value like the default {default!r} ({type(default).__name__})",
+            _show(value))
+        return
+    for bad in _bound_errors({key: value}):
+        err(path, *bad)
+
+
+def _type_compatible(default: Any, value: Any) -> bool:
+    """Return whether `value` has the type a parameter's default suggests."""
+    if default is None or value is None:
+        return True
+    if isinstance(default, bool) or isinstance(value, bool):
+        return isinstance(default, bool) and isinstance(value, bool)
+    if isinstance(default, int | float):
+        return isinstance(value, int | float) and (isinstance(default, float)
+                                                   or isinstance(value, int))
+    if isinstance(default, str):
+        return isinstance(value, str)
+    if isinstance(default, list | tuple):
+        return isinstance(value, list | tuple)
+    return True
+
+
+def _bound_errors(value: Any, depth: int = 0) -> list[tuple[str, str]]:
+    """Return (expected, got) pairs for well-known numeric keys out of their bounds."""
+    out: list[tuple[str, str]] = []
+    if depth > MAX_DEPTH or not isinstance(value, dict):
+        return out
+    for key, v in value.items():
+        if key in PARAM_BOUNDS and isinstance(v, int | float) and not isinstance(v, bool):
+            lo, hi = PARAM_BOUNDS[key]
+            if not (lo <= v <= hi) or (isinstance(v, float) and math.isnan(v)):
+                out.append((f"'{key}' between {lo:g} and {hi:g}", repr(v)))
+        elif isinstance(v, dict):
+            out.extend(_bound_errors(v, depth + 1))
+    return out
+
+
+def _check_block(block: Any, path: list[Any], claim: Any, infos: dict[str, Any], err: Any) -> None:
+    """Check a block's condition references, metric and parameter against the registry."""
+    conds = claim.conditions
+    refs: list[tuple[str, str]] = []  # (field, condition name)
+    if block.kind in ("value", "sensitivity"):
+        refs = [("condition", block.condition)]
+    elif block.kind == "comparison":
+        base = [block.baseline] if isinstance(block.baseline, str) else block.baseline
+        refs = [("method", block.method)] + [("baseline", b) for b in base]
+    elif block.kind == "significance":
+        refs = [("a", block.a), ("b", block.b)]
+    elif block.kind == "consistency":
+        labels = [it.label for it in block.item_list()]
+        if block.check == "item" and block.item not in labels:
+            close = difflib.get_close_matches(block.item or "", labels, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            err([*path, "item"], f"one of the item labels{hint}", repr(block.item))
+        if len(set(labels)) != len(labels):
+            err([*path, "items"], "unique item labels", "a repeated label")
+        return
+    if block.metric is None:
+        err([*path, "metric"], "a metric name (on the block or the claim)", "nothing")
+    for field, name in refs:
+        if name not in conds:
+            close = difflib.get_close_matches(name, list(conds), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            err([*path, field], f"a condition of this claim: {sorted(conds)}{hint}", repr(name))
+            continue
+        info = infos.get(name)
+        if info is None:
+            continue
+        if block.metric is not None and block.metric not in info.metrics:
+            close = difflib.get_close_matches(block.metric, list(info.metrics), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            err([*path, "metric"], f"a metric of {info.name}: {list(info.metrics)}{hint}",
+                repr(block.metric))
+        if block.kind == "sensitivity":
+            if block.parameter not in info.defaults:
+                close = difflib.get_close_matches(block.parameter, list(info.defaults), n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                err([*path, "parameter"], f"a parameter of {info.name}{hint}",
+                    repr(block.parameter))
+            else:
+                for i, setting in enumerate(block.settings):
+                    _check_param(info, block.parameter, setting, [*path, "settings", i], err)
+    if block.kind == "significance" and block.a == block.b:
+        err([*path, "b"], "a condition other than 'a'", repr(block.b))

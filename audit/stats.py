@@ -1,0 +1,368 @@
+"""Statistics over per-run samples: permutation tests, bootstrap intervals, effect sizes, power.
+
+Small pure functions over 1-D arrays. Randomness always comes from an explicit
+`np.random.Generator`; the global NumPy state is never touched. scipy, pingouin and
+statsmodels are imported inside the functions that use them, because importing them costs
+seconds and most `audit` commands never need them.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "AGGREGATES",
+    "PermutationResult",
+    "adjust_pvalues",
+    "aggregate",
+    "bootstrap_ci",
+    "cohens_h",
+    "effect_size",
+    "hedges_g",
+    "is_binary",
+    "is_zero_variance",
+    "mc_interval",
+    "mc_standard_error",
+    "mean_difference",
+    "permutation_test",
+    "power",
+    "seeds_for_power",
+]
+
+AGGREGATES: dict[str, Callable[..., Any]] = {
+    "mean": np.mean,
+    "median": np.median,
+    "min": np.min,
+    "max": np.max,
+    "sum": np.sum,
+    # The run-to-run standard deviation (sample sd): what "± sd" in a table reports.
+    "std": lambda x, axis=-1: np.std(x, axis=axis, ddof=1),
+}
+_ALTERNATIVES = ("two-sided", "greater", "less")
+# Rows of permuted indices held at once: bounds memory at ~20 MB whatever the sample size.
+_BATCH_ELEMENTS = 2_500_000
+
+
+def _as_1d(x: Any, name: str) -> np.ndarray:
+    """Return `x` as a finite float64 vector, or raise naming the argument."""
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim != 1:
+        raise ValueError(f"'{name}' must be one-dimensional (got shape {arr.shape})")
+    if arr.size == 0:
+        raise ValueError(f"'{name}' must not be empty (got {arr.size} values)")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"'{name}' must be finite (got {arr[~np.isfinite(arr)][:3]!r})")
+    return arr
+
+
+def aggregate(x: Any, how: str = "mean", axis: int = -1) -> Any:
+    """Aggregate values along `axis` with `how` (mean, median, min, max or sum)."""
+    try:
+        fn = AGGREGATES[how]
+    except KeyError:
+        raise ValueError(f"'aggregate' must be one of {sorted(AGGREGATES)} (got {how!r})") from None
+    return fn(x, axis=axis)
+
+
+def mean_difference(x: np.ndarray, y: np.ndarray, axis: int = -1) -> np.ndarray:
+    """Return mean(x) - mean(y) along `axis`; x: (..., n1), y: (..., n2)."""
+    return np.mean(x, axis=axis) - np.mean(y, axis=axis)
+
+
+def is_zero_variance(*samples: Any) -> bool:
+    """Return whether every sample is constant (a deterministic solver's runs)."""
+    return all(np.ptp(np.asarray(s, dtype=float)) == 0 for s in samples)
+
+
+def is_binary(*samples: Any) -> bool:
+    """Return whether every value is 0 or 1 (a success indicator)."""
+    return all(np.isin(np.asarray(s, dtype=float), (0.0, 1.0)).all() for s in samples)
+
+
+@dataclass(frozen=True)
+class PermutationResult:
+    """Outcome of a two-sample permutation test of the difference of means."""
+
+    statistic: float  # mean(x) - mean(y)
+    p_value: float
+    permutations: int  # resamples drawn, or the number of distinct partitions if exact
+    exact: bool  # True when every partition was enumerated (no Monte-Carlo error)
+    alternative: str
+
+    @property
+    def mc_se(self) -> float:
+        """Return the Monte-Carlo standard error of the p-value (0 for an exact test)."""
+        return 0.0 if self.exact else mc_standard_error(self.p_value, self.permutations)
+
+    def mc_interval(self, level: float = 0.99) -> tuple[float, float]:
+        """Return the Monte-Carlo interval of the p-value at `level`."""
+        if self.exact:
+            return (self.p_value, self.p_value)
+        return mc_interval(self.p_value, self.permutations, level)
+
+
+def permutation_test(
+    x: Any,
+    y: Any,
+    *,
+    alternative: str = "two-sided",
+    permutations: int = 20_000,
+    rng: np.random.Generator,
+    method: str = "fast",
+) -> PermutationResult:
+    """Test mean(x) - mean(y) by permutation; x: (n1,), y: (n2,), each n >= 2.
+
+    `method="fast"` gives exactly scipy's p-value for the same generator state
+    (`method="scipy"` calls `scipy.stats.permutation_test` itself): the same permutations
+    are drawn with one `Generator.permuted` call per batch instead of one
+    `Generator.permutation` call per resample, and the statistic is computed the same way.
+    """
+    xa, ya = _as_1d(x, "x"), _as_1d(y, "y")
+    if xa.size < 2 or ya.size < 2:
+        raise ValueError(f"'x' and 'y' must hold two or more values (got {xa.size} and {ya.size})")
+    if alternative not in _ALTERNATIVES:
+        raise ValueError(f"'alternative' must be one of {_ALTERNATIVES} (got {alternative!r})")
+    if int(permutations) != permutations or permutations < 1:
+        raise ValueError(f"'permutations' must be a positive integer (got {permutations!r})")
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"'rng' must be a numpy.random.Generator (got {rng!r})")
+    n_max = math.comb(xa.size + ya.size, xa.size)
+    if method == "scipy" or permutations >= n_max:
+        # Few enough partitions to enumerate: scipy's exact test is cheap and exact.
+        return _permutation_scipy(xa, ya, alternative, int(permutations), rng)
+    if method != "fast":
+        raise ValueError(f"'method' must be 'fast' or 'scipy' (got {method!r})")
+    return _permutation_fast(xa, ya, alternative, int(permutations), rng)
+
+
+def _permutation_scipy(
+    x: np.ndarray, y: np.ndarray, alternative: str, permutations: int, rng: np.random.Generator
+) -> PermutationResult:
+    """Run scipy.stats.permutation_test on the difference of means."""
+    from scipy import stats
+
+    res = stats.permutation_test(
+        (x, y), mean_difference, permutation_type="independent", vectorized=True,
+        n_resamples=permutations, alternative=alternative, rng=rng,
+    )
+    n_max = math.comb(x.size + y.size, x.size)
+    exact = permutations >= n_max
+    return PermutationResult(
+        float(res.statistic), float(res.pvalue), n_max if exact else permutations, exact,
+        alternative,
+    )
+
+
+def _permutation_fast(
+    x: np.ndarray, y: np.ndarray, alternative: str, permutations: int, rng: np.random.Generator
+) -> PermutationResult:
+    """Count permuted statistics as scipy does, drawing the same permutations in batches."""
+    data = np.concatenate([x, y])
+    n, n1 = data.size, x.size
+    observed = float(mean_difference(x, y))
+    # scipy's tolerance for numerically distinct but theoretically equal statistics.
+    gamma = abs(np.finfo(float).eps * 100 * observed)
+    n_less = n_greater = 0
+    rows = max(1, _BATCH_ELEMENTS // n)
+    done = 0
+    while done < permutations:
+        b = min(rows, permutations - done)
+        idx = np.tile(np.arange(n), (b, 1))
+        # Row by row this consumes the stream exactly as b calls of rng.permutation(n).
+        rng.permuted(idx, axis=1, out=idx)
+        d = data[idx]
+        null = np.mean(d[:, :n1], axis=-1) - np.mean(d[:, n1:], axis=-1)
+        n_less += int(np.count_nonzero(null <= observed + gamma))
+        n_greater += int(np.count_nonzero(null >= observed - gamma))
+        done += b
+    p_less = (n_less + 1) / (permutations + 1)
+    p_greater = (n_greater + 1) / (permutations + 1)
+    p = {"less": p_less, "greater": p_greater, "two-sided": 2 * min(p_less, p_greater)}[alternative]
+    return PermutationResult(observed, float(min(max(p, 0.0), 1.0)), permutations, False,
+                             alternative)
+
+
+def mc_standard_error(p: float, n: int) -> float:
+    """Return the Monte-Carlo standard error sqrt(p(1-p)/n) of a p-value from n resamples."""
+    if n <= 0:
+        raise ValueError(f"'n' must be positive (got {n!r})")
+    p = min(max(float(p), 0.0), 1.0)
+    return math.sqrt(p * (1.0 - p) / n)
+
+
+def mc_interval(p: float, n: int, level: float = 0.99) -> tuple[float, float]:
+    """Return the normal-approximation interval p ± z·se of a Monte-Carlo p-value, clipped."""
+    if not 0 < level < 1:
+        raise ValueError(f"'level' must be in (0, 1) (got {level!r})")
+    from statistics import NormalDist
+
+    z = NormalDist().inv_cdf(0.5 + level / 2)
+    se = mc_standard_error(p, n)
+    return (max(0.0, p - z * se), min(1.0, p + z * se))
+
+
+def bootstrap_ci(
+    samples: Sequence[Any],
+    statistic: Callable[..., Any],
+    *,
+    level: float = 0.95,
+    n_resamples: int = 9999,
+    rng: np.random.Generator,
+) -> tuple[float, float]:
+    """Return a bootstrap CI of `statistic(*samples, axis=-1)`; each sample (n_i,).
+
+    Samples are resampled independently (strata). A statistic of constant samples is
+    returned exactly as (value, value), never as a NaN interval; constant samples among
+    varying ones are held fixed, which is what resampling them would do anyway.
+    """
+    arrays = [_as_1d(s, f"samples[{i}]") for i, s in enumerate(samples)]
+    if not arrays:
+        raise ValueError("'samples' must hold at least one sample (got [])")
+    if not 0 < level < 1:
+        raise ValueError(f"'level' must be in (0, 1) (got {level!r})")
+    value = float(statistic(*arrays, axis=-1))
+    varying = [i for i, a in enumerate(arrays) if a.size > 1 and np.ptp(a) > 0]
+    if not varying:
+        return (value, value)
+    from scipy import stats
+
+    def stat(*resampled: np.ndarray, axis: int = -1) -> np.ndarray:
+        full: list[np.ndarray] = list(arrays)
+        for i, r in zip(varying, resampled, strict=True):
+            full[i] = r
+        return statistic(*full, axis=axis)
+
+    methods = ["BCa", "percentile"] if len(varying) == 1 else ["percentile"]
+    for method in methods:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            res = stats.bootstrap(
+                tuple(arrays[i] for i in varying), stat, vectorized=True, paired=False,
+                confidence_level=level, n_resamples=n_resamples, method=method, rng=rng,
+                batch=max(1, _BATCH_ELEMENTS // sum(arrays[i].size for i in varying)),
+            )
+        lo, hi = float(res.confidence_interval.low), float(res.confidence_interval.high)
+        if math.isfinite(lo) and math.isfinite(hi):
+            # BCa can land an endpoint a hair beyond the estimate on near-degenerate data.
+            return (min(lo, value), max(hi, value))
+    return (math.nan, math.nan)
+
+
+def hedges_g(x: Any, y: Any) -> float:
+    """Return Hedges' g of x versus y (pingouin); ±inf when both samples are constant."""
+    xa, ya = _as_1d(x, "x"), _as_1d(y, "y")
+    diff = float(np.mean(xa) - np.mean(ya))
+    if is_zero_variance(xa, ya) or xa.size < 2 or ya.size < 2:
+        return 0.0 if diff == 0 else math.copysign(math.inf, diff)
+    import pingouin
+
+    return float(pingouin.compute_effsize(xa, ya, paired=False, eftype="hedges"))
+
+
+def cohens_h(p1: float, p2: float) -> float:
+    """Return Cohen's h between two proportions (statsmodels' proportion_effectsize)."""
+    for name, p in (("p1", p1), ("p2", p2)):
+        if not 0 <= p <= 1:
+            raise ValueError(f"'{name}' must be a proportion in [0, 1] (got {p!r})")
+    from statsmodels.stats.proportion import proportion_effectsize
+
+    return float(proportion_effectsize(p1, p2))
+
+
+def effect_size(x: Any, y: Any) -> tuple[str, float]:
+    """Return (name, value): Cohen's h for success indicators, else Hedges' g."""
+    if is_binary(x, y):
+        return ("cohens_h", cohens_h(float(np.mean(x)), float(np.mean(y))))
+    return ("hedges_g", hedges_g(x, y))
+
+
+def _power_engine(proportions: bool) -> Any:
+    """Return the statsmodels power class suited to the effect size."""
+    if proportions:
+        from statsmodels.stats.power import NormalIndPower
+
+        return NormalIndPower()
+    from statsmodels.stats.power import TTestIndPower
+
+    return TTestIndPower()
+
+
+def power(
+    effect: float,
+    n1: int,
+    n2: int | None = None,
+    *,
+    alpha: float = 0.05,
+    proportions: bool = False,
+    alternative: str = "two-sided",
+) -> float:
+    """Return the power of a two-sample test to detect `effect` with n1 and n2 runs."""
+    if n1 < 2:
+        raise ValueError(f"'n1' must be at least 2 (got {n1!r})")
+    n2 = n1 if n2 is None else n2
+    effect = abs(float(effect))
+    if math.isinf(effect):
+        return 1.0
+    if effect == 0:
+        return float(alpha)
+    alt = {"two-sided": "two-sided", "greater": "larger", "less": "larger"}[alternative]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        value = _power_engine(proportions).power(
+            effect_size=effect, nobs1=n1, alpha=alpha, ratio=n2 / n1, alternative=alt
+        )
+    return float(min(max(value, 0.0), 1.0))
+
+
+def seeds_for_power(
+    effect: float,
+    *,
+    alpha: float = 0.05,
+    target: float = 0.8,
+    proportions: bool = False,
+    alternative: str = "two-sided",
+    limit: int = 1_000_000,
+) -> int | None:
+    """Return the runs per condition for `target` power, or None if no count reaches it."""
+    effect = abs(float(effect))
+    if math.isinf(effect):
+        return 2
+    if effect == 0 or not math.isfinite(effect):
+        return None
+    alt = {"two-sided": "two-sided", "greater": "larger", "less": "larger"}[alternative]
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            n = _power_engine(proportions).solve_power(
+                effect_size=effect, power=target, alpha=alpha, ratio=1.0, alternative=alt
+            )
+    except Exception:  # statsmodels' root finder gives up on extreme inputs
+        return None
+    n = float(np.atleast_1d(n)[0])
+    if not math.isfinite(n) and power(effect, 2, alpha=alpha, proportions=proportions,
+                                      alternative=alternative) >= target:
+        return 2  # the root finder gives up on huge effects that two runs already detect
+    if not math.isfinite(n) or n > limit:
+        return None
+    return max(2, math.ceil(n - 1e-9))
+
+
+def adjust_pvalues(p_values: Sequence[float], method: str = "holm") -> list[float]:
+    """Return p-values adjusted across tests by Holm or Benjamini–Hochberg; p: (k,)."""
+    names = {"holm": "holm", "bh": "fdr_bh", "fdr_bh": "fdr_bh"}
+    if method not in names:
+        raise ValueError(f"'method' must be one of {sorted(names)} (got {method!r})")
+    p = np.asarray(p_values, dtype=float)
+    if p.size == 0:
+        return []
+    if p.ndim != 1 or np.any((p < 0) | (p > 1)) or not np.all(np.isfinite(p)):
+        raise ValueError(f"'p_values' must be a vector of values in [0, 1] (got {p_values!r})")
+    from statsmodels.stats.multitest import multipletests
+
+    return [float(v) for v in multipletests(p, method=names[method])[1]]

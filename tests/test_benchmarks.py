@@ -1,0 +1,72 @@
+"""Tests for benchmarks/: the harness and the plain-Python references as oracles."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from audit.gridworld.dp import evaluate_policy, policy_iteration
+from audit.gridworld.maps import load_map
+from audit.gridworld.model import Rules, build_model
+from benchmarks import harness
+from benchmarks.reference import evaluate_policy_reference, policy_iteration_reference
+
+
+@pytest.mark.parametrize("rules", [Rules(), Rules(slip=0.2), Rules(slip=0.3, collision="terminal")],
+                         ids=["deterministic", "slip", "terminal"])
+def test_policy_evaluation_reference_equals_product(rules: Rules) -> None:
+    model = build_model(load_map(2), rules)
+    policy = np.random.default_rng(0).integers(0, 8, model.n_states)
+    values, sweeps = evaluate_policy(model, policy, 0.99, 1e-6)
+    ref_values, ref_sweeps = evaluate_policy_reference(model, policy.tolist(), 0.99, 1e-6)
+    assert sweeps == ref_sweeps
+    assert np.array_equal(values, np.array(ref_values))
+
+
+def test_policy_iteration_reference_equals_product() -> None:
+    model = build_model(load_map(4), Rules(slip=0.3, collision="terminal"))
+    result = policy_iteration(model)
+    values, policy, sweeps = policy_iteration_reference(model)
+    assert result.sweeps == sweeps
+    assert np.array_equal(result.policy, np.array(policy))
+    assert np.array_equal(result.values, np.array(values))
+
+
+def test_harness_measures_a_registered_case(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(harness, "CASES", {})
+    monkeypatch.setattr(harness, "CASE_MODULES", [])
+    harness.case(
+        name="toy", description="sum a list", product=lambda xs: sum(xs),
+        reference=lambda xs: sum(list(xs)), check=lambda a, b: None if a == b else 1 / 0,
+        work=lambda out: 100, unit="items", target="ratio > 0", met=lambda m: m.ratio > 0,
+        repeats=3, reference_repeats=2,
+    )(lambda quick: list(range(100)))
+    (m,) = harness.run_cases(["toy"])
+    assert m.ratio and m.ratio > 0 and m.met
+    assert m.throughput == pytest.approx(100 / m.product_s)
+    assert "toy" in harness.table([m])
+
+
+def test_harness_skips_a_case_that_cannot_run(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(harness, "CASES", {})
+    monkeypatch.setattr(harness, "CASE_MODULES", [])
+
+    def setup(quick: bool) -> None:
+        harness.skip("needs a GPU")
+
+    harness.case(name="gpu", description="", product=lambda ctx: None)(setup)
+    (m,) = harness.run_cases(["gpu"])
+    assert m.skipped == "needs a GPU"
+
+
+def test_run_writes_json(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from benchmarks import run
+
+    out = tmp_path / "bench.json"
+    assert run.main(["--quick", "--only", "astar_map2", "--json", str(out)]) == 0
+    payload = json.loads(out.read_text())
+    assert payload["format"] == harness.FORMAT_VERSION
+    assert payload["cases"][0]["name"] == "astar_map2"

@@ -1,0 +1,96 @@
+"""Tests of the content-addressed run cache: round trip, integrity, atomicity, sharing."""
+
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+from pathlib import Path
+
+import pytest
+
+from audit.cache import CACHE_FORMAT, Cache, CacheWarning, canonical_json, default_cache_dir, digest
+
+KEY = digest({"run": 1})
+
+
+def test_round_trip_and_counts(tmp_path: Path) -> None:
+    cache = Cache(tmp_path)
+    assert cache.get(KEY) is None
+    cache.put(KEY, {"metrics": {"x": 1.5, "nan": float("nan")}, "seed": 3})
+    got = Cache(tmp_path).get(KEY)
+    assert got["metrics"]["x"] == 1.5 and got["seed"] == 3
+    assert cache.stats() == {"hits": 0, "misses": 1, "invalid": 0}
+    entry = json.loads(cache.path(KEY).read_text())
+    assert entry["format"] == CACHE_FORMAT and entry["key"] == KEY
+    assert entry["checksum"] == digest(entry["payload"])
+
+
+def test_no_temporary_files_are_left(tmp_path: Path) -> None:
+    cache = Cache(tmp_path)
+    for i in range(5):
+        cache.put(digest(i), {"metrics": {"i": i}})
+    leftovers = [p for p in tmp_path.rglob("*") if p.is_file() and p.suffix != ".json"]
+    assert leftovers == []
+
+
+@pytest.mark.parametrize(("damage", "why"), [
+    (lambda t: t[: len(t) // 2], "not valid JSON"),
+    (lambda t: t.replace('"x": 1.5', '"x": 2.5'), "checksum mismatch"),
+    (lambda t: t.replace(f'"format": {CACHE_FORMAT}', '"format": 99'), "format 99"),
+    (lambda t: t.replace(KEY, "0" * 64), "key does not match"),
+])
+def test_damaged_entries_warn_and_miss(tmp_path: Path, damage, why) -> None:
+    cache = Cache(tmp_path)
+    cache.put(KEY, {"metrics": {"x": 1.5}})
+    path = cache.path(KEY)
+    path.write_text(damage(path.read_text()))
+    with pytest.warns(CacheWarning, match=why):
+        assert cache.get(KEY) is None
+    assert cache.invalid == 1
+    cache.put(KEY, {"metrics": {"x": 1.5}})  # recomputed and rewritten
+    assert Cache(tmp_path).get(KEY) == {"metrics": {"x": 1.5}}
+
+
+def test_disabled_cache_neither_reads_nor_writes(tmp_path: Path) -> None:
+    Cache(tmp_path).put(KEY, {"metrics": {}})
+    off = Cache(tmp_path / "other", enabled=False)
+    off.put(KEY, {"metrics": {}})
+    assert off.get(KEY) is None and not (tmp_path / "other").exists()
+
+
+def test_default_dir_honours_the_environment(monkeypatch, tmp_path: Path) -> None:
+    monkeypatch.setenv("AUDIT_CACHE_DIR", str(tmp_path / "c"))
+    assert default_cache_dir() == tmp_path / "c"
+    monkeypatch.delenv("AUDIT_CACHE_DIR")
+    assert default_cache_dir() == Path(".audit-cache")
+
+
+def test_keys_must_be_hex(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="'key' must be a hex digest"):
+        Cache(tmp_path).path("../../etc/passwd")
+
+
+def test_canonical_json_is_order_independent() -> None:
+    assert canonical_json({"b": 1, "a": [1, 2]}) == canonical_json({"a": [1, 2], "b": 1})
+    assert digest({"a": 1.0}) != digest({"a": 2.0})
+
+
+def _writer(root: str, n: int, tag: int) -> None:
+    cache = Cache(root)
+    for i in range(n):
+        cache.put(digest(i), {"metrics": {"i": i, "payload": "x" * 2000}, "tag": tag})
+
+
+def test_two_processes_sharing_a_cache_do_not_corrupt_it(tmp_path: Path) -> None:
+    ctx = mp.get_context("spawn")
+    procs = [ctx.Process(target=_writer, args=(str(tmp_path), 40, t)) for t in (1, 2)]
+    for p in procs:
+        p.start()
+    for p in procs:
+        p.join(60)
+        assert p.exitcode == 0
+    cache = Cache(tmp_path)
+    for i in range(40):
+        got = cache.get(digest(i))
+        assert got is not None and got["metrics"]["i"] == i
+    assert cache.invalid == 0

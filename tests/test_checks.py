@@ -1,0 +1,204 @@
+"""Tests of the audit findings: each triggered by a claim built for it, and not otherwise."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from audit import checks, engine, spec
+from audit.cache import Cache
+
+TOY = Path(__file__).parent / "data" / "toy_claims"
+HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\n"
+
+
+def _verify(write_claim, body: str, **kwargs):
+    claims = spec.load_claims([write_claim(HEAD + body)])
+    results, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1, **kwargs)
+    return results["claims"]
+
+
+def _kinds(result) -> set[str]:
+    return {f["kind"] for f in result["findings"]}
+
+
+@pytest.fixture(scope="module")
+def toy_results():
+    results, _ = engine.verify(spec.load_claims([TOY]), cache=Cache(enabled=False), jobs=1)
+    return {c["id"]: c for c in results["claims"]}
+
+
+def test_public_names() -> None:
+    for name in checks.__all__:
+        assert hasattr(checks, name)
+    assert set(checks.CHECKS) >= {"zero_variance", "underpowered", "effect_within_seed_variation",
+                                  "unstable_p", "multiple_testing", "baseline_mismatch",
+                                  "fragile_spec"}
+
+
+def test_zero_variance(write_claim) -> None:
+    always = """\
+id: always
+kind: value
+seeds: 5
+conditions: {m: {solver: toy_bernoulli, maps: [1], params: {p: 1.0}}}
+condition: m
+metric: success
+expect: {value: 1.0, tolerance: {absolute: 0.01}, reason: exact}
+"""
+    (c,) = _verify(write_claim, always)
+    assert "zero_variance" in _kinds(c) and c["verdict"] == "reproduced"
+    assert c["evidence"]["ci"] == [1.0, 1.0]
+
+
+def test_no_zero_variance_for_varying_or_deterministic(toy_results) -> None:
+    assert "zero_variance" not in _kinds(toy_results["toy-value-stochastic"])
+    assert "zero_variance" not in _kinds(toy_results["toy-value-deterministic"])
+
+
+def test_underpowered_single_run(write_claim) -> None:
+    body = """\
+id: single
+kind: comparison
+seeds: 1
+conditions:
+  a: {solver: toy_normal, maps: [1, 2], params: {mean: 1.0}}
+  b: {solver: toy_normal, maps: [1, 2], params: {mean: 0.0}}
+method: a
+baseline: b
+metric: score
+difference: absolute
+expect: {value: 1.0, tolerance: {absolute: 0.5}, reason: r}
+"""
+    (c,) = _verify(write_claim, body)
+    msgs = [f["message"] for f in c["findings"] if f["kind"] == "underpowered"]
+    assert msgs and "single run" in msgs[0]
+
+
+def test_underpowered_small_published_effect(write_claim) -> None:
+    body = """\
+id: weak
+kind: comparison
+seeds: 4
+conditions:
+  a: {solver: toy_normal, maps: [1], params: {mean: 0.3}}
+  b: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
+method: a
+baseline: b
+metric: score
+difference: absolute
+expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
+"""
+    (c,) = _verify(write_claim, body)
+    found = [f["message"] for f in c["findings"] if f["kind"] == "underpowered"]
+    assert found and "published effect" in found[0] and "seeds per map are needed" in found[0]
+    assert "effect_within_seed_variation" in _kinds(c)
+    assert c["evidence"]["power"] < 0.8
+
+
+def test_not_underpowered_for_a_large_effect(toy_results) -> None:
+    assert "underpowered" not in _kinds(toy_results["toy-significant"])
+    assert "effect_within_seed_variation" not in _kinds(toy_results["toy-significant"])
+
+
+def _sig_result(cid: str, p: float, alpha: float = 0.05) -> dict:
+    return {"id": cid, "kind": "significance", "verdict": "reproduced", "findings": [],
+            "evidence": {"p_value": p, "alpha": alpha, "permutations_tried": [20000],
+                         "p_interval": [p, p], "unstable_p": False}}
+
+
+def test_multiple_testing_flags_verdicts_that_change() -> None:
+    family = [_sig_result("a", 0.03), _sig_result("b", 0.04), _sig_result("c", 0.5),
+              _sig_result("d", 0.0001)]
+    ctx = checks.CheckContext(runs=None, plan=engine.Plan([], {}, {}))
+    checks.adjust_family(family)
+    flagged = {r["id"] for r in family if checks.multiple_testing(r, ctx)}
+    assert flagged == {"a", "b"}
+    assert family[0]["evidence"]["p_adjusted"]["family_size"] == 4
+    assert family[0]["evidence"]["p_adjusted"]["holm"] >= 0.03
+
+
+def test_multiple_testing_is_quiet_for_a_single_test() -> None:
+    family = [_sig_result("a", 0.03)]
+    checks.adjust_family(family)
+    ctx = checks.CheckContext(runs=None, plan=engine.Plan([], {}, {}))
+    assert checks.multiple_testing(family[0], ctx) == []
+
+
+def test_unstable_p() -> None:
+    ctx = checks.CheckContext(runs=None, plan=engine.Plan([], {}, {}))
+    r = _sig_result("a", 0.05)
+    r["evidence"].update({"unstable_p": True, "p_interval": [0.046, 0.054],
+                          "permutations_tried": [20000, 100000, 200000]})
+    (f,) = checks.unstable_p(r, ctx)
+    assert "still straddles" in f["message"] and "20000 -> 100000 -> 200000" in f["message"]
+    assert checks.unstable_p(_sig_result("b", 0.001), ctx) == []
+
+
+def test_baseline_mismatch_with_matched_baseline_side_by_side(toy_results) -> None:
+    c = toy_results["toy-comparison"]
+    (f,) = [f for f in c["findings"] if f["kind"] == "baseline_mismatch"]
+    assert "actions 8 vs 4" in f["message"] and "matched baseline (actions=8)" in f["message"]
+    (m,) = c["evidence"]["matched_baseline"]
+    assert m["verdict"] == "not reproduced" and m["observed"] == 0.0
+    assert c["verdict"] == "reproduced"
+
+
+def test_no_baseline_mismatch_when_capabilities_match(write_claim) -> None:
+    body = """\
+id: matched
+kind: comparison
+conditions:
+  a: {solver: toy_const, maps: [1], params: {actions: 8, value: 8.0}}
+  b: {solver: toy_const, maps: [1], params: {actions: 8}}
+method: a
+baseline: b
+metric: score
+expect: {value: 20, tolerance: {absolute: 1}, reason: r}
+"""
+    (c,) = _verify(write_claim, body)
+    assert "baseline_mismatch" not in _kinds(c) and "matched_baseline" not in c["evidence"]
+
+
+def test_fragile_spec_under_sensitivity(write_claim) -> None:
+    body = """\
+id: fragile
+kind: value
+seeds: 10
+conditions: {m: {solver: toy_bernoulli, maps: [1, 2], params: {p: 0.95}}}
+condition: m
+metric: success
+expect: {range: [0.8, 1.0], reason: r}
+"""
+    (plain,) = _verify(write_claim, body)
+    assert "fragile_spec" not in _kinds(plain) and "sensitivity" not in plain["evidence"]
+    (c,) = _verify(write_claim, body, sensitivity=True)
+    (f,) = [f for f in c["findings"] if f["kind"] == "fragile_spec"]
+    assert "mode is 'wild' instead of 'calm'" in f["message"]
+    assert c["evidence"]["sensitivity"][0]["verdict"] == "not reproduced"
+
+
+def test_a_pinned_choice_is_not_varied(write_claim) -> None:
+    body = """\
+id: pinned
+kind: value
+seeds: 10
+conditions: {m: {solver: toy_bernoulli, maps: [1], params: {p: 0.95, mode: calm}}}
+condition: m
+metric: success
+expect: {range: [0.8, 1.0], reason: r}
+"""
+    (c,) = _verify(write_claim, body, sensitivity=True)
+    assert "sensitivity" not in c["evidence"] and "fragile_spec" not in _kinds(c)
+
+
+def test_a_broken_check_does_not_cost_the_verdict(toy_results, monkeypatch) -> None:
+    def broken(result, ctx):
+        raise RuntimeError("bug")
+
+    monkeypatch.setitem(checks.CHECKS, "broken", broken)
+    res = [dict(toy_results["toy-value-deterministic"], findings=[])]
+    checks.run_checks(res, checks.CheckContext(runs=None, plan=engine.Plan([], {}, {})))
+    assert {"kind": "check_error", "message": "broken failed: RuntimeError: bug"} in \
+        res[0]["findings"]

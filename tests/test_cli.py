@@ -1,0 +1,208 @@
+"""Tests of the command line: exit codes, one-line errors, outputs, interrupts."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import jsonschema
+import pytest
+import yaml
+
+from audit import cli
+from audit.errors import ExitCode
+
+ROOT = Path(__file__).resolve().parents[1]
+TOY = Path(__file__).parent / "data" / "toy_claims"
+HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\n"
+UNEXPECTED = HEAD + """\
+id: toy-unexpected
+kind: value
+conditions: {m: {solver: toy_const, maps: [1]}}
+condition: m
+metric: score
+expect: {value: 99, tolerance: {absolute: 0.1}, reason: wrong on purpose}
+"""
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT), str(TOY), env.get("PYTHONPATH", "")])
+    return env
+
+
+def test_public_names() -> None:
+    for name in cli.__all__:
+        assert hasattr(cli, name)
+
+
+def test_import_is_light_and_help_is_quick() -> None:
+    code = ("import sys, audit.cli; heavy = [m for m in ('numpy', 'pandas', 'scipy', "
+            "'matplotlib', 'statsmodels') if m in sys.modules]; print(heavy)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=_env(), cwd=ROOT, check=True)
+    assert out.stdout.strip() == "[]"
+    start = time.perf_counter()
+    res = subprocess.run([sys.executable, "-m", "audit", "--help"], capture_output=True,
+                         text=True, env=_env(), cwd=ROOT)
+    assert res.returncode == 0 and "verify" in res.stdout
+    assert time.perf_counter() - start < 3.0
+
+
+def test_verify_exits_0_and_writes_results(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "reports"
+    code = cli.main(["verify", str(TOY), "--out", str(out), "--jobs", "1",
+                     "--cache-dir", str(tmp_path / "c")])
+    assert code == ExitCode.OK
+    results = json.loads((out / "results.json").read_text())
+    assert results["summary"]["unexpected"] == 0 and (out / "runs.csv").exists()
+    text = capsys.readouterr().out
+    assert "toy-significant" in text and "as expected" in text
+    # A second verification is all cache hits.
+    assert cli.main(["verify", str(TOY), "--out", str(out), "--jobs", "1",
+                     "--cache-dir", str(tmp_path / "c")]) == ExitCode.OK
+    again = json.loads((out / "results.json").read_text())
+    assert again["cache"]["misses"] == 0 and again["cache"]["hits"] > 0
+
+
+def test_verify_exits_1_on_an_unexpected_verdict(write_claim, tmp_path: Path) -> None:
+    path = write_claim(UNEXPECTED)
+    assert cli.main(["verify", str(path), "--out", str(tmp_path / "r"), "-j", "1"]) == \
+        ExitCode.UNEXPECTED
+    (c,) = json.loads((tmp_path / "r" / "results.json").read_text())["claims"]
+    assert c["verdict"] == "not reproduced" and not c["as_expected"]
+
+
+def test_expected_outcome_counts_as_expected(write_claim, tmp_path: Path) -> None:
+    path = write_claim(UNEXPECTED + "expected: {verdict: not reproduced, reason: known}\n")
+    assert cli.main(["verify", str(path), "--out", str(tmp_path / "r"), "-j", "1"]) == \
+        ExitCode.OK
+
+
+def test_verify_exits_2_on_a_bad_spec_without_writing(write_claim, tmp_path: Path,
+                                                      capsys) -> None:
+    path = write_claim(UNEXPECTED.replace("metric: score", "metrc: score"))
+    out = tmp_path / "r"
+    assert cli.main(["verify", str(path), "--out", str(out)]) == ExitCode.USAGE
+    err = capsys.readouterr().err
+    assert f"{path}:8: metrc: expected a known field (did you mean 'metric'?)" in err
+    assert "Traceback" not in err and not out.exists()
+
+
+def test_select_and_no_matches(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "r"
+    assert cli.main(["verify", str(TOY), "--select", "consistency", "--out", str(out),
+                     "--no-cache"]) == ExitCode.OK
+    ids = {c["id"] for c in json.loads((out / "results.json").read_text())["claims"]}
+    assert ids == {"toy-consistency-mean", "toy-consistency-endpoint"}
+    assert not (tmp_path / "cache").exists()  # --no-cache wrote nothing
+    assert cli.main(["verify", str(TOY), "--select", "nothing-*"]) == ExitCode.USAGE
+    assert "'--select' must match" in capsys.readouterr().err
+
+
+def test_usage_errors_exit_2(capsys, tmp_path: Path) -> None:
+    assert cli.main(["verify"]) == ExitCode.USAGE
+    assert cli.main(["verify", str(TOY), "--jobs", "many"]) == ExitCode.USAGE
+    assert cli.main(["no-such-command"]) == ExitCode.USAGE
+    assert cli.main(["verify", str(tmp_path / "missing")]) == ExitCode.USAGE
+    assert cli.main(["--help"]) == ExitCode.OK
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_validate_and_list(capsys, write_claim) -> None:
+    assert cli.main(["validate", str(TOY)]) == ExitCode.OK
+    assert "9 claims in" in capsys.readouterr().out
+    assert cli.main(["list", str(TOY)]) == ExitCode.OK
+    assert "toy-sensitivity" in capsys.readouterr().out
+    bad = write_claim(HEAD + "id: x\nkind: value\n")
+    assert cli.main(["validate", str(bad)]) == ExitCode.USAGE
+    err = capsys.readouterr().err.strip().splitlines()
+    assert all(line.startswith(str(bad)) for line in err[:-1]) and len(err) >= 3
+
+
+def test_schema_is_a_valid_json_schema(capsys) -> None:
+    assert cli.main(["schema"]) == ExitCode.OK
+    schema = json.loads(capsys.readouterr().out)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    for path in TOY.glob("*.yaml"):
+        assert not list(validator.iter_errors(yaml.safe_load(path.read_text())))
+
+
+@pytest.mark.parametrize("kind", ["value", "comparison", "significance", "consistency",
+                                  "sensitivity", "all"])
+def test_new_writes_a_starter_that_validates(tmp_path: Path, kind: str, capsys) -> None:
+    assert cli.main(["new", f"starter-{kind}", "--kind", kind, "--dir", str(tmp_path)]) == 0
+    path = tmp_path / f"starter-{kind}.yaml"
+    assert path.read_text().startswith("# A claim")
+    assert cli.main(["validate", str(path)]) == ExitCode.OK, capsys.readouterr().err
+    assert cli.main(["new", f"starter-{kind}", "--dir", str(tmp_path)]) == ExitCode.USAGE
+
+
+def test_new_rejects_bad_ids_and_kinds(tmp_path: Path) -> None:
+    assert cli.main(["new", "Bad Id", "--dir", str(tmp_path)]) == ExitCode.USAGE
+    assert cli.main(["new", "ok", "--kind", "nope", "--dir", str(tmp_path)]) == ExitCode.USAGE
+
+
+def test_solve_prints_metrics(capsys) -> None:
+    assert cli.main(["solve", "toy_const", "--map", "2", "--param", "actions=8", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["score"] == 11.0
+    assert cli.main(["solve", "toy_normal", "--map", "{offset: 1.5}", "--seed", "3"]) == 0
+    assert "score" in capsys.readouterr().out
+    assert cli.main(["solve", "toy_const", "--map", "9"]) == ExitCode.USAGE
+    assert cli.main(["solve", "toy_const", "--map", "1", "--param", "nope=1"]) == ExitCode.USAGE
+    assert cli.main(["solve", "toy_cnst", "--map", "1"]) == ExitCode.USAGE
+    assert "did you mean 'toy_const'" in capsys.readouterr().err
+
+
+def test_maps_draws_the_builtin_maps_or_says_why_not(capsys) -> None:
+    try:
+        import audit.gridworld.maps  # noqa: F401
+    except ImportError:
+        assert cli.main(["maps"]) == ExitCode.USAGE
+        assert "grid-world" in capsys.readouterr().err
+    else:
+        assert cli.main(["maps"]) == ExitCode.OK
+        assert "map 4" in capsys.readouterr().out
+
+
+SLOW = HEAD + """\
+id: toy-slow
+kind: value
+conditions: {m: {solver: toy_slow, maps: [1, 2, 3, 4], params: {seconds: 3.0}}}
+condition: m
+metric: score
+expect: {value: 1.0, tolerance: {absolute: 0.1}, reason: exact}
+"""
+
+
+@pytest.mark.parametrize(("signum", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_interrupt_leaves_the_previous_report(tmp_path: Path, signum: int, code: int) -> None:
+    claims = tmp_path / "slow.yaml"
+    claims.write_text(SLOW)
+    out = tmp_path / "reports"
+    out.mkdir()
+    (out / "results.json").write_text('{"previous": true}')
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "audit", "verify", str(claims), "--out", str(out), "--jobs", "1",
+         "--plugin", "toy_solvers", "--cache-dir", str(tmp_path / "c")],
+        env=_env(), cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 20
+    while (time.time() < deadline and proc.poll() is None
+           and not list((tmp_path / "c").rglob("*.json"))):
+        time.sleep(0.05)  # wait until the first run is stored in the cache
+    assert proc.poll() is None
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == code, (proc.returncode, err)
+    assert "Traceback" not in err
+    assert json.loads((out / "results.json").read_text()) == {"previous": True}
+    assert not list(tmp_path.glob(".reports.partial-*"))
+    # The next run resumes from the cache: the finished run is not recomputed.
+    cached = list((tmp_path / "c").rglob("*.json"))
+    assert len(cached) >= 1

@@ -1,0 +1,304 @@
+"""Tests of the NumPy/numba deep Q-network (audit/gridworld/dqn.py)."""
+
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+from audit.gridworld.dp import policy_iteration
+from audit.gridworld.dqn import (
+    DQNConfig,
+    adam_step,
+    backward,
+    config_choices,
+    dqn,
+    encode_states,
+    forward,
+    init_params,
+    layer_sizes,
+    loss_and_grad,
+    rollout_success,
+    sparse_rows,
+    unpack,
+)
+from audit.gridworld.maps import GridMap, load_map
+from audit.gridworld.model import Rules, build_model
+
+# the module, not the function of the same name a package may re-export
+dqn_module = importlib.import_module("audit.gridworld.dqn")
+
+FREE_6 = GridMap.from_ascii(
+    """
+S.....
+......
+......
+......
+......
+.....G
+"""
+)
+SMALL = GridMap.from_ascii(
+    """
+S...
+.#..
+.#..
+...G
+"""
+)
+
+
+def _loss(theta, sizes, x, actions, target, loss, delta):
+    """Return the scalar loss and dL/dtheta of a batch, through the NumPy reference."""
+    layers = unpack(theta, sizes)
+    q, acts = forward(layers, x)
+    rows = np.arange(x.shape[0])
+    value, g = loss_and_grad(q[rows, actions], target, loss, delta)
+    dq = np.zeros_like(q)
+    dq[rows, actions] = g
+    grad = np.zeros_like(theta)
+    backward(layers, acts, dq, unpack(grad, sizes))
+    return value, grad
+
+
+# ---------------------------------------------------------------------------- the network
+
+
+@pytest.mark.parametrize("loss", ["mse", "huber"])
+def test_gradients_match_central_differences(loss: str) -> None:
+    rng = np.random.default_rng(7)
+    sizes = layer_sizes(11, hidden=9)
+    theta = init_params(sizes, rng)
+    theta += rng.normal(0.0, 0.1, theta.shape)  # non-zero biases, so they are tested too
+    x = rng.normal(size=(6, 11))
+    actions = rng.integers(8, size=6)
+    target = rng.normal(0.0, 2.0, size=6)  # some |td| above and some below the Huber δ
+    _, analytic = _loss(theta, sizes, x, actions, target, loss, 1.0)
+    numeric = np.zeros_like(theta)
+    h = 1e-6
+    for p in range(theta.size):
+        up, down = theta.copy(), theta.copy()
+        up[p] += h
+        down[p] -= h
+        numeric[p] = (_loss(up, sizes, x, actions, target, loss, 1.0)[0]
+                      - _loss(down, sizes, x, actions, target, loss, 1.0)[0]) / (2 * h)
+    scale = np.maximum(np.maximum(np.abs(analytic), np.abs(numeric)), 1e-8)
+    rel = np.abs(analytic - numeric) / scale
+    assert np.count_nonzero(analytic) > theta.size // 2
+    assert rel.max() < 1e-5
+
+
+def test_adam_step_matches_hand_computation() -> None:
+    theta = np.array([1.0, -2.0, 0.5])
+    m, v = np.zeros(3), np.zeros(3)
+    grads = [np.array([0.5, -0.1, 0.0]), np.array([0.2, 0.3, -1.0])]
+    lr, b1, b2, eps = 1e-3, 0.9, 0.999, 1e-8
+    expect = theta.copy()
+    hm, hv = np.zeros(3), np.zeros(3)
+    for t, g in enumerate(grads, start=1):
+        adam_step(theta, g, m, v, t, lr, b1, b2, eps)
+        hm = b1 * hm + (1 - b1) * g  # Kingma & Ba, Algorithm 1
+        hv = b2 * hv + (1 - b2) * g**2
+        m_hat, v_hat = hm / (1 - b1**t), hv / (1 - b2**t)
+        expect = expect - lr * m_hat / (np.sqrt(v_hat) + eps)
+        np.testing.assert_allclose(theta, expect, rtol=1e-12, atol=1e-15)
+    # first step is lr * sign(g) where g != 0 (m_hat / sqrt(v_hat) = ±1)
+    first = np.array([1.0, -2.0, 0.5])
+    adam_step(first, grads[0], np.zeros(3), np.zeros(3), 1, lr, b1, b2, eps)
+    np.testing.assert_allclose(first - [1.0, -2.0, 0.5], [-lr, lr, 0.0], atol=1e-10)
+
+
+def test_compiled_update_equals_numpy_reference() -> None:
+    model = build_model(load_map(1))
+    feats = encode_states(model)
+    fidx, fval = sparse_rows(feats)
+    rng = np.random.default_rng(3)
+    sizes = layer_sizes(feats.shape[1])
+    theta, target = init_params(sizes, rng), init_params(sizes, rng)
+    s, s2 = rng.integers(model.n_states - 1, size=(2, 64))
+    a = rng.integers(8, size=64)
+    r = -rng.random(64) * 3
+    cont = np.where(rng.random(64) < 0.2, 0.0, 0.99)
+    ref = theta.copy()
+    ref_m, ref_v = np.zeros_like(ref), np.zeros_like(ref)
+    ker = theta.copy()
+    grad, ker_m, ker_v = np.zeros_like(ker), np.zeros_like(ker), np.zeros_like(ker)
+    hp = np.array([1e-3, 0.9, 0.999, 1e-8, 1.0, 0.0, 0.99])
+    tq, _ = forward(unpack(target, sizes), feats[s2])
+    y = r + cont * tq.max(axis=1)
+    for t in (1, 2, 3):
+        _, g = _loss(ref, sizes, feats[s], a, y, "huber", 1.0)
+        adam_step(ref, g, ref_m, ref_v, t, 1e-3)
+        dqn_module._update_k(ker, target, grad, ker_m, ker_v, t, np.array(sizes), fidx, fval,
+                             s, a, r, s2, cont, hp, 1)
+    assert np.abs(ker - theta).max() > 1e-3  # the steps did move the weights
+    np.testing.assert_allclose(ker, ref, rtol=0, atol=1e-14)
+
+
+def test_init_is_seeded_and_he_scaled() -> None:
+    sizes = layer_sizes(200, hidden=64)
+    a = init_params(sizes, np.random.default_rng(0))
+    b = init_params(sizes, np.random.default_rng(0))
+    assert np.array_equal(a, b)
+    w1 = unpack(a, sizes)[0][0]
+    assert w1.std() == pytest.approx(math.sqrt(2 / 200), rel=0.05)
+    assert all(not bias.any() for _, bias in unpack(a, sizes))
+
+
+# ---------------------------------------------------------------------------- state encoding
+
+
+def test_onehot_encoding_is_cell_heading_phase() -> None:
+    model = build_model(load_map(3, dynamic=True))
+    feats = encode_states(model)
+    period = model.grid.period
+    assert feats.shape == (model.n_states, 100 + 9 + period)
+    live = feats[:-1]
+    assert np.array_equal(live.sum(axis=1), np.full(len(live), 3.0))
+    state = model.encode(4, 2, 7, 5)
+    assert np.flatnonzero(feats[state]).tolist() == [2 * 10 + 7, 100 + 5, 109 + 4]
+    assert not feats[-1].any()  # the crash state
+
+
+def test_coords_encoding() -> None:
+    model = build_model(load_map(1))
+    feats = encode_states(model, "coords")
+    state = model.encode(0, 9, 3, 8)
+    np.testing.assert_allclose(feats[state][:2], [1.0, 3 / 9])
+    assert feats[state][2 + 8] == 1.0 and feats.shape[1] == 11
+
+
+def test_encoding_never_reads_the_obstacle_map() -> None:
+    free = GridMap.from_array(np.zeros((10, 10)), (0, 0), (9, 9))
+    for encoding in ("onehot", "coords"):
+        assert np.array_equal(encode_states(build_model(load_map(1)), encoding),
+                              encode_states(build_model(free), encoding))
+
+
+def test_sparse_rows_rebuild_the_dense_input() -> None:
+    feats = encode_states(build_model(load_map(2)), "coords")
+    idx, val = sparse_rows(feats)
+    dense = np.zeros_like(feats)
+    np.add.at(dense, (np.arange(len(feats))[:, None].repeat(idx.shape[1], 1), idx), val)
+    assert np.array_equal(dense, feats)
+
+
+# ---------------------------------------------------------------------------- training
+
+
+def test_same_seed_same_run() -> None:
+    a = dqn(SMALL, seed=11, episodes=40, slip=0.2)
+    b = dqn(SMALL, seed=11, episodes=40, slip=0.2)
+    assert np.array_equal(a.curve, b.curve)
+    assert np.array_equal(a.params, b.params)
+    assert (a.visits, a.updates, a.path, a.success) == (b.visits, b.updates, b.path, b.success)
+    strip = lambda d: {k: v for k, v in d.items() if k != "wall_time"}  # noqa: E731
+    assert strip(a.to_metrics()) == strip(b.to_metrics())
+
+
+def test_different_seeds_differ() -> None:
+    a = dqn(SMALL, seed=1, episodes=40)
+    b = dqn(SMALL, seed=2, episodes=40)
+    assert not np.array_equal(a.params, b.params)
+    assert not np.array_equal(a.curve, b.curve)
+
+
+def test_learns_the_goal_on_an_obstacle_free_map() -> None:
+    result = dqn(FREE_6, seed=0)  # the published budget: 1000 episodes
+    best = policy_iteration(FREE_6)
+    assert result.success == 1.0 and result.reached
+    assert result.path[0] == FREE_6.start and result.path[-1] == FREE_6.goal
+    assert result.distance == pytest.approx(best.distance)  # the diagonal, 5·√2
+    assert result.turns == best.turns == 0
+    assert result.episodes == 1000 and len(result.curve) == 1000
+    # late episodes are near-greedy, so their return approaches the optimum (-7.5)
+    assert np.median(result.curve[-100:]) == pytest.approx(-7.5)
+
+
+def test_metrics_and_effort() -> None:
+    result = dqn(SMALL, seed=0, episodes=20, max_steps=30)
+    metrics = result.to_metrics()
+    json.dumps(metrics)  # the registry stores it as JSON
+    assert {"success", "distance", "turns", "visits", "path", "curve", "wall_time"} <= set(metrics)
+    assert len(metrics["curve"]) == 20
+    assert result.visits <= 20 * 30
+    assert result.updates == result.visits - 63  # one update per step once a batch is stored
+    assert result.wall_time > 0
+
+
+def test_terminal_collisions_end_episodes() -> None:
+    recoverable = dqn(SMALL, seed=5, episodes=30, collision="recoverable")
+    terminal = dqn(SMALL, seed=5, episodes=30, collision="terminal")
+    assert terminal.visits < recoverable.visits  # random early episodes crash quickly
+
+
+def test_rollout_success_under_slip() -> None:
+    model = build_model(FREE_6, Rules(slip=0.3))
+    policy = policy_iteration(model).policy
+    rng = np.random.default_rng(0)
+    assert rollout_success(model, policy, 50, 144, rng) == 1.0
+    stay = np.zeros(model.n_states, dtype=np.int64) + 6  # always north: into the wall
+    assert rollout_success(model, stay, 50, 144, rng) == 0.0
+
+
+def test_config_choices_cover_every_field() -> None:
+    choices = config_choices()
+    assert [c["name"] for c in choices] == list(DQNConfig.__dataclass_fields__)
+    published = {c["name"] for c in choices if c["published"]}
+    assert published == {"learning_rate", "epsilon_start", "epsilon_end", "epsilon_decay",
+                         "target_update", "memory", "hidden", "gamma"}
+    assert all(c["reason"] for c in choices)
+
+
+def test_public_names() -> None:
+    for name in dqn_module.__all__:
+        assert hasattr(dqn_module, name), name
+
+
+# ---------------------------------------------------------------------------- bad inputs
+
+MESSAGE = re.compile(r"^'\w+' must .+ \(got .*\)$")
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"seed": -1}, "seed"),
+        ({"seed": 1.5}, "seed"),
+        ({"seed": True}, "seed"),
+        ({"episodes": 0}, "episodes"),
+        ({"episodes": 2.0}, "episodes"),
+        ({"slip": 1.5}, "slip"),
+        ({"collision": "bounce"}, "collision"),
+        ({"turn_definition": "degrees"}, "turn_definition"),
+        ({"batch_size": 0}, "batch_size"),
+        ({"batch_size": 20_000}, "batch_size"),
+        ({"learning_rate": -1e-3}, "learning_rate"),
+        ({"learning_rate": float("nan")}, "learning_rate"),
+        ({"gamma": 1.5}, "gamma"),
+        ({"epsilon_decay": -0.1}, "epsilon_decay"),
+        ({"adam_beta2": 1.0}, "adam_beta2"),
+        ({"memory": "big"}, "memory"),
+        ({"hidden": 0}, "hidden"),
+        ({"max_steps": -5}, "max_steps"),
+        ({"encoding": "pixels"}, "encoding"),
+        ({"loss": "l1"}, "loss"),
+        ({"init": "zeros"}, "init"),
+        ({"turn_penalty": -1.0}, "turn_penalty"),
+        ({"dropout": 0.5}, "hyper"),
+    ],
+)
+def test_bad_inputs_raise_value_error(kwargs: dict, field: str) -> None:
+    args = {"seed": 0, "episodes": 1, **kwargs}
+    with pytest.raises(ValueError, match=rf"^'{field}' must") as info:
+        dqn(SMALL, **args)
+    assert MESSAGE.match(str(info.value)), str(info.value)
+
+
+def test_grid_must_be_a_map() -> None:
+    with pytest.raises(ValueError, match=r"^'grid' must be a GridMap \(got str\)$"):
+        dqn("map 1", seed=0)  # type: ignore[arg-type]

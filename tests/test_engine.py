@@ -1,0 +1,229 @@
+"""End-to-end tests of the engine with toy solvers: planning, execution, backends, isolation."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from audit import engine, spec
+from audit.cache import Cache
+
+TOY = Path(__file__).parent / "data" / "toy_claims"
+VOLATILE = {"created", "wall_time_s", "environment", "cache"}
+
+
+def _numbers(results: dict) -> str:
+    """Return the results without volatile fields, for comparisons across runs."""
+    return json.dumps({k: v for k, v in results.items() if k not in VOLATILE}, sort_keys=True)
+
+
+@pytest.fixture(scope="module")
+def toy_claims():
+    return spec.load_claims([TOY])
+
+
+def _claim(write_claim, header, body: str, name: str | None = None):
+    return spec.load_claims([write_claim(body.replace("HEADER\n", header), name)])
+
+
+def test_public_names() -> None:
+    for name in engine.__all__:
+        assert hasattr(engine, name)
+
+
+def test_every_kind_end_to_end(toy_claims, tmp_path: Path) -> None:
+    results, _ = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
+    by_id = {c["id"]: c for c in results["claims"]}
+    assert {c["kind"] for c in results["claims"]} == set(spec.KINDS)
+    assert all(c["verdict"] == "reproduced" and c["as_expected"] for c in by_id.values()), \
+        {k: (c["verdict"], c["reason"]) for k, c in by_id.items()}
+    sig = by_id["toy-significant"]["evidence"]
+    assert sig["p_value"] < 0.001 and sig["p_mc_se"] > 0 and sig["permutations"] == 20_000
+    ns = by_id["toy-not-significant"]["evidence"]
+    assert ns["p_value"] > 0.05 and set(ns["p_adjusted"]) >= {"holm", "bh"}
+    det = by_id["toy-value-deterministic"]["evidence"]
+    assert det["deterministic"] and det["seeds_run"] == 1 and det["ci"] == [12.5, 12.5]
+    sto = by_id["toy-value-stochastic"]["evidence"]
+    assert not sto["deterministic"] and sto["seeds_run"] == 12 and sto["n"] == 24
+    assert results["format"] == 1 and results["summary"]["unexpected"] == 0
+    assert results["seeds"] == {"default": 15, "override": None}
+    assert {c["name"] for c in results["choices"]} == {"mode"}
+    json.dumps(results, allow_nan=False)  # strict JSON throughout
+
+
+def test_runs_table_follows_the_contract(toy_claims, tmp_path: Path) -> None:
+    _, runs = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
+    assert list(runs.columns[:7]) == ["run_id", "claim_ids", "solver", "map", "params", "seed",
+                                      "cache_hit"]
+    assert runs.columns[-1] == "path" and "score" in runs.columns
+    assert runs["run_id"].is_unique
+    const = runs[runs["solver"] == "toy_const"]
+    assert const["seed"].isna().all()  # deterministic: one run per map, no seed
+    shared = runs[runs["claim_ids"].str.contains(";")]
+    assert not shared.empty  # the comparison and the 'all' claim share runs
+
+
+def test_identical_requests_run_once(write_claim, header) -> None:
+    body = """\
+    - id: one
+      HEADER
+      kind: value
+      conditions: {m: {solver: toy_normal, maps: [1, 2], seeds: 5}}
+      condition: m
+      metric: score
+      expect: {value: 0.5, tolerance: {absolute: 5}, reason: wide}
+    - id: two
+      HEADER
+      kind: value
+      conditions: {other: {solver: toy_normal, maps: [2, 1], seeds: 5}}
+      condition: other
+      metric: score
+      expect: {value: 0.5, tolerance: {absolute: 5}, reason: wide}
+    """
+    hdr = "\n  ".join(header.strip().splitlines())
+    claims = spec.load_claims([write_claim(textwrap.dedent(body).replace("HEADER", hdr))])
+    p = engine.plan(claims)
+    assert len(p.requests) == 10  # 2 maps x 5 seeds, shared by both claims
+    assert engine.plan(claims, seeds=3).requests.__len__() == 6
+
+
+def test_run_key_depends_on_the_run_only() -> None:
+    from audit import registry
+
+    info = registry.get_solver("toy_normal")
+    k = engine.run_key(info, "d" * 64, {"mean": 0.0}, 1)
+    assert k == engine.run_key(info, "d" * 64, {"mean": 0.0}, 1)
+    assert k != engine.run_key(info, "d" * 64, {"mean": 0.0}, 2)
+    assert k != engine.run_key(info, "e" * 64, {"mean": 0.0}, 1)
+    import dataclasses
+
+    bumped = dataclasses.replace(info, version="2")
+    assert k != engine.run_key(bumped, "d" * 64, {"mean": 0.0}, 1)
+
+
+INCONCLUSIVE = """\
+HEADER
+id: toy-inconclusive
+kind: value
+seeds: 5
+conditions: {m: {solver: toy_normal, maps: [1]}}
+condition: m
+metric: score
+expect: {value: 0.0, tolerance: {absolute: 0.05}, reason: a tight band}
+"""
+
+ERRORED = """\
+HEADER
+id: toy-error
+kind: value
+conditions: {m: {solver: toy_fail, maps: [1], seeds: 2}}
+condition: m
+metric: score
+expect: {value: 0.0, tolerance: {absolute: 1}, reason: anything}
+"""
+
+
+def test_inconclusive_says_how_many_seeds_would_decide(write_claim, header, tmp_path) -> None:
+    results, _ = engine.verify(_claim(write_claim, header, INCONCLUSIVE), cache=Cache(tmp_path),
+                               jobs=1)
+    (c,) = results["claims"]
+    assert c["verdict"] == "inconclusive" and not c["as_expected"]
+    assert "straddles" in c["reason"]
+    assert c["evidence"]["seeds_needed"] is None or c["evidence"]["seeds_needed"] > 5
+
+
+def test_an_error_in_one_claim_leaves_the_others(write_claim, header, toy_claims,
+                                                  tmp_path) -> None:
+    bad = _claim(write_claim, header, ERRORED)
+    results, runs = engine.verify([*bad, *toy_claims[:2]], cache=Cache(tmp_path), jobs=1)
+    by_id = {c["id"]: c for c in results["claims"]}
+    assert by_id["toy-error"]["verdict"] == "error"
+    assert "toy solver failed on purpose" in by_id["toy-error"]["error"]
+    assert all(c["verdict"] == "reproduced" for k, c in by_id.items() if k != "toy-error")
+    assert runs[runs["solver"] == "toy_fail"]["error"].notna().all()
+    # Failed runs are not cached: a second verification tries them again.
+    again, _ = engine.verify(bad, cache=Cache(tmp_path), jobs=1)
+    assert again["cache"]["misses"] == 2
+
+
+def test_timeout_gives_error_for_that_claim(write_claim, header, tmp_path) -> None:
+    body = """\
+HEADER
+id: toy-slow
+kind: value
+conditions: {m: {solver: toy_slow, maps: [1], params: {seconds: 5.0}}}
+condition: m
+metric: score
+expect: {value: 1.0, tolerance: {absolute: 0.1}, reason: exact}
+"""
+    results, _ = engine.verify(_claim(write_claim, header, body), cache=Cache(tmp_path), jobs=1,
+                               timeout=0.3)
+    (c,) = results["claims"]
+    assert c["verdict"] == "error" and "0.3 s" in c["error"]
+
+
+def test_second_run_is_all_cache_hits(toy_claims, tmp_path: Path) -> None:
+    first, r1 = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
+    second, r2 = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
+    assert first["cache"]["hits"] == 0 and second["cache"]["misses"] == 0
+    assert r2["cache_hit"].all() and not r1["cache_hit"].any()
+    assert _numbers(first) == _numbers(second)
+
+
+def test_backends_give_identical_numbers(toy_claims, tmp_path: Path) -> None:
+    from distributed import LocalCluster
+
+    serial, _ = engine.verify(toy_claims, cache=Cache(enabled=False), jobs=1)
+    local, _ = engine.verify(toy_claims, cache=Cache(enabled=False), jobs=2)
+    with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
+        dask, _ = engine.verify(toy_claims, cache=Cache(enabled=False),
+                                scheduler=cluster.scheduler_address)
+    assert _numbers(serial) == _numbers(local) == _numbers(dask)
+
+
+def test_a_claims_numbers_do_not_depend_on_its_neighbours(toy_claims) -> None:
+    alone, _ = engine.verify([c for c in toy_claims if c.id == "toy-significant"],
+                             cache=Cache(enabled=False), jobs=1)
+    together, _ = engine.verify(list(reversed(toy_claims)), cache=Cache(enabled=False), jobs=1)
+    a = alone["claims"][0]
+    b = next(c for c in together["claims"] if c["id"] == "toy-significant")
+    for key in ("statistic", "p_value", "effect_size"):
+        assert a["evidence"][key] == b["evidence"][key]
+
+
+def test_batch_is_used_and_a_failing_batch_falls_back() -> None:
+    calls = []
+
+    def fn(m, *, seed, k=1):
+        return {"v": seed * k}
+
+    def batch(maps, seeds, k=1):
+        calls.append(len(seeds))
+        return [{"v": s * k} for s in seeds]
+
+    def broken(maps, seeds, k=1):
+        raise RuntimeError("no batch today")
+
+    items = [(f"{i:064x}", {}, i) for i in range(4)]
+    good = engine._run_chunk(fn, batch, {"k": 2}, items, None)
+    assert calls == [4] and [r[1]["v"] for r in good] == [0, 2, 4, 6]
+    assert [r[1] for r in engine._run_chunk(fn, broken, {"k": 2}, items, None)] == \
+        [r[1] for r in good]
+
+
+def test_chunks_give_each_worker_many_runs() -> None:
+    reqs = [engine.RunRequest(f"{i:064x}", "s", 1, "m", "d", {"a": i % 2}, i) for i in range(100)]
+    chunks = engine._chunks(reqs, jobs=2)
+    assert all(len({c.params["a"] for c in chunk}) == 1 for chunk in chunks)
+    assert 8 <= len(chunks) <= 10 and sum(map(len, chunks)) == 100
+
+
+def test_write_results_fallback(toy_claims, tmp_path: Path) -> None:
+    results, runs = engine.verify(toy_claims[:1], cache=Cache(tmp_path / "c"), jobs=1)
+    paths = engine.write_results(results, runs, tmp_path / "out")
+    assert [p.name for p in paths] == ["results.json", "runs.csv"]
+    assert json.loads(paths[0].read_text())["claims"][0]["id"] == toy_claims[0].id
+    assert paths[1].read_text().startswith("run_id,claim_ids,solver,map,params,seed,cache_hit")

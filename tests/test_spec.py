@@ -1,0 +1,263 @@
+"""Tests of claim loading: the model, YAML safety, one-line errors and the JSON Schema."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import jsonschema
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from strategies import yaml_values
+
+from audit import spec
+from audit.errors import SpecError, SpecErrors
+
+TOY = Path(__file__).parent / "data" / "toy_claims"
+LINE = re.compile(r"^(?P<file>.+):(?P<line>\d+|\?): (?P<field>\S+): expected .+, got .+$")
+
+VALUE_CLAIM = """\
+id: v
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: toy_const, maps: [1]}
+condition: m
+metric: score
+expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}
+"""
+
+
+def _errors(path: Path) -> list[str]:
+    with pytest.raises(SpecErrors) as info:
+        spec.load_claims([path])
+    lines = info.value.lines()
+    for line in lines:
+        assert LINE.match(line), line
+        assert "\n" not in line
+    return lines
+
+
+def test_all_names_exported() -> None:
+    for name in spec.__all__:
+        assert hasattr(spec, name)
+
+
+def test_toy_claims_load_with_every_kind() -> None:
+    claims = spec.load_claims([TOY])
+    assert {c.spec.kind for c in claims} == set(spec.KINDS)
+    assert len({c.id for c in claims}) == len(claims)
+    first = next(c for c in claims if c.id == "toy-value-stochastic")
+    assert first.line > 1 and "toy-value-stochastic" in first.yaml
+    assert "toy-value-deterministic" not in first.yaml  # only this claim's slice of the file
+
+
+def test_json_schema_validates_every_toy_claim_file() -> None:
+    schema = spec.claim_json_schema()
+    jsonschema.Draft202012Validator.check_schema(schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    files = sorted(TOY.glob("*.yaml"))
+    assert files
+    for path in files:
+        data = yaml.safe_load(path.read_text())
+        errors = list(validator.iter_errors(data))
+        assert not errors, (path, [e.message for e in errors])
+
+
+def test_json_schema_rejects_unknown_key() -> None:
+    validator = jsonschema.Draft202012Validator(spec.claim_json_schema())
+    data = yaml.safe_load(VALUE_CLAIM)
+    data["metrc"] = "score"
+    assert list(validator.iter_errors(data))
+
+
+def test_parts_inherit_metric_and_aggregate() -> None:
+    (claim,) = [c for c in spec.load_claims([TOY]) if c.id == "toy-all"]
+    assert [p.metric for p in claim.spec.parts] == ["score", "score"]
+    assert [p.aggregate for p in claim.spec.parts] == ["mean", "mean"]
+
+
+BAD = [
+    ("unknown-key", VALUE_CLAIM + "metrc: score\n", "metrc", "did you mean 'metric'", 11),
+    ("missing-field", VALUE_CLAIM.replace("title: A toy claim\n", ""), "title", "required", None),
+    ("string-seeds", VALUE_CLAIM + "seeds: '15'\n", "seeds", "integer", 11),
+    ("zero-seeds", VALUE_CLAIM + "seeds: 0\n", "seeds", "greater than or equal to 1", 11),
+    ("many-seeds", VALUE_CLAIM + "seeds: 1001\n", "seeds", "less than or equal to 1000", 11),
+    ("negative-tolerance", VALUE_CLAIM.replace("absolute: 0.1", "absolute: -1"),
+     "expect.tolerance.absolute", "greater than or equal to 0", 10),
+    ("two-tolerances", VALUE_CLAIM.replace("absolute: 0.1", "absolute: 0.1, relative: 0.1"),
+     "expect.tolerance", "exactly one of", 10),
+    ("range-and-value", VALUE_CLAIM.replace("value: 12.5,", "value: 12.5, range: [1, 2],"),
+     "expect", "exactly one of 'value' or 'range'", 10),
+    ("bad-kind", VALUE_CLAIM.replace("kind: value", "kind: vlaue"), "kind", "one of", 5),
+    ("bad-aggregate", VALUE_CLAIM + "aggregate: average\n", "aggregate", "'mean'", 11),
+    ("bad-id", VALUE_CLAIM.replace("id: v", "id: Not A Slug"), "id", "pattern", 1),
+    ("unknown-solver", VALUE_CLAIM.replace("toy_const", "toy_cnst"), "conditions.m.solver",
+     "did you mean 'toy_const'", 7),
+    ("unknown-metric", VALUE_CLAIM.replace("metric: score", "metric: scor"), "metric",
+     "did you mean 'score'", 9),
+    ("unknown-param", VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actoins: 8}"),
+     "conditions.m.params.actoins", "did you mean 'actions'", 7),
+    ("param-type", VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actions: eight}"),
+     "conditions.m.params.actions", "default 4", 7),
+    ("bad-map", VALUE_CLAIM.replace("maps: [1]", "maps: [9]"), "conditions.m.maps[0]",
+     "toy map", 7),
+    ("map-size-bound", VALUE_CLAIM.replace("maps: [1]", "maps: [{size: 5000}]"),
+     "conditions.m.maps[0]", "'size' between 2 and 200", 7),
+    ("bad-condition-ref", VALUE_CLAIM.replace("condition: m", "condition: n"), "condition",
+     "a condition of this claim", 8),
+    ("duplicate-key", VALUE_CLAIM + "metric: score\n", "metric", "each key once", 11),
+    ("tab-indent", VALUE_CLAIM.replace("  m: {", "\tm: {"), "indentation", "spaces", 7),
+    ("python-tag", VALUE_CLAIM + "notes: !!python/object/apply:os.system ['echo hi']\n",
+     "yaml", "without tags", 11),
+    ("custom-tag", VALUE_CLAIM + "notes: !secret x\n", "yaml", "without tags", 11),
+    ("syntax", VALUE_CLAIM + "notes: [unclosed\n", "yaml", "valid YAML", None),
+    ("scalar-document", "just a string\n", "(document)", "a claim mapping or a list", 1),
+    ("empty", "", "(document)", "an empty file", 1),
+    ("alpha", VALUE_CLAIM.replace("kind: value", "kind: significance").replace(
+        "condition: m\n", "a: m\nb: m\nalpha: 1.5\n").replace(
+        "expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}",
+        "expect: significant"), "alpha", "less than 1", 10),
+    ("permutations", VALUE_CLAIM.replace("kind: value", "kind: significance").replace(
+        "condition: m\n", "a: m\nb: m\npermutations: 100000000\n").replace(
+        "expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}",
+        "expect: significant"), "permutations", "less than or equal to 1000000", 10),
+    ("list-file", "- " + VALUE_CLAIM.replace("\n", "\n  ").rstrip() + "\n- {id: w}\n",
+     "[1].kind", "got nothing", 11),
+]
+
+
+@pytest.mark.parametrize(("name", "text", "field", "needle", "line"), BAD,
+                         ids=[b[0] for b in BAD])
+def test_bad_specs_give_one_line_errors(write_claim, name, text, field, needle, line) -> None:
+    path = write_claim(text)
+    lines = _errors(path)
+    hits = [m for m in map(LINE.match, lines) if m["field"] == field]
+    assert hits, lines
+    assert any(needle in h.group(0) for h in hits), lines
+    assert all(h["file"] == str(path) for h in hits)
+    if line is not None:
+        assert int(hits[0]["line"]) == line, lines
+
+
+def test_every_error_of_a_file_is_reported_at_once(write_claim) -> None:
+    text = VALUE_CLAIM.replace("title: A toy claim\n", "").replace("metric: score",
+                                                                   "metric: score\nmetrc: x")
+    text += "seeds: -3\n"
+    lines = _errors(write_claim(text))
+    fields = {LINE.match(line)["field"] for line in lines}
+    assert {"title", "metrc", "seeds"} <= fields
+
+
+def test_duplicate_ids_across_files(write_claim) -> None:
+    a = write_claim(VALUE_CLAIM, "a.yaml")
+    write_claim(VALUE_CLAIM, "b.yaml")
+    lines = _errors(a.parent)
+    assert any(": id: expected an id unique across claim files" in x and "a.yaml:1" in x
+               for x in lines), lines
+
+
+def test_non_utf8_binary_and_large_files(tmp_path: Path) -> None:
+    bad = tmp_path / "latin1.yaml"
+    bad.write_bytes(VALUE_CLAIM.encode() + "notes: caf\xe9\n".encode("latin-1"))
+    assert "not UTF-8" in _errors(bad)[0] and ":11:" in _errors(bad)[0]
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"\x00\x01\x02")
+    assert "NUL byte" in _errors(binary)[0]
+    large = tmp_path / "large.yaml"
+    large.write_text(VALUE_CLAIM + "notes: '" + "x" * (spec.MAX_FILE_BYTES + 10) + "'\n")
+    assert "at most 1000000 bytes" in _errors(large)[0]
+
+
+def test_alias_bomb_and_deep_nesting(tmp_path: Path) -> None:
+    bomb = tmp_path / "bomb.yaml"
+    levels = ["a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
+    for i in range(1, 9):
+        levels.append(f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]")
+    bomb.write_text("\n".join(levels) + "\n")
+    assert "alias" in _errors(bomb)[0]
+    deep = tmp_path / "deep.yaml"
+    deep.write_text("x: " + "[" * 100 + "]" * 100 + "\n")
+    assert "nesting at most" in _errors(deep)[0]
+    cycle = tmp_path / "cycle.yaml"
+    cycle.write_text("a: &a [*a]\n")
+    assert "recursive" in _errors(cycle)[0] or "yaml" in _errors(cycle)[0]
+
+
+def test_anchors_and_merge_keys_are_allowed(write_claim) -> None:
+    text = VALUE_CLAIM.replace("  m: {solver: toy_const, maps: [1]}",
+                               "  base: &base {solver: toy_const, maps: [1]}\n"
+                               "  m: {<<: *base, params: {actions: 8}}")
+    (claim,) = spec.load_claims([write_claim(text)])
+    assert claim.spec.conditions["m"].params == {"actions": 8}
+    assert claim.spec.conditions["m"].solver == "toy_const"
+
+
+def test_missing_path_is_a_spec_error(tmp_path: Path) -> None:
+    lines = _errors(tmp_path / "nope")
+    assert "path: expected an existing file or directory" in lines[0]
+
+
+def test_select_claims_by_id_or_tag() -> None:
+    claims = spec.load_claims([TOY])
+    assert {c.id for c in spec.select_claims(claims, ["toy-value-*"])} == {
+        "toy-value-deterministic", "toy-value-stochastic"}
+    assert {c.id for c in spec.select_claims(claims, ["consistency"])} == {
+        "toy-consistency-mean", "toy-consistency-endpoint"}
+    assert spec.select_claims(claims, []) == claims
+
+
+def test_spec_error_is_a_value_error() -> None:
+    err = SpecError("f.yaml", 3, "seeds", "an integer", "'x'")
+    assert isinstance(err, ValueError)
+    assert str(err) == "f.yaml:3: seeds: expected an integer, got 'x'"
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.function_scoped_fixture])
+@given(st.one_of(yaml_values, st.text(max_size=200)))
+def test_loader_raises_only_spec_errors(tmp_path_factory, value) -> None:
+    path = tmp_path_factory.mktemp("fuzz") / "c.yaml"
+    text = value if isinstance(value, str) else yaml.safe_dump(value)
+    path.write_bytes(text.encode("utf-8", errors="replace"))
+    try:
+        spec.load_claims([path])
+    except SpecErrors as exc:
+        assert all(LINE.match(line) for line in exc.lines())
+
+
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.data())
+def test_mutated_valid_claims_raise_only_spec_errors(tmp_path_factory, data) -> None:
+    base = yaml.safe_load(VALUE_CLAIM)
+    key = data.draw(st.sampled_from(sorted(base)))
+    base[key] = data.draw(yaml_values)
+    path = tmp_path_factory.mktemp("mutant") / "c.yaml"
+    path.write_text(json.dumps(base, default=str), encoding="utf-8")
+    try:
+        spec.load_claims([path])
+    except SpecErrors as exc:
+        assert all(LINE.match(line) for line in exc.lines())
+
+
+def test_docs_examples_validate(tmp_path: Path) -> None:
+    from audit import registry
+    from audit.errors import AuditError
+
+    try:
+        registry.get_solver("q_learning")
+    except AuditError:
+        pytest.skip("the grid-world domain is not available")
+    text = (Path(__file__).resolve().parents[1] / "docs" / "claims.md").read_text()
+    examples = [b for b in re.findall(r"```yaml\n(.*?)```", text, re.S) if b.startswith("id:")]
+    assert len(examples) == 6
+    for i, body in enumerate(examples):
+        path = tmp_path / f"example{i}.yaml"
+        path.write_text(body)
+        spec.load_file(path)

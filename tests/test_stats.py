@@ -1,0 +1,176 @@
+"""Tests of the statistics: scipy oracle for the permutation test, bootstrap, power, Holm/BH."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from strategies import p_value_lists
+
+from audit import stats
+
+
+def _scipy_p(x, y, alternative, permutations, seed):
+    from scipy.stats import permutation_test
+
+    res = permutation_test((np.asarray(x, float), np.asarray(y, float)), stats.mean_difference,
+                           vectorized=True, n_resamples=permutations, alternative=alternative,
+                           rng=np.random.default_rng(seed))
+    return float(res.pvalue)
+
+
+@pytest.mark.parametrize("alternative", ["two-sided", "greater", "less"])
+@pytest.mark.parametrize("kind", ["normal", "binary", "unequal"])
+def test_fast_permutation_equals_scipy(kind: str, alternative: str) -> None:
+    g = np.random.default_rng(7)
+    if kind == "normal":
+        x, y = g.normal(0.3, 1, 60), g.normal(0, 1, 60)
+    elif kind == "binary":
+        x, y = g.random(60) < 0.7, g.random(60) < 0.5
+    else:
+        x, y = g.normal(0.5, 1, 15), g.normal(0, 2, 45)
+    fast = stats.permutation_test(x, y, alternative=alternative, permutations=5000,
+                                  rng=np.random.default_rng(11))
+    assert fast.p_value == _scipy_p(x, y, alternative, 5000, 11)
+    assert not fast.exact and fast.permutations == 5000
+    assert fast.mc_se == pytest.approx(math.sqrt(fast.p_value * (1 - fast.p_value) / 5000))
+
+
+def test_fast_path_batches_give_the_same_p(monkeypatch: pytest.MonkeyPatch) -> None:
+    g = np.random.default_rng(3)
+    x, y = g.normal(0, 1, 30), g.normal(0.4, 1, 30)
+    whole = stats.permutation_test(x, y, permutations=3000, rng=np.random.default_rng(1))
+    monkeypatch.setattr(stats, "_BATCH_ELEMENTS", 60 * 7)  # 7 rows per batch
+    batched = stats.permutation_test(x, y, permutations=3000, rng=np.random.default_rng(1))
+    assert whole == batched
+
+
+def test_fast_path_is_fast_and_matches_scipy_at_20000() -> None:
+    g = np.random.default_rng(0)
+    x, y = g.normal(0, 1, 60), g.normal(0.3, 1, 60)
+    stats.permutation_test(x, y, permutations=200, rng=np.random.default_rng(0))  # warm up
+    t0 = time.perf_counter()
+    res = stats.permutation_test(x, y, permutations=20_000, rng=np.random.default_rng(5))
+    fast = time.perf_counter() - t0
+    assert res.p_value == _scipy_p(x, y, "two-sided", 20_000, 5)
+    assert fast < 0.25  # about 40 ms here; generous for a loaded 2-core CI machine
+
+
+def test_small_samples_are_tested_exactly() -> None:
+    res = stats.permutation_test([1.0, 2.0, 3.0], [4.0, 5.0, 6.0], permutations=20_000,
+                                 rng=np.random.default_rng(0))
+    assert res.exact and res.permutations == 20 and res.mc_se == 0.0
+    assert res.p_value == pytest.approx(0.1)
+    assert res.mc_interval() == (res.p_value, res.p_value)
+
+
+def test_identical_constant_samples_give_p_one() -> None:
+    res = stats.permutation_test(np.ones(60), np.ones(60), rng=np.random.default_rng(0))
+    assert res.p_value == 1.0 and res.statistic == 0.0
+
+
+@pytest.mark.parametrize(("kwargs", "needle"), [
+    ({"x": [1.0], "y": [1.0, 2.0]}, "two or more"),
+    ({"x": [[1.0, 2.0]], "y": [1.0, 2.0]}, "one-dimensional"),
+    ({"x": [1.0, np.nan], "y": [1.0, 2.0]}, "finite"),
+    ({"x": [1.0, 2.0], "y": [1.0, 2.0], "alternative": "bigger"}, "'alternative' must be"),
+    ({"x": [1.0, 2.0], "y": [1.0, 2.0], "permutations": 0}, "'permutations' must be"),
+])
+def test_permutation_argument_errors(kwargs, needle) -> None:
+    with pytest.raises(ValueError, match=needle):
+        stats.permutation_test(rng=np.random.default_rng(0), **kwargs)
+
+
+def test_permutation_needs_an_explicit_generator() -> None:
+    with pytest.raises(TypeError, match="'rng' must be"):
+        stats.permutation_test([1.0, 2.0], [3.0, 4.0], rng=np.random.RandomState(0))  # type: ignore[arg-type]
+
+
+def test_mc_interval_contains_p_and_is_clipped() -> None:
+    lo, hi = stats.mc_interval(0.05, 20_000)
+    assert lo < 0.05 < hi
+    assert stats.mc_interval(0.0, 100) == (0.0, 0.0)
+    assert stats.mc_interval(1.0, 100)[1] == 1.0
+
+
+def test_bootstrap_zero_variance_is_exact_not_nan() -> None:
+    rng = np.random.default_rng(0)
+    assert stats.bootstrap_ci([np.full(15, 3.0)], np.mean, rng=rng) == (3.0, 3.0)
+    assert stats.bootstrap_ci([np.array([5.0])], np.mean, rng=rng) == (5.0, 5.0)
+
+
+def test_bootstrap_is_seeded_and_covers_the_mean() -> None:
+    x = np.random.default_rng(1).normal(10, 1, 40)
+    a = stats.bootstrap_ci([x], np.mean, rng=np.random.default_rng(3))
+    b = stats.bootstrap_ci([x], np.mean, rng=np.random.default_rng(3))
+    assert a == b and a[0] < x.mean() < a[1] and a[1] - a[0] < 1.5
+
+
+def test_bootstrap_holds_constant_strata_fixed() -> None:
+    x = np.random.default_rng(2).normal(0, 1, 30)
+
+    def diff(a, b, axis=-1):
+        return np.mean(a, axis=axis) - np.mean(b, axis=axis)
+
+    lo, hi = stats.bootstrap_ci([x, np.array([1.0])], diff, rng=np.random.default_rng(0))
+    assert lo < x.mean() - 1.0 < hi
+
+
+def test_effect_sizes() -> None:
+    import pingouin
+
+    g = np.random.default_rng(0)
+    x, y = g.normal(1, 1, 20), g.normal(0, 1, 25)
+    assert stats.hedges_g(x, y) == pytest.approx(pingouin.compute_effsize(x, y, eftype="hedges"))
+    assert stats.hedges_g([1.0, 1.0], [1.0, 1.0]) == 0.0
+    assert stats.hedges_g([2.0, 2.0], [1.0, 1.0]) == math.inf
+    h = 2 * math.asin(math.sqrt(0.7)) - 2 * math.asin(math.sqrt(0.4))
+    assert stats.cohens_h(0.7, 0.4) == pytest.approx(h)
+    assert stats.effect_size([1, 0, 1, 1], [0, 0, 1, 0])[0] == "cohens_h"
+    assert stats.effect_size([1.5, 0.2], [0.1, 0.3])[0] == "hedges_g"
+
+
+def test_power_and_seeds_for_power() -> None:
+    assert stats.power(0.5, 10) < stats.power(0.5, 40) < stats.power(0.5, 200)
+    need = stats.seeds_for_power(0.5)
+    assert need is not None and stats.power(0.5, need) >= 0.8 > stats.power(0.5, need - 1)
+    assert stats.seeds_for_power(0.0) is None
+    assert stats.power(math.inf, 5) == 1.0
+    h_need = stats.seeds_for_power(stats.cohens_h(0.68, 0.03), proportions=True)
+    assert h_need is not None and h_need <= 15  # Table 7's 100-episode effect needs few seeds
+
+
+@settings(max_examples=50, deadline=None)
+@given(p_value_lists)
+def test_adjusted_p_values_are_at_least_raw(ps) -> None:
+    holm, bh = stats.adjust_pvalues(ps, "holm"), stats.adjust_pvalues(ps, "bh")
+    for raw, h, b in zip(ps, holm, bh, strict=True):
+        assert h >= raw - 1e-12 and b >= raw - 1e-12 and h >= b - 1e-12
+
+
+def test_adjust_rejects_bad_input() -> None:
+    with pytest.raises(ValueError, match="'method' must be"):
+        stats.adjust_pvalues([0.1], "bonferroni-ish")
+    with pytest.raises(ValueError, match="'p_values' must be"):
+        stats.adjust_pvalues([1.5], "holm")
+    assert stats.adjust_pvalues([], "holm") == []
+
+
+def test_aggregate_and_public_names() -> None:
+    assert stats.aggregate([1, 2, 3, 10], "median") == 2.5
+    with pytest.raises(ValueError, match="'aggregate' must be one of"):
+        stats.aggregate([1], "mode")
+    for name in stats.__all__:
+        assert hasattr(stats, name)
+
+
+def test_statistics_never_touch_global_numpy_state() -> None:
+    np.random.seed(123)
+    before = np.random.get_state()[1].copy()
+    stats.permutation_test(np.arange(10.0), np.arange(10.0) + 1, permutations=500,
+                           rng=np.random.default_rng(0))
+    stats.bootstrap_ci([np.arange(10.0)], np.mean, rng=np.random.default_rng(0))
+    assert (np.random.get_state()[1] == before).all()
