@@ -1,11 +1,19 @@
-"""Content-addressed on-disk cache of run results.
+"""Content-addressed on-disk cache of run results, claim results and rendered figures.
 
-One JSON file per run key under `.audit-cache/` (or `--cache-dir`, or `AUDIT_CACHE_DIR`):
-`{"format", "key", "checksum", "payload"}` where the checksum is the SHA-256 of the
-payload's canonical JSON. Writes go to a temporary file in the same folder and are moved
-into place with `os.replace`, so readers never see half a file and several processes can
-share one cache. A truncated, corrupted or foreign-version entry is reported with a
-warning and treated as a miss, so the run is recomputed and the entry rewritten.
+One file per key under `.audit-cache/` (or `--cache-dir`, or `AUDIT_CACHE_DIR`); other
+kinds of entry live in sub-folders of their own (`child("results")`, `child("figures")`).
+An entry is one header line, then the payload's JSON text, byte for byte as written:
+
+    {"checksum": "<SHA-256 of the payload bytes>", "format": 2, "key": "<key>", "size": <bytes>}
+    {"metrics": {...}, ...}
+
+Checking an entry hashes the bytes read, so a hit costs one read, one hash and one JSON
+parse, never a re-serialisation. Writes go to a temporary file in the same folder and are
+moved into place with `os.replace`, so readers never see half a file and several
+processes can share one cache. A truncated, corrupted or foreign-version entry is reported
+with a warning and treated as a miss, so it is recomputed and rewritten. An entry of the
+previous format (1: one JSON object whose checksum is that of the payload's canonical
+JSON) is still read, checked the old way, and rewritten in the current format.
 """
 
 from __future__ import annotations
@@ -14,6 +22,7 @@ import contextlib
 import hashlib
 import json
 import os
+import re
 import tempfile
 import warnings
 from pathlib import Path
@@ -31,17 +40,25 @@ __all__ = [
     "to_jsonable",
 ]
 
-CACHE_FORMAT = 1
+CACHE_FORMAT = 2
+_LEGACY_FORMAT = 1
 CACHE_ENV = "AUDIT_CACHE_DIR"
 DEFAULT_CACHE_DIR = ".audit-cache"
+_CHILD_RE = re.compile(r"^[a-z][a-z0-9_-]*$")
+_HEX_RE = re.compile(r"[0-9a-f]+")
 
 
 class CacheWarning(UserWarning):
     """Warn that a cache entry was unusable and will be recomputed."""
 
 
+_PLAIN = frozenset({str, int, float, bool, type(None)})
+
+
 def to_jsonable(value: Any) -> Any:
     """Return `value` with NumPy scalars and arrays, tuples and paths made JSON-friendly."""
+    if type(value) in _PLAIN:  # the common case first: no attribute probing
+        return value
     if isinstance(value, dict):
         return {str(k): to_jsonable(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
@@ -70,7 +87,7 @@ def default_cache_dir() -> Path:
 
 
 class Cache:
-    """A folder of run results keyed by run key; `enabled=False` makes every lookup a miss."""
+    """A folder of JSON payloads keyed by hex digest; `enabled=False` makes every lookup a miss."""
 
     def __init__(self, root: str | Path | None = None, *, enabled: bool = True) -> None:
         self.root = Path(root) if root is not None else default_cache_dir()
@@ -79,60 +96,109 @@ class Cache:
         self.misses = 0
         self.invalid = 0
 
+    def child(self, name: str) -> Cache:
+        """Return the cache of another kind of entry, in sub-folder `name` (same switch)."""
+        if not _CHILD_RE.match(name):
+            raise ValueError(f"'name' must be a lower-case word (got {name!r})")
+        return Cache(self.root / name, enabled=self.enabled)
+
     def path(self, key: str) -> Path:
         """Return the file that holds `key` (two-level fan-out keeps folders small)."""
-        if len(key) < 8 or not all(c in "0123456789abcdef" for c in key):
+        return Path(self._file(key))
+
+    def _file(self, key: str) -> str:
+        """Return the path of `key`'s file as text (cheaper than a Path per lookup)."""
+        if len(key) < 8 or not _HEX_RE.fullmatch(key):
             raise ValueError(f"'key' must be a hex digest (got {key!r})")
-        return self.root / key[:2] / f"{key}.json"
+        return os.path.join(self.root, key[:2], f"{key}.json")
 
     def get(self, key: str) -> dict[str, Any] | None:
         """Return the cached payload of `key`, or None (a miss) if absent or unusable."""
+        found = self.get_entry(key)
+        return None if found is None else found[0]
+
+    def get_entry(self, key: str) -> tuple[dict[str, Any], str] | None:
+        """Return (payload, checksum of its stored bytes) of `key`, or None (a miss)."""
         if not self.enabled:
             self.misses += 1
             return None
-        path = self.path(key)
+        path = self._file(key)
         try:
-            text = path.read_text(encoding="utf-8")
+            with open(path, "rb") as fh:
+                data = fh.read()
         except FileNotFoundError:
             self.misses += 1
             return None
         except OSError as exc:
             return self._invalid(path, f"unreadable ({exc})")
+        head, _, body = data.partition(b"\n")
         try:
-            entry = json.loads(text)
+            header = json.loads(head)
         except ValueError:
             return self._invalid(path, "not valid JSON (truncated?)")
-        if not isinstance(entry, dict) or entry.get("format") != CACHE_FORMAT:
-            fmt = entry.get("format") if isinstance(entry, dict) else None
+        fmt = header.get("format") if isinstance(header, dict) else None
+        if fmt == _LEGACY_FORMAT and not body:
+            return self._legacy(key, path, header)
+        if fmt != CACHE_FORMAT:
             return self._invalid(path, f"format {fmt!r}, expected {CACHE_FORMAT}")
+        if header.get("key") != key:
+            return self._invalid(path, "its key does not match its file name")
+        if header.get("size") != len(body):
+            return self._invalid(path, f"truncated ({len(body)} of {header.get('size')!r} "
+                                       "payload bytes)")
+        checksum = hashlib.sha256(body).hexdigest()
+        if checksum != header.get("checksum"):
+            return self._invalid(path, "checksum mismatch (corrupted)")
+        try:
+            payload = json.loads(body)
+        except ValueError:
+            return self._invalid(path, "not valid JSON (corrupted)")
+        if not isinstance(payload, dict):
+            return self._invalid(path, "not a JSON object (corrupted)")
+        self.hits += 1
+        return payload, checksum
+
+    def _legacy(self, key: str, path: str, entry: dict[str, Any]
+                ) -> tuple[dict[str, Any], str] | None:
+        """Check a format-1 entry the old way; if sound, rewrite it in the current format."""
         if entry.get("key") != key:
             return self._invalid(path, "its key does not match its file name")
         payload = entry.get("payload")
         if not isinstance(payload, dict) or digest(payload) != entry.get("checksum"):
             return self._invalid(path, "checksum mismatch (corrupted)")
+        try:
+            checksum = self.put(key, payload)
+        except OSError:  # a read-only cache still serves the entry
+            checksum = str(entry["checksum"])
         self.hits += 1
-        return payload
+        return payload, checksum
 
-    def _invalid(self, path: Path, why: str) -> None:
+    def _invalid(self, path: str | Path, why: str) -> None:
         """Warn about an unusable entry and count it as a miss."""
         self.invalid += 1
         self.misses += 1
-        warnings.warn(f"cache entry {path} is {why}; recomputing", CacheWarning, stacklevel=3)
+        warnings.warn(f"cache entry {path} is {why}; recomputing", CacheWarning, stacklevel=4)
         return None
 
-    def put(self, key: str, payload: dict[str, Any]) -> None:
-        """Store `payload` under `key` atomically (temporary file, then os.replace)."""
+    def put(self, key: str, payload: dict[str, Any]) -> str | None:
+        """Store `payload` under `key` atomically; return the checksum of the bytes stored.
+
+        The payload keeps its key order (a result read back lists its fields as written).
+        Returns None, storing nothing, when the cache is disabled.
+        """
         if not self.enabled:
-            return
-        payload = to_jsonable(payload)
-        entry = {"format": CACHE_FORMAT, "key": key, "checksum": digest(payload),
-                 "payload": payload}
+            return None
+        body = json.dumps(to_jsonable(payload), separators=(",", ":"), ensure_ascii=True,
+                          allow_nan=True).encode("ascii")
+        checksum = hashlib.sha256(body).hexdigest()
+        header = json.dumps({"checksum": checksum, "format": CACHE_FORMAT, "key": key,
+                             "size": len(body)}, sort_keys=True).encode("ascii")
         path = self.path(key)
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{key[:8]}.", suffix=".tmp")
         try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(json.dumps(entry, sort_keys=True, allow_nan=True))
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(header + b"\n" + body)
             # No fsync: os.replace already makes the entry all-or-nothing for readers, and
             # an fsync per run made the parent process the bottleneck (~10 ms per entry).
             os.replace(tmp, path)
@@ -141,8 +207,8 @@ class Cache:
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
             raise
+        return checksum
 
     def stats(self) -> dict[str, int]:
         """Return the hit and miss counts of this session."""
         return {"hits": self.hits, "misses": self.misses, "invalid": self.invalid}
-

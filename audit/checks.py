@@ -23,6 +23,7 @@ from audit.spec import blocks
 
 __all__ = [
     "CHECKS",
+    "FAMILY_CHECKS",
     "POWER_TARGET",
     "CheckContext",
     "Finding",
@@ -30,6 +31,7 @@ __all__ = [
     "capabilities",
     "capability_differences",
     "check",
+    "claim_findings",
     "matched_override",
     "plan_variants",
     "run_checks",
@@ -38,14 +40,25 @@ __all__ = [
 Finding = dict[str, str]
 CheckFn = Callable[[dict[str, Any], "CheckContext"], list[Finding]]
 CHECKS: dict[str, CheckFn] = {}
+# Checks that read other claims' results (ctx.results): they run after every claim is
+# evaluated, on every verification, so a claim result cached alone stays valid.
+FAMILY_CHECKS: set[str] = set()
 POWER_TARGET = 0.8
 
 
-def check(kind: str) -> Callable[[CheckFn], CheckFn]:
-    """Register a check function under the finding kind it reports."""
+def check(kind: str, *, family: bool = False) -> Callable[[CheckFn], CheckFn]:
+    """Register a check function under the finding kind it reports.
+
+    `family=True` marks a check that reads the other results of the verification; every
+    other check must depend on its claim's result, plan and runs alone.
+    """
 
     def deco(fn: CheckFn) -> CheckFn:
         CHECKS[kind] = fn
+        if family:
+            FAMILY_CHECKS.add(kind)
+        else:
+            FAMILY_CHECKS.discard(kind)
         return fn
 
     return deco
@@ -357,7 +370,7 @@ def adjust_family(results: list[dict[str, Any]]) -> list[tuple[dict[str, Any], d
     return family
 
 
-@check("multiple_testing")
+@check("multiple_testing", family=True)
 def multiple_testing(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
     """Flag a significance verdict that changes under Holm or BH adjustment."""
     out = []
@@ -422,16 +435,45 @@ def fragile_spec(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
     return out
 
 
-def run_checks(results: list[dict[str, Any]], ctx: CheckContext) -> None:
-    """Adjust p-values across the family, then add every check's findings to each result."""
+def _run_one(kind: str, fn: CheckFn, res: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+    """Return one check's findings; a broken check gives a check_error finding instead."""
+    try:
+        return list(fn(res, ctx))
+    except Exception as exc:  # a broken check must not cost the claim its verdict
+        return [{"kind": "check_error",
+                 "message": f"{kind} failed: {type(exc).__name__}: {exc}"}]
+
+
+def claim_findings(res: dict[str, Any], ctx: CheckContext) -> dict[str, list[Finding]]:
+    """Return the findings of every per-claim check of one result, keyed by check kind.
+
+    These depend on the claim alone (they may add to its evidence, e.g. power), so they
+    can be cached with the claim's result; family checks are left to `run_checks`.
+    """
+    if res["verdict"] == "error":
+        return {}
+    return {kind: _run_one(kind, fn, res, ctx) for kind, fn in CHECKS.items()
+            if kind not in FAMILY_CHECKS}
+
+
+def run_checks(results: list[dict[str, Any]], ctx: CheckContext,
+               own: list[dict[str, list[Finding]] | None] | None = None) -> None:
+    """Adjust p-values across the family, then add every check's findings to each result.
+
+    `own[i]`, if given and not None, holds the per-claim findings of `results[i]` already
+    made by `claim_findings` (a cached claim result); the family step is always recomputed.
+    Findings are listed in the order the checks were registered.
+    """
     ctx.results = results
     adjust_family(results)
-    for res in results:
+    for i, res in enumerate(results):
         if res["verdict"] == "error":
             continue
+        mine = own[i] if own is not None and own[i] is not None else None
+        if mine is None:
+            mine = claim_findings(res, ctx)
         for kind, fn in CHECKS.items():
-            try:
-                res["findings"].extend(fn(res, ctx))
-            except Exception as exc:  # a broken check must not cost the claim its verdict
-                res["findings"].append({"kind": "check_error",
-                                        "message": f"{kind} failed: {type(exc).__name__}: {exc}"})
+            if kind in FAMILY_CHECKS:
+                res["findings"].extend(_run_one(kind, fn, res, ctx))
+            else:
+                res["findings"].extend(mine.get(kind, []))

@@ -107,8 +107,11 @@ def _publish(staging: Path, out: Path) -> None:
         shutil.rmtree(staging, ignore_errors=True)
 
 
-def _write_outputs(results: dict[str, Any], runs: Any, out: Path) -> None:
-    """Write the report (or results.json and runs.csv without it) via a staging folder."""
+def _write_outputs(results: dict[str, Any], runs: Any, out: Path, cache: Any = None) -> None:
+    """Write the report (or results.json and runs.csv without it) via a staging folder.
+
+    `cache` (the run cache) also keeps the report's rendered figures, in its `figures` folder.
+    """
     out.parent.mkdir(parents=True, exist_ok=True)
     staging = out.parent / f".{out.name}.partial-{os.getpid()}"
     shutil.rmtree(staging, ignore_errors=True)
@@ -123,7 +126,8 @@ def _write_outputs(results: dict[str, Any], runs: Any, out: Path) -> None:
 
             write_results(results, runs, staging)
         else:
-            write_report(results, runs, staging)
+            write_report(results, runs, staging,
+                         figure_cache=cache.child("figures") if cache is not None else None)
         _publish(staging, out)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
@@ -197,9 +201,10 @@ def verify(
     seeds: Annotated[int | None, typer.Option("--seeds", help="Override every stochastic "
                                               "condition's seeds per map.")] = None,
     select: Annotated[list[str] | None, typer.Option("--select", "-k",
-                      help="Only claims whose id or a tag matches this glob.")] = None,
+                      help="Only claims whose id or a tag matches this glob; '!GLOB' "
+                      "leaves them out. Repeatable.")] = None,
     no_cache: Annotated[bool, typer.Option("--no-cache", help="Ignore and do not fill the "
-                                           "run cache.")] = False,
+                                           "caches (runs, claim results, figures).")] = False,
     cache_dir: Annotated[Path | None, typer.Option("--cache-dir", help="Cache folder (default: "
                          "$AUDIT_CACHE_DIR or .audit-cache).")] = None,
     scheduler: Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address, "
@@ -232,7 +237,7 @@ def verify(
     for w in caught:
         if issubclass(w.category, CacheWarning):
             _err(f"audit: warning: {w.message}")
-    _write_outputs(results, runs, out)
+    _write_outputs(results, runs, out, cache)
     _summary_table(results, out)
     return ExitCode.OK if results["summary"]["unexpected"] == 0 else ExitCode.UNEXPECTED
 

@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import json
 import math
 import os
 import platform
+import re
 import signal
 import sys
 import threading
@@ -39,6 +41,7 @@ __all__ = [
     "RunRequest",
     "Variant",
     "build_runs_table",
+    "claim_result_key",
     "evaluate_claim",
     "execute",
     "plan",
@@ -288,11 +291,48 @@ def _deadline(seconds: float | None) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
+class EncodedJSON(str):
+    """A non-scalar metric (a path, a learning curve) held as its compact JSON text.
+
+    The runs table and the run cache store non-scalars as JSON text, so they are encoded
+    once, in the worker that made them, and never parsed again by the engine.
+    """
+
+    __slots__ = ()
+
+
+def _is_scalar(value: Any) -> bool:
+    """Return whether a metric value is a runs-table column of its own."""
+    return (isinstance(value, bool | int | float) or value is None) and not isinstance(
+        value, EncodedJSON)
+
+
 def _scalarise(metrics: Any) -> dict[str, Any]:
-    """Return a solver's metrics dict as JSON-friendly values, or raise if it is not a dict."""
+    """Return a solver's metrics dict as JSON-friendly values, or raise if it is not a dict.
+
+    Scalars stay as they are; every other value becomes its `EncodedJSON` text.
+    """
     if not isinstance(metrics, dict):
         raise TypeError(f"'metrics' must be a dict (got {type(metrics).__name__})")
-    return to_jsonable(metrics)
+    return {k: v if _is_scalar(v) or isinstance(v, EncodedJSON)
+            else EncodedJSON(json.dumps(v, separators=(",", ":")))
+            for k, v in to_jsonable(metrics).items()}
+
+
+def _run_record(metrics: dict[str, Any]) -> dict[str, Any]:
+    """Return the cache's form of a run's metrics: scalars, and non-scalars as JSON text."""
+    return {"metrics": {k: v for k, v in metrics.items() if not isinstance(v, EncodedJSON)},
+            "metrics_json": {k: str(v) for k, v in metrics.items()
+                             if isinstance(v, EncodedJSON)}}
+
+
+def _from_record(payload: dict[str, Any]) -> dict[str, Any] | None:
+    """Return the metrics of a cached run record (None if it is not one)."""
+    scalars, encoded = payload.get("metrics"), payload.get("metrics_json", {})
+    if not isinstance(scalars, dict) or not isinstance(encoded, dict) or not all(
+            isinstance(v, str) for v in encoded.values()):
+        return None
+    return {**scalars, **{k: EncodedJSON(v) for k, v in encoded.items()}}
 
 
 def _run_chunk(fn: Callable[..., dict], batch: Callable[..., list[dict]] | None,
@@ -310,7 +350,7 @@ def _run_chunk(fn: Callable[..., dict], batch: Callable[..., list[dict]] | None,
             each = (time.perf_counter() - start) / len(items)
             return [(k, _scalarise(r), None, each) for (k, _, _), r in
                     zip(items, results, strict=True)]
-        except Exception:
+        except (Exception, SystemExit):
             pass  # isolate the failure: fall back to one run at a time
     for key, map_obj, seed in items:
         start = time.perf_counter()
@@ -318,7 +358,9 @@ def _run_chunk(fn: Callable[..., dict], batch: Callable[..., list[dict]] | None,
             with _deadline(timeout):
                 metrics = _scalarise(fn(map_obj, seed=seed, **params))
             out.append((key, metrics, None, time.perf_counter() - start))
-        except Exception as exc:
+        except (Exception, SystemExit) as exc:
+            # A solver's sys.exit() fails its run, not the verification; KeyboardInterrupt
+            # and Interrupted (SIGTERM) still stop everything.
             out.append((key, None, _describe(exc), time.perf_counter() - start))
     return out
 
@@ -360,10 +402,18 @@ def execute(
     results: dict[str, dict[str, Any]] = {}
     misses: list[RunRequest] = []
     for key, req in requests.items():
-        payload = cache.get(key)
-        if payload is not None and isinstance(payload.get("metrics"), dict):
-            results[key] = {"metrics": payload["metrics"], "error": None,
-                            "seconds": float(payload.get("seconds", 0.0)), "cache_hit": True}
+        found = cache.get_entry(key)
+        payload, checksum = found if found is not None else (None, None)
+        metrics = _from_record(payload) if payload is not None else None
+        if metrics is not None and any(not _is_scalar(v) for v in payload["metrics"].values()):
+            # An entry written before non-scalars were kept as JSON text: rewrite it once.
+            metrics = _scalarise(metrics)
+            checksum = cache.put(key, {**payload, **_run_record(metrics)})
+        if metrics is not None:
+            # `checksum` names this run's outcome exactly (figures drawn from it are cached).
+            results[key] = {"metrics": metrics, "error": None,
+                            "seconds": float(payload.get("seconds", 0.0)), "cache_hit": True,
+                            "checksum": checksum}
         else:
             misses.append(req)
     total, done = len(requests), len(results)
@@ -383,12 +433,13 @@ def execute(
         nonlocal done
         for key, metrics, error, seconds in chunk_result:
             results[key] = {"metrics": metrics, "error": error, "seconds": seconds,
-                            "cache_hit": False}
+                            "cache_hit": False, "checksum": None}
             if metrics is not None:
                 req = requests[key]
-                cache.put(key, {"metrics": metrics, "seconds": seconds, "solver": req.solver,
-                                "map": req.map_label, "map_digest": req.map_digest,
-                                "params": req.params, "seed": req.seed})
+                results[key]["checksum"] = cache.put(key, {
+                    **_run_record(metrics), "seconds": seconds, "solver": req.solver,
+                    "map": req.map_label, "map_digest": req.map_digest, "params": req.params,
+                    "seed": req.seed})
         done += len(chunk_result)
         if on_progress:
             on_progress(done, total)
@@ -400,12 +451,35 @@ def execute(
             collect(_run_chunk(*t))
     else:
         from joblib import Parallel, delayed
+        from joblib.externals.loky.process_executor import TerminatedWorkerError
 
         parallel = Parallel(n_jobs=min(n_jobs, len(tasks)), backend="loky",
                             return_as="generator_unordered")
-        for chunk_result in parallel(delayed(_run_chunk)(*t) for t in tasks):
-            collect(chunk_result)
+        try:
+            for chunk_result in parallel(delayed(_run_chunk)(*t) for t in tasks):
+                collect(chunk_result)
+        except TerminatedWorkerError:
+            # A solver killed its worker (os._exit, a segfault, the OOM killer): run what is
+            # left one run per task, so only the runs that kill a worker fail.
+            left = [(fn, batch, params, [item], timeout)
+                    for fn, batch, params, items, timeout in tasks
+                    for item in items if item[0] not in results]
+            _run_isolated(left, collect)
     return results
+
+
+def _run_isolated(tasks: list[tuple], collect: Callable[[list], None]) -> None:
+    """Run single-run tasks in a worker process; a dead worker fails only its run."""
+    from joblib.externals.loky import get_reusable_executor
+    from joblib.externals.loky.process_executor import TerminatedWorkerError
+
+    for task in tasks:
+        try:
+            collect(get_reusable_executor(max_workers=1).submit(_run_chunk, *task).result())
+        except TerminatedWorkerError as exc:
+            codes = re.search(r"exit codes of the workers are (\{.*?\})", str(exc))
+            why = f"WorkerDied: the worker process running it died{' ' + codes[1] if codes else ''}"
+            collect([(key, None, why, 0.0) for key, _, _ in task[3]])
 
 
 def _execute_dask(tasks: list[tuple], scheduler: str, n_jobs: int,
@@ -427,9 +501,13 @@ def _execute_dask(tasks: list[tuple], scheduler: str, n_jobs: int,
             except OSError as exc:
                 raise UsageError(f"'--scheduler' must be a reachable Dask scheduler "
                                  f"(got {scheduler!r}: {exc})") from exc
-        futures = [client.submit(_run_chunk, *t, pure=False) for t in tasks]
+        futures = {client.submit(_run_chunk, *t, pure=False): t for t in tasks}
         for fut in as_completed(futures):
-            collect(fut.result())
+            try:
+                chunk_result = fut.result()
+            except Exception as exc:  # e.g. KilledWorker: this chunk's runs fail, not all
+                chunk_result = [(key, None, _describe(exc), 0.0) for key, _, _ in futures[fut][3]]
+            collect(chunk_result)
 
 
 # --------------------------------------------------------------------------- evaluation
@@ -442,13 +520,18 @@ def _rng(*parts: str) -> Any:
     return np.random.default_rng(np.random.SeedSequence(int.from_bytes(h[:16], "big")))
 
 
-def _sample(rc: ResolvedCondition, metric: str, results: dict[str, dict[str, Any]]) -> Any:
-    """Return a condition's metric values as a CellSample (runs must have succeeded)."""
+def _sample(rc: ResolvedCondition, metric: str, results: dict[str, dict[str, Any]],
+            missing: str = "error") -> Any:
+    """Return a condition's metric values as a CellSample (runs must have succeeded).
+
+    With ``missing="drop"`` a map whose runs all lack a finite value is left out (its runs
+    counted as dropped) instead of making the claim an error.
+    """
     import numpy as np
 
     from audit.verdict import CellSample
 
-    values, ids, dropped, seen_metric = [], [], 0, False
+    values, ids, labels, dropped, seen_metric = [], [], [], 0, False
     for label, keys in zip(rc.labels, rc.keys, strict=True):
         vals, map_ids = [], []
         for k in keys:
@@ -469,12 +552,18 @@ def _sample(rc: ResolvedCondition, metric: str, results: dict[str, dict[str, Any
             if not seen_metric:
                 raise EvaluationError(f"'metric' must be returned by {rc.solver} "
                                       f"(got no {metric!r} in its runs)")
+            if missing == "drop":
+                continue
             raise EvaluationError(f"'{metric}' must be finite in some run on {label} "
                                   f"(got none of {len(keys)})")
         values.append(np.asarray(vals))
         ids.append(map_ids)
-    return CellSample(rc.name, rc.info.deterministic, list(rc.labels), values, ids,
-                      [list(rc.seeds) for _ in rc.labels], dropped)
+        labels.append(label)
+    if not values:
+        raise EvaluationError(f"'{metric}' must be finite in some run of {rc.name} "
+                              f"(got none on any map)")
+    return CellSample(rc.name, rc.info.deterministic, labels, values, ids,
+                      [list(rc.seeds) for _ in labels], dropped)
 
 
 def _seed_text(rc: ResolvedCondition, keys: list[str], key: str) -> str:
@@ -497,15 +586,33 @@ def evaluate_claim(cp: ClaimPlan, results: dict[str, dict[str, Any]],
     from audit.verdict import evaluate_block
 
     claim = cp.claim.spec
+    parts = blocks(claim)
     out = []
-    for i, (label, block) in enumerate(blocks(claim)):
+    for i, (label, block) in enumerate(parts):
         if only is not None and i not in only:
             continue
         conds = {**cp.samples[i], **(replace[i] if replace else {})}
-        samples = {name: _sample(rc, block.metric, results) for name, rc in conds.items()}
-        outcome = evaluate_block(block, samples, _rng(claim.id, label, stream))
+        try:
+            missing = getattr(block, "missing", "error")
+            samples = {name: _sample(rc, block.metric, results, missing)
+                       for name, rc in conds.items()}
+            outcome = evaluate_block(block, samples, _rng(claim.id, label, stream))
+        except EvaluationError as exc:
+            if len(parts) == 1:
+                raise
+            # One part of an all-of claim that cannot be evaluated must not hide a part
+            # that decides the claim; `combine` weighs the error against the others.
+            out.append(_error_part(label, block, str(exc)))
+            continue
         out.append(_outcome_dict(label, block, outcome))
     return out
+
+
+def _error_part(label: str, block: Any, message: str) -> dict[str, Any]:
+    """Return the outcome dict of a part that could not be evaluated."""
+    return {"label": label, "kind": block.kind, "verdict": "error", "observed": None,
+            "published": None, "band": None, "tolerance": None, "evidence": {}, "items": [],
+            "reason": message, "metric": block.metric}
 
 
 def _claim_result(cp: ClaimPlan, *, plan_obj: Plan) -> dict[str, Any]:
@@ -554,6 +661,9 @@ def _fill(result: dict[str, Any], parts: list[dict[str, Any]], kind: str) -> Non
     }
     result["items"] = [{**it, "part": p["label"]} for p in parts for it in p["items"]]
     result["reason"] = "; ".join(f"{p['label']}: {p['verdict']}" for p in parts)
+    if result["verdict"] == "error":
+        result["error"] = "; ".join(f"{p['label']}: {p['reason']}" for p in parts
+                                    if p["verdict"] == "error")
 
 
 def _timeout_error(cp: ClaimPlan, results: dict[str, dict[str, Any]],
@@ -571,24 +681,33 @@ def _timeout_error(cp: ClaimPlan, results: dict[str, dict[str, Any]],
 def _evaluate_all(plan_obj: Plan, results: dict[str, dict[str, Any]],
                   timeout: float | None) -> list[dict[str, Any]]:
     """Evaluate every claim in isolation; return its ClaimResult."""
-    out = []
-    for cp in plan_obj.claims:
-        res = _claim_result(cp, plan_obj=plan_obj)
-        try:
-            if cp.error:
-                raise RunFailed(cp.error)
-            err = _timeout_error(cp, results, timeout)
-            if err:
-                raise ClaimTimeout(err)
-            parts = evaluate_claim(cp, results)
-            _fill(res, parts, cp.claim.spec.kind)
-            _evaluate_variants(cp, results, res)
-        except Exception as exc:  # isolation: this claim errs, the others go on
-            msg = str(exc) if isinstance(exc, AuditError) else _describe(exc)
-            res.update({"verdict": "error", "error": msg, "reason": msg})
-        res["as_expected"] = res["verdict"] == res["expected_verdict"]
-        out.append(res)
-    return out
+    return [_evaluate_one(cp, plan_obj, results, timeout)[0] for cp in plan_obj.claims]
+
+
+def _evaluate_one(cp: ClaimPlan, plan_obj: Plan, results: dict[str, dict[str, Any]],
+                  timeout: float | None) -> tuple[dict[str, Any], bool]:
+    """Evaluate one claim in isolation; return (its ClaimResult, whether it may be cached).
+
+    A result is not cached when an unexpected exception (not an AuditError) made it an
+    error: that may not happen again.
+    """
+    res = _claim_result(cp, plan_obj=plan_obj)
+    cacheable = True
+    try:
+        if cp.error:
+            raise RunFailed(cp.error)
+        err = _timeout_error(cp, results, timeout)
+        if err:
+            raise ClaimTimeout(err)
+        parts = evaluate_claim(cp, results)
+        _fill(res, parts, cp.claim.spec.kind)
+        _evaluate_variants(cp, results, res)
+    except Exception as exc:  # isolation: this claim errs, the others go on
+        msg = str(exc) if isinstance(exc, AuditError) else _describe(exc)
+        cacheable = isinstance(exc, AuditError)
+        res.update({"verdict": "error", "error": msg, "reason": msg})
+    res["as_expected"] = res["verdict"] == res["expected_verdict"]
+    return res, cacheable
 
 
 def _evaluate_variants(cp: ClaimPlan, results: dict[str, dict[str, Any]],
@@ -616,6 +735,110 @@ def _evaluate_variants(cp: ClaimPlan, results: dict[str, dict[str, Any]],
             res["evidence"].setdefault("sensitivity", []).append(entry)
 
 
+# --------------------------------------------------------------------------- claim-result cache
+
+# A claim's result is a pure function of its spec, its runs' outcomes (named by their run
+# keys: the run cache rests on the same premise), the random streams of the statistics and
+# the code that evaluates it; the key below names all of them, so a warm verification with
+# unchanged claims and runs skips the statistics (and their imports) entirely. The one
+# cross-claim step, multiple-testing adjustment, is not cached: `checks.run_checks` redoes
+# it from the cached per-claim parts on every verification.
+RESULT_CACHE_FORMAT = 1
+# How the statistics draw random numbers (`_rng`): SHA-256 of the claim id, block label and
+# variant label seeds a SeedSequence for NumPy's default generator. Change it with `_rng`.
+STATS_STREAM = "sha256(claim id, block label, variant label) -> SeedSequence -> PCG64"
+# The ClaimResult fields evaluation fills; the others come from the claim file, every time.
+_EVALUATED = ("verdict", "observed", "published", "band", "tolerance", "metric", "evidence",
+              "items", "reason", "error")
+# The modules whose code decides a claim's result (a result cached by other code is stale).
+_EVALUATOR_MODULES = ("engine", "verdict", "stats", "checks", "spec", "cache")
+_STATS_PACKAGES = ("numpy", "scipy", "statsmodels", "pingouin")
+
+
+def _evaluator_fingerprint() -> dict[str, Any]:
+    """Return the digest of the evaluating code and the versions of the statistics stack."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    global _FINGERPRINT
+    if _FINGERPRINT is None:
+        here = Path(__file__).resolve().parent
+        h = hashlib.sha256()
+        for name in _EVALUATOR_MODULES:
+            h.update((here / f"{name}.py").read_bytes())
+        packages = {}
+        for name in _STATS_PACKAGES:
+            try:
+                packages[name] = version(name)
+            except PackageNotFoundError:
+                packages[name] = None
+        _FINGERPRINT = {"code": h.hexdigest(), "packages": packages}
+    return _FINGERPRINT
+
+
+_FINGERPRINT: dict[str, Any] | None = None
+
+
+def _layout(rc: ResolvedCondition) -> list[Any]:
+    """Return what evaluation reads of a resolved condition besides its runs' outcomes."""
+    from audit import checks
+
+    return [rc.name, rc.solver, rc.info.deterministic, rc.labels, rc.seeds, rc.keys,
+            checks.capabilities(rc)]
+
+
+def claim_result_key(cp: ClaimPlan, results: dict[str, dict[str, Any]], *,
+                     sensitivity: bool, timeout: float | None) -> str:
+    """Return the content address of a claim's evaluated result (see RESULT_CACHE_FORMAT)."""
+    from audit import checks
+
+    keys = cp.run_keys()
+    return digest({
+        "kind": "claim-result", "format": RESULT_CACHE_FORMAT, "audit_version": __version__,
+        "claim": cp.claim.spec.model_dump(mode="json"),
+        "runs": sorted(keys),
+        "blocks": [{n: _layout(rc) for n, rc in per.items()} for per in cp.samples],
+        "variants": [[v.kind, v.label, v.meta, v.blocks,
+                      [{n: _layout(rc) for n, rc in per.items()} for per in v.replace]]
+                     for v in cp.variants],
+        "stream": STATS_STREAM, "evaluator": _evaluator_fingerprint(),
+        "checks": [k for k in checks.CHECKS if k not in checks.FAMILY_CHECKS],
+        "sensitivity": sensitivity, "timeout": timeout,
+        # A time limit compares the runs' recorded seconds, so they count too.
+        "seconds": sum(results[k]["seconds"] for k in keys) if timeout else None,
+    })
+
+
+def _evaluate_cached(plan_obj: Plan, results: dict[str, dict[str, Any]], timeout: float | None,
+                     ctx: Any, memo: Cache, *, sensitivity: bool
+                     ) -> tuple[list[dict[str, Any]], list[dict[str, list[Any]]]]:
+    """Return every ClaimResult and its per-claim findings, from `memo` where it has them."""
+    from audit import checks
+
+    out, own = [], []
+    for cp in plan_obj.claims:
+        key = None
+        if memo.enabled and cp.error is None and all(
+                k in results and results[k]["error"] is None for k in cp.run_keys()):
+            key = claim_result_key(cp, results, sensitivity=sensitivity, timeout=timeout)
+        hit = memo.get(key) if key else None
+        if (hit is not None and isinstance(hit.get("result"), dict)
+                and isinstance(hit.get("findings"), dict)
+                and set(hit["result"]) == set(_EVALUATED)):
+            res = _claim_result(cp, plan_obj=plan_obj)
+            res.update(hit["result"])
+            res["as_expected"] = res["verdict"] == res["expected_verdict"]
+            findings = hit["findings"]
+        else:
+            res, cacheable = _evaluate_one(cp, plan_obj, results, timeout)
+            findings = checks.claim_findings(res, ctx)
+            if key and cacheable:
+                memo.put(key, {"result": {k: res[k] for k in _EVALUATED},
+                               "findings": findings})
+        out.append(res)
+        own.append(findings)
+    return out, own
+
+
 # --------------------------------------------------------------------------- outputs
 
 def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
@@ -628,22 +851,35 @@ def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
     scalar_cols: dict[str, None] = {}
     json_cols: dict[str, None] = {}
     rows = []
+    # The table's content apart from `cache_hit`: each row's run key, labels and the checksum
+    # of its stored outcome. Figures drawn from the table are cached under it (None: unknown).
+    content: Any = hashlib.sha256()
+    params_json: dict[int, str] = {}  # the requests of one condition share one params dict
     for key, req in plan_obj.requests.items():
         res = results.get(key, {"metrics": None, "error": "not run", "seconds": 0.0,
                                 "cache_hit": False})
+        if id(req.params) not in params_json:
+            params_json[id(req.params)] = canonical_json(req.params)
         row: dict[str, Any] = {
             "run_id": req.run_id, "claim_ids": ";".join(sorted(set(by_key.get(key, [])))),
-            "solver": req.solver, "map": req.map_label, "params": canonical_json(req.params),
+            "solver": req.solver, "map": req.map_label, "params": params_json[id(req.params)],
             "seed": req.seed, "cache_hit": bool(res["cache_hit"]), "map_digest": req.map_digest,
             "seconds": float(res["seconds"]), "error": res["error"],
         }
+        checksum = res.get("checksum")
+        if content is not None and (checksum is not None or res["metrics"] is None):
+            content.update(canonical_json([key, row["claim_ids"], req.map_label, res["error"],
+                                           checksum]).encode("ascii") + b"\n")
+        else:
+            content = None
         for name, value in (res["metrics"] or {}).items():
-            if isinstance(value, bool | int | float) or value is None:
+            if _is_scalar(value):
                 scalar_cols.setdefault(name, None)
                 row[name] = value
             else:
                 json_cols.setdefault(name, None)
-                row[name] = json.dumps(value, separators=(",", ":"))
+                row[name] = (str(value) if isinstance(value, EncodedJSON)
+                             else json.dumps(value, separators=(",", ":")))
         rows.append(row)
     base = ["run_id", "claim_ids", "solver", "map", "params", "seed", "cache_hit", "map_digest",
             "seconds", "error"]
@@ -651,18 +887,23 @@ def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
     columns = base + sorted(c for c in scalar_cols if c not in base) + extra_json + ["path"]
     df = pd.DataFrame(rows, columns=columns)
     df["seed"] = df["seed"].astype("Int64")
+    df.attrs["content_digest"] = None if content is None else content.hexdigest()
     return df
 
 
 def sanitize(value: Any) -> Any:
     """Return `value` as strict JSON data: NumPy made plain, NaN and infinities as None."""
-    value = to_jsonable(value)
+    return _finite_only(to_jsonable(value))
+
+
+def _finite_only(value: Any) -> Any:
+    """Return JSON data with NaN and infinities replaced by None (one pass, no copying twice)."""
     if isinstance(value, float):
         return value if math.isfinite(value) else None
     if isinstance(value, dict):
-        return {k: sanitize(v) for k, v in value.items()}
+        return {k: _finite_only(v) for k, v in value.items()}
     if isinstance(value, list):
-        return [sanitize(v) for v in value]
+        return [_finite_only(v) for v in value]
     return value
 
 
@@ -744,8 +985,10 @@ def verify(
     results = execute(plan_obj.requests, plan_obj.maps, cache=cache, jobs=jobs,
                       scheduler=scheduler, timeout=timeout, on_progress=on_progress)
     runs = build_runs_table(plan_obj, results)
-    claim_results = _evaluate_all(plan_obj, results, timeout)
-    checks.run_checks(claim_results, checks.CheckContext(runs=runs, plan=plan_obj))
+    ctx = checks.CheckContext(runs=runs, plan=plan_obj)
+    claim_results, own = _evaluate_cached(plan_obj, results, timeout, ctx,
+                                          cache.child("results"), sensitivity=sensitivity)
+    checks.run_checks(claim_results, ctx, own)
     out = {
         "format": RESULTS_FORMAT,
         "audit_version": __version__,

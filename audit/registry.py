@@ -49,6 +49,15 @@ ENTRY_POINT_GROUP = "audit.solvers"
 # A plugin reference names importable code, never a file: `a.b.c:attr`.
 _PLUGIN_RE = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*$")
 _MODULE_RE = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
+# `evil.py:run` is a dotted name too, but one that means a file: refuse it rather than
+# import a module `evil` found next to the claim file.
+_FILE_SUFFIXES = frozenset({"py", "pyc", "pyw", "pyd", "pyi", "so"})
+
+
+def _names_a_file(module: str) -> bool:
+    """Return whether a dotted module name is really a file name (`evil.py`)."""
+    parts = module.split(".")
+    return len(parts) > 1 and parts[-1].lower() in _FILE_SUFFIXES
 
 
 def _no_capabilities(params: Mapping[str, Any]) -> dict[str, Any]:
@@ -209,7 +218,7 @@ def is_plugin_reference(name: str) -> bool:
 
 def load_plugin_module(module: str) -> None:
     """Import a module that registers solvers; accept dotted module names only."""
-    if not _MODULE_RE.match(module):
+    if not _MODULE_RE.match(module) or _names_a_file(module):
         raise PluginError(
             f"'plugin' must be a dotted module name such as 'mypkg.solvers' (got {module!r})"
         )
@@ -227,6 +236,10 @@ def _load_plugin(ref: str) -> SolverInfo:
             f"'solver' must be a registered name or 'package.module:function' (got {ref!r})"
         )
     module_name, attr = ref.split(":")
+    if _names_a_file(module_name):
+        raise PluginError(
+            f"'solver' must name a dotted module, not a file name (got {ref!r})"
+        )
     try:
         module = importlib.import_module(module_name)
     except ImportError as exc:

@@ -160,6 +160,10 @@ class Expect(_Model):
             raise _spec_error("a 'tolerance' with 'value'", "no tolerance")
         if self.range is not None and self.range[0] > self.range[1]:
             raise _spec_error("a range [lo, hi] with lo <= hi", self.range)
+        if self.value == 0 and self.tolerance is not None and self.tolerance.relative:
+            # relative * |0| is a zero-width band: no stochastic CI could ever land in it.
+            raise _spec_error("an 'absolute' tolerance around a published 0",
+                              f"relative: {self.tolerance.relative!r}")
         return self
 
 
@@ -209,6 +213,11 @@ class ValueBlock(_BlockBase):
 
     kind: Literal["value"]
     condition: Name
+    missing: Literal["error", "drop"] = Field(
+        "error",
+        description="Runs whose metric is undefined (e.g. a learner with no route): 'error' "
+        "when a map has none, or 'drop' such maps and pool the rest (counted in evidence).",
+    )
     expect: Expect
 
 
@@ -538,6 +547,10 @@ def parse_yaml(text: str, file: str = "<string>") -> Any:
         raise SpecError(file, *fail.args4) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
+        if (mark is not None and exc.context_mark is not None
+                and mark.line >= len(text.splitlines())):
+            # "got '<stream end>'": point at what was left open, not past the last line.
+            mark = exc.context_mark
         line = mark.line + 1 if mark is not None else None
         problem = " ".join(str(exc.problem or exc.context or "a syntax error").split())
         raise SpecError(file, line, "yaml", "valid YAML", problem) from None
@@ -573,7 +586,7 @@ def _read_text(path: Path, file: str) -> str:
     except OSError as exc:
         raise SpecError(file, None, "file", "a readable file", exc.strerror or str(exc)) from None
     if size > MAX_FILE_BYTES:
-        raise SpecError(file, None, "file", f"at most {MAX_FILE_BYTES} bytes", f"{size} bytes")
+        raise SpecError(file, 1, "file", f"at most {MAX_FILE_BYTES} bytes", f"{size} bytes")
     data = path.read_bytes()
     if b"\x00" in data:
         line = data[: data.index(b"\x00")].count(b"\n") + 1
@@ -792,13 +805,21 @@ def load_claims(
 
 
 def select_claims(claims: Sequence[LoadedClaim], patterns: Sequence[str]) -> list[LoadedClaim]:
-    """Return the claims whose id or a tag matches one of the glob `patterns`."""
-    if not patterns:
-        return list(claims)
+    """Return the claims whose id or a tag matches a glob of `patterns`, less any `!glob`.
+
+    `--select dqn` keeps the claims tagged dqn; `--select '!dqn'` keeps every other claim;
+    both kinds combine (`--select 're-*' --select '!slow'`).
+    """
+    include = [p for p in patterns if not p.startswith("!")]
+    exclude = [p[1:] for p in patterns if p.startswith("!")]
+
+    def matches(claim: LoadedClaim, pats: Sequence[str]) -> bool:
+        names = (claim.id, *claim.spec.tags)
+        return any(fnmatch.fnmatchcase(name, pat) for pat in pats for name in names)
+
     return [
         c for c in claims
-        if any(fnmatch.fnmatchcase(name, pat) for pat in patterns
-               for name in (c.id, *c.spec.tags))
+        if (not include or matches(c, include)) and not (exclude and matches(c, exclude))
     ]
 
 
@@ -845,8 +866,11 @@ def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError
             err([*base, "solver"], "a solver whose domain is registered", _reason(exc))
             continue
         for i, spec in enumerate(cond.maps):
-            for bad in _bound_errors(spec):
+            bounds = _bound_errors(spec)
+            for bad in bounds:
                 err([*base, "maps", i], *bad)
+            if bounds:
+                continue  # never build an out-of-bounds map, not even to validate it
             try:
                 domain.load_map(spec)
             except (ValueError, TypeError, KeyError) as exc:

@@ -363,6 +363,17 @@ def adjust_pvalues(p_values: Sequence[float], method: str = "holm") -> list[floa
         return []
     if p.ndim != 1 or np.any((p < 0) | (p > 1)) or not np.all(np.isfinite(p)):
         raise ValueError(f"'p_values' must be a vector of values in [0, 1] (got {p_values!r})")
-    from statsmodels.stats.multitest import multipletests
-
-    return [float(v) for v in multipletests(p, method=names[method])[1]]
+    # statsmodels' multipletests step for step (the same sort, products and running
+    # extrema, so the same floats; tested): importing it costs over a second, and this
+    # cross-claim step runs on every verification, even when every claim comes from cache.
+    order = np.argsort(p)
+    ranked = np.take(p, order)
+    n = len(ranked)
+    if names[method] == "holm":
+        adjusted = np.maximum.accumulate(ranked * np.arange(n, 0, -1))
+    else:
+        adjusted = np.minimum.accumulate((ranked / (np.arange(1, n + 1) / float(n)))[::-1])[::-1]
+    adjusted[adjusted > 1] = 1
+    out = np.empty_like(adjusted)
+    out[order] = adjusted
+    return [float(v) for v in out]

@@ -154,13 +154,17 @@ def seeds_to_decide(
 
 
 def combine(verdicts: Sequence[str]) -> str:
-    """Combine part verdicts: all reproduced -> reproduced, any not -> not, else inconclusive."""
+    """Combine part verdicts of a conjunction: any not -> not, any error -> error, all -> all.
+
+    A part that is decidedly not reproduced settles an all-of claim whatever the other
+    parts give, so it outranks an error; an error outranks an undecided part.
+    """
+    if any(v == NOT_REPRODUCED for v in verdicts):
+        return NOT_REPRODUCED
     if any(v == ERROR for v in verdicts):
         return ERROR
     if all(v == REPRODUCED for v in verdicts):
         return REPRODUCED
-    if any(v == NOT_REPRODUCED for v in verdicts):
-        return NOT_REPRODUCED
     return INCONCLUSIVE
 
 

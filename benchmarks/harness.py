@@ -6,6 +6,11 @@ asserts both give the same results), and ``work(output)``, the units of work one
 does (environment steps, sweeps, ...). Ratios are measured in the same process, one after
 the other, so both sides see the same machine load. Other modules add cases by listing
 themselves in ``CASE_MODULES`` (missing modules are skipped).
+
+A case may also report ``figures(output)``, named numbers other than time (peak memory,
+cache hits; the maximum over the timed calls is kept), skip the warm-up call
+(``warmup=False``, for cases that start a fresh process each call anyway) and be marked
+``slow`` (``--quick`` skips it).
 """
 
 from __future__ import annotations
@@ -38,9 +43,12 @@ class Case:
     work: Callable[[Any], float] | None = None  # units of work one product call does
     unit: str = ""
     target: str = ""  # human-readable, e.g. "ratio >= 30" or "<= 20 ms"
-    met: Callable[[Measurement], bool] | None = None
+    met: Callable[[Measurement], bool | None] | None = None  # None: no verdict
     repeats: int = 7
     reference_repeats: int = 3
+    figures: Callable[[Any], dict[str, float]] | None = None  # other named figures per call
+    warmup: bool = True  # call the product once, untimed, before timing it
+    slow: bool = False  # skipped by --quick
 
 
 @dataclass
@@ -59,6 +67,7 @@ class Measurement:
     met: bool | None = None
     samples: dict[str, list[float]] = field(default_factory=dict)
     skipped: str | None = None
+    figures: dict[str, float] = field(default_factory=dict)  # max over the timed calls
 
 
 CASES: dict[str, Case] = {}
@@ -75,31 +84,39 @@ def case(**fields: Any) -> Callable[[Callable[[bool], Any]], Callable[[bool], An
     return register
 
 
-def _times(fn: Callable[[], Any], repeats: int) -> tuple[list[float], Any]:
-    """Return the wall times of ``repeats`` calls and the last output."""
-    times, out = [], None
+def _times(fn: Callable[[], Any], repeats: int) -> tuple[list[float], list[Any]]:
+    """Return the wall times of ``repeats`` calls and their outputs."""
+    times, outs = [], []
     for _ in range(repeats):
         started = time.perf_counter()
-        out = fn()
+        outs.append(fn())
         times.append(time.perf_counter() - started)
-    return times, out
+    return times, outs
 
 
 def measure(c: Case, quick: bool = False) -> Measurement:
     """Run one case: warm up, time the product and the reference, check, derive ratios."""
+    if quick and c.slow:
+        return Measurement(c.name, float("nan"), target=c.target, skipped="slow (--quick)")
     try:
         ctx = c.setup(quick)
     except _Skip as exc:
         return Measurement(c.name, float("nan"), target=c.target, skipped=str(exc))
-    c.product(ctx)  # warm-up: numba compilation or cache load, imports, memo fills
+    if c.warmup:
+        c.product(ctx)  # warm-up: numba compilation or cache load, imports, memo fills
     repeats = max(1, c.repeats // 3) if quick else c.repeats
-    product_times, out = _times(lambda: c.product(ctx), repeats)
+    product_times, outs = _times(lambda: c.product(ctx), repeats)
+    out = outs[-1]
     m = Measurement(c.name, statistics.median(product_times), unit=c.unit, target=c.target)
     m.samples["product"] = product_times
+    if c.figures is not None:
+        per_call = [c.figures(o) for o in outs]
+        m.figures = {k: max(f[k] for f in per_call) for k in per_call[0]}
     if c.reference is not None:
-        ref_times, ref_out = _times(lambda: c.reference(ctx), 1 if quick else c.reference_repeats)
+        ref_times, ref_outs = _times(lambda: c.reference(ctx),
+                                     1 if quick else c.reference_repeats)
         if c.check is not None:
-            c.check(out, ref_out)
+            c.check(out, ref_outs[-1])
         m.reference_s = statistics.median(ref_times)
         m.samples["reference"] = ref_times
         m.ratio = m.reference_s / m.product_s
@@ -109,7 +126,8 @@ def measure(c: Case, quick: bool = False) -> Measurement:
         if m.reference_s:
             m.reference_throughput = m.work / m.reference_s
     if c.met is not None:
-        m.met = bool(c.met(m))
+        verdict = c.met(m)  # None: no verdict (e.g. a quick run on a subset)
+        m.met = None if verdict is None else bool(verdict)
     return m
 
 
@@ -161,17 +179,18 @@ def _fmt_rate(rate: float | None, unit: str) -> str:
 def table(results: list[Measurement]) -> str:
     """Return the results as a fixed-width text table."""
     head = ("case", "product", "reference", "ratio", "product rate", "reference rate",
-            "target", "met")
+            "target", "met", "figures")
     rows = [head]
     for m in results:
         if m.skipped:
-            rows.append((m.name, "skipped", m.skipped, "", "", "", m.target, ""))
+            rows.append((m.name, "skipped", m.skipped, "", "", "", m.target, "", ""))
             continue
         rows.append((
             m.name, _fmt_time(m.product_s), _fmt_time(m.reference_s),
             f"{m.ratio:.1f}x" if m.ratio else "-",
             _fmt_rate(m.throughput, m.unit), _fmt_rate(m.reference_throughput, m.unit),
             m.target, {True: "yes", False: "NO", None: ""}[m.met],
+            ", ".join(f"{k} {v:g}" for k, v in m.figures.items()),
         ))
     widths = [max(len(str(r[i])) for r in rows) for i in range(len(head))]
     lines = ["  ".join(str(v).ljust(w) for v, w in zip(r, widths, strict=True)) for r in rows]

@@ -1,9 +1,11 @@
 """Measure the [Re] paper's Tables 4–7 and §7.5 (15 seeds × 4 maps) next to its numbers.
 
-    python -m benchmarks.tables [--seeds 15] [--json FILE]
+    python -m benchmarks.tables [--seeds 15] [--observation state|cell] [--json FILE]
 
 Nothing here is tuned: every solver runs with its documented defaults
 (docs/learning.md); the published figures are printed beside ours for comparison only.
+``--observation`` selects what the Q-learner's table is indexed by (an unstated choice,
+default "state", the issue's specification; "cell" is the declared alternative).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from audit.gridworld.amortisation import break_even
 from audit.gridworld.dp import policy_iteration
 from audit.gridworld.execution import astar_under_slip, optimistic_replanning
 from audit.gridworld.maps import load_map
-from audit.gridworld.qlearning import QLResult, q_learning_batch
+from audit.gridworld.qlearning import OBSERVATIONS, QLResult, q_learning_batch
 
 __all__ = ["PUBLISHED", "Condition", "conditions", "main", "run_protocol"]
 
@@ -72,8 +74,11 @@ PUBLISHED: dict[str, Any] = {
 }
 
 
-def run_protocol(seeds: int = 15) -> dict[str, Any]:
-    """Run every condition on 4 maps × ``seeds`` seeds; return raw per-run figures."""
+def run_protocol(seeds: int = 15, observation: str = "state") -> dict[str, Any]:
+    """Run every condition on 4 maps × ``seeds`` seeds; return raw per-run figures.
+
+    ``observation`` is passed to every Q-learning run (qlearning.OBSERVATIONS).
+    """
     grids = [load_map(m) for m in MAPS for _ in range(seeds)]
     seed_list = [s for _ in MAPS for s in range(seeds)]
     timings: dict[str, float] = {}
@@ -82,7 +87,7 @@ def run_protocol(seeds: int = 15) -> dict[str, Any]:
     for cond in conditions():
         ql[cond] = q_learning_batch(grids, seed_list, episodes=cond.episodes, init=cond.init,
                                     slip=cond.slip, collision=cond.collision,
-                                    workers=os.cpu_count() or 1)
+                                    observation=observation, workers=os.cpu_count() or 1)
     timings["q_learning"] = time.perf_counter() - started
     started = time.perf_counter()
     astar_runs = {
@@ -98,7 +103,7 @@ def run_protocol(seeds: int = 15) -> dict[str, Any]:
     timings["optimistic_and_pi"] = time.perf_counter() - started
     return {"ql": ql, "astar": astar_runs, "optimistic": optimistic,
             "optimistic_dynamic": optimistic_dyn, "pi": pi, "timings": timings,
-            "seeds": seeds}
+            "seeds": seeds, "observation": observation}
 
 
 def _ms(values: Any) -> tuple[float, float, int]:
@@ -126,8 +131,13 @@ def report(raw: dict[str, Any]) -> tuple[str, dict[str, Any]]:
     """Return the Markdown tables (ours vs published) and the summary figures as a dict."""
     ql, astar_runs, seeds = raw["ql"], raw["astar"], raw["seeds"]
     lines: list[str] = []
-    summary: dict[str, Any] = {"seeds": seeds, "timings": raw["timings"]}
+    observation = raw.get("observation", "state")
+    summary: dict[str, Any] = {"seeds": seeds, "timings": raw["timings"],
+                               "observation": observation}
     n = seeds
+    lines += [f"Q-learning observation: {observation!r} "
+              f"({'policy iteration' if observation == 'state' else 'cell only'}), "
+              f"{seeds} seeds × {len(MAPS)} maps.", ""]
 
     def per_map(runs: list[QLResult], m: int) -> list[QLResult]:
         i = MAPS.index(m)
@@ -244,9 +254,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.tables", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=15)
+    parser.add_argument("--observation", choices=OBSERVATIONS, default="state",
+                        help="what the Q-learner's table is indexed by (default: state)")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args(argv)
-    text, summary = report(run_protocol(args.seeds))
+    text, summary = report(run_protocol(args.seeds, args.observation))
     print(text)
     if args.json:
         def keys(obj: Any) -> Any:

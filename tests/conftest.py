@@ -50,3 +50,14 @@ statement: The toy method does the toy thing.
 def header() -> str:
     """Return the common fields every toy claim needs."""
     return HEADER
+
+
+@pytest.fixture
+def audit_env() -> dict[str, str]:
+    """Return the environment for `python -m audit` subprocesses (toy solvers importable)."""
+    import os
+
+    env = dict(os.environ)
+    root = Path(__file__).resolve().parents[1]
+    env["PYTHONPATH"] = os.pathsep.join([str(root), str(TOY_DIR), env.get("PYTHONPATH", "")])
+    return env

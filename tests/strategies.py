@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import re
+
+import yaml
 from hypothesis import strategies as st
 
-__all__ = ["intervals", "p_value_lists", "yaml_scalars", "yaml_values"]
+__all__ = ["MUTATIONS", "intervals", "mutated_claim_file", "p_value_lists", "yaml_scalars",
+           "yaml_values"]
 
 finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
 
@@ -27,3 +31,61 @@ yaml_values = st.recursive(
                             st.dictionaries(st.text(max_size=10), inner, max_size=4)),
     max_leaves=20,
 )
+
+
+# --------------------------------------------------------------------------- claim-file mutations
+
+_KEY_LINE = re.compile(r"^(?P<indent>\s*(?:- )?)(?P<key>[\w.-]+):(?P<rest>.*)$")
+MUTATIONS = ("delete_key", "retype_value", "insert_text", "insert_bytes", "duplicate_line",
+             "truncate", "swap_lines", "reindent")
+
+
+def _flow(value: object) -> str:
+    """Return a YAML value on one line (flow style), as a claim file would write it."""
+    return yaml.safe_dump(value, default_flow_style=True, width=10_000).strip().removesuffix(
+        "\n...").replace("\n", " ")
+
+
+@st.composite
+def mutated_claim_file(draw: st.DrawFn, text: str) -> tuple[str, bytes]:
+    """Draw one mutation of a claim file's text; return (mutation name, new file bytes).
+
+    Mutations: delete a key (with its indented block), give a key a value of another type,
+    insert random text or bytes at a random line, duplicate a line, truncate the file, swap
+    two lines, or re-indent a line.
+    """
+    lines = text.splitlines(keepends=True) or ["\n"]
+    op = draw(st.sampled_from(MUTATIONS))
+    keyed = [i for i, line in enumerate(lines) if _KEY_LINE.match(line)]
+    i = draw(st.integers(0, len(lines) - 1))
+    if op in ("delete_key", "retype_value") and keyed:
+        i = draw(st.sampled_from(keyed))
+        m = _KEY_LINE.match(lines[i])
+        assert m is not None
+        if op == "delete_key":
+            depth = len(m["indent"])
+            end = i + 1
+            while end < len(lines) and (not lines[end].strip() or
+                                        len(lines[end]) - len(lines[end].lstrip()) > depth):
+                end += 1
+            del lines[i:end]
+        else:
+            new = _flow(draw(yaml_values))
+            lines[i] = f"{m['indent']}{m['key']}: {new}\n"
+    elif op == "insert_text":
+        lines.insert(i, draw(st.text(max_size=40)) + "\n")
+    elif op == "insert_bytes":
+        raw = "".join(lines).encode("utf-8")
+        at = draw(st.integers(0, len(raw)))
+        return op, raw[:at] + draw(st.binary(min_size=1, max_size=8)) + raw[at:]
+    elif op == "duplicate_line":
+        lines.insert(i, lines[i])
+    elif op == "truncate":
+        raw = "".join(lines).encode("utf-8")
+        return op, raw[: draw(st.integers(0, max(len(raw) - 1, 0)))]
+    elif op == "swap_lines":
+        j = draw(st.integers(0, len(lines) - 1))
+        lines[i], lines[j] = lines[j], lines[i]
+    else:  # reindent
+        lines[i] = " " * draw(st.integers(0, 6)) + lines[i].lstrip(" ")
+    return op, "".join(lines).encode("utf-8")

@@ -70,3 +70,54 @@ def test_run_writes_json(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Non
     payload = json.loads(out.read_text())
     assert payload["format"] == harness.FORMAT_VERSION
     assert payload["cases"][0]["name"] == "astar_map2"
+
+
+def test_harness_skips_slow_cases_in_quick_mode_and_keeps_figures(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(harness, "CASES", {})
+    monkeypatch.setattr(harness, "CASE_MODULES", [])
+    calls: list[int] = []
+
+    def product(ctx: list[int]) -> int:
+        calls.append(1)
+        return len(calls)
+
+    harness.case(name="slow", description="", product=product, slow=True)(lambda quick: [])
+    harness.case(name="fig", description="", product=product, warmup=False, repeats=3,
+                 figures=lambda out: {"calls": out}, met=lambda m: None)(lambda quick: [])
+    slow, fig = harness.run_cases(["slow", "fig"], quick=True)
+    assert slow.skipped and "quick" in slow.skipped
+    # quick: repeats // 3 = 1 call, no warm-up; figures keep the max over the timed calls
+    assert len(calls) == 1 and fig.figures == {"calls": 1} and fig.met is None
+    calls.clear()
+    (fig,) = harness.run_cases(["fig"])
+    assert len(calls) == 3 and fig.figures == {"calls": 3}
+    assert "calls 3" in harness.table([fig])
+
+
+def test_verify_cases_measure_a_process_tree() -> None:
+    import os
+
+    from benchmarks import cases_verify
+
+    assert cases_verify._tree_rss(os.getpid()) >= cases_verify._rss(os.getpid()) > 0
+    assert {"verify_cold", "verify_warm", "verify_peak_memory"} <= set(harness.CASES)
+    assert harness.CASES["verify_peak_memory"].slow
+
+
+def test_dqn_case_is_slow() -> None:
+    from benchmarks import cases_dqn  # noqa: F401
+
+    assert harness.CASES["dqn_map1"].slow and harness.CASES["dqn_map1"].repeats == 3
+
+
+def test_tables_take_the_observation(capsys: pytest.CaptureFixture[str]) -> None:
+    from benchmarks import tables
+
+    raw = tables.run_protocol(seeds=1, observation="cell")
+    assert raw["observation"] == "cell"
+    assert all(r.observation == "cell" for runs in raw["ql"].values() for r in runs)
+    text, summary = tables.report(raw)
+    assert "observation: 'cell'" in text and summary["observation"] == "cell"
+    with pytest.raises(SystemExit):
+        tables.main(["--observation", "heading"])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import multiprocessing as mp
 from pathlib import Path
@@ -20,9 +21,11 @@ def test_round_trip_and_counts(tmp_path: Path) -> None:
     got = Cache(tmp_path).get(KEY)
     assert got["metrics"]["x"] == 1.5 and got["seed"] == 3
     assert cache.stats() == {"hits": 0, "misses": 1, "invalid": 0}
-    entry = json.loads(cache.path(KEY).read_text())
+    head, body = cache.path(KEY).read_bytes().split(b"\n", 1)
+    entry = json.loads(head)
     assert entry["format"] == CACHE_FORMAT and entry["key"] == KEY
-    assert entry["checksum"] == digest(entry["payload"])
+    assert entry["checksum"] == hashlib.sha256(body).hexdigest()
+    assert entry["size"] == len(body) and json.loads(body)["seed"] == 3
 
 
 def test_no_temporary_files_are_left(tmp_path: Path) -> None:
@@ -35,7 +38,9 @@ def test_no_temporary_files_are_left(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(("damage", "why"), [
     (lambda t: t[: len(t) // 2], "not valid JSON"),
-    (lambda t: t.replace('"x": 1.5', '"x": 2.5'), "checksum mismatch"),
+    (lambda t: t[:-3], "truncated"),
+    (lambda t: t.replace('"x":1.5', '"x":2.5'), "checksum mismatch"),
+    (lambda t: t.replace('"x":1.5', '"x":1.5 '), "truncated"),
     (lambda t: t.replace(f'"format": {CACHE_FORMAT}', '"format": 99'), "format 99"),
     (lambda t: t.replace(KEY, "0" * 64), "key does not match"),
 ])
@@ -94,3 +99,40 @@ def test_two_processes_sharing_a_cache_do_not_corrupt_it(tmp_path: Path) -> None
         got = cache.get(digest(i))
         assert got is not None and got["metrics"]["i"] == i
     assert cache.invalid == 0
+
+
+def test_payload_is_stored_verbatim_in_insertion_order(tmp_path: Path) -> None:
+    cache = Cache(tmp_path)
+    checksum = cache.put(KEY, {"b": 1, "a": [1.0, float("inf")]})
+    _, body = cache.path(KEY).read_bytes().split(b"\n", 1)
+    assert body == b'{"b":1,"a":[1.0,Infinity]}'
+    assert cache.get_entry(KEY) == ({"b": 1, "a": [1.0, float("inf")]}, checksum)
+    assert list(Cache(tmp_path).get(KEY)) == ["b", "a"]
+
+
+def test_a_format_1_entry_is_read_and_rewritten(tmp_path: Path) -> None:
+    cache = Cache(tmp_path)
+    payload = {"metrics": {"x": 1.5}, "seed": 3}
+    path = cache.path(KEY)
+    path.parent.mkdir(parents=True)
+    path.write_text(json.dumps({"format": 1, "key": KEY, "checksum": digest(payload),
+                                "payload": payload}))
+    assert cache.get(KEY) == payload and cache.invalid == 0
+    head = json.loads(path.read_bytes().split(b"\n", 1)[0])
+    assert head["format"] == CACHE_FORMAT
+    assert Cache(tmp_path).get(KEY) == payload
+    damaged = {"format": 1, "key": KEY, "checksum": digest({"x": 0}), "payload": payload}
+    path.write_text(json.dumps(damaged))
+    with pytest.warns(CacheWarning, match="checksum mismatch"):
+        assert Cache(tmp_path).get(KEY) is None
+
+
+def test_children_share_the_switch_and_live_apart(tmp_path: Path) -> None:
+    cache = Cache(tmp_path)
+    child = cache.child("figures")
+    child.put(KEY, {"svg": "<svg/>"})
+    assert cache.get(KEY) is None and child.get(KEY) == {"svg": "<svg/>"}
+    assert child.path(KEY).is_relative_to(tmp_path / "figures")
+    assert not Cache(tmp_path, enabled=False).child("figures").enabled
+    with pytest.raises(ValueError, match="'name' must be"):
+        cache.child("../x")

@@ -227,3 +227,61 @@ def test_write_results_fallback(toy_claims, tmp_path: Path) -> None:
     assert [p.name for p in paths] == ["results.json", "runs.csv"]
     assert json.loads(paths[0].read_text())["claims"][0]["id"] == toy_claims[0].id
     assert paths[1].read_text().startswith("run_id,claim_ids,solver,map,params,seed,cache_hit")
+
+
+PART_ERROR = """\
+HEADER
+id: toy-part-error
+kind: all
+conditions:
+  undefined: {solver: toy_const, maps: [1], params: {value: .nan}}
+  fine: {solver: toy_const, maps: [1]}
+metric: score
+parts:
+  - {kind: value, label: undefined, condition: undefined, expect: {value: 1, tolerance: {absolute: 1}, reason: x}}
+  - {kind: value, label: decided, condition: fine, expect: {value: BAND, tolerance: {absolute: 0.1}, reason: x}}
+"""
+
+
+@pytest.mark.parametrize(("band", "verdict"), [(0.0, "not reproduced"), (12.5, "error")])
+def test_a_part_that_cannot_be_evaluated_does_not_hide_a_deciding_part(
+        write_claim, header, tmp_path, band, verdict) -> None:
+    body = PART_ERROR.replace("BAND", str(band))
+    results, _ = engine.verify(_claim(write_claim, header, body), cache=Cache(tmp_path), jobs=1)
+    (c,) = results["claims"]
+    assert c["verdict"] == verdict, c["reason"]
+    parts = {p["label"]: p for p in c["evidence"]["parts"]}
+    assert parts["undefined"]["verdict"] == "error"
+    assert "must be finite" in parts["undefined"]["reason"]
+    if verdict == "error":
+        assert "undefined:" in c["error"]
+
+
+MISSING = """\
+HEADER
+id: toy-missing
+kind: value
+conditions: {m: {solver: toy_const, maps: [1, 2], params: {value: VALUE}}}
+condition: m
+metric: score
+missing: MISSING
+expect: {value: 10, tolerance: {absolute: 100}, reason: x}
+"""
+
+
+def test_missing_drop_pools_the_maps_that_have_values(write_claim, header, tmp_path) -> None:
+    one_undefined = MISSING.replace("VALUE", "10, undefined_on: 2")
+    results, _ = engine.verify(_claim(write_claim, header, one_undefined.replace(
+        "MISSING", "drop")), cache=Cache(tmp_path), jobs=1)
+    (c,) = results["claims"]
+    assert c["verdict"] == "reproduced" and c["evidence"]["dropped_runs"] == 1
+    results, _ = engine.verify(_claim(write_claim, header, one_undefined.replace(
+        "MISSING", "error")), cache=Cache(tmp_path), jobs=1)
+    assert results["claims"][0]["verdict"] == "error"
+    undefined = MISSING.replace("VALUE", ".nan")
+    for mode in ("drop", "error"):
+        body = undefined.replace("MISSING", mode)
+        results, _ = engine.verify(_claim(write_claim, header, body), cache=Cache(tmp_path),
+                                   jobs=1)
+        (c,) = results["claims"]
+        assert c["verdict"] == "error" and "must be finite" in c["error"]

@@ -93,6 +93,15 @@ def test_obstacles_are_read_only():
             },
             "goal",
         ),
+        (
+            {
+                "obstacles": np.zeros((4, 4)),
+                "start": (0, 0),
+                "goal": (3, 3),
+                "dynamic": ((0, 0), (0, 1)),
+            },
+            "'dynamic' must not start on the start",
+        ),
     ],
 )
 def test_bad_maps_are_refused_with_a_clear_message(kwargs, match):

@@ -495,5 +495,6 @@ def test_public_names_are_curated(module: str) -> None:
 def test_write_report_signature() -> None:
     import inspect
 
-    params = list(inspect.signature(audit.report.write_report).parameters)
-    assert params == ["results", "runs", "out_dir"]
+    params = inspect.signature(audit.report.write_report).parameters
+    assert list(params)[:3] == ["results", "runs", "out_dir"]
+    assert all(p.kind is p.KEYWORD_ONLY for p in list(params.values())[3:])

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+import textwrap
 from pathlib import Path
 
 import jsonschema
@@ -210,6 +211,11 @@ def test_select_claims_by_id_or_tag() -> None:
     assert {c.id for c in spec.select_claims(claims, ["consistency"])} == {
         "toy-consistency-mean", "toy-consistency-endpoint"}
     assert spec.select_claims(claims, []) == claims
+    everything = {c.id for c in claims}
+    without = {c.id for c in spec.select_claims(claims, ["!consistency"])}
+    assert without == everything - {"toy-consistency-mean", "toy-consistency-endpoint"}
+    assert {c.id for c in spec.select_claims(claims, ["toy-value-*", "!*-stochastic"])} == {
+        "toy-value-deterministic"}
 
 
 def test_spec_error_is_a_value_error() -> None:
@@ -255,8 +261,9 @@ def test_docs_examples_validate(tmp_path: Path) -> None:
     except AuditError:
         pytest.skip("the grid-world domain is not available")
     text = (Path(__file__).resolve().parents[1] / "docs" / "claims.md").read_text()
-    examples = [b for b in re.findall(r"```yaml\n(.*?)```", text, re.S) if b.startswith("id:")]
-    assert len(examples) == 6
+    blocks = [textwrap.dedent(b) for b in re.findall(r"```yaml\n(.*?)```", text, re.S)]
+    examples = [b for b in blocks if b.startswith("id:")]
+    assert len(examples) == 7  # one per kind, and the inline-map walkthrough
     for i, body in enumerate(examples):
         path = tmp_path / f"example{i}.yaml"
         path.write_text(body)

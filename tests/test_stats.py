@@ -151,6 +151,24 @@ def test_adjusted_p_values_are_at_least_raw(ps) -> None:
         assert h >= raw - 1e-12 and b >= raw - 1e-12 and h >= b - 1e-12
 
 
+@settings(max_examples=80, deadline=None)
+@given(p_value_lists)
+def test_adjusted_p_values_equal_statsmodels(ps) -> None:
+    from statsmodels.stats.multitest import multipletests
+
+    for method, name in (("holm", "holm"), ("bh", "fdr_bh")):
+        expected = [float(v) for v in multipletests(ps, method=name)[1]]
+        assert stats.adjust_pvalues(ps, method) == expected  # the same floats, not close ones
+
+
+def test_adjusted_p_values_with_ties_equal_statsmodels() -> None:
+    from statsmodels.stats.multitest import multipletests
+
+    ps = [0.04, 0.01, 0.04, 0.2, 0.01, 1.0, 0.0, 0.04]
+    for method, name in (("holm", "holm"), ("bh", "fdr_bh")):
+        assert stats.adjust_pvalues(ps, method) == list(multipletests(ps, method=name)[1])
+
+
 def test_adjust_rejects_bad_input() -> None:
     with pytest.raises(ValueError, match="'method' must be"):
         stats.adjust_pvalues([0.1], "bonferroni-ish")

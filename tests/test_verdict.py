@@ -63,7 +63,8 @@ def test_band_logic_properties(ci, band, t) -> None:
         assert (v == NOT_REPRODUCED) == disjoint
     # Shrinking an interval inside the band keeps it inside.
     if v == REPRODUCED:
-        mid = ci[0] + t * (ci[1] - ci[0])
+        # clamp: ci[0] + t * (ci[1] - ci[0]) can round past ci[1] for wide intervals
+        mid = min(max(ci[0] + t * (ci[1] - ci[0]), ci[0]), ci[1])
         assert verdict.decide_interval([mid, mid], band) == REPRODUCED
 
 
@@ -78,6 +79,9 @@ def test_combine() -> None:
     assert verdict.combine([REPRODUCED, INCONCLUSIVE]) == INCONCLUSIVE
     assert verdict.combine([INCONCLUSIVE, NOT_REPRODUCED]) == NOT_REPRODUCED
     assert verdict.combine(["error", REPRODUCED]) == "error"
+    assert verdict.combine(["error", INCONCLUSIVE]) == "error"
+    # a decided failure settles a conjunction even when another part could not be evaluated
+    assert verdict.combine(["error", NOT_REPRODUCED]) == NOT_REPRODUCED
 
 
 def test_value_deterministic_exact_and_stochastic_inconclusive() -> None:

@@ -120,6 +120,8 @@ class GridMap:
         for a, b in zip(dynamic, dynamic[1:] + dynamic[:1], strict=True):
             if max(abs(a[0] - b[0]), abs(a[1] - b[1])) > 1:
                 raise ValueError(f"'dynamic' must move one cell per step (got {a} -> {b})")
+        if dynamic and dynamic[0] == self.start:
+            raise ValueError(f"'dynamic' must not start on the start cell {self.start}")
         if self.goal in dynamic:
             raise ValueError(f"'dynamic' must not pass through the goal {self.goal}")
 

@@ -3,10 +3,12 @@
 The learner sees the model only through ``_step`` (state, action, uniform -> next state,
 reward, done): it never reads the obstacle map. What it observes of the model state is an
 unstated choice (``observation``): the whole state, as policy iteration's (the default), or
-the (phase, cell) only, with the previous heading hidden (``observation_index``). The training and evaluation loops are
-compiled with numba and draw every random number from a ``numpy.random.Generator`` passed
-in, so a plain-Python loop consuming the same generator (``benchmarks/reference.py``)
-gives bit-for-bit the same table, curve and evaluation.
+the (phase, cell) only, with the previous heading hidden (``observation_index``).
+
+The training and evaluation loops are compiled with numba and draw every random number
+from a ``numpy.random.Generator`` passed in, so a plain-Python loop consuming the same
+generator (``benchmarks/reference.py``) gives bit-for-bit the same table, curve and
+evaluation.
 
 Random-number contract (the reference implements the same one):
 
@@ -23,7 +25,7 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
@@ -32,6 +34,15 @@ from numba import njit
 from audit.gridworld.maps import Cell, GridMap
 from audit.gridworld.metrics import path_distance, path_turns
 from audit.gridworld.model import HEADINGS, N_HEADINGS, Model, Rules, build_model
+
+# Re-exported: the configuration and choices are plain data, kept where Numba is not needed.
+from audit.gridworld.qlconfig import (
+    DEFAULTS,
+    QLConfig,
+    _check_positive_int,
+    _check_range,
+    choices,
+)
 
 __all__ = [
     "DEFAULTS",
@@ -57,18 +68,6 @@ SQRT2 = math.sqrt(2.0)
 # ---- validation -------------------------------------------------------------------------
 
 
-def _check_range(name: str, value: Any, lo: float, hi: float) -> None:
-    """Raise unless ``value`` is a real number in [lo, hi]."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not lo <= value <= hi:
-        raise ValueError(f"'{name}' must be in [{lo:g}, {hi:g}] (got {value!r})")
-
-
-def _check_positive_int(name: str, value: Any) -> None:
-    """Raise unless ``value`` is an integer >= 1."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
-        raise ValueError(f"'{name}' must be a positive integer (got {value!r})")
-
-
 def _positive_int(name: str, value: Any) -> int:
     """Return ``value`` as an int, or raise unless it is an integer >= 1."""
     _check_positive_int(name, value)
@@ -82,93 +81,6 @@ def _check_seed(seed: Any) -> int:
     return int(seed)
 
 
-@dataclass(frozen=True)
-class QLConfig:
-    """Q-learning's unpublished hyperparameters, fixed once (reasons in docs/learning.md)."""
-
-    # Published for the original study's policy iteration; the same return is optimised.
-    gamma: float = 0.99
-    # Unpublished: the textbook constant step size (Sutton & Barto's tabular examples); a
-    # constant keeps tracking the stochastic-slip targets instead of freezing them.
-    alpha: float = 0.1
-    # The only exploration schedule the original study publishes (for its DQN): ε from 1.0,
-    # ×0.995 after each episode, floor 0.01.
-    epsilon_start: float = 1.0
-    epsilon_decay: float = 0.995
-    epsilon_min: float = 0.01
-    # The only episode budget the original study publishes (its DQN's 1000 episodes).
-    episodes: int = 1000
-    # Episode step cap = factor × cells: a random walk must be able to reach the goal in
-    # the early, fully exploring episodes, but wandering must stay bounded.
-    step_cap_factor: int = 4
-    # Greedy rollouts under the training slip that estimate the success rate (5 % steps).
-    eval_rollouts: int = 20
-
-    def __post_init__(self) -> None:
-        for name in ("gamma", "epsilon_start", "epsilon_min"):
-            _check_range(name, getattr(self, name), 0.0, 1.0)
-        for name in ("alpha", "epsilon_decay"):
-            value = getattr(self, name)
-            if not (isinstance(value, numbers.Real) and 0.0 < value <= 1.0):
-                raise ValueError(f"'{name}' must be in (0, 1] (got {value!r})")
-        if self.epsilon_min > self.epsilon_start:
-            raise ValueError(
-                f"'epsilon_min' must be <= 'epsilon_start' (got {self.epsilon_min!r})"
-            )
-        for name in ("episodes", "step_cap_factor", "eval_rollouts"):
-            _check_positive_int(name, getattr(self, name))
-
-
-DEFAULTS = QLConfig()
-
-_REASONS = {
-    "gamma": "Published for the original study's policy iteration; Q-learning optimises the "
-    "same discounted return.",
-    "alpha": "Unpublished learning rate: the textbook constant 0.1; a constant step keeps "
-    "tracking the slip-noisy targets.",
-    "epsilon_start": "The original study's only published exploration schedule (its DQN).",
-    "epsilon_decay": "The original study's only published exploration schedule (its DQN), "
-    "applied once per episode.",
-    "epsilon_min": "The original study's only published exploration schedule (its DQN).",
-    "episodes": "Default training budget: the only episode count the original study "
-    "publishes (its DQN's 1000 episodes).",
-    "step_cap_factor": "Unpublished episode step cap, as a multiple of the number of cells: "
-    "long enough for an exploring walk to reach the goal, bounded against wandering.",
-    "eval_rollouts": "Unpublished evaluation protocol: greedy rollouts under the training "
-    "slip; success is the fraction that reach the goal within the step cap.",
-}
-_ALTERNATIVES: dict[str, tuple[Any, ...]] = {
-    "gamma": (0.9, 0.999),
-    "alpha": (0.05, 0.5),
-    "epsilon_start": (0.5,),
-    "epsilon_decay": (0.99, 0.999),
-    "epsilon_min": (0.0, 0.05),
-    "episodes": (500, 2000),
-    "step_cap_factor": (1, 10),
-    "eval_rollouts": (100,),
-}
-
-
-# Not a hyperparameter but a specification choice, so a keyword of its own (like ``init``).
-OBSERVATION_CHOICE = (
-    "observation",
-    "state",
-    "The issue's specification: the learner sees the same state as policy iteration "
-    "(phase, cell, previous heading), so the direction-change penalty is Markov. The [Re] "
-    "paper does not say what its learner observed; a cell-only table (heading hidden, the "
-    "penalty still charged) is the reasonable alternative.",
-    ("cell",),
-)
-
-
-def choices() -> list[Any]:
-    """Return Q-learning's unstated choices as registry ``Choice`` records."""
-    from audit.registry import Choice  # local: the domain does not depend on the registry
-
-    return [
-        Choice(f"{name}", value, _REASONS[name], _ALTERNATIVES[name])
-        for name, value in asdict(DEFAULTS).items()
-    ] + [Choice(*OBSERVATION_CHOICE)]
 
 
 @dataclass(frozen=True, eq=False)

@@ -89,6 +89,14 @@ CHOICES: tuple[Choice, ...] = (
         (1e-3, 1e-9),
     ),
     Choice(
+        "trigger",
+        "blocked",
+        "Unstated replanning trigger on an unknown map: replan when the remaining plan is "
+        "believed blocked, the [Re] paper's 'upon discovering an obstacle, record it and "
+        "replan' (§7.5).",
+        ("every_step",),
+    ),
+    Choice(
         "tie_break",
         "low_h",
         "Unpublished A* tie-breaking: among equal f, the node nearer the goal first, then "
@@ -100,12 +108,20 @@ CHOICES: tuple[Choice, ...] = (
 
 def choices() -> list[Choice]:
     """Return the grid world's unstated choices in force (learners' hyperparameters included)."""
-    out = list(CHOICES)
-    try:
-        from audit.gridworld.qlearning import choices as ql_choices
-    except ImportError:
-        return out
-    return out + list(ql_choices())
+    # qlconfig, not qlearning: the choices are plain data, and listing them must not cost
+    # a Numba import (a warm `audit verify` would pay it for nothing).
+    from audit.gridworld.qlconfig import choices as ql_choices
+
+    return list(CHOICES) + list(ql_choices())
+
+
+def _ql_defaults() -> dict[str, Any]:
+    """Return Q-learning's default hyperparameters as plain data, in field order."""
+    from dataclasses import asdict
+
+    from audit.gridworld.qlconfig import DEFAULTS
+
+    return asdict(DEFAULTS)
 
 
 def _rules_from(params: Mapping[str, Any]):
@@ -275,18 +291,9 @@ def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> di
     return {**tracked.to_metrics(), **out, "path": planned["path"]}
 
 
-# Q-learning's defaults, duplicated as plain data so registering costs no Numba import;
-# tests/test_solvers.py checks they equal qlearning.QLConfig's.
-QL_DEFAULTS: dict[str, Any] = {
-    "gamma": 0.99,
-    "alpha": 0.1,
-    "epsilon_start": 1.0,
-    "epsilon_decay": 0.995,
-    "epsilon_min": 0.01,
-    "episodes": 1000,
-    "step_cap_factor": 4,
-    "eval_rollouts": 20,
-}
+# Q-learning's defaults, from its Numba-free configuration module (registering costs no
+# Numba import); tests/test_solvers.py checks they are qlearning.QLConfig's.
+QL_DEFAULTS: dict[str, Any] = _ql_defaults()
 QL_HYPER = tuple(k for k in QL_DEFAULTS if k != "episodes")
 
 register_domain(

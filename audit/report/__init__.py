@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from audit.report.csvreport import render_csv
-from audit.report.figures import FigureError, render_figure
+from audit.report.figures import FigureCache, FigureError, render_figure
 from audit.report.html import render_html
 from audit.report.jsonreport import FORMAT_VERSION, render_json
 from audit.report.junit import render_junit
@@ -24,6 +24,7 @@ if TYPE_CHECKING:
 __all__ = [
     "FORMAT_VERSION",
     "REPORT_FILES",
+    "FigureCache",
     "FigureError",
     "ReportVM",
     "build_report",
@@ -35,15 +36,18 @@ __all__ = [
 REPORT_FILES = ("results.json", "runs.csv", "junit.xml", "report.md", "index.html")
 
 
-def write_report(results: dict[str, Any], runs: pd.DataFrame, out_dir: Path) -> list[Path]:
+def write_report(results: dict[str, Any], runs: pd.DataFrame, out_dir: Path, *,
+                 figure_cache: Any = None) -> list[Path]:
     """Render every report format and write them into out_dir; return the paths written.
 
     Everything is rendered in memory before the first file is touched, and each file is
     replaced atomically, so a render that fails (or is interrupted) leaves the previous
-    report as it was.
+    report as it was. `figure_cache` (an `audit.cache.Cache`) keeps rendered figures by
+    content, so an unchanged figure is not drawn again.
     """
     out_dir = Path(out_dir)
-    vm = build_report(results, runs)
+    cache = FigureCache(figure_cache) if figure_cache is not None else None
+    vm = build_report(results, runs, figure_cache=cache)
     rendered = {
         "results.json": render_json(results),
         "runs.csv": render_csv(runs),

@@ -13,6 +13,7 @@ The generic kinds need no domain code:
 from __future__ import annotations
 
 import fnmatch
+import functools
 import hashlib
 import io
 import json
@@ -30,11 +31,13 @@ if TYPE_CHECKING:  # matplotlib and pandas are imported lazily, only when a figu
 
 __all__ = [
     "BUILTIN_FIGURES",
+    "FigureCache",
     "FigureError",
     "band_figure",
     "bars_figure",
     "break_even_figure",
     "curve_figure",
+    "figure_key",
     "figure_to_svg",
     "render_band_plot",
     "render_figure",
@@ -467,3 +470,117 @@ def render_band_plot(runs: pd.DataFrame, claim: Mapping[str, Any]) -> str | None
     if fig is None:
         return None
     return figure_to_svg(fig, label=f"per-item values of {claim.get('id', '')} against the band")
+
+
+# --------------------------------------------------------------------------- figure cache
+
+FIGURE_CACHE_FORMAT = 1
+# What a band plot draws of its claim (band_figure reads nothing else, and not the runs).
+_BAND_INPUTS = ("id", "items", "band", "observed", "published", "unit", "metric")
+_SOURCE_DIGESTS: dict[str, str] = {}
+
+
+def _source_digest(module: str) -> str:
+    """Return the SHA-256 of a loaded module's source file ('' if it has none)."""
+    if module not in _SOURCE_DIGESTS:
+        path = getattr(sys.modules.get(module), "__file__", None)
+        try:
+            with open(path, "rb") as fh:  # type: ignore[arg-type]
+                _SOURCE_DIGESTS[module] = hashlib.sha256(fh.read()).hexdigest()
+        except (OSError, TypeError):
+            _SOURCE_DIGESTS[module] = ""
+    return _SOURCE_DIGESTS[module]
+
+
+@functools.cache
+def _matplotlib_version() -> str | None:
+    """Return matplotlib's installed version without importing it."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("matplotlib")
+    except PackageNotFoundError:
+        return None
+
+
+def _failure_text(exc: BaseException) -> str:
+    """Return why a figure failed, as the report shows it."""
+    return str(exc) if isinstance(exc, FigureError) else f"{type(exc).__name__}: {exc}"
+
+
+def figure_key(kind: str, options: Mapping[str, Any], data: Any, fn: Any = None) -> str:
+    """Return the content address of a rendered figure.
+
+    It names the figure kind, its options, the exact data it draws (`data`), the code that
+    draws it (this module and the figure function's module), matplotlib's and audit's
+    versions: the SVG is a pure function of these.
+    """
+    from audit import __version__
+    from audit.cache import digest
+
+    modules = sorted({__name__, getattr(fn, "__module__", None) or __name__})
+    return digest({"kind": "figure", "format": FIGURE_CACHE_FORMAT, "figure": kind,
+                   "options": dict(options), "data": data, "audit_version": __version__,
+                   "matplotlib": _matplotlib_version(),
+                   "code": [_source_digest(m) for m in modules]})
+
+
+class FigureCache:
+    """Rendered SVG kept in a cache folder, so an unchanged figure never imports matplotlib.
+
+    `store` is an `audit.cache.Cache` (or anything with its `get`/`put`); the runs-table's
+    content digest (`runs.attrs["content_digest"]`, set by the engine) stands for the runs
+    a figure may read. Without it, figures that read runs are drawn every time.
+    """
+
+    def __init__(self, store: Any) -> None:
+        self.store = store
+        self.hits = 0
+        self.misses = 0
+
+    def _cached(self, key: str | None, draw: Callable[[], str | None]) -> str | None:
+        """Return the SVG under `key`, drawing and storing it on a miss.
+
+        A figure that cannot be drawn from its data is cached too, as its error, and raised
+        again as a FigureError with the same text the report shows.
+        """
+        if key is not None and getattr(self.store, "enabled", True):
+            hit = self.store.get(key)
+            if hit is not None and isinstance(hit.get("error"), str):
+                self.hits += 1
+                raise FigureError(hit["error"])
+            if hit is not None and "svg" in hit and (hit["svg"] is None
+                                                     or isinstance(hit["svg"], str)):
+                self.hits += 1
+                return hit["svg"]
+        self.misses += 1
+        try:
+            svg = draw()
+        except (MemoryError, OSError):
+            raise  # may not happen again: not cached
+        except Exception as exc:
+            if key is not None:
+                self.store.put(key, {"error": _failure_text(exc)})
+            raise
+        if key is not None:
+            self.store.put(key, {"svg": svg})
+        return svg
+
+    def band_plot(self, runs: pd.DataFrame, claim: Mapping[str, Any]) -> str | None:
+        """Return `render_band_plot(runs, claim)`, from the cache when its data is unchanged."""
+        data = {k: claim.get(k) for k in _BAND_INPUTS}
+        data["ci"] = (claim.get("evidence") or {}).get("ci")
+        key = figure_key("band", {}, data, band_figure)
+        return self._cached(key, lambda: render_band_plot(runs, claim))
+
+    def figure(self, kind: str, runs: pd.DataFrame, claim: Mapping[str, Any],
+               options: Mapping[str, Any] | None = None) -> str:
+        """Return `render_figure(kind, runs, claim, options)`, from the cache when unchanged."""
+        options = dict(options or {})
+        runs_digest = getattr(runs, "attrs", {}).get("content_digest")
+        key = None
+        if runs_digest is not None:
+            key = figure_key(kind, options, {"claim": claim, "runs": runs_digest}, _lookup(kind))
+        svg = self._cached(key, lambda: render_figure(kind, runs, claim, options))
+        assert svg is not None  # render_figure raises rather than return None
+        return svg

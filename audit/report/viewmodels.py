@@ -540,21 +540,52 @@ def _items_table(claim: Mapping[str, Any]) -> TableVM:
     return TableVM(columns=headers, rows=rows, total=len(items))
 
 
-def _runs_table(claim: Mapping[str, Any], runs: pd.DataFrame) -> tuple[TableVM, int]:
+class _RunsIndex:
+    """The runs table as plain columns, with its rows by run id, read once per report.
+
+    Per-claim tables then cost a dictionary look-up per run rather than a pandas selection
+    per claim (hundreds of claims times thousands of runs).
+    """
+
+    def __init__(self, runs: pd.DataFrame | None) -> None:
+        self.ok = runs is not None and "run_id" in runs.columns
+        self.columns: list[Any] = list(runs.columns) if self.ok else []
+        # Series.tolist gives the same Python scalars (and pd.NA) as itertuples did.
+        self.values = {c: runs[c].tolist() for c in self.columns} if self.ok else {}
+        self.present = {c: runs[c].notna().tolist() for c in self.columns} if self.ok else {}
+        self.rows_of: dict[str, list[int]] = {}
+        for i, rid in enumerate(self.values.get("run_id", [])):
+            self.rows_of.setdefault(str(rid), []).append(i)
+        self._formatted: dict[tuple[type, Any], str] = {}
+
+    def cell(self, value: Any) -> str:
+        """Return `_fmt_cell(value)`, formatting each distinct value once (seeds, labels...)."""
+        try:
+            key = (type(value), value)
+            return self._formatted[key]
+        except TypeError:  # unhashable (a list): format it every time
+            return _fmt_cell(value)
+        except KeyError:
+            text = self._formatted[key] = _fmt_cell(value)
+            return text
+
+
+def _runs_table(claim: Mapping[str, Any], runs: pd.DataFrame | _RunsIndex
+                ) -> tuple[TableVM, int]:
     """Return the rows of the runs table the claim used, and how many of its ids are absent."""
+    index = runs if isinstance(runs, _RunsIndex) else _RunsIndex(runs)
     ids = [str(r) for r in claim.get("runs") or []]
-    if not ids or runs is None or "run_id" not in runs.columns:
+    if not ids or not index.ok:
         return TableVM((), (), 0), len(ids)
-    sub = runs[runs["run_id"].astype(str).isin(ids)]
-    # Keep the claim's own order of runs, which the engine chose.
+    # Keep the claim's own order of runs, which the engine chose (then the table's order).
     order = {rid: n for n, rid in enumerate(ids)}
-    sub = sub.iloc[sorted(range(len(sub)), key=lambda n: order[str(sub["run_id"].iloc[n])])]
-    cols = [c for c in sub.columns if c not in _RUN_HIDDEN and sub[c].notna().any()]
-    rows = tuple(
-        tuple(_fmt_cell(v) for v in rec)
-        for rec in sub[cols].head(MAX_TABLE_ROWS).itertuples(index=False, name=None)
-    )
-    return TableVM(columns=tuple(cols), rows=rows, total=len(sub)), len(set(ids)) - len(sub)
+    picked = sorted(i for rid in order for i in index.rows_of.get(rid, ()))
+    picked.sort(key=lambda i: order[str(index.values["run_id"][i])])
+    cols = [c for c in index.columns if c not in _RUN_HIDDEN
+            and any(index.present[c][i] for i in picked)]
+    rows = tuple(tuple(index.cell(index.values[c][i]) for c in cols)
+                 for i in picked[:MAX_TABLE_ROWS])
+    return TableVM(columns=tuple(cols), rows=rows, total=len(picked)), len(order) - len(picked)
 
 
 def _findings(claim: Mapping[str, Any], anchor: str) -> tuple[FindingVM, ...]:
@@ -577,10 +608,11 @@ def _error_text(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {exc}" if not isinstance(exc, figs.FigureError) else str(exc)
 
 
-def _band_plot(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str) -> FigureVM | None:
+def _band_plot(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str,
+               cache: figs.FigureCache | None = None) -> FigureVM | None:
     claim_id = str(claim.get("id", ""))
     try:
-        svg = figs.render_band_plot(runs, claim)
+        svg = cache.band_plot(runs, claim) if cache else figs.render_band_plot(runs, claim)
     except Exception as exc:  # a broken plot must not take the whole report down
         return FigureVM("band", "", "", None, _error_text(exc), claim_id, anchor)
     if svg is None:
@@ -588,8 +620,8 @@ def _band_plot(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str) -> Fig
     return FigureVM("band", "", "", Markup(svg), None, claim_id, anchor)
 
 
-def _claim_figures(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str
-                   ) -> tuple[FigureVM, ...]:
+def _claim_figures(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str,
+                   cache: figs.FigureCache | None = None) -> tuple[FigureVM, ...]:
     out = []
     claim_id = str(claim.get("id", ""))
     for request in claim.get("figures") or []:
@@ -598,7 +630,8 @@ def _claim_figures(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str
         title = str(options.get("title") or f"{kind} — {claim_id}")
         caption = str(options.get("caption") or "")
         try:
-            svg, error = Markup(figs.render_figure(kind, runs, claim, options)), None
+            render = cache.figure if cache else figs.render_figure
+            svg, error = Markup(render(kind, runs, claim, options)), None
         except Exception as exc:  # noted in the report; the other figures go on
             svg, error = None, _error_text(exc)
         out.append(FigureVM(kind, title, caption, svg, error, claim_id, anchor))
@@ -640,15 +673,19 @@ def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM]) -> SummaryVM
     )
 
 
-def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: bool = True
-                 ) -> ReportVM:
-    """Build the report's view-models from the results dict and the runs table."""
+def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: bool = True,
+                 figure_cache: figs.FigureCache | None = None) -> ReportVM:
+    """Build the report's view-models from the results dict and the runs table.
+
+    With `figure_cache`, figures whose data did not change are taken from it, not drawn.
+    """
     anchors = _Anchors()
     claims: list[ClaimVM] = []
+    index = _RunsIndex(runs)
     for claim in results.get("claims") or []:
         anchor = anchors(str(claim.get("id", "")))
         row = _row(claim, anchor)
-        runs_table, missing = _runs_table(claim, runs)
+        runs_table, missing = _runs_table(claim, index)
         tolerance = claim.get("tolerance") or {}
         claims.append(ClaimVM(
             row=row,
@@ -664,12 +701,12 @@ def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: boo
             else "",
             evidence=_evidence(claim),
             items=_items_table(claim),
-            plot=_band_plot(claim, runs, anchor) if figures else None,
+            plot=_band_plot(claim, runs, anchor, figure_cache) if figures else None,
             findings=_findings(claim, anchor),
             runs=runs_table,
             run_ids=tuple(str(r) for r in claim.get("runs") or ()),
             missing_runs=missing,
-            figures=_claim_figures(claim, runs, anchor) if figures else (),
+            figures=_claim_figures(claim, runs, anchor, figure_cache) if figures else (),
         ))
     choices = tuple(
         ChoiceVM(name=str(ch.get("name", "")), value=_plain_value(ch.get("value")),

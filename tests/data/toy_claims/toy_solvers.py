@@ -53,9 +53,11 @@ def _rng(map_obj: dict[str, Any], seed: int | None) -> np.random.Generator:
 
 
 def toy_const(map_obj: dict[str, Any], *, seed: int | None, value: float = 10.0,
-              actions: int = 4) -> dict[str, Any]:
-    """Return a deterministic score: value + offset, 25 % more with 4 actions."""
+              actions: int = 4, undefined_on: int = 0) -> dict[str, Any]:
+    """Return a deterministic score: value + offset, 25 % more with 4 actions (NaN on a map)."""
     score = (value + map_obj["offset"]) * (1.25 if actions == 4 else 1.0)
+    if map_obj["id"] == undefined_on:
+        score = float("nan")
     return {"score": score, "turns": int(map_obj["id"]) + (2 if actions == 8 else 0),
             "path": [[0, 0], [1, 1]]}
 
@@ -105,7 +107,7 @@ def _stochastic(params: dict[str, Any]) -> dict[str, Any]:
 register_domain(DomainInfo("toy", load_map, map_digest, map_label, choices))
 for _info in (
     SolverInfo("toy_const", toy_const, "toy", True, _actions, ("score", "turns"),
-               {"value": 10.0, "actions": 4}),
+               {"value": 10.0, "actions": 4, "undefined_on": 0}),
     SolverInfo("toy_normal", toy_normal, "toy", False, _stochastic, ("score", "success"),
                {"mean": 0.0, "sd": 1.0, "mode": "calm"}, batch=toy_normal_batch),
     SolverInfo("toy_bernoulli", toy_bernoulli, "toy", False, _stochastic, ("success",),
@@ -120,3 +122,29 @@ def plugin_solver() -> SolverInfo:
     """Return a solver for the `toy_solvers:plugin_solver` plugin reference."""
     return SolverInfo("toy_plugin", toy_const, "toy", True, _actions, ("score", "turns"),
                       {"value": 10.0, "actions": 4})
+
+
+def toy_exit(map_obj: dict[str, Any], *, seed: int | None, code: int = 3,
+             hard: bool = False) -> dict:
+    """End the process: sys.exit, or os._exit (`hard`, kills a worker outright)."""
+    import os
+    import sys
+
+    if hard:
+        os._exit(code)
+    sys.exit(code)
+
+
+def toy_garbage(map_obj: dict[str, Any], *, seed: int | None, kind: str = "list") -> Any:
+    """Return something that is not a metrics dict (or a dict of NaN scores)."""
+    if kind == "nan":
+        return {"score": float("nan")}
+    return [1, 2, 3]
+
+
+for _info in (
+    SolverInfo("toy_exit", toy_exit, "toy", True, _actions, ("score",),
+               {"code": 3, "hard": False}),
+    SolverInfo("toy_garbage", toy_garbage, "toy", True, _actions, ("score",), {"kind": "list"}),
+):
+    register_solver(_info, replace=True)

@@ -1,0 +1,29 @@
+id: orig-dqn-distance-vs-astar8
+title: The deep Q-network's routes are 3.2 %–36 % shorter than A*(8)'s
+source:
+  paper: Jaramillo-Martínez et al. 2024 (Appl. Sci. 14(17) 7654), as quoted by the [Re] paper
+  location: "[Re] paper Abstract and §2 (the distance claim, for the DQN)"
+statement: >-
+  The authors report that their reward function reduces [...] the total distance by
+  between 3.2 % and 36 % relative to A*.
+kind: comparison
+seeds: 5
+conditions:
+  dqn: {solver: dqn, maps: [1, 2, 3, 4], label: "DQN"}
+  astar8: {solver: astar, maps: [1, 2, 3, 4], params: {actions: 8}, label: "A* (8 actions)"}
+method: dqn
+baseline: astar8
+metric: distance
+difference: relative_reduction
+per: map
+aggregate: mean
+expect:
+  range: [3.2, 36]
+  reason: The published range, read as the span of the mean reduction; no widening.
+expected:
+  verdict: not reproduced
+  reason: >-
+    A*(8) returns a shortest eight-action path, so no eight-action method can be shorter
+    on the same grid (the [Re] paper's §6 argument); the DQN measured here is at best
+    equal (16 of 20 runs) and otherwise longer (docs/dqn.md).
+tags: [original, dqn, distance, baseline, slow]

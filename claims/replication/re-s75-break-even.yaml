@@ -1,0 +1,32 @@
+id: re-s75-break-even
+title: The learned policy becomes the cheaper option after about 80 traversals
+source:
+  paper: "[Re] Reinforcement-Learning-Based Path Planning: A Reward Function Strategy"
+  location: §7.5 and Figure 3
+statement: >-
+  Taking the measured figures — 34 612 interactions to train against 434 nodes per
+  replanned traversal — the learned policy becomes the cheaper option after approximately
+  80 repeated traversals of the same route.
+kind: comparison
+seeds: 15
+conditions:
+  ql: {solver: q_learning, maps: [1, 2, 3, 4], label: "Q-learning training"}
+  replan: {solver: astar_under_slip, maps: [1, 2, 3, 4], params: {strategy: replan, slip: 0.2}, label: "A* replanning per traversal (slip 0.2)"}
+method: ql
+baseline: replan
+metric: effort
+difference: ratio
+per: pooled
+unit: traversals
+expect:
+  value: 80
+  tolerance: {relative: 0.5}
+  reason: >-
+    The break-even count is training interactions over per-traversal nodes, both measured
+    on reconstructed maps; ±50 % (40–120 traversals) keeps the engineering criterion
+    ("tens of traversals, not thousands").
+figures:
+  - kind: break_even
+    options:
+      title: "Figure 3. Cumulative cost of learning vs replanning against traversals"
+tags: [replication, amortisation, section-7-5, figure-3]

@@ -1,0 +1,22 @@
+id: re-t7-heuristic-250-det
+title: "Heuristic initialisation significantly improves success at 250 episodes, deterministic execution"
+source:
+  paper: "[Re] Reinforcement-Learning-Based Path Planning: A Reward Function Strategy"
+  location: Table 7 and Figure 4
+statement: >-
+  Table 7, slip 0.0, 250 episodes: zero init. 0.733 ± 0.446, heuristic init. 1.000 ± 0.000, difference
+  +0.267, p < 0.001 *** (15 seeds x 4 maps per cell, two-sided permutation test, 20 000 permutations).
+kind: significance
+seeds: 15
+conditions:
+  heuristic: {solver: q_learning, maps: [1, 2, 3, 4], params: {episodes: 250, slip: 0.0, init: heuristic}, label: "Heuristic init."}
+  zero: {solver: q_learning, maps: [1, 2, 3, 4], params: {episodes: 250, slip: 0.0, init: zero}, label: "Zero init."}
+a: heuristic
+b: zero
+metric: success
+alternative: two-sided
+permutations: 20000
+alpha: 0.05
+expect: significant
+direction: greater
+tags: [replication, q-learning, heuristic-init, table-7]

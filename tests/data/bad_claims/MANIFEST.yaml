@@ -1,0 +1,653 @@
+# One malformed claim file per entry, one defect each (tests/test_bad_claims.py).
+# file: the path given to `audit validate` / `audit verify`; error_file: the file the
+# error names, when not `file`; line, field: where the one-line error points
+# (line null: any line); expect: text the message contains.
+- file: syntax-unclosed-flow.yaml
+  line: 12
+  field: yaml
+  expect: valid YAML
+  category: yaml
+  defect: a flow sequence that is never closed
+- file: syntax-unterminated-quote.yaml
+  line: 3
+  field: yaml
+  expect: valid YAML
+  category: yaml
+  defect: a double-quoted scalar that never ends
+- file: syntax-bad-indent.yaml
+  line: 4
+  field: yaml
+  expect: valid YAML
+  category: yaml
+  defect: a key indented under a scalar
+- file: syntax-colon-in-plain-scalar.yaml
+  line: 5
+  field: yaml
+  expect: valid YAML
+  category: yaml
+  defect: 'an unquoted ''key: value'' inside a value'
+- file: syntax-two-documents.yaml
+  line: 12
+  field: yaml
+  expect: valid YAML
+  category: yaml
+  defect: two YAML documents in one file
+- file: syntax-mapping-key.yaml
+  line: 12
+  field: yaml
+  expect: a scalar key
+  category: yaml
+  defect: a sequence used as a mapping key
+- file: tab-indentation.yaml
+  line: 8
+  field: indentation
+  expect: spaces
+  category: yaml
+  defect: a tab in the indentation
+- file: duplicate-key.yaml
+  line: 12
+  field: metric
+  expect: each key once
+  category: yaml
+  defect: the same key twice in the claim
+- file: duplicate-key-nested.yaml
+  line: 9
+  field: m
+  expect: each key once
+  category: yaml
+  defect: the same condition name twice
+- file: empty.yaml
+  line: 1
+  field: (document)
+  expect: an empty file
+  category: yaml
+  defect: an empty file
+- file: comments-only.yaml
+  line: 1
+  field: (document)
+  expect: an empty file
+  category: yaml
+  defect: a file with only comments
+- file: scalar-document.yaml
+  line: 1
+  field: (document)
+  expect: a claim mapping or a list of claims
+  category: yaml
+  defect: a plain string instead of a claim
+- file: list-of-scalars.yaml
+  line: 2
+  field: '[0]'
+  expect: a claim mapping
+  category: yaml
+  defect: a list whose item is not a claim
+- file: control-character.yaml
+  line: 3
+  field: yaml
+  expect: printable text
+  category: yaml
+  defect: a control character (BEL) in a scalar
+- file: alias-bomb.yaml
+  line: 8
+  field: yaml
+  expect: alias bomb
+  category: yaml
+  defect: 'billion laughs: nine levels of ten aliases each'
+- file: alias-many.yaml
+  line: 13
+  field: yaml
+  expect: at most 200 aliases
+  category: yaml
+  defect: more than 200 aliases
+- file: alias-recursive.yaml
+  line: 12
+  field: yaml
+  expect: no recursive aliases
+  category: yaml
+  defect: an alias that contains itself
+- file: tag-python-object-apply.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: '!!python/object/apply:os.system (would create a marker file)'
+- file: tag-python-object-new.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: '!!python/object/new:subprocess.Popen'
+- file: tag-python-name.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: '!!python/name:os.system'
+- file: tag-python-module.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: '!!python/module:os'
+- file: tag-custom.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: an application tag !secret
+- file: tag-include.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: an !include tag naming another file
+- file: tag-binary.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: a !!binary scalar
+- file: tag-set.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: a !!set collection
+- file: tag-verbatim.yaml
+  line: 12
+  field: yaml
+  expect: without tags
+  category: yaml
+  defect: a verbatim tag on a mapping
+- file: deep-nesting.yaml
+  line: 12
+  field: yaml
+  expect: nesting at most 40 levels
+  category: yaml
+  defect: flow lists nested 100 levels deep
+- file: deep-nesting-block.yaml
+  line: 51
+  field: yaml
+  expect: nesting at most 40 levels
+  category: yaml
+  defect: block mappings nested 60 levels deep
+- file: unknown-key-typo.yaml
+  line: 10
+  field: metrc
+  expect: did you mean 'metric'
+  category: model
+  defect: '''metrc'' instead of ''metric'''
+- file: unknown-key-nested.yaml
+  line: 11
+  field: expect.valeu
+  expect: did you mean 'value'
+  category: model
+  defect: '''valeu'' inside expect'
+- file: unknown-key-condition.yaml
+  line: 8
+  field: conditions.m.param
+  expect: did you mean 'params'
+  category: model
+  defect: '''param'' instead of ''params'' in a condition'
+- file: unknown-key-unrelated.yaml
+  line: 12
+  field: colour
+  expect: a known field
+  category: model
+  defect: a key no model has
+- file: wrong-type-seeds-string.yaml
+  line: 12
+  field: seeds
+  expect: integer
+  category: model
+  defect: seeds given as a string
+- file: wrong-type-seeds-bool.yaml
+  line: 12
+  field: seeds
+  expect: integer
+  category: model
+  defect: seeds given as a boolean
+- file: wrong-type-seeds-float.yaml
+  line: 12
+  field: seeds
+  expect: integer
+  category: model
+  defect: seeds given as a fraction
+- file: wrong-type-maps-scalar.yaml
+  line: 8
+  field: conditions.m.maps
+  expect: list
+  category: model
+  defect: maps given as one number, not a list
+- file: wrong-type-title-list.yaml
+  line: 3
+  field: title
+  expect: string
+  category: model
+  defect: title given as a list
+- file: wrong-type-tags-string.yaml
+  line: 12
+  field: tags
+  expect: list
+  category: model
+  defect: tags given as one string
+- file: wrong-type-source-string.yaml
+  line: 4
+  field: source
+  expect: dictionary
+  category: model
+  defect: source given as a string
+- file: wrong-type-expect-value-string.yaml
+  line: 11
+  field: expect.value
+  expect: number
+  category: model
+  defect: a published value given as text
+- file: wrong-type-conditions-list.yaml
+  line: 7
+  field: conditions
+  expect: dictionary
+  category: model
+  defect: conditions given as a list
+- file: wrong-type-solver-number.yaml
+  line: 8
+  field: conditions.m.solver
+  expect: string
+  category: model
+  defect: a solver given as a number
+- file: wrong-type-value-nan.yaml
+  line: 11
+  field: expect.value
+  expect: finite
+  category: model
+  defect: a published value of NaN
+- file: wrong-type-tolerance-inf.yaml
+  line: 11
+  field: expect.tolerance.absolute
+  expect: finite
+  category: model
+  defect: an infinite tolerance
+- file: missing-title.yaml
+  line: 2
+  field: title
+  expect: required field
+  category: model
+  defect: no title
+- file: missing-expect.yaml
+  line: 2
+  field: expect
+  expect: required field
+  category: model
+  defect: a value claim without expect
+- file: missing-kind.yaml
+  line: 2
+  field: kind
+  expect: a 'kind'
+  category: model
+  defect: no kind
+- file: missing-source-location.yaml
+  line: 4
+  field: source.location
+  expect: required field
+  category: model
+  defect: a source without its location
+- file: missing-reason.yaml
+  line: 11
+  field: expect.reason
+  expect: required field
+  category: model
+  defect: an expectation without its reason
+- file: missing-tolerance.yaml
+  line: 11
+  field: expect
+  expect: a 'tolerance' with 'value'
+  category: model
+  defect: a published value without a tolerance
+- file: bad-kind.yaml
+  line: 6
+  field: kind
+  expect: one of
+  category: model
+  defect: a misspelt kind
+- file: bad-id-slug.yaml
+  line: 2
+  field: id
+  expect: pattern
+  category: model
+  defect: an id that is not a slug
+- file: bad-aggregate.yaml
+  line: 12
+  field: aggregate
+  expect: '''mean'''
+  category: model
+  defect: an aggregate that does not exist
+- file: tolerance-both.yaml
+  line: 11
+  field: expect.tolerance
+  expect: exactly one of
+  category: model
+  defect: both an absolute and a relative tolerance
+- file: value-and-range.yaml
+  line: 11
+  field: expect
+  expect: exactly one of 'value' or 'range'
+  category: model
+  defect: both value and range
+- file: range-reversed.yaml
+  line: 11
+  field: expect
+  expect: lo <= hi
+  category: model
+  defect: a range [hi, lo]
+- file: relative-tolerance-on-zero.yaml
+  line: 11
+  field: expect
+  expect: an 'absolute' tolerance around a published 0
+  category: model
+  defect: a relative tolerance around a published 0 (an empty band)
+- file: expected-verdict-bad.yaml
+  line: 12
+  field: expected.verdict
+  expect: '''reproduced'''
+  category: model
+  defect: an expected verdict that is not a verdict
+- file: expected-verdict-error.yaml
+  line: 12
+  field: expected.verdict
+  expect: '''reproduced'''
+  category: model
+  defect: '''error'' as an expected verdict'
+- file: all-empty-parts.yaml
+  line: 7
+  field: parts
+  expect: at least 1
+  category: model
+  defect: an 'all' claim with no parts
+- file: all-missing-parts.yaml
+  line: 2
+  field: parts
+  expect: required field
+  category: model
+  defect: an 'all' claim without parts
+- file: list-item-missing-kind.yaml
+  line: 12
+  field: '[1].kind'
+  expect: a 'kind'
+  category: model
+  defect: the second claim of a list has no kind
+- file: seeds-negative.yaml
+  line: 12
+  field: seeds
+  expect: greater than or equal to 1
+  category: bounds
+  defect: negative seeds
+- file: seeds-zero.yaml
+  line: 12
+  field: seeds
+  expect: greater than or equal to 1
+  category: bounds
+  defect: zero seeds
+- file: seeds-huge.yaml
+  line: 12
+  field: seeds
+  expect: less than or equal to 1000
+  category: bounds
+  defect: 100 000 seeds
+- file: seeds-condition-negative.yaml
+  line: 8
+  field: conditions.m.seeds
+  expect: greater than or equal to 1
+  category: bounds
+  defect: negative seeds on a condition
+- file: tolerance-negative.yaml
+  line: 11
+  field: expect.tolerance.absolute
+  expect: greater than or equal to 0
+  category: bounds
+  defect: a negative absolute tolerance
+- file: tolerance-relative-negative.yaml
+  line: 11
+  field: expect.tolerance.relative
+  expect: greater than or equal to 0
+  category: bounds
+  defect: a negative relative tolerance
+- file: alpha-zero.yaml
+  line: 15
+  field: alpha
+  expect: greater than 0
+  category: bounds
+  defect: alpha 0
+- file: alpha-one.yaml
+  line: 15
+  field: alpha
+  expect: less than 1
+  category: bounds
+  defect: alpha 1
+- file: alpha-above-one.yaml
+  line: 15
+  field: alpha
+  expect: less than 1
+  category: bounds
+  defect: alpha 1.5
+- file: permutations-huge.yaml
+  line: 15
+  field: permutations
+  expect: less than or equal to 1000000
+  category: bounds
+  defect: 10**9 permutations
+- file: permutations-few.yaml
+  line: 15
+  field: permutations
+  expect: greater than or equal to 100
+  category: bounds
+  defect: 10 permutations
+- file: episodes-huge.yaml
+  line: 8
+  field: conditions.m.params.episodes
+  expect: '''episodes'' between 1 and 1e+06'
+  category: bounds
+  defect: 10**9 Q-learning episodes
+- file: episodes-zero.yaml
+  line: 8
+  field: conditions.m.params.episodes
+  expect: '''episodes'' between 1'
+  category: bounds
+  defect: zero Q-learning episodes
+- file: random-map-huge.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: '''size'' between 2 and 200'
+  category: bounds
+  defect: a 10**6 x 10**6 random map
+- file: random-map-over-limit.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: '''size'' between 2 and 200'
+  category: bounds
+  defect: a 300 x 300 random map (over the 200 limit)
+- file: scaled-map-huge.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: '''size'' between 2 and 200'
+  category: bounds
+  defect: a map scaled to 10**6 x 10**6
+- file: too-many-runs.yaml
+  line: 8
+  field: conditions
+  expect: at most 200000 runs
+  category: bounds
+  defect: three conditions of 70 maps x 1000 seeds (210 000 runs)
+- file: maps-empty.yaml
+  line: 8
+  field: conditions.m.maps
+  expect: at least 1
+  category: bounds
+  defect: a condition with no maps
+- file: consistency-decimals.yaml
+  line: 9
+  field: decimals
+  expect: less than or equal to 12
+  category: bounds
+  defect: 13 decimals (at most 12)
+- file: unknown-solver.yaml
+  line: 8
+  field: conditions.m.solver
+  expect: did you mean 'toy_const'
+  category: references
+  defect: a misspelt solver
+- file: unknown-solver-grid.yaml
+  line: 8
+  field: conditions.m.solver
+  expect: did you mean 'policy_iteration'
+  category: references
+  defect: a misspelt grid-world solver
+- file: unknown-metric.yaml
+  line: 10
+  field: metric
+  expect: did you mean 'score'
+  category: references
+  defect: a misspelt metric
+- file: unknown-parameter.yaml
+  line: 8
+  field: conditions.m.params.actoins
+  expect: did you mean 'actions'
+  category: references
+  defect: a misspelt solver parameter
+- file: parameter-wrong-type.yaml
+  line: 8
+  field: conditions.m.params.actions
+  expect: default 4
+  category: references
+  defect: a parameter of the wrong type
+- file: unknown-map.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: a gridworld map
+  category: references
+  defect: a built-in map number that does not exist
+- file: unknown-map-kind.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: a gridworld map
+  category: references
+  defect: a map spec of an unknown kind
+- file: ascii-map-no-goal.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: one 'G'
+  category: references
+  defect: an inline map without a goal
+- file: ascii-map-ragged.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: one width
+  category: references
+  defect: an inline map with rows of different widths
+- file: ascii-map-unknown-cell.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: may only use
+  category: references
+  defect: an inline map with an unknown cell character
+- file: ascii-map-obstacle-on-goal.yaml
+  line: 8
+  field: conditions.m.maps[0]
+  expect: a gridworld map
+  category: references
+  defect: an inline map whose moving obstacle patrols the goal
+- file: plugin-relative-path.yaml
+  line: 8
+  field: conditions.m.solver
+  expect: pattern
+  category: references
+  defect: a plugin solver given as a relative file path
+- file: plugin-absolute-path.yaml
+  line: 8
+  field: conditions.m.solver
+  expect: pattern
+  category: references
+  defect: a plugin solver given as an absolute path
+- file: plugin-file-name.yaml
+  line: 8
+  field: conditions.m.solver
+  expect: not a file name
+  category: references
+  defect: a plugin solver given as a file name (evil.py:run)
+- file: plugin-missing-module.yaml
+  line: 8
+  field: conditions.m.solver
+  expect: importable module
+  category: references
+  defect: a plugin solver whose module does not exist
+- file: comparison-unknown-baseline.yaml
+  line: 11
+  field: baseline
+  expect: did you mean 'baseline'
+  category: references
+  defect: a comparison whose baseline names no condition
+- file: comparison-unknown-method.yaml
+  line: 10
+  field: method
+  expect: a condition of this claim
+  category: references
+  defect: a comparison whose method names no condition
+- file: significance-a-equals-b.yaml
+  line: 12
+  field: b
+  expect: a condition other than 'a'
+  category: references
+  defect: a significance test of a condition against itself
+- file: significance-unknown-b.yaml
+  line: 12
+  field: b
+  expect: a condition of this claim
+  category: references
+  defect: a significance test naming no condition
+- file: sensitivity-unknown-parameter.yaml
+  line: 12
+  field: parameter
+  expect: a parameter of toy_bernoulli
+  category: references
+  defect: a sensitivity claim of a parameter the solver lacks
+- file: sensitivity-setting-wrong-type.yaml
+  line: 13
+  field: settings[1]
+  expect: a value like the default
+  category: references
+  defect: a sensitivity setting of the wrong type
+- file: consistency-unknown-item.yaml
+  line: 11
+  field: item
+  expect: one of the item labels
+  category: references
+  defect: 'check: item naming no item'
+- file: consistency-std.yaml
+  line: 2
+  field: (claim)
+  expect: mean, median, min, max or sum
+  category: references
+  defect: a consistency check of a standard deviation
+- file: unknown-figure.yaml
+  line: 12
+  field: figures[0].kind
+  expect: a registered figure
+  category: references
+  defect: a figure kind that is not registered
+- file: binary.yaml
+  line: 1
+  field: file
+  expect: NUL byte
+  category: yaml
+  defect: a binary file (an ELF header)
+- file: latin1.yaml
+  line: 12
+  field: file
+  expect: not UTF-8
+  category: yaml
+  defect: Latin-1 text, not UTF-8
+- file: duplicate-ids
+  error_file: duplicate-ids/b.yaml
+  line: 2
+  field: id
+  expect: an id unique across claim files
+  category: references
+  defect: one id in two files

@@ -1,0 +1,3 @@
+# bad claim: a file with only comments
+# nothing here
+# still nothing

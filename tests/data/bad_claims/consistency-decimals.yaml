@@ -1,0 +1,9 @@
+# bad claim: 13 decimals (at most 12)
+id: bad-consistency-decimals
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: consistency
+items: {"map 1": 36.9, "map 2": 26.1}
+published: 31.5
+decimals: 13

@@ -1,0 +1,2 @@
+# bad claim: a list whose item is not a claim
+- 42

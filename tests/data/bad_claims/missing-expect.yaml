@@ -1,0 +1,10 @@
+# bad claim: a value claim without expect
+id: bad-missing-expect
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: toy_const, maps: [1]}
+condition: m
+metric: score

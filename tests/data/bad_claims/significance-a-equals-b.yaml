@@ -1,0 +1,14 @@
+# bad claim: a significance test of a condition against itself
+id: bad-significance-a-equals-b
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: significance
+seeds: 5
+conditions:
+  a: {solver: toy_normal, maps: [1]}
+  b: {solver: toy_normal, maps: [1], params: {mean: 1.0}}
+a: a
+b: a
+metric: score
+expect: significant

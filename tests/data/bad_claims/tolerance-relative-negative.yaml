@@ -1,0 +1,11 @@
+# bad claim: a negative relative tolerance
+id: bad-tolerance-relative-negative
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: toy_const, maps: [1]}
+condition: m
+metric: score
+expect: {value: 12.5, tolerance: {relative: -0.05}, reason: rounding}

@@ -1,0 +1,11 @@
+# bad claim: a misspelt solver parameter
+id: bad-unknown-parameter
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: toy_const, maps: [1], params: {actoins: 8}}
+condition: m
+metric: score
+expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}

@@ -1,0 +1,11 @@
+# bad claim: both value and range
+id: bad-value-and-range
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: toy_const, maps: [1]}
+condition: m
+metric: score
+expect: {value: 12.5, range: [1, 2], tolerance: {absolute: 0.1}, reason: rounding}

@@ -1,0 +1,11 @@
+# bad claim: conditions given as a list
+id: bad-wrong-type-conditions-list
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  - {solver: toy_const, maps: [1]}
+condition: m
+metric: score
+expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}

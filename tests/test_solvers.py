@@ -1,0 +1,32 @@
+"""Tests of the grid world's registration: its plain-data copies agree with the learners."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from dataclasses import asdict
+
+from audit.gridworld import qlconfig, qlearning, solvers
+
+
+def test_q_learning_defaults_are_the_config_defaults() -> None:
+    assert asdict(qlearning.DEFAULTS) == solvers.QL_DEFAULTS
+    assert list(solvers.QL_DEFAULTS) == list(qlearning.QLConfig.__dataclass_fields__)
+    assert qlearning.QLConfig is qlconfig.QLConfig and qlearning.DEFAULTS is qlconfig.DEFAULTS
+
+
+def test_domain_choices_include_every_q_learning_choice() -> None:
+    names = [c.name for c in solvers.choices()]
+    assert len(names) == len(set(names))
+    assert qlearning.choices() == qlconfig.choices()
+    assert set(c.name for c in qlearning.choices()) <= set(names)
+    assert solvers.choices()[: len(solvers.CHOICES)] == list(solvers.CHOICES)
+
+
+def test_listing_choices_does_not_import_numba() -> None:
+    code = ("import sys; from audit import registry; d = registry.get_domain('gridworld'); "
+            "d.choices(); registry.get_solver('q_learning'); "
+            "print('numba' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False", out.stderr
