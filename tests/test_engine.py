@@ -238,8 +238,14 @@ conditions:
   fine: {solver: toy_const, maps: [1]}
 metric: score
 parts:
-  - {kind: value, label: undefined, condition: undefined, expect: {value: 1, tolerance: {absolute: 1}, reason: x}}
-  - {kind: value, label: decided, condition: fine, expect: {value: BAND, tolerance: {absolute: 0.1}, reason: x}}
+  - kind: value
+    label: undefined
+    condition: undefined
+    expect: {value: 1, tolerance: {absolute: 1}, reason: x}
+  - kind: value
+    label: decided
+    condition: fine
+    expect: {value: BAND, tolerance: {absolute: 0.1}, reason: x}
 """
 
 
