@@ -396,7 +396,7 @@ def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding
     """Flag a comparison whose method and baseline differ in declared capability."""
     out = []
     matched = {m.get("block"): m for m in result["evidence"].get("matched_baseline", [])}
-    for i, _outcome, label in _block_evidence(result):
+    for i, outcome, label in _block_evidence(result):
         block, cp = _block(ctx, result, i)
         if block is None or block.kind != "comparison":
             continue
@@ -411,14 +411,18 @@ def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding
             msg = (f"{_prefix(result, label)}method {block.method} and baseline {name} differ in "
                    f"capability: {what}")
             entry = matched.get(block_label)
+            # A mismatch matters most when the matched baseline would change the verdict.
+            severity = "low"
             if entry and name in entry.get("baselines", {}):
+                if entry["verdict"] != outcome.get("verdict"):
+                    severity = "high"
                 override = entry["baselines"][name]["override"]
                 obs = entry.get("observed")
                 shown = f"{obs:.4g}" if isinstance(obs, int | float) else "n/a"
                 how = ", ".join(f"{k}={v!r}" for k, v in override.items())
                 msg += (f"; against the matched baseline ({how}) the verdict is "
                         f"{entry['verdict']} (observed {shown})")
-            out.append({"kind": "baseline_mismatch", "message": msg})
+            out.append({"kind": "baseline_mismatch", "message": msg, "severity": severity})
     return out
 
 

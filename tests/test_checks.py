@@ -143,6 +143,7 @@ def test_baseline_mismatch_with_matched_baseline_side_by_side(toy_results) -> No
     (m,) = c["evidence"]["matched_baseline"]
     assert m["verdict"] == "not reproduced" and m["observed"] == 0.0
     assert c["verdict"] == "reproduced"
+    assert f["severity"] == "high"  # the matched baseline flips the verdict
 
 
 def test_no_baseline_mismatch_when_capabilities_match(write_claim) -> None:

@@ -498,3 +498,12 @@ def test_write_report_signature() -> None:
     params = inspect.signature(audit.report.write_report).parameters
     assert list(params)[:3] == ["results", "runs", "out_dir"]
     assert all(p.kind is p.KEYWORD_ONLY for p in list(params.values())[3:])
+
+
+def test_low_severity_findings_rank_after_the_others() -> None:
+    from audit.report.viewmodels import _finding_rank
+
+    high = _finding_rank("baseline_mismatch", "high")
+    low = _finding_rank("baseline_mismatch", "low")
+    assert high < _finding_rank("underpowered", None) < low
+    assert _finding_rank("zero_variance", None) > _finding_rank("fragile_spec", None)

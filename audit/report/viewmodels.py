@@ -64,6 +64,8 @@ FINDING_LABELS: dict[str, str] = {
 }
 _FINDING_RANK = {kind: rank for rank, kind in enumerate(FINDING_LABELS)}
 TOP_FINDINGS = 6
+# Findings that describe the evidence rather than question the verdict.
+_LOW_SEVERITY = frozenset({"zero_variance"})
 MAX_TABLE_ROWS = 200
 # Columns of the runs table that are bookkeeping rather than something to read per claim.
 _RUN_HIDDEN = frozenset({"claim_ids", "path", "curve"})
@@ -598,9 +600,16 @@ def _findings(claim: Mapping[str, Any], anchor: str) -> tuple[FindingVM, ...]:
             message=str(f.get("message", "")),
             claim_id=str(claim.get("id", "")),
             anchor=anchor,
-            rank=_FINDING_RANK.get(kind, len(_FINDING_RANK)),
+            rank=_finding_rank(kind, f.get("severity")),
         ))
     return tuple(out)
+
+
+def _finding_rank(kind: str, severity: Any) -> int:
+    """Return a finding's place in the summary: by kind, low-severity ones after all others."""
+    rank = _FINDING_RANK.get(kind, len(_FINDING_RANK))
+    low = severity == "low" or kind in _LOW_SEVERITY
+    return rank + (len(_FINDING_RANK) + 1 if low else 0)
 
 
 def _error_text(exc: BaseException) -> str:

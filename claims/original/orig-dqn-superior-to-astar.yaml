@@ -35,4 +35,11 @@ parts:
     expect:
       range: [1, 100]
       reason: A mean reduction of at least one per cent; "superior" needs some gain.
+expected:
+  verdict: inconclusive
+  reason: >-
+    Measured at 5 seeds per map: fewer turns holds (42.75 %, CI [39.5, 45]), but the DQN's
+    route is up to 1.9 % longer on some map in some seeds, so the per-map distance
+    reduction's CI [-1.9, 0] straddles the -1 % edge. More seeds would decide (see the
+    report's seeds needed).
 tags: [original, dqn, headline, slow]

@@ -23,4 +23,11 @@ expect:
   reason: >-
     The headline 50 %, with the ±10 points that reconstructed maps allow
     (as for orig-turns-50pct).
+expected:
+  verdict: inconclusive
+  reason: >-
+    Measured at 5 seeds per map (the budget issue 10 sets for the slow DQN): a mean
+    reduction of 42.75 % with 95 % CI [39.5, 45], which straddles the band's lower edge
+    (40 %); the report estimates about 7 seeds per map would decide. Run `audit verify
+    claims/ --select dqn --seeds 8` to settle it (about two minutes).
 tags: [original, dqn, turns, slow]

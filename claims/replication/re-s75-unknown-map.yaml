@@ -39,4 +39,12 @@ parts:
     expect:
       range: [30, 3000]
       reason: The published 34 612 / 291 = 119, within a factor of four either way.
+expected:
+  verdict: not reproduced
+  reason: >-
+    Measured: optimistic replanning reaches the goal on all four maps, and Q-learning
+    needs about 3 000 times its interactions, as the [Re] paper argues; but it expands 65
+    nodes on average (95 / 46 / 66 / 52 per map), not about 291. Node counts are a
+    property of the layouts, which are reconstructions (docs/maps.md), and of the
+    replanning trigger (replanning before every step instead gives 90-168).
 tags: [replication, unknown-map, replanning, section-7-5]

@@ -19,4 +19,11 @@ parts:
   - {kind: value, label: slip 0.2 fails, condition: s2, expect: {range: [0.0, 0.05], reason: "0 % (Table 6), to one trial in twenty."}}
   - {kind: value, label: slip 0.3 fails, condition: s3, expect: {range: [0.0, 0.05], reason: "0 % (Table 6), to one trial in twenty."}}
   - {kind: value, label: slip 0.4 fails, condition: s4, expect: {range: [0.0, 0.05], reason: "0 % (Table 6), to one trial in twenty."}}
+expected:
+  verdict: not reproduced
+  reason: >-
+    Measured: open-loop A* succeeds in 24 % of trials at slip 0.1 and 4 % at slip 0.2. An
+    open-loop executor fails only when a slip fires, so it succeeds with probability about
+    (1 - slip)^n for a route of n moves: 0.9^14 = 23 % at slip 0.1. The published 0 % at
+    slip 0.1 is not attainable with the slip model the [Re] paper describes (§7.4).
 tags: [replication, execution-noise, table-6]

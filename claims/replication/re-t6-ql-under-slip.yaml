@@ -38,4 +38,13 @@ parts:
     difference: ratio
     per: pooled
     expect: {range: [100, 9999], reason: "Two to three orders of magnitude: a ratio of 10^2 to just under 10^4."}
+expected:
+  verdict: not reproduced
+  reason: >-
+    Under the specified observation (the learner sees the policy-iteration state: cell and
+    previous heading) zero-initialised Q-learning has not converged at the 1000-episode
+    budget: success is 10 / 41 / 40 / 36 / 28 % at slip 0 / 0.1 / 0.2 / 0.3 / 0.4, not 100
+    / 100 / 100 / 95 / 90 %. The effort part reproduces (about 800 times replanning's
+    nodes). Under the cell-only observation success is 100 / 92 / 93 / 95 / 88 %
+    (docs/learning.md).
 tags: [replication, q-learning, execution-noise, table-6]
