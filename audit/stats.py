@@ -12,18 +12,20 @@ import math
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 __all__ = [
     "AGGREGATES",
+    "GrowthFit",
     "PermutationResult",
     "adjust_pvalues",
     "aggregate",
     "bootstrap_ci",
     "cohens_h",
     "effect_size",
+    "growth_exponent",
     "hedges_g",
     "is_binary",
     "is_zero_variance",
@@ -351,6 +353,46 @@ def seeds_for_power(
     if not math.isfinite(n) or n > limit:
         return None
     return max(2, math.ceil(n - 1e-9))
+
+
+class GrowthFit(NamedTuple):
+    """A power law cost ≈ exp(intercept) · size**exponent fitted on log-log axes."""
+
+    exponent: float
+    ci: tuple[float, float]  # t-interval of the exponent; (nan, nan) from two points
+    intercept: float  # of log(cost) on log(size)
+    n: int  # points fitted
+
+
+def growth_exponent(sizes: Any, costs: Any, *, level: float = 0.95) -> GrowthFit:
+    """Fit log(costs) on log(sizes) by least squares; sizes, costs (n,), both positive.
+
+    The exponent is the slope; its interval is the t-interval of the slope on n - 2
+    degrees of freedom (scipy.stats.linregress), so it measures how far the points depart
+    from one straight line, and is (nan, nan) from two points. Several points may share a
+    size (maps, seeds); nothing is averaged here: pass per-size means to fit those.
+    """
+    x, y = _as_1d(sizes, "sizes"), _as_1d(costs, "costs")
+    if x.shape != y.shape:
+        raise ValueError(f"'costs' must have the shape of 'sizes' {x.shape} (got {y.shape})")
+    if np.any(x <= 0) or np.any(y <= 0):
+        raise ValueError(f"'sizes' and 'costs' must be positive (got {x.min()!r}, {y.min()!r})")
+    if np.unique(x).size < 2:
+        raise ValueError(f"'sizes' must hold at least two distinct sizes (got {np.unique(x)!r})")
+    if not 0 < level < 1:
+        raise ValueError(f"'level' must be in (0, 1) (got {level!r})")
+    from scipy import stats as sps
+
+    lx, ly = np.log(x), np.log(y)
+    fit = sps.linregress(lx, ly)
+    slope, intercept = float(fit.slope), float(fit.intercept)
+    dof = x.size - 2
+    if dof < 1:
+        ci = (math.nan, math.nan)
+    else:
+        half = float(sps.t.ppf(0.5 + level / 2, dof)) * float(fit.stderr)
+        ci = (slope - half, slope + half)
+    return GrowthFit(slope, ci, intercept, int(x.size))
 
 
 def adjust_pvalues(p_values: Sequence[float], method: str = "holm") -> list[float]:

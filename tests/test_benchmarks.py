@@ -121,3 +121,19 @@ def test_tables_take_the_observation(capsys: pytest.CaptureFixture[str]) -> None
     assert "observation: 'cell'" in text and summary["observation"] == "cell"
     with pytest.raises(SystemExit):
         tables.main(["--observation", "heading"])
+
+
+def test_scaling_study_measures_and_fits_each_series() -> None:
+    from benchmarks import scaling
+
+    assert len(scaling.maps_of_size(20)) == 7
+    rows = scaling.measure([10, 20], seeds=1, ql_max_size=10)
+    got = {(r.series, r.size) for r in rows}
+    assert ("A*(8)", 20) in got and ("policy iteration", 20) in got
+    assert ("Q-learning, 50 episodes per cell", 10) in got
+    assert ("Q-learning, 50 episodes per cell", 20) not in got  # beyond --ql-max-size
+    text, summary = scaling.report(rows)
+    assert "| 20×20 | A*(8) | 7 |" in text
+    fit = summary["fits"]["A*(8)"]
+    assert fit["effort"]["exponent"] > 1 and fit["interactive_up_to"] == 20
+    assert summary["fits"]["Q-learning, 50 episodes per cell"]["effort"] is None  # one size

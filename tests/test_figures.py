@@ -250,11 +250,19 @@ def test_scaling_fits_growth_exponents_per_solver_line(scaling_data):
     assert ax.get_ylabel() == "nodes expanded"
 
 
-def test_fit_exponent_recovers_a_power_law():
-    n = np.array([10.0, 20.0, 50.0, 100.0])
-    slope, intercept = gw_figures._fit_exponent(n, 3.0 * n**2.5)
-    assert slope == pytest.approx(2.5) and np.exp(intercept) == pytest.approx(3.0)
-    assert gw_figures._fit_exponent(np.array([10.0, 10.0]), np.array([1.0, 2.0])) is None
+def test_scaling_legend_gives_the_exponents_interval_from_stats(scaling_data):
+    from audit.stats import growth_exponent
+
+    df, claim = scaling_data
+    (ax,) = gw_figures.scaling_figure(df, claim).axes
+    label = ax.get_legend().get_texts()[1].get_text()  # A*(8)
+    mine = df["params"].map(lambda p: json.loads(p)["actions"] == 8)
+    size = df["map_digest"].map(SIZES)
+    means = df[mine].groupby(size[mine])["expanded"].mean()
+    fit = growth_exponent(means.index.to_numpy(float), means.to_numpy(float))
+    assert label.endswith(f"n^{{{fit.exponent:.2f}}}$ ± {(fit.ci[1] - fit.ci[0]) / 2:.2f}")
+    (ax,) = gw_figures.scaling_figure(df, claim, fit=False).axes
+    assert "n^" not in ax.get_legend().get_texts()[1].get_text()
 
 
 def test_scaling_metric_list_gives_one_panel_each_and_checks_names(scaling_data):
@@ -263,6 +271,25 @@ def test_scaling_metric_list_gives_one_panel_each_and_checks_names(scaling_data)
     assert [ax.get_ylabel() for ax in fig.axes] == ["nodes expanded", "wall time (s)"]
     with pytest.raises(ValueError, match=r"'metric' must be a runs-table column.*got 'sweeps'"):
         gw_figures.scaling_figure(df, claim, metric="sweeps")
+
+
+def test_scaling_by_label_joins_conditions_whose_budget_grows_with_the_map():
+    small, large = SCALING_MAPS[:2], SCALING_MAPS[2:3]  # scaled map 1 at 10, 20 | at 40
+    rows = [_row("astar", m, "c-label", actions=8) for m in small]
+    rows += [_row("astar", m, "c-label", actions=8, tie_break="fifo") for m in large]
+    df = _table(rows)
+    conditions = {"a": _cond("astar", small, "A* budget", actions=8),
+                  "b": _cond("astar", large, "A* budget", actions=8, tie_break="fifo")}
+    claim = _claim("c-label", df, conditions, metric="expanded")
+    (ax,) = gw_figures.scaling_figure(df, claim, by="solver").axes
+    assert len(ax.get_legend().get_texts()) == 2  # split by the varying tie_break
+    (ax,) = gw_figures.scaling_figure(df, claim, by="label", aggregate="median").axes
+    (label,) = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert label.startswith("A* budget") and " ± " in label  # three sizes: one fitted line
+    with pytest.raises(ValueError, match="'aggregate' must be 'mean' or 'median'"):
+        gw_figures.scaling_figure(df, claim, aggregate="max")
+    with pytest.raises(ValueError, match="'by' must be 'solver', 'condition' or 'label'"):
+        gw_figures.scaling_figure(df, claim, by="map")
 
 
 # ---------------------------------------------------------------- no runs, the engine

@@ -30,3 +30,16 @@ def test_listing_choices_does_not_import_numba() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False", out.stderr
+
+
+def test_every_learner_and_controller_value_is_listed_as_a_choice() -> None:
+    from dataclasses import fields
+
+    from audit.gridworld.dqnconfig import DQNConfig
+    from audit.gridworld.solvers import choices
+    from audit.gridworld.trackingconfig import TrackingConfig
+
+    names = {c.name for c in choices()}
+    assert {f"dqn.{f.name}" for f in fields(DQNConfig)} <= names
+    assert {f"tracking.{f.name}" for f in fields(TrackingConfig)} <= names
+    assert all(c.reason for c in choices())

@@ -192,3 +192,48 @@ def test_statistics_never_touch_global_numpy_state() -> None:
                            rng=np.random.default_rng(0))
     stats.bootstrap_ci([np.arange(10.0)], np.mean, rng=np.random.default_rng(0))
     assert (np.random.get_state()[1] == before).all()
+
+
+# ------------------------------------------------------------------ growth exponents
+
+
+def test_growth_exponent_recovers_a_power_law_exactly() -> None:
+    n = np.array([10.0, 20.0, 50.0, 100.0])
+    fit = stats.growth_exponent(n, 3.0 * n**2.5)
+    assert fit.exponent == pytest.approx(2.5)
+    assert math.exp(fit.intercept) == pytest.approx(3.0)
+    assert fit.ci == pytest.approx((2.5, 2.5)) and fit.n == 4
+    exponent, ci, _, _ = fit  # a plain tuple too
+    assert exponent == fit.exponent and ci == fit.ci
+
+
+def test_growth_exponent_interval_is_scipys_t_interval() -> None:
+    from scipy.stats import linregress
+    from scipy.stats import t as t_dist
+
+    g = np.random.default_rng(3)
+    n = np.repeat([10.0, 20.0, 50.0, 100.0], 3)  # three maps per size
+    cost = 2.0 * n**1.8 * np.exp(g.normal(0, 0.2, n.size))
+    fit = stats.growth_exponent(n, cost)
+    ref = linregress(np.log(n), np.log(cost))
+    half = t_dist.ppf(0.975, n.size - 2) * ref.stderr
+    assert fit.exponent == pytest.approx(ref.slope)
+    assert fit.ci == pytest.approx((ref.slope - half, ref.slope + half))
+    assert fit.ci[0] < 1.8 < fit.ci[1]
+
+
+def test_growth_exponent_from_two_points_has_no_interval() -> None:
+    fit = stats.growth_exponent([10, 100], [5.0, 500.0])
+    assert fit.exponent == pytest.approx(2.0)
+    assert all(math.isnan(c) for c in fit.ci)
+
+
+@pytest.mark.parametrize(("sizes", "costs", "match"), [
+    ([10, 10], [1.0, 2.0], "'sizes' must hold at least two distinct sizes"),
+    ([10, 20], [1.0, 0.0], "'sizes' and 'costs' must be positive"),
+    ([10, 20, 30], [1.0, 2.0], "'costs' must have the shape of 'sizes'"),
+    ([[10, 20]], [[1.0, 2.0]], "'sizes' must be one-dimensional"),
+])
+def test_growth_exponent_refuses_unfittable_input(sizes, costs, match) -> None:
+    with pytest.raises(ValueError, match=match):
+        stats.growth_exponent(sizes, costs)

@@ -80,6 +80,7 @@ METRIC_LABELS = {
     "wall_time": "wall time (s)",
     "time_to_goal": "time to goal (s)",
     "distance": "path length",
+    "effort": "effort (nodes, sweeps or visits)",
 }
 
 # Largest map drawn as vector rectangles; bigger ones become one raster image, so a
@@ -865,29 +866,31 @@ def _grid_size(run: _Run) -> int | None:
     return None
 
 
-def _fit_exponent(sizes: np.ndarray, values: np.ndarray) -> tuple[float, float] | None:
-    """Return (slope, intercept) of log(values) on log(sizes) by least squares, or None."""
-    ok = (sizes > 0) & (values > 0)
-    if len(np.unique(sizes[ok])) < 2:
-        return None
-    slope, intercept = np.polyfit(np.log(sizes[ok]), np.log(values[ok]), 1)
-    return float(slope), float(intercept)
-
-
 def scaling_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) -> Figure:
     """Draw cost against grid size on log-log axes, one line per solver, with fitted exponents.
 
     x is the grid size n (rows of each run's map); each point is the mean over the maps
-    and seeds of that size (the faint dots are the single runs); the legend gives the
-    least-squares slope of log cost on log n, the growth exponent. Options: `metric`
-    (a runs-table column, or a list of them, one panel each; default the claim's metric,
-    else the first of expanded, sweeps, visits, seconds present), `by` ("solver",
-    the default, or "condition"), `conditions` (which to draw) and `fit` (default true).
+    and seeds of that size (the faint dots are the single runs); the legend, above the
+    panel, gives the least-squares slope of log cost on log n over those points, the growth
+    exponent (`audit.stats.growth_exponent`), ± the half-width of its 95 % t-interval when
+    three or more sizes allow one. Options: `metric` (a runs-table column, or a list of
+    them, one panel each; default the claim's metric, else the first of expanded, sweeps,
+    visits, seconds present), `by` ("solver", the default, split by any parameter that
+    varies; "condition"; or "label": one line per condition label, so conditions that
+    differ only in a budget grown with the map, such as Q-learning's episodes, are one
+    line), `aggregate` ("mean", the default, or "median": robust to a first run in a
+    worker that pays start-up costs in its wall time), `conditions` (which to draw) and
+    `fit` (default true).
     """
-    _check_options("scaling", options, {"metric", "by", "conditions", "fit"})
+    _check_options("scaling", options, {"metric", "by", "conditions", "fit", "aggregate"})
+    how = options.get("aggregate", "mean")
+    if how not in ("mean", "median"):
+        raise ValueError(f"'scaling' option 'aggregate' must be 'mean' or 'median' (got {how!r})")
+    centre = np.mean if how == "mean" else np.median
     by = options.get("by", "solver")
-    if by not in ("solver", "condition"):
-        raise ValueError(f"'scaling' option 'by' must be 'solver' or 'condition' (got {by!r})")
+    if by not in ("solver", "condition", "label"):
+        raise ValueError("'scaling' option 'by' must be 'solver', 'condition' or 'label' "
+                         f"(got {by!r})")
     matched, conditions = _match_runs(runs, claim, "scaling")
     df = runs.loc[[r.row.name for r in matched]]
     metrics = _as_list("scaling", "metric", options.get("metric"))
@@ -905,22 +908,33 @@ def scaling_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any)
                                                        "params", "seed", "path", "map_digest")]
             raise ValueError(f"'scaling' option 'metric' must be a runs-table column, one of "
                              f"{cols} (got {m!r})")
-    if by == "condition":
-        series = _group(matched, conditions)
-    else:
+    if by == "solver":
         series = _group(matched, conditions, by="solver")
+    else:
+        series = _group(matched, conditions)
+    if by == "label":  # conditions sharing a label are one line (a budget grown per size)
+        merged: dict[str, _Series] = {}
+        for s in series:
+            if s.label in merged:
+                merged[s.label].runs.extend(s.runs)
+            else:
+                merged[s.label] = _Series(s.label, s.label, list(s.runs), s.label)
+        series = list(merged.values())
     series = _select(series, _as_list("scaling", "conditions", options.get("conditions")),
                      "scaling")
     fit = bool(options.get("fit", True))
     pitch = 3.1 + 0.75  # panel width plus the room the next panel's y labels take
     width = 0.66 + 0.12 + pitch * len(metrics) - 0.75
-    height = 2.9
+    # The legend sits above each panel (one line per series), never over the data.
+    key_h = 0.08 + 0.16 * len(series)
+    plot_h = 2.28
+    height = 0.46 + plot_h + key_h + 0.06
     fig = _new_figure(width, height)
     drawn = 0
     sizes_all: set[int] = set()
     for j, metric in enumerate(metrics):
         ax = fig.add_axes(((0.66 + j * pitch) / width, 0.46 / height, 3.1 / width,
-                           (height - 0.62) / height))
+                           plot_h / height))
         ax.set_xscale("log")
         ax.set_yscale("log")
         data = {}
@@ -937,19 +951,22 @@ def scaling_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any)
         for k, (n_arr, v_arr) in data.items():
             s = series[k]
             sizes = np.unique(n_arr)
-            means = np.array([v_arr[n_arr == n].mean() for n in sizes])
+            means = np.array([centre(v_arr[n_arr == n]) for n in sizes])
             sizes_all.update(int(n) for n in sizes)
             colour = PALETTE[k % len(PALETTE)]
             marker = "osD^v<>"[k % 7]
             ax.plot(n_arr, v_arr, marker, ms=2.4, color=colour, alpha=0.35, mew=0, zorder=2)
             label = s.label
-            coef = _fit_exponent(sizes, means) if fit else None
-            if coef is not None:
-                slope, intercept = coef
+            if fit and sizes.size >= 2:
+                from audit.stats import growth_exponent
+
+                slope, ci, intercept, _ = growth_exponent(sizes, means)
                 xs = np.array([sizes.min(), sizes.max()])
                 ax.plot(xs, np.exp(intercept) * xs**slope, color=colour, lw=0.9,
                         ls=(0, (3, 2)), zorder=2.5)
                 label = f"{label}  $\\propto n^{{{slope:.2f}}}$"
+                if math.isfinite(ci[0]):  # the 95 % t-interval over the size points
+                    label += f" ± {(ci[1] - ci[0]) / 2:.2f}"
             (h,) = ax.plot(sizes, means, marker=marker, ms=4.5, color=colour, lw=1.4,
                            mec="white", mew=0.6, zorder=3, label=label)
             handles.append(h)
@@ -958,7 +975,8 @@ def scaling_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any)
         ax.set_ylabel(_plain(METRIC_LABELS.get(metric, metric)))
         ax.grid(True, which="major", axis="both", color=GRIDLINE, lw=0.6)
         if handles:
-            ax.legend(handles=handles, loc="best", handlelength=2.0, fontsize=7)
+            ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(-0.01, 1.0),
+                      handlelength=2.0, fontsize=7, frameon=False, borderaxespad=0.2)
             if max(values) / min(values) < 10:  # within a decade: 6000 reads better than 6×10^3
                 ax.yaxis.set_major_formatter(_plain_formatter())
                 ax.yaxis.set_minor_formatter(_plain_formatter())

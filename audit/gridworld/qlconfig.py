@@ -82,7 +82,8 @@ _REASONS = {
     "slip; success is the fraction that reach the goal within the step cap.",
 }
 _ALTERNATIVES: dict[str, tuple[Any, ...]] = {
-    "gamma": (0.9, 0.999),
+    # Published (the original's discount, 0.99): listed for the record, never varied.
+    "gamma": (),
     "alpha": (0.05, 0.5),
     "epsilon_start": (0.5,),
     "epsilon_decay": (0.99, 0.999),

@@ -112,7 +112,24 @@ def choices() -> list[Choice]:
     # a Numba import (a warm `audit verify` would pay it for nothing).
     from audit.gridworld.qlconfig import choices as ql_choices
 
-    return list(CHOICES) + list(ql_choices())
+    return list(CHOICES) + list(ql_choices()) + _config_choices()
+
+
+def _config_choices() -> list[Choice]:
+    """Return the DQN's and the tracking controller's fixed values, listed but not varied.
+
+    They are configuration records, not solver parameters, so they carry no alternatives;
+    the tracking claims vary the robot's limits explicitly instead (re-s2-faster-across-limits).
+    """
+    from audit.gridworld.dqnconfig import config_choices as dqn_choices
+    from audit.gridworld.trackingconfig import config_choices as tracking_choices
+
+    out = [Choice(f"dqn.{c['name']}", c["value"],
+                  ("Published. " if c["published"] else "") + c["reason"])
+           for c in dqn_choices()]
+    out += [Choice(f"tracking.{c['name']}", c["value"], f"{c['reason']} ({c['unit']})")
+            for c in tracking_choices()]
+    return out
 
 
 def _ql_defaults() -> dict[str, Any]:
