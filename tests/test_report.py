@@ -507,3 +507,34 @@ def test_low_severity_findings_rank_after_the_others() -> None:
     low = _finding_rank("baseline_mismatch", "low")
     assert high < _finding_rank("underpowered", None) < low
     assert _finding_rank("zero_variance", None) > _finding_rank("fragile_spec", None)
+
+
+def test_bars_draw_only_the_groups_asked_for() -> None:
+    from audit.report.figures import bars_figure
+
+    claim = {"items": [{"label": "map 1", "part": "a", "value": 1.0},
+                       {"label": "map 1", "part": "b", "value": 2.0},
+                       {"label": "map 1", "part": "c", "value": 3.0}]}
+    fig = bars_figure(load_runs(), claim, group="part", groups=["a", "c"])
+    heights = sorted(p.get_height() for p in fig.axes[0].patches)
+    assert heights == [1.0, 3.0]
+    with pytest.raises(FigureError):
+        bars_figure(load_runs(), claim, group="part", groups=["z"])
+
+
+def test_parts_and_variants_are_rows_not_json() -> None:
+    from audit.report.viewmodels import _evidence
+
+    claim = {"evidence": {
+        "parts": [{"label": "slip 0.1", "verdict": "not reproduced", "observed": 0.24,
+                   "band": [0.0, 0.05], "evidence": {"ci": [0.21, 0.26]}}],
+        "matched_baseline": [{"verdict": "not reproduced", "observed": 0.0, "band": [3.2, 36]}],
+        "sensitivity": [{"label": "collision = 'terminal'", "verdict": "reproduced"}],
+    }}
+    rows = {r.label: r for r in _evidence(claim)}
+    part = rows["Part: slip 0.1"]
+    assert part.value == "not reproduced"
+    assert "observed 0.24" in part.note and "CI [0.21, 0.26]" in part.note
+    assert rows["Matched baseline"].note.startswith("observed 0")
+    assert rows["Under collision = 'terminal'"].value == "reproduced"
+    assert not any("{" in r.value for r in rows.values())

@@ -874,7 +874,7 @@ def scaling_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any)
     panel, gives the least-squares slope of log cost on log n over those points, the growth
     exponent (`audit.stats.growth_exponent`), ± the half-width of its 95 % t-interval when
     three or more sizes allow one. Options: `metric` (a runs-table column, or a list of
-    them, one panel each; default the claim's metric, else the first of expanded, sweeps,
+    them, one panel each, stacked; default the claim's metric, else the first of expanded, sweeps,
     visits, seconds present), `by` ("solver", the default, split by any parameter that
     varies; "condition"; or "label": one line per condition label, so conditions that
     differ only in a budget grown with the map, such as Q-learning's episodes, are one
@@ -923,18 +923,19 @@ def scaling_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any)
     series = _select(series, _as_list("scaling", "conditions", options.get("conditions")),
                      "scaling")
     fit = bool(options.get("fit", True))
-    pitch = 3.1 + 0.75  # panel width plus the room the next panel's y labels take
-    width = 0.66 + 0.12 + pitch * len(metrics) - 0.75
-    # The legend sits above each panel (one line per series), never over the data.
+    # Panels are stacked, one metric each, so the figure keeps a report card's width and
+    # its text stays legible; each legend sits above its panel, never over the data.
+    width = 0.66 + 3.1 + 0.12
     key_h = 0.08 + 0.16 * len(series)
     plot_h = 2.28
-    height = 0.46 + plot_h + key_h + 0.06
+    pitch = key_h + plot_h + 0.46
+    height = pitch * len(metrics) + 0.06
     fig = _new_figure(width, height)
     drawn = 0
     sizes_all: set[int] = set()
     for j, metric in enumerate(metrics):
-        ax = fig.add_axes(((0.66 + j * pitch) / width, 0.46 / height, 3.1 / width,
-                           plot_h / height))
+        bottom = height - 0.06 - (j + 1) * pitch + 0.46
+        ax = fig.add_axes((0.66 / width, bottom / height, 3.1 / width, plot_h / height))
         ax.set_xscale("log")
         ax.set_yscale("log")
         data = {}

@@ -262,6 +262,10 @@ def bars_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) ->
     key = options.get("category", "label")
     group = options.get("group", "condition")
     items = _items(claim)
+    if options.get("groups"):
+        # `groups: [...]` draws only these groups (e.g. two parts of an all-of claim).
+        wanted = {str(g) for g in options["groups"]}
+        items = [i for i in items if str(i.get(group) or "") in wanted]
     if not items:
         raise FigureError("bars: the claim has no items with numeric values")
     cats = list(dict.fromkeys(str(i.get(key, "")) for i in items))

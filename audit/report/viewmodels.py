@@ -467,6 +467,8 @@ def _row(claim: Mapping[str, Any], anchor: str) -> ClaimRowVM:
     )
 
 
+# List-valued evidence shown one row per entry rather than as a JSON dump.
+_EVIDENCE_LISTS = frozenset({"parts", "matched_baseline", "sensitivity"})
 _EVIDENCE_KNOWN = frozenset({
     "aggregate", "ci", "ci_level", "statistic", "statistic_name", "p_value", "p_mc_se",
     "p_adjusted", "effect_size", "power", "seeds_run", "seeds_needed", "n", "deterministic",
@@ -524,10 +526,41 @@ def _evidence(claim: Mapping[str, Any]) -> tuple[EvidenceRow, ...]:
             parts.append(f"n = {fmt_num(ev['n'])}")
         rows.append(EvidenceRow("Sample", " · ".join(parts),
                                 "deterministic" if ev.get("deterministic") else "stochastic"))
+    for part in _mappings(ev.get("parts")):
+        rows.append(EvidenceRow(f"Part: {part.get('label', '')}", str(part.get("verdict", "")),
+                                _outcome_note(part, part.get("evidence") or {})))
+    for entry in _mappings(ev.get("matched_baseline")):
+        rows.append(EvidenceRow("Matched baseline", str(entry.get("verdict", "")),
+                                _outcome_note(entry, entry)))
+    for entry in _mappings(ev.get("sensitivity")):
+        rows.append(EvidenceRow(f"Under {entry.get('label', '')}", str(entry.get("verdict", "")),
+                                _outcome_note(entry, entry)))
     for key, value in ev.items():
-        if key not in _EVIDENCE_KNOWN and not _is_missing(value):
+        if key not in _EVIDENCE_KNOWN and key not in _EVIDENCE_LISTS and not _is_missing(value):
             rows.append(EvidenceRow(key.replace("_", " "), _fmt_cell(value)))
     return tuple(rows)
+
+
+def _mappings(value: Any) -> list[Mapping[str, Any]]:
+    """Return the mappings of a list-valued evidence entry (none if it is not a list)."""
+    return [v for v in value if isinstance(v, Mapping)] if isinstance(value, list) else []
+
+
+def _outcome_note(outcome: Mapping[str, Any], evidence: Mapping[str, Any]) -> str:
+    """Return 'observed x, 95 % CI [a, b], band [lo, hi]' for a part or a variant."""
+    bits = []
+    if not _is_missing(outcome.get("observed")):
+        bits.append(f"observed {fmt_num(outcome['observed'])}")
+    ci = evidence.get("ci")
+    if isinstance(ci, list | tuple) and len(ci) == 2 and not any(map(_is_missing, ci)):
+        bits.append(f"CI [{fmt_num(ci[0])}, {fmt_num(ci[1])}]")
+    band = outcome.get("band")
+    if isinstance(band, list | tuple) and len(band) == 2:
+        bits.append("band [" + ", ".join("—" if _is_missing(b) else fmt_num(b)
+                                         for b in band) + "]")
+    if outcome.get("error") or (outcome.get("verdict") == "error" and outcome.get("reason")):
+        bits.append(str(outcome.get("error") or outcome.get("reason")))
+    return ", ".join(bits)
 
 
 def _items_table(claim: Mapping[str, Any]) -> TableVM:

@@ -4,10 +4,12 @@
 # three random maps at obstacle density 0.2 (map seeds 0, 1, 2), at each size. What each
 # solver runs is bounded by the cold-run budget of `audit verify claims/` (docs/scaling.md
 # has every size measured, with the commands): A*(8) at every size; policy iteration at
-# 10-50 on all seven maps and at 100 on two (about 1 s a run there); Q-learning, whose
+# 10-50 on all seven maps and at 100 on one (1-5 s a run there); Q-learning, whose
 # budget grows with the map (50 episodes per cell), at 10 and 20 on all seven maps with
-# three seeds and at 50 on one map with one seed (1.5-3.5 s a run; 100×100 takes ~37 s).
-# Each list holds one size family; YAML anchors share them between conditions.
+# two seeds and at 50 on one map with one seed (1.5-7 s a run; 100×100 takes ~37 s).
+# Each map spec is anchored once (&m50a) and reused (*m50a). At 10×10 the scaled maps are
+# the built-in maps 1-4, so those runs are shared with the Table 1 claims. To study your
+# own maps, copy this file and replace the specs (docs/scaling.md).
 - id: ext-scaling-beyond-10x10
   title: A*, policy iteration and Q-learning still reach the goal beyond 10×10
   source:
@@ -45,7 +47,7 @@
         &r50c {random: {size: 50, density: 0.2, seed: 2}},
         &m100a {scaled: {map: 1, size: 100}}, {scaled: {map: 2, size: 100}},
         {scaled: {map: 3, size: 100}}, {scaled: {map: 4, size: 100}},
-        &r100a {random: {size: 100, density: 0.2, seed: 0}},
+        {random: {size: 100, density: 0.2, seed: 0}},
         {random: {size: 100, density: 0.2, seed: 1}},
         {random: {size: 100, density: 0.2, seed: 2}}]
     pi:
@@ -54,7 +56,7 @@
       maps: [*m10a, *m10b, *m10c, *m10d, *r10a, *r10b, *r10c,
              *m20a, *m20b, *m20c, *m20d, *r20a, *r20b, *r20c,
              *m50a, *m50b, *m50c, *m50d, *r50a, *r50b, *r50c,
-             *m100a, *r100a]
+             *m100a]
     pi10:
       solver: policy_iteration
       label: "policy iteration"
@@ -68,13 +70,13 @@
     ql10:
       solver: q_learning
       params: {episodes: 5000}
-      seeds: 3
+      seeds: 2
       label: "Q-learning, 50 episodes per cell"
       maps: *size10
     ql20:
       solver: q_learning
       params: {episodes: 20000}
-      seeds: 3
+      seeds: 2
       label: "Q-learning, 50 episodes per cell"
       maps: [*m20a, *m20b, *m20c, *m20d, *r20a, *r20b, *r20c]
     ql50:
@@ -91,7 +93,7 @@
       condition: astar8
       expect: {range: [1, 1], reason: "Every run reaches the goal (success is 0 or 1)."}
     - kind: value
-      label: "policy iteration reaches the goal on every map, 10×10 to 100×100"
+      label: "policy iteration reaches the goal on every map to 50×50, and at 100×100"
       condition: pi
       expect: {range: [1, 1], reason: "Every run reaches the goal (success is 0 or 1)."}
     - kind: value
@@ -144,7 +146,8 @@
     ext-scaling-beyond-10x10, so it costs nothing more). Policy iteration maximises the
     return discounted by γ = 0.99, whose horizon 1 / (1 − γ) = 100 steps is about a
     50×50 route's length: far moves cost less than near turns, and the optimal policy
-    trades distance for fewer early turns. At γ = 0.999 the routes are A*(8)'s again.
+    trades distance for fewer early turns. At γ = 0.999 five of the seven 50×50 routes
+    are A*(8)'s; the turn penalty lengthens the other two (docs/scaling.md).
   kind: comparison
   conditions:
     pi:
@@ -153,7 +156,7 @@
       maps: [*m10a, *m10b, *m10c, *m10d, *r10a, *r10b, *r10c,
              *m20a, *m20b, *m20c, *m20d, *r20a, *r20b, *r20c,
              *m50a, *m50b, *m50c, *m50d, *r50a, *r50b, *r50c,
-             *m100a, *r100a]
+             *m100a]
     astar8: {solver: astar, params: {actions: 8}, label: "A*(8)", maps: *all_sizes}
   method: pi
   baseline: astar8
@@ -171,10 +174,14 @@
     reason: >-
       Measured (`audit solve policy_iteration --map '{"scaled": {"map": 1, "size": 50}}'`
       against `audit solve astar --map ...`): equal on every 10×10 map, longer on scaled
-      map 4 at 20×20 (31.56 against 31.21) and on five of the seven 50×50 maps, by up to
-      9.4 cells (scaled map 1: 105.36 against 95.98). With `--param gamma=0.999` the
-      50×50 routes are A*(8)'s.
+      map 4 at 20×20 (31.56 against 31.21), on five of the seven 50×50 maps by up to
+      9.4 cells (scaled map 1: 105.36 against 95.98) and on scaled map 1 at 100×100 by
+      30.5 cells. With `--param gamma=0.999 --param turn_penalty=0` every 50×50 route
+      is A*(8)'s (docs/scaling.md).
   figures:
     - kind: routes
-      options: {conditions: [pi, astar8], maps: [*m50a, *r50b]}
+      options:
+        conditions: [pi, astar8]
+        maps: [*m50a, *r50b]
+        title: "Policy iteration's longer routes at 50×50 (γ = 0.99), against A*(8)'s"
   tags: [extension, scaling, distance, table-1]

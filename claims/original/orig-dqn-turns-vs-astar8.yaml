@@ -30,4 +30,9 @@ expected:
     reduction of 42.75 % with 95 % CI [39.5, 45], which straddles the band's lower edge
     (40 %); the report estimates about 7 seeds per map would decide. Run `audit verify
     claims/ --select dqn --seeds 8` to settle it (about two minutes).
+figures:
+  - kind: routes
+    options:
+      conditions: [dqn, astar8]
+      title: "The DQN's greedy route against A*(8)'s"
 tags: [original, dqn, turns, slow]

@@ -29,6 +29,9 @@ figures:
   - kind: break_even
     options:
       title: "Figure 3. Cumulative cost of learning vs replanning against traversals"
+      one_off: mean_method      # measured training interactions (evidence key)
+      per_use: mean_baseline    # measured nodes per replanned traversal (evidence key)
+      labels: ["Q-learning: train once, then table look-up", "A*: replan every traversal"]
 expected:
   verdict: not reproduced
   reason: >-

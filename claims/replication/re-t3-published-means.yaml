@@ -39,5 +39,7 @@ figures:
   - kind: bars
     options:
       title: "Figure 2. The published distance improvement against each A* baseline"
-      parts: [distance vs A*(4), distance vs A*(8)]
+      group: part
+      groups: [distance vs A*(4), distance vs A*(8)]
+      ylabel: distance reduction (%)
 tags: [replication, consistency, baseline, table-3, figure-2]
