@@ -43,3 +43,15 @@ def test_every_learner_and_controller_value_is_listed_as_a_choice() -> None:
     assert {f"dqn.{f.name}" for f in fields(DQNConfig)} <= names
     assert {f"tracking.{f.name}" for f in fields(TrackingConfig)} <= names
     assert all(c.reason for c in choices())
+
+
+def test_tracking_solver_starts_from_the_requested_offset() -> None:
+    from audit.gridworld.maps import load_map
+    from audit.registry import get_solver
+
+    info = get_solver("tracking")
+    still = info.fn(load_map(2), seed=None, **info.defaults)
+    moved = info.fn(load_map(2), seed=None, **{**info.defaults, "start_dx": 0.1,
+                                                "start_dy": -0.1})
+    assert still["peak_error"] < 1e-6
+    assert 0.14 <= moved["peak_error"] < 0.15 and moved["reached"] == 1.0

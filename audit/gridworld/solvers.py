@@ -303,7 +303,8 @@ def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> di
         raise ValueError(f"'planner' {planner} found no path to track")
     names = {f.name for f in fields(TrackingConfig)}
     config = TrackingConfig(**{k: float(v) for k, v in params.items() if k in names})
-    tracked = track_path(planned["path"], config)
+    offset = tuple(float(params.get(k, 0.0)) for k in ("start_dx", "start_dy", "start_dtheta"))
+    tracked = track_path(planned["path"], config, start_perturbation=offset)
     out = {f"path_{k}": planned[k] for k in ("distance", "turns")}
     return {**tracked.to_metrics(), **out, "path": planned["path"]}
 
@@ -390,6 +391,10 @@ register_solver(
             "omega_max": 1.5707963267948966,
             "a_max": 0.5,
             "alpha_max": 3.141592653589793,
+            # the robot's start offset from the first cell's centre (m, m, rad)
+            "start_dx": 0.0,
+            "start_dy": 0.0,
+            "start_dtheta": 0.0,
         },
         description="A planner's path tracked by a Lyapunov (Kanayama) controller on a unicycle",
     )
