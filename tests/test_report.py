@@ -538,3 +538,12 @@ def test_parts_and_variants_are_rows_not_json() -> None:
     assert rows["Matched baseline"].note.startswith("observed 0")
     assert rows["Under collision = 'terminal'"].value == "reproduced"
     assert not any("{" in r.value for r in rows.values())
+
+
+def test_all_claims_show_how_many_parts_reproduced() -> None:
+    from audit.report.viewmodels import _observed_text
+
+    claim = {"observed": None, "evidence": {"parts": [{"verdict": "reproduced"},
+                                                      {"verdict": "not reproduced"}]}}
+    assert _observed_text(claim, None) == "1 of 2 parts reproduced"
+    assert _observed_text({"observed": 2.5, "evidence": {}}, None) == "2.5"

@@ -459,12 +459,21 @@ def _row(claim: Mapping[str, Any], anchor: str) -> ClaimRowVM:
         location=str(source.get("location") or ""),
         badge=badge_for(verdict, claim.get("expected_verdict"), as_expected,
                         claim.get("expected_reason")),
-        observed=fmt_value(claim.get("observed"), unit),
+        observed=_observed_text(claim, unit),
         published=fmt_value(claim.get("published"), unit),
         tolerance=_fmt_tolerance(claim.get("tolerance"), unit),
         band=fmt_band(claim.get("band"), unit),
         as_expected=as_expected,
     )
+
+
+def _observed_text(claim: Mapping[str, Any], unit: Any) -> str:
+    """Return the observed value, or for an all-of claim how many of its parts reproduced."""
+    parts = _mappings((claim.get("evidence") or {}).get("parts"))
+    if _is_missing(claim.get("observed")) and parts:
+        held = sum(p.get("verdict") == "reproduced" for p in parts)
+        return f"{held} of {len(parts)} parts reproduced"
+    return fmt_value(claim.get("observed"), unit)
 
 
 # List-valued evidence shown one row per entry rather than as a JSON dump.
