@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import pkgutil
+import types
 
 import pytest
 
@@ -25,7 +26,11 @@ def test_every_public_name_exists(name: str) -> None:
 
 
 def test_gridworld_exports_the_interface_other_work_relies_on() -> None:
+    # Import the submodules first: that rebinds same-named package attributes to modules.
+    for sub in ("astar", "dp", "maps", "env"):
+        importlib.import_module(f"audit.gridworld.{sub}")
     from audit.gridworld import GridMap, GridWorldEnv, astar, load_map, policy_iteration
 
-    assert callable(astar) and callable(policy_iteration) and callable(load_map)
+    for fn in (astar, policy_iteration, load_map):
+        assert callable(fn) and not isinstance(fn, types.ModuleType), fn
     assert GridMap and GridWorldEnv

@@ -1,13 +1,18 @@
 """The grid-world domain of the [Re] paper: maps, the MDP, planners and learners.
 
 Names are loaded on first use (PEP 562) so that importing one solver does not pay for
-Gymnasium or Numba.
+Gymnasium or Numba. The one exception is ``astar``: the function shares its name with its
+module, and importing the submodule rebinds the package attribute to the module, so the
+function is bound here, once, eagerly (it needs only NumPy). The DQN, whose module is also
+called ``dqn``, is imported from its module: ``from audit.gridworld.dqn import dqn``.
 """
 
 from __future__ import annotations
 
 import importlib
 from typing import Any
+
+from audit.gridworld.astar import astar
 
 __all__ = [
     "GridMap",
@@ -20,7 +25,6 @@ __all__ = [
     "break_even",
     "build_model",
     "cumulative_costs",
-    "dqn",
     "load_map",
     "optimistic_replanning",
     "path_distance",
@@ -41,7 +45,6 @@ _WHERE = {
     "Model": "model",
     "Rules": "model",
     "build_model": "model",
-    "astar": "astar",
     "policy_iteration": "dp",
     "value_iteration": "dp",
     "path_distance": "metrics",
@@ -52,7 +55,6 @@ _WHERE = {
     "optimistic_replanning": "execution",
     "break_even": "amortisation",
     "cumulative_costs": "amortisation",
-    "dqn": "dqn",
     "track_path": "tracking",
 }
 
