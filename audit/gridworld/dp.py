@@ -24,7 +24,7 @@ __all__ = [
 
 # Unpublished: the policy-evaluation stopping threshold (max |ΔV| over states). 1e-6 is the
 # customary "small θ" of textbook policy iteration; it is one of the declared unstated
-# choices (docs/choices.md), with 1e-3 and 1e-9 as its alternatives.
+# choices (solvers.CHOICES), with 1e-3 and 1e-9 as its alternatives.
 DEFAULT_THETA = 1e-6
 MAX_SWEEPS = 100_000
 

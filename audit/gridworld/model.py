@@ -36,7 +36,7 @@ TURN_PENALTY_MODES = ("flat", "angle")
 
 @dataclass(frozen=True)
 class Rules:
-    """The reward model and dynamics; every unpublished value is documented in docs/choices.md."""
+    """The reward model and dynamics; every unpublished value has its reason in solvers.CHOICES."""
 
     cardinal_cost: float = 1.0  # published: -1 per cardinal move
     diagonal_cost: float = 1.5  # published: -1.5 per diagonal move
@@ -45,7 +45,7 @@ class Rules:
     goal_reward: float = 0.0  # unpublished: the text lists no goal term; reaching it ends costs
     collision: str = "recoverable"  # unpublished (§5.2): penalty and a wasted step
     slip: float = 0.0  # §7.4: a neighbouring heading (±45°) fires instead, with this probability
-    corner: str = "free"  # unpublished: a move checks only its target cell (docs/choices.md)
+    corner: str = "free"  # unpublished: a move checks only its target cell (docs/maps.md)
     turn_penalty_mode: str = "flat"  # unpublished: every change of heading costs the same
 
     def __post_init__(self) -> None:

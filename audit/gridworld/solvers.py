@@ -10,58 +10,56 @@ from collections.abc import Mapping
 from typing import Any
 
 from audit.gridworld.maps import GridMap, map_label, resolve_map
+from audit.gridworld.model import Rules
 from audit.registry import Choice, DomainInfo, SolverInfo, register_domain, register_solver
 
 __all__ = ["CHOICES", "RULE_DEFAULTS", "choices"]
 
 DOMAIN = "gridworld"
 
-# Rules parameters every model-based or learning solver accepts (model.Rules defaults).
+# The Rules fields every model-based or learning solver accepts as parameters, with
+# model.Rules's defaults (the published move costs are not parameters).
 RULE_DEFAULTS: dict[str, Any] = {
-    "collision": "recoverable",
-    "slip": 0.0,
-    "corner": "free",
-    "turn_penalty": 0.5,
-    "collision_penalty": 10.0,
-    "goal_reward": 0.0,
-    "turn_penalty_mode": "flat",
+    name: getattr(Rules(), name)
+    for name in ("collision", "slip", "corner", "turn_penalty", "collision_penalty",
+                 "goal_reward", "turn_penalty_mode")
 }
 
-# Every choice the papers leave open, fixed once here with its reason (docs/choices.md has
-# the long form). `name` is the solver parameter it sets; `--sensitivity` tries each
-# alternative in turn.
+# Every choice the papers leave open, fixed once here with its reason; the report lists
+# them. `name` is the solver parameter it sets; `--sensitivity` tries each alternative in
+# turn. The values in force are model.Rules's, read from RULE_DEFAULTS.
 CHOICES: tuple[Choice, ...] = (
     Choice(
         "turn_penalty",
-        0.5,
+        RULE_DEFAULTS["turn_penalty"],
         "The original publishes a direction-change term but not its size; half a cardinal "
         "move is the smallest step of the published reward scale (-1, -1.5).",
         (0.25, 1.0),
     ),
     Choice(
         "collision_penalty",
-        10.0,
+        RULE_DEFAULTS["collision_penalty"],
         "Unpublished size of the collision penalty; ten moves' cost dominates any single "
         "move while keeping values well scaled.",
         (5.0, 100.0),
     ),
     Choice(
         "goal_reward",
-        0.0,
+        RULE_DEFAULTS["goal_reward"],
         "The published reward lists movement, collision and direction terms only; reaching "
         "the goal ends the costs, which is the incentive. No term is added.",
         (10.0, 100.0),
     ),
     Choice(
         "collision",
-        "recoverable",
+        RULE_DEFAULTS["collision"],
         "Unstated (the [Re] paper, §5.2): a collision costs the penalty and a wasted step; the "
         "[Re] paper evaluates both readings (§7.3).",
         ("terminal",),
     ),
     Choice(
         "corner",
-        "free",
+        RULE_DEFAULTS["corner"],
         "Unstated: a diagonal move checks only its target cell. The simplest reading, and "
         "the one under which two-bar layouts reproduce Table 1's A*(4) 24.00 / A*(8) 18.73 "
         "pair (the strict rule cannot, docs/maps.md).",
@@ -69,7 +67,7 @@ CHOICES: tuple[Choice, ...] = (
     ),
     Choice(
         "turn_penalty_mode",
-        "flat",
+        RULE_DEFAULTS["turn_penalty_mode"],
         "Unstated: every change of heading costs the same, matching the [Re] paper's turn "
         "definition (a change of heading).",
         ("angle",),
@@ -141,11 +139,9 @@ def _ql_defaults() -> dict[str, Any]:
     return asdict(DEFAULTS)
 
 
-def _rules_from(params: Mapping[str, Any]):
-    """Return the model Rules named by a solver's parameters."""
-    from audit.gridworld.model import Rules
-
-    return Rules(**{k: params[k] for k in RULE_DEFAULTS if k in params})
+def _rules_from(params: Mapping[str, Any], *, leave: tuple[str, ...] = ()) -> Rules:
+    """Return the model Rules named by a solver's parameters (less those in ``leave``)."""
+    return Rules(**{k: params[k] for k in RULE_DEFAULTS if k in params and k not in leave})
 
 
 def _capabilities(actions: int | str, model: str, information: str = "full-map"):
@@ -172,7 +168,7 @@ def run_astar(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
         corner=params.get("corner", "free"),
         turn_definition=params.get("turn_definition", "change"),
     ).to_metrics()
-    return {**metrics, "effort": metrics["expanded"]}
+    return _with_effort(metrics, "expanded")
 
 
 def run_policy_iteration(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
@@ -186,7 +182,7 @@ def run_policy_iteration(grid: GridMap, *, seed: int | None = None, **params: An
         rules=_rules_from(params),
         turn_definition=params.get("turn_definition", "change"),
     ).to_metrics()
-    return {**metrics, "effort": metrics["sweeps"]}
+    return _with_effort(metrics, "sweeps")
 
 
 def run_value_iteration(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
@@ -203,16 +199,14 @@ def run_value_iteration(grid: GridMap, *, seed: int | None = None, **params: Any
 
 def _ql_kwargs(params: Mapping[str, Any]) -> dict[str, Any]:
     """Split q_learning's parameters into its keywords, Rules and QLConfig overrides."""
-    from audit.gridworld.model import Rules
-
-    rules = {k: params[k] for k in RULE_DEFAULTS if k in params and k not in ("slip", "collision")}
+    # slip and collision are q_learning's own keywords; the rest of Rules goes in `rules`.
     hyper = {k: params[k] for k in QL_HYPER if k in params}
     return {
         "episodes": int(params.get("episodes", QL_DEFAULTS["episodes"])),
         "init": params.get("init", "zero"),
         "slip": float(params.get("slip", 0.0)),
         "collision": params.get("collision", "recoverable"),
-        "rules": Rules(**rules),
+        "rules": _rules_from(params, leave=("slip", "collision")),
         "turn_definition": params.get("turn_definition", "change"),
         "observation": params.get("observation", "state"),
         **hyper,
