@@ -7,8 +7,22 @@ import re
 import yaml
 from hypothesis import strategies as st
 
-__all__ = ["MUTATIONS", "intervals", "mutated_claim_file", "p_value_lists", "yaml_scalars",
-           "yaml_values"]
+__all__ = ["MUTATIONS", "VALUE_CLAIM", "intervals", "mutated_claim_file", "p_value_lists",
+           "yaml_scalars", "yaml_values"]
+
+# A minimal valid claim (toy solvers), the base of the bad-spec cases in several modules.
+VALUE_CLAIM = """\
+id: v
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: toy_const, maps: [1]}
+condition: m
+metric: score
+expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}
+"""
 
 finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
 

@@ -26,7 +26,7 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from strategies import mutated_claim_file, yaml_values
+from strategies import VALUE_CLAIM, mutated_claim_file, yaml_values
 
 from audit import cli, spec
 from audit.errors import ExitCode, SpecErrors
@@ -44,18 +44,6 @@ PREVIOUS = '{"previous": "report"}\n'
 # Imported if a claim's `solver: evil.py:run` were ever treated as a module reference.
 EVIL = f"from pathlib import Path\nPath({MARKER!r}).write_text('imported')\n"
 
-VALID = """\
-id: generated
-title: A toy claim
-source: {paper: toy-paper, location: Table 1}
-statement: The toy method does the toy thing.
-kind: value
-conditions:
-  m: {solver: toy_const, maps: [1]}
-condition: m
-metric: score
-expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}
-"""
 
 
 @dataclass(frozen=True)
@@ -77,13 +65,13 @@ def _generate(name: str, where: Path) -> Path:
     if name == "large-file":
         # Over MAX_FILE_BYTES: refused from its size alone, before it is read or parsed.
         with path.open("w", encoding="utf-8") as fh:
-            fh.write(VALID.replace("id: generated", "id: bad-large-file"))
+            fh.write(VALUE_CLAIM.replace("id: v\n", "id: bad-large-file\n"))
             fh.write("notes: >-\n")
             line = "  " + "lorem ipsum " * 8 + "\n"
             while fh.tell() <= spec.MAX_FILE_BYTES + 10_000:
                 fh.write(line)
     elif name == "long-statement":
-        text = VALID.replace("id: generated", "id: bad-long-statement")
+        text = VALUE_CLAIM.replace("id: v\n", "id: bad-long-statement\n")
         path.write_text(text.replace("The toy method does the toy thing.", "x" * 25_000))
     else:  # pragma: no cover - a typo in GENERATED
         raise AssertionError(name)

@@ -12,7 +12,7 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from strategies import yaml_values
+from strategies import VALUE_CLAIM, yaml_values
 
 from audit import spec
 from audit.errors import SpecError, SpecErrors
@@ -20,18 +20,6 @@ from audit.errors import SpecError, SpecErrors
 TOY = Path(__file__).parent / "data" / "toy_claims"
 LINE = re.compile(r"^(?P<file>.+):(?P<line>\d+|\?): (?P<field>\S+): expected .+, got .+$")
 
-VALUE_CLAIM = """\
-id: v
-title: A toy claim
-source: {paper: toy-paper, location: Table 1}
-statement: The toy method does the toy thing.
-kind: value
-conditions:
-  m: {solver: toy_const, maps: [1]}
-condition: m
-metric: score
-expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}
-"""
 
 
 def _errors(path: Path) -> list[str]:
