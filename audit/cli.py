@@ -503,7 +503,7 @@ def solve(
 def maps() -> int:
     """Draw the four built-in grid-world maps in the terminal."""
     try:
-        from audit.gridworld.maps import load_map, render_text
+        from audit.domains.gridworld.maps import load_map, render_text
     except ImportError as exc:
         raise UsageError(f"'maps' needs the grid-world domain (got {exc})") from None
     for i in range(1, 5):

@@ -40,7 +40,7 @@ __all__ = [
 ]
 
 #: Modules imported on the first registry lookup; each registers its solvers and domain.
-BUILTIN_MODULES: tuple[str, ...] = ("audit.gridworld.solvers",)
+BUILTIN_MODULES: tuple[str, ...] = ("audit.domains.gridworld.solvers",)
 #: Modules that register figures, imported on the first figure lookup.
 FIGURE_MODULES: tuple[str, ...] = ("audit.report.figures",)
 #: Entry-point group through which installed packages provide solvers.

@@ -13,15 +13,15 @@ __all__: list[str] = []
 
 def _ql_pairs(quick: bool) -> list[tuple[Any, int]]:
     """Return (model, seed) pairs: 4 maps × slip 0 / 0.2 (quick: 2 maps, slip 0.2)."""
-    from audit.gridworld.maps import load_map
-    from audit.gridworld.model import Rules, build_model
+    from audit.domains.gridworld.maps import load_map
+    from audit.domains.gridworld.model import Rules, build_model
 
     maps, slips = ((1, 2), (0.2,)) if quick else ((1, 2, 3, 4), (0.0, 0.2))
     return [(build_model(load_map(m), Rules(slip=s)), 0) for m in maps for s in slips]
 
 
 def _ql_product(pairs: list[tuple[Any, int]]) -> list[Any]:
-    from audit.gridworld.qlearning import learn
+    from audit.domains.gridworld.qlearning import learn
 
     return [learn(model, seed=seed) for model, seed in pairs]
 
@@ -33,7 +33,7 @@ def _ql_reference(pairs: list[tuple[Any, int]]) -> list[Any]:
 
 
 def _eval_rollouts() -> int:
-    from audit.gridworld.qlearning import DEFAULTS
+    from audit.domains.gridworld.qlearning import DEFAULTS
 
     return DEFAULTS.eval_rollouts
 
@@ -62,7 +62,7 @@ case(
 
 
 def _protocol_setup(quick: bool) -> dict[str, Any]:
-    from audit.gridworld.maps import load_map
+    from audit.domains.gridworld.maps import load_map
 
     seeds = 3 if quick else 15
     return {"grids": [load_map(m) for m in (1, 2, 3, 4) for _ in range(seeds)],
@@ -72,7 +72,7 @@ def _protocol_setup(quick: bool) -> dict[str, Any]:
 def _protocol(ctx: dict[str, Any]) -> int:
     import os
 
-    from audit.gridworld.qlearning import q_learning_batch
+    from audit.domains.gridworld.qlearning import q_learning_batch
     from benchmarks.tables import conditions
 
     runs = 0
@@ -96,19 +96,19 @@ case(
 
 
 def _pi_setup(quick: bool) -> Any:
-    from audit.gridworld.maps import load_map
+    from audit.domains.gridworld.maps import load_map
 
     return load_map(1)
 
 
 def _pi_product(grid: Any) -> Any:
-    from audit.gridworld.dp import policy_iteration
+    from audit.domains.gridworld.dp import policy_iteration
 
     return policy_iteration(grid)
 
 
 def _pi_reference(grid: Any) -> Any:
-    from audit.gridworld.model import build_model
+    from audit.domains.gridworld.model import build_model
     from benchmarks.reference import policy_iteration_reference
 
     return policy_iteration_reference(build_model(grid))
@@ -173,12 +173,12 @@ case(
 
 def _astar_case(number: int) -> None:
     def setup(quick: bool) -> Any:
-        from audit.gridworld.maps import load_map
+        from audit.domains.gridworld.maps import load_map
 
         return load_map(number)
 
     def product(grid: Any) -> Any:
-        from audit.gridworld.astar import astar
+        from audit.domains.gridworld.astar import astar
 
         return astar(grid, 8)
 

@@ -1,6 +1,6 @@
 """Benchmark case for the deep Q-network: one full published-budget run on map 1.
 
-``audit.gridworld.dqn.dqn(load_map(1), seed=0)``: 1000 episodes, the published
+``audit.domains.gridworld.dqn.dqn(load_map(1), seed=0)``: 1000 episodes, the published
 configuration, training and evaluation. It takes seconds, so it is marked slow and
 ``--quick`` skips it.
 """
@@ -15,7 +15,7 @@ __all__: list[str] = []
 
 
 def _product(grid: Any) -> Any:
-    from audit.gridworld.dqn import dqn
+    from audit.domains.gridworld.dqn import dqn
 
     return dqn(grid, seed=0)
 
@@ -27,9 +27,9 @@ def _product(grid: Any) -> Any:
       repeats=3, slow=True)
 def _setup(quick: bool) -> Any:
     try:
-        import audit.gridworld.dqn  # noqa: F401
+        import audit.domains.gridworld.dqn  # noqa: F401
     except ImportError as exc:
-        skip(f"audit.gridworld.dqn not importable ({exc})")
-    from audit.gridworld.maps import load_map
+        skip(f"audit.domains.gridworld.dqn not importable ({exc})")
+    from audit.domains.gridworld.maps import load_map
 
     return load_map(1)

@@ -4,9 +4,9 @@ Straightforward loops over Python lists, no vectorisation, no compilation. They 
 the product's arithmetic term for term and consume the same random streams, so on the
 same model and seed they give bit-for-bit the product's results:
 
-* ``q_learning_reference`` ↔ ``audit.gridworld.qlearning.learn``
-* ``evaluate_policy_reference`` ↔ ``audit.gridworld.dp.evaluate_policy``
-* ``policy_iteration_reference`` ↔ ``audit.gridworld.dp.policy_iteration``
+* ``q_learning_reference`` ↔ ``audit.domains.gridworld.qlearning.learn``
+* ``evaluate_policy_reference`` ↔ ``audit.domains.gridworld.dp.evaluate_policy``
+* ``policy_iteration_reference`` ↔ ``audit.domains.gridworld.dp.policy_iteration``
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from audit.gridworld.model import Model
-from audit.gridworld.qlearning import DEFAULTS, QLConfig
+from audit.domains.gridworld.model import Model
+from audit.domains.gridworld.qlearning import DEFAULTS, QLConfig
 
 __all__ = [
     "QLReference",

@@ -29,8 +29,8 @@ from typing import Any
 
 import numpy as np
 
-import audit.gridworld.solvers  # noqa: F401  registers the solvers
-from audit.gridworld.maps import resolve_map
+import audit.domains.gridworld.solvers  # noqa: F401  registers the solvers
+from audit.domains.gridworld.maps import resolve_map
 from audit.registry import get_solver
 from audit.stats import growth_exponent
 

@@ -22,11 +22,11 @@ from typing import Any
 
 import numpy as np
 
-from audit.gridworld.amortisation import break_even
-from audit.gridworld.dp import policy_iteration
-from audit.gridworld.execution import astar_under_slip, optimistic_replanning
-from audit.gridworld.maps import load_map
-from audit.gridworld.qlearning import OBSERVATIONS, QLResult, q_learning_batch
+from audit.domains.gridworld.amortisation import break_even
+from audit.domains.gridworld.dp import policy_iteration
+from audit.domains.gridworld.execution import astar_under_slip, optimistic_replanning
+from audit.domains.gridworld.maps import load_map
+from audit.domains.gridworld.qlearning import OBSERVATIONS, QLResult, q_learning_batch
 
 __all__ = ["PUBLISHED", "Condition", "conditions", "main", "run_protocol"]
 

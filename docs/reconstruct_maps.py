@@ -14,8 +14,8 @@ import itertools
 
 import numpy as np
 
-from audit.gridworld.astar import astar
-from audit.gridworld.maps import GridMap, load_map
+from audit.domains.gridworld.astar import astar
+from audit.domains.gridworld.maps import GridMap, load_map
 
 TARGETS = {1: (24.0, 18.73), 2: (18.0, 15.07)}
 

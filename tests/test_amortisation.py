@@ -1,4 +1,4 @@
-"""Tests for audit.gridworld.amortisation: the learn-once vs replan-always cost model."""
+"""Tests for audit.domains.gridworld.amortisation: the learn-once vs replan-always cost model."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from audit.gridworld import amortisation
-from audit.gridworld.amortisation import break_even, cumulative_costs
+from audit.domains.gridworld import amortisation
+from audit.domains.gridworld.amortisation import break_even, cumulative_costs
 
 
 def test_public_names() -> None:

@@ -6,9 +6,9 @@ import networkx as nx
 import numpy as np
 import pytest
 
-from audit.gridworld.astar import astar, heuristic
-from audit.gridworld.maps import GridMap, load_map
-from audit.gridworld.model import HEADINGS, blocked_moves
+from audit.domains.gridworld.astar import astar, heuristic
+from audit.domains.gridworld.maps import GridMap, load_map
+from audit.domains.gridworld.model import HEADINGS, blocked_moves
 
 
 def networkx_length(grid: GridMap, actions: int, corner: str = "free") -> float:

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from audit.gridworld.dp import evaluate_policy, policy_iteration
-from audit.gridworld.maps import load_map
-from audit.gridworld.model import Rules, build_model
+from audit.domains.gridworld.dp import evaluate_policy, policy_iteration
+from audit.domains.gridworld.maps import load_map
+from audit.domains.gridworld.model import Rules, build_model
 from benchmarks import harness
 from benchmarks.reference import evaluate_policy_reference, policy_iteration_reference
 

@@ -162,7 +162,7 @@ def test_solve_prints_metrics(capsys) -> None:
 
 def test_maps_draws_the_builtin_maps_or_says_why_not(capsys) -> None:
     try:
-        import audit.gridworld.maps  # noqa: F401
+        import audit.domains.gridworld.maps  # noqa: F401
     except ImportError:
         assert cli.main(["maps"]) == ExitCode.USAGE
         assert "grid-world" in capsys.readouterr().err

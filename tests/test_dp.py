@@ -3,10 +3,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from audit.gridworld.astar import astar
-from audit.gridworld.dp import policy_iteration, value_iteration
-from audit.gridworld.maps import GridMap, load_map
-from audit.gridworld.model import Rules
+from audit.domains.gridworld.astar import astar
+from audit.domains.gridworld.dp import policy_iteration, value_iteration
+from audit.domains.gridworld.maps import GridMap, load_map
+from audit.domains.gridworld.model import Rules
 
 
 @pytest.mark.parametrize("number", [1, 2, 3, 4])

@@ -1,4 +1,4 @@
-"""Tests of the NumPy/numba deep Q-network (audit/gridworld/dqn.py)."""
+"""Tests of the NumPy/numba deep Q-network (audit/domains/gridworld/dqn.py)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import re
 import numpy as np
 import pytest
 
-from audit.gridworld.dp import policy_iteration
-from audit.gridworld.dqn import (
+from audit.domains.gridworld.dp import policy_iteration
+from audit.domains.gridworld.dqn import (
     DQNConfig,
     adam_step,
     backward,
@@ -26,11 +26,11 @@ from audit.gridworld.dqn import (
     sparse_rows,
     unpack,
 )
-from audit.gridworld.maps import GridMap, load_map
-from audit.gridworld.model import Rules, build_model
+from audit.domains.gridworld.maps import GridMap, load_map
+from audit.domains.gridworld.model import Rules, build_model
 
 # the module, not the function of the same name a package may re-export
-dqn_module = importlib.import_module("audit.gridworld.dqn")
+dqn_module = importlib.import_module("audit.domains.gridworld.dqn")
 
 FREE_6 = GridMap.from_ascii(
     """

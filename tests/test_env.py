@@ -5,9 +5,9 @@ import warnings
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from audit.gridworld.env import GridWorldEnv
-from audit.gridworld.maps import load_map
-from audit.gridworld.model import Rules
+from audit.domains.gridworld.env import GridWorldEnv
+from audit.domains.gridworld.maps import load_map
+from audit.domains.gridworld.model import Rules
 
 
 @pytest.mark.parametrize("rules", [Rules(), Rules(slip=0.2), Rules(collision="terminal")])
@@ -18,8 +18,8 @@ def test_passes_gymnasiums_checker(rules):
 
 
 def test_follows_astar_path_to_the_goal():
-    from audit.gridworld.astar import astar
-    from audit.gridworld.metrics import heading_indices
+    from audit.domains.gridworld.astar import astar
+    from audit.domains.gridworld.metrics import heading_indices
 
     grid = load_map(2)
     env = GridWorldEnv(grid)

@@ -1,15 +1,15 @@
-"""Tests for audit.gridworld.execution: A* under slip and optimistic replanning."""
+"""Tests for audit.domains.gridworld.execution: A* under slip and optimistic replanning."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from audit.gridworld import execution
-from audit.gridworld.astar import astar
-from audit.gridworld.execution import astar_under_slip, optimistic_replanning
-from audit.gridworld.maps import GridMap, load_map
-from audit.gridworld.metrics import path_distance
+from audit.domains.gridworld import execution
+from audit.domains.gridworld.astar import astar
+from audit.domains.gridworld.execution import astar_under_slip, optimistic_replanning
+from audit.domains.gridworld.maps import GridMap, load_map
+from audit.domains.gridworld.metrics import path_distance
 
 MAPS = [load_map(m) for m in (1, 2, 3, 4)]
 DYNAMIC = [load_map(m, dynamic=True) for m in (3, 4)]

@@ -1,4 +1,4 @@
-"""Tests for audit.gridworld.figures: the routes, tracking and scaling figures."""
+"""Tests for audit.domains.gridworld.figures: the routes, tracking and scaling figures."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import pandas as pd
 import pytest
 
 from audit.cache import canonical_json
-from audit.gridworld import figures as gw_figures
-from audit.gridworld.maps import map_label, resolve_map
+from audit.domains.gridworld import figures as gw_figures
+from audit.domains.gridworld.maps import map_label, resolve_map
 from audit.registry import figures, get_figure, get_solver
 from audit.report.figures import render_figure
 

@@ -3,8 +3,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from audit.gridworld.astar import astar
-from audit.gridworld.maps import (
+from audit.domains.gridworld.astar import astar
+from audit.domains.gridworld.maps import (
     MAP_ASCII,
     GridMap,
     load_map,

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from audit.gridworld.metrics import heading_indices, path_distance, path_turns
+from audit.domains.gridworld.metrics import heading_indices, path_distance, path_turns
 
 
 def test_distance_counts_diagonals_as_sqrt2():

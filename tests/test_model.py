@@ -3,8 +3,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from audit.gridworld.maps import GridMap, load_map
-from audit.gridworld.model import NO_HEADING, Rules, build_model
+from audit.domains.gridworld.maps import GridMap, load_map
+from audit.domains.gridworld.model import NO_HEADING, Rules, build_model
 
 
 def test_probabilities_sum_to_one():

@@ -28,8 +28,8 @@ def test_every_public_name_exists(name: str) -> None:
 def test_gridworld_exports_the_interface_other_work_relies_on() -> None:
     # Import the submodules first: that rebinds same-named package attributes to modules.
     for sub in ("astar", "dp", "maps", "env"):
-        importlib.import_module(f"audit.gridworld.{sub}")
-    from audit.gridworld import GridMap, GridWorldEnv, astar, load_map, policy_iteration
+        importlib.import_module(f"audit.domains.gridworld.{sub}")
+    from audit.domains.gridworld import GridMap, GridWorldEnv, astar, load_map, policy_iteration
 
     for fn in (astar, policy_iteration, load_map):
         assert callable(fn) and not isinstance(fn, types.ModuleType), fn

@@ -1,4 +1,4 @@
-"""Tests for audit.gridworld.qlearning: determinism, batching, the reference oracle, init."""
+"""Tests for audit.domains.gridworld.qlearning: determinism, batching, the reference oracle, init."""
 
 from __future__ import annotations
 
@@ -9,12 +9,12 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from audit.gridworld import qlearning
-from audit.gridworld.astar import heuristic
-from audit.gridworld.dp import greedy_path, policy_iteration
-from audit.gridworld.maps import GridMap, load_map
-from audit.gridworld.model import HEADINGS, Rules, build_model
-from audit.gridworld.qlearning import (
+from audit.domains.gridworld import qlearning
+from audit.domains.gridworld.astar import heuristic
+from audit.domains.gridworld.dp import greedy_path, policy_iteration
+from audit.domains.gridworld.maps import GridMap, load_map
+from audit.domains.gridworld.model import HEADINGS, Rules, build_model
+from audit.domains.gridworld.qlearning import (
     DEFAULTS,
     QLConfig,
     greedy_route,
@@ -257,7 +257,7 @@ def test_choices_name_config_fields_and_the_observation() -> None:
 
 def test_registered_solver_passes_the_observation_through() -> None:
     from audit import registry
-    from audit.gridworld import solvers
+    from audit.domains.gridworld import solvers
 
     info = registry.get_solver("q_learning")
     assert info.defaults["observation"] == "state"

@@ -6,7 +6,7 @@ import subprocess
 import sys
 from dataclasses import asdict
 
-from audit.gridworld import qlconfig, qlearning, solvers
+from audit.domains.gridworld import qlconfig, qlearning, solvers
 
 
 def test_q_learning_defaults_are_the_config_defaults() -> None:
@@ -35,9 +35,9 @@ def test_listing_choices_does_not_import_numba() -> None:
 def test_every_learner_and_controller_value_is_listed_as_a_choice() -> None:
     from dataclasses import fields
 
-    from audit.gridworld.dqnconfig import DQNConfig
-    from audit.gridworld.solvers import choices
-    from audit.gridworld.trackingconfig import TrackingConfig
+    from audit.domains.gridworld.dqnconfig import DQNConfig
+    from audit.domains.gridworld.solvers import choices
+    from audit.domains.gridworld.trackingconfig import TrackingConfig
 
     names = {c.name for c in choices()}
     assert {f"dqn.{f.name}" for f in fields(DQNConfig)} <= names
@@ -46,7 +46,7 @@ def test_every_learner_and_controller_value_is_listed_as_a_choice() -> None:
 
 
 def test_tracking_solver_starts_from_the_requested_offset() -> None:
-    from audit.gridworld.maps import load_map
+    from audit.domains.gridworld.maps import load_map
     from audit.registry import get_solver
 
     info = get_solver("tracking")

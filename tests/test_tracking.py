@@ -1,4 +1,4 @@
-"""Tests for audit.gridworld.tracking: model, reference, Kanayama controller and metrics."""
+"""Tests for audit.domains.gridworld.tracking: model, reference, Kanayama controller and metrics."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from audit.gridworld import tracking
-from audit.gridworld.tracking import (
+from audit.domains.gridworld import tracking
+from audit.domains.gridworld.tracking import (
     TrackingConfig,
     lyapunov,
     reference_from_path,

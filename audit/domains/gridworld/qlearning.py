@@ -31,12 +31,12 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from audit.gridworld.maps import Cell, GridMap
-from audit.gridworld.metrics import path_distance, path_turns
-from audit.gridworld.model import HEADINGS, N_HEADINGS, Model, Rules, build_model
+from audit.domains.gridworld.maps import Cell, GridMap
+from audit.domains.gridworld.metrics import path_distance, path_turns
+from audit.domains.gridworld.model import HEADINGS, N_HEADINGS, Model, Rules, build_model
 
 # Re-exported: the configuration and choices are plain data, kept where Numba is not needed.
-from audit.gridworld.qlconfig import (
+from audit.domains.gridworld.qlconfig import (
     DEFAULTS,
     QLConfig,
     _check_positive_int,

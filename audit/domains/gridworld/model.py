@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from audit.gridworld.maps import GridMap
+from audit.domains.gridworld.maps import GridMap
 
 __all__ = [
     "CARDINAL",

@@ -50,7 +50,7 @@ __all__ = [
 ]
 
 
-from audit.gridworld.trackingconfig import TrackingConfig, config_choices
+from audit.domains.gridworld.trackingconfig import TrackingConfig, config_choices
 
 # --------------------------------------------------------------------------- path input
 

@@ -8,9 +8,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from audit.gridworld.maps import Cell, GridMap
-from audit.gridworld.metrics import path_distance, path_turns
-from audit.gridworld.model import CARDINAL, HEADINGS, blocked_moves
+from audit.domains.gridworld.maps import Cell, GridMap
+from audit.domains.gridworld.metrics import path_distance, path_turns
+from audit.domains.gridworld.model import CARDINAL, HEADINGS, blocked_moves
 
 __all__ = ["TIE_BREAKS", "AStarResult", "astar", "heuristic"]
 

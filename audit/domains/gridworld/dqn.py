@@ -20,10 +20,10 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from audit.gridworld.dp import greedy_path
-from audit.gridworld.maps import Cell, GridMap
-from audit.gridworld.metrics import TURN_DEFINITIONS, path_distance, path_turns
-from audit.gridworld.model import N_HEADINGS, Model, Rules, build_model
+from audit.domains.gridworld.dp import greedy_path
+from audit.domains.gridworld.maps import Cell, GridMap
+from audit.domains.gridworld.metrics import TURN_DEFINITIONS, path_distance, path_turns
+from audit.domains.gridworld.model import N_HEADINGS, Model, Rules, build_model
 
 __all__ = [
     "ENCODINGS",
@@ -45,7 +45,7 @@ __all__ = [
     "unpack",
 ]
 
-from audit.gridworld.dqnconfig import (
+from audit.domains.gridworld.dqnconfig import (
     ENCODINGS,
     INITS,
     LOSSES,

@@ -2,7 +2,7 @@
 
 Each figure function has the registry's signature
 ``fn(runs: pandas.DataFrame, claim: dict, **options) -> matplotlib.figure.Figure`` and is
-registered on import (``audit.gridworld.solvers`` imports this module last):
+registered on import (``audit.domains.gridworld.solvers`` imports this module last):
 
 * ``routes``: the [Re] paper's Figure 1, one panel per map with obstacles shaded, the start
   square, the goal star and each condition's route, drawn slightly off centre so shared
@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from audit.gridworld.maps import GridMap, map_label, resolve_map
+from audit.domains.gridworld.maps import GridMap, map_label, resolve_map
 from audit.registry import register_figure
 
 if TYPE_CHECKING:
@@ -728,7 +728,7 @@ def _config(params: Mapping[str, Any]) -> Any:
     """Return the TrackingConfig a tracking run used (its params that are config fields)."""
     from dataclasses import fields
 
-    from audit.gridworld.tracking import TrackingConfig
+    from audit.domains.gridworld.tracking import TrackingConfig
 
     names = {f.name for f in fields(TrackingConfig)}
     return TrackingConfig(**{k: float(v) for k, v in params.items() if k in names})
@@ -748,7 +748,7 @@ def tracking_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any
     the drawn curves are the simulation the metrics came from. Options: `conditions`
     (which tracking conditions to compare; default all), `maps` (default all).
     """
-    from audit.gridworld.tracking import track_path
+    from audit.domains.gridworld.tracking import track_path
 
     _check_options("tracking", options, {"conditions", "maps"})
     matched, conditions = _match_runs(runs, claim, "tracking")

@@ -4,7 +4,7 @@ Names are loaded on first use (PEP 562) so that importing one solver does not pa
 Gymnasium or Numba. The one exception is ``astar``: the function shares its name with its
 module, and importing the submodule rebinds the package attribute to the module, so the
 function is bound here, once, eagerly (it needs only NumPy). The DQN, whose module is also
-called ``dqn``, is imported from its module: ``from audit.gridworld.dqn import dqn``.
+called ``dqn``, is imported from its module: ``from audit.domains.gridworld.dqn import dqn``.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from audit.gridworld.astar import astar
+from audit.domains.gridworld.astar import astar
 
 __all__ = [
     "GridMap",
@@ -61,10 +61,10 @@ _WHERE = {
 
 def __getattr__(name: str) -> Any:
     if name == "amortisation":
-        return importlib.import_module("audit.gridworld.amortisation")
+        return importlib.import_module("audit.domains.gridworld.amortisation")
     if name not in _WHERE:
-        raise AttributeError(f"module 'audit.gridworld' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"audit.gridworld.{_WHERE[name]}"), name)
+        raise AttributeError(f"module 'audit.domains.gridworld' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"audit.domains.gridworld.{_WHERE[name]}"), name)
     globals()[name] = value
     return value
 

@@ -8,9 +8,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from audit.gridworld.maps import Cell, GridMap
-from audit.gridworld.metrics import path_distance, path_turns
-from audit.gridworld.model import Model, Rules, build_model
+from audit.domains.gridworld.maps import Cell, GridMap
+from audit.domains.gridworld.metrics import path_distance, path_turns
+from audit.domains.gridworld.model import Model, Rules, build_model
 
 __all__ = [
     "DEFAULT_THETA",

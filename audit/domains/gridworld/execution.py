@@ -17,10 +17,10 @@ from typing import Any
 
 import numpy as np
 
-from audit.gridworld.astar import AStarResult, astar
-from audit.gridworld.maps import Cell, GridMap
-from audit.gridworld.metrics import path_distance, path_turns
-from audit.gridworld.model import HEADINGS, Model, Rules, build_model
+from audit.domains.gridworld.astar import AStarResult, astar
+from audit.domains.gridworld.maps import Cell, GridMap
+from audit.domains.gridworld.metrics import path_distance, path_turns
+from audit.domains.gridworld.model import HEADINGS, Model, Rules, build_model
 
 __all__ = [
     "STRATEGIES",

@@ -8,8 +8,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from audit.gridworld.maps import GridMap
-from audit.gridworld.model import Model, Rules, build_model
+from audit.domains.gridworld.maps import GridMap
+from audit.domains.gridworld.model import Model, Rules, build_model
 
 __all__ = ["GridWorldEnv"]
 
@@ -33,7 +33,7 @@ class GridWorldEnv(gym.Env):
         max_steps: int | None = None,
         render_mode: str | None = None,
     ) -> None:
-        from audit.gridworld.maps import load_map
+        from audit.domains.gridworld.maps import load_map
 
         self.grid = grid if grid is not None else load_map(1)
         self.model: Model = build_model(self.grid, rules)

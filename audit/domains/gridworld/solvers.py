@@ -1,7 +1,7 @@
 """Register the grid world's solvers, domain and unstated choices with the engine's registry.
 
 This is the only module of the domain that knows the registry exists; everything else in
-``audit.gridworld`` is plain functions over maps and arrays.
+``audit.domains.gridworld`` is plain functions over maps and arrays.
 """
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from audit.gridworld.maps import GridMap, map_label, resolve_map
-from audit.gridworld.model import Rules
+from audit.domains.gridworld.maps import GridMap, map_label, resolve_map
+from audit.domains.gridworld.model import Rules
 from audit.registry import Choice, DomainInfo, SolverInfo, register_domain, register_solver
 
 __all__ = ["CHOICES", "RULE_DEFAULTS", "choices"]
@@ -108,7 +108,7 @@ def choices() -> list[Choice]:
     """Return the grid world's unstated choices in force (learners' hyperparameters included)."""
     # qlconfig, not qlearning: the choices are plain data, and listing them must not cost
     # a Numba import (a warm `audit verify` would pay it for nothing).
-    from audit.gridworld.qlconfig import choices as ql_choices
+    from audit.domains.gridworld.qlconfig import choices as ql_choices
 
     return list(CHOICES) + list(ql_choices()) + _config_choices()
 
@@ -119,8 +119,8 @@ def _config_choices() -> list[Choice]:
     They are configuration records, not solver parameters, so they carry no alternatives;
     the tracking claims vary the robot's limits explicitly instead (re-s2-faster-across-limits).
     """
-    from audit.gridworld.dqnconfig import config_choices as dqn_choices
-    from audit.gridworld.trackingconfig import config_choices as tracking_choices
+    from audit.domains.gridworld.dqnconfig import config_choices as dqn_choices
+    from audit.domains.gridworld.trackingconfig import config_choices as tracking_choices
 
     out = [Choice(f"dqn.{c['name']}", c["value"],
                   ("Published. " if c["published"] else "") + c["reason"])
@@ -134,7 +134,7 @@ def _ql_defaults() -> dict[str, Any]:
     """Return Q-learning's default hyperparameters as plain data, in field order."""
     from dataclasses import asdict
 
-    from audit.gridworld.qlconfig import DEFAULTS
+    from audit.domains.gridworld.qlconfig import DEFAULTS
 
     return asdict(DEFAULTS)
 
@@ -159,7 +159,7 @@ def _capabilities(actions: int | str, model: str, information: str = "full-map")
 
 def run_astar(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Run A* (4 or 8 actions) and return its metrics."""
-    from audit.gridworld.astar import astar
+    from audit.domains.gridworld.astar import astar
 
     metrics = astar(
         grid,
@@ -173,7 +173,7 @@ def run_astar(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
 
 def run_policy_iteration(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Run policy iteration over the full model and return its metrics."""
-    from audit.gridworld.dp import policy_iteration
+    from audit.domains.gridworld.dp import policy_iteration
 
     metrics = policy_iteration(
         grid,
@@ -187,7 +187,7 @@ def run_policy_iteration(grid: GridMap, *, seed: int | None = None, **params: An
 
 def run_value_iteration(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Run value iteration over the full model and return its metrics."""
-    from audit.gridworld.dp import value_iteration
+    from audit.domains.gridworld.dp import value_iteration
 
     return value_iteration(
         grid,
@@ -220,7 +220,7 @@ def _with_effort(metrics: dict, key: str) -> dict:
 
 def run_q_learning(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Train tabular Q-learning and return its evaluation metrics."""
-    from audit.gridworld.qlearning import q_learning
+    from audit.domains.gridworld.qlearning import q_learning
 
     result = q_learning(grid, seed=int(seed or 0), **_ql_kwargs(params))
     return _with_effort(result.to_metrics(), "visits")
@@ -228,7 +228,7 @@ def run_q_learning(grid: GridMap, *, seed: int | None = None, **params: Any) -> 
 
 def batch_q_learning(grids: list[GridMap], seeds: list[int], **params: Any) -> list[dict]:
     """Train many (map, seed) pairs at once; equal to run_q_learning on each."""
-    from audit.gridworld.qlearning import q_learning_batch
+    from audit.domains.gridworld.qlearning import q_learning_batch
 
     results = q_learning_batch(grids, [int(s or 0) for s in seeds], **_ql_kwargs(params))
     return [_with_effort(r.to_metrics(), "visits") for r in results]
@@ -236,7 +236,7 @@ def batch_q_learning(grids: list[GridMap], seeds: list[int], **params: Any) -> l
 
 def run_astar_under_slip(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Execute A*(8) under slip, planning once or replanning every step."""
-    from audit.gridworld.execution import astar_under_slip
+    from audit.domains.gridworld.execution import astar_under_slip
 
     result = astar_under_slip(
         grid,
@@ -251,7 +251,7 @@ def run_astar_under_slip(grid: GridMap, *, seed: int | None = None, **params: An
 
 def run_optimistic_replanning(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Drive an initially unknown map, assuming unseen cells free, replanning on discovery."""
-    from audit.gridworld.execution import optimistic_replanning
+    from audit.domains.gridworld.execution import optimistic_replanning
 
     result = optimistic_replanning(
         grid,
@@ -264,7 +264,7 @@ def run_optimistic_replanning(grid: GridMap, *, seed: int | None = None, **param
 
 def run_dqn(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Train the original study's deep Q-network and return its evaluation metrics."""
-    from audit.gridworld.dqn import dqn
+    from audit.domains.gridworld.dqn import dqn
 
     result = dqn(
         grid,
@@ -281,7 +281,7 @@ def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> di
     """Plan with ``planner`` and track its path with the Lyapunov controller."""
     from dataclasses import fields
 
-    from audit.gridworld.tracking import TrackingConfig, track_path
+    from audit.domains.gridworld.tracking import TrackingConfig, track_path
 
     planner = params.get("planner", "policy_iteration")
     planners = {"policy_iteration": run_policy_iteration, "astar": run_astar}
@@ -428,4 +428,4 @@ register_solver(SolverInfo(
               "turn_definition": "change"},
     description="The original study's deep Q-network (NumPy, two hidden layers of 64)",
 ))
-from audit.gridworld import figures as _figures  # noqa: E402,F401  registers the domain's figures
+from audit.domains.gridworld import figures as _figures  # noqa: E402,F401  registers the domain's figures

@@ -1,0 +1,3 @@
+"""Domains: each one a plugin registered through the public plugin API."""
+
+__all__: list[str] = []
