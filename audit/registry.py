@@ -18,12 +18,15 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from audit.errors import PluginError, UnknownNameError
+from audit.params import Metric, Param, params_from_defaults
 
 __all__ = [
     "BUILTIN_MODULES",
     "ENTRY_POINT_GROUP",
     "Choice",
     "DomainInfo",
+    "Metric",
+    "Param",
     "SolverInfo",
     "domains",
     "figures",
@@ -67,7 +70,13 @@ def _no_capabilities(params: Mapping[str, Any]) -> dict[str, Any]:
 
 @dataclass(frozen=True)
 class SolverInfo:
-    """Describe one solver: its callable and the metadata the engine relies on."""
+    """Describe one solver: its callable and the metadata the engine relies on.
+
+    Declare parameters as `params` (a tuple of `Param`) and metrics as `metric_info` (a
+    tuple of `Metric`); `defaults` and `metrics` are then derived from them. A solver that
+    gives only `defaults` and `metrics` gets declarations derived from those (type from the
+    default, no bounds, metrics continuous).
+    """
 
     name: str
     fn: Callable[..., dict]
@@ -79,6 +88,30 @@ class SolverInfo:
     batch: Callable[..., list[dict]] | None = None
     version: str = "1"
     description: str = ""
+    params: tuple[Param, ...] = ()
+    metric_info: tuple[Metric, ...] = ()
+
+    def __post_init__(self) -> None:
+        # One declaration, two views: derive whichever side the solver did not give.
+        if self.params:
+            object.__setattr__(self, "params", tuple(self.params))
+            object.__setattr__(self, "defaults", {p.name: p.default for p in self.params})
+        else:
+            object.__setattr__(self, "params", params_from_defaults(self.defaults))
+        if self.metric_info:
+            object.__setattr__(self, "metric_info", tuple(self.metric_info))
+            object.__setattr__(self, "metrics", tuple(m.name for m in self.metric_info))
+        else:
+            object.__setattr__(self, "metrics", tuple(self.metrics))
+            object.__setattr__(self, "metric_info", tuple(Metric(m) for m in self.metrics))
+
+    def param(self, name: str) -> Param | None:
+        """Return the declaration of parameter `name`, or None."""
+        return next((p for p in self.params if p.name == name), None)
+
+    def metric(self, name: str) -> Metric | None:
+        """Return the declaration of metric `name`, or None."""
+        return next((m for m in self.metric_info if m.name == name), None)
 
 
 @dataclass(frozen=True)
@@ -115,8 +148,6 @@ def register_solver(info: SolverInfo, *, replace: bool = False) -> SolverInfo:
         raise TypeError(f"'info' must be a SolverInfo (got {info!r})")
     if not info.name or ":" in info.name:
         raise ValueError(f"'name' must be a non-empty name without ':' (got {info.name!r})")
-    if not isinstance(info.metrics, tuple):
-        object.__setattr__(info, "metrics", tuple(info.metrics))
     with _lock:
         old = _solvers.get(info.name)
         if old is not None and old != info and not replace:

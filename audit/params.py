@@ -1,0 +1,185 @@
+"""Declarations of a solver's parameters and metrics: the one source validation reads.
+
+A solver declares each parameter once, as data (`Param`): its type, default, range or
+allowed values and a one-line description. Claim validation, `audit solve`, `audit
+solvers`, the starter claim and the report all read that declaration, so a bound is
+written in one place. A metric is declared with its unit and its kind (`Metric`); the
+statistics choose an interval by kind (a proportion interval for a 0/1 metric).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any, Literal
+
+__all__ = [
+    "METRIC_KINDS",
+    "Metric",
+    "Param",
+    "check_params",
+    "params_from_defaults",
+]
+
+MetricKind = Literal["continuous", "count", "binary"]
+#: continuous: a real number; count: a non-negative integer; binary: 0/1 (a success).
+METRIC_KINDS: tuple[str, ...] = ("continuous", "count", "binary")
+
+_TYPES: dict[type, str] = {bool: "a boolean", int: "an integer", float: "a number",
+                           str: "a string"}
+
+
+def _show(value: Any) -> str:
+    """Return a short repr of a user's value for an error message."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+@dataclass(frozen=True)
+class Param:
+    """Declare one solver parameter: type, default, allowed values or range, meaning.
+
+    `low`/`high` bound a number (inclusive unless `low_open`/`high_open`); `choices`
+    lists a string's (or number's) allowed values; `nullable` admits `None` (YAML
+    `null`); `sequence` makes the value a list of items of `type`.
+    """
+
+    name: str
+    type: type
+    default: Any
+    description: str = ""
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False
+    high_open: bool = False
+    choices: tuple[Any, ...] | None = None
+    nullable: bool = False
+    sequence: bool = False
+    unit: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.type not in _TYPES:
+            raise TypeError(f"'type' must be one of bool, int, float, str (got {self.type!r})")
+        if self.choices is not None and not isinstance(self.choices, tuple):
+            object.__setattr__(self, "choices", tuple(self.choices))
+        problem = self.check(self.default)
+        if problem is not None:
+            raise ValueError(
+                f"'{self.name}' default must be {problem} (got {_show(self.default)})"
+            )
+
+    # ------------------------------------------------------------------ checking
+
+    def expected(self) -> str:
+        """Return what a valid value is, in words ("a number in (0, 1]")."""
+        kind = _TYPES[self.type]
+        if self.choices is not None:
+            text = "one of " + ", ".join(repr(c) for c in self.choices)
+        elif self.low is not None or self.high is not None:
+            text = f"{kind} in {self.range_text()}"
+        else:
+            text = kind
+        if self.sequence:
+            text = f"a list of {text.removeprefix('a ').removeprefix('an ')}"
+        return text + (" or null" if self.nullable else "")
+
+    def range_text(self) -> str:
+        """Return the interval, e.g. "[0, 1)" or "[1, inf)"."""
+        lo = "-inf" if self.low is None else f"{self.low:g}"
+        hi = "inf" if self.high is None else f"{self.high:g}"
+        left = "(" if self.low is None or self.low_open else "["
+        right = ")" if self.high is None or self.high_open else "]"
+        return f"{left}{lo}, {hi}{right}"
+
+    def check(self, value: Any) -> str | None:
+        """Return None for a valid value, else what a valid value is."""
+        if value is None:
+            return None if self.nullable else self.expected()
+        if self.sequence:
+            if not isinstance(value, list | tuple):
+                return self.expected()
+            return self.expected() if any(self._check_one(v) for v in value) else None
+        return self.expected() if self._check_one(value) else None
+
+    def _check_one(self, value: Any) -> bool:
+        """Return True when one scalar item is invalid."""
+        if self.type is bool:
+            ok = isinstance(value, bool)
+        elif self.type is int:
+            ok = isinstance(value, int) and not isinstance(value, bool)
+        elif self.type is float:
+            ok = (isinstance(value, int | float) and not isinstance(value, bool)
+                  and math.isfinite(value))
+        else:
+            ok = isinstance(value, str)
+        if not ok:
+            return True
+        if self.choices is not None:
+            return value not in self.choices
+        if self.type in (int, float):
+            if self.low is not None and (value < self.low or (self.low_open and value == self.low)):
+                return True
+            if self.high is not None and (value > self.high
+                                          or (self.high_open and value == self.high)):
+                return True
+        return False
+
+    def describe(self) -> dict[str, Any]:
+        """Return the declaration as plain data (for `audit solvers --json` and the report)."""
+        return {"name": self.name, "type": self.type.__name__, "default": self.default,
+                "expected": self.expected(), "description": self.description,
+                "unit": self.unit}
+
+
+@dataclass(frozen=True)
+class Metric:
+    """Declare one metric a solver returns: its name, unit, kind and meaning."""
+
+    name: str
+    kind: MetricKind = "continuous"
+    unit: str | None = None
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if self.kind not in METRIC_KINDS:
+            raise ValueError(f"'kind' must be one of {list(METRIC_KINDS)} (got {self.kind!r})")
+
+
+def params_from_defaults(defaults: Mapping[str, Any]) -> tuple[Param, ...]:
+    """Derive undeclared-bound parameters from a defaults mapping (type from the default)."""
+    out = []
+    for name, value in defaults.items():
+        if isinstance(value, bool):
+            kind: type = bool
+        elif isinstance(value, int):
+            kind = int
+        elif isinstance(value, float):
+            kind = float
+        elif isinstance(value, list | tuple):
+            first = value[0] if value else 0.0
+            kind = type(first) if type(first) in _TYPES else float
+            out.append(Param(name, kind, list(value), sequence=True))
+            continue
+        else:
+            kind = str
+        out.append(Param(name, kind, value, nullable=value is None))
+    return tuple(out)
+
+
+def check_params(declared: Iterable[Param], values: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+    """Return (name, expected, got) for every value that breaks its declaration.
+
+    Unknown names are reported too, as ("name", "a parameter: [...]", name).
+    """
+    by_name = {p.name: p for p in declared}
+    out: list[tuple[str, str, str]] = []
+    for name, value in values.items():
+        param = by_name.get(name)
+        if param is None:
+            out.append((name, f"a parameter: {sorted(by_name)}", repr(name)))
+            continue
+        problem = param.check(value)
+        if problem is not None:
+            out.append((name, problem, _show(value)))
+    return out
