@@ -1,4 +1,4 @@
-"""The command line: `audit verify | validate | list | new | schema | solve | maps`.
+"""The command line: `audit verify | validate | list | new | schema | solve | diff | maps`.
 
 Start-up stays fast: NumPy, pandas and the statistics stack are imported inside the
 commands that need them. `main` catches every `AuditError` and prints it as one line
@@ -497,6 +497,24 @@ def solve(
         table.add_row(k, text if len(text) <= 200 else text[:197] + "...")
     Console().print(table)
     return ExitCode.OK
+
+
+@app.command()
+def diff(
+    old: Annotated[Path, typer.Argument(help="The earlier results.json, or its report folder.")],
+    new: Annotated[Path, typer.Argument(help="The later results.json, or its report folder.")],
+    fmt: Annotated[str, typer.Option("--format", help="Table format: text or md (for a "
+                                     "pull-request comment).")] = "text",
+) -> int:
+    """Show the claims whose verdict, status or observed value changed; exit 1 on a regression."""
+    from audit.diff import compare, format_changes, load_results
+
+    if fmt not in ("text", "md"):
+        raise UsageError(f"'--format' must be 'text' or 'md' (got {fmt!r})")
+    changes = compare(load_results(old), load_results(new))
+    sys.stdout.write(format_changes(changes, fmt=fmt, old_name=str(old),
+                                    new_name=str(new)))
+    return ExitCode.UNEXPECTED if any(c.regressed for c in changes) else ExitCode.OK
 
 
 @app.command()

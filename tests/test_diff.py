@@ -1,0 +1,108 @@
+"""Tests of `audit diff`: which claims changed, regressions, formats and exit codes."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from audit import cli
+from audit.diff import compare, format_changes, load_results
+from audit.errors import ExitCode, UsageError
+
+
+def _claim(cid: str, verdict: str = "reproduced", as_expected: bool = True,
+           observed: Any = 1.0) -> dict[str, Any]:
+    return {"id": cid, "verdict": verdict, "as_expected": as_expected, "observed": observed}
+
+
+def _results(*claims: dict[str, Any]) -> dict[str, Any]:
+    return {"format": 1, "claims": list(claims)}
+
+
+def _write(path: Path, data: dict[str, Any]) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data), encoding="utf-8")
+    return path
+
+
+def test_identical_results_have_no_change() -> None:
+    r = _results(_claim("a"), _claim("b", "not reproduced", True, 3.0))
+    assert compare(r, r) == []
+    assert "no claim changed" in format_changes([])
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "status"),
+    [
+        (_claim("a"), _claim("a", "not reproduced", False), "regressed"),
+        (_claim("a", "inconclusive", False), _claim("a"), "fixed"),
+        (_claim("a", observed=1.0), _claim("a", observed=1.5), "changed"),
+        (_claim("a", "not reproduced", True), _claim("a", "inconclusive", True), "changed"),
+        (_claim("a", observed=None), _claim("a", observed=2.0), "changed"),
+    ],
+)
+def test_each_kind_of_change(old: dict, new: dict, status: str) -> None:
+    (change,) = compare(_results(old), _results(new))
+    assert change.status == status
+    assert change.regressed == (status == "regressed")
+
+
+def test_added_and_removed_claims_are_listed_but_not_regressions() -> None:
+    changes = compare(_results(_claim("gone")), _results(_claim("new")))
+    assert [(c.id, c.status) for c in changes] == [("new", "added"), ("gone", "removed")]
+    assert not any(c.regressed for c in changes)
+
+
+def test_a_rounding_difference_is_not_a_change() -> None:
+    assert compare(_results(_claim("a", observed=0.1 + 0.2)),
+                   _results(_claim("a", observed=0.3))) == []
+
+
+@given(st.lists(st.tuples(st.sampled_from(["reproduced", "not reproduced", "inconclusive"]),
+                          st.booleans(), st.floats(-1e6, 1e6)), max_size=8))
+def test_a_result_compared_with_itself_never_changes(rows: list) -> None:
+    r = _results(*(_claim(f"c{i}", v, e, x) for i, (v, e, x) in enumerate(rows)))
+    assert compare(r, r) == []
+
+
+def test_markdown_table_escapes_pipes_and_counts_regressions() -> None:
+    changes = compare(_results(_claim("a|b")), _results(_claim("a|b", "error", False)))
+    text = format_changes(changes, fmt="md")
+    assert text.startswith("| claim | change |")
+    assert "a\\|b" in text
+    assert "1 claim changed, 1 regressed" in text
+
+
+def test_load_results_reads_a_report_folder(tmp_path: Path) -> None:
+    _write(tmp_path / "rep" / "results.json", _results(_claim("a")))
+    assert load_results(tmp_path / "rep")["claims"][0]["id"] == "a"
+
+
+@pytest.mark.parametrize("content", [None, "not json", "[1, 2]", '{"claims": 3}'])
+def test_load_results_refuses_what_is_not_a_results_file(tmp_path: Path,
+                                                         content: str | None) -> None:
+    path = tmp_path / "results.json"
+    if content is not None:
+        path.write_text(content, encoding="utf-8")
+    with pytest.raises(UsageError, match="results.json"):
+        load_results(path)
+
+
+def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    old = _write(tmp_path / "old" / "results.json", _results(_claim("a"), _claim("b")))
+    same = _write(tmp_path / "same.json", _results(_claim("a"), _claim("b")))
+    worse = _write(tmp_path / "worse.json",
+                   _results(_claim("a"), _claim("b", "not reproduced", False, 0.2)))
+    assert cli.main(["diff", str(old), str(same)]) == ExitCode.OK
+    assert cli.main(["diff", str(tmp_path / "old"), str(worse)]) == ExitCode.UNEXPECTED
+    out = capsys.readouterr().out
+    assert "regressed" in out and "not reproduced · unexpected" in out
+    assert cli.main(["diff", str(old), str(worse), "--format", "md"]) == ExitCode.UNEXPECTED
+    assert "| b | regressed |" in capsys.readouterr().out
+    assert cli.main(["diff", str(old), str(tmp_path / "missing")]) == ExitCode.USAGE
+    assert cli.main(["diff", str(old), str(same), "--format", "html"]) == ExitCode.USAGE
