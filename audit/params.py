@@ -167,7 +167,8 @@ def params_from_defaults(defaults: Mapping[str, Any]) -> tuple[Param, ...]:
     return tuple(out)
 
 
-def check_params(declared: Iterable[Param], values: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+def check_params(declared: Iterable[Param],
+                 values: Mapping[str, Any]) -> list[tuple[str, str, str]]:
     """Return (name, expected, got) for every value that breaks its declaration.
 
     Unknown names are reported too, as ("name", "a parameter: [...]", name).

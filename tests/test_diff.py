@@ -89,7 +89,7 @@ def test_load_results_refuses_what_is_not_a_results_file(tmp_path: Path,
     path = tmp_path / "results.json"
     if content is not None:
         path.write_text(content, encoding="utf-8")
-    with pytest.raises(UsageError, match="results.json"):
+    with pytest.raises(UsageError, match=r"results\.json"):
         load_results(path)
 
 

@@ -1,4 +1,4 @@
-"""Tests for audit.domains.gridworld.qlearning: determinism, batching, the reference oracle, init."""
+"""Tests of the grid world's Q-learning: determinism, batching, the reference oracle, init."""
 
 from __future__ import annotations
 

@@ -171,7 +171,8 @@ class GridMap:
             raise ValueError(f"'size' must be in [2, 500] (got {size!r})")
         if not 0.0 <= density < 1.0:
             raise ValueError(f"'density' must be in [0, 1) (got {density!r})")
-        from audit.domains.gridworld.astar import astar  # local: maps must not depend on solvers at import
+        # local: maps must not depend on solvers at import
+        from audit.domains.gridworld.astar import astar
 
         rng = np.random.default_rng(seed)
         for _ in range(max_tries):

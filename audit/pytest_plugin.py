@@ -1,0 +1,156 @@
+"""Claims as pytest items: `pytest --audit claims/`.
+
+Registered through the `pytest11` entry point and inert unless `--audit` is given (like
+pytest-mypy's `--mypy`). Each claim of each claim file becomes one test item:
+
+* reproduced, as expected            -> passed
+* an expected non-reproduction       -> xfailed, with the claim's stated reason
+* an unexpected verdict              -> failed, the evidence summary as the failure text
+* error                              -> error (raised in the item's setup)
+
+Items share `audit`'s run cache (`--audit-cache-dir`, else `$AUDIT_CACHE_DIR`, else
+`.audit-cache`), so runs two claims need are computed once, across pytest-xdist workers
+too; `-k` matches claim ids and tags, and `--lf`, `-x` and `--junitxml` work as for any item.
+This module imports nothing heavy at pytest start-up: the engine loads on the first claim.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+__all__ = ["AuditFile", "ClaimFailed", "ClaimItem"]
+
+_SUFFIXES = (".yaml", ".yml")
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    """Add `--audit` and its options."""
+    group = parser.getgroup("audit", "reproducibility audit of claim files")
+    group.addoption("--audit", action="store_true", default=False,
+                    help="Collect claim files (*.yaml, *.yml) as test items, one per claim.")
+    group.addoption("--audit-seeds", type=int, default=None, metavar="N",
+                    help="Override every stochastic condition's seeds per instance.")
+    group.addoption("--audit-cache-dir", default=None, metavar="DIR",
+                    help="Run cache folder (default: $AUDIT_CACHE_DIR or .audit-cache).")
+    group.addoption("--audit-jobs", type=int, default=1, metavar="N",
+                    help="Worker processes per claim (default 1; use pytest -n to spread "
+                         "claims over processes).")
+
+
+def pytest_collect_file(file_path: Path, parent: pytest.Collector) -> AuditFile | None:
+    """Collect a claim file when `--audit` is on."""
+    if not parent.config.getoption("audit"):
+        return None
+    if file_path.suffix.lower() not in _SUFFIXES or file_path.name.startswith("."):
+        return None
+    return AuditFile.from_parent(parent, path=file_path)
+
+
+class ClaimFailed(Exception):
+    """A claim's verdict was not the one expected."""
+
+
+class ClaimError(Exception):
+    """A claim could not be evaluated."""
+
+
+class _SpecFailure(Exception):
+    """A claim file is invalid; carries its one-line messages."""
+
+
+class AuditFile(pytest.File):
+    """A claim file: one item per claim."""
+
+    def collect(self) -> list[ClaimItem]:
+        """Load and validate the file; yield its claims."""
+        from audit.errors import AuditError, SpecErrors
+        from audit.spec import load_file
+
+        try:
+            claims = load_file(self.path)
+        except SpecErrors as exc:
+            raise _SpecFailure("\n".join(exc.lines())) from None
+        except AuditError as exc:
+            raise _SpecFailure(" ".join(str(exc).split())) from None
+        return [ClaimItem.from_parent(self, name=c.id, claim=c) for c in claims]
+
+    def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException]) -> str:  # type: ignore[override]
+        """Show an invalid file as its one-line messages, without a traceback."""
+        if isinstance(excinfo.value, _SpecFailure):
+            return str(excinfo.value)
+        return super().repr_failure(excinfo)
+
+
+class ClaimItem(pytest.Item):
+    """One claim, verified when its setup runs."""
+
+    def __init__(self, *, claim: Any, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.claim = claim
+        self.result: dict[str, Any] | None = None
+        # `-k dqn` selects by tag as well as by id.
+        self.extra_keyword_matches.update(claim.spec.tags)
+
+    def setup(self) -> None:
+        """Verify the claim (sharing the run cache); raise for an error verdict."""
+        from audit.cache import Cache
+        from audit.engine import verify
+
+        opt = self.config.getoption
+        cache_dir = opt("audit_cache_dir")
+        cache = Cache(Path(cache_dir) if cache_dir else None)
+        with warnings.catch_warnings():
+            # Library warnings (NumPy's empty-slice notes, statsmodels' power solver) are
+            # the engine's business, not the test run's.
+            warnings.simplefilter("ignore")
+            results, _runs = verify([self.claim], cache=cache, jobs=opt("audit_jobs"),
+                                    seeds=opt("audit_seeds"))
+        (self.result,) = results["claims"]
+        if self.result["verdict"] == "error":
+            raise ClaimError(self.result.get("error") or "the claim could not be evaluated")
+
+    def runtest(self) -> None:
+        """Pass, xfail or fail by the claim's verdict and expected outcome."""
+        r = self.result
+        assert r is not None
+        if not r["as_expected"]:
+            raise ClaimFailed(summary(r))
+        if r["verdict"] != "reproduced":
+            pytest.xfail(f"{r['verdict']} (expected): {r.get('expected_reason') or ''}".strip())
+
+    def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None) -> str:  # type: ignore[override]
+        """Show a claim failure or error as its evidence, without a traceback."""
+        if isinstance(excinfo.value, ClaimFailed | ClaimError):
+            return f"{self.claim.file}:{self.claim.line}: {self.name}: {excinfo.value}"
+        return super().repr_failure(excinfo, style=style)
+
+    def reportinfo(self) -> tuple[Path, int, str]:
+        """Name the claim's file and line in reports."""
+        return self.path, max(self.claim.line - 1, 0), f"claim {self.name}"
+
+
+def _num(value: Any) -> str:
+    """Return a number with four significant digits, a pair as [a, b], or '-'."""
+    if isinstance(value, list | tuple) and len(value) == 2:
+        return f"[{_num(value[0])}, {_num(value[1])}]"
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        return "-"
+    return f"{value:.4g}"
+
+
+def summary(result: dict[str, Any]) -> str:
+    """Return the one-line evidence summary of a claim result: verdict, observed, band, CI, p."""
+    ev = result.get("evidence") or {}
+    parts = [f"{result['verdict']} (expected {result.get('expected_verdict', 'reproduced')})",
+             f"observed {_num(result.get('observed'))}",
+             f"band {_num(result.get('band'))}"]
+    if ev.get("ci") is not None:
+        parts.append(f"interval {_num(ev['ci'])}")
+    if ev.get("p_value") is not None:
+        parts.append(f"p = {_num(ev['p_value'])}")
+    return "; ".join(parts)

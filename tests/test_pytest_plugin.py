@@ -1,0 +1,103 @@
+"""Tests of the pytest plugin: `pytest --audit` collects claims as items."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from audit import pytest_plugin
+
+pytest_plugins = ["pytester"]
+
+TOY = Path(__file__).parent / "data" / "toy_claims"
+HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\ntags: [toy]\n"
+
+
+def _claim(cid: str, value: float, expected: str | None = None, tags: str = "") -> str:
+    text = HEAD + textwrap.dedent(f"""\
+        id: {cid}
+        kind: value
+        conditions: {{m: {{solver: toy_const, maps: [1]}}}}
+        condition: m
+        metric: score
+        expect: {{value: {value}, tolerance: {{absolute: 0.1}}, reason: stated}}
+        """)
+    if expected:
+        text += f"expected: {{verdict: {expected}, reason: known on purpose}}\n"
+    if tags:
+        text = text.replace("tags: [toy]", f"tags: [toy, {tags}]")
+    return text
+
+
+@pytest.fixture
+def claims_dir(pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> Path:
+    monkeypatch.syspath_prepend(str(TOY))
+    monkeypatch.setenv("PYTHONPATH", str(TOY))  # for the subprocess and xdist workers
+    pytester.makeconftest("import toy_solvers  # registers the toy solvers\n")
+    d = pytester.mkdir("claims")
+    # toy_const scores 12.5 on map 1 with its default 4 actions.
+    (d / "good.yaml").write_text(_claim("toy-good", 12.5, tags="fast"), encoding="utf-8")
+    (d / "known.yaml").write_text(_claim("toy-known", 99, "not reproduced"), encoding="utf-8")
+    (d / "bad.yaml").write_text(_claim("toy-bad", 99), encoding="utf-8")
+    return d
+
+
+def test_inert_without_the_flag(pytester: pytest.Pytester, claims_dir: Path) -> None:
+    result = pytester.runpytest("claims", "-p", "no:cacheprovider")
+    result.assert_outcomes()  # nothing collected: YAML files are not tests by default
+
+
+def test_verdicts_become_outcomes(pytester: pytest.Pytester, claims_dir: Path) -> None:
+    result = pytester.runpytest("--audit", "claims", "-rxf")
+    result.assert_outcomes(passed=1, xfailed=1, failed=1)
+    out = result.stdout.str()
+    assert "bad.yaml:1: toy-bad: not reproduced (expected reproduced); observed 12.5; " \
+        "band [98.9, 99.1]" in out
+    assert "toy-known - not reproduced (expected): known on purpose" in out
+    assert "Traceback" not in out
+
+
+def test_k_selects_by_id_and_tag(pytester: pytest.Pytester, claims_dir: Path) -> None:
+    pytester.runpytest("--audit", "claims", "-k", "fast").assert_outcomes(passed=1)
+    pytester.runpytest("--audit", "claims", "-k", "toy-known").assert_outcomes(xfailed=1)
+
+
+def test_error_verdict_is_an_error(pytester: pytest.Pytester, claims_dir: Path) -> None:
+    text = _claim("toy-err", 1).replace("maps: [1]", "maps: [1], params: {undefined_on: 1}")
+    (claims_dir / "err.yaml").write_text(text, encoding="utf-8")
+    result = pytester.runpytest("--audit", "claims/err.yaml")
+    result.assert_outcomes(errors=1)
+
+
+def test_invalid_file_is_a_collection_error(pytester: pytest.Pytester,
+                                            claims_dir: Path) -> None:
+    (claims_dir / "broken.yaml").write_text(_claim("toy-x", 1).replace("kind: value",
+                                                                       "kind: valeu"))
+    result = pytester.runpytest("--audit", "claims/broken.yaml")
+    result.assert_outcomes(errors=1)
+    result.stdout.fnmatch_lines(["*broken.yaml:*kind*"])
+    assert "Traceback" not in result.stdout.str()
+
+
+def test_junit_and_last_failed(pytester: pytest.Pytester, claims_dir: Path) -> None:
+    result = pytester.runpytest("--audit", "claims", "--junitxml=out.xml")
+    result.assert_outcomes(passed=1, xfailed=1, failed=1)
+    xml = (pytester.path / "out.xml").read_text()
+    assert 'name="toy-bad"' in xml and 'name="toy-good"' in xml
+    pytester.runpytest("--audit", "claims", "--lf").assert_outcomes(failed=1)
+
+
+def test_runs_in_xdist_workers(pytester: pytest.Pytester, claims_dir: Path) -> None:
+    result = pytester.runpytest_subprocess("--audit", "claims", "-n", "2", "-p",
+                                           "no:cacheprovider")
+    result.assert_outcomes(passed=1, xfailed=1, failed=1)
+
+
+def test_summary_formats_intervals_and_p() -> None:
+    text = pytest_plugin.summary({"verdict": "inconclusive", "expected_verdict": "reproduced",
+                                  "observed": 0.029744767742, "band": [0.0, 0.05],
+                                  "evidence": {"ci": [0.0123456, 0.0456789], "p_value": 0.0312}})
+    assert text == ("inconclusive (expected reproduced); observed 0.02974; band [0, 0.05]; "
+                    "interval [0.01235, 0.04568]; p = 0.0312")
