@@ -30,13 +30,36 @@ app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+    rich_markup_mode=None,
     help="Statistical reproducibility audits: YAML claims in, verdicts and a report out.",
 )
 
-PathsArg = Annotated[list[Path], typer.Argument(help="Claim files or folders of *.yaml files.")]
+
+def _print_version(value: bool) -> None:
+    """Print the version and stop (the eager `--version` option)."""
+    if value:
+        from audit import __version__
+
+        print(f"audit {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: Annotated[bool, typer.Option(
+        "--version", metavar="", callback=_print_version, is_eager=True,
+        help="Print the version and exit.")] = False,
+) -> None:
+    """Statistical reproducibility audits: YAML claims in, verdicts and a report out."""
+
+
+PathsArg = Annotated[list[Path], typer.Argument(
+    metavar="PATH", help="Claim files or folders of *.yaml files.")]
 PluginOpt = Annotated[
     list[str] | None,
-    typer.Option("--plugin", help="Import this dotted module first (it registers solvers)."),
+    typer.Option("--plugin", metavar="MODULE",
+                 help="Import this dotted module first (it registers solvers)."),
 ]
 
 
@@ -195,23 +218,30 @@ def _summary_table(results: dict[str, Any], out: Path) -> None:
 @app.command()
 def verify(
     paths: PathsArg,
-    out: Annotated[Path, typer.Option("--out", help="Report folder.")] = Path("reports"),
+    out: Annotated[Path, typer.Option(
+        "--out", metavar="DIR", help="Report folder.")] = Path("reports"),
     jobs: Annotated[int | None, typer.Option(
-        "--jobs", "-j", help="Local worker processes (default: all cores).")] = None,
-    seeds: Annotated[int | None, typer.Option("--seeds", help="Override every stochastic "
+        "--jobs", "-j", metavar="N", help="Local worker processes (default: all cores).")] = None,
+    seeds: Annotated[int | None, typer.Option(
+        "--seeds", metavar="N", help="Override every stochastic "
                                               "condition's seeds per map.")] = None,
-    select: Annotated[list[str] | None, typer.Option("--select", "-k",
+    select: Annotated[list[str] | None, typer.Option("--select", "-k", metavar="PATTERN",
                       help="Only claims whose id or a tag matches this glob; '!GLOB' "
                       "leaves them out. Repeatable.")] = None,
-    no_cache: Annotated[bool, typer.Option("--no-cache", help="Ignore and do not fill the "
+    no_cache: Annotated[bool, typer.Option(
+        "--no-cache", metavar="", help="Ignore and do not fill the "
                                            "caches (runs, claim results, figures).")] = False,
-    cache_dir: Annotated[Path | None, typer.Option("--cache-dir", help="Cache folder (default: "
+    cache_dir: Annotated[Path | None, typer.Option(
+        "--cache-dir", metavar="DIR", help="Cache folder (default: "
                          "$AUDIT_CACHE_DIR or .audit-cache).")] = None,
-    scheduler: Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address, "
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", metavar="ADDRESS", help="Dask scheduler address, "
                          "or 'local' to start a local cluster.")] = None,
-    sensitivity: Annotated[bool, typer.Option("--sensitivity", help="Re-evaluate claims under "
+    sensitivity: Annotated[bool, typer.Option(
+        "--sensitivity", metavar="", help="Re-evaluate claims under "
                            "each alternative of the domain's unstated choices.")] = False,
-    timeout: Annotated[float | None, typer.Option("--timeout", help="Seconds each claim's runs "
+    timeout: Annotated[float | None, typer.Option(
+        "--timeout", metavar="SECONDS", help="Seconds each claim's runs "
                        "may take; over it, the claim's verdict is error.")] = None,
     plugin: PluginOpt = None,
 ) -> int:
@@ -274,7 +304,8 @@ def list_claims(paths: PathsArg, plugin: PluginOpt = None) -> int:
 
 @app.command()
 def schema(
-    out: Annotated[Path | None, typer.Option("--out", help="Write to this file.")] = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", metavar="FILE", help="Write to this file.")] = None,
 ) -> int:
     """Print the JSON Schema of a claim file (for editors and CI)."""
     from audit.spec import claim_json_schema
@@ -418,11 +449,14 @@ parts:
 @app.command()
 def new(
     claim_id: Annotated[str, typer.Argument(metavar="ID", help="The new claim's id (a slug).")],
-    kind: Annotated[str, typer.Option("--kind", help="value | comparison | significance | "
+    kind: Annotated[str, typer.Option(
+        "--kind", metavar="KIND", help="value | comparison | significance | "
                                       "consistency | sensitivity | all")] = "value",
-    directory: Annotated[Path, typer.Option("--dir", help="Folder to write ID.yaml in.")] = (
+    directory: Annotated[Path, typer.Option(
+        "--dir", metavar="DIR", help="Folder to write ID.yaml in.")] = (
         Path(".")),
-    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
+    force: Annotated[bool, typer.Option(
+        "--force", metavar="", help="Overwrite an existing file.")] = False,
 ) -> int:
     """Write a commented starter claim file ID.yaml."""
     import re
@@ -451,12 +485,15 @@ def _parse_value(text: str, what: str) -> Any:
 
 @app.command()
 def solve(
-    solver: Annotated[str, typer.Argument(help="A registered solver name.")],
-    map_spec: Annotated[str, typer.Option("--map", help="A map spec: 1, or a YAML mapping.")],
-    param: Annotated[list[str] | None, typer.Option("--param", "-p",
+    solver: Annotated[str, typer.Argument(metavar="SOLVER", help="A registered solver name.")],
+    map_spec: Annotated[str, typer.Option(
+        "--map", metavar="SPEC", help="A map spec: 1, or a YAML mapping.")],
+    param: Annotated[list[str] | None, typer.Option("--param", "-p", metavar="NAME=VALUE",
                      help="KEY=VALUE solver parameter (repeatable).")] = None,
-    seed: Annotated[int | None, typer.Option("--seed", help="Seed of a stochastic solver.")] = 0,
-    as_json: Annotated[bool, typer.Option("--json", help="Print the metrics as JSON.")] = False,
+    seed: Annotated[int | None, typer.Option(
+        "--seed", metavar="N", help="Seed of a stochastic solver.")] = 0,
+    as_json: Annotated[bool, typer.Option(
+        "--json", metavar="", help="Print the metrics as JSON.")] = False,
     plugin: PluginOpt = None,
 ) -> int:
     """Run one registered solver on one map and print its metrics."""
@@ -501,9 +538,12 @@ def solve(
 
 @app.command()
 def diff(
-    old: Annotated[Path, typer.Argument(help="The earlier results.json, or its report folder.")],
-    new: Annotated[Path, typer.Argument(help="The later results.json, or its report folder.")],
-    fmt: Annotated[str, typer.Option("--format", help="Table format: text or md (for a "
+    old: Annotated[Path, typer.Argument(
+        metavar="OLD", help="The earlier results.json, or its report folder.")],
+    new: Annotated[Path, typer.Argument(
+        metavar="NEW", help="The later results.json, or its report folder.")],
+    fmt: Annotated[str, typer.Option(
+        "--format", metavar="text|md", help="Table format: text or md (for a "
                                      "pull-request comment).")] = "text",
 ) -> int:
     """Show the claims whose verdict, status or observed value changed; exit 1 on a regression."""

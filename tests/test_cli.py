@@ -41,17 +41,33 @@ def test_public_names() -> None:
         assert hasattr(cli, name)
 
 
-def test_import_is_light_and_help_is_quick() -> None:
-    code = ("import sys, audit.cli; heavy = [m for m in ('numpy', 'pandas', 'scipy', "
-            "'matplotlib', 'statsmodels') if m in sys.modules]; print(heavy)")
+def test_import_and_help_are_light() -> None:
+    # Start-up cost is the imports: neither `import audit.cli` nor `--help` may pull in the
+    # numeric stack (how fast that is, is the benchmarks' business).
+    code = ("import sys, contextlib, io, audit.cli\n"
+            "with contextlib.redirect_stdout(io.StringIO()) as out:\n"
+            "    code = audit.cli.main(['--help'])\n"
+            "heavy = [m for m in ('numpy', 'pandas', 'scipy', 'matplotlib', 'statsmodels')"
+            " if m in sys.modules]\n"
+            "print(code, 'verify' in out.getvalue(), heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=_env(), cwd=ROOT, check=True)
-    assert out.stdout.strip() == "[]"
-    start = time.perf_counter()
-    res = subprocess.run([sys.executable, "-m", "audit", "--help"], capture_output=True,
-                         text=True, env=_env(), cwd=ROOT)
-    assert res.returncode == 0 and "verify" in res.stdout
-    assert time.perf_counter() - start < 3.0
+    assert out.stdout.strip() == "0 True []"
+
+
+@pytest.mark.parametrize("flag", ["-h", "--help"])
+def test_short_and_long_help(flag: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main([flag]) == ExitCode.OK
+    assert "verify" in capsys.readouterr().out
+    assert cli.main(["verify", flag]) == ExitCode.OK
+    assert "--select" in capsys.readouterr().out
+
+
+def test_version(capsys: pytest.CaptureFixture[str]) -> None:
+    from audit import __version__
+
+    assert cli.main(["--version"]) == ExitCode.OK
+    assert capsys.readouterr().out.strip() == f"audit {__version__}"
 
 
 def test_verify_exits_0_and_writes_results(tmp_path: Path, capsys) -> None:

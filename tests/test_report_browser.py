@@ -20,11 +20,12 @@ CHROMIUM = Path("/usr/bin/chromium")
 CHROMEDRIVER = Path("/usr/bin/chromedriver")
 DATA = Path(__file__).parent / "data"
 
-# In CI the browser is installed by .ci/run, so a missing one must fail the run there rather
-# than quietly skip the only test that proves the page works in a browser.
-if not CHROMIUM.exists() and not os.environ.get("CI"):
-    pytest.skip("headless Chromium is not installed (apt-get install chromium chromium-driver)",
-                allow_module_level=True)
+# In CI the browser and its driver are installed by .ci/run, so a missing one must fail the
+# run there rather than quietly skip the only test that proves the page works in a browser.
+_MISSING = [p.name for p in (CHROMIUM, CHROMEDRIVER) if not p.exists()]
+if _MISSING and not os.environ.get("CI"):
+    pytest.skip(f"{' and '.join(_MISSING)} not installed (apt-get install chromium "
+                "chromium-driver)", allow_module_level=True)
 
 if not os.environ.get("CI"):
     pytest.importorskip("selenium")
