@@ -63,6 +63,11 @@ PluginOpt = Annotated[
 ]
 
 
+def _count(n: int, noun: str) -> str:
+    """Return "1 claim", "2 claims"."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def _err(text: str) -> None:
     """Print one line to stderr."""
     print(text, file=sys.stderr, flush=True)
@@ -207,8 +212,9 @@ def _summary_table(results: dict[str, Any], out: Path) -> None:
     console.print(table)
     s = results["summary"]
     counts = ", ".join(f"{n} {v}" for v, n in s["counts"].items() if n)
-    console.print(f"{len(results['claims'])} claims: {counts}; {s['as_expected']} as expected, "
-                  f"{s['unexpected']} unexpected; runs: {results['cache']['hits']} cached, "
+    console.print(f"{_count(len(results['claims']), 'claim')}: {counts}; "
+                  f"{s['as_expected']} as expected, {s['unexpected']} unexpected; "
+                  f"runs: {results['cache']['hits']} cached, "
                   f"{results['cache']['misses']} computed; report in {out}/", highlight=False)
     for c in results["claims"]:
         if c["verdict"] == "error":
@@ -226,8 +232,8 @@ def verify(
         "--seeds", metavar="N", help="Override every stochastic "
                                               "condition's seeds per map.")] = None,
     select: Annotated[list[str] | None, typer.Option("--select", "-k", metavar="PATTERN",
-                      help="Only claims whose id or a tag matches this glob; '!GLOB' "
-                      "leaves them out. Repeatable.")] = None,
+                      help="Only claims whose id or a tag contains this word or matches this "
+                      "glob; '!PATTERN' leaves them out. Repeatable.")] = None,
     no_cache: Annotated[bool, typer.Option(
         "--no-cache", metavar="", help="Ignore and do not fill the "
                                            "caches (runs, claim results, figures).")] = False,
@@ -279,7 +285,8 @@ def validate(paths: PathsArg, plugin: PluginOpt = None) -> int:
     """Check claim files without running anything; list every defect."""
     claims = _load(paths, plugin)
     files = len({c.file for c in claims})
-    print(f"{len(claims)} claims in {files} files are valid")
+    print(f"{_count(len(claims), 'claim')} in {_count(files, 'file')} "
+          f"{'is' if len(claims) == 1 else 'are'} valid")
     return ExitCode.OK
 
 
@@ -290,8 +297,10 @@ def list_claims(paths: PathsArg, plugin: PluginOpt = None) -> int:
     from rich.table import Table
 
     claims = _load(paths, plugin)
-    table = Table(title=f"{len(claims)} claims")
-    for col in ("id", "kind", "source", "expected", "tags", "title"):
+    table = Table(title=_count(len(claims), "claim"))
+    # An id is what a user copies into --select: never broken across lines.
+    table.add_column("id", no_wrap=True, min_width=max(len(c.id) for c in claims))
+    for col in ("kind", "source", "expected", "tags", "title"):
         table.add_column(col, overflow="fold")
     for c in claims:
         s = c.spec

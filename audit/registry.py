@@ -311,9 +311,12 @@ def get_solver(name: str) -> SolverInfo:
         if name in _solvers:
             return _solvers[name]
         known = sorted(_solvers)
-    raise UnknownNameError(
-        f"'solver' must be one of {known} (got {name!r}){_suggest(name, known)}"
-    )
+    hint = _suggest(name, known)
+    if not hint and _MODULE_RE.match(name) and "." in name:
+        # `pkg.mod.fn` is a plugin reference written with a dot where the colon goes.
+        module, _, attr = name.rpartition(".")
+        hint = f" (did you mean {module + ':' + attr!r}?)"
+    raise UnknownNameError(f"'solver' must be one of {known} (got {name!r}){hint}")
 
 
 def solvers() -> dict[str, SolverInfo]:

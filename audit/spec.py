@@ -804,18 +804,27 @@ def load_claims(
     return claims
 
 
-def select_claims(claims: Sequence[LoadedClaim], patterns: Sequence[str]) -> list[LoadedClaim]:
-    """Return the claims whose id or a tag matches a glob of `patterns`, less any `!glob`.
+def _matches(name: str, pattern: str) -> bool:
+    """Return whether a glob matches `name`; a bare word (no * ? [) matches as a substring."""
+    if any(ch in pattern for ch in "*?["):
+        return fnmatch.fnmatchcase(name, pattern)
+    return pattern in name
 
-    `--select dqn` keeps the claims tagged dqn; `--select '!dqn'` keeps every other claim;
-    both kinds combine (`--select 're-*' --select '!slow'`).
+
+def select_claims(claims: Sequence[LoadedClaim], patterns: Sequence[str]) -> list[LoadedClaim]:
+    """Return the claims whose id or a tag matches a pattern of `patterns`, less any `!pattern`.
+
+    A glob (`re-t7-*`) matches whole names; a bare word matches every id and tag that
+    contains it, as `pytest -k` does (`--select track` keeps the claims tagged `tracking`).
+    `--select '!slow'` keeps every claim not matching; both kinds combine
+    (`--select 're-*' --select '!slow'`).
     """
     include = [p for p in patterns if not p.startswith("!")]
     exclude = [p[1:] for p in patterns if p.startswith("!")]
 
     def matches(claim: LoadedClaim, pats: Sequence[str]) -> bool:
         names = (claim.id, *claim.spec.tags)
-        return any(fnmatch.fnmatchcase(name, pat) for pat in pats for name in names)
+        return any(_matches(name, pat) for pat in pats for name in names)
 
     return [
         c for c in claims

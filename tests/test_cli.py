@@ -222,3 +222,18 @@ def test_interrupt_leaves_the_previous_report(tmp_path: Path, signum: int, code:
     # The next run resumes from the cache: the finished run is not recomputed.
     cached = list((tmp_path / "c").rglob("*.json"))
     assert len(cached) >= 1
+
+
+def test_counts_are_singular_for_one(write_claim, capsys: pytest.CaptureFixture[str]) -> None:
+    path = write_claim(UNEXPECTED)
+    assert cli.main(["validate", str(path), "--plugin", "toy_solvers"]) == ExitCode.OK
+    assert capsys.readouterr().out.strip() == "1 claim in 1 file is valid"
+
+
+def test_list_never_breaks_an_id(write_claim, capsys: pytest.CaptureFixture[str],
+                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    long_id = "toy-" + "x" * 70
+    path = write_claim(UNEXPECTED.replace("toy-unexpected", long_id))
+    monkeypatch.setenv("COLUMNS", "80")
+    assert cli.main(["list", str(path), "--plugin", "toy_solvers"]) == ExitCode.OK
+    assert long_id in capsys.readouterr().out

@@ -110,3 +110,8 @@ def test_figures() -> None:
         registry.get_figure("no_such_figure_xyz")
     with pytest.raises(TypeError, match="'fn' must be callable"):
         registry.register_figure("bad", 3)  # type: ignore[arg-type]
+
+
+def test_a_dotted_plugin_reference_suggests_the_colon() -> None:
+    with pytest.raises(UnknownNameError, match=r"did you mean 'mypkg\.solvers:run'\?"):
+        registry.get_solver("mypkg.solvers.run")

@@ -206,6 +206,25 @@ def test_select_claims_by_id_or_tag() -> None:
         "toy-value-deterministic"}
 
 
+@pytest.mark.parametrize(
+    ("pattern", "ids"),
+    [
+        # A bare word is a substring of an id or a tag, like pytest -k.
+        ("stoch", {"toy-value-stochastic"}),
+        ("determ", {"toy-value-deterministic"}),
+        ("consist", {"toy-consistency-mean", "toy-consistency-endpoint"}),
+        # A glob still matches whole names only.
+        ("value*", set()),
+        ("*stochastic", {"toy-value-stochastic"}),
+    ],
+)
+def test_select_bare_word_matches_substrings(pattern: str, ids: set[str]) -> None:
+    claims = spec.load_claims([TOY])
+    assert {c.id for c in spec.select_claims(claims, [pattern])} == ids
+    everything = {c.id for c in claims}
+    assert {c.id for c in spec.select_claims(claims, ["!" + pattern])} == everything - ids
+
+
 def test_spec_error_is_a_value_error() -> None:
     err = SpecError("f.yaml", 3, "seeds", "an integer", "'x'")
     assert isinstance(err, ValueError)
