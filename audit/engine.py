@@ -907,7 +907,7 @@ def _finite_only(value: Any) -> Any:
     return value
 
 
-def _environment() -> dict[str, Any]:
+def _environment(claims: Sequence[LoadedClaim] = ()) -> dict[str, Any]:
     """Return the versions and machine facts a result depends on."""
     from importlib.metadata import PackageNotFoundError, version
 
@@ -920,20 +920,35 @@ def _environment() -> dict[str, Any]:
             packages[name] = None
     return {"python": sys.version.split()[0], "platform": platform.platform(),
             "machine": platform.machine(), "cpu_count": os.cpu_count(),
-            "git_commit": _git_commit(), "packages": packages}
+            "git_commit": _git_commit(_claims_folder(claims)), "packages": packages}
 
 
-def _git_commit() -> str | None:
-    """Return the checked-out commit of the source tree, if it is a git work tree."""
+def _claims_folder(claims: Sequence[LoadedClaim]) -> Path:
+    """Return the folder holding every claim file (the current folder if none)."""
+    folders = {str(Path(c.file).resolve().parent) for c in claims}
+    return Path(os.path.commonpath(sorted(folders))) if folders else Path.cwd()
+
+
+def _git_commit(folder: Path) -> str | None:
+    """Return the commit the claims were verified at, '+' marking uncommitted claim edits.
+
+    It is the claims' repository that a reader needs (the package may be installed from
+    site-packages, where there is no repository to ask).
+    """
     import subprocess
 
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                             timeout=5, cwd=Path(__file__).resolve().parent, check=False)
-    except (OSError, subprocess.SubprocessError):
+    def git(*args: str) -> str | None:
+        try:
+            out = subprocess.run(["git", *args], capture_output=True, text=True, timeout=5,
+                                 cwd=folder, check=False)
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return out.stdout.strip() if out.returncode == 0 else None
+
+    commit = git("rev-parse", "HEAD")
+    if not commit:
         return None
-    text = out.stdout.strip()
-    return text if out.returncode == 0 and text else None
+    return commit + ("+" if git("status", "--porcelain", "--", ".") else "")
 
 
 def _choices(plan_obj: Plan) -> list[dict[str, Any]]:
@@ -950,6 +965,12 @@ def _choices(plan_obj: Plan) -> list[dict[str, Any]]:
             out.append({"domain": name, "name": c.name, "value": c.value, "reason": c.reason,
                         "alternatives": list(c.alternatives)})
     return out
+
+
+def _seeds_used(plan_obj: Plan) -> list[int]:
+    """Return the distinct seed counts per instance of the stochastic conditions run."""
+    return sorted({len(rc.seeds) for cp in plan_obj.claims for per in cp.samples
+                   for rc in per.values() if not rc.info.deterministic})
 
 
 def _summary(claims: list[dict[str, Any]]) -> dict[str, Any]:
@@ -994,9 +1015,9 @@ def verify(
         "audit_version": __version__,
         "created": datetime.now(UTC).isoformat(timespec="seconds"),
         "wall_time_s": time.perf_counter() - start,
-        "environment": _environment(),
+        "environment": _environment(claims),
         "papers": sorted({c["source"]["paper"] for c in claim_results}),
-        "seeds": {"default": DEFAULT_SEEDS, "override": seeds},
+        "seeds": {"default": DEFAULT_SEEDS, "override": seeds, "used": _seeds_used(plan_obj)},
         "choices": _choices(plan_obj),
         "summary": _summary(claim_results),
         "claims": claim_results,

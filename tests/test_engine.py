@@ -49,7 +49,7 @@ def test_every_kind_end_to_end(toy_claims, tmp_path: Path) -> None:
     sto = by_id["toy-value-stochastic"]["evidence"]
     assert not sto["deterministic"] and sto["seeds_run"] == 12 and sto["n"] == 24
     assert results["format"] == 1 and results["summary"]["unexpected"] == 0
-    assert results["seeds"] == {"default": 15, "override": None}
+    assert results["seeds"] == {"default": 15, "override": None, "used": [10, 12, 20]}
     assert {c["name"] for c in results["choices"]} == {"mode"}
     json.dumps(results, allow_nan=False)  # strict JSON throughout
 
@@ -291,3 +291,26 @@ def test_missing_drop_pools_the_maps_that_have_values(write_claim, header, tmp_p
                                    jobs=1)
         (c,) = results["claims"]
         assert c["verdict"] == "error" and "must be finite" in c["error"]
+
+
+def test_commit_is_the_claims_folders_not_the_packages(tmp_path: Path) -> None:
+    import shutil
+    import subprocess
+
+    repo = tmp_path / "paper"
+    repo.mkdir()
+    shutil.copy(TOY / "value.yaml", repo / "value.yaml")
+
+    def git(*args: str) -> str:
+        return subprocess.run(["git", "-C", str(repo), *args], check=True, capture_output=True,
+                              text=True).stdout.strip()
+
+    git("init", "-q")
+    git("-c", "user.email=a@b", "-c", "user.name=a", "commit", "-q", "--allow-empty", "-m", "x")
+    git("add", "value.yaml")
+    git("-c", "user.email=a@b", "-c", "user.name=a", "commit", "-q", "-m", "claims")
+    results, _ = engine.verify(spec.load_claims([repo]), cache=Cache(tmp_path / "c"), jobs=1)
+    assert results["environment"]["git_commit"] == git("rev-parse", "HEAD")
+    (repo / "value.yaml").write_text((repo / "value.yaml").read_text() + "\n")
+    results, _ = engine.verify(spec.load_claims([repo]), cache=Cache(tmp_path / "c"), jobs=1)
+    assert results["environment"]["git_commit"] == git("rev-parse", "HEAD") + "+"

@@ -547,3 +547,20 @@ def test_all_claims_show_how_many_parts_reproduced() -> None:
                                                       {"verdict": "not reproduced"}]}}
     assert _observed_text(claim, None) == "1 of 2 parts reproduced"
     assert _observed_text({"observed": 2.5, "evidence": {}}, None) == "2.5"
+
+
+@pytest.mark.parametrize(
+    ("seeds", "text"),
+    [
+        ({"default": 15, "override": None, "used": [15]}, "15 per instance"),
+        ({"default": 15, "override": None, "used": [5, 15, 60]},
+         "5–60 per instance, by claim (default 15)"),
+        ({"default": 15, "override": 3, "used": [3]},
+         "3 per instance (overridden on the command line)"),
+        ({"default": 15, "override": None}, "15 per stochastic claim"),
+    ],
+)
+def test_header_seeds_say_what_was_run(seeds: dict, text: str) -> None:
+    from audit.report.viewmodels import _seed_text
+
+    assert _seed_text(seeds) == text

@@ -411,12 +411,23 @@ class _Anchors:
         return anchor
 
 
+def _seed_text(seeds: Mapping[str, Any]) -> str:
+    """Describe the seeds per instance that were run, not only the default."""
+    if not _is_missing(seeds.get("override")):
+        return f"{fmt_num(seeds['override'])} per instance (overridden on the command line)"
+    used = [n for n in seeds.get("used") or () if not _is_missing(n)]
+    if not used:  # results written before seed counts were recorded
+        return f"{fmt_num(seeds.get('default'))} per stochastic claim"
+    if len(used) == 1:
+        return f"{fmt_num(used[0])} per instance"
+    return (f"{fmt_num(min(used))}–{fmt_num(max(used))} per instance, by claim "
+            f"(default {fmt_num(seeds.get('default'))})")
+
+
 def _header(results: Mapping[str, Any]) -> HeaderVM:
     env = results.get("environment") or {}
     seeds = results.get("seeds") or {}
-    seed_text = f"{fmt_num(seeds.get('default'))} per stochastic claim"
-    if not _is_missing(seeds.get("override")):
-        seed_text = f"{fmt_num(seeds['override'])} (overridden on the command line)"
+    seed_text = _seed_text(seeds)
     commit = str(env.get("git_commit") or "—")
     machine = " · ".join(
         str(v) for v in (env.get("platform"), env.get("machine"),
