@@ -112,7 +112,8 @@ def test_adam_step_matches_hand_computation() -> None:
     np.testing.assert_allclose(first - [1.0, -2.0, 0.5], [-lr, lr, 0.0], atol=1e-10)
 
 
-def test_compiled_update_equals_numpy_reference() -> None:
+def _update_inputs(dtype: str):
+    """Return a model's sparse input and a random minibatch, with a network and a target."""
     model = build_model(load_map(1))
     feats = encode_states(model)
     fidx, fval = sparse_rows(feats)
@@ -123,20 +124,72 @@ def test_compiled_update_equals_numpy_reference() -> None:
     a = rng.integers(8, size=64)
     r = -rng.random(64) * 3
     cont = np.where(rng.random(64) < 0.2, 0.0, 0.99)
+    return model, feats, fidx, fval.astype(dtype), sizes, theta, target, s, s2, a, r, cont
+
+
+def _hp(dtype: str) -> np.ndarray:
+    return np.array([1e-3, 0.9, 0.999, 1e-8, 1.0, 0.0, 0.99, np.finfo(dtype).tiny])
+
+
+# float64: the kernels equal the NumPy reference to rounding. float32: the stated tolerance
+# (DQNConfig.dtype): three updates move the weights by ~3e-3 and stay within 1e-6 of the
+# float64 reference's, relative to the largest weight (float32 resolves ~6e-8 of a weight).
+@pytest.mark.parametrize(("dtype", "tolerance"), [("float64", 1e-14), ("float32", 1e-6)])
+def test_compiled_update_equals_numpy_reference(dtype: str, tolerance: float) -> None:
+    model, feats, fidx, fval, sizes, theta, target, s, s2, a, r, cont = _update_inputs(dtype)
     ref = theta.copy()
     ref_m, ref_v = np.zeros_like(ref), np.zeros_like(ref)
-    ker = theta.copy()
+    ker, ker_target = theta.astype(dtype), target.astype(dtype)
     grad, ker_m, ker_v = np.zeros_like(ker), np.zeros_like(ker), np.zeros_like(ker)
-    hp = np.array([1e-3, 0.9, 0.999, 1e-8, 1.0, 0.0, 0.99])
     tq, _ = forward(unpack(target, sizes), feats[s2])
     y = r + cont * tq.max(axis=1)
+    tmax = np.zeros(model.n_states, dtype)
+    tstamp = np.full(model.n_states, -1, dtype=np.int64)
     for t in (1, 2, 3):
         _, g = _loss(ref, sizes, feats[s], a, y, "huber", 1.0)
         adam_step(ref, g, ref_m, ref_v, t, 1e-3)
-        dqn_module._update_k(ker, target, grad, ker_m, ker_v, t, np.array(sizes), fidx, fval,
-                             s, a, r, s2, cont, hp, 1)
-    assert np.abs(ker - theta).max() > 1e-3  # the steps did move the weights
-    np.testing.assert_allclose(ker, ref, rtol=0, atol=1e-14)
+        dqn_module._update_k(ker, ker_target, grad, ker_m, ker_v, t, np.array(sizes), fidx,
+                             fval, s, a, r.astype(dtype), s2, cont.astype(dtype), _hp(dtype),
+                             1, tmax, tstamp, 0)
+    assert ker.dtype == np.dtype(dtype)
+    assert np.abs(ref - theta).max() > 1e-3  # the steps did move the weights
+    assert np.abs(ker - ref).max() <= tolerance * np.abs(ref).max()
+
+
+def test_target_values_are_reused_within_a_target_period() -> None:
+    model, feats, fidx, fval, sizes, theta, target, s, s2, a, r, cont = _update_inputs("float64")
+    tmax = np.zeros(model.n_states)
+    tstamp = np.full(model.n_states, -1, dtype=np.int64)
+    work = [np.zeros_like(theta) for _ in range(3)]
+    dqn_module._update_k(theta.copy(), target, *work, 1, np.array(sizes), fidx, fval, s, a, r,
+                         s2, cont, _hp("float64"), 1, tmax, tstamp, 7)
+    live = cont != 0
+    tq, _ = forward(unpack(target, sizes), feats[s2])
+    np.testing.assert_allclose(tmax[s2[live]], tq.max(axis=1)[live], rtol=1e-13)
+    assert (tstamp[s2[live]] == 7).all()
+    assert (tstamp[s2[~live]] == -1).all()  # a terminal s' needs no bootstrap value
+    # a stale value (an older version) is recomputed; a current one is reused as it is
+    tmax[s2] = 1e9
+    tstamp[s2[0]] = 6
+    dqn_module._update_k(theta.copy(), target, *work, 1, np.array(sizes), fidx, fval, s, a, r,
+                         s2, cont, _hp("float64"), 1, tmax, tstamp, 7)
+    assert tmax[s2[0]] != 1e9 or not live[0]
+    assert (tmax[s2[live & (s2 != s2[0])]] == 1e9).all()
+
+
+def test_adam_flushes_subnormal_moments() -> None:
+    # a weight whose gradient stays zero: its first moment decays by 0.9 per update and,
+    # unflushed, would be subnormal (a microcode assist per operation) after ~800 updates
+    theta = np.full(8, 0.5, dtype=np.float32)
+    m = np.full(8, 1e-3, dtype=np.float32)
+    v = np.full(8, 1e-6, dtype=np.float32)
+    zero, f = np.zeros(8, dtype=np.float32), np.float32
+    tiny = np.finfo(np.float32).tiny
+    for _ in range(1000):
+        dqn_module._adam_k(theta, zero, m, v, f(1e-3), f(0.9), f(0.999), f(0.1), f(0.001),
+                           f(1e-8), f(tiny))
+    assert not ((m != 0) & (np.abs(m) < tiny)).any()
+    assert (m == 0).all() and (v > tiny).all()
 
 
 def test_init_is_seeded_and_he_scaled() -> None:
@@ -194,7 +247,7 @@ def test_same_seed_same_run() -> None:
     a = dqn(SMALL, seed=11, episodes=40, slip=0.2)
     b = dqn(SMALL, seed=11, episodes=40, slip=0.2)
     assert np.array_equal(a.curve, b.curve)
-    assert np.array_equal(a.params, b.params)
+    assert np.array_equal(a.params, b.params) and a.params.dtype == np.float32
     assert (a.visits, a.updates, a.path, a.success) == (b.visits, b.updates, b.path, b.success)
     strip = lambda d: {k: v for k, v in d.items() if k != "wall_time"}  # noqa: E731
     assert strip(a.to_metrics()) == strip(b.to_metrics())
@@ -288,6 +341,7 @@ MESSAGE = re.compile(r"^'\w+' must .+ \(got .*\)$")
         ({"encoding": "pixels"}, "encoding"),
         ({"loss": "l1"}, "loss"),
         ({"init": "zeros"}, "init"),
+        ({"dtype": "float16"}, "dtype"),
         ({"turn_penalty": -1.0}, "turn_penalty"),
         ({"dropout": 0.5}, "hyper"),
     ],

@@ -40,6 +40,7 @@ __all__ = [
     "init_params",
     "layer_sizes",
     "loss_and_grad",
+    "network_policy",
     "rollout_success",
     "sparse_rows",
     "unpack",
@@ -315,11 +316,16 @@ def sparse_rows(feats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.ascontiguousarray(idx, dtype=np.int64), np.ascontiguousarray(val)
 
 
-# The training loop runs in compiled kernels. Measured on map 1 (docs/dqn.md): the same loop
-# over the NumPy functions above took ~360 µs per environment step, mostly call overhead on
-# arrays this small and a dense first layer; the kernels take ~110 µs, most of it the four
-# (64, 64) x (64, 64) BLAS products of each update. The NumPy functions stay as the tested
-# reference the kernels must match (tests/test_dqn.py).
+# The training loop runs in compiled kernels, in the network's dtype (`DQNConfig.dtype`,
+# float32 by default). Measured on map 1 (docs/dqn.md, benchmarks/README.md): the same loop
+# over the NumPy functions above took ~360 µs per environment step, almost all of it call
+# overhead; the float64 kernels before issue 19 took ~90 µs, most of it the four (64, 64) x
+# (64, 64) BLAS products of each update. In float32 those products are ~2.5x faster (BLAS
+# sgemm, twice the SIMD lanes; hand-written loops that skip the ReLU zeros were measured
+# 3x slower than sgemm, so BLAS stays), and a bootstrap value max_a Q_target(s', a) is
+# computed once per state per target period instead of once per sampled transition. The
+# NumPy functions above stay as the float64 reference the kernels must match
+# (tests/test_dqn.py).
 
 
 @njit(cache=True, error_model="numpy")
@@ -344,7 +350,7 @@ def _views(theta, sizes):  # pragma: no cover - compiled
 def _forward_k(theta, sizes, fidx, fval, states):  # pragma: no cover - compiled
     w1, b1, w2, b2, w3, b3 = _views(theta, sizes)
     n, n1 = states.shape[0], sizes[1]
-    h1 = np.empty((n, n1))
+    h1 = np.empty((n, n1), theta.dtype)
     # explicit loops: a row slice expression here would allocate a temporary per row
     for i in range(n):
         s = states[i]
@@ -357,11 +363,14 @@ def _forward_k(theta, sizes, fidx, fval, states):  # pragma: no cover - compiled
                 for c in range(n1):
                     h1[i, c] += x * w1[f, c]
         for c in range(n1):
-            h1[i, c] = max(h1[i, c], 0.0)
+            if h1[i, c] < 0.0:  # (a comparison, not max(., 0.0): no float64 promotion)
+                h1[i, c] = 0.0
     h2 = h1 @ w2
     for i in range(n):
         for c in range(h2.shape[1]):
-            h2[i, c] = max(h2[i, c] + b2[c], 0.0)
+            h2[i, c] += b2[c]
+            if h2[i, c] < 0.0:
+                h2[i, c] = 0.0
     q = h2 @ w3
     for i in range(n):
         for c in range(q.shape[1]):
@@ -381,7 +390,7 @@ def _colsum_k(a, out):  # pragma: no cover - compiled
 
 @njit(cache=True, error_model="numpy")
 def _transpose_k(a):  # pragma: no cover - compiled
-    out = np.empty((a.shape[1], a.shape[0]))
+    out = np.empty((a.shape[1], a.shape[0]), a.dtype)
     for i in range(a.shape[0]):
         for c in range(a.shape[1]):
             out[c, i] = a[i, c]
@@ -405,21 +414,44 @@ def _relu_back_k(delta, h):  # pragma: no cover - compiled
 
 @njit(cache=True, error_model="numpy")
 def _update_k(theta, target, grad, m, v, t, sizes, fidx, fval, s_b, a_b, r_b, s2_b, c_b,
-              hp, huber):  # pragma: no cover - compiled
-    lr, beta1, beta2, adam_eps, delta, clip = hp[0], hp[1], hp[2], hp[3], hp[4], hp[5]
+              hp, huber, tmax, tstamp, version):  # pragma: no cover - compiled
+    # hp = [lr, beta1, beta2, adam_eps, huber delta, clip, gamma, tiny] (float64). tmax (S,)
+    # holds max_a Q_target(s, a) of each state whose tstamp equals the target's version:
+    # the target is fixed between copies, so one evaluation per state and period suffices.
     n = s_b.shape[0]
-    q_next, _, _ = _forward_k(target, sizes, fidx, fval, s2_b)
-    q, h1, h2 = _forward_k(theta, sizes, fidx, fval, s_b)
-    # dL/dQ has one non-zero per row (the taken action): keep it as a vector
-    dq = np.empty(n)
+    sc = np.empty(10, theta.dtype)  # scalars in the network's dtype (numba would promote
+    beta1, beta2 = hp[1], hp[2]  # a float32 x float64 product to float64)
+    c2 = np.sqrt(1.0 - beta2**t)
+    sc[0], sc[1], sc[2] = hp[4], n, hp[0] * c2 / (1.0 - beta1**t)
+    sc[3], sc[4], sc[5], sc[6], sc[7] = beta1, beta2, 1.0 - beta1, 1.0 - beta2, hp[3] * c2
+    sc[9] = hp[7]  # the dtype's smallest normal number
+    miss = np.empty(n, np.int64)
+    n_miss = 0
     for i in range(n):
-        best = q_next[i, 0]
-        for k in range(1, q_next.shape[1]):
-            best = max(best, q_next[i, k])
-        td = q[i, a_b[i]] - (r_b[i] + c_b[i] * best)
+        s2 = s2_b[i]
+        if c_b[i] != 0.0 and tstamp[s2] != version:  # a terminal s' needs no value
+            tstamp[s2] = version
+            miss[n_miss] = s2
+            n_miss += 1
+    if n_miss:
+        q_next, _, _ = _forward_k(target, sizes, fidx, fval, miss[:n_miss])
+        for i in range(n_miss):
+            best = q_next[i, 0]
+            for k in range(1, q_next.shape[1]):
+                best = max(best, q_next[i, k])
+            tmax[miss[i]] = best
+    q, h1, h2 = _forward_k(theta, sizes, fidx, fval, s_b)
+    delta, inv = sc[0], sc[1]
+    # dL/dQ has one non-zero per row (the taken action): keep it as a vector
+    dq = np.empty(n, theta.dtype)
+    for i in range(n):
+        y = r_b[i]
+        if c_b[i] != 0.0:
+            y = y + c_b[i] * tmax[s2_b[i]]
+        td = q[i, a_b[i]] - y
         if huber:
             td = min(max(td, -delta), delta)
-        dq[i] = td / n
+        dq[i] = td / inv
     _, _, w2, _, w3, _ = _views(theta, sizes)
     g1, gb1, g2, gb2, g3, gb3 = _views(grad, sizes)
     g3.fill(0.0)
@@ -430,7 +462,9 @@ def _update_k(theta, target, grad, m, v, t, sizes, fidx, fval, s_b, a_b, r_b, s2
         gb3[a] += g
         for c in range(h2.shape[1]):
             g3[c, a] += h2[i, c] * g
-            d2[i, c] = g * w3[c, a] if h2[i, c] > 0.0 else 0.0
+            d2[i, c] = g * w3[c, a]
+            if not h2[i, c] > 0.0:
+                d2[i, c] = 0.0
     # Only C-contiguous (n, k) @ (k, m) products, the one specialisation forward compiles
     # too: every other layout combination of `@` costs seconds of cold compile.
     _copy_k(_transpose_k(h1) @ d2, g2)
@@ -447,26 +481,35 @@ def _update_k(theta, target, grad, m, v, t, sizes, fidx, fval, s_b, a_b, r_b, s2
                 f = fidx[s, j]
                 for c in range(g1.shape[1]):
                     g1[f, c] += x * d1[i, c]
+    clip = hp[5]
     if clip > 0.0:
-        total = 0.0
+        total = 0.0  # the norm in float64, whatever the network's dtype
         for p in range(grad.shape[0]):
-            total += grad[p] * grad[p]
+            total += float(grad[p]) * float(grad[p])
         norm = np.sqrt(total)
         if norm > clip:
+            sc[8] = clip / norm
             for p in range(grad.shape[0]):
-                grad[p] *= clip / norm
-    c2 = np.sqrt(1.0 - beta2**t)
-    _adam_k(theta, grad, m, v, lr * c2 / (1.0 - beta1**t), beta1, beta2, adam_eps * c2)
+                grad[p] *= sc[8]
+    _adam_k(theta, grad, m, v, sc[2], sc[3], sc[4], sc[5], sc[6], sc[7], sc[9])
 
 
 # No NaN/inf/signed-zero assumptions let LLVM vectorise sqrt and division (4x faster,
 # measured); they do not reassociate, so finite results equal `adam_step`'s to rounding.
+# A first moment whose gradient stays zero (a cell no longer in the replay memory) decays
+# by beta1 per update into the subnormal range after ~800 updates in float32, and every
+# subnormal operation costs a microcode assist (measured: an update slowed from 53 to
+# over 100 µs). It is flushed to zero below the smallest normal number `tiny`: a
+# subnormal m would move a weight by under 1e-33, below the resolution of any weight
+# larger than 1e-26 in magnitude.
 @njit(cache=True, error_model="numpy", fastmath={"nnan", "ninf", "nsz"})
-def _adam_k(theta, grad, m, v, step, beta1, beta2, eps_hat):  # pragma: no cover - compiled
+def _adam_k(theta, grad, m, v, step, beta1, beta2, one_b1, one_b2, eps_hat,
+            tiny):  # pragma: no cover - compiled
     for p in range(theta.shape[0]):
         g = grad[p]
-        mp = beta1 * m[p] + (1.0 - beta1) * g
-        vp = beta2 * v[p] + (1.0 - beta2) * (g * g)
+        mp = beta1 * m[p] + one_b1 * g
+        mp = mp if abs(mp) >= tiny else tiny - tiny  # (zero in the array's dtype)
+        vp = beta2 * v[p] + one_b2 * (g * g)
         m[p], v[p] = mp, vp
         theta[p] -= step * mp / (np.sqrt(vp) + eps_hat)
 
@@ -481,16 +524,17 @@ def _greedy_k(theta, sizes, fidx, fval, s):  # pragma: no cover - compiled
 
 @njit(cache=True, error_model="numpy")
 def _run_k(theta, target, grad, m, v, sizes, fidx, fval, next_state, reward, cum, terminal,
-           mem_s, mem_a, mem_r, mem_s2, mem_c, uni, pos, ctr, fl, hp, ip):  # pragma: no cover
-    # ctr = [state, step in episode, env steps, updates, filled]; fl = [epsilon, return]
-    # ip = [batch, learning_starts, train_every, target_update, max_steps, huber]
+           mem_s, mem_a, mem_r, mem_s2, mem_c, uni, pos, ctr, fl, hp, ip, tmax,
+           tstamp):  # pragma: no cover - compiled
+    # ctr = [state, step in episode, env steps, updates, filled, target version]
+    # fl = [epsilon, return]; ip = [batch, learning_starts, train_every, target_update,
+    # max_steps, huber]
     batch, starts, every, t_upd, cap_steps, huber = ip[0], ip[1], ip[2], ip[3], ip[4], ip[5]
     cap = mem_s.shape[0]
     need = 3 + batch
-    gamma = hp[6]
     n_cut = cum.shape[2]
     b_s, b_a, b_s2 = np.empty(batch, np.int64), np.empty(batch, np.int64), np.empty(batch, np.int64)
-    b_r, b_c = np.empty(batch), np.empty(batch)  # the minibatch, gathered from the memory
+    b_r, b_c = mem_r[:batch].copy(), mem_c[:batch].copy()  # the minibatch, in the net's dtype
     while True:
         if pos + need > uni.shape[0]:
             return pos, False
@@ -507,10 +551,10 @@ def _run_k(theta, target, grad, m, v, sizes, fidx, fval, next_state, reward, cum
         done = terminal[s2]
         slot = ctr[2] % cap
         mem_s[slot], mem_a[slot], mem_r[slot], mem_s2[slot] = s, a, r, s2
-        mem_c[slot] = 0.0 if done else gamma
+        mem_c[slot] = 0.0 if done else hp[6]
         ctr[2] += 1
         ctr[4] = min(ctr[4] + 1, cap)
-        fl[1] += r
+        fl[1] += r  # the return in float64 from the model's rewards, whatever the dtype
         if ctr[4] >= max(starts, batch) and ctr[2] % every == 0:
             for i in range(batch):
                 j = int(uni[pos + 3 + i] * ctr[4])
@@ -518,15 +562,24 @@ def _run_k(theta, target, grad, m, v, sizes, fidx, fval, next_state, reward, cum
                     mem_s[j], mem_a[j], mem_r[j], mem_s2[j], mem_c[j])
             ctr[3] += 1
             _update_k(theta, target, grad, m, v, ctr[3], sizes, fidx, fval, b_s, b_a, b_r,
-                      b_s2, b_c, hp, huber)
+                      b_s2, b_c, hp, huber, tmax, tstamp, ctr[5])
         if ctr[2] % t_upd == 0:
             for p in range(theta.shape[0]):
                 target[p] = theta[p]
+            ctr[5] += 1  # every cached bootstrap value is now stale
         pos += need  # a fixed draw count per step keeps the stream aligned whatever happens
         ctr[0] = s2
         ctr[1] += 1
         if done or ctr[1] >= cap_steps:
             return pos, True
+
+
+def network_policy(theta: np.ndarray, sizes: tuple[int, ...], fidx: np.ndarray,
+                   fval: np.ndarray) -> np.ndarray:
+    """Return the greedy action (S,) of every state, computed by the kernel the agent acts with."""
+    states = np.arange(fidx.shape[0], dtype=np.int64)
+    q, _, _ = _forward_k(theta, np.array(sizes, dtype=np.int64), fidx, fval, states)
+    return q.argmax(axis=1)
 
 
 def dqn(
@@ -553,26 +606,31 @@ def dqn(
     rules = replace(rules, slip=slip, collision=collision)
     model = build_model(grid, rules)
     rng = np.random.default_rng(int(seed))
+    dtype = np.dtype(cfg.dtype)
 
     n_rows, n_cols = grid.shape
     max_steps = cfg.max_steps or 4 * n_rows * n_cols * grid.period
     feats = encode_states(model, cfg.encoding)  # (S, n_in)
     fidx, fval = sparse_rows(feats)
+    fval = fval.astype(dtype)
     sizes = layer_sizes(feats.shape[1], cfg.hidden)
-    theta = init_params(sizes, rng, cfg.init)
+    theta = init_params(sizes, rng, cfg.init).astype(dtype)  # drawn in float64, then rounded
     target = theta.copy()
     grad, m, v = np.zeros_like(theta), np.zeros_like(theta), np.zeros_like(theta)
 
     cum = np.ascontiguousarray(np.cumsum(model.prob, axis=2)[:, :, :-1])  # (S, 8, K-1)
     memory = (np.zeros(cfg.memory, dtype=np.int64), np.zeros(cfg.memory, dtype=np.int64),
-              np.zeros(cfg.memory), np.zeros(cfg.memory, dtype=np.int64), np.zeros(cfg.memory))
-    ctr = np.zeros(5, dtype=np.int64)
+              np.zeros(cfg.memory, dtype), np.zeros(cfg.memory, dtype=np.int64),
+              np.zeros(cfg.memory, dtype))
+    ctr = np.zeros(6, dtype=np.int64)
     fl = np.array([cfg.epsilon_start, 0.0])
     hp = np.array([cfg.learning_rate, cfg.adam_beta1, cfg.adam_beta2, cfg.adam_eps,
-                   cfg.huber_delta, cfg.grad_clip, cfg.gamma])
+                   cfg.huber_delta, cfg.grad_clip, cfg.gamma, np.finfo(dtype).tiny])
     ip = np.array([cfg.batch_size, cfg.learning_starts, cfg.train_every, cfg.target_update,
                    max_steps, cfg.loss == "huber"], dtype=np.int64)
     sizes_arr = np.array(sizes, dtype=np.int64)
+    tmax = np.zeros(model.n_states, dtype)
+    tstamp = np.full(model.n_states, -1, dtype=np.int64)
     block = (3 + cfg.batch_size) * 512
     uni, pos = np.empty(0), 0
     curve = np.zeros(episodes)
@@ -581,14 +639,14 @@ def dqn(
         while True:
             pos, ended = _run_k(theta, target, grad, m, v, sizes_arr, fidx, fval,
                                 model.next_state, model.reward, cum, model.terminal, *memory,
-                                uni, pos, ctr, fl, hp, ip)
+                                uni, pos, ctr, fl, hp, ip, tmax, tstamp)
             if ended:
                 break
             uni, pos = rng.random(block), 0
         curve[episode] = fl[1]
         fl[0] = max(cfg.epsilon_end, fl[0] * cfg.epsilon_decay)
 
-    policy = greedy_policy(theta, sizes, feats)
+    policy = network_policy(theta, sizes, fidx, fval)
     path, reached = greedy_path(model, policy, max_steps)
     if slip > 0:
         success = rollout_success(model, policy, cfg.eval_episodes, max_steps, rng)

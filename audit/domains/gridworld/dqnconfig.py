@@ -11,12 +11,13 @@ import numbers
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-__all__ = ["ENCODINGS", "INITS", "LOSSES", "N_ACTIONS", "DQNConfig", "config_choices"]
+__all__ = ["DTYPES", "ENCODINGS", "INITS", "LOSSES", "N_ACTIONS", "DQNConfig", "config_choices"]
 
 N_ACTIONS = 8
 ENCODINGS = ("onehot", "coords")
 LOSSES = ("huber", "mse")
 INITS = ("he", "glorot")
+DTYPES = ("float32", "float64")
 
 
 def _choice(default: Any, reason: str, *, published: bool = False) -> Any:
@@ -99,6 +100,16 @@ class DQNConfig:
         "with slip 0 the rollout is deterministic and one suffices.",
     )
 
+    dtype: str = _choice(
+        "float32",
+        "Network weights, activations, gradients, Adam moments and replay rewards in float32, "
+        "the default of PyTorch and Keras (the original does not say which it used); it "
+        "halves the memory traffic of the 64-unit layers, and one run is 2x+ faster "
+        "(benchmarks/README.md). Each update matches the float64 reference to 1e-6 "
+        "relative (tests/test_dqn.py); 'float64' is the alternative. Returns, evaluation "
+        "and the environment stay float64.",
+    )
+
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
@@ -132,7 +143,8 @@ class DQNConfig:
             raise ValueError(
                 f"'batch_size' must be <= memory ({self.memory}) (got {self.batch_size!r})"
             )
-        for name, allowed in (("loss", LOSSES), ("init", INITS), ("encoding", ENCODINGS)):
+        for name, allowed in (("loss", LOSSES), ("init", INITS), ("encoding", ENCODINGS),
+                              ("dtype", DTYPES)):
             if getattr(self, name) not in allowed:
                 raise ValueError(f"'{name}' must be one of {allowed} (got {getattr(self, name)!r})")
 
