@@ -36,10 +36,12 @@ parts:
       range: [1, 100]
       reason: A mean reduction of at least one per cent; "superior" needs some gain.
 expected:
-  verdict: inconclusive
+  verdict: reproduced
   reason: >-
-    Measured at 5 seeds per map: fewer turns holds (42.75 %, CI [39.5, 45]), but the DQN's
-    route is up to 1.9 % longer on some map in some seeds, so the per-map distance
-    reduction's CI [-1.9, 0] straddles the -1 % edge. More seeds would decide (see the
-    report's seeds needed).
+    Measured with the float32 DQN (issue 19, DQNConfig.dtype): every one of the 20 runs at
+    5 seeds (and of 32 at 8) has A*(8)'s distance, so the per-map distance reduction is 0,
+    CI [0, 0], and fewer turns holds (43 %, CI [40, 45]; at 8 seeds CI [41.875, 45]). The
+    float64 implementation before it drew a different sample of runs from the same seeds,
+    three of them up to 1.9 % longer, and was inconclusive (distance CI [-1.9, 0] across
+    the -1 % edge): at 5 seeds this verdict rests on whether a run keeps a detour.
 tags: [original, dqn, headline, slow]

@@ -24,12 +24,13 @@ expect:
     The headline 50 %, with the ±10 points that reconstructed maps allow
     (as for orig-turns-50pct).
 expected:
-  verdict: inconclusive
+  verdict: reproduced
   reason: >-
-    Measured at 5 seeds per map (the budget issue 10 sets for the slow DQN): a mean
-    reduction of 42.75 % with 95 % CI [39.5, 45], which straddles the band's lower edge
-    (40 %); the report estimates about 7 seeds per map would decide. Run `audit verify
-    claims/ --select dqn --seeds 8` to settle it (about two minutes).
+    Measured with the float32 DQN (issue 19, DQNConfig.dtype): at 5 seeds per map a mean
+    reduction of 43 % with 95 % CI [40, 45], inside the band [40, 60] with its lower edge
+    on the band's; at 8 seeds (`--seeds 8`) 43.75 %, CI [41.875, 45]. The float64
+    implementation before it drew a different sample of runs from the same seeds and gave
+    42.75 %, CI [39.5, 45] at 5 seeds (inconclusive): at 5 seeds the verdict is on the edge.
 figures:
   - kind: routes
     options:

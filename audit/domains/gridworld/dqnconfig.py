@@ -104,7 +104,7 @@ class DQNConfig:
         "float32",
         "Network weights, activations, gradients, Adam moments and replay rewards in float32, "
         "the default of PyTorch and Keras (the original does not say which it used); it "
-        "halves the memory traffic of the 64-unit layers, and one run is 2x+ faster "
+        "halves the memory traffic of the 64-unit layers, and one run is 2.3-2.9x faster "
         "(benchmarks/README.md). Each update matches the float64 reference to 1e-6 "
         "relative (tests/test_dqn.py); 'float64' is the alternative. Returns, evaluation "
         "and the environment stay float64.",
