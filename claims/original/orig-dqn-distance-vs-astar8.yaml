@@ -25,5 +25,6 @@ expected:
   reason: >-
     A*(8) returns a shortest eight-action path, so no eight-action method can be shorter
     on the same grid (the [Re] paper's §6 argument); the DQN measured here is at best
-    equal (16 of 20 runs) and otherwise longer (docs/dqn.md).
+    equal: in all 20 runs with the float32 DQN of issue 19 (a mean reduction of 0), in
+    16 of 20 with the float64 one before it, the others longer (docs/dqn.md).
 tags: [original, dqn, distance, baseline, slow]
