@@ -1,0 +1,81 @@
+# Example 6.6's learned routes (docs/cliffwalking.md). The book's graph of this example is
+# unnumbered (p. 132; the book's Figure 6.4 is the backup diagrams of p. 134). Instance:
+# `maps: [cliff]`, Gymnasium's CliffWalking-v1 grid. 50 seeds each (the `runs` choice).
+- id: sb-ex66-qlearning-optimal-path
+  title: Q-learning's greedy policy walks the 13-step optimal route along the cliff's edge
+  source: {paper: "Sutton & Barto, Reinforcement Learning: An Introduction, 2nd edition (2018)", location: "Example 6.6, p. 132"}
+  statement: >-
+    After an initial transient, Q-learning learns values for the optimal policy, that which
+    travels right along the edge of the cliff.
+  kind: all
+  seeds: 50
+  conditions:
+    ql: {solver: cliff_q_learning, maps: [cliff], label: "Q-learning"}
+    sarsa: {solver: cliff_sarsa, maps: [cliff], label: "Sarsa"}
+  metric: greedy_return
+  parts:
+    - kind: value
+      label: "greedy return -13 in every run"
+      condition: ql
+      aggregate: min
+      expect: {range: [-13, -13], reason: "The optimal route: 13 moves of -1 (the least return over the runs)."}
+    - kind: value
+      label: "greedy route of 13 steps in every run"
+      condition: ql
+      metric: greedy_steps
+      aggregate: max
+      expect: {range: [13, 13], reason: "Up, eleven steps right along the edge, down (the longest route over the runs)."}
+    - kind: value
+      label: "along the edge: all ten cells above the cliff in every run"
+      condition: ql
+      metric: edge_cells
+      aggregate: min
+      expect: {range: [10, 10], reason: "The edge is the ten cells directly above the cliff."}
+  figures:
+    - kind: cliff_paths
+      options: {title: "Example 6.6: greedy paths after 500 episodes (most common path over 50 seeds)"}
+  tags: [sutton-barto, example-6-6]
+
+- id: sb-ex66-sarsa-longer-path
+  title: Sarsa's greedy policy never takes the 13-step edge route
+  source: {paper: "Sutton & Barto, Reinforcement Learning: An Introduction, 2nd edition (2018)", location: "Example 6.6, p. 132"}
+  statement: >-
+    Sarsa, on the other hand, takes the action selection into account and learns the longer
+    but safer path through the upper part of the grid.
+  notes: >-
+    The "longer" half of the sentence: no run's greedy walk is the 13-step optimal route.
+    The "safer" half is sb-ex66-sarsa-safe-route.
+  kind: value
+  seeds: 50
+  conditions:
+    sarsa: {solver: cliff_sarsa, maps: [cliff], label: "Sarsa"}
+  condition: sarsa
+  metric: greedy_steps
+  aggregate: min
+  expect: {range: [14, 48], reason: "Longer than the 13-step optimal route in every run (48 steps: the greedy walk loops)."}
+  tags: [sutton-barto, example-6-6]
+
+- id: sb-ex66-sarsa-safe-route
+  title: Sarsa's greedy policy reaches the goal through the upper part of the grid in every run
+  source: {paper: "Sutton & Barto, Reinforcement Learning: An Introduction, 2nd edition (2018)", location: "Example 6.6, p. 132"}
+  statement: >-
+    Sarsa, on the other hand, takes the action selection into account and learns the longer
+    but safer path through the upper part of the grid.
+  kind: value
+  seeds: 50
+  conditions:
+    sarsa: {solver: cliff_sarsa, maps: [cliff], label: "Sarsa"}
+  condition: sarsa
+  metric: safe_route
+  aggregate: mean
+  expect: {range: [1, 1], reason: "The sentence is about what Sarsa learns, not about some runs: every run."}
+  expected:
+    verdict: not reproduced
+    reason: >-
+      Measured (runs.csv of `audit verify claims/ --select sb-ex66-sarsa-safe-route`):
+      35 of 50 greedy walks reach the goal without an edge cell (15 to 19 steps); in 10
+      the greedy policy loops, because with the constant step size 0.5 the value of an
+      action that bumps into a wall is stale and ranks first; 5 walks touch the edge.
+      Sarsa's behaviour is safe (sb-ex66-online-sarsa-better); its greedy read-out after
+      500 episodes is not, in every run.
+  tags: [sutton-barto, example-6-6]
