@@ -222,9 +222,11 @@ def test_figures_draw_from_a_runs_table() -> None:
             rows.append({"run_id": f"{solver}{seed}", "solver": solver, "seed": seed,
                          "params": json.dumps({**config.DEFAULTS, "episodes": 60}),
                          "curve": json.dumps(m["curve"]), "path": json.dumps(m["path"])})
-    claim = {"id": "x", "runs": [r["run_id"] for r in rows], "conditions": {
-        "s": {"solver": "cliff_sarsa", "label": "Sarsa", "params": {}},
-        "q": {"solver": "cliff_q_learning", "label": "Q-learning", "params": {}}}}
+    # No part reads the runs ("runs" empty): a condition's rows are found by solver and
+    # resolved parameters, so a condition drawn only for contrast is drawn too.
+    claim = {"id": "x", "runs": [], "conditions": {
+        "s": {"solver": "cliff_sarsa", "label": "Sarsa", "params": {"episodes": 60}},
+        "q": {"solver": "cliff_q_learning", "label": "Q-learning", "params": {"episodes": 60}}}}
     runs = pd.DataFrame(rows)
     for fn in (curves_figure, paths_figure):
         fig = fn(runs, claim)

@@ -39,7 +39,7 @@ SMOOTHING = 10
 
 # Every solver parameter's default: the book's stated settings, then the choices in force.
 DEFAULTS: dict[str, object] = {
-    "episodes": 500,  # Figure 6.4's x axis
+    "episodes": 500,  # the x axis of Example 6.6's graph
     "alpha": 0.5,  # unstated in Example 6.6 (a Choice); Figure 6.3 varies it
     "epsilon": 0.1,  # Example 6.6
     "gamma": 1.0,  # "a standard undiscounted, episodic task"
@@ -55,8 +55,7 @@ CHOICES: tuple[Choice, ...] = (
     Choice(
         "alpha", DEFAULTS["alpha"],
         "Example 6.6 states epsilon = 0.1 only; its graph's step size is unstated. 0.5 is "
-        "the step size issue 17 prescribes and the one commonly used to redraw the graph; "
-        "Figure 6.3 shows both methods' interim performance near its best there.",
+        "the step size issue 17 prescribes and the one commonly used to redraw the graph.",
         (0.1,),
     ),
     Choice(
@@ -76,8 +75,8 @@ CHOICES: tuple[Choice, ...] = (
     Choice(
         "window", DEFAULTS["window"],
         "Unstated which episodes 'the right of the plot' is: the online performance claims "
-        "average the sum of rewards over the last 100 of the 500 episodes, where Figure "
-        "6.4's curves are flat.",
+        "average the sum of rewards over the last 100 of the 500 episodes, where the graph's "
+        "curves are flat.",
         (50, 200),
     ),
     Choice(
@@ -94,15 +93,16 @@ CHOICES: tuple[Choice, ...] = (
     ),
     Choice(
         "runs", RUNS,
-        "Figure 6.4 does not say how many runs its curves average (Figure 6.3 uses 10 to "
+        "Example 6.6's graph does not say how many runs its curves average (Figure 6.3 uses 10 to "
         "50 000); every sb- claim runs 50 seeds, enough for the comparisons' intervals and "
         "within the cold-run budget.",
     ),
     Choice(
         "curve.smoothing", SMOOTHING,
-        "Unstated smoothing of 'sum of rewards during episode': the figure draws, per "
-        "episode, the median over seeds and its 25-75 % band, each smoothed by a moving "
-        "average over 10 successive episodes; the claims use unsmoothed per-run means.",
+        "Unstated smoothing of 'sum of rewards during episode': each run's curve is "
+        "smoothed by a moving average over 10 successive episodes, then the figure draws "
+        "per episode the median over seeds and its 25-75 % band; the claims use "
+        "unsmoothed per-run means.",
     ),
     Choice(
         "figure_6_3.runs", "50 interim / 3 asymptotic",

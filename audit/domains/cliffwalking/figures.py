@@ -3,15 +3,14 @@
 Each function has the registry's signature ``fn(runs, claim, **options) -> Figure``:
 
 * ``cliff_curves``: sum of rewards per episode against episodes, one line per condition:
-  per episode the median over seeds and a 25-75 % band, both smoothed by a moving average
-  of ``config.SMOOTHING`` episodes (the smoothing is printed on the axis), y clipped to
+  each run's curve smoothed by a moving average of ``config.SMOOTHING`` episodes (printed
+  on the axis), then per episode the median over seeds and a 25-75 % band; y clipped to
   [-100, 0] as the book's graph is.
 * ``cliff_paths``: the grid with the cliff shaded and, per condition, its most common
   greedy path after training, with how many seeds walk it.
 
-Rows are the claim's own runs (``claim["runs"]``); a row's condition is the claim's
-condition with the same solver whose pinned parameters it has. matplotlib is imported
-only here, when a figure is drawn.
+A condition's rows are the runs-table rows with its solver and resolved parameters.
+matplotlib is imported only here, when a figure is drawn.
 """
 
 from __future__ import annotations
@@ -23,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from audit.domains.cliffwalking.config import SMOOTHING
+from audit.domains.cliffwalking.config import DEFAULTS, SMOOTHING
 from audit.domains.cliffwalking.model import CliffMap
 
 if TYPE_CHECKING:
@@ -52,16 +51,20 @@ def _new_figure(width: float, height: float) -> Figure:
 
 def _series(runs: pd.DataFrame, claim: Mapping[str, Any], column: str
             ) -> list[tuple[str, list[Any]]]:
-    """Return (label, parsed `column` cells) per claim condition, in the claim's order."""
-    ids = {str(i) for i in claim.get("runs") or []}
-    df = runs[runs["run_id"].astype(str).isin(ids)] if ids else runs
+    """Return (label, parsed `column` cells) per claim condition, in the claim's order.
+
+    A condition's runs are the rows with its solver and its resolved parameters (the
+    defaults overridden by the condition's): runs are content-addressed, so those rows are
+    its runs even when no part of the claim reads them (a condition drawn for contrast).
+    """
     conditions = claim.get("conditions") or {}
+    wanted = {name: (c.get("solver"), {**DEFAULTS, **(c.get("params") or {})})
+              for name, c in conditions.items()}
     out: dict[str, list[Any]] = {}
-    for _, row in df.iterrows():
+    for _, row in runs.iterrows():
         params = json.loads(row["params"]) if isinstance(row["params"], str) else row["params"]
-        name = next((n for n, c in conditions.items() if c.get("solver") == row["solver"]
-                     and all(params.get(k) == v for k, v in (c.get("params") or {}).items())),
-                    None)
+        name = next((n for n, (solver, full) in wanted.items()
+                     if row["solver"] == solver and params == full), None)
         if name is None or column not in row.index or not isinstance(row[column], str):
             continue
         label = conditions[name].get("label") or name
@@ -80,23 +83,27 @@ def _smooth(values: np.ndarray, width: int) -> np.ndarray:
 
 
 def curves_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) -> Figure:
-    """Draw each condition's sum of rewards per episode: median over seeds and 25-75 % band."""
+    """Draw each condition's sum of rewards per episode: median over seeds and 25-75 % band.
+
+    Each run's curve is first smoothed (moving average of `smoothing` episodes, so a fall
+    into the cliff counts in its neighbourhood), then the median and quartiles are taken
+    over the seeds, per episode.
+    """
     width = int(options.get("smoothing", SMOOTHING))
     fig = _new_figure(6.4, 3.0)
-    ax = fig.add_axes((0.1, 0.16, 0.86, 0.76))
+    ax = fig.add_axes((0.14, 0.16, 0.83, 0.78))
     for k, (label, curves) in enumerate(_series(runs, claim, "curve")):
-        arr = np.asarray(curves, dtype=float)  # (seeds, episodes)
-        q25, med, q75 = np.percentile(arr, [25, 50, 75], axis=0)
+        arr = np.asarray([_smooth(np.asarray(c, dtype=float), width) for c in curves])
+        q25, med, q75 = np.percentile(arr, [25, 50, 75], axis=0)  # (episodes,) each
         x = np.arange(1, arr.shape[1] + 1)
         colour = PALETTE[k % len(PALETTE)]
-        ax.fill_between(x, _smooth(q25, width), _smooth(q75, width), color=colour, alpha=0.2,
-                        lw=0)
-        ax.plot(x, _smooth(med, width), color=colour, lw=1.4,
+        ax.fill_between(x, q25, q75, color=colour, alpha=0.2, lw=0)
+        ax.plot(x, med, color=colour, lw=1.4,
                 label=f"{label} (median of {arr.shape[0]} seeds, 25–75 % band)")
     ax.set_ylim(-100, 0)
     ax.set_xlim(1, None)
     ax.set_xlabel("episodes")
-    ax.set_ylabel(f"sum of rewards during episode\n(moving average of {width})")
+    ax.set_ylabel(f"sum of rewards during episode\n(moving average of {width} episodes)")
     ax.legend(loc="lower right")
     return fig
 
