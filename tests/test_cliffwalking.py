@@ -234,3 +234,13 @@ def test_figures_draw_from_a_runs_table() -> None:
         assert any("Sarsa" in t for t in labels) and any("Q-learning" in t for t in labels)
     with pytest.raises(ValueError, match="no runs"):
         curves_figure(runs.iloc[:0], claim)
+
+
+def test_plugin_batch_equals_one_run_at_a_time() -> None:
+    from audit.domains.cliffwalking import plugin
+
+    grids, seeds = [CliffMap()] * 4, [3, 0, 3, 9]
+    batch = plugin.batch_expected_sarsa(grids, seeds, episodes=40, alpha=0.9)
+    assert batch == [plugin.run_expected_sarsa(g, seed=s, episodes=40, alpha=0.9)
+                     for g, s in zip(grids, seeds, strict=True)]
+    assert batch[0] == batch[2]

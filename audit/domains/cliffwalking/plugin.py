@@ -79,11 +79,19 @@ def _run(method: str, grid: CliffMap, seed: int | None, params: dict[str, Any]) 
 
 def _batch(method: str, grids: Sequence[CliffMap], seeds: Sequence[int | None],
            params: dict[str, Any]) -> list[dict]:
-    """Train one learner per (grid, seed); equal to _run on each pair."""
+    """Train one learner per (grid, seed), the seeds of one grid together; equal to _run."""
     from audit.domains.cliffwalking.td import td_control_batch
 
-    return [td_control_batch(g, [int(s or 0)], method=method, **params)[0].to_metrics()
-            for g, s in zip(grids, seeds, strict=True)]
+    out: list[dict | None] = [None] * len(grids)
+    by_grid: dict[CliffMap, list[int]] = {}
+    for i, grid in enumerate(grids):
+        by_grid.setdefault(grid, []).append(i)
+    for grid, idx in by_grid.items():
+        runs = td_control_batch(grid, [int(seeds[i] or 0) for i in idx], method=method,
+                                **params)
+        for i, run in zip(idx, runs, strict=True):
+            out[i] = run.to_metrics()
+    return out  # type: ignore[return-value]
 
 
 # Module-level functions (not closures), so worker processes can unpickle them by name.

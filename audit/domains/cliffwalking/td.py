@@ -15,6 +15,7 @@ under ``tie_break="first"``). Given the branch, each rescaled value is uniform o
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -227,21 +228,32 @@ def td_control_batch(grid: CliffMap, seeds: Sequence[int], *, method: str,
     eps = epsilon_schedule(float(p["epsilon"]), episodes, bool(p["epsilon_decay"]),
                            str(p["decay_schedule"]))
     code = METHODS.index(method)
-    out = []
-    for seed in seeds:
+    start, goal = model.start, grid.index(grid.goal)
+
+    def one(seed: int) -> TDResult:
         rng = np.random.default_rng(seed)
         q = np.full((grid.n_states, 4), float(p["q_init"]))
-        q[grid.index(grid.goal)] = 0.0  # Q(terminal, ·) = 0, as the book's boxes require
+        q[goal] = 0.0  # Q(terminal, ·) = 0, as the book's boxes require
         returns = np.empty(episodes)
         lengths = np.empty(episodes, dtype=np.int64)
-        truncated = _train(model.next_state, model.reward, model.terminal, model.start, code,
+        truncated = _train(model.next_state, model.reward, model.terminal, start, code,
                            float(p["alpha"]), float(p["gamma"]), eps,
                            p["tie_break"] == "first", int(p["max_steps"]), q, returns,
                            lengths, rng)
-        states, reached = greedy_states(model.next_state, model.terminal, model.start, q)
+        states, reached = greedy_states(model.next_state, model.terminal, start, q)
         greedy_return = float(sum(model.reward[s, int(np.argmax(q[s]))] for s in states[:-1]))
         cells = path_cells(grid, states)
-        out.append(TDResult(method, int(seed), returns, lengths, q, cells, greedy_return,
-                            reached, edge_cells(grid, cells), int(truncated),
-                            int(p["window"])))
-    return out
+        return TDResult(method, int(seed), returns, lengths, q, cells, greedy_return,
+                        reached, edge_cells(grid, cells), int(truncated), int(p["window"]))
+
+    seeds = [int(s) for s in seeds]
+    threads = min(len(seeds), os.cpu_count() or 1)
+    if threads < 2:
+        return [one(s) for s in seeds]
+    # The compiled loop releases the GIL (nogil): a batch of seeds trains on every core,
+    # so one long group (Sarsa at alpha 1 over 100 000 episodes) does not hold a worker
+    # while the others idle. Each seed has its own generator: results do not depend on it.
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        return list(pool.map(one, seeds))
