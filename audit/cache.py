@@ -14,17 +14,28 @@ processes can share one cache. A truncated, corrupted or foreign-version entry i
 with a warning and treated as a miss, so it is recomputed and rewritten. An entry of the
 previous format (1: one JSON object whose checksum is that of the payload's canonical
 JSON) is still read, checked the old way, and rewritten in the current format.
+
+An entry whose checksum is right can still have the wrong shape (written by a buggy or
+foreign version, or by hand): `get(key, check=...)` validates the payload, and one that
+fails is a miss as well, counted in `damaged` with the corrupted ones.
+
+Every key names the code that produced its entry: `code_fingerprint` hashes the source of
+the modules that compute it, and of the modules of their own top-level package that they
+import (transitively), so an edited solver, evaluator or figure never serves a stale entry.
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
 import os
 import re
+import sys
 import tempfile
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +46,7 @@ __all__ = [
     "Cache",
     "CacheWarning",
     "canonical_json",
+    "code_fingerprint",
     "default_cache_dir",
     "digest",
     "to_jsonable",
@@ -50,6 +62,20 @@ _HEX_RE = re.compile(r"[0-9a-f]+")
 
 class CacheWarning(UserWarning):
     """Warn that a cache entry was unusable and will be recomputed."""
+
+
+# Validates a payload's shape: raises ValueError or TypeError for one it cannot serve.
+Check = Callable[[dict[str, Any]], Any]
+
+
+def _shape_error(check: Check, payload: dict[str, Any]) -> str | None:
+    """Return why `check` refuses `payload` (first line only), or None if it accepts it."""
+    try:
+        check(payload)
+    except (ValueError, TypeError) as exc:
+        text = " ".join(str(exc).split())
+        return (text[:200] + "…") if len(text) > 200 else (text or type(exc).__name__)
+    return None
 
 
 _PLAIN = frozenset({str, int, float, bool, type(None)})
@@ -95,12 +121,21 @@ class Cache:
         self.hits = 0
         self.misses = 0
         self.invalid = 0
+        # Unusable entries of this cache and of its children, so the root reports them all.
+        self._damaged = [0]
+
+    @property
+    def damaged(self) -> int:
+        """Return how many unusable entries this cache and its children met (all recomputed)."""
+        return self._damaged[0]
 
     def child(self, name: str) -> Cache:
         """Return the cache of another kind of entry, in sub-folder `name` (same switch)."""
         if not _CHILD_RE.match(name):
             raise ValueError(f"'name' must be a lower-case word (got {name!r})")
-        return Cache(self.root / name, enabled=self.enabled)
+        out = Cache(self.root / name, enabled=self.enabled)
+        out._damaged = self._damaged
+        return out
 
     def path(self, key: str) -> Path:
         """Return the file that holds `key` (two-level fan-out keeps folders small)."""
@@ -112,13 +147,18 @@ class Cache:
             raise ValueError(f"'key' must be a hex digest (got {key!r})")
         return os.path.join(self.root, key[:2], f"{key}.json")
 
-    def get(self, key: str) -> dict[str, Any] | None:
+    def get(self, key: str, check: Check | None = None) -> dict[str, Any] | None:
         """Return the cached payload of `key`, or None (a miss) if absent or unusable."""
-        found = self.get_entry(key)
+        found = self.get_entry(key, check)
         return None if found is None else found[0]
 
-    def get_entry(self, key: str) -> tuple[dict[str, Any], str] | None:
-        """Return (payload, checksum of its stored bytes) of `key`, or None (a miss)."""
+    def get_entry(self, key: str, check: Check | None = None
+                  ) -> tuple[dict[str, Any], str] | None:
+        """Return (payload, checksum of its stored bytes) of `key`, or None (a miss).
+
+        `check(payload)` validates the payload's shape: a ValueError or TypeError it raises
+        (a pydantic ValidationError is one) makes the entry damaged, a miss.
+        """
         if not self.enabled:
             self.misses += 1
             return None
@@ -138,7 +178,7 @@ class Cache:
             return self._invalid(path, "not valid JSON (truncated?)")
         fmt = header.get("format") if isinstance(header, dict) else None
         if fmt == _LEGACY_FORMAT and not body:
-            return self._legacy(key, path, header)
+            return self._legacy(key, path, header, check)
         if fmt != CACHE_FORMAT:
             return self._invalid(path, f"format {fmt!r}, expected {CACHE_FORMAT}")
         if header.get("key") != key:
@@ -155,10 +195,12 @@ class Cache:
             return self._invalid(path, "not valid JSON (corrupted)")
         if not isinstance(payload, dict):
             return self._invalid(path, "not a JSON object (corrupted)")
+        if check is not None and (why := _shape_error(check, payload)):
+            return self._invalid(path, f"not a valid entry ({why})")
         self.hits += 1
         return payload, checksum
 
-    def _legacy(self, key: str, path: str, entry: dict[str, Any]
+    def _legacy(self, key: str, path: str, entry: dict[str, Any], check: Check | None
                 ) -> tuple[dict[str, Any], str] | None:
         """Check a format-1 entry the old way; if sound, rewrite it in the current format."""
         if entry.get("key") != key:
@@ -166,6 +208,8 @@ class Cache:
         payload = entry.get("payload")
         if not isinstance(payload, dict) or digest(payload) != entry.get("checksum"):
             return self._invalid(path, "checksum mismatch (corrupted)")
+        if check is not None and (why := _shape_error(check, payload)):
+            return self._invalid(path, f"not a valid entry ({why})")
         try:
             checksum = self.put(key, payload)
         except OSError:  # a read-only cache still serves the entry
@@ -177,6 +221,7 @@ class Cache:
         """Warn about an unusable entry and count it as a miss."""
         self.invalid += 1
         self.misses += 1
+        self._damaged[0] += 1
         warnings.warn(f"cache entry {path} is {why}; recomputing", CacheWarning, stacklevel=4)
         return None
 
@@ -212,3 +257,106 @@ class Cache:
     def stats(self) -> dict[str, int]:
         """Return the hit and miss counts of this session."""
         return {"hits": self.hits, "misses": self.misses, "invalid": self.invalid}
+
+
+# --------------------------------------------------------------------------- code fingerprints
+
+@functools.cache
+def code_fingerprint(*modules: str) -> str:
+    """Return the SHA-256 of the code `modules` run, with audit's version.
+
+    The code is each module's source file and, transitively, those of the modules of its
+    own top-level package that it imports anywhere (lazy imports inside functions too) and
+    the `__init__` of every package on the way; other packages are named by their versions
+    elsewhere. Imports are read from the source (nothing is imported), once per process: a
+    process runs the code it imported at its start, so a later edit is for the next one.
+    """
+    from audit import __version__
+
+    seen: dict[str, str] = {}
+    for module in modules:
+        top = module.partition(".")[0]
+        todo = [module, *_ancestors(module)]
+        while todo:
+            name = todo.pop()
+            if name in seen:
+                continue
+            source_digest, imports = _module_code(name)
+            seen[name] = source_digest
+            for imported in imports:
+                if imported.partition(".")[0] == top and imported not in seen:
+                    todo.extend([imported, *_ancestors(imported)])
+    # A name that is not a module (`from pkg import function`) has no file: left out.
+    return digest({"audit_version": __version__,
+                   "modules": {n: d for n, d in sorted(seen.items()) if d}})
+
+
+def _ancestors(name: str) -> list[str]:
+    """Return the packages a module's import runs first: `a`, `a.b` for `a.b.c`."""
+    parts = name.split(".")
+    return [".".join(parts[:i]) for i in range(1, len(parts))]
+
+
+@functools.cache
+def _module_code(name: str) -> tuple[str, frozenset[str]]:
+    """Return (SHA-256 of a module's file, the modules it imports), ('', none) if no file."""
+    path = _module_file(name)
+    if path is None:
+        return "", frozenset()
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read()
+    except OSError:
+        return "", frozenset()
+    found: set[str] = set()
+    if path.endswith(".py"):
+        package = name if os.path.basename(path) == "__init__.py" else name.rpartition(".")[0]
+        for match in _IMPORT_RE.finditer(data):
+            source, names, plain = (g.decode("utf-8", "replace") if g else ""
+                                    for g in match.groups())
+            if not source:  # import a.b, c as d
+                found.update(_names(plain))
+                continue
+            base = source.lstrip(".")
+            level = len(source) - len(base)
+            if level:  # relative: resolved against this module's package
+                parts = package.split(".")
+                base = ".".join([*parts[: len(parts) - level + 1], *([base] if base else [])])
+            found.add(base)
+            # `from pkg import name`: name may be a submodule (it is, if it has a file).
+            found.update(f"{base}.{n}" for n in _names(names) if n != "*")
+    return hashlib.sha256(data).hexdigest(), frozenset(found)
+
+
+# Import statements, found by a regular expression rather than `ast` (40 times faster, and
+# this runs on every verification). It errs towards finding too much, never too little:
+# an import-like line in a docstring adds a module, which only makes a key more specific.
+_IMPORT_RE = re.compile(
+    rb"(?:^|;)[ \t]*(?:from[ \t]+([.\w]+)[ \t]+import[ \t]+(\([^)]*\)|[^\n#;]*(?:\\\n[^\n#;]*)*)"
+    rb"|import[ \t]+([^\n#;]*(?:\\\n[^\n#;]*)*))", re.M)
+
+
+def _names(text: str) -> list[str]:
+    """Return the names of an import list: `(a as b, c.d)` -> ['a', 'c.d']."""
+    text = re.sub(r"#[^\n]*", "", text).replace("\\", " ")
+    parts = text.strip().strip("()").split(",")
+    return [p.split()[0] for p in parts if p.split()]
+
+
+def _module_file(name: str) -> str | None:
+    """Return the file of module `name` without importing it (None if it has none)."""
+    loaded = sys.modules.get(name)
+    if loaded is not None:
+        file = getattr(loaded, "__file__", None)
+        return file if isinstance(file, str) and os.path.isfile(file) else None
+    top, _, rest = name.partition(".")
+    package = sys.modules.get(top)
+    roots = getattr(package, "__path__", None) if package is not None else None
+    if not rest or roots is None:
+        return None
+    for root in roots:
+        base = os.path.join(root, *rest.split("."))
+        for candidate in (os.path.join(base, "__init__.py"), base + ".py"):
+            if os.path.isfile(candidate):
+                return candidate
+    return None

@@ -12,6 +12,7 @@ results dict of docs/architecture.md with the tidy runs table.
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
 import math
@@ -29,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from audit import __version__, registry
-from audit.cache import Cache, canonical_json, digest, to_jsonable
+from audit.cache import Cache, canonical_json, code_fingerprint, digest, to_jsonable
 from audit.errors import AuditError, ClaimTimeout, EvaluationError, RunFailed, UsageError
 from audit.spec import DEFAULT_SEEDS, LoadedClaim, blocks
 
@@ -45,8 +46,10 @@ __all__ = [
     "evaluate_claim",
     "execute",
     "plan",
+    "run_identity",
     "run_key",
     "sanitize",
+    "solver_fingerprint",
     "verify",
     "write_results",
 ]
@@ -148,11 +151,39 @@ class Plan:
         return out
 
 
+def run_identity(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],
+                 seed: int | None) -> str:
+    """Return what a run is, whatever code runs it: solver name, map content, params, seed.
+
+    No code fingerprint or version: a run's identity (and whatever is derived from it)
+    stays the same when its solver's code is edited; only its cache key changes.
+    """
+    return digest({"solver": info.name, "map": map_digest, "params": params, "seed": seed})
+
+
 def run_key(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],
             seed: int | None) -> str:
-    """Return the content address of a run: solver, its version, map content, params, seed."""
-    return digest({"solver": info.name, "solver_version": info.version, "map": map_digest,
-                   "params": params, "seed": seed, "audit_version": __version__})
+    """Return the cache address of a run: its identity and the code that computes it."""
+    return digest({"run": run_identity(info, map_digest, params, seed),
+                   "solver_version": info.version, "code": solver_fingerprint(info),
+                   "audit_version": __version__})
+
+
+def solver_fingerprint(info: registry.SolverInfo) -> str:
+    """Return the fingerprint of the code a solver's runs execute (`cache.code_fingerprint`)."""
+    return code_fingerprint(*sorted({_module_of(f) for f in (info.fn, info.batch)
+                                     if f is not None}))
+
+
+def _module_of(fn: Any) -> str:
+    """Return the name of the module that defines a function (through partials, wrappers)."""
+    import inspect
+
+    while isinstance(fn, functools.partial):
+        fn = fn.func
+    with contextlib.suppress(ValueError):  # a wrapper cycle: keep the outermost
+        fn = inspect.unwrap(fn)
+    return str(getattr(fn, "__module__", None) or type(fn).__module__)
 
 
 class _Planner:
@@ -312,8 +343,9 @@ def _scalarise(metrics: Any) -> dict[str, Any]:
 
     Scalars stay as they are; every other value becomes its `EncodedJSON` text.
     """
-    if not isinstance(metrics, dict):
-        raise TypeError(f"'metrics' must be a dict (got {type(metrics).__name__})")
+    if not isinstance(metrics, dict) or not metrics:
+        # An empty result would be cached as one, and refused as damaged on every read.
+        raise TypeError(f"'metrics' must be a non-empty dict (got {metrics!r:.40})")
     return {k: v if _is_scalar(v) or isinstance(v, EncodedJSON)
             else EncodedJSON(json.dumps(v, separators=(",", ":")))
             for k, v in to_jsonable(metrics).items()}
@@ -326,13 +358,35 @@ def _run_record(metrics: dict[str, Any]) -> dict[str, Any]:
                              if isinstance(v, EncodedJSON)}}
 
 
-def _from_record(payload: dict[str, Any]) -> dict[str, Any] | None:
-    """Return the metrics of a cached run record (None if it is not one)."""
+def _check_run_record(payload: dict[str, Any]) -> None:
+    """Raise ValueError unless a cached payload is a run record `execute` can serve.
+
+    Scalars are numbers, booleans or null; non-scalars are JSON text in `metrics_json`
+    (or, in records written before that, JSON data in `metrics`), never a bare string.
+    """
     scalars, encoded = payload.get("metrics"), payload.get("metrics_json", {})
-    if not isinstance(scalars, dict) or not isinstance(encoded, dict) or not all(
-            isinstance(v, str) for v in encoded.values()):
-        return None
-    return {**scalars, **{k: EncodedJSON(v) for k, v in encoded.items()}}
+    if not isinstance(scalars, dict):
+        raise ValueError(f"'metrics' must be an object (got {type(scalars).__name__})")
+    if not isinstance(encoded, dict):
+        raise ValueError(f"'metrics_json' must be an object (got {type(encoded).__name__})")
+    if not scalars and not encoded:
+        raise ValueError("'metrics' must name some metric (got none)")
+    for name, value in scalars.items():
+        if isinstance(value, str):
+            raise ValueError(f"'metrics.{name}' must be a number or null (got {value!r:.40})")
+    for name, value in encoded.items():
+        if not isinstance(value, str):
+            raise ValueError(f"'metrics_json.{name}' must be JSON text (got {value!r:.40})")
+    seconds = payload.get("seconds", 0.0)
+    if (isinstance(seconds, bool) or not isinstance(seconds, int | float)
+            or not math.isfinite(seconds) or seconds < 0):
+        raise ValueError(f"'seconds' must be a non-negative number (got {seconds!r:.40})")
+
+
+def _from_record(payload: dict[str, Any]) -> dict[str, Any]:
+    """Return the metrics of a cached run record (checked by `_check_run_record`)."""
+    encoded = payload.get("metrics_json", {})
+    return {**payload["metrics"], **{k: EncodedJSON(v) for k, v in encoded.items()}}
 
 
 def _run_chunk(fn: Callable[..., dict], batch: Callable[..., list[dict]] | None,
@@ -402,7 +456,7 @@ def execute(
     results: dict[str, dict[str, Any]] = {}
     misses: list[RunRequest] = []
     for key, req in requests.items():
-        found = cache.get_entry(key)
+        found = cache.get_entry(key, _check_run_record)
         payload, checksum = found if found is not None else (None, None)
         metrics = _from_record(payload) if payload is not None else None
         if metrics is not None and any(not _is_scalar(v) for v in payload["metrics"].values()):
@@ -750,32 +804,99 @@ STATS_STREAM = "sha256(claim id, block label, variant label) -> SeedSequence -> 
 # The ClaimResult fields evaluation fills; the others come from the claim file, every time.
 _EVALUATED = ("verdict", "observed", "published", "band", "tolerance", "metric", "evidence",
               "items", "reason", "error")
-# The modules whose code decides a claim's result (a result cached by other code is stale).
-_EVALUATOR_MODULES = ("engine", "verdict", "stats", "checks", "spec", "cache")
+# The modules whose code decides a claim's result (a result cached by other code is stale);
+# `code_fingerprint` adds the core modules they import. The solvers' code is named by the
+# run keys, the per-claim checks' by their modules.
+_EVALUATOR_MODULES = ("audit.engine", "audit.verdict", "audit.stats", "audit.checks")
 _STATS_PACKAGES = ("numpy", "scipy", "statsmodels", "pingouin")
 
 
 def _evaluator_fingerprint() -> dict[str, Any]:
-    """Return the digest of the evaluating code and the versions of the statistics stack."""
+    """Return the fingerprint of the evaluating code and the statistics stack's versions."""
     from importlib.metadata import PackageNotFoundError, version
 
-    global _FINGERPRINT
-    if _FINGERPRINT is None:
-        here = Path(__file__).resolve().parent
-        h = hashlib.sha256()
-        for name in _EVALUATOR_MODULES:
-            h.update((here / f"{name}.py").read_bytes())
-        packages = {}
+    from audit import checks
+
+    global _PACKAGES
+    if _PACKAGES is None:
+        _PACKAGES = {}
         for name in _STATS_PACKAGES:
             try:
-                packages[name] = version(name)
+                _PACKAGES[name] = version(name)
             except PackageNotFoundError:
-                packages[name] = None
-        _FINGERPRINT = {"code": h.hexdigest(), "packages": packages}
-    return _FINGERPRINT
+                _PACKAGES[name] = None
+    # A plugin may register checks after the first verification: name their modules anew.
+    modules = {*_EVALUATOR_MODULES, *(_module_of(fn) for kind, fn in checks.CHECKS.items()
+                                      if kind not in checks.FAMILY_CHECKS)}
+    return {"code": code_fingerprint(*sorted(modules)), "packages": _PACKAGES}
 
 
-_FINGERPRINT: dict[str, Any] | None = None
+_PACKAGES: dict[str, str | None] | None = None
+
+
+@functools.cache
+def _claim_entry_model() -> Any:
+    """Return the pydantic model of a cached claim result (built on first use)."""
+    from typing import Annotated, Literal
+
+    from pydantic import BaseModel, ConfigDict, Field
+
+    from audit.verdict import VERDICTS
+
+    Verdict = Literal[VERDICTS]  # type: ignore[valid-type]
+    Number = float | None
+    Pair = Annotated[list[Number], Field(min_length=2, max_length=2)]
+    strict = ConfigDict(strict=True, extra="allow")
+
+    class Evidence(BaseModel):
+        # Only what the checks and the report read; the rest is passed through as it is.
+        model_config = strict
+        ci: Pair | None = None
+        p_value: Number = None
+        p_adjusted: dict[str, Any] | None = None
+        n: int | None = None
+        seeds_run: int | None = None
+        seeds_needed: int | None = None
+        deterministic: bool | None = None
+        parts: list[Part] | None = None
+
+    class Part(BaseModel):
+        model_config = strict
+        label: str
+        verdict: Verdict
+        evidence: Evidence = Field(default_factory=Evidence)
+
+    class Evaluated(BaseModel):
+        model_config = ConfigDict(strict=True, extra="forbid")
+        verdict: Verdict
+        observed: Number
+        published: Number | list[Number]
+        band: Pair | None
+        tolerance: dict[str, Any] | None
+        metric: str | None
+        evidence: Evidence
+        items: list[dict[str, Any]]
+        reason: str
+        error: str | None
+
+    class Finding(BaseModel):
+        model_config = strict
+        kind: str
+        message: str
+
+    class Entry(BaseModel):
+        model_config = ConfigDict(strict=True, extra="forbid")
+        result: Evaluated
+        findings: dict[str, list[Finding]]
+
+    Evidence.model_rebuild(_types_namespace={"Part": Part})
+    assert set(Evaluated.model_fields) == set(_EVALUATED)
+    return Entry
+
+
+def _check_claim_entry(payload: dict[str, Any]) -> None:
+    """Raise ValueError unless a cached payload is a claim result `verify` can serve."""
+    _claim_entry_model().model_validate(payload)
 
 
 def _layout(rc: ResolvedCondition) -> list[Any]:
@@ -820,10 +941,8 @@ def _evaluate_cached(plan_obj: Plan, results: dict[str, dict[str, Any]], timeout
         if memo.enabled and cp.error is None and all(
                 k in results and results[k]["error"] is None for k in cp.run_keys()):
             key = claim_result_key(cp, results, sensitivity=sensitivity, timeout=timeout)
-        hit = memo.get(key) if key else None
-        if (hit is not None and isinstance(hit.get("result"), dict)
-                and isinstance(hit.get("findings"), dict)
-                and set(hit["result"]) == set(_EVALUATED)):
+        hit = memo.get(key, _check_claim_entry) if key else None
+        if hit is not None:
             res = _claim_result(cp, plan_obj=plan_obj)
             res.update(hit["result"])
             res["as_expected"] = res["verdict"] == res["expected_verdict"]
@@ -1002,6 +1121,7 @@ def verify(
 
     start = time.perf_counter()
     cache = cache if cache is not None else Cache()
+    damaged = cache.damaged  # the cache may have served earlier verifications
     plan_obj = plan(claims, seeds=seeds, sensitivity=sensitivity)
     results = execute(plan_obj.requests, plan_obj.maps, cache=cache, jobs=jobs,
                       scheduler=scheduler, timeout=timeout, on_progress=on_progress)
@@ -1022,7 +1142,9 @@ def verify(
         "summary": _summary(claim_results),
         "claims": claim_results,
         "cache": {"hits": sum(1 for r in results.values() if r["cache_hit"]),
-                  "misses": sum(1 for r in results.values() if not r["cache_hit"])},
+                  "misses": sum(1 for r in results.values() if not r["cache_hit"]),
+                  # Unusable run and claim-result entries met, recomputed and replaced.
+                  "damaged": cache.damaged - damaged},
         "sensitivity": sensitivity,
     }
     return sanitize(out), runs
