@@ -61,9 +61,9 @@ def markdown(report_dir: Path) -> str:
 # --------------------------------------------------------------------------- gold files
 
 _SCRUBS = [
-    # Inline SVG depends on the matplotlib and FreeType versions; its determinism is tested
-    # separately, so the gold file keeps only where each figure goes.
-    (re.compile(r"<svg\b.*?</svg>", re.S), "<svg/>"),
+    # A figure's SVG depends on the matplotlib and FreeType versions; its determinism is
+    # tested separately, so the gold file keeps only where each figure goes.
+    (re.compile(r"data:image/svg\+xml;base64,[A-Za-z0-9+/=]+"), "data:image/svg+xml;base64,<SVG>"),
     # The unknown-figure message lists whatever figures the domains have registered.
     (re.compile(r"(could not be drawn: )[^<]*"), r"\1<FIGURE-ERROR>"),
     (re.compile(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d+)?([+-]\d\d:\d\d|Z)?"), "<ISO-DATE>"),
@@ -188,15 +188,26 @@ def test_page_shows_header_summary_choices_and_figures(page: str) -> None:
     assert "0123456789ab" in page and "12.3 s" in page
 
 
+# The one way a figure reaches the page: an image from a base64 SVG `data:` URI, which a
+# browser never runs as a document (no script, no navigation), whatever the SVG holds.
+FIGURE_IMG = re.compile(r'<img class="plot" src="data:image/svg\+xml;base64,[A-Za-z0-9+/]+=*" '
+                        r'alt="[^"<>]*">')
+
+
 def test_page_is_self_contained(page: str) -> None:
-    assert not re.search(r"<(script|link|iframe|object|embed|img)\b", page, re.I)
+    assert not re.search(r"<(script|link|iframe|object|embed|svg)\b", page, re.I)
+    imgs = re.findall(r"<img\b[^>]*>", page, re.I)
+    assert imgs and all(FIGURE_IMG.fullmatch(tag) for tag in imgs), imgs[:1]
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", page, re.I)
     assert "@import" not in page and "url(http" not in page
     assert "<?xml" not in page
-    assert "Content-Security-Policy" in page
+    csp = re.search(r'Content-Security-Policy" content="([^"]*)"', page)[1]
+    for directive in ("default-src 'none'", "img-src data:", "base-uri 'none'",
+                      "form-action 'none'"):
+        assert directive in csp
 
 
-def test_svg_ids_are_unique_across_the_page(page: str) -> None:
+def test_ids_are_unique_across_the_page(page: str) -> None:
     ids = re.findall(r'\bid="([^"]+)"', page)
     assert len(ids) == len(set(ids))
 
@@ -211,10 +222,13 @@ class _Tags(HTMLParser):
         super().__init__()
         self.tags: set[str] = set()
         self.attrs: set[str] = set()
+        self.img_srcs: list[str] = []
 
     def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
         self.tags.add(tag)
         self.attrs.update(name for name, _ in attrs)
+        if tag == "img":
+            self.img_srcs.append(dict(attrs).get("src") or "")
 
 
 def html_escape(text: str) -> str:
@@ -226,7 +240,8 @@ def html_escape(text: str) -> str:
 def test_injection_is_inert_in_html(page: str) -> None:
     parser = _Tags()
     parser.feed(page)
-    assert not parser.tags & {"script", "img", "iframe", "object", "embed"}
+    assert not parser.tags & {"script", "svg", "iframe", "object", "embed", "form", "base"}
+    assert all(src.startswith("data:image/svg+xml;base64,") for src in parser.img_srcs)
     assert not {a for a in parser.attrs if a.startswith("on")}
     assert html_escape(SCRIPT) in page
     assert html_escape(INJECTED_ID) in page

@@ -12,6 +12,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from audit.cache import Cache
 from audit.report import write_report
 
 pytestmark = pytest.mark.browser
@@ -141,7 +142,11 @@ def test_desktop_page_is_visible_offline_and_inert(browser: webdriver.Chrome, re
     assert browser.execute_script("return window.__pwned") is None
     assert "PWNED" not in browser.title
     assert browser.execute_script("return document.scripts.length") == 0
-    assert browser.execute_script("return document.images.length") == 0
+    # The only images are the figures: SVG data URIs, drawn (a broken one has no width).
+    images = browser.execute_script(
+        "return Array.from(document.images).map(i => [i.src.slice(0, 26), i.naturalWidth])")
+    assert images and all(src == "data:image/svg+xml;base64," and width > 0
+                          for src, width in images), images
     text = browser.execute_script("return document.body.textContent")
     assert '<script>window.__pwned=1;document.title="PWNED";alert(1)</script>' in text
     assert '<img src=x onerror="window.__pwned=2">' in text
@@ -174,3 +179,51 @@ def test_phone_width_has_no_horizontal_overflow(browser: webdriver.Chrome, repor
     wrap = browser.find_element(By.CSS_SELECTOR, "#claims .table-wrap")
     assert browser.execute_script("return arguments[0].scrollWidth > arguments[0].clientWidth",
                                   wrap)
+
+
+# Cached SVG is untrusted: anyone who can write the cache folder writes these. Each passes
+# the figure entry's shape check (it starts with <svg and ends with </svg>).
+MALICIOUS_SVG = (
+    # HTML after the SVG: as page markup, the refresh navigated away despite the CSP.
+    '<svg xmlns="http://www.w3.org/2000/svg"></svg>'
+    '<meta http-equiv="refresh" content="0;url=https://example.invalid/moved">'
+    '<base href="https://example.invalid/"><form action="https://example.invalid/f">'
+    '<button id="pwn">go</button></form><svg xmlns="http://www.w3.org/2000/svg"></svg>',
+    # Script and navigation inside the SVG itself.
+    '<svg xmlns="http://www.w3.org/2000/svg" onload="top.__pwned=4">'
+    '<script>top.__pwned=5;top.document.title="PWNED";top.location="https://example.invalid/"'
+    '</script><a href="https://example.invalid/a"><rect width="99" height="99"/></a></svg>',
+)
+
+
+@pytest.mark.parametrize("svg", MALICIOUS_SVG, ids=["html-after-svg", "script-in-svg"])
+def test_a_malicious_cached_figure_neither_navigates_nor_runs_script(
+        browser: webdriver.Chrome, tmp_path: Path, svg: str) -> None:
+    results = json.loads((DATA / "report_fixture_results.json").read_text(encoding="utf-8"))
+    runs = pd.read_csv(DATA / "report_fixture_runs.csv")
+    runs.attrs["content_digest"] = "d" * 64  # so the claims' own figures are cached too
+    store = Cache(tmp_path / "figures")
+    write_report(results, runs, tmp_path / "cold", figure_cache=store)
+    keys = [p.stem for p in (tmp_path / "figures").rglob("*.json")]
+    assert keys
+    for key in keys:  # every figure entry now holds the attacker's markup
+        store.put(key, {"svg": svg})
+    write_report(results, runs, tmp_path / "warm", figure_cache=store)
+    page = tmp_path / "warm" / "index.html"
+
+    _emulate(browser, 1280)
+    _requested_urls(browser)
+    browser.get(page.as_uri())
+    # A meta refresh of 0 s fires as soon as the page is parsed; give it the chance to.
+    browser.execute_async_script("setTimeout(arguments[arguments.length - 1], 1500)")
+    assert browser.current_url == page.as_uri()
+    with pytest.raises(NoAlertPresentException):
+        _ = browser.switch_to.alert.text
+    assert browser.execute_script("return window.__pwned") is None
+    assert "PWNED" not in browser.title
+    assert browser.execute_script("return document.scripts.length") == 0
+    assert browser.find_elements(By.ID, "pwn") == []  # no attacker markup in the page
+    assert browser.find_elements(By.CSS_SELECTOR, "form, base, meta[http-equiv=refresh]") == []
+    assert not [u for u in _requested_urls(browser) if "example.invalid" in u]
+    # ... because the figures are images, each of them one of the entries served.
+    assert page.read_text(encoding="utf-8").count("data:image/svg+xml;base64,") >= len(keys)

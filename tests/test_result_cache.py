@@ -160,7 +160,7 @@ def test_figures_come_from_the_cache_when_their_data_is_unchanged(
         write_report(results, runs, tmp_path / "warm", figure_cache=cache.child("figures"))
     html = (tmp_path / "warm" / "index.html").read_text()
     assert html == (tmp_path / "cold" / "index.html").read_text()
-    assert html.count("<svg") >= 2
+    assert html.count('<img class="plot" src="data:image/svg+xml;base64,') >= 2
     # Other data, other figure: a changed observation is drawn again, not served stale.
     changed = json.loads(json.dumps(results))
     changed["claims"][0]["items"][0]["value"] = 99.0

@@ -481,21 +481,6 @@ def render_band_plot(runs: pd.DataFrame, claim: Mapping[str, Any]) -> str | None
 FIGURE_CACHE_FORMAT = 1
 # What a band plot draws of its claim (band_figure reads nothing else, and not the runs).
 _BAND_INPUTS = ("id", "items", "band", "observed", "published", "unit", "metric")
-_SOURCE_DIGESTS: dict[str, str] = {}
-
-
-def _source_digest(module: str) -> str:
-    """Return the SHA-256 of a loaded module's source file ('' if it has none)."""
-    if module not in _SOURCE_DIGESTS:
-        path = getattr(sys.modules.get(module), "__file__", None)
-        try:
-            with open(path, "rb") as fh:  # type: ignore[arg-type]
-                _SOURCE_DIGESTS[module] = hashlib.sha256(fh.read()).hexdigest()
-        except (OSError, TypeError):
-            _SOURCE_DIGESTS[module] = ""
-    return _SOURCE_DIGESTS[module]
-
-
 @functools.cache
 def _matplotlib_version() -> str | None:
     """Return matplotlib's installed version without importing it."""
@@ -516,17 +501,34 @@ def figure_key(kind: str, options: Mapping[str, Any], data: Any, fn: Any = None)
     """Return the content address of a rendered figure.
 
     It names the figure kind, its options, the exact data it draws (`data`), the code that
-    draws it (this module and the figure function's module), matplotlib's and audit's
-    versions: the SVG is a pure function of these.
+    draws it (`cache.code_fingerprint` of this module and of the figure function's module:
+    their source and that of the modules of their package they import, such as a domain's
+    controller), matplotlib's and audit's versions: the SVG is a pure function of these.
     """
     from audit import __version__
-    from audit.cache import digest
+    from audit.cache import code_fingerprint, digest
 
-    modules = sorted({__name__, getattr(fn, "__module__", None) or __name__})
+    module = getattr(fn, "__module__", None) or __name__
     return digest({"kind": "figure", "format": FIGURE_CACHE_FORMAT, "figure": kind,
                    "options": dict(options), "data": data, "audit_version": __version__,
                    "matplotlib": _matplotlib_version(),
-                   "code": [_source_digest(m) for m in modules]})
+                   "code": code_fingerprint(*sorted({__name__, module}))})
+
+
+def _check_entry(payload: dict[str, Any]) -> None:
+    """Raise ValueError unless a cached payload is a figure: `{"svg": ...}` or `{"error": ...}`.
+
+    The SVG is still untrusted (the page embeds it as an image, never as markup); this only
+    refuses what could not be a figure at all.
+    """
+    if set(payload) == {"error"} and isinstance(payload["error"], str):
+        return
+    if set(payload) != {"svg"}:
+        raise ValueError(f"a figure entry must hold 'svg' or 'error' (got {sorted(payload)})")
+    svg = payload["svg"]
+    if svg is not None and not (isinstance(svg, str) and svg.startswith("<svg")
+                                and svg.rstrip().endswith("</svg>")):
+        raise ValueError(f"'svg' must be an SVG element or null (got {svg!r:.40})")
 
 
 class FigureCache:
@@ -549,12 +551,11 @@ class FigureCache:
         again as a FigureError with the same text the report shows.
         """
         if key is not None and getattr(self.store, "enabled", True):
-            hit = self.store.get(key)
-            if hit is not None and isinstance(hit.get("error"), str):
+            hit = self.store.get(key, _check_entry)
+            if hit is not None and "error" in hit:
                 self.hits += 1
                 raise FigureError(hit["error"])
-            if hit is not None and "svg" in hit and (hit["svg"] is None
-                                                     or isinstance(hit["svg"], str)):
+            if hit is not None:
                 self.hits += 1
                 return hit["svg"]
         self.misses += 1

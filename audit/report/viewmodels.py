@@ -2,11 +2,14 @@
 
 Templates receive only these dataclasses, with every number already formatted, so the
 formats (HTML, Markdown, JUnit) agree on what a value looks like and templates hold no logic
-beyond layout. The only markup a view-model carries is the SVG that figures.py generated.
+beyond layout. View-models carry no markup: a figure's SVG (drawn here or read from the
+cache, so untrusted) reaches the page only as a `data:` URI of an `<img>`, where it can
+neither run script nor navigate.
 """
 
 from __future__ import annotations
 
+import base64
 import json
 import math
 import re
@@ -14,8 +17,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime
 from typing import TYPE_CHECKING, Any
-
-from markupsafe import Markup
 
 from audit.report import figures as figs
 
@@ -45,6 +46,7 @@ __all__ = [
     "fmt_duration",
     "fmt_num",
     "fmt_value",
+    "svg_data_uri",
 ]
 
 VERDICTS = ("reproduced", "not reproduced", "inconclusive", "error")
@@ -322,15 +324,16 @@ class TableVM:
 
 @dataclass(frozen=True)
 class FigureVM:
-    """A rendered figure (inline SVG) or the reason it could not be drawn."""
+    """A rendered figure (an SVG image's `data:` URI) or the reason it could not be drawn."""
 
     kind: str
     title: str
     caption: str
-    svg: Markup | None
+    src: str | None  # data:image/svg+xml;base64,...: only base64 characters after the comma
     error: str | None
     claim_id: str
     anchor: str
+    alt: str = ""
 
 
 @dataclass(frozen=True)
@@ -679,7 +682,13 @@ def _band_plot(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str,
         return FigureVM("band", "", "", None, _error_text(exc), claim_id, anchor)
     if svg is None:
         return None
-    return FigureVM("band", "", "", Markup(svg), None, claim_id, anchor)
+    return FigureVM("band", "", "", svg_data_uri(svg), None, claim_id, anchor,
+                    alt=f"per-item values of {claim_id} against the band")
+
+
+def svg_data_uri(svg: str) -> str:
+    """Return SVG text as a `data:` URI for an `<img>`: shown, but never run as a document."""
+    return "data:image/svg+xml;base64," + base64.b64encode(svg.encode("utf-8")).decode("ascii")
 
 
 def _claim_figures(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str,
@@ -693,10 +702,10 @@ def _claim_figures(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str,
         caption = str(options.get("caption") or "")
         try:
             render = cache.figure if cache else figs.render_figure
-            svg, error = Markup(render(kind, runs, claim, options)), None
+            src, error = svg_data_uri(render(kind, runs, claim, options)), None
         except Exception as exc:  # noted in the report; the other figures go on
-            svg, error = None, _error_text(exc)
-        out.append(FigureVM(kind, title, caption, svg, error, claim_id, anchor))
+            src, error = None, _error_text(exc)
+        out.append(FigureVM(kind, title, caption, src, error, claim_id, anchor, alt=title))
     return tuple(out)
 
 
