@@ -47,6 +47,7 @@ __all__ = [
     "CacheWarning",
     "canonical_json",
     "code_fingerprint",
+    "damaged_text",
     "default_cache_dir",
     "digest",
     "to_jsonable",
@@ -105,6 +106,11 @@ def canonical_json(value: Any) -> str:
 def digest(value: Any) -> str:
     """Return the SHA-256 hex digest of the canonical JSON of `value`."""
     return hashlib.sha256(canonical_json(value).encode("ascii")).hexdigest()
+
+
+def damaged_text(n: int) -> str:
+    """Return how the report and the terminal say that `n` damaged entries were recomputed."""
+    return f"{n} damaged cache {'entry' if n == 1 else 'entries'} recomputed"
 
 
 def default_cache_dir() -> Path:

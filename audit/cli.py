@@ -193,10 +193,12 @@ _STYLE = {"reproduced": "green", "not reproduced": "red", "inconclusive": "yello
           "error": "bold magenta"}
 
 
-def _summary_table(results: dict[str, Any], out: Path) -> None:
-    """Print the table of verdicts and a one-line summary."""
+def _summary_table(results: dict[str, Any], out: Path, damaged: int = 0) -> None:
+    """Print the table of verdicts and a one-line summary (with the damaged cache entries)."""
     from rich.console import Console
     from rich.table import Table
+
+    from audit.cache import damaged_text
 
     console = Console(soft_wrap=False, width=max(120, shutil.get_terminal_size().columns))
     table = Table(title="audit verdicts", show_lines=False)
@@ -215,7 +217,9 @@ def _summary_table(results: dict[str, Any], out: Path) -> None:
     console.print(f"{_count(len(results['claims']), 'claim')}: {counts}; "
                   f"{s['as_expected']} as expected, {s['unexpected']} unexpected; "
                   f"runs: {results['cache']['hits']} cached, "
-                  f"{results['cache']['misses']} computed; report in {out}/", highlight=False)
+                  f"{results['cache']['misses']} computed"
+                  f"{'; ' + damaged_text(damaged) if damaged else ''}; report in {out}/",
+                  highlight=False)
     for c in results["claims"]:
         if c["verdict"] == "error":
             console.print(f"[magenta]error[/] {c['id']}: {c['error']}", highlight=False)
@@ -274,7 +278,7 @@ def verify(
         if issubclass(w.category, CacheWarning):
             _err(f"audit: warning: {w.message}")
     _write_outputs(results, runs, out, cache)
-    _summary_table(results, out)
+    _summary_table(results, out, cache.damaged)  # runs, claim results and figures
     return ExitCode.OK if results["summary"]["unexpected"] == 0 else ExitCode.UNEXPECTED
 
 

@@ -343,9 +343,10 @@ def _scalarise(metrics: Any) -> dict[str, Any]:
 
     Scalars stay as they are; every other value becomes its `EncodedJSON` text.
     """
-    if not isinstance(metrics, dict) or not metrics:
-        # An empty result would be cached as one, and refused as damaged on every read.
-        raise TypeError(f"'metrics' must be a non-empty dict (got {metrics!r:.40})")
+    if not isinstance(metrics, dict):
+        raise TypeError(f"'metrics' must be a dict (got {type(metrics).__name__})")
+    if not metrics:  # cached, it would be refused as damaged on every read
+        raise TypeError("'metrics' must be a non-empty dict (got {})")
     return {k: v if _is_scalar(v) or isinstance(v, EncodedJSON)
             else EncodedJSON(json.dumps(v, separators=(",", ":")))
             for k, v in to_jsonable(metrics).items()}

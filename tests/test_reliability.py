@@ -99,10 +99,13 @@ class _Tags(HTMLParser):
         super().__init__()
         self.tags: set[str] = set()
         self.attrs: set[str] = set()
+        self.img_srcs: list[str] = []
 
     def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
         self.tags.add(tag)
         self.attrs.update(name for name, _ in attrs)
+        if tag == "img":
+            self.img_srcs.append(dict(attrs).get("src") or "")
 
 
 def test_claim_text_is_inert_in_every_output_format(write_claim, tmp_path: Path) -> None:
@@ -116,7 +119,9 @@ def test_claim_text_is_inert_in_every_output_format(write_claim, tmp_path: Path)
     page = (out / "index.html").read_text(encoding="utf-8")
     parser = _Tags()
     parser.feed(page)
-    assert not parser.tags & {"script", "img", "x", "iframe", "object", "embed"}
+    assert not parser.tags & {"script", "svg", "x", "iframe", "object", "embed"}
+    # The only images are the figures, as SVG data URIs (inert: no script, no navigation).
+    assert all(src.startswith("data:image/svg+xml;base64,") for src in parser.img_srcs)
     assert not {a for a in parser.attrs if a.startswith("on")}
     assert "&lt;script&gt;alert(" in page and "<script" not in page.lower()
     assert 'href="javascript:' not in page.lower()
@@ -193,7 +198,7 @@ def test_interrupt_keeps_report_and_cache_and_the_next_run_resumes(
     assert cli.main(["verify", str(claims), "--out", str(out), "--jobs", "1",
                      "--cache-dir", str(cache)]) == ExitCode.OK
     results = _json(out / "results.json")
-    assert results["cache"] == {"hits": stored, "misses": 6 - stored}
+    assert results["cache"] == {"hits": stored, "misses": 6 - stored, "damaged": 0}
     assert _entries_are_valid(cache) == 6
 
 
@@ -225,14 +230,17 @@ def test_damaged_cache_entries_are_recomputed_with_a_warning(tmp_path: Path, cap
     how = _damage(entries[:5])
     capsys.readouterr()
     assert cli.main(argv) == ExitCode.OK
-    err = capsys.readouterr().err
+    printed = capsys.readouterr()
+    err = printed.err
+    assert "5 damaged cache entries recomputed" in " ".join(printed.out.split())
     warned = [ln for ln in err.splitlines() if ln.startswith("audit: warning: cache entry")]
     assert len(warned) == 5, err
     for path in how.values():
         assert sum(str(path) in ln for ln in warned) == 1, (path, warned)
     assert "Traceback" not in err
     second = _json(out / "results.json")
-    assert second["cache"] == {"hits": len(entries) - 5, "misses": 5}
+    assert second["cache"] == {"hits": len(entries) - 5, "misses": 5, "damaged": 5}
+    assert "5 damaged cache entries recomputed" in (out / "index.html").read_text()
     assert _stable(second) == _stable(first)
     assert _stable_runs(out / "runs.csv") == first_runs
     assert _entries_are_valid(cache) == len(entries)  # rewritten
@@ -255,7 +263,7 @@ def test_two_verify_processes_sharing_one_cache(tmp_path: Path, audit_env) -> No
     assert stored == a["cache"]["hits"] + a["cache"]["misses"]
     # A third verification finds every run, intact.
     third, _ = engine.verify(spec.load_claims([TOY]), cache=Cache(cache), jobs=1)
-    assert third["cache"] == {"hits": stored, "misses": 0}
+    assert third["cache"] == {"hits": stored, "misses": 0, "damaged": 0}
 
 
 # --------------------------------------------------------------------------- isolation

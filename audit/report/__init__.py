@@ -48,6 +48,9 @@ def write_report(results: dict[str, Any], runs: pd.DataFrame, out_dir: Path, *,
     out_dir = Path(out_dir)
     cache = FigureCache(figure_cache) if figure_cache is not None else None
     vm = build_report(results, runs, figure_cache=cache)
+    if vm.summary.damaged:  # results.json counts the damaged figure entries too
+        results = {**results, "cache": {**(results.get("cache") or {}),
+                                        "damaged": vm.summary.damaged}}
     rendered = {
         "results.json": render_json(results),
         "runs.csv": render_csv(runs),

@@ -543,6 +543,12 @@ class FigureCache:
         self.store = store
         self.hits = 0
         self.misses = 0
+        self._invalid_before = getattr(store, "invalid", 0)
+
+    @property
+    def damaged(self) -> int:
+        """Return how many unusable figure entries this cache met (each drawn anew)."""
+        return getattr(self.store, "invalid", 0) - self._invalid_before
 
     def _cached(self, key: str | None, draw: Callable[[], str | None]) -> str | None:
         """Return the SVG under `key`, drawing and storing it on a miss.

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from typing import TYPE_CHECKING, Any
 
+from audit.cache import damaged_text
 from audit.report import figures as figs
 
 if TYPE_CHECKING:
@@ -383,6 +384,7 @@ class SummaryVM:
     all_findings: tuple[FindingVM, ...]
     unexpected_rows: tuple[ClaimRowVM, ...]
     cache: str
+    damaged: int = 0  # unusable cache entries met (runs, claim results, figures), recomputed
 
 
 @dataclass(frozen=True)
@@ -427,7 +429,7 @@ def _seed_text(seeds: Mapping[str, Any]) -> str:
             f"(default {fmt_num(seeds.get('default'))})")
 
 
-def _header(results: Mapping[str, Any]) -> HeaderVM:
+def _header(results: Mapping[str, Any], damaged: int = 0) -> HeaderVM:
     env = results.get("environment") or {}
     seeds = results.get("seeds") or {}
     seed_text = _seed_text(seeds)
@@ -446,7 +448,8 @@ def _header(results: Mapping[str, Any]) -> HeaderVM:
         MetaItem("Wall time", fmt_duration(results.get("wall_time_s"))),
         MetaItem("Seeds", seed_text),
         MetaItem("Cache", f"{fmt_num(cache.get('hits', 0))} hits · "
-                          f"{fmt_num(cache.get('misses', 0))} misses"),
+                          f"{fmt_num(cache.get('misses', 0))} misses"
+                          + (f" · {damaged_text(damaged)}" if damaged else "")),
     )
     packages = tuple(sorted((str(k), str(v)) for k, v in (env.get("packages") or {}).items()))
     return HeaderVM(
@@ -709,7 +712,13 @@ def _claim_figures(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str,
     return tuple(out)
 
 
-def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM]) -> SummaryVM:
+def _count(value: Any) -> int:
+    """Return a count from the results dict (0 when absent or not a count)."""
+    return value if isinstance(value, int) and not isinstance(value, bool) and value > 0 else 0
+
+
+def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM], damaged: int = 0
+             ) -> SummaryVM:
     given = results.get("summary") or {}
     computed: dict[str, int] = {}
     for c in claims:
@@ -740,7 +749,9 @@ def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM]) -> SummaryVM
         all_findings=ranked,
         unexpected_rows=tuple(c.row for c in claims if not c.row.as_expected),
         cache=f"{fmt_num(cache.get('hits', 0))} runs from cache · "
-              f"{fmt_num(cache.get('misses', 0))} computed",
+              f"{fmt_num(cache.get('misses', 0))} computed"
+              + (f" · {damaged_text(damaged)}" if damaged else ""),
+        damaged=damaged,
     )
 
 
@@ -779,6 +790,9 @@ def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: boo
             missing_runs=missing,
             figures=_claim_figures(claim, runs, anchor, figure_cache) if figures else (),
         ))
+    # Damaged entries met while verifying, and while drawing these figures just now.
+    damaged = _count((results.get("cache") or {}).get("damaged"))
+    damaged += figure_cache.damaged if figure_cache is not None else 0
     choices = tuple(
         ChoiceVM(name=str(ch.get("name", "")), value=_plain_value(ch.get("value")),
                  reason=str(ch.get("reason") or ""),
@@ -786,8 +800,8 @@ def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: boo
         for ch in results.get("choices") or ()
     )
     return ReportVM(
-        header=_header(results),
-        summary=_summary(results, claims),
+        header=_header(results, damaged),
+        summary=_summary(results, claims, damaged),
         claims=tuple(claims),
         choices=choices,
         figures=tuple(f for c in claims for f in c.figures),
