@@ -5,11 +5,23 @@ from __future__ import annotations
 import hashlib
 import json
 import multiprocessing as mp
+import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
-from audit.cache import CACHE_FORMAT, Cache, CacheWarning, canonical_json, default_cache_dir, digest
+from audit.cache import (
+    CACHE_FORMAT,
+    Cache,
+    CacheWarning,
+    _module_code,
+    canonical_json,
+    code_fingerprint,
+    damaged_text,
+    default_cache_dir,
+    digest,
+)
 
 KEY = digest({"run": 1})
 
@@ -136,3 +148,101 @@ def test_children_share_the_switch_and_live_apart(tmp_path: Path) -> None:
     assert not Cache(tmp_path, enabled=False).child("figures").enabled
     with pytest.raises(ValueError, match="'name' must be"):
         cache.child("../x")
+
+
+# --------------------------------------------------------------------------- entry shapes
+
+def _needs_x(payload: dict) -> None:
+    if not isinstance(payload.get("x"), int):
+        raise ValueError(f"'x' must be an int (got {payload.get('x')!r})")
+
+
+def test_an_entry_of_the_wrong_shape_is_a_counted_miss(tmp_path: Path) -> None:
+    cache = Cache(tmp_path)
+    child = cache.child("results")
+    child.put(KEY, {"x": "not an int"})  # a valid checksum, the wrong shape
+    with pytest.warns(CacheWarning, match=r"not a valid entry \('x' must be an int"):
+        assert child.get(KEY, _needs_x) is None
+    assert child.stats() == {"hits": 0, "misses": 1, "invalid": 1}
+    assert cache.damaged == child.damaged == 1  # the root counts its children's too
+    assert child.get(KEY) == {"x": "not an int"}  # without a check, served as it is
+    child.put(KEY, {"x": 3})
+    assert child.get(KEY, _needs_x) == {"x": 3} and cache.damaged == 1
+
+
+@pytest.mark.parametrize(("n", "text"), [(1, "1 damaged cache entry recomputed"),
+                                         (3, "3 damaged cache entries recomputed")])
+def test_damaged_text(n: int, text: str) -> None:
+    assert damaged_text(n) == text
+
+
+# --------------------------------------------------------------------------- code fingerprints
+
+def _package(root: Path, files: dict[str, str]) -> None:
+    for rel, text in files.items():
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        (root / rel).write_text(text, encoding="utf-8")
+
+
+def _fresh_fingerprint(module: str) -> str:
+    """Return the fingerprint as a new process would compute it (the memo cleared)."""
+    code_fingerprint.cache_clear()
+    _module_code.cache_clear()
+    return code_fingerprint(module)
+
+
+FP_PACKAGE = {
+    "fppkg/__init__.py": "",
+    "fppkg/sub/__init__.py": "",
+    "fppkg/sub/solver.py": (
+        "from . import near\n"
+        "from ..far import thing  # noqa\n"
+        "from fppkg import (\n    absolute,  # a comment\n)\n"
+        "def run():\n    import fppkg.lazy as lz\n    return lz\n"),
+    "fppkg/sub/near.py": "A = 1\n",
+    "fppkg/far.py": "thing = 1\n",
+    "fppkg/absolute.py": "B = 1\n",
+    "fppkg/lazy.py": "from fppkg.deeper import C\n",
+    "fppkg/deeper.py": "C = 1\n",
+    "fppkg/unused.py": "D = 1\n",
+}
+
+
+@pytest.fixture
+def fppkg(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
+    _package(tmp_path, FP_PACKAGE)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import importlib
+
+    importlib.import_module("fppkg.sub.solver")
+    yield tmp_path
+    for name in [m for m in sys.modules if m == "fppkg" or m.startswith("fppkg.")]:
+        del sys.modules[name]
+    code_fingerprint.cache_clear()
+    _module_code.cache_clear()
+
+
+@pytest.mark.parametrize("used", [
+    "fppkg/sub/solver.py", "fppkg/sub/near.py", "fppkg/far.py", "fppkg/absolute.py",
+    "fppkg/lazy.py", "fppkg/deeper.py", "fppkg/__init__.py", "fppkg/sub/__init__.py",
+])
+def test_the_fingerprint_names_every_module_of_the_package_the_code_uses(
+        fppkg: Path, used: str) -> None:
+    before = _fresh_fingerprint("fppkg.sub.solver")
+    assert before == code_fingerprint("fppkg.sub.solver")  # memoised, and deterministic
+    (fppkg / used).write_text((fppkg / used).read_text() + "# edited\n")
+    assert _fresh_fingerprint("fppkg.sub.solver") != before
+
+
+def test_the_fingerprint_ignores_modules_the_code_does_not_use(fppkg: Path) -> None:
+    before = _fresh_fingerprint("fppkg.sub.solver")
+    (fppkg / "fppkg/unused.py").write_text("D = 2\n")
+    assert _fresh_fingerprint("fppkg.sub.solver") == before
+    assert _fresh_fingerprint("fppkg.far") != before  # other code, other fingerprint
+
+
+def test_the_fingerprint_is_computed_once_per_process(fppkg: Path) -> None:
+    before = _fresh_fingerprint("fppkg.sub.solver")
+    (fppkg / "fppkg/far.py").write_text("thing = 2\n")
+    # The process still runs the code it imported: its fingerprint stays that code's.
+    assert code_fingerprint("fppkg.sub.solver") == before

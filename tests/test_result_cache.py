@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from audit import engine, spec
-from audit.cache import Cache
+from audit.cache import Cache, CacheWarning
 from audit.report import figures as figs
 from audit.report import write_report
 
@@ -189,3 +189,243 @@ def test_a_warm_verify_imports_no_statistics_or_plotting(audit_env, tmp_path) ->
     assert cold.stdout.strip().splitlines()[-1].split()[0] == "0", cold.stdout + cold.stderr
     warm = subprocess.run(run, env=audit_env, capture_output=True, text=True, check=True)
     assert warm.stdout.strip().splitlines()[-1] == "0 []", warm.stdout + warm.stderr
+
+
+# --------------------------------------------------------------------------- code fingerprints
+
+# A plugin package as a user writes one: the solver reads a constant from a helper module of
+# its package (imported inside the function, as real solvers do for heavy modules); a
+# figure module draws with a helper of its own; a per-claim check; and a module nobody uses.
+PLUGIN = {
+    "editpkg/__init__.py": "",
+    "editpkg/solver.py": """\
+        from audit.registry import SolverInfo
+
+        def _run(map_obj, *, seed):
+            from editpkg.helper import BASE
+            return {"score": BASE + map_obj["offset"]}
+
+        SOLVER = SolverInfo("edit_solver", _run, "toy", True, metrics=("score",), version="1")
+        """,
+    "editpkg/helper.py": "BASE = 18.73\n",
+    "editpkg/unused.py": "X = 1\n",
+    "editpkg/figs.py": """\
+        from audit.registry import register_figure
+        from editpkg import drawing
+
+        def score_bars(runs, claim, **options):
+            from matplotlib.figure import Figure
+            fig = Figure(figsize=(2, 1))
+            fig.add_subplot().bar([0], [claim["observed"]], color=drawing.COLOUR)
+            return fig
+
+        register_figure("edit_bars", score_bars)
+        """,
+    "editpkg/drawing.py": 'COLOUR = "#2563eb"\n',
+    "editpkg/checks.py": """\
+        from audit.checks import check
+
+        @check("edit_note")
+        def note(result, ctx):
+            return [{"kind": "edit_note", "message": "note v1"}]
+        """,
+}
+
+EDIT_CLAIM = """\
+HEADER
+id: toy-edited-plugin
+kind: value
+conditions: {m: {solver: "editpkg.solver:SOLVER", maps: [1]}}
+condition: m
+metric: score
+expect: {value: 18.73, tolerance: {absolute: 0.01}, reason: exact}
+figures: [{kind: edit_bars}]
+"""
+
+
+def _entries(cache: Path) -> dict[str, set[str]]:
+    """Return the entry files of each kind of cache entry: runs, claim results, figures."""
+    def names(folder: Path) -> set[str]:
+        return {p.name for p in folder.glob("??/*.json")}
+
+    return {"runs": names(cache), "results": names(cache / "results"),
+            "figures": names(cache / "figures")}
+
+
+def test_an_edit_invalidates_exactly_what_the_edited_code_produced(
+        write_claim, header, tmp_path, audit_env) -> None:
+    import textwrap
+
+    plug = tmp_path / "plug"
+    for rel, text in PLUGIN.items():
+        (plug / rel).parent.mkdir(parents=True, exist_ok=True)
+        (plug / rel).write_text(textwrap.dedent(text), encoding="utf-8")
+    claim = write_claim(EDIT_CLAIM.replace("HEADER\n", header))
+    cache, out = tmp_path / "c", tmp_path / "r"
+    env = {**audit_env, "PYTHONPATH": f"{plug}:{audit_env['PYTHONPATH']}"}
+
+    def verify() -> tuple[dict, dict[str, set[str]]]:
+        """Run `audit verify` in a new process (a process fingerprints its code once)."""
+        before = _entries(cache)
+        run = subprocess.run(
+            [sys.executable, "-m", "audit", "verify", str(claim), "--out", str(out), "-j", "1",
+             "--cache-dir", str(cache), "--plugin", "toy_solvers", "--plugin", "editpkg.figs",
+             "--plugin", "editpkg.checks"],
+            env=env, capture_output=True, text=True, check=False)
+        assert run.returncode in (0, 1), run.stdout + run.stderr
+        assert "warning" not in run.stderr, run.stderr
+        results = json.loads((out / "results.json").read_text())
+        after = _entries(cache)
+        return results, {kind: after[kind] - before[kind] for kind in after}
+
+    def edit(rel: str, old: str, new: str) -> None:
+        path = plug / rel
+        path.write_text(path.read_text().replace(old, new))
+
+    first, new = verify()
+    (c,) = first["claims"]
+    assert c["observed"] == pytest.approx(18.73) and c["verdict"] == "reproduced"
+    assert {k: len(v) for k, v in new.items()} == {"runs": 1, "results": 1, "figures": 2}
+    page = (out / "index.html").read_text()
+
+    # A module the solver, the figure and the check do not use: everything stays cached.
+    edit("editpkg/unused.py", "X = 1", "X = 2")
+    again, new = verify()
+    assert (again["cache"]["hits"], again["cache"]["misses"]) == (1, 0)
+    assert new == {"runs": set(), "results": set(), "figures": set()}
+
+    # The solver's helper (same solver name, same `version`): new numbers, never the old.
+    edit("editpkg/helper.py", "18.73", "118.73")
+    edited, new = verify()
+    (c,) = edited["claims"]
+    assert c["observed"] == pytest.approx(118.73) and c["verdict"] == "not reproduced"
+    assert edited["cache"]["misses"] == 1
+    assert {k: len(v) for k, v in new.items()} == {"runs": 1, "results": 1, "figures": 2}
+
+    # The figure's drawing helper: the figure is drawn again; runs and result stay cached.
+    edit("editpkg/drawing.py", "#2563eb", "#ea580c")
+    redrawn, new = verify()
+    assert redrawn["cache"]["misses"] == 0
+    assert {k: len(v) for k, v in new.items()} == {"runs": 0, "results": 0, "figures": 1}
+    assert (out / "index.html").read_text() != page
+
+    # The per-claim check's code: the claim result is recomputed with the new finding (and
+    # the figure drawn from the claim result with it; the band plot does not read findings).
+    edit("editpkg/checks.py", "note v1", "note v2")
+    checked, new = verify()
+    (c,) = checked["claims"]
+    assert [f["message"] for f in c["findings"] if f["kind"] == "edit_note"] == ["note v2"]
+    assert {k: len(v) for k, v in new.items()} == {"runs": 0, "results": 1, "figures": 1}
+
+
+def test_run_identity_leaves_out_the_code_and_the_cache_key_names_it(monkeypatch) -> None:
+    from audit import registry
+
+    info = registry.get_solver("toy_const")
+    args = (info, "d" * 64, {"value": 1.0}, None)
+    identity, key = engine.run_identity(*args), engine.run_key(*args)
+    assert identity != key
+    monkeypatch.setattr(engine, "solver_fingerprint", lambda info: "0" * 64)
+    assert engine.run_identity(*args) == identity  # the identity never names the code
+    assert engine.run_key(*args) != key
+
+
+# --------------------------------------------------------------------------- damaged entries
+
+def _overwrite(cache: Cache, payload: object) -> int:
+    """Store `payload` (with a valid checksum) under every key of `cache`; return how many."""
+    keys = [p.stem for p in cache.root.glob("??/*.json")]
+    for key in keys:
+        if isinstance(payload, dict):
+            cache.put(key, payload)
+        else:  # not even an object: written as put() would, bypassing its type
+            body = json.dumps(payload).encode()
+            import hashlib
+
+            head = json.dumps({"checksum": hashlib.sha256(body).hexdigest(), "format": 2,
+                               "key": key, "size": len(body)}, sort_keys=True).encode()
+            cache.path(key).write_bytes(head + b"\n" + body)
+    return len(keys)
+
+
+@pytest.mark.parametrize("payload", [
+    "a string",
+    {"metrics": {}},
+    {"metrics": [1, 2]},
+    {"metrics": {"score": "12.5"}},
+    {"metrics": {"score": 1.0}, "metrics_json": {"path": [[0, 0]]}},
+    {"metrics": {"score": 1.0}, "seconds": "slow"},
+], ids=["string", "empty-metrics", "list-metrics", "string-metric", "bad-json", "bad-seconds"])
+def test_a_run_entry_of_the_wrong_shape_is_recomputed_and_counted(
+        toy_claims, tmp_path, payload) -> None:
+    claims = [c for c in toy_claims if c.id == "toy-value-deterministic"]
+    cache = Cache(tmp_path / "c")
+    fresh, _ = engine.verify(claims, cache=cache, jobs=1)
+    n = _overwrite(Cache(tmp_path / "c"), payload)
+    assert n >= 1
+    with pytest.warns(CacheWarning, match="not a (valid entry|JSON object)"):
+        again, _ = engine.verify(claims, cache=Cache(tmp_path / "c"), jobs=1)
+    assert again["claims"][0]["verdict"] == "reproduced", again["claims"][0]["error"]
+    assert _numbers(again) == _numbers(fresh)
+    assert again["cache"] == {"hits": 0, "misses": n, "damaged": n}
+    # Replaced: the next verification is served from the cache, with nothing damaged.
+    third, _ = engine.verify(claims, cache=Cache(tmp_path / "c"), jobs=1)
+    assert third["cache"] == {"hits": n, "misses": 0, "damaged": 0}
+
+
+GOOD_RESULT = {"verdict": "reproduced", "observed": 1.0, "published": 1.0, "band": [0.9, 1.1],
+               "tolerance": {"absolute": 0.1}, "metric": "score", "evidence": {}, "items": [],
+               "reason": "", "error": None}
+
+
+@pytest.mark.parametrize("payload", [
+    {"result": "garbage", "findings": {}},
+    {"result": {**GOOD_RESULT, "verdict": "splendid"}, "findings": {}},
+    {"result": {**GOOD_RESULT, "observed": "12.5"}, "findings": {}},
+    {"result": {**GOOD_RESULT, "items": "none"}, "findings": {}},
+    {"result": {**GOOD_RESULT, "evidence": {"p_value": "small"}}, "findings": {}},
+    {"result": {**GOOD_RESULT, "evidence": {"parts": [{"verdict": 1}]}}, "findings": {}},
+    {"result": {k: v for k, v in GOOD_RESULT.items() if k != "reason"}, "findings": {}},
+    {"result": GOOD_RESULT, "findings": {"zero_variance": "none"}},
+    {"result": GOOD_RESULT, "findings": {"zero_variance": [{"kind": 1}]}},
+    {"result": GOOD_RESULT},
+], ids=["string", "verdict", "observed", "items", "p-value", "part", "missing-field",
+        "findings", "finding", "no-findings"])
+def test_a_garbage_claim_result_entry_is_recomputed_not_served(
+        toy_claims, tmp_path, payload) -> None:
+    cache = Cache(tmp_path / "c")
+    fresh, _ = engine.verify(toy_claims, cache=cache, jobs=1)
+    n = _overwrite(Cache(tmp_path / "c" / "results"), payload)
+    assert n == len(toy_claims)
+    with pytest.warns(CacheWarning, match="not a valid entry"):
+        again, _ = engine.verify(toy_claims, cache=Cache(tmp_path / "c"), jobs=1)
+    assert _numbers(again) == _numbers(fresh)
+    assert again["cache"]["damaged"] == n
+    third, _ = engine.verify(toy_claims, cache=Cache(tmp_path / "c"), jobs=1)
+    assert third["cache"]["damaged"] == 0 and _numbers(third) == _numbers(fresh)
+
+
+@pytest.mark.parametrize("payload", [
+    {"html": "<meta http-equiv=refresh content='0;url=https://example.invalid'>"},
+    {"svg": 42},
+    {"svg": "<html><body>not a figure</body></html>"},
+    {"error": ["not", "text"]},
+    {"svg": "<svg/>", "error": "both"},
+], ids=["no-svg", "number", "html", "error-list", "both"])
+def test_a_figure_entry_of_the_wrong_shape_is_drawn_again_and_counted(
+        write_claim, header, tmp_path, payload) -> None:
+    claims = spec.load_claims([write_claim(FIGURE_CLAIM.replace("HEADER\n", header))])
+    cache = Cache(tmp_path / "c")
+    results, runs = engine.verify(claims, cache=cache, jobs=1)
+    write_report(results, runs, tmp_path / "cold", figure_cache=cache.child("figures"))
+    cold = (tmp_path / "cold" / "index.html").read_text()
+    n = _overwrite(Cache(tmp_path / "c" / "figures"), payload)
+    assert n == 2
+    with pytest.warns(CacheWarning, match="not a valid entry"):
+        write_report(results, runs, tmp_path / "warm",
+                     figure_cache=Cache(tmp_path / "c").child("figures"))
+    warm = (tmp_path / "warm" / "index.html").read_text()
+    assert "2 damaged cache entries recomputed" in warm
+    assert json.loads((tmp_path / "warm" / "results.json").read_text())["cache"]["damaged"] == 2
+    assert warm.count("data:image/svg+xml;base64,") == cold.count("data:image/svg+xml;base64,")
+    assert "example.invalid" not in warm
