@@ -328,3 +328,41 @@ figures: [{kind: routes}]
     assert "map 1" in _svg_text(svg) and "ascii" in _svg_text(svg)
     runs.to_csv(tmp_path / "runs.csv", index=False)
     assert render_figure("routes", pd.read_csv(tmp_path / "runs.csv"), claim) == svg
+
+
+# --------------------------------------------------------------------------- figure cache keys
+
+def _edited(monkeypatch: pytest.MonkeyPatch, module: str) -> None:
+    """Make the fingerprint see `module`'s source as edited (as a new process would)."""
+    from audit import cache
+
+    real = cache._module_code.__wrapped__
+
+    def code(name: str):
+        digest, imports = real(name)
+        return ("0" * 64 if name == module else digest), imports
+
+    cache.code_fingerprint.cache_clear()
+    monkeypatch.setattr(cache, "_module_code", code)
+    monkeypatch.setattr(cache, "code_fingerprint", cache.code_fingerprint.__wrapped__)
+
+
+@pytest.mark.parametrize(("module", "changes"), [
+    ("audit.domains.gridworld.tracking", True),  # the controller the figure simulates
+    ("audit.domains.gridworld.figures", True),
+    ("audit.report.figures", True),
+    ("audit.domains.gridworld.dqn", False),  # nothing the tracking figure draws with
+])
+def test_a_figure_key_names_the_code_that_draws_it(monkeypatch: pytest.MonkeyPatch,
+                                                   module: str, changes: bool) -> None:
+    from audit.cache import code_fingerprint
+    from audit.report.figures import figure_key
+
+    fn = get_figure("tracking")
+    data = {"claim": {"id": "c"}, "runs": "d" * 64}
+    code_fingerprint.cache_clear()
+    before = figure_key("tracking", {}, data, fn)
+    _edited(monkeypatch, module)
+    assert (figure_key("tracking", {}, data, fn) != before) is changes
+    monkeypatch.undo()
+    code_fingerprint.cache_clear()
