@@ -28,6 +28,8 @@ METRIC_KINDS: tuple[str, ...] = ("continuous", "count", "binary")
 
 _TYPES: dict[type, str] = {bool: "a boolean", int: "an integer", float: "a number",
                            str: "a string"}
+_BOOLS = {"true": True, "false": False, "yes": True, "no": False, "on": True, "off": False}
+_NULLS = ("null", "none", "~")
 
 
 def _show(value: Any) -> str:
@@ -125,11 +127,46 @@ class Param:
                 return True
         return False
 
+    def parse(self, text: str) -> Any:
+        """Return a command-line value parsed by the declared type; raise ValueError if invalid.
+
+        `8` is an int for an int parameter and a float for a float one; a string parameter
+        takes the text as it is; `null` is None when nullable; a sequence is comma-separated.
+        """
+        raw = text.strip()
+        if self.nullable and raw.lower() in _NULLS:
+            value: Any = None
+        elif self.sequence:
+            body = raw.removeprefix("[").removesuffix("]")
+            value = [self._parse_one(t.strip()) for t in body.split(",") if t.strip()]
+        else:
+            value = self._parse_one(raw if self.type is not str else text)
+        problem = self.check(value)
+        if problem is not None:
+            raise ValueError(f"'{self.name}' must be {problem} (got {_show(text)})")
+        return value
+
+    def _parse_one(self, text: str) -> Any:
+        """Parse one scalar item; a text that is not of the type is returned as it is."""
+        try:
+            if self.type is bool:
+                return _BOOLS.get(text.lower(), text)
+            if self.type is int:
+                return int(text)
+            if self.type is float:
+                return float(text)
+        except ValueError:
+            return text  # check() then says what a valid value is
+        return text
+
     def describe(self) -> dict[str, Any]:
         """Return the declaration as plain data (for `audit solvers --json` and the report)."""
         return {"name": self.name, "type": self.type.__name__, "default": self.default,
                 "expected": self.expected(), "description": self.description,
-                "unit": self.unit}
+                "unit": self.unit, "choices": list(self.choices) if self.choices else None,
+                "low": self.low, "high": self.high, "low_open": self.low_open,
+                "high_open": self.high_open, "nullable": self.nullable,
+                "sequence": self.sequence}
 
 
 @dataclass(frozen=True)

@@ -124,15 +124,27 @@ class Choice:
     alternatives: tuple[Any, ...] = ()
 
 
+def _no_instance_problems(spec: Any) -> list[tuple[str, str]]:
+    """Return no problems: without a check, loading the instance is the validation."""
+    return []
+
+
 @dataclass(frozen=True)
 class DomainInfo:
-    """Describe a domain: how to load, hash and label the maps claims refer to."""
+    """Describe a domain: how to load, hash and label the instances (maps) claims refer to.
+
+    `check_instance(spec)` returns an (expected, got) pair for each defect of an instance
+    spec, found cheaply from the spec alone (a size bound, say); validation calls it before
+    `load_map`, and never loads a spec that has one, so a huge instance is refused without
+    being built.
+    """
 
     name: str
     load_map: Callable[[Any], Any]
     map_digest: Callable[[Any], str]
     map_label: Callable[[Any], str]
     choices: Callable[[], list[Choice]] = list
+    check_instance: Callable[[Any], list[tuple[str, str]]] = _no_instance_problems
 
 
 _lock = threading.RLock()

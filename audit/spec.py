@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import difflib
 import fnmatch
-import math
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -36,7 +35,6 @@ __all__ = [
     "DEFAULT_SEEDS",
     "KINDS",
     "MAX_FILE_BYTES",
-    "PARAM_BOUNDS",
     "AllClaim",
     "Block",
     "Claim",
@@ -78,18 +76,8 @@ MAX_EXPANDED_NODES = 200_000  # counted with aliases expanded: stops "billion la
 MAX_RUNS_PER_CLAIM = 200_000
 MAX_SEEDS = 1000
 MAX_PERMUTATIONS = 1_000_000
-#: Bounds on well-known numeric parameters, wherever they appear in params or map specs.
-PARAM_BOUNDS: dict[str, tuple[float, float]] = {
-    "episodes": (1, 1_000_000),
-    "max_steps": (1, 1_000_000),
-    "steps": (1, 1_000_000),
-    "size": (2, 200),
-    "width": (2, 200),
-    "height": (2, 200),
-    "permutations": (1, MAX_PERMUTATIONS),
-    "memory": (1, 10_000_000),
-    "batch_size": (1, 100_000),
-}
+# A solver's parameter bounds and a domain's instance bounds are theirs, declared with the
+# solver (audit.params.Param) and the domain (DomainInfo.check_instance), never here.
 
 
 # --------------------------------------------------------------------------- the model
@@ -762,7 +750,10 @@ def load_file(path: str | Path, *, check_registry: bool = True) -> list[LoadedCl
         try:
             model = _CLAIM.validate_python(entry)
         except ValidationError as exc:
-            errors.extend(_pydantic_errors(exc, entry, file, prefix))
+            found = _pydantic_errors(exc, entry, file, prefix)
+            errors.extend(found)
+            if check_registry:  # every defect at once: a typo never hides a wrong name
+                errors.extend(_check_salvaged(entry, found, file, prefix))
             continue
         model = _inherit(model)
         if check_registry:
@@ -846,8 +837,139 @@ def _inherit(model: Any) -> Any:
 
 # --------------------------------------------------------------------------- registry checks
 
+@dataclass(frozen=True)
+class _Refs:
+    """What one block refers to: the registry checks read only this.
+
+    Built from a validated block, or salvaged from the raw entry of a claim pydantic
+    refused, so that a misspelt field never hides a wrong metric name.
+    """
+
+    kind: str
+    path: tuple[Any, ...]  # where the block is in the claim: () or ("parts", i)
+    metric: str | None  # None: none given, a defect itself unless metric_checked is False
+    conditions: tuple[tuple[str, str], ...]  # (field, condition name)
+    parameter: str | None = None
+    settings: tuple[Any, ...] = ()
+    metric_checked: bool = True  # False in salvage: a missing metric is not reported there
+
+
+@dataclass(frozen=True)
+class _ClaimRefs:
+    """What a claim refers to: its valid conditions, default seeds, blocks and figures."""
+
+    conditions: dict[str, Condition]  # the valid ones, checked against the registry
+    names: tuple[str, ...] | None  # every condition name; None: 'conditions' is invalid
+    seeds: int | None
+    blocks: tuple[_Refs, ...]
+    figures: tuple[tuple[int, str], ...]
+
+
+def _block_refs(block: Any, path: tuple[Any, ...]) -> _Refs | None:
+    """Return the references of a validated block (None for a consistency block)."""
+    if block.kind in ("value", "sensitivity"):
+        conds: tuple[tuple[str, str], ...] = (("condition", block.condition),)
+    elif block.kind == "comparison":
+        base = [block.baseline] if isinstance(block.baseline, str) else block.baseline
+        conds = (("method", block.method), *(("baseline", b) for b in base))
+    elif block.kind == "significance":
+        conds = (("a", block.a), ("b", block.b))
+    else:
+        return None
+    if block.kind == "sensitivity":
+        return _Refs(block.kind, path, block.metric, conds, block.parameter,
+                     tuple(block.settings))
+    return _Refs(block.kind, path, block.metric, conds)
+
+
+_REF_FIELDS = {"value": ("condition",), "sensitivity": ("condition",),
+               "comparison": ("method", "baseline"), "significance": ("a", "b")}
+
+
+def _raw_block_refs(raw: Any, path: tuple[Any, ...], metric: Any) -> _Refs | None:
+    """Salvage a block's references from raw data: only the fields of the right type."""
+    kind = raw.get("kind") if isinstance(raw, dict) else None
+    if not isinstance(kind, str) or kind not in _REF_FIELDS:
+        return None
+    conds: list[tuple[str, str]] = []
+    for name in _REF_FIELDS[kind]:
+        value = raw.get(name)
+        values = value if isinstance(value, list) else [value]
+        conds += [(name, v) for v in values if isinstance(v, str)]
+    metric = raw.get("metric", metric)
+    parameter, settings = raw.get("parameter"), raw.get("settings")
+    return _Refs(
+        kind, path, metric if isinstance(metric, str) else None, tuple(conds),
+        parameter if isinstance(parameter, str) else None,
+        tuple(settings) if isinstance(settings, list) else (),
+        # An absent metric is not reported from salvage: it is most often a misspelt key
+        # (`metrc`) that pydantic has reported with a "did you mean".
+        metric_checked=False,
+    )
+
+
+def _model_refs(model: Any) -> _ClaimRefs:
+    """Return the references of a validated claim."""
+    paths = ([("parts", i) for i in range(len(model.parts))] if model.kind == "all" else [()])
+    found = (_block_refs(block, path)
+             for (_, block), path in zip(blocks(model), paths, strict=True))
+    return _ClaimRefs(dict(model.conditions), tuple(model.conditions), model.seeds,
+                      tuple(r for r in found if r is not None),
+                      tuple((i, f.kind) for i, f in enumerate(model.figures)))
+
+
+def _salvaged_refs(entry: dict) -> _ClaimRefs:
+    """Return the references of a claim pydantic refused: what of it is valid on its own."""
+    conditions: dict[str, Condition] = {}
+    raw_conds = entry.get("conditions", {})
+    names = tuple(map(str, raw_conds)) if isinstance(raw_conds, dict) else None
+    for name, cond in (raw_conds.items() if isinstance(raw_conds, dict) else ()):
+        try:
+            conditions[str(name)] = Condition.model_validate(cond)
+        except ValidationError:
+            continue  # pydantic has reported it
+    seeds = entry.get("seeds")
+    seeds = seeds if isinstance(seeds, int) and not isinstance(seeds, bool) else None
+    metric = entry.get("metric")
+    if entry.get("kind") == "all" and isinstance(entry.get("parts"), list):
+        found = [_raw_block_refs(part, ("parts", i), metric)
+                 for i, part in enumerate(entry["parts"])]
+    else:
+        found = [_raw_block_refs(entry, (), None)]
+    return _ClaimRefs(conditions, names, seeds, tuple(r for r in found if r is not None), ())
+
+
 def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError]:
-    """Return the errors in the claim's references to solvers, metrics, parameters and maps."""
+    """Return the errors in a valid claim's references and its consistency blocks."""
+    errors = _check_refs(_model_refs(model), raw, file, prefix)
+
+    def err(path: Sequence[Any], expected: str, got: str) -> None:
+        _, line = _walk(raw, list(path), missing=False)
+        errors.append(SpecError(file, line, prefix + format_path(path), expected, got))
+
+    part_paths = ([["parts", i] for i in range(len(model.parts))] if model.kind == "all"
+                  else [[]])
+    for (_, block), bpath in zip(blocks(model), part_paths, strict=True):
+        if block.kind == "consistency":
+            _check_consistency(block, bpath, err)
+    return errors
+
+
+def _check_salvaged(entry: dict, exc_errors: list[SpecError], file: str,
+                    prefix: str) -> list[SpecError]:
+    """Return the registry errors of a claim pydantic refused, less what it reported."""
+    reported = {e.field for e in exc_errors}
+
+    def fresh(error: SpecError) -> bool:
+        # A field pydantic already refused (or one inside it) is not reported twice.
+        return not any(error.field == f or error.field.startswith((f + ".", f + "["))
+                       for f in reported)
+
+    return [e for e in _check_refs(_salvaged_refs(entry), entry, file, prefix) if fresh(e)]
+
+
+def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[SpecError]:
+    """Return the errors in a claim's references to solvers, metrics, parameters and maps."""
     from audit import registry
     from audit.errors import AuditError
 
@@ -859,7 +981,7 @@ def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError
 
     infos: dict[str, Any] = {}
     total_runs = 0
-    for name, cond in model.conditions.items():
+    for name, cond in refs.conditions.items():
         base = ["conditions", name]
         try:
             info = registry.get_solver(cond.solver)
@@ -875,31 +997,19 @@ def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError
             err([*base, "solver"], "a solver whose domain is registered", _reason(exc))
             continue
         for i, spec in enumerate(cond.maps):
-            bounds = _bound_errors(spec)
-            for bad in bounds:
-                err([*base, "maps", i], *bad)
-            if bounds:
-                continue  # never build an out-of-bounds map, not even to validate it
-            try:
-                domain.load_map(spec)
-            except (ValueError, TypeError, KeyError) as exc:
-                err([*base, "maps", i], f"a {info.domain} map", _reason(exc))
-        seeds = 1 if info.deterministic else (cond.seeds or model.seeds or DEFAULT_SEEDS)
+            _check_instance(domain, spec, [*base, "maps", i], err)
+        seeds = 1 if info.deterministic else (cond.seeds or refs.seeds or DEFAULT_SEEDS)
         total_runs += len(cond.maps) * seeds
     if total_runs > MAX_RUNS_PER_CLAIM:
         err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim", f"{total_runs} runs")
-
-    part_paths = (
-        [["parts", i] for i in range(len(model.parts))] if model.kind == "all" else [[]]
-    )
-    for (_, block), bpath in zip(blocks(model), part_paths, strict=True):
-        _check_block(block, bpath, model, infos, err)
-    for i, fig in enumerate(model.figures):
+    for block in refs.blocks:
+        _check_block(block, list(block.path), refs.names, infos, err)
+    for i, kind in refs.figures:
         known = registry.figures()
-        if known and fig.kind not in known:
-            close = difflib.get_close_matches(fig.kind, list(known), n=1)
+        if known and kind not in known:
+            close = difflib.get_close_matches(kind, list(known), n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            err(["figures", i, "kind"], f"a registered figure{hint}", repr(fig.kind))
+            err(["figures", i, "kind"], f"a registered figure{hint}", repr(kind))
     return errors
 
 
@@ -909,78 +1019,61 @@ def _reason(exc: BaseException) -> str:
     return " ".join(text.split()) or type(exc).__name__
 
 
+def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> None:
+    """Check one instance spec: the domain's cheap bounds first, then loading it."""
+    try:
+        problems = domain.check_instance(spec)
+    except Exception as exc:  # a plugin's check is plugin code: report, never crash
+        err(path, f"an instance spec {domain.name} can check", _reason(exc))
+        return
+    for expected, got in problems:
+        err(path, expected, got)
+    if problems:
+        return  # never build an out-of-bounds instance, not even to validate it
+    try:
+        domain.load_map(spec)
+    except (ValueError, TypeError, KeyError) as exc:
+        err(path, f"a {domain.name} map", _reason(exc))
+
+
 def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> None:
-    """Check one solver parameter: known name, compatible type, within bounds."""
-    defaults = dict(info.defaults)
-    if key not in defaults:
-        close = difflib.get_close_matches(key, list(defaults), n=1)
+    """Check one solver parameter against the solver's declaration: name, type and range."""
+    param = info.param(key)
+    if param is None:
+        names = [p.name for p in info.params]
+        close = difflib.get_close_matches(key, names, n=1)
         hint = f" (did you mean {close[0]!r}?)" if close else ""
-        err(path, f"a parameter of {info.name}: {sorted(defaults)}{hint}", repr(key))
+        err(path, f"a parameter of {info.name}: {sorted(names)}{hint}", repr(key))
         return
-    default = defaults[key]
-    if not _type_compatible(default, value):
-        err(path, f"a value like the default {default!r} ({type(default).__name__})",
-            _show(value))
-        return
-    for bad in _bound_errors({key: value}):
-        err(path, *bad)
+    problem = param.check(value)
+    if problem is not None:
+        err(path, problem, _show(value))
 
 
-def _type_compatible(default: Any, value: Any) -> bool:
-    """Return whether `value` has the type a parameter's default suggests."""
-    if default is None or value is None:
-        return True
-    if isinstance(default, bool) or isinstance(value, bool):
-        return isinstance(default, bool) and isinstance(value, bool)
-    if isinstance(default, int | float):
-        return isinstance(value, int | float) and (isinstance(default, float)
-                                                   or isinstance(value, int))
-    if isinstance(default, str):
-        return isinstance(value, str)
-    if isinstance(default, list | tuple):
-        return isinstance(value, list | tuple)
-    return True
+def _check_consistency(block: Any, path: list[Any], err: Any) -> None:
+    """Check a consistency block's item labels."""
+    labels = [it.label for it in block.item_list()]
+    if block.check == "item" and block.item not in labels:
+        close = difflib.get_close_matches(block.item or "", labels, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        err([*path, "item"], f"one of the item labels{hint}", repr(block.item))
+    if len(set(labels)) != len(labels):
+        err([*path, "items"], "unique item labels", "a repeated label")
 
 
-def _bound_errors(value: Any, depth: int = 0) -> list[tuple[str, str]]:
-    """Return (expected, got) pairs for well-known numeric keys out of their bounds."""
-    out: list[tuple[str, str]] = []
-    if depth > MAX_DEPTH or not isinstance(value, dict):
-        return out
-    for key, v in value.items():
-        if key in PARAM_BOUNDS and isinstance(v, int | float) and not isinstance(v, bool):
-            lo, hi = PARAM_BOUNDS[key]
-            if not (lo <= v <= hi) or (isinstance(v, float) and math.isnan(v)):
-                out.append((f"'{key}' between {lo:g} and {hi:g}", repr(v)))
-        elif isinstance(v, dict):
-            out.extend(_bound_errors(v, depth + 1))
-    return out
+def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
+                 infos: dict[str, Any], err: Any) -> None:
+    """Check a block's condition references, metric and parameter against the registry.
 
-
-def _check_block(block: Any, path: list[Any], claim: Any, infos: dict[str, Any], err: Any) -> None:
-    """Check a block's condition references, metric and parameter against the registry."""
-    conds = claim.conditions
-    refs: list[tuple[str, str]] = []  # (field, condition name)
-    if block.kind in ("value", "sensitivity"):
-        refs = [("condition", block.condition)]
-    elif block.kind == "comparison":
-        base = [block.baseline] if isinstance(block.baseline, str) else block.baseline
-        refs = [("method", block.method)] + [("baseline", b) for b in base]
-    elif block.kind == "significance":
-        refs = [("a", block.a), ("b", block.b)]
-    elif block.kind == "consistency":
-        labels = [it.label for it in block.item_list()]
-        if block.check == "item" and block.item not in labels:
-            close = difflib.get_close_matches(block.item or "", labels, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            err([*path, "item"], f"one of the item labels{hint}", repr(block.item))
-        if len(set(labels)) != len(labels):
-            err([*path, "items"], "unique item labels", "a repeated label")
-        return
-    if block.metric is None:
+    `conds` names the claim's conditions (None: unknown, references are not judged);
+    `infos` holds the solvers of the valid ones.
+    """
+    refs = block.conditions
+    wrong_metric = False
+    if block.metric is None and block.metric_checked:
         err([*path, "metric"], "a metric name (on the block or the claim)", "nothing")
     for field, name in refs:
-        if name not in conds:
+        if conds is not None and name not in conds:
             close = difflib.get_close_matches(name, list(conds), n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             err([*path, field], f"a condition of this claim: {sorted(conds)}{hint}", repr(name))
@@ -988,19 +1081,21 @@ def _check_block(block: Any, path: list[Any], claim: Any, infos: dict[str, Any],
         info = infos.get(name)
         if info is None:
             continue
-        if block.metric is not None and block.metric not in info.metrics:
+        if block.metric is not None and block.metric not in info.metrics and not wrong_metric:
+            wrong_metric = True  # one line per field, however many conditions share it
             close = difflib.get_close_matches(block.metric, list(info.metrics), n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             err([*path, "metric"], f"a metric of {info.name}: {list(info.metrics)}{hint}",
                 repr(block.metric))
         if block.kind == "sensitivity":
-            if block.parameter not in info.defaults:
-                close = difflib.get_close_matches(block.parameter, list(info.defaults), n=1)
+            if info.param(block.parameter) is None:
+                names = [p.name for p in info.params]
+                close = difflib.get_close_matches(block.parameter, names, n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
                 err([*path, "parameter"], f"a parameter of {info.name}{hint}",
                     repr(block.parameter))
             else:
                 for i, setting in enumerate(block.settings):
                     _check_param(info, block.parameter, setting, [*path, "settings", i], err)
-    if block.kind == "significance" and block.a == block.b:
-        err([*path, "b"], "a condition other than 'a'", repr(block.b))
+    if block.kind == "significance" and len(refs) == 2 and refs[0][1] == refs[1][1]:
+        err([*path, "b"], "a condition other than 'a'", repr(refs[1][1]))

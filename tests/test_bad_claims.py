@@ -1,9 +1,9 @@
 """Malformed claim files are refused with one located line each; fuzzed files, likewise.
 
-The corpus in tests/data/bad_claims/ holds one defect per file; MANIFEST.yaml says which
-line and field the one-line error `FILE:LINE: FIELD: expected ..., got ...` must name.
-A few inputs are generated here instead of committed (a file over the size limit, an
-over-long statement). Every case runs through `audit validate` and `audit verify`
+The corpus in tests/data/bad_claims/ holds one defect per file (and one file with two, both
+of which must be reported); MANIFEST.yaml says which line and field each one-line error
+`FILE:LINE: FIELD: expected ..., got ...` must name. A few inputs are generated here
+instead of committed (a file over the size limit, an over-long statement, a 990x990 map). Every case runs through `audit validate` and `audit verify`
 in-process (exit code and stderr asserted), and in real subprocesses: all files in one
 process per command, and a representative subset one process per file.
 
@@ -38,7 +38,7 @@ TOY = DATA / "toy_claims"
 MANIFEST: list[dict[str, Any]] = yaml.safe_load((BAD / "MANIFEST.yaml").read_text("utf-8"))
 # The field may be `conditions['a key']`; the file may not hold ': ' (ours never do).
 LINE = re.compile(r"^(?P<file>.+?):(?P<line>\d+|\?): (?P<field>.+?): expected .+, got .+$")
-SUMMARY = "audit: 1 error in claim files; nothing was run"
+SUMMARY = "audit: {n} error{s} in claim files; nothing was run"
 MARKER = "audit-pwned-marker"  # what the !!python tags in the corpus would create
 PREVIOUS = '{"previous": "report"}\n'
 # Imported if a claim's `solver: evil.py:run` were ever treated as a module reference.
@@ -46,16 +46,28 @@ EVIL = f"from pathlib import Path\nPath({MARKER!r}).write_text('imported')\n"
 
 
 
+def _summary(n: int) -> str:
+    """Return the last line `audit validate` prints for n errors."""
+    return SUMMARY.format(n=n, s="" if n == 1 else "s")
+
+
+@dataclass(frozen=True)
+class Expected:
+    """One error line a bad input must produce."""
+
+    line: int | None
+    field: str
+    expect: str
+
+
 @dataclass(frozen=True)
 class Case:
-    """One bad input: the path given to the command and the error it must produce."""
+    """One bad input: the path given to the command and the errors it must produce."""
 
     name: str
     path: str  # relative to BAD, or to the test's tmp_path when generated
     error_file: str
-    line: int | None
-    field: str
-    expect: str
+    errors: tuple[Expected, ...]
     generated: bool = False
 
 
@@ -70,6 +82,16 @@ def _generate(name: str, where: Path) -> Path:
             line = "  " + "lorem ipsum " * 8 + "\n"
             while fh.tell() <= spec.MAX_FILE_BYTES + 10_000:
                 fh.write(line)
+    elif name == "inline-map-huge":
+        # 990x990 cells, under the file-size limit: policy iteration on it would climb past
+        # 4 GB. The domain refuses it from its size, without building it.
+        rows = ["S" + "." * 989] + ["." * 990] * 988 + ["." * 989 + "G"]
+        text = (VALUE_CLAIM.replace("id: v\n", "id: bad-inline-map-huge\n")
+                .replace("metric: score", "metric: distance")
+                .replace("  m: {solver: toy_const, maps: [1]}\n",
+                         "  m:\n    solver: policy_iteration\n    maps:\n    - ascii: |-\n"
+                         + "".join(f"        {r}\n" for r in rows)))
+        path.write_text(text)
     elif name == "long-statement":
         text = VALUE_CLAIM.replace("id: v\n", "id: bad-long-statement\n")
         path.write_text(text.replace("The toy method does the toy thing.", "x" * 25_000))
@@ -79,20 +101,33 @@ def _generate(name: str, where: Path) -> Path:
 
 
 GENERATED = [
-    Case("large-file", "large-file.yaml", "large-file.yaml", 1, "file",
-         f"at most {spec.MAX_FILE_BYTES} bytes", generated=True),
-    Case("long-statement", "long-statement.yaml", "long-statement.yaml", 4, "statement",
-         "at most 20000 characters", generated=True),
+    Case("large-file", "large-file.yaml", "large-file.yaml",
+         (Expected(1, "file", f"at most {spec.MAX_FILE_BYTES} bytes"),), generated=True),
+    Case("long-statement", "long-statement.yaml", "long-statement.yaml",
+         (Expected(4, "statement", "at most 20000 characters"),), generated=True),
+    Case("inline-map-huge", "inline-map-huge.yaml", "inline-map-huge.yaml",
+         (Expected(10, "conditions.m.maps[0]", "at most 200x200 cells, got 990x990"),),
+         generated=True),
 ]
+
+
+def _expected(entry: dict[str, Any]) -> tuple[Expected, ...]:
+    """Return the errors a MANIFEST entry names: its one, or its `errors:` list."""
+    listed = entry.get("errors") or [entry]
+    return tuple(Expected(e["line"], e["field"], e["expect"]) for e in listed)
+
+
 CASES = [
-    Case(e["file"].removesuffix(".yaml"), e["file"], e.get("error_file", e["file"]), e["line"],
-         e["field"], e["expect"])
+    Case(e["file"].removesuffix(".yaml"), e["file"], e.get("error_file", e["file"]),
+         _expected(e))
     for e in MANIFEST
 ] + GENERATED
+N_ERRORS = sum(len(c.errors) for c in CASES)
 # One process per file for these: the defects most likely to crash or execute something.
 SUBPROCESS_SUBSET = ["tag-python-object-apply", "tag-python-name", "alias-bomb", "binary",
                      "latin1", "syntax-unclosed-flow", "plugin-file-name", "random-map-huge",
-                     "duplicate-ids", "large-file"]
+                     "duplicate-ids", "large-file", "inline-map-huge", "corner-typo",
+                     "two-defects"]
 
 
 def _arrange(tmp_path: Path) -> Path:
@@ -120,15 +155,25 @@ def _argv(command: str, paths: list[Path], out: Path) -> list[str]:
     return argv
 
 
-def _check_line(text: str, case: Case, error_file: Path) -> None:
-    """Assert one stderr line is the case's located one-line error."""
+def _check_line(text: str, expected: Expected, error_file: Path) -> None:
+    """Assert one stderr line is the expected located one-line error."""
     m = LINE.match(text)
     assert m, text
     assert m["file"] == str(error_file), text
-    assert m["field"] == case.field, text
-    if case.line is not None:
-        assert m["line"] == str(case.line), text
-    assert case.expect in text, text
+    assert m["field"] == expected.field, text
+    if expected.line is not None:
+        assert m["line"] == str(expected.line), text
+    assert expected.expect in text, text
+
+
+def _check_lines(lines: list[str], case: Case, error_file: Path) -> None:
+    """Assert `lines` are exactly the case's errors, one line each, in any order."""
+    assert len(lines) == len(case.errors), lines
+    by_field = {LINE.match(t)["field"]: t for t in lines if LINE.match(t)}
+    assert len(by_field) == len(lines), lines
+    for expected in case.errors:
+        assert expected.field in by_field, (expected, lines)
+        _check_line(by_field[expected.field], expected, error_file)
 
 
 def _check_untouched(tmp_path: Path, out: Path) -> None:
@@ -144,7 +189,9 @@ def test_manifest_covers_every_file_of_the_corpus() -> None:
     listed = {e["file"] for e in MANIFEST}
     on_disk = {p.name for p in BAD.iterdir() if p.name != "MANIFEST.yaml"}
     assert listed == on_disk
-    assert len(CASES) >= 45
+    assert len(CASES) >= 80
+    assert sum(e["category"] == "bounds" for e in MANIFEST) >= 45
+    assert any(len(c.errors) > 1 for c in CASES)
     assert len({c.name for c in CASES}) == len(CASES)
     categories = {e["category"] for e in MANIFEST}
     assert categories == {"yaml", "model", "bounds", "references"}
@@ -164,8 +211,8 @@ def test_bad_claim_in_process(case: Case, command: str, tmp_path: Path,
     assert code == ExitCode.USAGE, captured.err
     assert "Traceback" not in captured.err and captured.out == ""
     lines = captured.err.splitlines()
-    assert len(lines) == 2 and lines[1] == SUMMARY, lines
-    _check_line(lines[0], case, error_file)
+    assert lines[-1] == _summary(len(case.errors)), lines
+    _check_lines(lines[:-1], case, error_file)
     _check_untouched(tmp_path, out)
     assert "evil" not in sys.modules
 
@@ -180,16 +227,15 @@ def test_every_bad_file_in_one_subprocess(command: str, tmp_path: Path, audit_en
     assert res.returncode == ExitCode.USAGE, res.stderr[-2000:]
     assert "Traceback" not in res.stderr and res.stdout == ""
     lines = res.stderr.splitlines()
-    assert lines[-1] == f"audit: {len(CASES)} errors in claim files; nothing was run"
+    assert lines[-1] == _summary(N_ERRORS)
     by_file: dict[str, list[str]] = {}
     for line in lines[:-1]:
         m = LINE.match(line)
         assert m, line
         by_file.setdefault(m["file"], []).append(line)
-    assert len(lines) - 1 == len(CASES)
+    assert len(lines) - 1 == N_ERRORS
     for case, _, error_file in resolved:
-        (line,) = by_file[str(error_file)]  # exactly one line per defect
-        _check_line(line, case, error_file)
+        _check_lines(by_file[str(error_file)], case, error_file)  # one line per defect
     _check_untouched(tmp_path, out)
 
 
@@ -205,8 +251,8 @@ def test_bad_file_in_its_own_subprocess(name: str, command: str, tmp_path: Path,
     assert res.returncode == ExitCode.USAGE, res.stderr
     assert "Traceback" not in res.stderr and res.stdout == ""
     lines = res.stderr.splitlines()
-    assert len(lines) == 2 and lines[1] == SUMMARY, lines
-    _check_line(lines[0], case, error_file)
+    assert lines[-1] == _summary(len(case.errors)), lines
+    _check_lines(lines[:-1], case, error_file)
     _check_untouched(tmp_path, out)
 
 

@@ -318,7 +318,7 @@ def test_spec_bounds_are_enforced_before_anything_is_built(write_claim) -> None:
     assert spec.MAX_ALIASES == 200 and spec.MAX_EXPANDED_NODES == 200_000
     assert spec.MAX_SEEDS == 1000 and spec.MAX_PERMUTATIONS == 1_000_000
     assert spec.MAX_RUNS_PER_CLAIM == 200_000
-    assert spec.PARAM_BOUNDS["size"] == (2, 200) and spec.PARAM_BOUNDS["episodes"][1] == 10**6
+    # Parameter and map bounds are the solvers' and the domain's own (`audit solvers`).
     # An out-of-bounds map is reported without being built (it would take minutes).
     path = write_claim(HEAD + """\
 id: huge-map
@@ -333,7 +333,7 @@ expect: {value: 1.0, tolerance: {absolute: 0.1}, reason: r}
         spec.load_claims([path])
     assert time.perf_counter() - start < 2
     (line,) = info.value.lines()
-    assert "'size' between 2 and 200" in line
+    assert "'size' an integer in [2, 200]" in line
 
 
 # --------------------------------------------------------------------------- determinism

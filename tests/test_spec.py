@@ -93,11 +93,12 @@ BAD = [
     ("unknown-param", VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actoins: 8}"),
      "conditions.m.params.actoins", "did you mean 'actions'", 7),
     ("param-type", VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actions: eight}"),
-     "conditions.m.params.actions", "default 4", 7),
+     "conditions.m.params.actions", "an integer", 7),
     ("bad-map", VALUE_CLAIM.replace("maps: [1]", "maps: [9]"), "conditions.m.maps[0]",
      "toy map", 7),
+    # The core holds no size bound: the toy domain refuses the spec itself, in its words.
     ("map-size-bound", VALUE_CLAIM.replace("maps: [1]", "maps: [{size: 5000}]"),
-     "conditions.m.maps[0]", "'size' between 2 and 200", 7),
+     "conditions.m.maps[0]", "a toy map", 7),
     ("bad-condition-ref", VALUE_CLAIM.replace("condition: m", "condition: n"), "condition",
      "a condition of this claim", 8),
     ("duplicate-key", VALUE_CLAIM + "metric: score\n", "metric", "each key once", 11),
@@ -141,6 +142,112 @@ def test_every_error_of_a_file_is_reported_at_once(write_claim) -> None:
     lines = _errors(write_claim(text))
     fields = {LINE.match(line)["field"] for line in lines}
     assert {"title", "metrc", "seeds"} <= fields
+
+
+def test_a_misspelt_field_does_not_hide_the_registry_defects(write_claim) -> None:
+    # pydantic refuses `tolerence`; the wrong metric and the bad parameter value of the
+    # same claim are reported with it, each once, instead of after it is fixed.
+    text = (VALUE_CLAIM.replace("tolerance:", "tolerence:").replace("metric: score",
+                                                                   "metric: scor")
+            .replace("maps: [1]", "maps: [1], params: {actions: 8.5}"))
+    lines = _errors(write_claim(text))
+    fields = [LINE.match(line)["field"] for line in lines]
+    assert sorted(fields) == ["conditions.m.params.actions", "expect.tolerence", "metric"], lines
+    assert any("did you mean 'score'" in line for line in lines)
+
+
+def test_salvaged_checks_never_repeat_a_field_pydantic_refused(write_claim) -> None:
+    # `metric: 5` is pydantic's to refuse; the registry checks must not add a second line.
+    text = VALUE_CLAIM.replace("metric: score", "metric: 5").replace("tolerance:", "tolerence:")
+    fields = [LINE.match(line)["field"] for line in _errors(write_claim(text))]
+    assert sorted(fields) == ["expect.tolerence", "metric"]
+
+
+def test_the_core_holds_no_domain_parameter_bounds() -> None:
+    # Bounds live in each solver's declaration; spec keeps only its own limits.
+    assert not hasattr(spec, "PARAM_BOUNDS")
+    source = Path(spec.__file__).read_text("utf-8")
+    for name in ("episodes", "batch_size", "memory", "width", "height", "gridworld"):
+        assert f'"{name}"' not in source, name
+
+
+@pytest.fixture
+def plugin_with_large_bounds():
+    """Register a solver declaring size up to 10^6 and a domain with its own instance check."""
+    from audit import registry
+    from audit.params import Metric, Param
+
+    built: list[object] = []
+
+    def load(spec_: object) -> object:
+        built.append(spec_)
+        return spec_
+
+    def check(spec_: object) -> list[tuple[str, str]]:
+        if isinstance(spec_, dict) and spec_.get("rows", 0) > 10:
+            return [("at most 10 rows", repr(spec_["rows"]))]
+        return []
+
+    registry.register_domain(registry.DomainInfo("bigdom", load, lambda m: "d", str,
+                                                 check_instance=check))
+    registry.register_solver(registry.SolverInfo(
+        "big_solver", lambda m, *, seed=None, **p: {"score": 1.0}, "bigdom", True,
+        params=(Param("size", int, 10, "items", low=1, high=10**6),
+                Param("batch_size", int, 32, "batch", low=1, high=10**6),
+                Param("rate", float, 0.5, "a rate", low=0.0, high=1.0, low_open=True)),
+        metric_info=(Metric("score", "continuous"),)), replace=True)
+    yield built
+    registry.unregister("big_solver")
+
+
+BIG = VALUE_CLAIM.replace("toy_const", "big_solver")
+
+
+def test_a_plugin_declares_its_own_bounds(write_claim, plugin_with_large_bounds) -> None:
+    # The grid world's old core bounds (size <= 200, batch_size <= 100 000) no longer apply.
+    path = write_claim(BIG.replace("maps: [1]",
+                                   "maps: [1], params: {size: 50000, batch_size: 200000}"))
+    (claim,) = spec.load_claims([path])
+    assert claim.spec.conditions["m"].params["size"] == 50000
+
+
+@pytest.mark.parametrize(("params", "field", "needle"), [
+    ("{size: 2000000}", "size", "an integer in [1, 1e+06]"),
+    ("{rate: 0.0}", "rate", "a number in (0, 1]"),
+    ("{rate: .nan}", "rate", "a number in (0, 1]"),
+    ("{rate: high}", "rate", "a number in (0, 1]"),
+    ("{sise: 3}", "sise", "did you mean 'size'"),
+])
+def test_a_plugin_parameter_is_checked_by_its_declaration(write_claim, plugin_with_large_bounds,
+                                                          params, field, needle) -> None:
+    (line,) = _errors(write_claim(BIG.replace("maps: [1]", f"maps: [1], params: {params}")))
+    assert LINE.match(line)["field"] == f"conditions.m.params.{field}" and needle in line
+
+
+def test_a_domain_checks_its_instance_before_it_is_built(write_claim,
+                                                         plugin_with_large_bounds) -> None:
+    path = write_claim(BIG.replace("maps: [1]", "maps: [{rows: 5000}, {rows: 3}]"))
+    (line,) = _errors(path)
+    assert "conditions.m.maps[0]: expected at most 10 rows, got 5000" in line
+    assert plugin_with_large_bounds == [{"rows": 3}]  # the refused spec was never loaded
+
+
+def test_a_failing_instance_check_is_reported_not_raised(write_claim) -> None:
+    from audit import registry
+
+    def broken(spec_: object) -> list[tuple[str, str]]:
+        raise RuntimeError("plugin bug")
+
+    registry.register_domain(registry.DomainInfo("brokendom", lambda s: s, lambda m: "d", str,
+                                                 check_instance=broken))
+    registry.register_solver(registry.SolverInfo(
+        "broken_check", lambda m, *, seed=None: {"score": 1.0}, "brokendom", True,
+        metrics=("score",)), replace=True)
+    try:
+        (line,) = _errors(write_claim(VALUE_CLAIM.replace("toy_const", "broken_check")))
+    finally:
+        registry.unregister("broken_check")
+    assert "conditions.m.maps[0]" in line and "plugin bug" in line
 
 
 def test_duplicate_ids_across_files(write_claim) -> None:

@@ -12,7 +12,9 @@ import numpy as np
 
 __all__ = [
     "MAP_ASCII",
+    "MAX_SIDE",
     "GridMap",
+    "check_map_spec",
     "load_map",
     "map_label",
     "render_text",
@@ -311,6 +313,45 @@ def resolve_map(spec: Any) -> GridMap:
             raise ValueError(f"'scaled' takes map, size (got {body!r})")
         return scaled_map(int(body.get("map", 1)), int(body.get("size", 20)))
     raise ValueError(f"'map' kind must be ascii, builtin, random or scaled (got {kind!r})")
+
+
+# The largest map side a claim may ask for. Policy iteration holds (S, 8, K) arrays with
+# S = 9 x cells: a 200x200 map is ~1 GB of transition arrays, a 990x990 one over 4 GB.
+MAX_SIDE = 200
+
+
+def _side(body: dict, key: str, default: int, low: int) -> list[tuple[str, str]]:
+    """Return the problem of a map spec's side length `key`, without building anything."""
+    value = body.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= MAX_SIDE:
+        return [(f"'{key}' an integer in [{low}, {MAX_SIDE}] (cells per side)", repr(value))]
+    return []
+
+
+def check_map_spec(spec: Any) -> list[tuple[str, str]]:
+    """Return (expected, got) for each size defect of a map spec, cheaply, building nothing.
+
+    Only the bounds are checked here (a map larger than MAX_SIDE per side); everything
+    else is `resolve_map`'s to refuse, once the spec is known to be small.
+    """
+    if not isinstance(spec, dict) or len(spec) != 1:
+        return []
+    ((kind, body),) = spec.items()
+    if kind == "ascii":
+        text = body.get("text") if isinstance(body, dict) else body
+        if not isinstance(text, str):
+            return []
+        lines = [line for line in text.strip("\n").splitlines() if line.strip()]
+        cols = max((len(line.strip()) for line in lines), default=0)
+        if len(lines) > MAX_SIDE or cols > MAX_SIDE:
+            return [(f"an 'ascii' map at most {MAX_SIDE}x{MAX_SIDE} cells",
+                     f"{len(lines)}x{cols}")]
+        return []
+    if kind == "random" and isinstance(body, dict):
+        return _side(body, "size", 10, 2)
+    if kind == "scaled" and isinstance(body, dict):
+        return _side(body, "size", 20, 10)
+    return []
 
 
 def map_label(spec: Any) -> str:

@@ -81,6 +81,9 @@ def blocked_moves(grid: GridMap, corner: str) -> np.ndarray:
     move, clips an obstacle's corner under the ``corner`` rule ("strict": either orthogonal
     neighbour blocked; "loose": both blocked; "free": never).
     """
+    if corner not in CORNER_RULES:
+        # Anything but "strict" and "free" used to fall through to the loose rule.
+        raise ValueError(f"'corner' must be one of {CORNER_RULES} (got {corner!r})")
     n_rows, n_cols = grid.shape
     period = grid.period
     rows, cols = np.meshgrid(np.arange(n_rows), np.arange(n_cols), indexing="ij")

@@ -11,7 +11,11 @@ import numbers
 from dataclasses import asdict, dataclass
 from typing import Any
 
-__all__ = ["DEFAULTS", "OBSERVATION_CHOICE", "QLConfig", "choices"]
+__all__ = ["DEFAULTS", "INITS", "OBSERVATIONS", "OBSERVATION_CHOICE", "QLConfig", "choices"]
+
+# Q-table initialisations and what the table is indexed by (``qlearning`` re-exports them).
+INITS = ("zero", "heuristic")
+OBSERVATIONS = ("state", "cell")
 
 
 def _check_range(name: str, value: Any, lo: float, hi: float) -> None:

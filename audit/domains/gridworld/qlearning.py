@@ -38,6 +38,8 @@ from audit.domains.gridworld.model import HEADINGS, N_HEADINGS, Model, Rules, bu
 # Re-exported: the configuration and choices are plain data, kept where Numba is not needed.
 from audit.domains.gridworld.qlconfig import (
     DEFAULTS,
+    INITS,
+    OBSERVATIONS,
     QLConfig,
     _check_positive_int,
     _check_range,
@@ -60,8 +62,6 @@ __all__ = [
     "q_learning_batch",
 ]
 
-INITS = ("zero", "heuristic")
-OBSERVATIONS = ("state", "cell")
 SQRT2 = math.sqrt(2.0)
 
 

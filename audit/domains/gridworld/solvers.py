@@ -6,24 +6,50 @@ This is the only module of the domain that knows the registry exists; everything
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import functools
+import math
+from collections.abc import Callable, Mapping
 from typing import Any
 
-from audit.domains.gridworld.maps import GridMap, map_label, resolve_map
-from audit.domains.gridworld.model import Rules
+from audit.domains.gridworld.astar import TIE_BREAKS
+from audit.domains.gridworld.execution import STRATEGIES, TRIGGERS
+from audit.domains.gridworld.maps import GridMap, check_map_spec, map_label, resolve_map
+from audit.domains.gridworld.metrics import TURN_DEFINITIONS
+from audit.domains.gridworld.model import COLLISIONS, CORNER_RULES, TURN_PENALTY_MODES, Rules
+from audit.domains.gridworld.qlconfig import INITS, OBSERVATIONS
+from audit.domains.gridworld.trackingconfig import TrackingConfig
+from audit.params import Metric, Param, check_params
 from audit.registry import Choice, DomainInfo, SolverInfo, register_domain, register_solver
 
-__all__ = ["CHOICES", "RULE_DEFAULTS", "choices"]
+__all__ = ["CHOICES", "MAX_EPISODES", "RULE_DEFAULTS", "RULE_PARAMS", "choices"]
+
+# Unpublished policy-evaluation threshold (dp.DEFAULT_THETA, repeated so that registering
+# needs no Numba import; tests/test_solvers.py checks the two agree).
+DEFAULT_THETA = 1e-6
 
 DOMAIN = "gridworld"
 
-# The Rules fields every model-based or learning solver accepts as parameters, with
-# model.Rules's defaults (the published move costs are not parameters).
-RULE_DEFAULTS: dict[str, Any] = {
-    name: getattr(Rules(), name)
-    for name in ("collision", "slip", "corner", "turn_penalty", "collision_penalty",
-                 "goal_reward", "turn_penalty_mode")
-}
+# The Rules fields every model-based or learning solver accepts as parameters, declared
+# with model.Rules's defaults and validity (the published move costs are not parameters).
+_RULES = Rules()
+RULE_PARAMS: tuple[Param, ...] = (
+    Param("collision", str, _RULES.collision, "What a collision does: the penalty and a wasted "
+          "step ('recoverable'), or the end of the episode ('terminal')", choices=COLLISIONS),
+    Param("slip", float, _RULES.slip, "Probability that a neighbouring heading (±45°) fires "
+          "instead of the commanded one ([Re] §7.4)", low=0.0, high=1.0),
+    Param("corner", str, _RULES.corner, "Diagonal moves past an obstacle's corner: blocked if "
+          "either side is ('strict'), if both are ('loose'), never ('free')",
+          choices=CORNER_RULES),
+    Param("turn_penalty", float, _RULES.turn_penalty, "Reward cost of a change of heading",
+          low=0.0),
+    Param("collision_penalty", float, _RULES.collision_penalty, "Reward cost of a collision",
+          low=0.0),
+    Param("goal_reward", float, _RULES.goal_reward, "Reward for reaching the goal"),
+    Param("turn_penalty_mode", str, _RULES.turn_penalty_mode, "Every change of heading costs "
+          "the same ('flat'), or in proportion to its angle ('angle')",
+          choices=TURN_PENALTY_MODES),
+)
+RULE_DEFAULTS: dict[str, Any] = {p.name: p.default for p in RULE_PARAMS}
 
 # Every choice the papers leave open, fixed once here with its reason; the report lists
 # them. `name` is the solver parameter it sets; `--sensitivity` tries each alternative in
@@ -308,6 +334,205 @@ def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> di
 QL_DEFAULTS: dict[str, Any] = _ql_defaults()
 QL_HYPER = tuple(k for k in QL_DEFAULTS if k != "episodes")
 
+# ---- declarations ------------------------------------------------------------------------
+# Every parameter of every solver, declared once: validation, `audit solve`, `audit solvers`
+# and the starter claim read these, and each solver refuses a value outside them. The
+# ranges are those the code accepts (model.Rules, qlconfig.QLConfig, trackingconfig,
+# execution's checks); the only upper bounds not of that kind are marked as resource limits.
+
+#: Episodes beyond this are refused as a resource limit (a run of hours), not a validity bound.
+MAX_EPISODES = 1_000_000
+_CELL = "cells"  # path lengths: the [Re] paper's unit, a cell side of 1
+
+
+_TURN_DEF = Param("turn_definition", str, "change", "How turns are counted: one per change "
+                  "of heading ('change', [Re] §5.2) or weighted by angle in 90° units ('angle')",
+                  choices=TURN_DEFINITIONS)
+_GAMMA = Param("gamma", float, QL_DEFAULTS["gamma"], "Discount factor (published: 0.99)",
+               low=0.0, high=1.0)
+_THETA = Param("theta", float, DEFAULT_THETA, "Policy-evaluation stopping threshold on "
+               "max |ΔV|", low=0.0, low_open=True)
+_ACTIONS = Param("actions", int, 8, "Action set: 4 (cardinal) or 8 (with diagonals)",
+                 choices=(4, 8))
+_CORNER = next(p for p in RULE_PARAMS if p.name == "corner")
+_SLIP = next(p for p in RULE_PARAMS if p.name == "slip")
+_COLLISION = next(p for p in RULE_PARAMS if p.name == "collision")
+_EPISODES = Param("episodes", int, QL_DEFAULTS["episodes"], "Training episodes (at most "
+                  f"{MAX_EPISODES:,}, a resource limit)", low=1, high=MAX_EPISODES)
+
+ASTAR_PARAMS: tuple[Param, ...] = (
+    _ACTIONS,
+    Param("tie_break", str, "low_h", "Among equal f: the node nearer the goal first ('low_h'), "
+          "the farther ('high_h'), or insertion order ('fifo')", choices=TIE_BREAKS),
+    _CORNER,
+    _TURN_DEF,
+)
+VI_PARAMS: tuple[Param, ...] = (_GAMMA, _TURN_DEF, *RULE_PARAMS)
+PI_PARAMS: tuple[Param, ...] = (*VI_PARAMS, _THETA)
+QL_PARAMS: tuple[Param, ...] = (
+    _GAMMA,
+    Param("alpha", float, QL_DEFAULTS["alpha"], "Learning rate (constant step size)",
+          low=0.0, high=1.0, low_open=True),
+    Param("epsilon_start", float, QL_DEFAULTS["epsilon_start"], "Initial exploration rate ε",
+          low=0.0, high=1.0),
+    Param("epsilon_decay", float, QL_DEFAULTS["epsilon_decay"], "Factor applied to ε after "
+          "each episode", low=0.0, high=1.0, low_open=True),
+    Param("epsilon_min", float, QL_DEFAULTS["epsilon_min"], "Floor of ε (at most "
+          "epsilon_start)", low=0.0, high=1.0),
+    _EPISODES,
+    Param("step_cap_factor", int, QL_DEFAULTS["step_cap_factor"], "Episode step cap as a "
+          "multiple of the number of cells", low=1),
+    Param("eval_rollouts", int, QL_DEFAULTS["eval_rollouts"], "Greedy rollouts under the "
+          "training slip that estimate success", low=1),
+    Param("init", str, "zero", "Q-table initialisation: zeros, or minus the A*(8) cost-to-go "
+          "('heuristic')", choices=INITS),
+    Param("observation", str, "state", "What the table is indexed by: policy iteration's "
+          "state, or the cell only", choices=OBSERVATIONS),
+    _TURN_DEF,
+    *RULE_PARAMS,
+)
+SLIP_PARAMS: tuple[Param, ...] = (
+    _SLIP,
+    Param("strategy", str, "replan", "Plan once and execute open-loop ('plan_once'), or replan "
+          "before every step ('replan')", choices=STRATEGIES),
+    Param("trials", int, 20, "Executions per run; success is the fraction that reach the goal",
+          low=1),
+    _CORNER,
+)
+REPLAN_PARAMS: tuple[Param, ...] = (
+    Param("sensor_range", int, 1, "Chebyshev radius the robot senses, in cells", low=0,
+          unit=_CELL),
+    Param("trigger", str, "blocked", "Replan when the plan is believed blocked ('blocked') or "
+          "before every step ('every_step')", choices=TRIGGERS),
+    _CORNER,
+)
+DQN_PARAMS: tuple[Param, ...] = (
+    Param("episodes", int, 1000, "Training episodes (published: 1000; at most "
+          f"{MAX_EPISODES:,}, a resource limit)", low=1, high=MAX_EPISODES),
+    _SLIP,
+    _COLLISION,
+    _TURN_DEF,
+)
+_TRACK = TrackingConfig()
+TRACKING_PARAMS: tuple[Param, ...] = (
+    Param("planner", str, "policy_iteration", "The planner whose path is tracked",
+          choices=("policy_iteration", "astar")),
+    _ACTIONS,
+    *RULE_PARAMS,
+    Param("v_max", float, _TRACK.v_max, "Speed limit", low=0.0, low_open=True, unit="m/s"),
+    Param("omega_max", float, _TRACK.omega_max, "Turn-rate limit", low=0.0, low_open=True,
+          unit="rad/s"),
+    Param("a_max", float, _TRACK.a_max, "Acceleration limit", low=0.0, low_open=True,
+          unit="m/s^2"),
+    Param("alpha_max", float, _TRACK.alpha_max, "Angular-acceleration limit", low=0.0,
+          low_open=True, unit="rad/s^2"),
+    # The start offset keeps the robot inside its first cell (side 1 m) and its heading
+    # within a half turn: beyond either it would start in another cell or another heading.
+    Param("start_dx", float, 0.0, "Start offset from the first cell's centre along x",
+          low=-0.5, high=0.5, unit="m"),
+    Param("start_dy", float, 0.0, "Start offset from the first cell's centre along y",
+          low=-0.5, high=0.5, unit="m"),
+    Param("start_dtheta", float, 0.0, "Start heading offset", low=-math.pi, high=math.pi,
+          unit="rad"),
+)
+
+_DISTANCE = Metric("distance", "continuous", _CELL, "Euclidean length of the path (inf if none)")
+_TURNS = Metric("turns", "continuous", None, "Turns along the path, by turn_definition (inf if "
+                "none)")
+_SUCCESS = Metric("success", "binary", None, "The path reaches the goal (1) or not (0)")
+_RATE = Metric("success", "continuous", "fraction", "Fraction of evaluation rollouts (or "
+               "trials) reaching the goal")
+_REACHED = Metric("reached", "binary", None, "The noiseless greedy path reaches the goal")
+_EXPANDED = Metric("expanded", "count", "nodes", "A* nodes expanded")
+_SWEEPS = Metric("sweeps", "count", "sweeps", "Value sweeps over all states")
+_ITERATIONS = Metric("iterations", "count", None, "Policy-improvement iterations")
+_VISITS = Metric("visits", "count", "steps", "Environment steps during training")
+_EPISODES_RUN = Metric("episodes", "count", "episodes", "Training episodes run")
+
+
+def _effort(unit: str, kind: str = "count") -> Metric:
+    """Return §5.3's hardware-independent effort metric, in the solver's own unit."""
+    return Metric("effort", kind, unit, "Hardware-independent effort ([Re] §5.3)")
+
+
+ASTAR_METRICS = (_DISTANCE, _TURNS, _EXPANDED, _SUCCESS, _effort("nodes"))
+DP_METRICS = (_DISTANCE, _TURNS, _SUCCESS, _SWEEPS, _ITERATIONS)
+PI_METRICS = (*DP_METRICS, _effort("sweeps"))
+QL_METRICS = (_RATE, _DISTANCE, _TURNS, _REACHED, _VISITS, _EPISODES_RUN,
+              Metric("train_success", "continuous", "fraction",
+                     "Fraction of training episodes that reached the goal"),
+              _effort("steps"))
+SLIP_METRICS = (_RATE,
+                Metric("expanded", "continuous", "nodes", "A* nodes expanded per trial (mean)"),
+                Metric("steps", "continuous", "steps", "Executed steps per trial (mean)"),
+                Metric("trials", "count", None, "Executions run"),
+                _effort("nodes", "continuous"))
+REPLAN_METRICS = (_SUCCESS, _EXPANDED,
+                  Metric("replans", "count", None, "A* calls"),
+                  Metric("steps", "count", "steps", "Executed steps (a collision wastes one)"),
+                  Metric("collisions", "count", None, "Collisions on the way"),
+                  _DISTANCE, _TURNS, _effort("nodes"))
+DQN_METRICS = (_RATE, _DISTANCE, _TURNS, _REACHED, _VISITS,
+               Metric("updates", "count", None, "Gradient steps"),
+               _EPISODES_RUN,
+               Metric("final_return", "continuous", None, "Undiscounted return of the last "
+                      "training episode"),
+               _effort("steps"))
+TRACKING_METRICS = (
+    Metric("time_to_goal", "continuous", "s", "Time until the robot stops at the goal (or the "
+           "cap)"),
+    Metric("peak_error", "continuous", "m", "Largest distance from the reference"),
+    Metric("mean_error", "continuous", "m", "Mean distance from the reference"),
+    Metric("heading_change", "continuous", "rad", "Total rotation commanded"),
+    Metric("effort", "continuous", "rad^2/s^3", "Control effort: the integral of the squared "
+           "turn-rate change"),
+    Metric("reached", "binary", None, "The robot stopped at the goal before the cap"),
+    Metric("path_distance", "continuous", "m", "Length of the planned path (cell side 1 m)"),
+    Metric("path_turns", "continuous", None, "Turns of the planned path"),
+)
+
+
+def _refuse(declared: tuple[Param, ...], params: Mapping[str, Any]) -> None:
+    """Raise ValueError for the first parameter outside its declaration."""
+    problems = check_params(declared, params)
+    if problems:
+        name, expected, got = problems[0]
+        raise ValueError(f"'{name}' must be {expected} (got {got})")
+
+
+def _checked(fn: Callable[..., dict], declared: tuple[Param, ...]) -> Callable[..., dict]:
+    """Return `fn` refusing any parameter value its declaration refuses (never a fallback)."""
+
+    @functools.wraps(fn)
+    def run(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
+        _refuse(declared, params)
+        return fn(grid, seed=seed, **params)
+
+    return run
+
+
+def _checked_batch(fn: Callable[..., list[dict]],
+                   declared: tuple[Param, ...]) -> Callable[..., list[dict]]:
+    """Return the batch `fn` refusing what its declaration refuses."""
+
+    @functools.wraps(fn)
+    def run(grids: list[GridMap], seeds: list[int], **params: Any) -> list[dict]:
+        _refuse(declared, params)
+        return fn(grids, seeds, **params)
+
+    return run
+
+
+def _solver(name: str, fn: Callable[..., dict], declared: tuple[Param, ...],
+            metrics: tuple[Metric, ...], **info: Any) -> SolverInfo:
+    """Register one grid-world solver with its declarations, its callables checked by them."""
+    batch = info.pop("batch", None)
+    return register_solver(SolverInfo(
+        name=name, fn=_checked(fn, declared), domain=DOMAIN, params=declared,
+        metric_info=metrics, batch=_checked_batch(batch, declared) if batch else None, **info,
+    ))
+
+
 register_domain(
     DomainInfo(
         name=DOMAIN,
@@ -315,117 +540,33 @@ register_domain(
         map_digest=lambda grid: grid.digest(),
         map_label=map_label,
         choices=choices,
+        check_instance=check_map_spec,
     )
 )
 
-_A = {"tie_break": "low_h", "corner": "free", "turn_definition": "change"}
-register_solver(
-    SolverInfo(
-        name="astar",
-        fn=run_astar,
-        domain=DOMAIN,
-        deterministic=True,
+_solver("astar", run_astar, ASTAR_PARAMS, ASTAR_METRICS, deterministic=True,
         capabilities=_capabilities("param", "model-based"),
-        metrics=("distance", "turns", "expanded", "success"),
-        defaults={"actions": 8, **_A},
-        description="A* with 4 (Manhattan) or 8 (octile) actions, unit/√2 costs",
-    )
-)
-_DP = {"gamma": 0.99, "turn_definition": "change", **RULE_DEFAULTS}
-register_solver(
-    SolverInfo(
-        name="policy_iteration",
-        fn=run_policy_iteration,
-        domain=DOMAIN,
-        deterministic=True,
+        description="A* with 4 (Manhattan) or 8 (octile) actions, unit/√2 costs")
+_solver("policy_iteration", run_policy_iteration, PI_PARAMS, PI_METRICS, deterministic=True,
         capabilities=_capabilities(8, "model-based"),
-        metrics=("distance", "turns", "success", "sweeps", "iterations"),
-        defaults={**_DP, "theta": 1e-6},
-        description="Policy iteration over the full transition model (the original study's method)",
-    )
-)
-register_solver(
-    SolverInfo(
-        name="value_iteration",
-        fn=run_value_iteration,
-        domain=DOMAIN,
-        deterministic=True,
+        description="Policy iteration over the full transition model (the original study's "
+        "method)")
+_solver("value_iteration", run_value_iteration, VI_PARAMS, DP_METRICS, deterministic=True,
         capabilities=_capabilities(8, "model-based"),
-        metrics=("distance", "turns", "success", "sweeps", "iterations"),
-        defaults=_DP,
-        description="Value iteration over the full model (policy iteration's cross-check)",
-    )
-)
-register_solver(
-    SolverInfo(
-        name="tracking",
-        fn=run_tracking,
-        domain=DOMAIN,
-        deterministic=True,
-        capabilities=lambda p: {
-            "actions": int(p.get("actions", 8)),
-            "model": "model-based",
-            "information": "full-map",
-        },
-        metrics=(
-            "time_to_goal",
-            "peak_error",
-            "mean_error",
-            "heading_change",
-            "effort",
-            "reached",
-            "path_distance",
-            "path_turns",
-        ),
-        defaults={
-            "planner": "policy_iteration",
-            "actions": 8,
-            **RULE_DEFAULTS,
-            "v_max": 0.5,
-            "omega_max": 1.5707963267948966,
-            "a_max": 0.5,
-            "alpha_max": 3.141592653589793,
-            # the robot's start offset from the first cell's centre (m, m, rad)
-            "start_dx": 0.0,
-            "start_dy": 0.0,
-            "start_dtheta": 0.0,
-        },
-        description="A planner's path tracked by a Lyapunov (Kanayama) controller on a unicycle",
-    )
-)
-register_solver(SolverInfo(
-    name="q_learning", fn=run_q_learning, domain=DOMAIN, deterministic=False,
-    capabilities=_capabilities(8, "model-free"),
-    metrics=("success", "distance", "turns", "reached", "visits", "episodes", "train_success",
-             "effort"),
-    defaults={**QL_DEFAULTS, "init": "zero", "observation": "state", "turn_definition": "change",
-              **RULE_DEFAULTS},
-    batch=batch_q_learning,
-    description="Tabular Q-learning on the policy-iteration state and reward (the [Re] §7.2)",
-))
-register_solver(SolverInfo(
-    name="astar_under_slip", fn=run_astar_under_slip, domain=DOMAIN, deterministic=False,
-    capabilities=_capabilities(8, "model-based"),
-    metrics=("success", "expanded", "steps", "trials", "effort"),
-    defaults={"slip": 0.0, "strategy": "replan", "trials": 20, "corner": "free"},
-    description="A*(8) executed under slip: planned once, or replanned after every step",
-))
-register_solver(SolverInfo(
-    name="optimistic_replanning", fn=run_optimistic_replanning, domain=DOMAIN,
-    deterministic=True,
-    capabilities=_capabilities(8, "model-based", "unknown-map"),
-    metrics=("success", "expanded", "replans", "steps", "collisions", "distance", "turns",
-             "effort"),
-    defaults={"sensor_range": 1, "trigger": "blocked", "corner": "free"},
-    description="A*(8) on an unknown map: unseen cells assumed free, replan on discovery",
-))
-register_solver(SolverInfo(
-    name="dqn", fn=run_dqn, domain=DOMAIN, deterministic=False,
-    capabilities=_capabilities(8, "model-free"),
-    metrics=("success", "distance", "turns", "reached", "visits", "updates", "episodes",
-             "final_return", "effort"),
-    defaults={"episodes": 1000, "slip": 0.0, "collision": "recoverable",
-              "turn_definition": "change"},
-    description="The original study's deep Q-network (NumPy, two hidden layers of 64)",
-))
+        description="Value iteration over the full model (policy iteration's cross-check)")
+_solver("tracking", run_tracking, TRACKING_PARAMS, TRACKING_METRICS, deterministic=True,
+        capabilities=_capabilities("param", "model-based"),
+        description="A planner's path tracked by a Lyapunov (Kanayama) controller on a unicycle")
+_solver("q_learning", run_q_learning, QL_PARAMS, QL_METRICS, deterministic=False,
+        capabilities=_capabilities(8, "model-free"), batch=batch_q_learning,
+        description="Tabular Q-learning on the policy-iteration state and reward (the [Re] §7.2)")
+_solver("astar_under_slip", run_astar_under_slip, SLIP_PARAMS, SLIP_METRICS,
+        deterministic=False, capabilities=_capabilities(8, "model-based"),
+        description="A*(8) executed under slip: planned once, or replanned after every step")
+_solver("optimistic_replanning", run_optimistic_replanning, REPLAN_PARAMS, REPLAN_METRICS,
+        deterministic=True, capabilities=_capabilities(8, "model-based", "unknown-map"),
+        description="A*(8) on an unknown map: unseen cells assumed free, replan on discovery")
+_solver("dqn", run_dqn, DQN_PARAMS, DQN_METRICS, deterministic=False,
+        capabilities=_capabilities(8, "model-free"),
+        description="The original study's deep Q-network (NumPy, two hidden layers of 64)")
 from audit.domains.gridworld import figures as _figures  # noqa: E402,F401  registers the domain's figures

@@ -1,7 +1,8 @@
 # One malformed claim file per entry, one defect each (tests/test_bad_claims.py).
 # file: the path given to `audit validate` / `audit verify`; error_file: the file the
 # error names, when not `file`; line, field: where the one-line error points
-# (line null: any line); expect: text the message contains.
+# (line null: any line); expect: text the message contains. A file with several defects
+# lists them under `errors:` instead, each {line, field, expect}: all must be reported.
 - file: syntax-unclosed-flow.yaml
   line: 12
   field: yaml
@@ -443,31 +444,31 @@
 - file: episodes-huge.yaml
   line: 8
   field: conditions.m.params.episodes
-  expect: '''episodes'' between 1 and 1e+06'
+  expect: an integer in [1, 1e+06]
   category: bounds
   defect: 10**9 Q-learning episodes
 - file: episodes-zero.yaml
   line: 8
   field: conditions.m.params.episodes
-  expect: '''episodes'' between 1'
+  expect: an integer in [1, 1e+06]
   category: bounds
   defect: zero Q-learning episodes
 - file: random-map-huge.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: '''size'' between 2 and 200'
+  expect: '''size'' an integer in [2, 200]'
   category: bounds
   defect: a 10**6 x 10**6 random map
 - file: random-map-over-limit.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: '''size'' between 2 and 200'
+  expect: '''size'' an integer in [2, 200]'
   category: bounds
   defect: a 300 x 300 random map (over the 200 limit)
 - file: scaled-map-huge.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: '''size'' between 2 and 200'
+  expect: '''size'' an integer in [10, 200]'
   category: bounds
   defect: a map scaled to 10**6 x 10**6
 - file: too-many-runs.yaml
@@ -515,7 +516,7 @@
 - file: parameter-wrong-type.yaml
   line: 8
   field: conditions.m.params.actions
-  expect: default 4
+  expect: an integer
   category: references
   defect: a parameter of the wrong type
 - file: unknown-map.yaml
@@ -611,7 +612,7 @@
 - file: sensitivity-setting-wrong-type.yaml
   line: 13
   field: settings[1]
-  expect: a value like the default
+  expect: expected a number, got 'high'
   category: references
   defect: a sensitivity setting of the wrong type
 - file: consistency-unknown-item.yaml
@@ -651,3 +652,219 @@
   expect: an id unique across claim files
   category: references
   defect: one id in two files
+- file: gamma-nan.yaml
+  line: 8
+  field: conditions.m.params.gamma
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: a NaN discount
+- file: gamma-negative.yaml
+  line: 8
+  field: conditions.m.params.gamma
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: a negative discount
+- file: gamma-above-one.yaml
+  line: 8
+  field: conditions.m.params.gamma
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: a discount above 1
+- file: gamma-inf.yaml
+  line: 8
+  field: conditions.m.params.gamma
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: an infinite discount
+- file: theta-zero.yaml
+  line: 8
+  field: conditions.m.params.theta
+  expect: 'a number in (0, inf)'
+  category: bounds
+  defect: a zero convergence threshold (never converges)
+- file: theta-negative.yaml
+  line: 8
+  field: conditions.m.params.theta
+  expect: 'a number in (0, inf)'
+  category: bounds
+  defect: a negative convergence threshold
+- file: theta-nan.yaml
+  line: 8
+  field: conditions.m.params.theta
+  expect: 'a number in (0, inf)'
+  category: bounds
+  defect: a NaN convergence threshold
+- file: slip-negative.yaml
+  line: 8
+  field: conditions.m.params.slip
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: a negative slip probability
+- file: slip-above-one.yaml
+  line: 8
+  field: conditions.m.params.slip
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: a slip probability above 1
+- file: slip-nan.yaml
+  line: 8
+  field: conditions.m.params.slip
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: a NaN slip probability
+- file: learning-rate-zero.yaml
+  line: 8
+  field: conditions.m.params.alpha
+  expect: 'a number in (0, 1]'
+  category: bounds
+  defect: a zero learning rate (learns nothing)
+- file: learning-rate-above-one.yaml
+  line: 8
+  field: conditions.m.params.alpha
+  expect: 'a number in (0, 1]'
+  category: bounds
+  defect: a learning rate above 1
+- file: learning-rate-inf.yaml
+  line: 8
+  field: conditions.m.params.alpha
+  expect: 'a number in (0, 1]'
+  category: bounds
+  defect: an infinite learning rate
+- file: exploration-negative.yaml
+  line: 8
+  field: conditions.m.params.epsilon_start
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: a negative exploration rate
+- file: exploration-above-one.yaml
+  line: 8
+  field: conditions.m.params.epsilon_min
+  expect: 'a number in [0, 1]'
+  category: bounds
+  defect: an exploration floor above 1
+- file: exploration-decay-zero.yaml
+  line: 8
+  field: conditions.m.params.epsilon_decay
+  expect: 'a number in (0, 1]'
+  category: bounds
+  defect: a zero exploration decay
+- file: trials-zero.yaml
+  line: 8
+  field: conditions.m.params.trials
+  expect: 'an integer in [1, '
+  category: bounds
+  defect: zero execution trials
+- file: trials-negative.yaml
+  line: 8
+  field: conditions.m.params.trials
+  expect: 'an integer in [1, '
+  category: bounds
+  defect: a negative number of trials
+- file: actions-six.yaml
+  line: 8
+  field: conditions.m.params.actions
+  expect: 'one of 4, 8'
+  category: bounds
+  defect: an action set of 6
+- file: actions-zero-tracking.yaml
+  line: 8
+  field: conditions.m.params.actions
+  expect: 'one of 4, 8'
+  category: bounds
+  defect: a tracking planner with 0 actions
+- file: speed-negative.yaml
+  line: 8
+  field: conditions.m.params.v_max
+  expect: 'a number in (0, inf)'
+  category: bounds
+  defect: a negative speed limit
+- file: speed-zero.yaml
+  line: 8
+  field: conditions.m.params.omega_max
+  expect: 'a number in (0, inf)'
+  category: bounds
+  defect: a zero turn-rate limit
+- file: speed-inf.yaml
+  line: 8
+  field: conditions.m.params.a_max
+  expect: 'a number in (0, inf)'
+  category: bounds
+  defect: an infinite acceleration limit
+- file: speed-nan.yaml
+  line: 8
+  field: conditions.m.params.alpha_max
+  expect: 'a number in (0, inf)'
+  category: bounds
+  defect: a NaN angular-acceleration limit
+- file: offset-outside-cell.yaml
+  line: 8
+  field: conditions.m.params.start_dx
+  expect: 'a number in [-0.5, 0.5]'
+  category: bounds
+  defect: a start offset five cells away
+- file: offset-inf.yaml
+  line: 8
+  field: conditions.m.params.start_dy
+  expect: 'a number in [-0.5, 0.5]'
+  category: bounds
+  defect: an infinite start offset
+- file: offset-heading-nan.yaml
+  line: 8
+  field: conditions.m.params.start_dtheta
+  expect: 'a number in [-3.14159, 3.14159]'
+  category: bounds
+  defect: a NaN heading offset
+- file: corner-typo.yaml
+  line: 8
+  field: conditions.m.params.corner
+  expect: "one of 'strict', 'loose', 'free'"
+  category: bounds
+  defect: a misspelt corner rule (ran the loose rule)
+- file: collision-typo.yaml
+  line: 8
+  field: conditions.m.params.collision
+  expect: "one of 'recoverable', 'terminal'"
+  category: bounds
+  defect: a misspelt collision outcome
+- file: strategy-typo.yaml
+  line: 8
+  field: conditions.m.params.strategy
+  expect: "one of 'plan_once', 'replan'"
+  category: bounds
+  defect: a misspelt execution strategy
+- file: sensor-range-negative.yaml
+  line: 8
+  field: conditions.m.params.sensor_range
+  expect: 'an integer in [0, '
+  category: bounds
+  defect: a negative sensor range
+- file: step-cap-zero.yaml
+  line: 8
+  field: conditions.m.params.step_cap_factor
+  expect: 'an integer in [1, '
+  category: bounds
+  defect: a zero episode step cap
+- file: turn-penalty-negative.yaml
+  line: 8
+  field: conditions.m.params.turn_penalty
+  expect: 'a number in [0, inf)'
+  category: bounds
+  defect: a negative turn penalty (a reward for turning)
+- file: eval-rollouts-zero.yaml
+  line: 8
+  field: conditions.m.params.eval_rollouts
+  expect: 'an integer in [1, '
+  category: bounds
+  defect: zero evaluation rollouts
+- file: sensitivity-setting-out-of-range.yaml
+  line: 13
+  field: settings[1]
+  expect: a number in [0, 1]
+  category: bounds
+  defect: a sensitivity setting outside the parameter's range
+- file: two-defects.yaml
+  errors:
+    - {line: 10, field: metric, expect: "a metric of astar"}
+    - {line: 11, field: expect.tolerence, expect: "did you mean 'tolerance'"}
+  category: model
+  defect: a misspelt field and a wrong metric name; both are reported at once

@@ -1,0 +1,11 @@
+# bad claim: a start offset five cells away
+id: bad-offset-outside-cell
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: tracking, maps: [1], params: {start_dx: 5.0}}
+condition: m
+metric: time_to_goal
+expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}

@@ -1,0 +1,11 @@
+# bad claim: a NaN angular-acceleration limit
+id: bad-speed-nan
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: tracking, maps: [1], params: {alpha_max: .nan}}
+condition: m
+metric: time_to_goal
+expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}

@@ -1,0 +1,11 @@
+# bad claim: a zero episode step cap
+id: bad-step-cap-zero
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: value
+conditions:
+  m: {solver: q_learning, maps: [1], params: {step_cap_factor: 0}}
+condition: m
+metric: success
+expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}
