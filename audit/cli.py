@@ -1,4 +1,5 @@
-"""The command line: `audit verify | validate | list | new | schema | solve | diff | maps`.
+"""The command line: `audit verify | validate | list | new | schema | solve | solvers | diff |
+maps`.
 
 Start-up stays fast: NumPy, pandas and the statistics stack are imported inside the
 commands that need them. `main` catches every `AuditError` and prints it as one line
@@ -17,6 +18,7 @@ import signal
 import sys
 import warnings
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -331,30 +333,79 @@ def schema(
     return ExitCode.OK
 
 
-def _pick_solvers() -> tuple[tuple[str, str, dict], tuple[str, str, dict]]:
-    """Return (name, metric, defaults) of a deterministic and a stochastic solver."""
+@dataclass(frozen=True)
+class _Starter:
+    """A solver the starter claim uses, read from its declaration."""
+
+    name: str
+    metric: str
+    instance: str  # the map spec, as YAML
+    params: tuple[Any, ...]  # its Param declarations
+
+
+def _pick_solvers() -> tuple[_Starter, _Starter]:
+    """Return a deterministic and a stochastic registered solver for the starter claim.
+
+    Solvers whose domain gives an example instance come first, then by name; the metric is
+    the solver's first declared one. Without any registered solver the names are
+    placeholders (the file then tells what to replace).
+    """
     from audit import registry
 
     try:
         known = registry.solvers()
+        domains = registry.domains()
     except AuditError:
-        known = {}
-    det = [i for i in known.values() if i.deterministic]
-    sto = [i for i in known.values() if not i.deterministic]
-    prefer = {"astar": 0, "policy_iteration": 1, "q_learning": 0}
+        known, domains = {}, {}
 
-    def first(infos: list[Any], fallback: str) -> tuple[str, str, dict]:
+    def example(info: Any) -> Any:
+        domain = domains.get(info.domain)
+        return None if domain is None else domain.example_instance
+
+    def first(deterministic: bool) -> _Starter:
+        infos = [i for n, i in known.items() if i.deterministic == deterministic
+                 and n == i.name and i.metrics]
         if not infos:
-            return (fallback, "distance", {})
-        info = sorted(infos, key=lambda i: (prefer.get(i.name, 9), i.name))[0]
-        return (info.name, (info.metrics or ("distance",))[0], dict(info.defaults))
+            return _Starter("SOLVER", "METRIC", "1", ())
+        info = sorted(infos, key=lambda i: (example(i) is None, i.name))[0]
+        shown = example(info)
+        return _Starter(info.name, info.metrics[0],
+                        json.dumps(1 if shown is None else shown), info.params)
 
-    return first(det, "astar"), first(sto, "q_learning")
+    return first(True), first(False)
+
+
+def _params_comment(starter: _Starter, indent: str) -> str:
+    """Return comment lines listing a solver's declared parameters (`audit solvers NAME`)."""
+    if not starter.params:
+        return ""
+    lines = [f"{indent}# parameters of {starter.name} (audit solvers {starter.name}):"]
+    for param in starter.params[:6]:
+        lines.append(f"{indent}#   {param.name}: {json.dumps(param.default)}"
+                     f"  ({param.expected()})")
+    if len(starter.params) > 6:
+        lines.append(f"{indent}#   ... and {len(starter.params) - 6} more")
+    return "\n".join(lines) + "\n"
+
+
+def _other_setting(param: Any) -> Any:
+    """Return a valid setting of `param` other than its default, or the default."""
+    if param.choices:
+        return next((c for c in param.choices if c != param.default), param.default)
+    if param.type is bool:
+        return not param.default
+    if param.type in (int, float) and param.low is not None and param.high is not None:
+        mid = (param.low + param.high) / 2
+        mid = round(mid) if param.type is int else mid
+        if param.check(mid) is None and mid != param.default:
+            return mid
+    return param.default
 
 
 def starter_claim(claim_id: str, kind: str) -> str:
     """Return the text of a commented starter claim file of `kind` that validates."""
-    (det, det_metric, _), (sto, sto_metric, sto_defaults) = _pick_solvers()
+    det_s, sto_s = _pick_solvers()
+    det, det_metric, sto, sto_metric = det_s.name, det_s.metric, sto_s.name, sto_s.metric
     head = f"""# A claim for `audit verify` (see docs/claims.md for every field).
 # Validate with: audit validate {claim_id}.yaml
 id: {claim_id}
@@ -371,21 +422,21 @@ tags: [starter]
 """
     det_cond = f"""conditions:
   method:                     # a name for a set of runs
-    solver: {det}             # a registered solver
-    maps: [1]                 # map specs of the solver's domain
+    solver: {det}             # a registered solver (audit solvers)
+    maps: [{det_s.instance}]                 # instance specs of the solver's domain
     params: {{}}                # solver parameters; the rest take their defaults
-  baseline:
+{_params_comment(det_s, "    ")}  baseline:
     solver: {det}
-    maps: [1]
+    maps: [{det_s.instance}]
 """
     sto_cond = f"""seeds: 15                     # seeds per map for stochastic solvers
 conditions:
   a:
     solver: {sto}
-    maps: [1]
-  b:
+    maps: [{sto_s.instance}]
+{_params_comment(sto_s, "    ")}  b:
     solver: {sto}
-    maps: [1]
+    maps: [{sto_s.instance}]
 """
     bodies = {
         "value": det_cond + f"""kind: value
@@ -429,14 +480,14 @@ decimals: 1                   # decimals of the items (and of `published`, unles
                               # published_decimals says otherwise)
 """,
     }
-    param = next(iter(sto_defaults), None)
+    param = next(iter(sto_s.params), None)
     if param is not None:
-        default = sto_defaults[param]
+        settings = [json.dumps(param.default), json.dumps(_other_setting(param))]
         bodies["sensitivity"] = sto_cond + f"""kind: sensitivity
 condition: a
 metric: {sto_metric}
-parameter: {param}
-settings: [{json.dumps(default)}, {json.dumps(default)}]   # the two settings compared
+parameter: {param.name}             # {param.expected()}
+settings: [{", ".join(settings)}]   # the two settings compared
 min_difference: 0.0           # |agg(first) - agg(second)| must be at least this
 """
     bodies["all"] = """kind: all                     # reproduced when every part is
@@ -496,6 +547,30 @@ def _parse_value(text: str, what: str) -> Any:
         raise UsageError(f"'{what}' must be a YAML value (got {text!r}: {exc})") from None
 
 
+def _solve_params(info: Any, items: list[str]) -> dict[str, Any]:
+    """Parse `--param KEY=VALUE` items by the solver's declaration; refuse a bad one."""
+    import difflib
+
+    names = [p.name for p in info.params]
+    params: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise UsageError(f"'--param' must be KEY=VALUE (got {item!r})")
+        declared = info.param(key)
+        if declared is None:
+            close = difflib.get_close_matches(key, names, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise UsageError(f"'--param' must name a parameter of {info.name}: "
+                             f"{sorted(names)} (got {key!r}{hint})")
+        try:
+            params[key] = declared.parse(value)
+        except ValueError:
+            raise UsageError(f"'--param {key}' must be {declared.expected()} "
+                             f"(got {value!r})") from None
+    return params
+
+
 @app.command()
 def solve(
     solver: Annotated[str, typer.Argument(metavar="SOLVER", help="A registered solver name.")],
@@ -516,22 +591,24 @@ def solve(
     _load_plugins(plugin)
     info = registry.get_solver(solver)
     domain = registry.get_domain(info.domain)
-    params: dict[str, Any] = {}
-    for item in param or []:
-        key, sep, value = item.partition("=")
-        if not sep or not key:
-            raise UsageError(f"'--param' must be KEY=VALUE (got {item!r})")
-        if key not in info.defaults:
-            raise UsageError(f"'--param' must name a parameter of {solver}: "
-                             f"{sorted(info.defaults)} (got {key!r})")
-        params[key] = _parse_value(value, f"--param {key}")
+    params = _solve_params(info, param or [])
     spec = _parse_value(map_spec, "--map")
+    problems = domain.check_instance(spec)
+    if problems:
+        expected, got = problems[0]
+        raise UsageError(f"'--map' must be {expected} (got {got})")
     try:
         map_obj = domain.load_map(spec)
     except (ValueError, TypeError, KeyError) as exc:
         raise UsageError(f"'--map' must be a {info.domain} map (got {map_spec!r}: {exc})") from None
-    metrics = info.fn(map_obj, seed=None if info.deterministic else seed,
-                      **{**dict(info.defaults), **params})
+    try:
+        metrics = info.fn(map_obj, seed=None if info.deterministic else seed,
+                          **{**dict(info.defaults), **params})
+    except ValueError as exc:
+        # A solver refuses a combination of values the declarations allow one by one
+        # (epsilon_min above epsilon_start, say) with a ValueError in the message form.
+        raise UsageError(f"'--param' must be values {solver} accepts (got "
+                         f"{' '.join(str(exc).split())})") from None
     clean = sanitize(metrics)
     if as_json:
         print(json.dumps(clean, indent=2))
@@ -546,6 +623,67 @@ def solve(
         text = json.dumps(v) if not isinstance(v, str) else v
         table.add_row(k, text if len(text) <= 200 else text[:197] + "...")
     Console().print(table)
+    return ExitCode.OK
+
+
+def _solver_record(info: Any) -> dict[str, Any]:
+    """Return a solver's declaration as plain data."""
+    return {"name": info.name, "domain": info.domain, "deterministic": info.deterministic,
+            "description": info.description,
+            "params": [p.describe() for p in info.params],
+            "metrics": [m.describe() for m in info.metric_info]}
+
+
+def _table(rows: list[list[str]], indent: str = "    ") -> list[str]:
+    """Return rows as left-aligned columns (the last one free), one string per row."""
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]) - 1)]
+    return [indent + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=False)) + "  "
+            + r[-1] for r in rows]
+
+
+def _solver_text(info: Any) -> list[str]:
+    """Return the lines `audit solvers` prints for one solver."""
+    kind = "deterministic" if info.deterministic else "stochastic (seeded)"
+    lines = [f"{info.name}  [{info.domain}, {kind}]"]
+    if info.description:
+        lines.append(f"  {info.description}")
+    if info.params:
+        lines.append("  parameters:")
+        lines += _table([["name", "type", "default", "allowed", "description"]] + [
+                         [p.name, p.type.__name__ + ("[]" if p.sequence else ""),
+                          json.dumps(p.default), p.expected().removeprefix("one of "),
+                          p.description + (f" ({p.unit})" if p.unit else "")]
+                         for p in info.params])
+    lines.append("  metrics:")
+    lines += _table([["name", "kind", "unit", "description"]]
+                    + [[m.name, m.kind, m.unit or "-", m.description] for m in info.metric_info])
+    return lines
+
+
+@app.command("solvers")
+def list_solvers(
+    name: Annotated[str | None, typer.Argument(metavar="[NAME]",
+                    help="Show only this solver.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the declarations as JSON.")]
+    = False,
+    plugin: PluginOpt = None,
+) -> int:
+    """List the registered solvers: domain, parameters (type, default, range) and metrics."""
+    from audit import registry
+
+    _load_plugins(plugin)
+    if name is not None:
+        infos = [registry.get_solver(name)]
+    else:
+        # A plugin solver is also registered under its `module:function` reference.
+        infos = sorted((i for n, i in registry.solvers().items() if n == i.name),
+                       key=lambda i: (i.domain, i.name))
+    if as_json:
+        print(json.dumps({"solvers": [_solver_record(i) for i in infos]}, indent=2,
+                         default=repr))
+        return ExitCode.OK
+    blocks = ["\n".join(_solver_text(i)) for i in infos]
+    print("\n\n".join(blocks))
     return ExitCode.OK
 
 

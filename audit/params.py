@@ -38,6 +38,13 @@ def _show(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _number(value: float) -> str:
+    """Return a bound as written: 1000000 rather than 1e+06, 0.5, 3.14159."""
+    if float(value).is_integer() and abs(value) < 1e15:
+        return str(int(value))
+    return f"{value:g}"
+
+
 @dataclass(frozen=True)
 class Param:
     """Declare one solver parameter: type, default, allowed values or range, meaning.
@@ -88,8 +95,8 @@ class Param:
 
     def range_text(self) -> str:
         """Return the interval, e.g. "[0, 1)" or "[1, inf)"."""
-        lo = "-inf" if self.low is None else f"{self.low:g}"
-        hi = "inf" if self.high is None else f"{self.high:g}"
+        lo = "-inf" if self.low is None else _number(self.low)
+        hi = "inf" if self.high is None else _number(self.high)
         left = "(" if self.low is None or self.low_open else "["
         right = ")" if self.high is None or self.high_open else "]"
         return f"{left}{lo}, {hi}{right}"
@@ -181,6 +188,11 @@ class Metric:
     def __post_init__(self) -> None:
         if self.kind not in METRIC_KINDS:
             raise ValueError(f"'kind' must be one of {list(METRIC_KINDS)} (got {self.kind!r})")
+
+    def describe(self) -> dict[str, Any]:
+        """Return the declaration as plain data (for `audit solvers --json`)."""
+        return {"name": self.name, "kind": self.kind, "unit": self.unit,
+                "description": self.description}
 
 
 def params_from_defaults(defaults: Mapping[str, Any]) -> tuple[Param, ...]:

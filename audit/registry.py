@@ -145,6 +145,8 @@ class DomainInfo:
     map_label: Callable[[Any], str]
     choices: Callable[[], list[Choice]] = list
     check_instance: Callable[[Any], list[tuple[str, str]]] = _no_instance_problems
+    #: An instance spec every solver of the domain accepts (`audit new` writes it).
+    example_instance: Any = None
 
 
 _lock = threading.RLock()

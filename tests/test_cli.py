@@ -176,6 +176,120 @@ def test_solve_prints_metrics(capsys) -> None:
     assert "did you mean 'toy_const'" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(("solver", "param", "needle"), [
+    ("astar", "corner=strcit", "'--param corner' must be one of 'strict', 'loose', 'free'"),
+    ("astar", "actions=6", "'--param actions' must be one of 4, 8 (got '6')"),
+    ("astar", "actions=eight", "'--param actions' must be one of 4, 8"),
+    ("policy_iteration", "gamma=nan", "'--param gamma' must be a number in [0, 1]"),
+    ("policy_iteration", "theta=0", "'--param theta' must be a number in (0, inf)"),
+    ("astar_under_slip", "slip=1.5", "'--param slip' must be a number in [0, 1]"),
+    ("astar_under_slip", "trials=0", "'--param trials' must be an integer in [1, inf)"),
+    ("q_learning", "alpha=inf", "'--param alpha' must be a number in (0, 1]"),
+    ("tracking", "v_max=-1", "'--param v_max' must be a number in (0, inf)"),
+    ("astar", "actoins=4", "did you mean 'actions'"),
+    ("astar", "actions", "'--param' must be KEY=VALUE"),
+])
+def test_solve_refuses_a_bad_parameter_in_one_line(solver, param, needle, capsys) -> None:
+    # Today a traceback (actions=6) or a silent fallback (corner=strcit ran the loose rule).
+    assert cli.main(["solve", solver, "--map", "1", "--param", param]) == ExitCode.USAGE
+    captured = capsys.readouterr()
+    (line,) = captured.err.splitlines()
+    assert needle in line and "Traceback" not in captured.err and captured.out == ""
+
+
+def test_solve_refuses_values_valid_alone_but_not_together(capsys) -> None:
+    argv = ["solve", "q_learning", "--map", "1", "--param", "episodes=2",
+            "--param", "epsilon_start=0.5", "--param", "epsilon_min=0.9"]
+    assert cli.main(argv) == ExitCode.USAGE
+    (line,) = capsys.readouterr().err.splitlines()
+    assert "'epsilon_min' must be <= 'epsilon_start'" in line
+
+
+def test_solve_refuses_a_huge_map_before_building_it(capsys) -> None:
+    argv = ["solve", "policy_iteration", "--map", "{random: {size: 990, density: 0.1}}"]
+    assert cli.main(argv) == ExitCode.USAGE
+    (line,) = capsys.readouterr().err.splitlines()
+    assert "'--map' must be a 'size' in [2, 200]" in line
+
+
+def test_solve_parses_values_by_the_declared_type(capsys) -> None:
+    # `value` is declared a float: 8 is parsed as 8.0, not refused as an int.
+    assert cli.main(["solve", "toy_const", "--map", "1", "--param", "value=8", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["score"] == 10.0
+    assert cli.main(["solve", "astar", "--map", "1", "--param", "corner=strict",
+                     "--param", "actions=8", "--json"]) == 0
+    strict = json.loads(capsys.readouterr().out)
+    assert cli.main(["solve", "astar", "--map", "1", "--param", "corner=loose", "--json"]) == 0
+    assert strict["distance"] >= json.loads(capsys.readouterr().out)["distance"]
+
+
+def test_solvers_lists_every_solver_from_its_declaration(capsys) -> None:
+    from audit import registry
+
+    assert cli.main(["solvers"]) == ExitCode.OK
+    text = capsys.readouterr().out
+    infos = {n: i for n, i in registry.solvers().items() if n == i.name}
+    for name, info in infos.items():
+        assert f"{name}  [{info.domain}, " in text, name
+    assert "start_dx" in text and "a number in [-0.5, 0.5]" in text
+    assert "deterministic" in text and "stochastic (seeded)" in text
+
+
+def test_solvers_json_is_the_declaration(capsys) -> None:
+    from audit import registry
+
+    assert cli.main(["solvers", "--json"]) == ExitCode.OK
+    data = json.loads(capsys.readouterr().out)
+    by_name = {s["name"]: s for s in data["solvers"]}
+    infos = {n: i for n, i in registry.solvers().items() if n == i.name}
+    assert set(by_name) == set(infos)
+    for name, info in infos.items():
+        record = by_name[name]
+        assert record["deterministic"] == info.deterministic
+        assert [p["name"] for p in record["params"]] == [p.name for p in info.params]
+        assert [(m["name"], m["kind"]) for m in record["metrics"]] == [
+            (m.name, m.kind) for m in info.metric_info]
+    gamma = next(p for p in by_name["policy_iteration"]["params"] if p["name"] == "gamma")
+    assert (gamma["low"], gamma["high"], gamma["type"]) == (0.0, 1.0, "float")
+    corner = next(p for p in by_name["astar"]["params"] if p["name"] == "corner")
+    assert corner["choices"] == ["strict", "loose", "free"]
+    success = next(m for m in by_name["astar"]["metrics"] if m["name"] == "success")
+    assert success["kind"] == "binary"
+
+
+def test_solvers_name_shows_one_solver_or_exits_2(capsys) -> None:
+    assert cli.main(["solvers", "tracking"]) == ExitCode.OK
+    out = capsys.readouterr().out
+    assert out.startswith("tracking  [gridworld, deterministic]") and "astar  [" not in out
+    assert "v_max" in out and "m/s" in out
+    assert cli.main(["solvers", "trackng"]) == ExitCode.USAGE
+    assert "did you mean 'tracking'" in capsys.readouterr().err
+
+
+def test_new_writes_its_starter_from_the_declarations(tmp_path: Path) -> None:
+    from audit import registry
+
+    for kind in ("value", "significance", "sensitivity"):
+        cli.main(["new", f"s-{kind}", "--kind", kind, "--dir", str(tmp_path)])
+        doc = yaml.safe_load((tmp_path / f"s-{kind}.yaml").read_text())
+        for cond in doc["conditions"].values():
+            info = registry.get_solver(cond["solver"])
+            assert doc["metric"] in info.metrics
+            assert all(info.param(k) is not None for k in cond.get("params", {}))
+        if kind == "sensitivity":
+            param = info.param(doc["parameter"])
+            assert param is not None and all(param.check(v) is None for v in doc["settings"])
+            assert doc["settings"][0] != doc["settings"][1]
+
+
+def test_the_starter_names_no_solver_metric_or_map_of_its_own() -> None:
+    import inspect
+
+    source = inspect.getsource(cli._pick_solvers) + inspect.getsource(cli.starter_claim)
+    for word in ("astar", "q_learning", "policy_iteration", '"distance"', "maps: [1]"):
+        assert word not in source, word
+
+
 def test_maps_draws_the_builtin_maps_or_says_why_not(capsys) -> None:
     try:
         import audit.domains.gridworld.maps  # noqa: F401

@@ -333,7 +333,7 @@ expect: {value: 1.0, tolerance: {absolute: 0.1}, reason: r}
         spec.load_claims([path])
     assert time.perf_counter() - start < 2
     (line,) = info.value.lines()
-    assert "'size' an integer in [2, 200]" in line
+    assert "a 'size' in [2, 200]" in line
 
 
 # --------------------------------------------------------------------------- determinism

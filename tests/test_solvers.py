@@ -55,3 +55,167 @@ def test_tracking_solver_starts_from_the_requested_offset() -> None:
                                                 "start_dy": -0.1})
     assert still["peak_error"] < 1e-6
     assert 0.14 <= moved["peak_error"] < 0.15 and moved["reached"] == 1.0
+
+
+# ---- declarations ------------------------------------------------------------------------
+
+import math  # noqa: E402
+
+import pytest  # noqa: E402
+
+from audit import registry  # noqa: E402
+from audit.domains.gridworld.maps import GridMap, check_map_spec, load_map  # noqa: E402
+from audit.domains.gridworld.model import Rules, blocked_moves  # noqa: E402
+from audit.domains.gridworld.trackingconfig import TrackingConfig  # noqa: E402
+
+GRID_SOLVERS = sorted(n for n, i in registry.solvers().items() if i.domain == "gridworld")
+# Finite probes around every declared bound; NaN and inf are checked apart.
+PROBES = (-2.0, -1.0, -0.5, -1e-9, 0.0, 1e-9, 0.5, 0.99, 1.0, 1.0 + 1e-9, 1.5, 2.0, 10.0)
+
+
+def _accepts(build, name: str, value: object) -> bool:
+    """Return whether the code (a config or Rules constructor) accepts `name=value`."""
+    try:
+        build(**{name: value})
+    except ValueError:
+        return False
+    return True
+
+
+def test_every_grid_solver_declares_its_parameters_and_metrics() -> None:
+    assert len(GRID_SOLVERS) == 8
+    for name in GRID_SOLVERS:
+        info = registry.get_solver(name)
+        # Declared, not derived from defaults: every parameter says what it is.
+        assert info.params and all(p.description for p in info.params), name
+        assert info.metric_info and all(m.description for m in info.metric_info), name
+        assert len({p.name for p in info.params}) == len(info.params), name
+
+
+@pytest.mark.parametrize(("build", "fields"), [
+    (qlconfig.QLConfig, ("gamma", "alpha", "epsilon_start", "epsilon_decay", "epsilon_min",
+                         "step_cap_factor", "eval_rollouts")),
+    (Rules, ("slip", "turn_penalty", "collision_penalty", "goal_reward")),
+    (TrackingConfig, ("v_max", "omega_max", "a_max", "alpha_max")),
+], ids=["QLConfig", "Rules", "TrackingConfig"])
+def test_declared_ranges_are_the_code_s_own(build, fields) -> None:
+    # The oracle is the code's own validation: a finite value is declared valid exactly
+    # when the configuration the solver builds accepts it (never a tuned range).
+    params = {p.name: p for n in GRID_SOLVERS for p in registry.get_solver(n).params}
+    for name in fields:
+        param = params[name]
+        probes = [int(v) for v in PROBES if v == int(v)] if param.type is int else PROBES
+        for value in probes:
+            if name == "epsilon_min" and value > 1.0:
+                continue  # the config also requires epsilon_min <= epsilon_start (1.0)
+            declared = param.check(value) is None
+            code = _accepts(build, name, value)
+            if name == "epsilon_start" and 0 <= value < qlconfig.DEFAULTS.epsilon_min:
+                code = True  # refused only against the default floor, a cross-field rule
+            assert declared == code, (name, value, declared, code)
+
+
+def test_no_non_finite_number_is_ever_valid() -> None:
+    for name in GRID_SOLVERS:
+        for param in registry.get_solver(name).params:
+            for value in (math.nan, math.inf, -math.inf):
+                assert param.check(value) is not None, (name, param.name, value)
+
+
+def test_declared_choices_are_the_code_s_constants() -> None:
+    from audit.domains.gridworld import execution, metrics, model
+    from audit.domains.gridworld.astar import TIE_BREAKS
+    from audit.domains.gridworld.dp import DEFAULT_THETA
+
+    params = {p.name: p for n in GRID_SOLVERS for p in registry.get_solver(n).params}
+    assert params["corner"].choices == model.CORNER_RULES
+    assert params["collision"].choices == model.COLLISIONS
+    assert params["turn_penalty_mode"].choices == model.TURN_PENALTY_MODES
+    assert params["turn_definition"].choices == metrics.TURN_DEFINITIONS
+    assert params["tie_break"].choices == TIE_BREAKS
+    assert params["strategy"].choices == execution.STRATEGIES
+    assert params["trigger"].choices == execution.TRIGGERS
+    assert params["init"].choices == qlearning.INITS
+    assert params["observation"].choices == qlearning.OBSERVATIONS
+    assert params["theta"].default == DEFAULT_THETA == solvers.DEFAULT_THETA
+    assert params["actions"].choices == (4, 8)
+
+
+def test_an_unknown_corner_rule_is_refused_by_the_code_not_run_loose() -> None:
+    # `corner: strcit` used to fall through to the loose rule.
+    from audit.domains.gridworld.astar import astar
+
+    grid = load_map(1)
+    with pytest.raises(ValueError, match="'corner' must be one of"):
+        blocked_moves(grid, "strcit")
+    with pytest.raises(ValueError, match="'corner' must be one of"):
+        astar(grid, 8, corner="strcit")
+    for rule in ("strict", "loose", "free"):  # the known rules still work, and differ
+        assert blocked_moves(grid, rule).shape == (1, *grid.shape, 8)
+    assert blocked_moves(grid, "strict").sum() > blocked_moves(grid, "loose").sum()
+
+
+@pytest.mark.parametrize(("solver", "params", "needle"), [
+    ("astar", {"corner": "strcit"}, "'corner' must be one of"),
+    ("astar", {"actions": 6}, "'actions' must be one of 4, 8"),
+    ("policy_iteration", {"theta": 0.0}, "'theta' must be a number in (0, inf)"),
+    ("policy_iteration", {"gamma": math.nan}, "'gamma' must be a number in [0, 1]"),
+    ("tracking", {"start_dx": 5.0}, "'start_dx' must be a number in [-0.5, 0.5]"),
+    ("astar_under_slip", {"trials": 0}, "'trials' must be an integer in [1, inf)"),
+    ("q_learning", {"nope": 1}, "'nope' must be a parameter"),
+])
+def test_every_solver_refuses_what_its_declaration_refuses(solver, params, needle) -> None:
+    info = registry.get_solver(solver)
+    with pytest.raises(ValueError) as exc:
+        info.fn(load_map(1), seed=0, **{**info.defaults, **params})
+    assert needle in str(exc.value)
+
+
+def test_the_q_learning_batch_is_checked_too() -> None:
+    info = registry.get_solver("q_learning")
+    with pytest.raises(ValueError, match="'alpha' must be"):
+        info.batch([load_map(1)], [0], **{**info.defaults, "alpha": 0.0})
+
+
+@pytest.mark.parametrize(("spec", "problem"), [
+    ({"ascii": "\n".join(["S" + "." * 989] + ["." * 990] * 988 + ["." * 989 + "G"])},
+     "990x990"),
+    ({"ascii": {"text": "S" + "." * 200 + "\n" + "." * 200 + "G"}}, "2x201"),
+    ({"random": {"size": 201, "density": 0.2, "seed": 0}}, "201"),
+    ({"random": {"size": 1.5}}, "1.5"),
+    ({"scaled": {"map": 1, "size": 9}}, "9"),
+    ({"scaled": {"map": 1, "size": True}}, "True"),
+])
+def test_map_specs_over_the_bound_are_refused_without_building(spec, problem) -> None:
+    (found,) = check_map_spec(spec)
+    assert found[1].endswith(problem) or problem in found[1], found
+
+
+@pytest.mark.parametrize("spec", [1, "2", {"ascii": "S.\n.G"}, {"random": {"size": 200}},
+                                  {"scaled": {"map": 1, "size": 200}}, {"builtin": {"map": 3}},
+                                  {"nonsense": 1}, [1, 2]])
+def test_map_specs_within_the_bound_pass_the_cheap_check(spec) -> None:
+    assert check_map_spec(spec) == []
+
+
+def test_the_bound_is_the_largest_map_policy_iteration_is_allowed() -> None:
+    from audit.domains.gridworld.maps import MAX_SIDE, resolve_map
+
+    grid = resolve_map({"random": {"size": MAX_SIDE, "density": 0.0, "seed": 0}})
+    assert isinstance(grid, GridMap) and grid.shape == (MAX_SIDE, MAX_SIDE)
+    assert registry.get_domain("gridworld").check_instance is check_map_spec
+
+
+@pytest.mark.parametrize("solver", GRID_SOLVERS)
+def test_declared_metrics_are_what_the_solver_returns_with_their_kinds(solver) -> None:
+    info = registry.get_solver(solver)
+    fast = {"episodes": 3} if solver in ("q_learning", "dqn") else {}
+    fast |= {"trials": 2} if solver == "astar_under_slip" else {}
+    out = info.fn(load_map(1), seed=0, **{**info.defaults, **fast})
+    for metric in info.metric_info:
+        assert metric.name in out, metric.name
+        value = float(out[metric.name])
+        if metric.kind == "binary":
+            assert value in (0.0, 1.0), (metric.name, value)
+        elif metric.kind == "count":
+            assert value >= 0 and value == int(value), (metric.name, value)

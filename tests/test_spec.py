@@ -212,7 +212,7 @@ def test_a_plugin_declares_its_own_bounds(write_claim, plugin_with_large_bounds)
 
 
 @pytest.mark.parametrize(("params", "field", "needle"), [
-    ("{size: 2000000}", "size", "an integer in [1, 1e+06]"),
+    ("{size: 2000000}", "size", "an integer in [1, 1000000]"),
     ("{rate: 0.0}", "rate", "a number in (0, 1]"),
     ("{rate: .nan}", "rate", "a number in (0, 1]"),
     ("{rate: high}", "rate", "a number in (0, 1]"),

@@ -324,7 +324,8 @@ def _side(body: dict, key: str, default: int, low: int) -> list[tuple[str, str]]
     """Return the problem of a map spec's side length `key`, without building anything."""
     value = body.get(key, default)
     if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= MAX_SIDE:
-        return [(f"'{key}' an integer in [{low}, {MAX_SIDE}] (cells per side)", repr(value))]
+        return [(f"a '{key}' in [{low}, {MAX_SIDE}] (an integer, cells per side)",
+                 repr(value))]
     return []
 
 

@@ -541,6 +541,7 @@ register_domain(
         map_label=map_label,
         choices=choices,
         check_instance=check_map_spec,
+        example_instance=1,
     )
 )
 

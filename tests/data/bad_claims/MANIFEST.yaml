@@ -444,31 +444,31 @@
 - file: episodes-huge.yaml
   line: 8
   field: conditions.m.params.episodes
-  expect: an integer in [1, 1e+06]
+  expect: an integer in [1, 1000000]
   category: bounds
   defect: 10**9 Q-learning episodes
 - file: episodes-zero.yaml
   line: 8
   field: conditions.m.params.episodes
-  expect: an integer in [1, 1e+06]
+  expect: an integer in [1, 1000000]
   category: bounds
   defect: zero Q-learning episodes
 - file: random-map-huge.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: '''size'' an integer in [2, 200]'
+  expect: a 'size' in [2, 200]
   category: bounds
   defect: a 10**6 x 10**6 random map
 - file: random-map-over-limit.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: '''size'' an integer in [2, 200]'
+  expect: a 'size' in [2, 200]
   category: bounds
   defect: a 300 x 300 random map (over the 200 limit)
 - file: scaled-map-huge.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: '''size'' an integer in [10, 200]'
+  expect: a 'size' in [10, 200]
   category: bounds
   defect: a map scaled to 10**6 x 10**6
 - file: too-many-runs.yaml
