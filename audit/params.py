@@ -51,7 +51,8 @@ class Param:
 
     `low`/`high` bound a number (inclusive unless `low_open`/`high_open`); `choices`
     lists a string's (or number's) allowed values; `nullable` admits `None` (YAML
-    `null`); `sequence` makes the value a list of items of `type`.
+    `null`); `sequence` makes the value a list of items of `type`. A float is finite
+    unless `finite` is False (only declarations derived from bare defaults say so).
     """
 
     name: str
@@ -66,6 +67,7 @@ class Param:
     nullable: bool = False
     sequence: bool = False
     unit: str | None = None
+    finite: bool = True
 
     def __post_init__(self) -> None:
         if self.type not in _TYPES:
@@ -119,7 +121,7 @@ class Param:
             ok = isinstance(value, int) and not isinstance(value, bool)
         elif self.type is float:
             ok = (isinstance(value, int | float) and not isinstance(value, bool)
-                  and math.isfinite(value))
+                  and (math.isfinite(value) or not self.finite))
         else:
             ok = isinstance(value, str)
         if not ok:
@@ -127,6 +129,8 @@ class Param:
         if self.choices is not None:
             return value not in self.choices
         if self.type in (int, float):
+            if math.isnan(value) and (self.low is not None or self.high is not None):
+                return True  # NaN is in no range
             if self.low is not None and (value < self.low or (self.low_open and value == self.low)):
                 return True
             if self.high is not None and (value > self.high
@@ -173,7 +177,7 @@ class Param:
                 "unit": self.unit, "choices": list(self.choices) if self.choices else None,
                 "low": self.low, "high": self.high, "low_open": self.low_open,
                 "high_open": self.high_open, "nullable": self.nullable,
-                "sequence": self.sequence}
+                "sequence": self.sequence, "finite": self.finite}
 
 
 @dataclass(frozen=True)
@@ -196,7 +200,12 @@ class Metric:
 
 
 def params_from_defaults(defaults: Mapping[str, Any]) -> tuple[Param, ...]:
-    """Derive undeclared-bound parameters from a defaults mapping (type from the default)."""
+    """Derive undeclared-bound parameters from a defaults mapping (type from the default).
+
+    A derived declaration checks the type only, as validation did before solvers declared
+    their parameters: no range, and a float may be NaN or infinite (a solver that means
+    otherwise says so with its own `Param`s).
+    """
     out = []
     for name, value in defaults.items():
         if isinstance(value, bool):
@@ -208,11 +217,11 @@ def params_from_defaults(defaults: Mapping[str, Any]) -> tuple[Param, ...]:
         elif isinstance(value, list | tuple):
             first = value[0] if value else 0.0
             kind = type(first) if type(first) in _TYPES else float
-            out.append(Param(name, kind, list(value), sequence=True))
+            out.append(Param(name, kind, list(value), sequence=True, finite=False))
             continue
         else:
             kind = str
-        out.append(Param(name, kind, value, nullable=value is None))
+        out.append(Param(name, kind, value, nullable=value is None, finite=False))
     return tuple(out)
 
 

@@ -3,9 +3,10 @@
 The corpus in tests/data/bad_claims/ holds one defect per file (and one file with two, both
 of which must be reported); MANIFEST.yaml says which line and field each one-line error
 `FILE:LINE: FIELD: expected ..., got ...` must name. A few inputs are generated here
-instead of committed (a file over the size limit, an over-long statement, a 990x990 map). Every case runs through `audit validate` and `audit verify`
-in-process (exit code and stderr asserted), and in real subprocesses: all files in one
-process per command, and a representative subset one process per file.
+instead of committed (a file over the size limit, an over-long statement, a 990x990 map).
+Every case runs through `audit validate` and `audit verify` in-process (exit code and
+stderr asserted), and in real subprocesses: all files in one process per command, and a
+representative subset one process per file.
 
 Then Hypothesis mutates every shipped claim file (claims/ and the toy claims) and the
 loader must raise nothing but `SpecErrors`, whose lines keep the one-line format.

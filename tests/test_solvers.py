@@ -219,3 +219,17 @@ def test_declared_metrics_are_what_the_solver_returns_with_their_kinds(solver) -
             assert value in (0.0, 1.0), (metric.name, value)
         elif metric.kind == "count":
             assert value >= 0 and value == int(value), (metric.name, value)
+
+
+def test_docs_list_the_declared_bounds() -> None:
+    # docs/claims.md's table of the grid world's parameters is the declaration, as text.
+    from pathlib import Path
+
+    docs = (Path(__file__).resolve().parents[1] / "docs" / "claims.md").read_text("utf-8")
+    table = docs.split("<!-- gridworld-params")[1].split("<!-- /gridworld-params -->")[0]
+    rows: dict[tuple[str, str, str], list[str]] = {}
+    for name in GRID_SOLVERS:
+        for p in registry.get_solver(name).params:
+            rows.setdefault((p.name, p.expected(), p.unit or "-"), []).append(name)
+    expected = [f"| `{n}` | {e} | {u} | {', '.join(s)} |" for (n, e, u), s in sorted(rows.items())]
+    assert [line for line in table.splitlines() if line.startswith("| `")] == expected
