@@ -1,5 +1,4 @@
-"""The command line: `audit verify | validate | list | new | schema | solve | solvers | diff |
-maps`.
+"""The command line: audit verify, validate, list, new, schema, solve, solvers, diff, maps.
 
 Start-up stays fast: NumPy, pandas and the statistics stack are imported inside the
 commands that need them. `main` catches every `AuditError` and prints it as one line
