@@ -1087,7 +1087,8 @@ def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             err([*path, "metric"], f"a metric of {info.name}: {list(info.metrics)}{hint}",
                 repr(block.metric))
-        if block.kind == "sensitivity":
+        if block.kind == "sensitivity" and block.parameter is not None:
+            # (None only in salvage: pydantic has reported the missing or mistyped field.)
             if info.param(block.parameter) is None:
                 names = [p.name for p in info.params]
                 close = difflib.get_close_matches(block.parameter, names, n=1)

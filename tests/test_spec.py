@@ -163,6 +163,28 @@ def test_salvaged_checks_never_repeat_a_field_pydantic_refused(write_claim) -> N
     assert sorted(fields) == ["expect.tolerence", "metric"]
 
 
+def test_salvage_survives_a_part_missing_its_parameter(write_claim) -> None:
+    # Found by the fuzzer: a sensitivity part without `parameter` in an otherwise invalid
+    # claim crashed the salvaged registry checks (TypeError) instead of one line each.
+    text = """\
+    id: s
+    title: t
+    source: {paper: p, location: l}
+    statement: s
+    kind: all
+    seeds: 5
+    conditions:
+      m: {solver: toy_bernoulli, maps: [1]}
+    metric: success
+    parts:
+      - {kind: sensitivity, condition: m, parameter: p, settings: [0.1, 0.9],
+         min_difference: 0.1}
+      - {kind: sensitivity, condition: m, settings: [0.1, 0.9], min_difference: 0.1}
+    """
+    fields = [LINE.match(line)["field"] for line in _errors(write_claim(text))]
+    assert fields == ["parts[1].parameter"]
+
+
 def test_the_core_holds_no_domain_parameter_bounds() -> None:
     # Bounds live in each solver's declaration; spec keeps only its own limits.
     assert not hasattr(spec, "PARAM_BOUNDS")
