@@ -9,14 +9,14 @@ report intact.
 
 from __future__ import annotations
 
-import contextlib
 import json
+import math
 import os
+import re
 import shutil
 import signal
 import sys
 import warnings
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
@@ -69,9 +69,29 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
+# Control characters (C0, DEL, C1) and the bidirectional overrides and isolates: what lets
+# text printed to a terminal move the cursor, recolour it, hide itself or open a link.
+_UNPRINTABLE = re.compile("[\x00-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069\ud800-\udfff]")
+
+
+def _plain(text: object) -> str:
+    """Return text fit for the terminal: one line, controls and lone surrogates made visible."""
+    return _UNPRINTABLE.sub(lambda m: "\uFFFD" if "\ud800" <= m[0] <= "\udfff"
+                            else f"\\x{ord(m[0]):02x}" if ord(m[0]) < 0x100
+                            else f"\\u{ord(m[0]):04x}",
+                            " ".join(str(text).split()))
+
+
+def _cell(text: object, style: str = "") -> Any:
+    """Return a rich table cell showing `text` literally (never parsed as rich markup)."""
+    from rich.text import Text
+
+    return Text(_plain(text), style=style)
+
+
 def _err(text: str) -> None:
-    """Print one line to stderr."""
-    print(text, file=sys.stderr, flush=True)
+    """Print one line to stderr (user text in it made inert)."""
+    print(_plain(text), file=sys.stderr, flush=True)
 
 
 def _load_plugins(plugins: list[str] | None) -> None:
@@ -84,13 +104,19 @@ def _load_plugins(plugins: list[str] | None) -> None:
         load_plugin_module(name.strip())
 
 
-def _load(paths: list[Path], plugins: list[str] | None) -> list[Any]:
-    """Load and validate the claims under `paths`; fail with usage if there are none."""
-    from audit.spec import load_claims
+def _load(paths: list[Path], plugins: list[str] | None,
+          select: list[str] | None = None) -> list[Any]:
+    """Load and validate the claims under `paths` (only those `select` keeps, if given).
+
+    Selecting while loading means a plugin named only by claims left out is never imported.
+    """
+    from audit.spec import collect_paths, load_claims
 
     _load_plugins(plugins)
-    claims = load_claims(paths)
+    claims = load_claims(paths, select=select or ())
     if not claims:
+        if select and collect_paths(paths):
+            raise UsageError(f"'--select' must match a claim id or tag (got {select!r})")
         raise UsageError(f"'PATH' must contain claim files (got none under "
                          f"{', '.join(map(str, paths))})")
     return claims
@@ -98,68 +124,17 @@ def _load(paths: list[Path], plugins: list[str] | None) -> list[Any]:
 
 # --------------------------------------------------------------------------- verify
 
-@contextlib.contextmanager
-def _deferred_signals() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM while files are swapped into place, then deliver them."""
-    pending: list[int] = []
-
-    def hold(signum: int, frame: Any) -> None:
-        pending.append(signum)
-
-    try:
-        old = {s: signal.signal(s, hold) for s in (signal.SIGINT, signal.SIGTERM)}
-    except ValueError:  # not the main thread: nothing can be deferred
-        yield
-        return
-    try:
-        yield
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h)
-        if pending:
-            os.kill(os.getpid(), pending[0])
-
-
-def _publish(staging: Path, out: Path) -> None:
-    """Move every entry of `staging` into `out`, each replaced atomically."""
-    out.mkdir(parents=True, exist_ok=True)
-    with _deferred_signals():
-        for entry in sorted(staging.iterdir()):
-            target = out / entry.name
-            if entry.is_dir() and target.exists():
-                old = out / f".{entry.name}.old-{os.getpid()}"
-                os.replace(target, old)
-                os.replace(entry, target)
-                shutil.rmtree(old, ignore_errors=True)
-            else:
-                os.replace(entry, target)
-        shutil.rmtree(staging, ignore_errors=True)
-
-
 def _write_outputs(results: dict[str, Any], runs: Any, out: Path, cache: Any = None) -> None:
-    """Write the report (or results.json and runs.csv without it) via a staging folder.
+    """Render the report into a staging folder and publish it as `out`, whole, in one step.
 
     `cache` (the run cache) also keeps the report's rendered figures, in its `figures` folder.
     """
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = out.parent / f".{out.name}.partial-{os.getpid()}"
-    shutil.rmtree(staging, ignore_errors=True)
-    staging.mkdir(parents=True)
-    try:
-        try:
-            from audit.report import write_report
-        except ImportError as exc:
-            if exc.name is not None and not exc.name.startswith("audit.report"):
-                raise
-            from audit.engine import write_results
+    from audit.report import REPORT_FILES, write_report
+    from audit.report.output import publish
 
-            write_results(results, runs, staging)
-        else:
-            write_report(results, runs, staging,
-                         figure_cache=cache.child("figures") if cache is not None else None)
-        _publish(staging, out)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
+    figure_cache = cache.child("figures") if cache is not None else None
+    publish(out, lambda staging: write_report(results, runs, staging, figure_cache=figure_cache),
+            owned=(*REPORT_FILES, "figures"))
 
 
 class _Progress:
@@ -208,22 +183,113 @@ def _summary_table(results: dict[str, Any], out: Path, damaged: int = 0) -> None
     for c in results["claims"]:
         obs = c["observed"]
         shown = f"{obs:.4g}" if isinstance(obs, int | float) else "—"
-        verdict = f"[{_STYLE.get(c['verdict'], '')}]{c['verdict']}[/]"
-        mark = "" if c["as_expected"] else " [bold red](unexpected)[/]"
-        table.add_row(c["id"], c["kind"], verdict + mark, c["expected_verdict"], shown,
-                      ", ".join(sorted({f["kind"] for f in c["findings"]})) or "—")
+        verdict = _cell(c["verdict"], _STYLE.get(c["verdict"], ""))
+        if not c["as_expected"]:
+            verdict.append(" (unexpected)", style="bold red")
+        table.add_row(_cell(c["id"]), _cell(c["kind"]), verdict, _cell(c["expected_verdict"]),
+                      shown, _cell(", ".join(sorted({f["kind"] for f in c["findings"]})) or "—"))
     console.print(table)
     s = results["summary"]
     counts = ", ".join(f"{n} {v}" for v, n in s["counts"].items() if n)
-    console.print(f"{_count(len(results['claims']), 'claim')}: {counts}; "
-                  f"{s['as_expected']} as expected, {s['unexpected']} unexpected; "
-                  f"runs: {results['cache']['hits']} cached, "
-                  f"{results['cache']['misses']} computed"
-                  f"{'; ' + damaged_text(damaged) if damaged else ''}; report in {out}/",
+    console.print(_cell(f"{_count(len(results['claims']), 'claim')}: {counts}; "
+                        f"{s['as_expected']} as expected, {s['unexpected']} unexpected; "
+                        f"runs: {results['cache']['hits']} cached, "
+                        f"{results['cache']['misses']} computed"
+                        f"{'; ' + damaged_text(damaged) if damaged else ''}; report in {out}/"),
                   highlight=False)
     for c in results["claims"]:
         if c["verdict"] == "error":
-            console.print(f"[magenta]error[/] {c['id']}: {c['error']}", highlight=False)
+            line = _cell("error", "magenta")
+            line.append(_plain(f" {c['id']}: {c['error']}"))
+            console.print(line, highlight=False)
+
+
+def _kind_of_path(path: Path) -> str:
+    """Return what a path is, for an error message: 'a file', 'a FIFO', ..."""
+    import stat
+
+    try:
+        mode = path.stat().st_mode
+    except OSError as exc:
+        return exc.strerror or "unreadable"
+    kinds = ((stat.S_ISREG, "a file"), (stat.S_ISCHR, "a character device"),
+             (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a FIFO"),
+             (stat.S_ISSOCK, "a socket"))
+    return next((name for test, name in kinds if test(mode)), "not a folder")
+
+
+def _probe_writable(folder: Path, option: str, shown: Path) -> None:
+    """Fail with a usage error unless a file can be created in `folder` (root included)."""
+    import tempfile
+
+    # A real probe, not os.access: it also sees read-only mounts, ACLs and full disks.
+    try:
+        fd, name = tempfile.mkstemp(prefix=".audit-probe-", dir=folder)
+    except OSError as exc:
+        raise UsageError(f"'{option}' must be a folder audit can write in (got "
+                         f"{str(shown)!r}: {exc.strerror or exc})") from None
+    os.close(fd)
+    os.unlink(name)
+
+
+def _check_folder(path: Path, option: str) -> Path:
+    """Check that `path` is, or can be created as, a writable folder; return it absolute."""
+    absolute = Path(os.path.abspath(path))
+    if absolute.parent == absolute:
+        raise UsageError(f"'{option}' must be a folder below the file-system root "
+                         f"(got {str(path)!r})")
+    if absolute.exists() or absolute.is_symlink():
+        if not absolute.is_dir():
+            raise UsageError(f"'{option}' must be a folder (got {str(path)!r}: "
+                             f"{_kind_of_path(absolute)})")
+        _probe_writable(absolute, option, path)
+        return absolute
+    ancestor = absolute.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():  # `a_file/reports`
+        raise UsageError(f"'{option}' must be a folder (got {str(path)!r}: {str(ancestor)!r} "
+                         f"is {_kind_of_path(ancestor)})")
+    _probe_writable(ancestor, option, path)
+    return absolute
+
+
+def _check_out(out: Path, paths: list[Path], cache_root: Path | None) -> None:
+    """Check `--out` before anything runs: a writable folder that holds nothing else of ours.
+
+    The report is published by swapping the whole folder, so `--out` must not contain the
+    working folder, the claim files or the cache.
+    """
+    absolute = _check_folder(out, "--out").resolve()
+    _probe_writable(_nearest_existing(absolute.parent), "--out", out)
+    inside = [("the working folder", Path.cwd())]
+    inside += [("the claim files", Path(p)) for p in paths]
+    if cache_root is not None:
+        inside.append(("the cache", cache_root))
+    for what, other in inside:
+        other = Path(os.path.abspath(other)).resolve()
+        if other == absolute or absolute in other.parents:
+            raise UsageError(f"'--out' must be a folder of its own, replaced whole by each "
+                             f"report; it must not contain {what} (got {str(out)!r})")
+
+
+def _nearest_existing(path: Path) -> Path:
+    """Return `path` or its nearest ancestor that exists."""
+    while not path.exists():
+        path = path.parent
+    return path
+
+
+def _cap_jobs(jobs: int | None, scheduler: str | None) -> int | None:
+    """Return `jobs` capped at the usable cores, with a note when it was capped."""
+    from audit.engine import usable_cores
+
+    cores = usable_cores()
+    if jobs is not None and jobs > cores and scheduler in (None, "local"):
+        _err(f"audit: note: '--jobs' {jobs} is more than the {cores} usable cores; "
+             f"running {cores} workers (more would only add memory and contention)")
+        return cores
+    return jobs
 
 
 @app.command()
@@ -259,17 +325,22 @@ def verify(
     """Run the claims' runs and statistics and write the report; exit 1 if any is unexpected."""
     from audit.cache import Cache, CacheWarning
     from audit.engine import verify as run_verify
-    from audit.spec import select_claims
-
     if jobs is not None and jobs < -1:
         raise UsageError(f"'--jobs' must be a positive number, 0 or -1 for all (got {jobs})")
-    if timeout is not None and timeout <= 0:
-        raise UsageError(f"'--timeout' must be positive (got {timeout})")
-    claims = _load(paths, plugin)
-    chosen = select_claims(claims, select or [])
-    if not chosen:
-        raise UsageError(f"'--select' must match a claim id or tag (got {select!r})")
-    cache = Cache(cache_dir, enabled=not no_cache)
+    if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
+        raise UsageError(f"'--timeout' must be a finite number of seconds above 0 "
+                         f"(got {timeout})")
+    from audit.cache import CACHE_ENV, default_cache_dir
+
+    cache_root = cache_dir if cache_dir is not None else default_cache_dir()
+    if not no_cache:
+        cache_option = ("--cache-dir" if cache_dir is not None
+                        else CACHE_ENV if os.environ.get(CACHE_ENV) else "the default cache")
+        _check_folder(cache_root, cache_option)
+    _check_out(out, paths, None if no_cache else cache_root)
+    jobs = _cap_jobs(jobs, scheduler)
+    chosen = _load(paths, plugin, select)
+    cache = Cache(cache_root, enabled=not no_cache)
     with warnings.catch_warnings(record=True) as caught, _Progress() as progress:
         warnings.simplefilter("always", CacheWarning)
         results, runs = run_verify(chosen, cache=cache, jobs=jobs, seeds=seeds,
@@ -309,9 +380,9 @@ def list_claims(paths: PathsArg, plugin: PluginOpt = None) -> int:
         table.add_column(col, overflow="fold")
     for c in claims:
         s = c.spec
-        table.add_row(s.id, s.kind, f"{s.source.paper} {s.source.location}",
-                      s.expected.verdict if s.expected else "reproduced", ", ".join(s.tags),
-                      s.title)
+        table.add_row(*map(_cell, (s.id, s.kind, f"{s.source.paper} {s.source.location}",
+                                   s.expected.verdict if s.expected else "reproduced",
+                                   ", ".join(s.tags), s.title)))
     Console(width=max(120, shutil.get_terminal_size().columns)).print(table)
     return ExitCode.OK
 
@@ -532,7 +603,7 @@ def new(
     text = starter_claim(claim_id, kind)
     directory.mkdir(parents=True, exist_ok=True)
     path.write_text(text, encoding="utf-8")
-    print(f"wrote {path}")
+    print(_plain(f"wrote {path}"))
     return ExitCode.OK
 
 
@@ -615,12 +686,12 @@ def solve(
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{solver} on {domain.map_label(spec)}")
+    table = Table(title=_cell(f"{solver} on {domain.map_label(spec)}"))
     table.add_column("metric")
     table.add_column("value", overflow="fold")
     for k, v in clean.items():
         text = json.dumps(v) if not isinstance(v, str) else v
-        table.add_row(k, text if len(text) <= 200 else text[:197] + "...")
+        table.add_row(_cell(k), _cell(text if len(text) <= 200 else text[:197] + "..."))
     Console().print(table)
     return ExitCode.OK
 
@@ -728,8 +799,38 @@ def _on_sigterm(signum: int, frame: Any) -> None:
     raise Interrupted(signum)
 
 
+def _crash_report(exc: BaseException) -> str:
+    """Save the traceback of an internal error to a file; return the file's path."""
+    import datetime
+    import tempfile
+    import traceback
+
+    from audit import __version__
+
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+    fd, name = tempfile.mkstemp(prefix=f"audit-crash-{stamp}-", suffix=".txt")
+    with os.fdopen(fd, "w", encoding="utf-8", errors="backslashreplace") as fh:
+        fh.write(f"audit {__version__}, Python {sys.version.split()[0]}, "
+                 f"argv {sys.argv!r}\n\n")
+        fh.write("".join(traceback.format_exception(exc)))
+    return name
+
+
+def _internal_error(exc: BaseException) -> int:
+    """Report an unexpected exception in one line, its traceback in a file; return 3."""
+    what = _plain(f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__)
+    if isinstance(exc, SystemExit):
+        what = f"something called sys.exit({exc.code!r})"
+    try:
+        where = f"traceback in {_crash_report(exc)}"
+    except OSError as io:
+        where = f"no traceback saved: {io.strerror or io}"
+    _err(f"audit: internal error: {what[:300]} ({where}; this is a bug in audit or a plugin)")
+    return ExitCode.INTERNAL
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line and return its exit code."""
+    """Run the command line and return its exit code (0, 1, 2, 3, 130 or 143, like pytest)."""
     from typer import Abort, Exit
 
     try:
@@ -751,7 +852,7 @@ def main(argv: list[str] | None = None) -> int:
         _err(f"audit: {n} error{'s' if n != 1 else ''} in claim files; nothing was run")
         return ExitCode.USAGE
     except AuditError as exc:
-        _err(f"audit: error: {' '.join(str(exc).split())}")
+        _err(f"audit: error: {exc}")
         return int(exc.exit_code)
     except Exit as exc:
         return int(getattr(exc, "exit_code", getattr(exc, "code", 0)) or 0)
@@ -767,6 +868,10 @@ def main(argv: list[str] | None = None) -> int:
     except Interrupted:
         _err("audit: terminated")
         return ExitCode.INTERRUPTED_TERM
+    except (Exception, SystemExit) as exc:
+        # Not a user mistake: a bug. Exit 3, never 1 (an unexpected verdict), so CI can tell
+        # a broken tool from a failing claim; SystemExit here came from plugin code.
+        return _internal_error(exc)
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

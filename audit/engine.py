@@ -46,10 +46,12 @@ __all__ = [
     "evaluate_claim",
     "execute",
     "plan",
+    "resolve_jobs",
     "run_identity",
     "run_key",
     "sanitize",
     "solver_fingerprint",
+    "usable_cores",
     "verify",
     "write_results",
 ]
@@ -398,7 +400,9 @@ def _run_chunk(fn: Callable[..., dict], batch: Callable[..., list[dict]] | None,
     if batch is not None and len(items) > 1:
         start = time.perf_counter()
         try:
-            with _deadline(timeout * len(items) if timeout else None):
+            # The limit is per run: a batch that overruns one run's limit is abandoned and its
+            # runs are redone one at a time, each under its own limit, so no run gets more.
+            with _deadline(timeout):
                 results = batch([m for _, m, _ in items], [s for _, _, s in items], **params)
             if len(results) != len(items):
                 raise ValueError(f"'batch' must return {len(items)} results (got {len(results)})")
@@ -434,13 +438,26 @@ def _chunks(misses: list[RunRequest], jobs: int) -> list[list[RunRequest]]:
     return out
 
 
-def _resolve_jobs(jobs: int | None) -> int:
-    """Return the worker count: `jobs`, or every core when None or 0."""
-    if jobs is None or jobs == 0:
+def usable_cores() -> int:
+    """Return the cores this process may run on (its CPU affinity, else the machine's)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not Linux
         return os.cpu_count() or 1
+
+
+def resolve_jobs(jobs: int | None) -> int:
+    """Return the worker count: `jobs`, or every core when None or 0; never more than the cores.
+
+    More worker processes than cores only add memory (each pays the imports again) and
+    contention, never speed, so `--jobs 24` on 2 cores runs 2 workers.
+    """
+    cores = usable_cores()
+    if jobs is None or jobs == 0:
+        return cores
     if jobs < 0:
-        return max(1, (os.cpu_count() or 1) + 1 + jobs)  # joblib's convention: -1 = all
-    return jobs
+        return max(1, cores + 1 + jobs)  # joblib's convention: -1 = all
+    return min(jobs, cores)
 
 
 def execute(
@@ -476,7 +493,7 @@ def execute(
         on_progress(done, total)
     if not misses:
         return results
-    n_jobs = _resolve_jobs(jobs)
+    n_jobs = resolve_jobs(jobs)
     chunks = _chunks(misses, 1 if scheduler is None and n_jobs == 1 else n_jobs)
     tasks = []
     for chunk in chunks:

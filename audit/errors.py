@@ -1,7 +1,9 @@
 """Exception hierarchy and exit codes of `audit`.
 
 Every error the user can cause derives from `AuditError`; `audit.cli.main` catches it and
-prints it as one line, never as a traceback.
+prints it as one line, never as a traceback. Exit codes follow pytest: 0 every verdict as
+expected, 1 an unexpected verdict, 2 invalid claims or usage, 3 an internal error, and
+130 / 143 when interrupted by SIGINT / SIGTERM.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ class ExitCode(IntEnum):
     OK = 0  # every verdict as expected
     UNEXPECTED = 1  # some verdict not as expected
     USAGE = 2  # invalid claim files or command-line usage
+    INTERNAL = 3  # an internal error: a bug in audit or a plugin (traceback saved to a file)
     INTERRUPTED_INT = 130  # 128 + SIGINT, the shell convention
     INTERRUPTED_TERM = 143  # 128 + SIGTERM
 

@@ -22,6 +22,7 @@ from audit.params import Metric, Param, params_from_defaults
 
 __all__ = [
     "BUILTIN_MODULES",
+    "DECLARATION_ATTR",
     "ENTRY_POINT_GROUP",
     "Choice",
     "DomainInfo",
@@ -38,6 +39,8 @@ __all__ = [
     "register_domain",
     "register_figure",
     "register_solver",
+    "solver",
+    "solver_factory",
     "solvers",
     "unregister",
 ]
@@ -210,33 +213,101 @@ def _import_builtins(modules: Iterable[str]) -> None:
                 raise
 
 
+#: The attribute a declared solver function or solver factory carries (set by the decorators).
+DECLARATION_ATTR = "__audit_solver__"
+
+
+def solver(
+    name: str | None = None, *, domain: str, deterministic: bool, **info: Any
+) -> Callable[[Callable[..., dict]], Callable[..., dict]]:
+    """Declare the decorated function a solver, so `module:function` may name it.
+
+    The function itself is returned unchanged, carrying its `SolverInfo`; keyword arguments
+    are the other `SolverInfo` fields (metrics, defaults or params, batch, version, ...).
+    """
+
+    def declare(fn: Callable[..., dict]) -> Callable[..., dict]:
+        declared = SolverInfo(name or fn.__name__, fn, domain, deterministic, **info)
+        setattr(fn, DECLARATION_ATTR, declared)
+        return fn
+
+    return declare
+
+
+def solver_factory(fn: Callable[[], Any]) -> Callable[[], Any]:
+    """Declare a zero-argument function returning SolverInfo objects (or None) a provider."""
+    setattr(fn, DECLARATION_ATTR, solver_factory)
+    return fn
+
+
+def _stop_requested(exc: BaseException) -> bool:
+    """Return whether an exception is a request to stop the process (Ctrl-C, SIGTERM)."""
+    from audit.errors import Interrupted
+
+    return isinstance(exc, KeyboardInterrupt | Interrupted)
+
+
+def _call_factory(fn: Callable[[], Any], origin: str) -> Any:
+    """Call a declared solver factory; report anything it raises, even SystemExit."""
+    try:
+        return fn()
+    except BaseException as exc:
+        if _stop_requested(exc):
+            raise
+        raise PluginError(
+            f"'{origin}' must return SolverInfo objects (got {type(exc).__name__}: {exc})"
+        ) from None
+
+
 def _register_loaded(obj: Any, origin: str) -> list[SolverInfo]:
-    """Register what a plugin attribute provides: a SolverInfo, or a factory of them."""
+    """Register what a plugin attribute declares: a SolverInfo, a declared solver or factory.
+
+    Nothing undeclared is ever called: `sys:exit` or `http.server:test` are callables, but
+    calling one to find out what it returns would run it.
+    """
     if isinstance(obj, SolverInfo):
         return [register_solver(obj, replace=True)]
-    if callable(obj):
-        try:
-            produced = obj()
-        except Exception as exc:
-            raise PluginError(
-                f"'{origin}' must be a SolverInfo or a zero-argument function returning one "
-                f"(got {type(exc).__name__}: {exc})"
-            ) from exc
-        if produced is None:  # the function registered its solvers itself
-            return []
-        if isinstance(produced, SolverInfo):
-            return [register_solver(produced, replace=True)]
-        if isinstance(produced, Iterable):
-            out = []
-            for item in produced:
-                if not isinstance(item, SolverInfo):
-                    raise PluginError(
-                        f"'{origin}' must return SolverInfo objects (got {item!r})"
-                    )
-                out.append(register_solver(item, replace=True))
-            return out
-        raise PluginError(f"'{origin}' must return a SolverInfo (got {produced!r})")
-    raise PluginError(f"'{origin}' must be a SolverInfo or a function returning one (got {obj!r})")
+    declared = getattr(obj, DECLARATION_ATTR, None) if callable(obj) else None
+    if isinstance(declared, SolverInfo):
+        return [register_solver(declared, replace=True)]
+    if declared is not solver_factory:
+        raise PluginError(
+            f"'{origin}' must be a declared solver: a SolverInfo, or a function decorated with "
+            f"@solver or @solver_factory from audit.registry (got {_kind_of(obj)})"
+        )
+    produced = _call_factory(obj, origin)
+    if produced is None:  # the factory registered its solvers itself
+        return []
+    if isinstance(produced, SolverInfo):
+        return [register_solver(produced, replace=True)]
+    if isinstance(produced, Iterable) and not isinstance(produced, str | bytes | Mapping):
+        items = list(produced)
+        for item in items:
+            if not isinstance(item, SolverInfo):
+                raise PluginError(
+                    f"'{origin}' must return SolverInfo objects (got {_kind_of(item)})")
+        return [register_solver(item, replace=True) for item in items]
+    raise PluginError(f"'{origin}' must return a SolverInfo (got {_kind_of(produced)})")
+
+
+def _kind_of(obj: Any) -> str:
+    """Return a short, safe description of an object: its type and, if any, its name."""
+    name = getattr(obj, "__qualname__", None) or getattr(obj, "__name__", None)
+    kind = type(obj).__name__
+    return f"{kind} {name!r}" if isinstance(name, str) else kind
+
+
+def _import(module: str, field: str, ref: str) -> Any:
+    """Import a plugin module; report anything its import raises, even SystemExit."""
+    try:
+        return importlib.import_module(module)
+    except BaseException as exc:
+        if _stop_requested(exc):
+            raise
+        what = ("an importable module" if isinstance(exc, ImportError)
+                else "a module that imports cleanly")
+        raise PluginError(f"'{field}' must name {what} (got {ref!r}: {type(exc).__name__}: "
+                          f"{exc})") from None
 
 
 def _load_entry_points() -> None:
@@ -250,7 +321,9 @@ def _load_entry_points() -> None:
     for ep in entry_points(group=ENTRY_POINT_GROUP):
         try:
             _register_loaded(ep.load(), f"{ep.name} = {ep.value}")
-        except Exception as exc:
+        except BaseException as exc:
+            if _stop_requested(exc):
+                raise
             raise PluginError(
                 f"'entry point {ep.name}' must load cleanly (got {type(exc).__name__}: {exc})"
             ) from exc
@@ -267,10 +340,7 @@ def load_plugin_module(module: str) -> None:
         raise PluginError(
             f"'plugin' must be a dotted module name such as 'mypkg.solvers' (got {module!r})"
         )
-    try:
-        importlib.import_module(module)
-    except ImportError as exc:
-        raise PluginError(f"'plugin' must be importable (got {module!r}: {exc})") from exc
+    _import(module, "plugin", module)
 
 
 def _load_plugin(ref: str) -> SolverInfo:
@@ -285,10 +355,7 @@ def _load_plugin(ref: str) -> SolverInfo:
         raise PluginError(
             f"'solver' must name a dotted module, not a file name (got {ref!r})"
         )
-    try:
-        module = importlib.import_module(module_name)
-    except ImportError as exc:
-        raise PluginError(f"'solver' must name an importable module (got {ref!r}: {exc})") from exc
+    module = _import(module_name, "solver", ref)
     try:
         obj = getattr(module, attr)
     except AttributeError as exc:

@@ -409,6 +409,9 @@ _ALLOWED_TAGS = {
 }
 
 
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
 class _Loader(yaml.SafeLoader):
     """A SafeLoader that bounds aliases and depth, refuses tags and duplicate keys, keeps lines."""
 
@@ -416,6 +419,15 @@ class _Loader(yaml.SafeLoader):
         super().__init__(stream)
         self._aliases = 0
         self._depth = 0
+
+    def construct_scalar(self, node: Any) -> Any:
+        value = super().construct_scalar(node)
+        bad = _SURROGATE.search(value) if isinstance(value, str) else None
+        if bad:
+            # A "\ud800" escape yields half of a UTF-16 pair: no text, and unprintable.
+            raise _Fail(node.start_mark.line + 1, "yaml", "text without lone surrogates",
+                        f"the lone surrogate {bad[0]!r}")
+        return value
 
     def compose_node(self, parent: Any, index: Any) -> Any:
         if self.check_event(yaml.AliasEvent):
@@ -568,18 +580,30 @@ def _tab_errors(text: str, file: str) -> list[SpecError]:
 
 
 def _read_text(path: Path, file: str) -> str:
-    """Read a claim file as UTF-8 text within the size limit."""
+    """Read a claim file as UTF-8 text within the size limit; refuse anything but a file."""
+    import os
+    import stat
+
     try:
-        size = path.stat().st_size
+        # O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except OSError as exc:
-        raise SpecError(file, None, "file", "a readable file", exc.strerror or str(exc)) from None
-    if size > MAX_FILE_BYTES:
+        raise SpecError(file, None, "file", "a readable file",
+                        exc.strerror or type(exc).__name__) from None
+    with os.fdopen(fd, "rb") as fh:
+        mode = os.fstat(fd).st_mode
+        if not stat.S_ISREG(mode):
+            raise SpecError(file, None, "file", "a regular file", _file_kind(mode))
+        # Read one byte past the limit, never more: the size on disk may grow while we read.
+        data = fh.read(MAX_FILE_BYTES + 1)
+    if len(data) > MAX_FILE_BYTES:
+        size = max(len(data), path.stat().st_size if path.exists() else 0)
         raise SpecError(file, 1, "file", f"at most {MAX_FILE_BYTES} bytes", f"{size} bytes")
-    data = path.read_bytes()
     if b"\x00" in data:
         line = data[: data.index(b"\x00")].count(b"\n") + 1
         raise SpecError(file, line, "file", "UTF-8 text", "a NUL byte (a binary file?)")
     try:
+        # surrogatepass is not used: a lone surrogate (ED A0 80 ...) is not UTF-8.
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
@@ -699,18 +723,94 @@ class LoadedClaim:
         return self.spec.id
 
 
-def collect_paths(paths: Iterable[str | Path]) -> list[Path]:
-    """Return the claim files named by `paths` (directories searched for *.yaml, *.yml)."""
+_CLAIM_SUFFIXES = (".yaml", ".yml")
+
+
+def _is_claim_name(name: str) -> bool:
+    """Return whether a file name is a claim file's: *.yaml or *.yml, any case, not hidden."""
+    return not name.startswith(".") and name.lower().endswith(_CLAIM_SUFFIXES)
+
+
+def _file_kind(mode: int) -> str:
+    """Return what a non-regular file is, for an error message."""
+    import stat
+
+    kinds = ((stat.S_ISDIR, "a folder"), (stat.S_ISCHR, "a character device"),
+             (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a FIFO"),
+             (stat.S_ISSOCK, "a socket"))
+    return next((name for test, name in kinds if test(mode)), "not a regular file")
+
+
+def _collect_dir(root: Path, errors: list[SpecError]) -> list[Path]:
+    """Return the claim files under the folder `root`, recording refused entries in `errors`.
+
+    Hidden files and folders (`.git/`, `._x.yaml`) are skipped; symbolic links to folders are
+    not descended, and a link to a file is followed only if it stays inside `root`.
+    """
+    import os
+    import stat
+
+    real_root = root.resolve()
     out: list[Path] = []
+    for folder, dirs, files in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        for name in sorted(files):
+            if not _is_claim_name(name):
+                continue
+            path = Path(folder) / name
+            if path.is_symlink():
+                target = path.resolve()
+                if target != real_root and real_root not in target.parents:
+                    errors.append(SpecError(str(path), None, "file",
+                                            f"a file inside {str(root)!r}",
+                                            "a symbolic link to a file outside it"))
+                    continue
+            try:
+                mode = path.stat().st_mode
+            except OSError as exc:
+                errors.append(SpecError(str(path), None, "file", "a readable file",
+                                        exc.strerror or type(exc).__name__))
+                continue
+            if not stat.S_ISREG(mode):
+                errors.append(SpecError(str(path), None, "file", "a regular file",
+                                        _file_kind(mode)))
+                continue
+            out.append(path)
+    return out
+
+
+def collect_paths(paths: Iterable[str | Path]) -> list[Path]:
+    """Return the claim files named by `paths` (folders searched for *.yaml and *.yml).
+
+    Raise SpecErrors for a path that does not exist, and for every entry of a folder that is
+    refused (a link out of it, a FIFO or device named like a claim file).
+    """
+    out, errors = _collect(paths)
+    if errors:
+        raise SpecErrors(errors)
+    return out
+
+
+def _collect(paths: Iterable[str | Path]) -> tuple[list[Path], list[SpecError]]:
+    """Return the claim files named by `paths` and the errors of the entries refused."""
+    out: list[Path] = []
+    errors: list[SpecError] = []
     for p in map(Path, paths):
         if p.is_dir():
-            out.extend(sorted(q for q in p.rglob("*") if q.suffix in (".yaml", ".yml")
-                              and q.is_file()))
+            out.extend(_collect_dir(p, errors))
         elif p.exists():
-            out.append(p)
+            out.append(p)  # named explicitly: read_text still refuses what is not a file
         else:
-            raise SpecError(str(p), None, "path", "an existing file or directory", "nothing there")
-    return out
+            errors.append(SpecError(str(p), None, "path", "an existing file or directory",
+                                    "nothing there"))
+    return out, errors
+
+
+def _document_kind(raw: Any) -> str:
+    """Return what a document that is not a claim is, without quoting it."""
+    if isinstance(raw, list):
+        return "an empty list"
+    return f"a plain {type(raw).__name__} value"
 
 
 def _claim_text(text: str, start: int, end: int | None) -> str:
@@ -719,8 +819,13 @@ def _claim_text(text: str, start: int, end: int | None) -> str:
     return "".join(lines[start - 1 : (end - 1) if end else None]).rstrip() + "\n"
 
 
-def load_file(path: str | Path, *, check_registry: bool = True) -> list[LoadedClaim]:
-    """Load and validate one claim file; raise SpecErrors listing every defect."""
+def load_file(path: str | Path, *, check_registry: bool = True,
+              keep: Any = None) -> list[LoadedClaim]:
+    """Load and validate one claim file; raise SpecErrors listing every defect.
+
+    `keep` (a predicate on claim models) limits the registry checks, which may import plugin
+    code, to the claims it keeps; the others are still checked as data.
+    """
     path = Path(path)
     file = str(path)
     try:
@@ -736,8 +841,10 @@ def load_file(path: str | Path, *, check_registry: bool = True) -> list[LoadedCl
     elif isinstance(raw, list) and raw:
         entries, prefixes = list(raw), [f"[{i}]." for i in range(len(raw))]
     else:
+        # The type only, not the text: a file that is not a claim may be anything (a key file).
         raise SpecErrors([SpecError(file, getattr(raw, "line", 1), "(document)",
-                                    "a claim mapping or a list of claims", _show(raw))])
+                                    "a claim mapping or a list of claims",
+                                    _document_kind(raw))])
     errors: list[SpecError] = []
     claims: list[LoadedClaim] = []
     starts = [getattr(e, "line", 1) or 1 for e in entries]
@@ -756,7 +863,7 @@ def load_file(path: str | Path, *, check_registry: bool = True) -> list[LoadedCl
                 errors.extend(_check_salvaged(entry, found, file, prefix))
             continue
         model = _inherit(model)
-        if check_registry:
+        if check_registry and (keep is None or keep(model)):
             errors.extend(_check_claim(model, entry, file, prefix))
         end = starts[i + 1] if i + 1 < len(starts) else None
         start = 1 if len(entries) == 1 else starts[i]
@@ -767,18 +874,19 @@ def load_file(path: str | Path, *, check_registry: bool = True) -> list[LoadedCl
 
 
 def load_claims(
-    paths: Iterable[str | Path], *, check_registry: bool = True
+    paths: Iterable[str | Path], *, check_registry: bool = True, select: Sequence[str] = ()
 ) -> list[LoadedClaim]:
-    """Load every claim under `paths`; raise SpecErrors with the defects of all files."""
-    errors: list[SpecError] = []
+    """Load every claim under `paths`; raise SpecErrors with the defects of all files.
+
+    With `select` (the patterns of `select_claims`), return only the claims it selects, and
+    resolve only their solvers: a plugin named by a claim left out is never imported.
+    """
+    keep = _selector(select) if select else None
     claims: list[LoadedClaim] = []
-    try:
-        files = collect_paths(paths)
-    except SpecError as err:
-        raise SpecErrors([err]) from None
+    files, errors = _collect(paths)
     for path in files:
         try:
-            claims.extend(load_file(path, check_registry=check_registry))
+            claims.extend(load_file(path, check_registry=check_registry, keep=keep))
         except SpecErrors as exc:
             errors.extend(exc.errors)
     seen: dict[str, LoadedClaim] = {}
@@ -792,7 +900,23 @@ def load_claims(
             seen[c.id] = c
     if errors:
         raise SpecErrors(errors)
-    return claims
+    return claims if keep is None else [c for c in claims if keep(c.spec)]
+
+
+def _selector(patterns: Sequence[str]) -> Any:
+    """Return a predicate on claim models: id or a tag matches a glob, and no `!glob`."""
+    include = [p for p in patterns if not p.startswith("!")]
+    exclude = [p[1:] for p in patterns if p.startswith("!")]
+
+    def matches(model: Any, pats: Sequence[str]) -> bool:
+        names = (model.id, *model.tags)
+        return any(_matches(name, pat) for pat in pats for name in names)
+
+    def keep(model: Any) -> bool:
+        return (not include or matches(model, include)) and not (
+            exclude and matches(model, exclude))
+
+    return keep
 
 
 def _matches(name: str, pattern: str) -> bool:
@@ -810,17 +934,8 @@ def select_claims(claims: Sequence[LoadedClaim], patterns: Sequence[str]) -> lis
     `--select '!slow'` keeps every claim not matching; both kinds combine
     (`--select 're-*' --select '!slow'`).
     """
-    include = [p for p in patterns if not p.startswith("!")]
-    exclude = [p[1:] for p in patterns if p.startswith("!")]
-
-    def matches(claim: LoadedClaim, pats: Sequence[str]) -> bool:
-        names = (claim.id, *claim.spec.tags)
-        return any(_matches(name, pat) for pat in pats for name in names)
-
-    return [
-        c for c in claims
-        if (not include or matches(c, include)) and not (exclude and matches(c, exclude))
-    ]
+    keep = _selector(patterns)
+    return [c for c in claims if keep(c.spec)]
 
 
 def _inherit(model: Any) -> Any:

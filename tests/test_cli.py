@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import jsonschema
 import pytest
@@ -351,3 +352,196 @@ def test_list_never_breaks_an_id(write_claim, capsys: pytest.CaptureFixture[str]
     monkeypatch.setenv("COLUMNS", "80")
     assert cli.main(["list", str(path), "--plugin", "toy_solvers"]) == ExitCode.OK
     assert long_id in capsys.readouterr().out
+
+
+# --------------------------------------------------------------------------- exit codes
+
+GOOD = HEAD + """\
+id: toy-good
+kind: value
+conditions: {m: {solver: toy_const, maps: [1]}}
+condition: m
+metric: score
+expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: exact}
+"""
+
+
+@pytest.fixture
+def crash_dir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """Send crash reports (tempfile's folder) to a folder of the test's own."""
+    import tempfile
+
+    folder = tmp_path / "tmp"
+    folder.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(folder))
+    return folder
+
+
+def _one_line(capsys) -> str:
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1, err
+    return err[0]
+
+
+def test_an_internal_error_exits_3_with_its_traceback_in_a_file(
+        write_claim, crash_dir: Path, tmp_path: Path, capsys,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    from audit import engine
+
+    def broken(*args, **kwargs):
+        return 1 / 0
+
+    monkeypatch.setattr(engine, "verify", broken)
+    code = cli.main(["verify", str(write_claim(GOOD)), "--out", str(tmp_path / "r")])
+    assert code == ExitCode.INTERNAL == 3
+    line = _one_line(capsys)
+    assert line.startswith("audit: internal error: ZeroDivisionError: division by zero")
+    (saved,) = crash_dir.glob("audit-crash-*.txt")
+    assert f"traceback in {saved}" in line
+    text = saved.read_text()
+    assert "Traceback (most recent call last)" in text and "in broken" in text
+
+
+def test_a_sys_exit_in_plugin_code_is_an_internal_error_not_success(
+        crash_dir: Path, capsys) -> None:
+    # `audit solve` runs the solver in-process; toy_exit calls sys.exit(0).
+    code = cli.main(["solve", "toy_exit", "--map", "1", "--param", "code=0"])
+    assert code == ExitCode.INTERNAL
+    assert "something called sys.exit(0)" in _one_line(capsys)
+
+
+def _refuse(monkeypatch: pytest.MonkeyPatch) -> list[Any]:
+    """Make any run fail the test loudly, and record that it was attempted."""
+    from audit import engine
+
+    attempted: list[Any] = []
+
+    def never(*args, **kwargs):
+        attempted.append(args)
+        raise AssertionError("a run started although the options were unusable")
+
+    monkeypatch.setattr(engine, "verify", never)
+    return attempted
+
+
+@pytest.fixture
+def afile(tmp_path: Path) -> Path:
+    path = tmp_path / "afile"
+    path.write_text("not a folder\n")
+    return path
+
+
+@pytest.mark.parametrize(("options", "message"), [
+    (["--out", "{afile}"], "'--out' must be a folder (got '{afile}': a file)"),
+    (["--out", "{afile}/sub"], "'--out' must be a folder (got '{afile}/sub':"),
+    (["--out", "/"], "'--out' must be a folder below the file-system root (got '/')"),
+    (["--out", "{cwd}"], "'--out' must be a folder of its own"),
+    (["--out", "{tmp}"], "'--out' must be a folder of its own"),  # holds the claims
+    (["--cache-dir", "{afile}"], "'--cache-dir' must be a folder (got '{afile}': a file)"),
+    (["--cache-dir", "/dev/null"], "'--cache-dir' must be a folder (got '/dev/null': a "
+                                   "character device)"),
+    (["--cache-dir", "/"], "'--cache-dir' must be a folder below the file-system root"),
+    (["--timeout", "nan"], "'--timeout' must be a finite number of seconds above 0 (got nan)"),
+    (["--timeout", "inf"], "'--timeout' must be a finite number"),
+    (["--timeout", "-1"], "'--timeout' must be a finite number"),
+    (["--timeout", "0"], "'--timeout' must be a finite number"),
+], ids=["out-file", "out-under-file", "out-root", "out-cwd", "out-holds-claims",
+        "cache-file", "cache-devnull", "cache-root", "timeout-nan", "timeout-inf",
+        "timeout-negative", "timeout-zero"])
+def test_unusable_options_exit_2_with_one_line_before_any_run(
+        write_claim, tmp_path: Path, afile: Path, capsys, monkeypatch: pytest.MonkeyPatch,
+        options: list[str], message: str) -> None:
+    claim = write_claim(GOOD)
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    attempted = _refuse(monkeypatch)
+    fill = {"afile": afile, "cwd": work, "tmp": tmp_path}
+    options = [o.format(**fill) for o in options]
+    assert cli.main(["verify", str(claim), "-j", "1", *options]) == ExitCode.USAGE
+    assert f"audit: error: {message.format(**fill)}" in _one_line(capsys)
+    assert attempted == [] and afile.read_text() == "not a folder\n"
+
+
+@pytest.mark.parametrize("value", ["/dev/null", "{afile}"])
+def test_an_unusable_audit_cache_dir_exits_2(write_claim, afile: Path, capsys, value: str,
+                                             monkeypatch: pytest.MonkeyPatch,
+                                             tmp_path: Path) -> None:
+    monkeypatch.setenv("AUDIT_CACHE_DIR", value.format(afile=afile))
+    attempted = _refuse(monkeypatch)
+    assert cli.main(["verify", str(write_claim(GOOD)), "--out", str(tmp_path / "r")]) == 2
+    assert _one_line(capsys).startswith("audit: error: 'AUDIT_CACHE_DIR' must be a folder")
+    assert attempted == []
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux /proc")
+@pytest.mark.parametrize("option", ["--out", "--cache-dir"])
+def test_a_folder_nobody_can_write_exits_2(write_claim, capsys, option: str,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    # procfs refuses new files even to root, unlike a chmod'ed folder.
+    attempted = _refuse(monkeypatch)
+    args = ["verify", str(write_claim(GOOD)), option, "/proc/audit-test-folder"]
+    assert cli.main(args) == ExitCode.USAGE
+    assert f"audit: error: '{option}' must be a folder audit can write in" in _one_line(capsys)
+    assert attempted == []
+
+
+@pytest.mark.skipif(hasattr(os, "geteuid") and os.geteuid() == 0,
+                    reason="root writes into read-only folders (see the /proc test)")
+@pytest.mark.parametrize("option", ["--out", "--cache-dir"])
+def test_a_read_only_folder_exits_2(write_claim, tmp_path: Path, capsys, option: str,
+                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        attempted = _refuse(monkeypatch)
+        args = ["verify", str(write_claim(GOOD)), option, str(locked / "sub")]
+        assert cli.main(args) == ExitCode.USAGE
+        assert "must be a folder audit can write in" in _one_line(capsys)
+        assert attempted == []
+    finally:
+        locked.chmod(0o700)
+
+
+def test_select_never_imports_the_plugin_of_a_claim_left_out(
+        write_claim, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The plugin module ends the process when imported: with the old loader the verification
+    # "succeeded" (exit 0) with nothing run and no report.
+    (tmp_path / "exits_on_import.py").write_text(
+        "from pathlib import Path\nimport sys\n"
+        "Path(__file__).with_name('imported').write_text('yes')\nsys.exit(0)\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    write_claim(GOOD)
+    write_claim(GOOD.replace("toy-good", "toy-plugin").replace(
+        "toy_const", "exits_on_import:solver"))
+    out = tmp_path / "r"
+    args = ["verify", str(tmp_path / "claims"), "--out", str(out), "-j", "1"]
+    assert cli.main([*args, "--select", "toy-good"]) == ExitCode.OK
+    assert not (tmp_path / "imported").exists()
+    assert [c["id"] for c in json.loads((out / "results.json").read_text())["claims"]] == [
+        "toy-good"]
+    # Selected, the plugin is imported, and its exit is that claim's one-line error.
+    assert cli.main([*args, "--select", "toy-plugin"]) == ExitCode.USAGE
+    assert (tmp_path / "imported").exists()
+
+
+def test_jobs_above_the_cores_are_capped_with_a_note(write_claim, tmp_path: Path, capsys,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    from audit import engine
+
+    monkeypatch.setattr(engine, "usable_cores", lambda: 2)
+    seen = []
+    real = engine.verify
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs["jobs"])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(engine, "verify", spy)
+    assert cli.main(["verify", str(write_claim(GOOD)), "--out", str(tmp_path / "r"),
+                     "-j", "24"]) == ExitCode.OK
+    assert seen == [2]
+    assert "audit: note: '--jobs' 24 is more than the 2 usable cores; running 2 workers" in \
+        capsys.readouterr().err
+    assert engine.resolve_jobs(24) == 2 and engine.resolve_jobs(None) == 2

@@ -75,6 +75,7 @@ def test_plugin_module_errors() -> None:
 def test_entry_points_are_loaded_once(monkeypatch: pytest.MonkeyPatch) -> None:
     loaded = []
 
+    @registry.solver_factory
     def provider():
         loaded.append(1)
         return [SolverInfo("ep_solver", _fn, "toy", True, metrics=("score",))]
@@ -115,3 +116,125 @@ def test_figures() -> None:
 def test_a_dotted_plugin_reference_suggests_the_colon() -> None:
     with pytest.raises(UnknownNameError, match=r"did you mean 'mypkg\.solvers:run'\?"):
         registry.get_solver("mypkg.solvers.run")
+
+
+# --------------------------------------------------------------------------- declared plugins
+
+PROBE = """\
+from pathlib import Path
+
+from audit.registry import SolverInfo
+
+CALLS = Path(__file__).with_name("calls.txt")
+
+
+def undeclared():
+    CALLS.write_text(CALLS.read_text() + "undeclared\\n" if CALLS.exists() else "undeclared\\n")
+    return SolverInfo("probe_undeclared", lambda m, *, seed=None: {"score": 1.0}, "toy", True,
+                      metrics=("score",))
+"""
+
+
+@pytest.fixture
+def probe(tmp_path, monkeypatch: pytest.MonkeyPatch):
+    """Write an importable plugin module `probe_mod_N` and return (its name, its calls file)."""
+    counter = iter(range(1000))
+
+    def write(text: str) -> str:
+        name = f"probe_mod_{tmp_path.name.replace('-', '_')}_{next(counter)}"
+        (tmp_path / f"{name}.py").write_text(text)
+        return name
+
+    monkeypatch.syspath_prepend(str(tmp_path))
+    return write, tmp_path / "calls.txt"
+
+
+def test_an_undeclared_callable_is_refused_without_being_called(probe) -> None:
+    write, calls = probe
+    module = write(PROBE)
+    with pytest.raises(PluginError, match=r"must be a declared solver.*function 'undeclared'"):
+        registry.get_solver(f"{module}:undeclared")
+    assert not calls.exists()
+
+
+@pytest.mark.parametrize("ref", ["sys:exit", "os:abort", "signal:pause", "http.server:test",
+                                 "os:_exit", "builtins:input", "time:sleep"])
+def test_library_callables_are_refused_without_being_called(ref: str) -> None:
+    # Each would end, abort, hang or serve if called; refusing them proves none was called.
+    with pytest.raises(PluginError, match="must be a declared solver"):
+        registry.get_solver(ref)
+
+
+def test_declared_solvers_and_factories_resolve(probe) -> None:
+    write, _ = probe
+    module = write("""\
+from audit import registry
+
+@registry.solver("probe_declared", domain="toy", deterministic=True, metrics=("score",))
+def declared(map_obj, *, seed=None):
+    return {"score": 2.0}
+
+@registry.solver_factory
+def factory():
+    return [registry.SolverInfo("probe_factory", declared, "toy", True, metrics=("score",))]
+""")
+    try:
+        info = registry.get_solver(f"{module}:declared")
+        assert info.name == "probe_declared" and info.fn(None) == {"score": 2.0}
+        assert registry.get_solver(f"{module}:factory").name == "probe_factory"
+    finally:
+        for name in ("probe_declared", "probe_factory", f"{module}:declared",
+                     f"{module}:factory"):
+            registry.unregister(name)
+
+
+@pytest.mark.parametrize(("body", "raised"), [
+    ("import sys\nsys.exit(0)\n", "SystemExit"),
+    ("import sys\nsys.exit('bye')\n", "SystemExit"),
+    ("class Odd(BaseException):\n    pass\nraise Odd('odd')\n", "Odd"),
+    ("raise RuntimeError('broken plugin')\n", "RuntimeError"),
+    ("import no_such_dependency_xyz\n", "ModuleNotFoundError"),
+])
+def test_whatever_a_plugin_import_raises_is_that_plugins_error(probe, body: str,
+                                                               raised: str) -> None:
+    write, _ = probe
+    module = write(body)
+    with pytest.raises(PluginError, match=rf"'solver' must name .*{raised}"):
+        registry.get_solver(f"{module}:f")
+    module = write(body)
+    with pytest.raises(PluginError, match=rf"'plugin' must name .*{raised}"):
+        registry.load_plugin_module(module)
+
+
+def test_a_plugin_import_still_lets_ctrl_c_through(probe) -> None:
+    write, _ = probe
+    module = write("raise KeyboardInterrupt\n")
+    with pytest.raises(KeyboardInterrupt):
+        registry.get_solver(f"{module}:f")
+
+
+def test_a_declared_factory_that_exits_is_its_plugins_error(probe) -> None:
+    write, _ = probe
+    module = write("import sys\nfrom audit import registry\n\n"
+                   "@registry.solver_factory\ndef f():\n    sys.exit(4)\n")
+    with pytest.raises(PluginError, match="SystemExit"):
+        registry.get_solver(f"{module}:f")
+
+
+def test_an_undeclared_entry_point_is_not_called(monkeypatch: pytest.MonkeyPatch) -> None:
+    called = []
+
+    def provider():
+        called.append(1)
+        return []
+
+    ep = SimpleNamespace(name="ep", value="x:provider", load=lambda: provider)
+    import importlib.metadata
+
+    monkeypatch.setattr(importlib.metadata, "entry_points",
+                        lambda group: [ep] if group == registry.ENTRY_POINT_GROUP else [])
+    monkeypatch.setattr(registry, "_loaded", set(registry._loaded) - {
+        "entry-points:" + registry.ENTRY_POINT_GROUP})
+    with pytest.raises(PluginError, match="entry point ep"):
+        registry.solvers()
+    assert called == []

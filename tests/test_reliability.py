@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import re
 import signal
 import subprocess
@@ -466,3 +467,390 @@ def test_a_dotted_plugin_module_is_code_execution_by_design(
     finally:
         sys.modules.pop("pkg.evil", None)
         sys.modules.pop("pkg", None)
+
+
+# --------------------------------------------------------------------------- plugins, as users
+
+PLUGIN_CLAIM = """\
+id: plugin-claim
+kind: value
+conditions: {{m: {{solver: "{ref}", maps: [1]}}}}
+condition: m
+metric: score
+expect: {{value: 1, tolerance: {{absolute: 0.1}}, reason: r}}
+"""
+
+
+@pytest.mark.parametrize("ref", ["sys:exit", "os:abort", "signal:pause", "http.server:test"])
+@pytest.mark.parametrize("command", ["validate", "verify"])
+def test_a_plugin_reference_cannot_end_hang_or_serve(tmp_path: Path, audit_env, ref: str,
+                                                     command: str) -> None:
+    # Before: exit 0 with nothing run, an abort, a hang, a server on 0.0.0.0:8000.
+    claim = tmp_path / "claim.yaml"
+    claim.write_text(HEAD + PLUGIN_CLAIM.format(ref=ref))
+    out = tmp_path / "r"
+    try:
+        res = subprocess.run([sys.executable, "-m", "audit", command, str(claim),
+                              *(["--out", str(out)] if command == "verify" else [])],
+                             env=audit_env, cwd=tmp_path, capture_output=True, text=True,
+                             timeout=60, stdin=subprocess.DEVNULL)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"{ref} hung `audit {command}`")
+    assert res.returncode == ExitCode.USAGE, (res.returncode, res.stdout, res.stderr)
+    lines = res.stderr.splitlines()
+    assert len(lines) == 2 and lines[0].startswith(f"{claim}:6: conditions.m.solver:")
+    assert "must be a declared solver" in lines[0] and res.stdout == "" and not out.exists()
+
+
+# --------------------------------------------------------------------------- publishing
+
+def _report_ids(out: Path) -> dict[str, set[str]]:
+    """Return, per report file, which of the race claim ids it mentions."""
+    ids = ("race-one", "race-two")
+    return {name: {i for i in ids if i in (out / name).read_text(encoding="utf-8")}
+            for name in ("index.html", "report.md", "results.json", "runs.csv", "junit.xml")}
+
+
+RACE = "{solver: toy_const, maps: [1]}"
+
+
+def _assert_whole(out: Path, allowed: set[str]) -> str:
+    """Assert every report file comes from one and the same run; return that run's claim."""
+    found = _report_ids(out)
+    distinct = {frozenset(v) for v in found.values()}
+    assert len(distinct) == 1, found
+    (ids,) = distinct
+    assert len(ids) == 1 and ids <= allowed, found
+    return next(iter(ids))
+
+
+def _leftovers(parent: Path, name: str) -> list[str]:
+    return sorted(p.name for p in parent.iterdir()
+                  if p.name.startswith(f".{name}.") and not p.name.endswith(".lock"))
+
+
+def test_two_verifies_on_one_out_leave_one_whole_report(tmp_path: Path, audit_env) -> None:
+    out = tmp_path / "reports"
+    procs = []
+    for claim_id in ("race-one", "race-two"):
+        claim = tmp_path / f"{claim_id}.yaml"
+        claim.write_text(_value(claim_id, RACE, 12.5))
+        procs.append(subprocess.Popen(
+            [sys.executable, "-m", "audit", "verify", str(claim), "--out", str(out), "-j", "1",
+             "--plugin", "toy_solvers", "--cache-dir", str(tmp_path / f"c-{claim_id}")],
+            env=audit_env, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+            text=True))
+    for proc in procs:
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode == ExitCode.OK, err
+    _assert_whole(out, {"race-one", "race-two"})
+    assert _leftovers(tmp_path, "reports") == []
+
+
+def test_a_writer_waits_for_the_one_holding_the_lock(tmp_path: Path) -> None:
+    import threading
+
+    from filelock import FileLock
+
+    from audit.report.output import lock_path, publish
+
+    out = tmp_path / "reports"
+    started = threading.Event()
+
+    def write(staging: Path) -> None:
+        started.set()
+        (staging / "results.json").write_text("{}")
+
+    with FileLock(lock_path(out)):
+        worker = threading.Thread(target=publish, args=(out, write))
+        worker.start()
+        # Not a timing assertion: the writer must not start at all while the lock is held.
+        assert not started.wait(1.0) and not out.exists()
+    worker.join(30)
+    assert started.is_set() and (out / "results.json").read_text() == "{}"
+
+
+KILL_HOOK = """\
+import os
+import time
+from pathlib import Path
+
+# Pause for ever after the K-th rename into the report's parent folder, so the test can
+# SIGKILL the writer exactly there.
+K, ROOT, MARK = (int(os.environ["HOOK_K"]), os.environ["HOOK_ROOT"], os.environ["HOOK_MARK"])
+_count = 0
+
+
+def _hook(fn):
+    def wrapped(*args, **kwargs):
+        global _count
+        result = fn(*args, **kwargs)
+        if len(args) > 1 and str(args[1]).startswith(ROOT):
+            _count += 1
+            if _count == K:
+                Path(MARK).write_text(fn.__name__)
+                time.sleep(120)
+        return result
+    return wrapped
+
+
+os.replace, os.rename = _hook(os.replace), _hook(os.rename)
+try:
+    import audit.report.output as _output
+except ImportError:
+    _output = None
+if _output is not None and hasattr(_output, "_exchange"):
+    _output._exchange = _hook(_output._exchange)
+"""
+
+
+@pytest.mark.parametrize("k", [2, 5, 6], ids=["mid-files", "last-file", "after-the-swap"])
+def test_a_sigkill_mid_publish_leaves_one_whole_report_and_the_next_run_cleans_up(
+        tmp_path: Path, audit_env, k: int) -> None:
+    # Five files are written, then swapped in; before, each was moved in on its own, so a
+    # kill after the first move left a mixed report and a `.reports.partial-*` folder for ever.
+    out, pub = tmp_path / "pub" / "reports", tmp_path / "pub"
+    old_claim, new_claim = tmp_path / "race-one.yaml", tmp_path / "race-two.yaml"
+    old_claim.write_text(_value("race-one", RACE, 12.5))
+    new_claim.write_text(_value("race-two", RACE, 12.5))
+    args = ["--out", str(out), "-j", "1", "--no-cache"]
+    assert cli.main(["verify", str(old_claim), *args]) == ExitCode.OK
+    (out / ".gitkeep").write_text("")
+    (tmp_path / "hook").mkdir()
+    (tmp_path / "hook" / "kill_hook.py").write_text(KILL_HOOK)
+    mark = tmp_path / "mark"
+    env = {**audit_env, "HOOK_K": str(k), "HOOK_ROOT": str(pub), "HOOK_MARK": str(mark),
+           "PYTHONPATH": os.pathsep.join([str(tmp_path / "hook"), audit_env["PYTHONPATH"]])}
+    proc = subprocess.Popen([sys.executable, "-m", "audit", "verify", str(new_claim), *args,
+                             "--plugin", "toy_solvers", "--plugin", "kill_hook"],
+                            env=env, cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while time.time() < deadline and proc.poll() is None and not mark.exists():
+        time.sleep(0.02)
+    assert mark.exists(), proc.communicate()
+    proc.kill()
+    proc.communicate(timeout=30)
+    assert _assert_whole(out, {"race-one", "race-two"}) == ("race-two" if k == 6 else "race-one")
+    assert (out / ".gitkeep").exists()
+    # The next writer removes what the killed one left and publishes whole.
+    assert cli.main(["verify", str(new_claim), *args]) == ExitCode.OK
+    assert _assert_whole(out, {"race-two"}) == "race-two"
+    assert _leftovers(pub, "reports") == [] and (out / ".gitkeep").exists()
+
+
+def test_the_default_reports_folder_keeps_its_tracked_gitkeep(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "reports").mkdir()
+    (tmp_path / "reports" / ".gitkeep").write_text("")
+    claim = tmp_path / "claims" / "race-one.yaml"
+    claim.parent.mkdir()
+    claim.write_text(_value("race-one", RACE, 12.5))
+    for _ in range(2):
+        assert cli.main(["verify", "claims", "-j", "1"]) == ExitCode.OK
+    assert sorted(p.name for p in (tmp_path / "reports").iterdir()) == [
+        ".gitkeep", "index.html", "junit.xml", "report.md", "results.json", "runs.csv"]
+    assert _leftovers(tmp_path, "reports") == []
+
+
+# --------------------------------------------------------------------------- limits
+
+def _slow_seed(map_obj, *, seed=None, slow=3):
+    if seed == slow:
+        time.sleep(3.0)
+    return {"score": float(seed)}
+
+
+def _slow_seed_batch(maps, seeds, **params):
+    return [_slow_seed(m, seed=s, **params) for m, s in zip(maps, seeds, strict=True)]
+
+
+def test_the_timeout_applies_to_each_run_inside_a_batch() -> None:
+    # Before, a batch of n runs had n times the limit, so a run 3x over it passed unnoticed.
+    items = [(f"k{s}", None, s) for s in range(6)]
+    out = engine._run_chunk(_slow_seed, _slow_seed_batch, {"slow": 3}, items, 1.0)
+    errors = {key: error for key, _, error, _ in out}
+    assert errors.pop("k3").startswith("ClaimTimeout: 'run' must finish within 1 s")
+    assert set(errors.values()) == {None}
+    # Without a slow run the batch is used as it is, and gives the same numbers.
+    fast = engine._run_chunk(_slow_seed, _slow_seed_batch, {"slow": -1}, items, 1.0)
+    assert [m["score"] for _, m, _, _ in fast] == [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+
+
+def test_jobs_never_exceed_the_usable_cores() -> None:
+    cores = engine.usable_cores()
+    assert engine.resolve_jobs(cores + 22) == cores
+    assert engine.resolve_jobs(None) == engine.resolve_jobs(0) == engine.resolve_jobs(-1) == cores
+    assert engine.resolve_jobs(1) == 1
+
+
+# --------------------------------------------------------------------------- input hygiene
+
+GOOD_CLAIM = _value("good", "{solver: toy_const, maps: [1]}", 12.5)
+SECRET = "aws_secret_access_key = AKIAIOSFODNN7EXAMPLE/wJalrXUtnFEMI/K7MDENG/bPxRfiCY"
+
+
+def _validate(paths: list[Path], capsys) -> tuple[int, str, str]:
+    code = cli.main(["validate", *map(str, paths), "--plugin", "toy_solvers"])
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_a_link_out_of_the_claims_folder_is_refused_unread(tmp_path: Path, capsys) -> None:
+    secret = tmp_path / "home" / ".aws" / "credentials"
+    secret.parent.mkdir(parents=True)
+    secret.write_text(SECRET + "\n")
+    claims = tmp_path / "claims"
+    claims.mkdir()
+    (claims / "good.yaml").write_text(GOOD_CLAIM)
+    (claims / ".kept").mkdir()  # hidden: not collected itself, but a link may point in it
+    (claims / ".kept" / "other.yaml").write_text(GOOD_CLAIM.replace("good", "other"))
+    (claims / "inside.yaml").symlink_to(claims / ".kept" / "other.yaml")  # fine: inside
+    (claims / "leak.yaml").symlink_to(secret)
+    code, _, err = _validate([claims], capsys)
+    assert code == ExitCode.USAGE
+    line, _ = err.splitlines()
+    assert line == (f"{claims / 'leak.yaml'}:?: file: expected a file inside {str(claims)!r}, "
+                    f"got a symbolic link to a file outside it")
+    assert "AKIA" not in err and "aws" not in err
+    (claims / "leak.yaml").unlink()
+    code, out, _ = _validate([claims], capsys)
+    assert code == ExitCode.OK and "2 claims in 2 files" in out  # ... duplicate ids aside
+
+
+def test_a_document_that_is_not_a_claim_is_not_echoed(tmp_path: Path, capsys) -> None:
+    path = tmp_path / "key.yaml"
+    path.write_text(SECRET + "\n")
+    code, _, err = _validate([path], capsys)
+    assert code == ExitCode.USAGE and "AKIA" not in err
+    assert err.splitlines()[0].endswith("got a plain str value")
+
+
+def test_hidden_paths_are_skipped_and_suffixes_match_in_any_case(tmp_path: Path,
+                                                                 capsys) -> None:
+    claims = tmp_path / "claims"
+    for rel in (".git/objects/x.yaml", "._good.yaml", ".hidden.yml", "sub/.cache/y.yaml"):
+        (claims / rel).parent.mkdir(parents=True, exist_ok=True)
+        (claims / rel).write_text("not: [a claim\n")  # an error if it were loaded
+    (claims / "UPPER.YAML").write_text(GOOD_CLAIM.replace("good", "upper"))
+    (claims / "sub" / "Mixed.Yml").write_text(GOOD_CLAIM.replace("good", "mixed"))
+    code, out, err = _validate([claims], capsys)
+    assert (code, err) == (ExitCode.OK, "")
+    assert "2 claims in 2 files are valid" in out
+
+
+def _limited(argv: list[str], cwd: Path, env: dict[str, str]) -> subprocess.CompletedProcess:
+    """Run audit with a 3 GB address-space limit and a time limit (no test may hang or swap)."""
+    import resource
+
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))
+
+    try:
+        return subprocess.run([sys.executable, "-m", "audit", *argv], cwd=cwd, env=env,
+                              capture_output=True, text=True, timeout=60, preexec_fn=limit,
+                              stdin=subprocess.DEVNULL)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"audit {' '.join(argv)} hung")
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo") or not Path("/dev/zero").exists(),
+                    reason="needs POSIX FIFOs and /dev/zero")
+def test_fifos_and_devices_are_refused_with_one_line(tmp_path: Path, audit_env) -> None:
+    claims = tmp_path / "claims"
+    claims.mkdir()
+    (claims / "good.yaml").write_text(GOOD_CLAIM)
+    os.mkfifo(claims / "pipe.yaml")
+    for argv, name, kind in [
+            (["validate", str(claims)], claims / "pipe.yaml", "a FIFO"),
+            (["validate", str(claims / "pipe.yaml")], claims / "pipe.yaml", "a FIFO"),
+            (["validate", "/dev/zero"], "/dev/zero", "a character device")]:
+        res = _limited([*argv, "--plugin", "toy_solvers"], tmp_path, audit_env)
+        assert res.returncode == ExitCode.USAGE, res.stderr
+        assert res.stderr.splitlines() == [f"{name}:?: file: expected a regular file, got {kind}",
+                                           "audit: 1 error in claim files; nothing was run"]
+
+
+MARKUP = "[/x] [bold red]loud[/] \x1b[31mred\x1b[0m \x1b]8;;https://evil.example/\x1b\\link" \
+         "\x1b]8;;\x1b\\ \x07\x08 \u202eoverride\u202c \u2066isolate\u2069"
+
+
+def _claim_with(title: str, mode: str = "calm") -> str:
+    return (f"id: hostile\ntitle: {json.dumps(title)}\nsource: {{paper: p, location: l}}\n"
+            f"statement: {json.dumps('s ' + title)}\nkind: value\n"
+            f"conditions: {{m: {{solver: 'hostile_solver:INFO', maps: [1], "
+            f"params: {{mode: {json.dumps(mode)}}}}}}}\n"
+            f"condition: m\nmetric: score\n"
+            f"expect: {{value: 1.0, tolerance: {{absolute: 0.1}}, reason: r}}\n")
+
+
+HOSTILE_SOLVER = """\
+from audit.registry import SolverInfo
+
+
+def hostile(map_obj, *, seed=None, mode="calm"):
+    if mode != "calm":
+        raise ValueError(f"unknown mode {mode}")
+    return {"score": 1.0}
+
+
+INFO = SolverInfo("hostile", hostile, "toy", True, metrics=("score",),
+                  defaults={"mode": "calm"})
+"""
+
+
+@pytest.fixture
+def hostile(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    (tmp_path / "hostile_solver.py").write_text(HOSTILE_SOLVER)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    return tmp_path
+
+
+def _inert_on_terminal(text: str) -> None:
+    """Assert printed text holds no escape, control or bidi character, and shows the markup."""
+    assert not re.search("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]", text), \
+        repr(text)
+
+
+def test_claim_text_is_inert_on_the_terminal(hostile: Path, tmp_path: Path, capsys) -> None:
+    claim = tmp_path / "hostile.yaml"
+    claim.write_text(_claim_with(MARKUP), encoding="utf-8")
+    assert cli.main(["list", str(claim)]) == ExitCode.OK  # `[/x]` used to crash rich
+    out = capsys.readouterr().out
+    _inert_on_terminal(out)
+    assert "[/x] [bold red]loud[/]" in out and "\\x1b[31mred" in out
+    # A string parameter that ends up in an error message: shown, after the report, literally.
+    claim.write_text(_claim_with("plain", mode=MARKUP), encoding="utf-8")
+    code = cli.main(["verify", str(claim), "--out", str(tmp_path / "r"), "-j", "1"])
+    captured = capsys.readouterr()
+    assert code == ExitCode.UNEXPECTED  # an error verdict, not a crash
+    _inert_on_terminal(captured.out + captured.err)
+    assert "unknown mode [/x] [bold red]loud[/]" in " ".join(captured.out.split())
+
+
+def test_controls_and_bidi_overrides_are_visible_in_html_and_markdown(
+        hostile: Path, tmp_path: Path) -> None:
+    claim = tmp_path / "hostile.yaml"
+    claim.write_text(_claim_with(MARKUP), encoding="utf-8")
+    out = tmp_path / "r"
+    assert cli.main(["verify", str(claim), "--out", str(out), "-j", "1"]) == ExitCode.OK
+    for name in ("index.html", "report.md"):
+        text = (out / name).read_text(encoding="utf-8")
+        assert not re.search("[\x00-\x08\x0b\x0c\x0e-\x1f\x7f\u202a-\u202e\u2066-\u2069]",
+                             text), name
+        assert "\\u202e" in text and "\\x07" in text, name
+        assert ("\\x1b" if name == "index.html" else "\\\\x1b") in text, name
+    # results.json keeps the exact text.
+    (result,) = _json(out / "results.json")["claims"]
+    assert result["title"] == MARKUP
+
+
+@pytest.mark.parametrize("text", ['"a\\ud800b"', '"\\udfff"', '{"k\\ud83d": 1}'])
+def test_a_lone_surrogate_is_refused_at_validate(tmp_path: Path, capsys, text: str) -> None:
+    path = tmp_path / "surrogate.yaml"
+    path.write_text(f"id: x\ntitle: {text}\n")
+    code, _, err = _validate([path], capsys)
+    assert code == ExitCode.USAGE
+    assert err.splitlines()[0].startswith(
+        f"{path}:2: yaml: expected text without lone surrogates, got the lone surrogate")

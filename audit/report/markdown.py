@@ -8,6 +8,7 @@ from typing import Any
 
 from jinja2 import Environment, PackageLoader, StrictUndefined
 
+from audit.report.controls import show_controls
 from audit.report.viewmodels import ReportVM
 
 __all__ = ["TEMPLATE", "MdSafe", "environment", "md_escape", "render_markdown"]
@@ -34,7 +35,8 @@ def md_escape(text: Any) -> str:
     if isinstance(text, MdSafe):
         return text
     # Backslashes first: the entities inserted next contain `#`, which must stay bare.
-    s = _BACKSLASHED.sub(r"\\\1", str(text))
+    # Controls first, shown as escapes (`\x1b`) whose backslash is then escaped like any other.
+    s = _BACKSLASHED.sub(r"\\\1", show_controls(str(text)))
     s = "".join(_ENTITIES.get(ch, ch) for ch in s)
     # Collapse newlines: a line break would end a table row or a list item.
     return re.sub(r"\s+", " ", s).strip()

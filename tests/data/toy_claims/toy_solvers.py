@@ -13,7 +13,14 @@ from typing import Any
 
 import numpy as np
 
-from audit.registry import Choice, DomainInfo, SolverInfo, register_domain, register_solver
+from audit.registry import (
+    Choice,
+    DomainInfo,
+    SolverInfo,
+    register_domain,
+    register_solver,
+    solver_factory,
+)
 
 __all__ = ["load_map", "map_digest", "map_label"]
 
@@ -118,6 +125,7 @@ for _info in (
     register_solver(_info, replace=True)
 
 
+@solver_factory
 def plugin_solver() -> SolverInfo:
     """Return a solver for the `toy_solvers:plugin_solver` plugin reference."""
     return SolverInfo("toy_plugin", toy_const, "toy", True, _actions, ("score", "turns"),
