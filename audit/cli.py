@@ -318,8 +318,8 @@ def verify(
         "--sensitivity", metavar="", help="Re-evaluate claims under "
                            "each alternative of the domain's unstated choices.")] = False,
     timeout: Annotated[float | None, typer.Option(
-        "--timeout", metavar="SECONDS", help="Seconds each claim's runs "
-                       "may take; over it, the claim's verdict is error.")] = None,
+        "--timeout", metavar="SECONDS", help="Seconds each run (batched or not) and each "
+        "claim's runs in all may take; over it, the claim's verdict is error.")] = None,
     plugin: PluginOpt = None,
 ) -> int:
     """Run the claims' runs and statistics and write the report; exit 1 if any is unexpected."""

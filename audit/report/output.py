@@ -196,7 +196,8 @@ def publish(out: Path, write: Callable[[Path], object], *, owned: Iterable[str] 
 
     from filelock import FileLock
 
-    out = Path(os.path.abspath(out))
+    # The real path: a link `out -> somewhere/` publishes into `somewhere/`, link kept.
+    out = Path(os.path.realpath(out))
     out.parent.mkdir(parents=True, exist_ok=True)
     owned_names = frozenset(owned)
     with FileLock(lock_path(out), timeout=lock_timeout):
