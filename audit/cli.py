@@ -74,12 +74,22 @@ def _count(n: int, noun: str) -> str:
 _UNPRINTABLE = re.compile("[\x00-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069\ud800-\udfff]")
 
 
+def _visible(match: re.Match[str]) -> str:
+    """Return the visible form of one unprintable character."""
+    ch = match[0]
+    if "\ud800" <= ch <= "\udfff":
+        return "\uFFFD"
+    return f"\\x{ord(ch):02x}" if ord(ch) < 0x100 else f"\\u{ord(ch):04x}"
+
+
+def _lines(text: str) -> str:
+    """Return multi-line text fit for the terminal: newlines kept, other controls shown."""
+    return "\n".join(_UNPRINTABLE.sub(_visible, line) for line in text.split("\n"))
+
+
 def _plain(text: object) -> str:
     """Return text fit for the terminal: one line, controls and lone surrogates made visible."""
-    return _UNPRINTABLE.sub(lambda m: "\uFFFD" if "\ud800" <= m[0] <= "\udfff"
-                            else f"\\x{ord(m[0]):02x}" if ord(m[0]) < 0x100
-                            else f"\\u{ord(m[0]):04x}",
-                            " ".join(str(text).split()))
+    return _UNPRINTABLE.sub(_visible, " ".join(str(text).split()))
 
 
 def _cell(text: object, style: str = "") -> Any:
@@ -773,8 +783,8 @@ def diff(
     if fmt not in ("text", "md"):
         raise UsageError(f"'--format' must be 'text' or 'md' (got {fmt!r})")
     changes = compare(load_results(old), load_results(new))
-    sys.stdout.write(format_changes(changes, fmt=fmt, old_name=str(old),
-                                    new_name=str(new)))
+    sys.stdout.write(_lines(format_changes(changes, fmt=fmt, old_name=str(old),
+                                           new_name=str(new))))
     return ExitCode.UNEXPECTED if any(c.regressed for c in changes) else ExitCode.OK
 
 
