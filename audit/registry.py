@@ -259,18 +259,20 @@ def _call_factory(fn: Callable[[], Any], origin: str) -> Any:
         ) from None
 
 
-def _register_loaded(obj: Any, origin: str) -> list[SolverInfo]:
+def _register_loaded(obj: Any, origin: str, *, provider: bool = False) -> list[SolverInfo]:
     """Register what a plugin attribute declares: a SolverInfo, a declared solver or factory.
 
     Nothing undeclared is ever called: `sys:exit` or `http.server:test` are callables, but
-    calling one to find out what it returns would run it.
+    calling one to find out what it returns would run it. `provider=True` is for entry
+    points, whose package metadata already declares them providers of the `audit.solvers`
+    group: a callable one is called like a declared factory.
     """
     if isinstance(obj, SolverInfo):
         return [register_solver(obj, replace=True)]
     declared = getattr(obj, DECLARATION_ATTR, None) if callable(obj) else None
     if isinstance(declared, SolverInfo):
         return [register_solver(declared, replace=True)]
-    if declared is not solver_factory:
+    if declared is not solver_factory and not (provider and callable(obj)):
         raise PluginError(
             f"'{origin}' must be a declared solver: a SolverInfo, or a function decorated with "
             f"@solver or @solver_factory from audit.registry (got {_kind_of(obj)})"
@@ -320,7 +322,7 @@ def _load_entry_points() -> None:
 
     for ep in entry_points(group=ENTRY_POINT_GROUP):
         try:
-            _register_loaded(ep.load(), f"{ep.name} = {ep.value}")
+            _register_loaded(ep.load(), f"{ep.name} = {ep.value}", provider=True)
         except BaseException as exc:
             if _stop_requested(exc):
                 raise

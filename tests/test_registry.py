@@ -75,8 +75,7 @@ def test_plugin_module_errors() -> None:
 def test_entry_points_are_loaded_once(monkeypatch: pytest.MonkeyPatch) -> None:
     loaded = []
 
-    @registry.solver_factory
-    def provider():
+    def provider():  # an entry point is declared by its package's metadata: no decorator
         loaded.append(1)
         return [SolverInfo("ep_solver", _fn, "toy", True, metrics=("score",))]
 
@@ -221,12 +220,14 @@ def test_a_declared_factory_that_exits_is_its_plugins_error(probe) -> None:
         registry.get_solver(f"{module}:f")
 
 
-def test_an_undeclared_entry_point_is_not_called(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_an_entry_point_provider_is_no_claim_reference(monkeypatch: pytest.MonkeyPatch) -> None:
+    # The same undeclared function: called as the entry point its package declared, refused
+    # as a `module:function` a claim names.
     called = []
 
     def provider():
         called.append(1)
-        return []
+        return [SolverInfo("ep_provided", _fn, "toy", True, metrics=("score",))]
 
     ep = SimpleNamespace(name="ep", value="x:provider", load=lambda: provider)
     import importlib.metadata
@@ -235,6 +236,10 @@ def test_an_undeclared_entry_point_is_not_called(monkeypatch: pytest.MonkeyPatch
                         lambda group: [ep] if group == registry.ENTRY_POINT_GROUP else [])
     monkeypatch.setattr(registry, "_loaded", set(registry._loaded) - {
         "entry-points:" + registry.ENTRY_POINT_GROUP})
-    with pytest.raises(PluginError, match="entry point ep"):
-        registry.solvers()
-    assert called == []
+    try:
+        assert "ep_provided" in registry.solvers() and called == [1]
+        with pytest.raises(PluginError, match="must be a declared solver"):
+            registry._register_loaded(provider, "x:provider")
+        assert called == [1]
+    finally:
+        registry.unregister("ep_provided")
