@@ -261,49 +261,32 @@ def zero_variance(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
 
 @check("underpowered")
 def underpowered(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
-    """Flag single-run claims and stochastic claims with under 80 % power for their effect."""
-    from audit import stats
+    """Flag single-run stochastic claims and claims under 80 % power at their effect of interest.
 
+    The power is the one the verdict computed (`evidence.power`) from the effect the claim
+    cares about: its band (value, comparison), its margin (significance) or its stated
+    minimum (sensitivity); never the observed effect. A claim without one is not flagged.
+    """
     out = []
     for i, outcome, label in _block_evidence(result):
         block, cp = _block(ctx, result, i)
         ev = outcome.get("evidence") or {}
         if block is None or block.kind == "consistency" or ev.get("deterministic", True):
             continue
-        conds = list(cp.samples[i].values())
-        stochastic = [rc for rc in conds if not rc.info.deterministic]
+        stochastic = [rc for rc in cp.samples[i].values() if not rc.info.deterministic]
         if any(len(rc.seeds) == 1 for rc in stochastic):
             out.append({"kind": "underpowered", "message": (
                 f"{_prefix(result, label)}rests on a single run per map of a stochastic solver; "
                 "its effect cannot be separated from seed variation")})
             continue
-        effect, what = None, "observed"
-        sd = _within_sd(ctx, conds, block.metric)
-        if block.kind == "comparison":
-            pub = _published_effect(block, outcome)
-            if pub is not None and sd:
-                effect, what = abs(pub) / sd, "published"
-        elif block.kind == "sensitivity" and sd:
-            effect, what = float(block.min_difference) / sd, "stated minimum"
-        if effect is None:
-            es = (ev.get("effect_size") or {}).get("value")
-            effect = abs(es) if es is not None else None
-        if effect is None or not math.isfinite(effect) or block.kind == "value":
+        pw, what, need = ev.get("power"), ev.get("power_effect"), ev.get("seeds_needed")
+        if pw is None or not math.isfinite(pw) or pw >= POWER_TARGET:
             continue
-        n = min(len(rc.seeds) for rc in stochastic) * max(1, len(stochastic[0].labels))
-        alpha = getattr(block, "alpha", ctx.alpha)
-        pw = stats.power(effect, max(n, 2), alpha=alpha)
-        need = stats.seeds_for_power(effect, alpha=alpha, target=POWER_TARGET)
-        n_maps = max(1, len(stochastic[0].labels))
-        need_maps = None if need is None else math.ceil(need / n_maps)
-        ev["power"], ev["power_effect"] = pw, what
-        ev["seeds_needed_power"] = need_maps
-        if pw < POWER_TARGET:
-            tail = (f"about {need_maps} seeds per map are needed for {POWER_TARGET:.0%}"
-                    if need_maps else f"no feasible number of seeds reaches {POWER_TARGET:.0%}")
-            out.append({"kind": "underpowered", "message": (
-                f"{_prefix(result, label)}power {pw:.2f} at {len(stochastic[0].seeds)} seeds per "
-                f"map to detect the {what} effect (standardised {effect:.2f}); {tail}")})
+        tail = (f"about {need} seeds per map are needed for {POWER_TARGET:.0%}"
+                if need else f"no feasible number of seeds reaches {POWER_TARGET:.0%}")
+        out.append({"kind": "underpowered", "message": (
+            f"{_prefix(result, label)}power {pw:.2f} at {len(stochastic[0].seeds)} seeds per "
+            f"map at the effect of interest ({what}); {tail}")})
     return out
 
 

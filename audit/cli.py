@@ -659,7 +659,7 @@ def solve(
     param: Annotated[list[str] | None, typer.Option("--param", "-p", metavar="NAME=VALUE",
                      help="KEY=VALUE solver parameter (repeatable).")] = None,
     seed: Annotated[int | None, typer.Option(
-        "--seed", metavar="N", help="Seed of a stochastic solver.")] = 0,
+        "--seed", metavar="N", help="Seed index of a stochastic solver, as in a claim.")] = 0,
     as_json: Annotated[bool, typer.Option(
         "--json", metavar="", help="Print the metrics as JSON.")] = False,
     plugin: PluginOpt = None,
@@ -681,9 +681,14 @@ def solve(
         map_obj = domain.load_map(spec)
     except (ValueError, TypeError, KeyError) as exc:
         raise UsageError(f"'--map' must be a {info.domain} map (got {map_spec!r}: {exc})") from None
+    from audit.engine import run_seed
+
+    merged = {**dict(info.defaults), **params}
+    # The seed the engine hands this run at seed index `seed` (docs/architecture.md).
+    solver_seed = None if info.deterministic else run_seed(
+        info.name, str(domain.map_digest(map_obj)), merged, seed)
     try:
-        metrics = info.fn(map_obj, seed=None if info.deterministic else seed,
-                          **{**dict(info.defaults), **params})
+        metrics = info.fn(map_obj, seed=solver_seed, **merged)
     except ValueError as exc:
         # A solver refuses a combination of values the declarations allow one by one
         # (epsilon_min above epsilon_start, say) with a ValueError in the message form.

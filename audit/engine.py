@@ -36,6 +36,7 @@ from audit.spec import DEFAULT_SEEDS, LoadedClaim, blocks
 
 __all__ = [
     "RESULTS_FORMAT",
+    "SEED_STREAM",
     "ClaimPlan",
     "Plan",
     "ResolvedCondition",
@@ -49,6 +50,7 @@ __all__ = [
     "resolve_jobs",
     "run_identity",
     "run_key",
+    "run_seed",
     "sanitize",
     "solver_fingerprint",
     "usable_cores",
@@ -72,7 +74,8 @@ class RunRequest:
     map_label: str
     map_digest: str
     params: dict[str, Any]
-    seed: int | None
+    seed: int | None  # the seed index 0..n-1 (None: a deterministic solver's one run)
+    solver_seed: int | None = None  # what the solver receives: `run_seed` of the run
 
     @property
     def run_id(self) -> str:
@@ -163,12 +166,33 @@ def run_identity(info: registry.SolverInfo, map_digest: str, params: dict[str, A
     return digest({"solver": info.name, "map": map_digest, "params": params, "seed": seed})
 
 
+# The solver contract's one source of randomness (docs/architecture.md): a run's `seed` is
+# derived from the run's identity alone (solver name, map content digest, parameters, seed
+# index), never from code or package versions, so two conditions that differ only in a
+# parameter draw independent streams, and one run draws the same stream on every backend.
+SEED_STREAM = ("SeedSequence(int(sha256(canonical JSON of solver, map digest, params, seed "
+               "index))).generate_state(1, uint64) >> 1")
+
+
+def run_seed(solver: str, map_digest: str, params: dict[str, Any],
+             seed: int | None) -> int | None:
+    """Return the 63-bit seed a solver receives for seed index `seed` (None stays None)."""
+    if seed is None:
+        return None
+    import numpy as np
+
+    h = hashlib.sha256(canonical_json({"solver": solver, "map": map_digest, "params": params,
+                                       "seed": seed}).encode("utf-8")).digest()
+    state = np.random.SeedSequence(int.from_bytes(h, "big")).generate_state(1, np.uint64)
+    return int(state[0]) >> 1  # non-negative in a signed 64-bit integer too
+
+
 def run_key(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],
             seed: int | None) -> str:
     """Return the cache address of a run: its identity and the code that computes it."""
     return digest({"run": run_identity(info, map_digest, params, seed),
                    "solver_version": info.version, "code": solver_fingerprint(info),
-                   "audit_version": __version__})
+                   "audit_version": __version__, "seed_stream": SEED_STREAM})
 
 
 def solver_fingerprint(info: registry.SolverInfo) -> str:
@@ -230,7 +254,8 @@ class _Planner:
                 key = run_key(info, d, params, s)
                 per_map.append(key)
                 if key not in self.requests:
-                    self.requests[key] = RunRequest(key, cond.solver, spec, label, d, params, s)
+                    self.requests[key] = RunRequest(key, cond.solver, spec, label, d, params, s,
+                                                    run_seed(info.name, d, params, s))
             rc.keys.append(per_map)
         return rc
 
@@ -498,7 +523,7 @@ def execute(
     tasks = []
     for chunk in chunks:
         info = registry.get_solver(chunk[0].solver)
-        items = [(r.key, maps[r.map_digest], r.seed) for r in chunk]
+        items = [(r.key, maps[r.map_digest], r.solver_seed) for r in chunk]
         tasks.append((info.fn, info.batch, dict(chunk[0].params), items, timeout))
 
     def collect(chunk_result: list[tuple[str, dict | None, str | None, float]]) -> None:
@@ -511,7 +536,7 @@ def execute(
                 results[key]["checksum"] = cache.put(key, {
                     **_run_record(metrics), "seconds": seconds, "solver": req.solver,
                     "map": req.map_label, "map_digest": req.map_digest, "params": req.params,
-                    "seed": req.seed})
+                    "seed": req.seed, "solver_seed": req.solver_seed})
         done += len(chunk_result)
         if on_progress:
             on_progress(done, total)
@@ -584,14 +609,6 @@ def _execute_dask(tasks: list[tuple], scheduler: str, n_jobs: int,
 
 # --------------------------------------------------------------------------- evaluation
 
-def _rng(*parts: str) -> Any:
-    """Return a generator seeded from text, so a claim's stream depends on it alone."""
-    import numpy as np
-
-    h = hashlib.sha256("\x1f".join(parts).encode("utf-8")).digest()
-    return np.random.default_rng(np.random.SeedSequence(int.from_bytes(h[:16], "big")))
-
-
 def _sample(rc: ResolvedCondition, metric: str, results: dict[str, dict[str, Any]],
             missing: str = "error") -> Any:
     """Return a condition's metric values as a CellSample (runs must have succeeded).
@@ -634,8 +651,10 @@ def _sample(rc: ResolvedCondition, metric: str, results: dict[str, dict[str, Any
     if not values:
         raise EvaluationError(f"'{metric}' must be finite in some run of {rc.name} "
                               f"(got none on any map)")
+    declared = rc.info.metric(metric)
     return CellSample(rc.name, rc.info.deterministic, labels, values, ids,
-                      [list(rc.seeds) for _ in labels], dropped)
+                      [list(rc.seeds) for _ in labels], dropped,
+                      declared.kind if declared is not None else "continuous")
 
 
 def _seed_text(rc: ResolvedCondition, keys: list[str], key: str) -> str:
@@ -653,7 +672,7 @@ def _outcome_dict(label: str, block: Any, outcome: Any) -> dict[str, Any]:
 
 def evaluate_claim(cp: ClaimPlan, results: dict[str, dict[str, Any]],
                    replace: list[dict[str, ResolvedCondition]] | None = None,
-                   only: list[int] | None = None, stream: str = "") -> list[dict[str, Any]]:
+                   only: list[int] | None = None) -> list[dict[str, Any]]:
     """Evaluate a claim's blocks from run results; return one outcome dict per block."""
     from audit.verdict import evaluate_block
 
@@ -668,7 +687,9 @@ def evaluate_claim(cp: ClaimPlan, results: dict[str, dict[str, Any]],
             missing = getattr(block, "missing", "error")
             samples = {name: _sample(rc, block.metric, results, missing)
                        for name, rc in conds.items()}
-            outcome = evaluate_block(block, samples, _rng(claim.id, label, stream))
+            # The statistics' stream comes from the evidence (the samples and the block's
+            # expectation), never from the claim's id: `verdict.evidence_rng`.
+            outcome = evaluate_block(block, samples)
         except EvaluationError as exc:
             if len(parts) == 1:
                 raise
@@ -677,6 +698,10 @@ def evaluate_claim(cp: ClaimPlan, results: dict[str, dict[str, Any]],
             out.append(_error_part(label, block, str(exc)))
             continue
         out.append(_outcome_dict(label, block, outcome))
+    if len(parts) > 1 and only is None:
+        from audit.verdict import adjust_parts
+
+        adjust_parts(out)
     return out
 
 
@@ -790,7 +815,7 @@ def _evaluate_variants(cp: ClaimPlan, results: dict[str, dict[str, Any]],
     for v in cp.variants:
         entry: dict[str, Any] = {"label": v.label, **v.meta}
         try:
-            parts = evaluate_claim(cp, results, v.replace, v.blocks, stream=v.label)
+            parts = evaluate_claim(cp, results, v.replace, v.blocks)
             entry["verdict"] = combine([p["verdict"] for p in parts])
             entry["parts"] = [{k: p[k] for k in ("label", "verdict", "observed", "band",
                                                  "reason", "items")}
@@ -816,9 +841,10 @@ def _evaluate_variants(cp: ClaimPlan, results: dict[str, dict[str, Any]],
 # cross-claim step, multiple-testing adjustment, is not cached: `checks.run_checks` redoes
 # it from the cached per-claim parts on every verification.
 RESULT_CACHE_FORMAT = 1
-# How the statistics draw random numbers (`_rng`): SHA-256 of the claim id, block label and
-# variant label seeds a SeedSequence for NumPy's default generator. Change it with `_rng`.
-STATS_STREAM = "sha256(claim id, block label, variant label) -> SeedSequence -> PCG64"
+# How the statistics draw random numbers (`verdict.evidence_rng`): SHA-256 of the block's
+# expectation and test settings and of its samples' values seeds a SeedSequence for NumPy's
+# default generator. Change it with `evidence_rng`.
+STATS_STREAM = "sha256(block expectation, sample values) -> SeedSequence -> PCG64"
 # The ClaimResult fields evaluation fills; the others come from the claim file, every time.
 _EVALUATED = ("verdict", "observed", "published", "band", "tolerance", "metric", "evidence",
               "items", "reason", "error")

@@ -235,6 +235,9 @@ class SignificanceBlock(_BlockBase):
     alpha: Annotated[float, Field(gt=0, lt=1)] = 0.05
     expect: Literal["significant", "not significant"]
     direction: Literal["greater", "less"] | None = None
+    margin: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = Field(
+        None, description="Equivalence margin (metric units) that 'not significant' must be "
+        "shown within by TOST; without it 'not significant' is inconclusive.")
 
 
 class ConsistencyBlock(_BlockBase):

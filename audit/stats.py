@@ -18,12 +18,15 @@ import numpy as np
 
 __all__ = [
     "AGGREGATES",
+    "EquivalenceResult",
     "GrowthFit",
+    "Interval",
     "PermutationResult",
     "adjust_pvalues",
     "aggregate",
     "bootstrap_ci",
     "cohens_h",
+    "delta_t_interval",
     "effect_size",
     "growth_exponent",
     "hedges_g",
@@ -32,9 +35,18 @@ __all__ = [
     "mc_interval",
     "mc_standard_error",
     "mean_difference",
+    "median_interval",
     "permutation_test",
+    "pooled_sd",
+    "pooled_sd_interval",
     "power",
+    "proportion_interval",
     "seeds_for_power",
+    "seeds_for_tost",
+    "stratified_permutation_test",
+    "stratified_tost",
+    "stratum_weights",
+    "tost_power",
 ]
 
 AGGREGATES: dict[str, Callable[..., Any]] = {
@@ -96,6 +108,8 @@ class PermutationResult:
     permutations: int  # resamples drawn, or the number of distinct partitions if exact
     exact: bool  # True when every partition was enumerated (no Monte-Carlo error)
     alternative: str
+    mid_p: bool = False  # True when ties with the observed statistic counted one half
+    strata: int = 1  # strata permuted within
 
     @property
     def mc_se(self) -> float:
@@ -419,3 +433,335 @@ def adjust_pvalues(p_values: Sequence[float], method: str = "holm") -> list[floa
     out = np.empty_like(adjusted)
     out[order] = adjusted
     return [float(v) for v in out]
+
+
+# --------------------------------------------------------------------------- stratified tests
+
+def _strata(samples: Sequence[Any], name: str) -> list[np.ndarray]:
+    """Return per-stratum samples as finite float vectors, or raise naming the argument."""
+    out = [_as_1d(s, f"{name}[{i}]") for i, s in enumerate(samples)]
+    if not out:
+        raise ValueError(f"'{name}' must hold at least one stratum (got [])")
+    return out
+
+
+def stratum_weights(xs: Sequence[np.ndarray], ys: Sequence[np.ndarray]) -> np.ndarray:
+    """Return the weights n1*n2/(n1+n2) of per-stratum differences, normalised; (k,).
+
+    These are the inverse-variance weights of a common shift under equal variances (the
+    weights of the van Elteren and Cochran–Mantel–Haenszel statistics).
+    """
+    w = np.array([x.size * y.size / (x.size + y.size) for x, y in zip(xs, ys, strict=True)])
+    return w / w.sum()
+
+
+def stratified_permutation_test(
+    xs: Sequence[Any],
+    ys: Sequence[Any],
+    *,
+    alternative: str = "two-sided",
+    permutations: int = 20_000,
+    rng: np.random.Generator,
+    mid_p: bool = False,
+) -> PermutationResult:
+    """Test a common shift of x over y, permuting within each stratum; xs[s]: (n1_s,).
+
+    The statistic is the weighted sum of per-stratum mean differences (`stratum_weights`).
+    Each resample permutes every stratum's pooled values independently (one
+    `Generator.permuted` over a (batch, n_s) array per stratum). With one stratum this is
+    `permutation_test` (the same statistic up to its weight 1, the same p). With
+    `mid_p=True` a resample equal to the observed statistic counts one half, which removes
+    the conservatism of a test on discrete data (ties); the result says so in `mid_p`.
+    Every partition is enumerated when there are no more of them than `permutations`.
+    """
+    xa, ya = _strata(xs, "xs"), _strata(ys, "ys")
+    if len(xa) != len(ya):
+        raise ValueError(f"'ys' must have one stratum per stratum of 'xs' (got {len(ya)} "
+                         f"for {len(xa)})")
+    if alternative not in _ALTERNATIVES:
+        raise ValueError(f"'alternative' must be one of {_ALTERNATIVES} (got {alternative!r})")
+    if int(permutations) != permutations or permutations < 1:
+        raise ValueError(f"'permutations' must be a positive integer (got {permutations!r})")
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"'rng' must be a numpy.random.Generator (got {rng!r})")
+    if sum(x.size for x in xa) < 2 or sum(y.size for y in ya) < 2:
+        raise ValueError("'xs' and 'ys' must hold two or more values each")
+    if len(xa) == 1 and not mid_p:
+        res = permutation_test(xa[0], ya[0], alternative=alternative,
+                               permutations=permutations, rng=rng)
+        return res
+    w = stratum_weights(xa, ya)
+    observed = float(sum(wi * (x.mean() - y.mean()) for wi, x, y in zip(w, xa, ya, strict=True)))
+    n_max = math.prod(math.comb(x.size + y.size, x.size) for x, y in zip(xa, ya, strict=True))
+    gamma = abs(np.finfo(float).eps * 100 * observed) + 1e-12 * max(
+        1.0, max(float(np.max(np.abs(np.concatenate([x, y])))) for x, y in zip(xa, ya,
+                                                                             strict=True)))
+    if n_max <= permutations:
+        null = _enumerate_null(xa, ya, w)
+        total, exact, plus = null.size, True, 0
+    else:
+        null_parts = []
+        rows = max(1, _BATCH_ELEMENTS // sum(x.size + y.size for x, y in zip(xa, ya,
+                                                                               strict=True)))
+        done = 0
+        while done < permutations:
+            b = min(rows, permutations - done)
+            stat = np.zeros(b)
+            for wi, x, y in zip(w, xa, ya, strict=True):
+                data = np.concatenate([x, y])
+                d = np.tile(data, (b, 1))
+                rng.permuted(d, axis=1, out=d)
+                stat += wi * (d[:, :x.size].mean(axis=1) - d[:, x.size:].mean(axis=1))
+            null_parts.append(stat)
+            done += b
+        null = np.concatenate(null_parts)
+        total, exact, plus = permutations, False, 1  # the observed arrangement counts once
+    less = np.count_nonzero(null < observed - gamma)
+    greater = np.count_nonzero(null > observed + gamma)
+    equal = null.size - less - greater
+    tie = 0.5 if mid_p else 1.0
+    p_less = (less + tie * (equal + plus)) / (total + plus)
+    p_greater = (greater + tie * (equal + plus)) / (total + plus)
+    p = {"less": p_less, "greater": p_greater, "two-sided": 2 * min(p_less, p_greater)}[alternative]
+    return PermutationResult(observed, float(min(max(p, 0.0), 1.0)), n_max if exact else total,
+                             exact, alternative, mid_p=mid_p, strata=len(xa))
+
+
+def _enumerate_null(xs: list[np.ndarray], ys: list[np.ndarray], w: np.ndarray) -> np.ndarray:
+    """Return the statistic of every within-stratum partition (their product); (prod C,)."""
+    from itertools import combinations
+
+    per_stratum = []
+    for wi, x, y in zip(w, xs, ys, strict=True):
+        data = np.concatenate([x, y])
+        n, n1 = data.size, x.size
+        total = data.sum()
+        sums = np.array([data[list(c)].sum() for c in combinations(range(n), n1)])
+        per_stratum.append(wi * (sums / n1 - (total - sums) / (n - n1)))
+    null = per_stratum[0]
+    for part in per_stratum[1:]:
+        null = (null[:, None] + part[None, :]).ravel()
+    return null
+
+
+# --------------------------------------------------------------------------- intervals
+
+@dataclass(frozen=True)
+class Interval:
+    """A confidence interval with the method that made it (shown in the evidence)."""
+
+    low: float
+    high: float
+    method: str
+    df: float | None = None  # degrees of freedom of a t-based interval
+
+    def as_list(self) -> list[float]:
+        """Return [low, high]."""
+        return [self.low, self.high]
+
+
+def proportion_interval(successes: int, n: int, *, level: float = 0.95,
+                        method: str = "wilson") -> Interval:
+    """Return the Wilson (or Clopper–Pearson: method="beta") interval of successes/n."""
+    if n < 1 or not 0 <= successes <= n:
+        raise ValueError(f"'successes' must be in [0, n] with n >= 1 (got {successes}/{n})")
+    from statsmodels.stats.proportion import proportion_confint
+
+    lo, hi = proportion_confint(int(successes), int(n), alpha=1 - level, method=method)
+    name = {"wilson": "Wilson", "beta": "Clopper-Pearson"}.get(method, method)
+    return Interval(float(lo), float(hi), name)
+
+
+def _cell_variance(cell: np.ndarray, binary: bool) -> float:
+    """Return a cell's variance estimate: sample variance, or p~(1-p~) with p~ = (x+1)/(n+2)."""
+    if binary:
+        # Agresti–Caffo: add one success and one failure, so 20/20 is not a zero variance.
+        pt = (cell.sum() + 1.0) / (cell.size + 2.0)
+        return float(pt * (1 - pt))
+    return float(np.var(cell, ddof=1))
+
+
+def delta_t_interval(
+    cells: Sequence[np.ndarray],
+    statistic: Callable[..., Any],
+    *,
+    level: float = 0.95,
+    binary: bool = False,
+    fixed: Sequence[bool] | None = None,
+) -> Interval:
+    """Return a delta-method Student-t interval of a smooth function of cell means.
+
+    `statistic(*cells, axis=-1)` must depend on each cell only through its mean (an
+    aggregate "mean" or "sum" of concatenated cells, and differences or ratios of those).
+    Its gradient with respect to each distinct cell's mean is taken numerically; the
+    variance is sum g_c^2 var_c / n_c and the degrees of freedom Welch–Satterthwaite's.
+    `fixed[c]` marks a deterministic cell (no sampling variance). Cells that are the same
+    array object are one cell (a method shared by several baselines). With one cell this is
+    the textbook t-interval of a mean, exact under normality at any n.
+    """
+    from scipy import stats as sps
+
+    cells = list(cells)
+    fixed = [False] * len(cells) if fixed is None else list(fixed)
+    estimate = float(statistic(*cells, axis=-1))
+    groups: dict[int, list[int]] = {}
+    for i, c in enumerate(cells):
+        groups.setdefault(id(c), []).append(i)
+    terms, dfs = [], []
+    for idx in groups.values():
+        c = cells[idx[0]]
+        if fixed[idx[0]]:
+            continue
+        h = 1e-6 * max(1.0, abs(float(c.mean())))
+        up, down = list(cells), list(cells)
+        for i in idx:
+            up[i], down[i] = c + h, c - h
+        g = (float(statistic(*up, axis=-1)) - float(statistic(*down, axis=-1))) / (2 * h)
+        if g == 0:
+            continue
+        if c.size < 2:
+            return Interval(math.nan, math.nan, "t (a single stochastic run has no variance)")
+        terms.append(g * g * _cell_variance(c, binary) / c.size)
+        dfs.append(c.size - 1)
+    var = float(sum(terms))
+    if not math.isfinite(estimate):
+        return Interval(math.nan, math.nan, "delta-method t")
+    if var == 0:
+        return Interval(estimate, estimate, "constant sample (zero spread)")
+    df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
+    half = float(sps.t.ppf(0.5 + level / 2, df)) * math.sqrt(var)
+    name = "t" if len(cells) == 1 else "delta-method t (Welch-Satterthwaite df)"
+    if binary:
+        name += ", Agresti-Caffo variances"
+    return Interval(estimate - half, estimate + half, name, float(df))
+
+
+def median_interval(x: Any, *, level: float = 0.95) -> Interval:
+    """Return the distribution-free order-statistic interval of a median (binomial, exact)."""
+    xa = np.sort(_as_1d(x, "x"))
+    from scipy import stats as sps
+
+    if xa.size < 2:
+        return Interval(math.nan, math.nan, "order statistics (one value)")
+    if np.ptp(xa) == 0:
+        return Interval(float(xa[0]), float(xa[0]), "constant sample (zero spread)")
+    # [x(k), x(n+1-k)] (1-based) covers the median with 1 - 2 P(Bin(n, 1/2) <= k - 1): take
+    # the largest k that reaches `level`, or k = 1 (the range) when none does (n <= 5).
+    n = xa.size
+    k = 1
+    for cand in range(n // 2, 0, -1):
+        if 1 - 2 * sps.binom.cdf(cand - 1, n, 0.5) >= level:
+            k = cand
+            break
+    cover = 1 - 2 * float(sps.binom.cdf(k - 1, n, 0.5))
+    return Interval(float(xa[k - 1]), float(xa[n - k]),
+                    f"order statistics (distribution-free, coverage {cover:.3g})")
+
+
+def pooled_sd(cells: Sequence[Any]) -> tuple[float, int]:
+    """Return the pooled within-stratum sd and its degrees of freedom sum(n_s - 1)."""
+    arrays = [_as_1d(c, f"cells[{i}]") for i, c in enumerate(cells)]
+    ss = sum(float(np.sum((a - a.mean()) ** 2)) for a in arrays)
+    df = sum(a.size - 1 for a in arrays)
+    return (math.sqrt(ss / df) if df > 0 else math.nan), df
+
+
+def pooled_sd_interval(cells: Sequence[Any], *, level: float = 0.95) -> Interval:
+    """Return the chi-square interval of the pooled within-stratum sd (normal runs)."""
+    from scipy import stats as sps
+
+    sd, df = pooled_sd(cells)
+    if df < 1:
+        return Interval(math.nan, math.nan, "chi-square (no within-map replicates)")
+    a = 1 - level
+    lo = sd * math.sqrt(df / sps.chi2.ppf(1 - a / 2, df))
+    hi = sd * math.sqrt(df / sps.chi2.ppf(a / 2, df))
+    return Interval(lo, hi, "chi-square of the pooled within-map variance", float(df))
+
+
+# --------------------------------------------------------------------------- equivalence
+
+@dataclass(frozen=True)
+class EquivalenceResult:
+    """A two one-sided tests (TOST) result of |shift| < margin across strata."""
+
+    statistic: float
+    p_value: float  # max of the two one-sided p-values
+    margin: float
+    df: float
+    equivalent: bool
+    alpha: float
+
+
+def stratified_tost(xs: Sequence[Any], ys: Sequence[Any], margin: float, *,
+                    alpha: float = 0.05) -> EquivalenceResult:
+    """Test |weighted shift| < margin by TOST with Welch variances per stratum.
+
+    With one stratum this is statsmodels' `ttost_ind(x, y, -margin, margin,
+    usevar="unequal")` (tested).
+    """
+    from scipy import stats as sps
+
+    xa, ya = _strata(xs, "xs"), _strata(ys, "ys")
+    if not margin > 0:
+        raise ValueError(f"'margin' must be positive (got {margin!r})")
+    w = stratum_weights(xa, ya)
+    est, terms, dfs = 0.0, [], []
+    for wi, x, y in zip(w, xa, ya, strict=True):
+        est += wi * (x.mean() - y.mean())
+        for c in (x, y):
+            if c.size < 2:
+                raise ValueError("'xs' and 'ys' must hold two or more values per stratum")
+            terms.append(wi * wi * float(np.var(c, ddof=1)) / c.size)
+            dfs.append(c.size - 1)
+    var = float(sum(terms))
+    if var == 0:
+        p = 0.0 if abs(est) < margin else 1.0
+        return EquivalenceResult(float(est), p, margin, math.inf, p < alpha, alpha)
+    df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
+    se = math.sqrt(var)
+    p_low = float(sps.t.sf((est + margin) / se, df))
+    p_upp = float(sps.t.cdf((est - margin) / se, df))
+    p = max(p_low, p_upp)
+    return EquivalenceResult(float(est), p, float(margin), float(df), p < alpha, alpha)
+
+
+def tost_power(n: int, margin: float, sd: float, *, alpha: float = 0.025, shift: float = 0.0,
+               strata: int = 1) -> float:
+    """Return the power of an interval-inside-band decision (TOST) with n runs per stratum.
+
+    A mean of `strata * n` runs with sd `sd`, true distance `shift` from the band's centre
+    and half-width `margin`; each one-sided test at `alpha` (a 95 % interval: 0.025).
+    Normal approximation with the t quantile on N - 1 degrees of freedom.
+    """
+    from scipy import stats as sps
+
+    big_n = n * strata
+    if big_n < 2 or sd <= 0:
+        return 0.0 if big_n < 2 else 1.0
+    se = sd / math.sqrt(big_n)
+    t = float(sps.t.ppf(1 - alpha, big_n - 1))
+    upper = sps.norm.cdf((margin - shift) / se - t)
+    lower = sps.norm.cdf((margin + shift) / se - t)
+    return float(max(0.0, upper + lower - 1.0))
+
+
+def seeds_for_tost(margin: float, sd: float, *, alpha: float = 0.025, target: float = 0.8,
+                   shift: float = 0.0, strata: int = 1, limit: int = 100_000) -> int | None:
+    """Return the seeds per stratum at which `tost_power` reaches `target`, or None."""
+    if not (math.isfinite(margin) and math.isfinite(sd)) or margin <= abs(shift):
+        return None
+    if sd == 0:
+        return 2
+    lo, hi = 2, 2
+    while tost_power(hi, margin, sd, alpha=alpha, shift=shift, strata=strata) < target:
+        hi *= 2
+        if hi > limit:
+            return None
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if tost_power(mid, margin, sd, alpha=alpha, shift=shift, strata=strata) >= target:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo

@@ -23,13 +23,17 @@ __all__ = [
     "CI_LEVEL",
     "ERROR",
     "INCONCLUSIVE",
+    "MAX_DROPPED_SHARE",
     "MAX_PERMUTATIONS",
     "NOT_REPRODUCED",
+    "POWER_TARGET",
     "P_LEVEL",
     "REPRODUCED",
+    "TOST_ALPHA",
     "VERDICTS",
     "CellSample",
     "Outcome",
+    "adjust_parts",
     "band_of",
     "combine",
     "decide_interval",
@@ -41,9 +45,10 @@ __all__ = [
     "evaluate_sensitivity",
     "evaluate_significance",
     "evaluate_value",
+    "evidence_rng",
     "expected_of",
+    "p_outside",
     "rounding_interval",
-    "seeds_to_decide",
 ]
 
 REPRODUCED = "reproduced"
@@ -55,6 +60,13 @@ CI_LEVEL = 0.95
 P_LEVEL = 0.99  # level of the Monte-Carlo interval of a permutation p-value
 MAX_PERMUTATIONS = 200_000  # ceiling when raising permutations to settle an unstable p
 MAX_SEEDS_TO_DECIDE = 100_000
+# A band decision is an equivalence test: "the 95 % interval lies inside the band" is TOST
+# with each one-sided test at (1 - CI_LEVEL) / 2 = 2.5 % (docs/statistics.md).
+TOST_ALPHA = (1 - CI_LEVEL) / 2
+POWER_TARGET = 0.8  # the power at which seeds-needed is quoted
+# A claim whose `missing: drop` left out more than this share of its runs is inconclusive:
+# what remains is no longer the sample the claim describes.
+MAX_DROPPED_SHARE = 0.25
 
 
 @dataclass
@@ -68,6 +80,18 @@ class CellSample:
     run_ids: list[list[str]] = field(default_factory=list)
     seeds: list[list[int | None]] = field(default_factory=list)
     dropped: int = 0  # runs whose metric was missing or not finite
+    kind: str = "continuous"  # the metric's kind: continuous | count | binary
+
+    @property
+    def binary(self) -> bool:
+        """Return whether the metric is a 0/1 indicator (declared, or undeclared and 0/1)."""
+        return self.kind == "binary" or (self.kind == "continuous" and stats.is_binary(
+            *self.values))
+
+    @property
+    def discrete(self) -> bool:
+        """Return whether the metric takes discrete values (ties: use a mid-p test)."""
+        return self.binary or self.kind == "count"
 
     def pooled(self) -> np.ndarray:
         """Return every run's value, maps concatenated; shape (sum n_seeds,)."""
@@ -138,21 +162,6 @@ def decide_interval(ci: Sequence[float], band: Sequence[float]) -> str:
     return INCONCLUSIVE
 
 
-def seeds_to_decide(
-    estimate: float, ci: Sequence[float], edges: Sequence[float], n: int
-) -> int | None:
-    """Return the seeds per map at which the CI (shrinking as 1/sqrt(n)) clears every edge."""
-    finite = [e for e in edges if math.isfinite(e)]
-    if not finite or not all(math.isfinite(v) for v in (estimate, *ci)):
-        return None
-    margin = min(abs(estimate - e) for e in finite)
-    half = max(estimate - ci[0], ci[1] - estimate)
-    if margin == 0:
-        return None  # the estimate sits on an edge: no number of seeds decides
-    need = math.ceil(n * (half / margin) ** 2)
-    return need if need <= MAX_SEEDS_TO_DECIDE else None
-
-
 def combine(verdicts: Sequence[str]) -> str:
     """Combine part verdicts of a conjunction: any not -> not, any error -> error, all -> all.
 
@@ -210,49 +219,195 @@ def difference(m: Any, b: Any, how: str) -> Any:
     raise ValueError(f"'difference' must be a known difference (got {how!r})")
 
 
+_STREAM_FIELDS = ("kind", "metric", "aggregate", "expect", "difference", "per", "require",
+                  "alternative", "permutations", "alpha", "direction", "min_difference",
+                  "parameter", "settings", "missing", "margin")
+
+
+def evidence_rng(block: Any, samples: dict[str, CellSample]) -> np.random.Generator:
+    """Return the statistics' generator, seeded from the evidence alone.
+
+    The entropy is SHA-256 of the block's expectation and test settings (`_STREAM_FIELDS`,
+    never its id, title or label) and of every sample's values, so two claims with the
+    same runs and the same expectation get the same numbers and the same verdict.
+    """
+    import hashlib
+    import json
+
+    h = hashlib.sha256()
+    fields = {f: getattr(block, f) for f in _STREAM_FIELDS if hasattr(block, f)}
+    dumped = {k: (v.model_dump(mode="json") if hasattr(v, "model_dump") else v)
+              for k, v in fields.items()}
+    h.update(json.dumps(dumped, sort_keys=True, default=str).encode("utf-8"))
+    for name in sorted(samples):
+        h.update(name.encode("utf-8") + b"\x1f")
+        for label, v in zip(samples[name].maps, samples[name].values, strict=True):
+            h.update(str(label).encode("utf-8") + b"\x1e")
+            h.update(np.ascontiguousarray(v, dtype="<f8").tobytes())
+    return np.random.default_rng(np.random.SeedSequence(int.from_bytes(h.digest(), "big")))
+
+
 def _ci(
-    samples: Sequence[np.ndarray], statistic: Callable[..., Any], rng: np.random.Generator
-) -> tuple[float, list[float], bool]:
-    """Return (estimate, [lo, hi], exact) of a statistic over stratified samples."""
+    cells: Sequence[np.ndarray], statistic: Callable[..., Any], rng: np.random.Generator, *,
+    how: str, fixed: Sequence[bool], binary: bool = False, single: bool = False,
+) -> tuple[float, stats.Interval, bool]:
+    """Return (estimate, interval, exact) of a statistic over per-(condition, map) cells.
+
+    Exactness comes from the solvers (`fixed`: deterministic cells), never from constant
+    data. The interval fits the aggregate and the metric's kind (docs/statistics.md):
+    Wilson for the success rate of one condition, a delta-method Student-t interval for
+    means (Agresti–Caffo variances for 0/1 metrics), order statistics for the median of
+    one condition, else the bootstrap.
+    """
     with np.errstate(all="ignore"):
-        estimate = float(statistic(*samples, axis=-1))
-    exact = stats.is_zero_variance(*samples)
-    if exact:
-        return estimate, [estimate, estimate], True
-    lo, hi = stats.bootstrap_ci(samples, statistic, level=CI_LEVEL, rng=rng)
-    return estimate, [lo, hi], False
+        estimate = float(statistic(*cells, axis=-1))
+    if all(fixed):
+        return estimate, stats.Interval(estimate, estimate, "exact (deterministic solver)"), True
+    if any(c.size < 2 for c, f in zip(cells, fixed, strict=True) if not f):
+        return estimate, stats.Interval(
+            math.nan, math.nan, "none: a single run of a stochastic solver has no spread"), False
+    if how in ("mean", "sum"):
+        if single and binary and how == "mean":
+            pooled = np.concatenate(list(cells))
+            return estimate, stats.proportion_interval(int(round(pooled.sum())), pooled.size,
+                                                       level=CI_LEVEL), False
+        return estimate, stats.delta_t_interval(cells, statistic, level=CI_LEVEL, binary=binary,
+                                                fixed=fixed), False
+    if how == "median" and single:
+        return estimate, stats.median_interval(np.concatenate(list(cells)), level=CI_LEVEL), False
+    if how == "std" and single:
+        sd, _ = stats.pooled_sd(cells)
+        return sd, stats.pooled_sd_interval(cells, level=CI_LEVEL), False
+    lo, hi = stats.bootstrap_ci(cells, statistic, level=CI_LEVEL, rng=rng)
+    method = "bootstrap BCa" if len(cells) == 1 else "bootstrap percentile, stratified"
+    return estimate, stats.Interval(lo, hi, method), False
+
+
+def _half_quantile(ci: stats.Interval) -> float:
+    """Return the quantile that made a central interval (t on its df, else normal)."""
+    from scipy import stats as sps
+
+    q = 0.5 + CI_LEVEL / 2
+    return float(sps.t.ppf(q, ci.df)) if ci.df else float(sps.norm.ppf(q))
+
+
+def p_outside(estimate: float, ci: stats.Interval, band: Sequence[float]) -> float | None:
+    """Return the two-sided p of "the true value is inside the band" (small: outside).
+
+    Read off the interval as estimate ± q·se, so p < 1 - CI_LEVEL where the interval is
+    disjoint from the band (for a symmetric interval exactly). None without an interval.
+    """
+    from scipy import stats as sps
+
+    if not (math.isfinite(ci.low) and math.isfinite(ci.high) and math.isfinite(estimate)):
+        return None
+    if band[0] <= estimate <= band[1]:
+        return 1.0
+    dist = estimate - band[1] if estimate > band[1] else band[0] - estimate
+    se = (ci.high - ci.low) / (2 * _half_quantile(ci))
+    if se <= 0:
+        return 0.0
+    tail = sps.t.sf(dist / se, ci.df) if ci.df else sps.norm.sf(dist / se)
+    return float(min(1.0, 2 * tail))
+
+
+def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strata: int
+                ) -> dict[str, Any]:
+    """Return power and seeds-needed of the band decision at the band's centre.
+
+    The effect of interest is the band itself: if the truth is the published value (the
+    band's centre), how likely is the interval to land inside the band (TOST at
+    TOST_ALPHA per side), now and at how many seeds per map (POWER_TARGET)? The spread per
+    run is read off the interval, so no observed effect enters.
+    """
+    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": POWER_TARGET,
+                           "power_effect": None}
+    lo, hi = band
+    if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
+        return out
+    if not (math.isfinite(ci.low) and math.isfinite(ci.high)):
+        return out
+    margin = (hi - lo) / 2
+    total = max(1, n_per_map * strata)
+    sd = (ci.high - ci.low) / (2 * _half_quantile(ci)) * math.sqrt(total)
+    out["power_effect"] = (f"truth at the band's centre {(lo + hi) / 2:.6g}, half-width "
+                           f"{margin:.6g} (TOST at {TOST_ALPHA:g} per side)")
+    out["power"] = stats.tost_power(n_per_map, margin, sd, alpha=TOST_ALPHA, strata=strata)
+    out["seeds_needed"] = stats.seeds_for_tost(margin, sd, alpha=TOST_ALPHA,
+                                               target=POWER_TARGET, strata=strata,
+                                               limit=MAX_SEEDS_TO_DECIDE)
+    return out
 
 
 def _decide_band(
-    estimate: float, ci: list[float], exact: bool, band: list[float], n: int
-) -> tuple[str, int | None, str]:
-    """Return (verdict, seeds needed, reason) of an estimate with its CI against a band."""
+    estimate: float, ci: stats.Interval, exact: bool, band: list[float]
+) -> tuple[str, str]:
+    """Return (verdict, reason) of an estimate with its interval against a band."""
     if not math.isfinite(estimate):
         raise EvaluationError(f"'statistic' must be finite (got {estimate!r}); a zero baseline?")
+    shown = f"[{band[0]:.6g}, {band[1]:.6g}]"
     if exact:
         v = decide_point(estimate, band)
         where = "inside" if v == REPRODUCED else "outside"
-        shown = f"[{band[0]:.6g}, {band[1]:.6g}]"
-        return v, None, f"exact value {estimate:.6g} {where} the band {shown}"
-    v = decide_interval(ci, band)
+        return v, f"exact value {estimate:.6g} (deterministic solver) {where} the band {shown}"
+    if not (math.isfinite(ci.low) and math.isfinite(ci.high)):
+        return INCONCLUSIVE, f"no interval ({ci.method}); estimate {estimate:.6g}"
+    v = decide_interval(ci.as_list(), band)
     text = {REPRODUCED: "inside", NOT_REPRODUCED: "disjoint from", INCONCLUSIVE: "straddles"}[v]
-    need = seeds_to_decide(estimate, ci, band, n) if v == INCONCLUSIVE else None
-    reason = f"{int(CI_LEVEL * 100)} % CI [{ci[0]:.6g}, {ci[1]:.6g}] {text} the band " \
-             f"[{band[0]:.6g}, {band[1]:.6g}]"
-    if v == INCONCLUSIVE:
-        reason += f"; about {need} seeds per map would decide" if need else \
-                  "; the estimate sits at the band's edge"
-    return v, need, reason
+    reason = (f"{int(CI_LEVEL * 100)} % CI [{ci.low:.6g}, {ci.high:.6g}] ({ci.method}) {text} "
+              f"the band {shown}")
+    return v, reason
+
+
+def _holm_downgrade(entries: list[dict[str, Any]], what: str) -> None:
+    """Downgrade 'not reproduced' entries that do not survive Holm across the entries.
+
+    Each entry holds `verdict`, `p_outside` (None: not a test of being outside) and
+    `alpha_outside`. A conjunction is reproduced only if every entry is (an
+    intersection-union test, level-preserving unadjusted), but any one entry's false
+    'not reproduced' sinks it, so those are adjusted (Holm, `stats.adjust_pvalues`).
+    """
+    tested = [e for e in entries if e.get("p_outside") is not None]
+    if len(tested) < 2:
+        return
+    adjusted = stats.adjust_pvalues([e["p_outside"] for e in tested], "holm")
+    for e, p in zip(tested, adjusted, strict=True):
+        e["p_outside_holm"] = p
+        if e["verdict"] == NOT_REPRODUCED and p >= e["alpha_outside"]:
+            e["verdict"] = INCONCLUSIVE
+            e["holm_note"] = (f"not reproduced unadjusted, but not after Holm across the "
+                              f"{len(tested)} {what} (p = {p:.4g})")
+
+
+def adjust_parts(parts: list[dict[str, Any]]) -> None:
+    """Holm-adjust the 'not reproduced' decisions across the parts of an `all` claim."""
+    entries = []
+    for part in parts:
+        ev = part.get("evidence") or {}
+        entries.append({"verdict": part["verdict"], "p_outside": ev.get("p_outside"),
+                        "alpha_outside": ev.get("alpha_outside", 1 - CI_LEVEL)})
+    _holm_downgrade(entries, "parts")
+    for part, e in zip(parts, entries, strict=True):
+        if "p_outside_holm" in e:
+            part["evidence"]["p_outside_holm"] = e["p_outside_holm"]
+        if e["verdict"] != part["verdict"]:
+            part["verdict"] = e["verdict"]
+            part["reason"] += "; " + e["holm_note"]
 
 
 def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
     """Return the evidence fields every run-based block shares."""
+    n = int(sum(v.size for s in samples for v in s.values))
+    dropped = int(sum(s.dropped for s in samples))
     return {
         "deterministic": all(s.deterministic for s in samples),
         "seeds_run": min(s.n_per_map for s in samples),
-        "n": int(sum(v.size for s in samples for v in s.values)),
-        "dropped_runs": int(sum(s.dropped for s in samples)),
+        "n": n,
+        "dropped_runs": dropped,
+        "dropped_share": dropped / (n + dropped) if n + dropped else 0.0,
         "ci_level": CI_LEVEL,
+        "metric_kind": "binary" if all(s.binary for s in samples) else (
+            "count" if all(s.discrete for s in samples) else samples[0].kind),
     }
 
 
@@ -260,46 +415,73 @@ def _map_items(sample: CellSample, how: str) -> list[dict[str, Any]]:
     """Return one item per map: the aggregate of its runs."""
     return [
         {"label": m, "map": m, "condition": sample.condition,
-         "value": float(stats.aggregate(v, how)), "n": int(v.size),
-         "sd": float(np.std(v, ddof=1)) if v.size > 1 else 0.0}
+         "value": float(stats.aggregate(v, how)) if v.size > 1 or how != "std" else 0.0,
+         "n": int(v.size), "sd": float(np.std(v, ddof=1)) if v.size > 1 else 0.0}
         for m, v in zip(sample.maps, sample.values, strict=True)
     ]
 
 
-def _two_sample_power(
-    x: np.ndarray, y: np.ndarray, alpha: float, n_maps: int, alternative: str = "two-sided",
-    effect: float | None = None,
-) -> dict[str, Any]:
-    """Return effect size, power at the runs used and seeds per map needed for 80 % power."""
-    name, value = stats.effect_size(x, y)
-    if effect is not None:
-        value = effect
-    out: dict[str, Any] = {"effect_size": {"name": name, "value": _finite(value)}}
-    if x.size >= 2 and y.size >= 2:
-        proportions = name == "cohens_h"
-        out["power"] = stats.power(value, x.size, y.size, alpha=alpha, proportions=proportions,
-                                   alternative=alternative)
-        need = stats.seeds_for_power(value, alpha=alpha, proportions=proportions,
-                                     alternative=alternative)
-        out["seeds_needed_power"] = None if need is None else math.ceil(need / max(n_maps, 1))
+def _within_sd(samples: Sequence[CellSample]) -> float | None:
+    """Return the pooled within-(condition, map) sd of the stochastic samples, or None."""
+    cells = [v for s in samples if not s.deterministic for v in s.values if v.size > 1]
+    if not cells:
+        return None
+    sd, _ = stats.pooled_sd(cells)
+    return sd if math.isfinite(sd) else None
+
+
+def _shift_power(effect: float | None, what: str, samples: Sequence[CellSample],
+                 n1: int, n2: int, alpha: float, n_maps: int, alternative: str = "two-sided"
+                 ) -> dict[str, Any]:
+    """Return power and seeds-needed to detect `effect` (metric units) between two arms.
+
+    `effect` is the effect of interest (published, stated, or a margin), standardised by
+    the pooled within-map sd; never the observed difference.
+    """
+    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": POWER_TARGET,
+                           "power_effect": None}
+    sd = _within_sd(samples)
+    if effect is None or not math.isfinite(effect) or not sd or n1 < 2 or n2 < 2:
+        return out
+    d = abs(effect) / sd
+    out["effect_size"] = {"name": "effect of interest / pooled within-map sd", "value": d}
+    out["power_effect"] = f"{what} {abs(effect):.6g} (standardised {d:.3g})"
+    out["power"] = stats.power(d, n1, n2, alpha=alpha, alternative=alternative)
+    need = stats.seeds_for_power(d, alpha=alpha, target=POWER_TARGET, alternative=alternative)
+    out["seeds_needed"] = None if need is None else math.ceil(need / max(n_maps, 1))
     return out
 
 
 # --------------------------------------------------------------------------- kinds
 
 def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> Outcome:
-    """Evaluate a value block: a condition's aggregate against the published band."""
+    """Evaluate a value block: a condition's aggregate against the published band.
+
+    `aggregate: std` is the pooled within-map sd (spread across seeds, not across maps).
+    """
     how = block.aggregate or "mean"
     band, tol, published = band_of(block.expect)
 
     def statistic(*cells: np.ndarray, axis: int = -1) -> Any:
         return stats.aggregate(_broadcast_concat(cells), how, axis=axis)
 
-    estimate, ci, exact = _ci(sample.values, statistic, rng)
-    verdict, need, reason = _decide_band(estimate, ci, exact, band, sample.n_per_map)
+    fixed = [sample.deterministic] * len(sample.values)
+    estimate, ci, exact = _ci(sample.values, statistic, rng, how=how, fixed=fixed,
+                              binary=sample.binary, single=True)
+    verdict, reason = _decide_band(estimate, ci, exact, band)
     ev = _base_evidence([sample])
-    ev.update({"aggregate": estimate, "ci": ci, "seeds_needed": need, "exact": exact,
-               "sd": float(np.std(sample.pooled(), ddof=1)) if sample.pooled().size > 1 else 0.0})
+    ev.update({"aggregate": estimate, "ci": ci.as_list(), "ci_method": ci.method,
+               "exact": exact, "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
+               "p_outside": None if exact else p_outside(estimate, ci, band),
+               "alpha_outside": 1 - CI_LEVEL,
+               "sd": _within_sd([sample]) or 0.0})
+    if not exact:
+        ev.update(_band_power(ci, band, sample.n_per_map, len(sample.values)))
+    else:
+        ev["seeds_needed"] = None
+    if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
+        reason += (f"; about {ev['seeds_needed']} seeds per map give "
+                   f"{POWER_TARGET:.0%} power to decide")
     return Outcome(verdict, estimate, published, band, tol, ev, _map_items(sample, how), reason)
 
 
@@ -323,16 +505,21 @@ def evaluate_comparison(
     band, tol, published = band_of(block.expect)
     samples = [method, *baselines]
     ev = _base_evidence(samples)
+    binary = all(s.binary for s in samples)
     items: list[dict[str, Any]] = []
     # Each item is one (baseline, map) or one baseline pooled: its own strata and statistic.
-    units: list[tuple[str, str, list[np.ndarray], int]] = []  # label, condition, cells, n_method
+    # cells: the (condition, map) arrays; the same array object is the same cell.
+    units: list[tuple[str, str, list[np.ndarray], list[bool], int]] = []
     for base in baselines:
         if block.per == "map":
             for m, mv, bv in _pair_maps(method, base):
-                units.append((f"{m} vs {base.condition}", base.condition, [mv, bv], 1))
+                units.append((f"{m} vs {base.condition}", base.condition, [mv, bv],
+                              [method.deterministic, base.deterministic], 1))
         else:
             units.append((f"pooled vs {base.condition}", base.condition,
-                          [*method.values, *base.values], len(method.values)))
+                          [*method.values, *base.values],
+                          [method.deterministic] * len(method.values)
+                          + [base.deterministic] * len(base.values), len(method.values)))
 
     def unit_stat(k: int) -> Callable[..., Any]:
         def statistic(*cells: np.ndarray, axis: int = -1) -> Any:
@@ -342,10 +529,12 @@ def evaluate_comparison(
         return statistic
 
     flat: list[np.ndarray] = []
+    flat_fixed: list[bool] = []
     spans: list[tuple[int, int, int]] = []
-    for label, cond, cells, k in units:
+    for label, cond, cells, fixed, k in units:
         start = len(flat)
         flat.extend(cells)
+        flat_fixed.extend(fixed)
         spans.append((start, len(flat), k))
         with np.errstate(all="ignore"):
             value = float(unit_stat(k)(*cells))
@@ -360,47 +549,74 @@ def evaluate_comparison(
         bad = [it["label"] for it in items if it["value"] is None]
         raise EvaluationError(f"'difference' must be finite (got undefined for {bad}; "
                               "a baseline of 0?)")
-    estimate, ci, exact = _ci(flat, overall, rng)
+    estimate, ci, exact = _ci(flat, overall, rng, how=how, fixed=flat_fixed, binary=binary)
+    n_maps = len(method.maps)
     if block.require == "aggregate":
-        verdict, need, reason = _decide_band(estimate, ci, exact, band, method.n_per_map)
+        verdict, reason = _decide_band(estimate, ci, exact, band)
     else:
-        verdicts, needs = [], []
-        for it, (_label, _cond, cells, k) in zip(items, units, strict=True):
-            est, ici, iexact = _ci(cells, unit_stat(k), rng)
-            v, n_need, _ = _decide_band(est, ici, iexact, band, method.n_per_map)
-            it.update({"ci": ici, "verdict": v})
-            verdicts.append(v)
-            needs.append(n_need)
-        verdict = combine(verdicts)
-        need = max((n for n in needs if n), default=None) if verdict == INCONCLUSIVE else None
+        for it, (_label, _cond, cells, fixed, k) in zip(items, units, strict=True):
+            est, ici, iexact = _ci(cells, unit_stat(k), rng, how=how, fixed=fixed,
+                                   binary=binary)
+            v, _ = _decide_band(est, ici, iexact, band)
+            it.update({"ci": ici.as_list(), "ci_method": ici.method, "verdict": v,
+                       "p_outside": None if iexact else p_outside(est, ici, band),
+                       "alpha_outside": 1 - CI_LEVEL})
+        _holm_downgrade(items, "items")
+        verdict = combine([it["verdict"] for it in items])
         outside = [it["label"] for it in items if it["verdict"] != REPRODUCED]
         reason = ("every item inside the band" if verdict == REPRODUCED else
                   f"items not inside the band [{band[0]:.6g}, {band[1]:.6g}]: {outside}")
-    ev.update({"aggregate": estimate, "ci": ci, "seeds_needed": need, "exact": exact,
-               "difference": diff, "per": block.per, "require": block.require})
-    if not ev["deterministic"]:
-        b_pooled = np.concatenate([b.pooled() for b in baselines])
-        ev.update(_two_sample_power(method.pooled(), b_pooled, 0.05, len(method.maps)))
-        ev["sd"] = float(np.std(np.concatenate([method.pooled(), b_pooled]), ddof=1))
+        notes = [f"{it['label']}: {it['holm_note']}" for it in items if "holm_note" in it]
+        if notes:
+            reason += "; " + "; ".join(notes)
+    ev.update({"aggregate": estimate, "ci": ci.as_list(), "ci_method": ci.method,
+               "exact": exact, "difference": diff, "per": block.per, "require": block.require,
+               "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
+               "p_outside": None if exact or block.require != "aggregate"
+               else p_outside(estimate, ci, band), "alpha_outside": 1 - CI_LEVEL,
+               "seeds_needed": None})
+    if block.require == "every" and not exact:
+        tested = [it["p_outside"] for it in items if it.get("p_outside") is not None]
+        ev["p_outside"] = min(tested) if tested else None
+    if not exact:
+        ev.update(_band_power(ci, band, method.n_per_map, n_maps))
+        ev["sd"] = _within_sd(samples) or 0.0
+    if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
+        reason += (f"; about {ev['seeds_needed']} seeds per map give "
+                   f"{POWER_TARGET:.0%} power to decide")
     ev["mean_method"] = float(np.mean(method.pooled()))
     ev["mean_baseline"] = float(np.mean(np.concatenate([b.pooled() for b in baselines])))
     return Outcome(verdict, estimate, published, band, tol, ev, items, reason)
 
 
+def _strata_of(a: CellSample, b: CellSample) -> tuple[list[str], list[np.ndarray],
+                                                       list[np.ndarray]]:
+    """Return (maps, a's values, b's values) on the maps both conditions ran: the strata."""
+    b_by_map = dict(zip(b.maps, b.values, strict=True))
+    maps = [m for m in a.maps if m in b_by_map]
+    if not maps:
+        raise EvaluationError(f"'b' must share maps with 'a' (got {a.maps} vs {b.maps})")
+    a_by_map = dict(zip(a.maps, a.values, strict=True))
+    return maps, [a_by_map[m] for m in maps], [b_by_map[m] for m in maps]
+
+
 def _settle_p(
-    x: np.ndarray, y: np.ndarray, block: Any, rng: np.random.Generator, max_permutations: int
+    xs: list[np.ndarray], ys: list[np.ndarray], block: Any, rng: np.random.Generator,
+    max_permutations: int, mid_p: bool,
 ) -> tuple[stats.PermutationResult, list[int]]:
-    """Run the permutation test, raising the permutations while p's interval straddles alpha."""
+    """Run the stratified test, raising the permutations while p's interval straddles alpha."""
     n = block.permutations
     tried = [n]
-    res = stats.permutation_test(x, y, alternative=block.alternative, permutations=n, rng=rng)
+    res = stats.stratified_permutation_test(xs, ys, alternative=block.alternative,
+                                            permutations=n, rng=rng, mid_p=mid_p)
     while not res.exact:
         lo, hi = res.mc_interval(P_LEVEL)
         if not (lo < block.alpha <= hi) or n >= max_permutations:
             break
         n = min(n * 5, max_permutations)
         tried.append(n)
-        res = stats.permutation_test(x, y, alternative=block.alternative, permutations=n, rng=rng)
+        res = stats.stratified_permutation_test(xs, ys, alternative=block.alternative,
+                                                permutations=n, rng=rng, mid_p=mid_p)
     return res, tried
 
 
@@ -408,45 +624,79 @@ def evaluate_significance(
     block: Any, a: CellSample, b: CellSample, rng: np.random.Generator,
     max_permutations: int = MAX_PERMUTATIONS,
 ) -> Outcome:
-    """Evaluate a significance block: a permutation test of a versus b at alpha."""
-    x, y = a.pooled(), b.pooled()
-    if x.size < 2 or y.size < 2:
+    """Evaluate a significance block: a permutation test of a versus b within maps.
+
+    The test permutes within each map both conditions ran (strata); the statistic is the
+    weighted sum of per-map mean differences. Discrete metrics get the mid-p value.
+    `expect: not significant` is reproduced only by an equivalence test (stratified TOST
+    at alpha) against the block's `margin`; without a margin it is inconclusive.
+    """
+    maps, xs, ys = _strata_of(a, b)
+    nx, ny = sum(v.size for v in xs), sum(v.size for v in ys)
+    if nx < 2 or ny < 2:
         raise EvaluationError(
-            f"'a' and 'b' must each have two or more runs (got {x.size} and {y.size})"
+            f"'a' and 'b' must each have two or more runs (got {nx} and {ny})"
         )
-    res, tried = _settle_p(x, y, block, rng, max(max_permutations, block.permutations))
+    mid_p = a.discrete or b.discrete
+    res, tried = _settle_p(xs, ys, block, rng, max(max_permutations, block.permutations),
+                           mid_p)
     lo, hi = res.mc_interval(P_LEVEL)
     significant = res.p_value < block.alpha
     unstable = not res.exact and lo < block.alpha <= hi
     direction_ok = (block.direction is None
                     or (block.direction == "greater" and res.statistic > 0)
                     or (block.direction == "less" and res.statistic < 0))
+    margin = getattr(block, "margin", None)
+    equivalence = None
+    p_text = f"p = {res.p_value:.4g}{' (mid-p)' if mid_p else ''}"
     if unstable:
         verdict = INCONCLUSIVE
-        reason = (f"p = {res.p_value:.4g}, its {int(P_LEVEL * 100)} % Monte-Carlo interval "
+        reason = (f"{p_text}, its {int(P_LEVEL * 100)} % Monte-Carlo interval "
                   f"[{lo:.4g}, {hi:.4g}] straddles alpha = {block.alpha} even at "
                   f"{res.permutations} permutations")
     elif block.expect == "significant":
         verdict = REPRODUCED if significant and direction_ok else NOT_REPRODUCED
-        reason = f"p = {res.p_value:.4g} {'<' if significant else '>='} alpha = {block.alpha}"
+        reason = f"{p_text} {'<' if significant else '>='} alpha = {block.alpha}"
         if significant and not direction_ok:
             reason += f", but the difference {res.statistic:.4g} is not {block.direction}"
+    elif significant:
+        verdict = NOT_REPRODUCED
+        reason = f"{p_text} < alpha = {block.alpha}: a difference was found"
+    elif margin is None:
+        verdict = INCONCLUSIVE
+        reason = (f"{p_text} >= alpha = {block.alpha}, but no equivalence 'margin' is stated: "
+                  "a test that finds nothing is not evidence of no difference")
     else:
-        verdict = NOT_REPRODUCED if significant else REPRODUCED
-        reason = f"p = {res.p_value:.4g} {'<' if significant else '>='} alpha = {block.alpha}"
+        try:
+            equivalence = stats.stratified_tost(xs, ys, float(margin), alpha=block.alpha)
+        except ValueError as exc:
+            raise EvaluationError(str(exc)) from None
+        verdict = REPRODUCED if equivalence.equivalent else INCONCLUSIVE
+        reason = (f"{p_text} >= alpha = {block.alpha}; equivalence within ±{margin:g} "
+                  f"(stratified TOST) p = {equivalence.p_value:.4g} "
+                  f"{'<' if equivalence.equivalent else '>='} {block.alpha}")
     ev = _base_evidence([a, b])
     ev.update({
-        "statistic": res.statistic, "statistic_name": "mean(a) - mean(b)",
-        "p_value": res.p_value, "p_mc_se": res.mc_se, "p_interval": [lo, hi],
+        "statistic": res.statistic,
+        "statistic_name": "weighted sum over maps of mean(a) - mean(b)" if res.strata > 1
+        else "mean(a) - mean(b)", "strata": res.strata,
+        "p_value": res.p_value, "p_kind": "mid-p" if mid_p else "permutation",
+        "p_mc_se": res.mc_se, "p_interval": [lo, hi],
         "p_level": P_LEVEL, "permutations": res.permutations, "permutations_tried": tried,
         "exact_test": res.exact, "alpha": block.alpha, "alternative": block.alternative,
         "unstable_p": unstable, "significant": significant,
-        "aggregate": res.statistic, "ci": None, "mean_a": float(np.mean(x)),
-        "mean_b": float(np.mean(y)), "p_adjusted": {},
-        "sd": float(np.std(np.concatenate([x, y]), ddof=1)),
+        "aggregate": res.statistic, "ci": None, "mean_a": float(np.mean(np.concatenate(xs))),
+        "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": {},
+        "sd": _within_sd([a, b]) or 0.0,
+        # Only a 'not significant' claim is sunk by a (false) significant result.
+        "p_outside": res.p_value if block.expect == "not significant" else None,
+        "alpha_outside": block.alpha,
     })
-    ev.update(_two_sample_power(x, y, block.alpha, len(a.maps), block.alternative))
-    ev["seeds_needed"] = ev.get("seeds_needed_power")
+    if equivalence is not None:
+        ev["equivalence"] = {"test": "stratified TOST (Welch)", "margin": equivalence.margin,
+                             "p_value": equivalence.p_value, "df": equivalence.df}
+    ev.update(_shift_power(None if margin is None else float(margin), "the margin",
+                           [a, b], nx, ny, block.alpha, len(maps), block.alternative))
     items = _map_items(a, "mean") + _map_items(b, "mean")
     return Outcome(verdict, res.statistic, None, None, None, ev, items, reason)
 
@@ -508,9 +758,14 @@ def evaluate_sensitivity(
         return (stats.aggregate(_broadcast_concat(cells[:k]), how, axis=axis)
                 - stats.aggregate(_broadcast_concat(cells[k:]), how, axis=axis))
 
-    estimate, ci, exact = _ci([*x.values, *y.values], statistic, rng)
-    lo, hi = ci
-    if block.direction == "greater":
+    fixed = [x.deterministic] * k + [y.deterministic] * len(y.values)
+    estimate, interval, exact = _ci([*x.values, *y.values], statistic, rng, how=how,
+                                    fixed=fixed, binary=x.binary and y.binary)
+    lo, hi = interval.low, interval.high
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        band = [-m, m]
+        verdict = INCONCLUSIVE
+    elif block.direction == "greater":
         band = [m, math.inf]
         verdict = REPRODUCED if lo >= m else NOT_REPRODUCED if hi < m else INCONCLUSIVE
     elif block.direction == "less":
@@ -524,22 +779,22 @@ def evaluate_sensitivity(
             verdict = NOT_REPRODUCED
         else:
             verdict = INCONCLUSIVE
-    need = (seeds_to_decide(estimate, ci, [-m, m], x.n_per_map)
-            if verdict == INCONCLUSIVE and not exact else None)
     reason = (f"{block.parameter}={block.settings[0]!r} minus {block.parameter}="
               f"{block.settings[1]!r}: {estimate:.6g}, {int(CI_LEVEL * 100)} % CI "
-              f"[{lo:.6g}, {hi:.6g}], required |difference| >= {m:g}")
-    if need:
-        reason += f"; about {need} seeds per map would decide"
+              f"[{lo:.6g}, {hi:.6g}] ({interval.method}), required |difference| >= {m:g}")
     ev = _base_evidence([x, y])
-    ev.update({"aggregate": estimate, "ci": ci, "seeds_needed": need, "exact": exact,
-               "parameter": block.parameter, "settings": list(block.settings),
-               "min_difference": m,
+    ev.update({"aggregate": estimate, "ci": interval.as_list(), "ci_method": interval.method,
+               "exact": exact, "parameter": block.parameter, "settings": list(block.settings),
+               "min_difference": m, "seeds_needed": None,
                "aggregate_x": float(stats.aggregate(x.pooled(), how)),
                "aggregate_y": float(stats.aggregate(y.pooled(), how))})
     if not exact:
-        ev.update(_two_sample_power(x.pooled(), y.pooled(), 0.05, len(x.maps)))
-        ev["sd"] = float(np.std(np.concatenate([x.pooled(), y.pooled()]), ddof=1))
+        ev.update(_shift_power(m if m > 0 else None, "the stated minimum difference", [x, y],
+                               x.pooled().size, y.pooled().size, 1 - CI_LEVEL, len(x.maps)))
+        ev["sd"] = _within_sd([x, y]) or 0.0
+    if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
+        reason += (f"; about {ev['seeds_needed']} seeds per map give "
+                   f"{POWER_TARGET:.0%} power at the stated minimum")
     items = _map_items(x, how) + _map_items(y, how)
     for it, setting in zip(items, [block.settings[0]] * len(x.maps) + [block.settings[1]]
                            * len(y.maps), strict=True):
@@ -549,19 +804,39 @@ def evaluate_sensitivity(
                    "the claim states the least difference"}, ev, items, reason)
 
 
+def _too_many_dropped(outcome: Outcome) -> Outcome:
+    """Make an outcome inconclusive when more than MAX_DROPPED_SHARE of its runs were dropped."""
+    ev = outcome.evidence
+    share = ev.get("dropped_share") or 0.0
+    if share > MAX_DROPPED_SHARE and outcome.verdict in (REPRODUCED, NOT_REPRODUCED):
+        total = ev["n"] + ev["dropped_runs"]
+        outcome.reason = (f"inconclusive: {ev['dropped_runs']} of {total} runs had no finite "
+                          f"value and were dropped (more than the {MAX_DROPPED_SHARE:.0%} a "
+                          f"claim may drop); else {outcome.verdict}: {outcome.reason}")
+        outcome.verdict = INCONCLUSIVE
+    return outcome
+
+
 def evaluate_block(
-    block: Any, samples: dict[str, CellSample], rng: np.random.Generator
+    block: Any, samples: dict[str, CellSample], rng: np.random.Generator | None = None
 ) -> Outcome:
-    """Evaluate any block given its samples: keys are condition names (sensitivity: x, y)."""
+    """Evaluate any block given its samples: keys are condition names (sensitivity: x, y).
+
+    Without `rng` the statistics draw from `evidence_rng(block, samples)`.
+    """
+    if rng is None:
+        rng = evidence_rng(block, samples)
     if block.kind == "value":
-        return evaluate_value(block, samples[block.condition], rng)
+        return _too_many_dropped(evaluate_value(block, samples[block.condition], rng))
     if block.kind == "comparison":
         names = [block.baseline] if isinstance(block.baseline, str) else list(block.baseline)
-        return evaluate_comparison(block, samples[block.method], [samples[n] for n in names], rng)
+        return _too_many_dropped(
+            evaluate_comparison(block, samples[block.method], [samples[n] for n in names], rng))
     if block.kind == "significance":
-        return evaluate_significance(block, samples[block.a], samples[block.b], rng)
+        return _too_many_dropped(
+            evaluate_significance(block, samples[block.a], samples[block.b], rng))
     if block.kind == "consistency":
         return evaluate_consistency(block)
     if block.kind == "sensitivity":
-        return evaluate_sensitivity(block, samples["x"], samples["y"], rng)
+        return _too_many_dropped(evaluate_sensitivity(block, samples["x"], samples["y"], rng))
     raise ValueError(f"'kind' must be a block kind (got {block.kind!r})")

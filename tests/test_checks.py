@@ -48,8 +48,10 @@ metric: success
 expect: {value: 1.0, tolerance: {absolute: 0.01}, reason: exact}
 """
     (c,) = _verify(write_claim, always)
-    assert "zero_variance" in _kinds(c) and c["verdict"] == "reproduced"
-    assert c["evidence"]["ci"] == [1.0, 1.0]
+    # 5 of 5 successes of a stochastic solver are not "exactly 1": Wilson gives [0.57, 1].
+    assert "zero_variance" in _kinds(c) and c["verdict"] == "inconclusive"
+    assert c["evidence"]["ci_method"] == "Wilson" and not c["evidence"]["exact"]
+    assert c["evidence"]["ci"][0] < 0.6 and c["evidence"]["ci"][1] == 1.0
 
 
 def test_no_zero_variance_for_varying_or_deterministic(toy_results) -> None:
@@ -92,7 +94,7 @@ expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
 """
     (c,) = _verify(write_claim, body)
     found = [f["message"] for f in c["findings"] if f["kind"] == "underpowered"]
-    assert found and "published effect" in found[0] and "seeds per map are needed" in found[0]
+    assert found and "effect of interest" in found[0] and "seeds per map are needed" in found[0]
     assert "effect_within_seed_variation" in _kinds(c)
     assert c["evidence"]["power"] < 0.8
 

@@ -190,7 +190,7 @@ def test_a_claims_numbers_do_not_depend_on_its_neighbours(toy_claims) -> None:
     together, _ = engine.verify(list(reversed(toy_claims)), cache=Cache(enabled=False), jobs=1)
     a = alone["claims"][0]
     b = next(c for c in together["claims"] if c["id"] == "toy-significant")
-    for key in ("statistic", "p_value", "effect_size"):
+    for key in ("statistic", "p_value", "p_interval"):
         assert a["evidence"][key] == b["evidence"][key]
 
 
@@ -280,7 +280,9 @@ def test_missing_drop_pools_the_maps_that_have_values(write_claim, header, tmp_p
     results, _ = engine.verify(_claim(write_claim, header, one_undefined.replace(
         "MISSING", "drop")), cache=Cache(tmp_path), jobs=1)
     (c,) = results["claims"]
-    assert c["verdict"] == "reproduced" and c["evidence"]["dropped_runs"] == 1
+    # One of its two runs dropped: more than MAX_DROPPED_SHARE, so it rests on too little.
+    assert c["verdict"] == "inconclusive" and c["evidence"]["dropped_runs"] == 1
+    assert "1 of 2 runs" in c["reason"]
     results, _ = engine.verify(_claim(write_claim, header, one_undefined.replace(
         "MISSING", "error")), cache=Cache(tmp_path), jobs=1)
     assert results["claims"][0]["verdict"] == "error"

@@ -68,12 +68,6 @@ def test_band_logic_properties(ci, band, t) -> None:
         assert verdict.decide_interval([mid, mid], band) == REPRODUCED
 
 
-def test_seeds_to_decide_scales_with_the_square() -> None:
-    # Half-width 1 at 10 seeds, 0.5 from the edge: (1/0.5)^2 * 10 = 40 seeds.
-    assert verdict.seeds_to_decide(10.5, [9.5, 11.5], [9.0, 11.0], 10) == 40
-    assert verdict.seeds_to_decide(11.0, [10, 12], [9.0, 11.0], 10) is None
-
-
 def test_combine() -> None:
     assert verdict.combine([REPRODUCED, REPRODUCED]) == REPRODUCED
     assert verdict.combine([REPRODUCED, INCONCLUSIVE]) == INCONCLUSIVE
@@ -92,7 +86,7 @@ def test_value_deterministic_exact_and_stochastic_inconclusive() -> None:
     out = verdict.evaluate_value(b, _sample("m", [noisy]), np.random.default_rng(0))
     assert out.verdict == INCONCLUSIVE
     assert out.evidence["seeds_needed"] is None or out.evidence["seeds_needed"] > 8
-    assert "seeds per map would decide" in out.reason or "edge" in out.reason
+    assert "power to decide" in out.reason
 
 
 def test_comparison_relative_reduction_per_map_every() -> None:
@@ -154,9 +148,9 @@ def test_significance_direction() -> None:
 def test_sensitivity_directions() -> None:
     b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2], min_difference=0.5,
                metric="x")
-    x, y = _sample("x", [[1.0, 1.0]]), _sample("y", [[0.0, 0.0]])
+    x, y = _sample("x", [[3.0, 3.0]]), _sample("y", [[2.0, 2.0]])
     assert verdict.evaluate_sensitivity(b, x, y, np.random.default_rng(0)).verdict == REPRODUCED
-    y2 = _sample("y", [[0.9, 0.9]])
+    y2 = _sample("y", [[2.9, 2.9]])
     assert verdict.evaluate_sensitivity(b, x, y2, np.random.default_rng(0)).verdict == \
         NOT_REPRODUCED
 

@@ -30,4 +30,5 @@
   b: b
   metric: score
   expect: not significant
+  margin: 1.0  # a difference under one sd counts as none
   tags: [toy, stats]
