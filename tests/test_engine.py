@@ -316,3 +316,85 @@ def test_commit_is_the_claims_folders_not_the_packages(tmp_path: Path) -> None:
     (repo / "value.yaml").write_text((repo / "value.yaml").read_text() + "\n")
     results, _ = engine.verify(spec.load_claims([repo]), cache=Cache(tmp_path / "c"), jobs=1)
     assert results["environment"]["git_commit"] == git("rev-parse", "HEAD") + "+"
+
+
+# --------------------------------------------------------------------------- issue 14
+
+TWINS = """\
+HEADER
+id: ID
+kind: value
+seeds: 6
+conditions: {m: {solver: toy_normal, maps: [1, 2], params: {mean: 5.0}}}
+condition: m
+metric: score
+aggregate: median
+expect: {value: 5.5, tolerance: {absolute: 0.6}, reason: x}
+"""
+
+
+def test_the_same_claim_under_other_ids_gets_the_same_numbers(write_claim, header,
+                                                               tmp_path) -> None:
+    # Before, the statistics' stream was seeded by the claim id: 30 copies got 2 verdicts.
+    loaded = []
+    for i in range(6):
+        loaded += _claim(write_claim, header, TWINS.replace("ID", f"twin-{i}"))
+    results, _ = engine.verify(loaded, cache=Cache(enabled=False), jobs=1)
+    seen = {json.dumps([c["verdict"], c["evidence"]["ci"], c["evidence"]["aggregate"]])
+            for c in results["claims"]}
+    assert len(seen) == 1
+
+
+def test_every_run_gets_its_own_stream_from_its_identity() -> None:
+    a = engine.run_seed("toy_normal", "d1", {"mean": 0.0}, 0)
+    assert a == engine.run_seed("toy_normal", "d1", {"mean": 0.0}, 0)
+    others = {engine.run_seed("toy_normal", "d1", {"mean": 0.01}, 0),
+              engine.run_seed("toy_normal", "d2", {"mean": 0.0}, 0),
+              engine.run_seed("toy_normal", "d1", {"mean": 0.0}, 1),
+              engine.run_seed("toy_const", "d1", {"mean": 0.0}, 0)}
+    assert a not in others and len(others) == 4
+    assert 0 <= a < 2 ** 63 and engine.run_seed("toy_normal", "d1", {}, None) is None
+
+
+PARAM_ONLY = """\
+HEADER
+id: param-only
+kind: significance
+seeds: 10
+conditions:
+  a: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
+  b: {solver: toy_normal, maps: [1], params: {mean: 0.001}}
+a: a
+b: b
+metric: score
+expect: significant
+"""
+
+
+def test_conditions_that_differ_in_a_parameter_draw_independent_streams(
+        write_claim, header) -> None:
+    # A plugin seeding `default_rng(seed)` gave both conditions the same draws (a
+    # difference of exactly 0.001 on every seed, p = 0.99) when it received raw seeds.
+    claims = _claim(write_claim, header, PARAM_ONLY)
+    p = engine.plan(claims)
+    ra, rb = (p.claims[0].samples[0][n] for n in ("a", "b"))
+    seeds_a = [p.requests[k].solver_seed for k in ra.keys[0]]
+    seeds_b = [p.requests[k].solver_seed for k in rb.keys[0]]
+    assert not set(seeds_a) & set(seeds_b)
+    results, runs = engine.verify(claims, cache=Cache(enabled=False), jobs=1)
+    by_solver_params = runs.groupby("params")["score"].apply(list)
+    x, y = by_solver_params.iloc[0], by_solver_params.iloc[1]
+    assert max(abs(u - v) for u, v in zip(x, y)) > 0.1
+
+
+def test_batched_runs_equal_single_runs_with_derived_seeds(write_claim, header,
+                                                          tmp_path) -> None:
+    claims = _claim(write_claim, header, PARAM_ONLY)
+    p = engine.plan(claims)
+    batched = engine.execute(p.requests, p.maps, cache=Cache(enabled=False), jobs=1)
+    from audit import registry
+
+    info = registry.get_solver("toy_normal")
+    for key, req in p.requests.items():
+        single = info.fn(p.maps[req.map_digest], seed=req.solver_seed, **req.params)
+        assert batched[key]["metrics"]["score"] == single["score"]

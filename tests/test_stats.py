@@ -48,15 +48,13 @@ def test_fast_path_batches_give_the_same_p(monkeypatch: pytest.MonkeyPatch) -> N
     assert whole == batched
 
 
-def test_fast_path_is_fast_and_matches_scipy_at_20000() -> None:
+def test_fast_path_matches_scipy_at_20000() -> None:
     g = np.random.default_rng(0)
     x, y = g.normal(0, 1, 60), g.normal(0.3, 1, 60)
     stats.permutation_test(x, y, permutations=200, rng=np.random.default_rng(0))  # warm up
-    t0 = time.perf_counter()
+    # Its speed is measured in benchmarks/ (no test asserts a wall-clock time).
     res = stats.permutation_test(x, y, permutations=20_000, rng=np.random.default_rng(5))
-    fast = time.perf_counter() - t0
     assert res.p_value == _scipy_p(x, y, "two-sided", 20_000, 5)
-    assert fast < 0.25  # about 40 ms here; generous for a loaded 2-core CI machine
 
 
 def test_small_samples_are_tested_exactly() -> None:
@@ -237,3 +235,130 @@ def test_growth_exponent_from_two_points_has_no_interval() -> None:
 def test_growth_exponent_refuses_unfittable_input(sizes, costs, match) -> None:
     with pytest.raises(ValueError, match=match):
         stats.growth_exponent(sizes, costs)
+
+
+# --------------------------------------------------------------------------- issue 14
+
+def _brute_stratified_p(xs, ys):
+    """Return the exact two-sided stratified p by enumerating every within-map partition."""
+    import itertools
+
+    w = np.array([len(x) * len(y) / (len(x) + len(y)) for x, y in zip(xs, ys)])
+    w = w / w.sum()
+    per = []
+    for x, y in zip(xs, ys):
+        d = np.concatenate([x, y])
+        per.append([(d[list(c)].mean() - np.delete(d, list(c)).mean())
+                    for c in itertools.combinations(range(d.size), len(x))])
+    obs = sum(wi * (np.mean(x) - np.mean(y)) for wi, x, y in zip(w, xs, ys))
+    null = np.array([sum(wi * v for wi, v in zip(w, combo))
+                     for combo in itertools.product(*per)])
+    tol = 1e-9
+    p_less = np.mean(null <= obs + tol)
+    p_greater = np.mean(null >= obs - tol)
+    return min(1.0, 2 * min(p_less, p_greater))
+
+
+def test_stratified_one_stratum_is_scipys_test() -> None:
+    from scipy.stats import permutation_test
+
+    rng = np.random.default_rng(3)
+    x, y = rng.normal(size=12), rng.normal(0.5, size=11)
+    ours = stats.stratified_permutation_test([x], [y], permutations=4000,
+                                             rng=np.random.default_rng(9))
+    res = permutation_test((x, y), stats.mean_difference, vectorized=True,
+                           n_resamples=4000, rng=np.random.default_rng(9))
+    assert ours.p_value == res.pvalue and ours.statistic == pytest.approx(res.statistic)
+
+
+def test_stratified_exact_matches_enumeration() -> None:
+    rng = np.random.default_rng(4)
+    xs = [rng.normal(size=4), rng.normal(3, size=3) + 0.8]
+    ys = [rng.normal(size=3), rng.normal(3, size=4)]
+    res = stats.stratified_permutation_test(xs, ys, permutations=10_000,
+                                            rng=np.random.default_rng(0))
+    assert res.exact and res.strata == 2
+    assert res.p_value == pytest.approx(_brute_stratified_p(xs, ys))
+    mc = stats.stratified_permutation_test(xs, ys, permutations=500,
+                                           rng=np.random.default_rng(0))
+    assert not mc.exact and abs(mc.p_value - res.p_value) < 4 * mc.mc_se + 0.01
+
+
+def test_stratified_test_is_calibrated_where_pooling_is_not() -> None:
+    # Two maps with very different base rates, no effect: a pooled test is far too
+    # conservative (it counts the map difference as noise); the stratified one is not.
+    rng = np.random.default_rng(5)
+    reps, hits = 300, 0
+    for _ in range(reps):
+        xs = [rng.normal(0, 1, 10), rng.normal(5, 1, 10)]
+        ys = [rng.normal(0, 1, 10), rng.normal(5, 1, 10)]
+        res = stats.stratified_permutation_test(xs, ys, permutations=999, rng=rng)
+        hits += res.p_value < 0.05
+    assert 0.02 <= hits / reps <= 0.09
+
+
+def test_mid_p_removes_the_conservatism_of_ties() -> None:
+    x, y = np.array([1, 1, 1, 0, 0.0]), np.array([0, 0, 0, 1, 0.0])
+    plain = stats.stratified_permutation_test([x], [y], permutations=10_000,
+                                              rng=np.random.default_rng(0))
+    mid = stats.stratified_permutation_test([x], [y], permutations=10_000,
+                                            rng=np.random.default_rng(0), mid_p=True)
+    assert mid.mid_p and mid.exact and mid.p_value < plain.p_value
+
+
+def test_t_interval_and_wilson_are_the_textbook_ones() -> None:
+    from scipy import stats as sps
+    from statsmodels.stats.proportion import proportion_confint
+
+    x = np.array([3.1, 2.4, 5.0, 4.2, 3.3])
+    ci = stats.delta_t_interval([x], lambda c, axis=-1: np.mean(c, axis=axis))
+    lo, hi = sps.t.interval(0.95, 4, loc=x.mean(), scale=sps.sem(x))
+    assert (ci.low, ci.high) == pytest.approx((lo, hi)) and ci.df == pytest.approx(4)
+    w = stats.proportion_interval(20, 20)
+    assert (w.low, w.high) == pytest.approx(proportion_confint(20, 20, method="wilson"))
+    assert w.low < 0.9 and w.method == "Wilson"
+
+
+def test_t_interval_covers_at_five_seeds() -> None:
+    # BCa covered 84 % here; the t-interval is exact under normality.
+    rng = np.random.default_rng(6)
+    reps = 2000
+    data = rng.normal(10, 2, (reps, 5))
+    cover = 0
+    for row in data:
+        ci = stats.delta_t_interval([row], lambda c, axis=-1: np.mean(c, axis=axis))
+        cover += ci.low <= 10 <= ci.high
+    assert 0.93 <= cover / reps <= 0.97
+
+
+def test_stratified_tost_is_statsmodels_ttost_ind() -> None:
+    from statsmodels.stats.weightstats import ttost_ind
+
+    rng = np.random.default_rng(7)
+    x, y = rng.normal(0, 1, 15), rng.normal(0.1, 1.5, 12)
+    ours = stats.stratified_tost([x], [y], 0.8)
+    theirs = ttost_ind(x, y, -0.8, 0.8, usevar="unequal")
+    assert ours.p_value == pytest.approx(theirs[0])
+
+
+def test_seeds_for_tost_gives_the_stated_power() -> None:
+    # At the returned n a t-interval of normal runs at the band's centre lands inside the
+    # band about 80 % of the time (the old square-law estimate decided 59-83 %).
+    from scipy import stats as sps
+
+    margin, sd = 1.0, 2.0
+    n = stats.seeds_for_tost(margin, sd, alpha=0.025, target=0.8)
+    rng = np.random.default_rng(8)
+    data = rng.normal(0, sd, (4000, n))
+    m, se = data.mean(axis=1), data.std(axis=1, ddof=1) / math.sqrt(n)
+    half = sps.t.ppf(0.975, n - 1) * se
+    inside = np.mean((m - half >= -margin) & (m + half <= margin))
+    assert 0.77 <= inside <= 0.86
+
+
+def test_pooled_sd_is_within_maps() -> None:
+    cells = [np.array([1.0, 2.0, 3.0]), np.array([101.0, 102.0, 103.0])]
+    sd, df = stats.pooled_sd(cells)
+    assert sd == pytest.approx(1.0) and df == 4
+    ci = stats.pooled_sd_interval(cells)
+    assert ci.low < 1.0 < ci.high

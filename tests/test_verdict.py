@@ -160,3 +160,118 @@ def test_expected_of() -> None:
                expected={"verdict": "not reproduced", "reason": "known"})
     assert verdict.expected_of(b) == ("not reproduced", "known")
     assert verdict.expected_of(b.model_copy(update={"expected": None})) == (REPRODUCED, None)
+
+
+# --------------------------------------------------------------------------- issue 14
+
+def _two_strata(rng, shift, n, base=(0.2, 0.8), sd=0.03):
+    a = [rng.normal(b + shift, sd, n) for b in base]
+    b = [rng.normal(b, sd, n) for b in base]
+    return (CellSample("a", False, ["t1", "t2"], a), CellSample("b", False, ["t1", "t2"], b))
+
+
+def test_zero_effect_over_two_strata_is_calibrated() -> None:
+    # Before: pooling the two tasks gave 0 of 200 significant.
+    blk = _block("significance", a="a", b="b", metric="x", expect="significant",
+                 permutations=2000)
+    rng = np.random.default_rng(11)
+    hits = 0
+    for _ in range(200):
+        a, b = _two_strata(rng, 0.0, 10)
+        hits += verdict.evaluate_block(blk, {"a": a, "b": b}).evidence["significant"]
+    assert 4 <= hits <= 18
+
+
+def test_small_effect_over_two_strata_is_found() -> None:
+    # +0.05 is z = 4 to 5 on each task alone; pooled it was p = 0.033.
+    blk = _block("significance", a="a", b="b", metric="x", expect="significant")
+    a, b = _two_strata(np.random.default_rng(12), 0.05, 15)
+    out = verdict.evaluate_block(blk, {"a": a, "b": b})
+    assert out.evidence["p_value"] < 0.001 and out.evidence["strata"] == 2
+
+
+def test_not_significant_needs_an_equivalence_margin() -> None:
+    rng = np.random.default_rng(13)
+    a = CellSample("a", False, ["m"], [rng.normal(0, 1, 60)])
+    b = CellSample("b", False, ["m"], [rng.normal(0.113, 1, 60)])
+    bare = _block("significance", a="a", b="b", metric="x", expect="not significant")
+    out = verdict.evaluate_block(bare, {"a": a, "b": b})
+    if not out.evidence["significant"]:
+        assert out.verdict == INCONCLUSIVE and "margin" in out.reason
+    wide = _block("significance", a="a", b="b", metric="x", expect="not significant",
+                  margin=1.0)
+    out = verdict.evaluate_block(wide, {"a": a, "b": b})
+    assert out.verdict == REPRODUCED and out.evidence["equivalence"]["p_value"] < 0.05
+
+
+def test_single_stochastic_run_is_inconclusive() -> None:
+    b = _block("value", condition="m", metric="x", expect=EXPECT)
+    out = verdict.evaluate_value(b, _sample("m", [[10.2]]), np.random.default_rng(0))
+    assert out.verdict == INCONCLUSIVE and not out.evidence["exact"]
+
+
+def test_constant_stochastic_successes_are_not_exact() -> None:
+    b = _block("value", condition="m", metric="success",
+               expect={"range": [0.9, 1.0], "reason": "r"})
+    out = verdict.evaluate_value(b, _sample("m", [[1.0] * 5] * 4), np.random.default_rng(0))
+    assert out.verdict == INCONCLUSIVE and out.evidence["ci_method"] == "Wilson"
+    assert out.evidence["ci"][0] == pytest.approx(0.8389, abs=1e-3)
+
+
+def test_std_is_the_pooled_within_map_sd() -> None:
+    b = _block("value", condition="m", metric="x", aggregate="std",
+               expect={"range": [0.5, 2.0], "reason": "r"})
+    cells = [[1.0, 2.0, 3.0] * 4, [101.0, 102.0, 103.0] * 4]
+    out = verdict.evaluate_value(b, _sample("m", cells), np.random.default_rng(0))
+    assert out.observed == pytest.approx(np.std([1.0, 2.0, 3.0] * 4, ddof=1))
+
+
+def test_evidence_rng_ignores_the_id() -> None:
+    one = _block("value", condition="m", metric="x", aggregate="median", expect=EXPECT)
+    two = one.model_copy(update={"id": "another", "title": "other"})
+    s = {"m": _sample("m", [[9.1, 10.3, 11.0, 9.7, 10.2]])}
+    assert verdict.evidence_rng(one, s).random() == verdict.evidence_rng(two, s).random()
+    moved = {"m": _sample("m", [[9.1, 10.3, 11.0, 9.7, 10.25]])}
+    assert verdict.evidence_rng(one, s).random() != verdict.evidence_rng(one, moved).random()
+
+
+def test_value_at_the_band_edge_is_rarely_reproduced() -> None:
+    # Before: 7.1 % reproduced at 5 seeds; a 95 % interval inside the band is TOST at 2.5 %.
+    b = _block("value", condition="m", metric="x", expect=EXPECT)
+    rng = np.random.default_rng(14)
+    hits = sum(verdict.evaluate_value(b, _sample("m", [rng.normal(11.0, 0.5, 5)]),
+                                      rng).verdict == REPRODUCED for _ in range(1000))
+    assert hits / 1000 <= 0.05
+
+
+def test_holm_across_parts_downgrades_a_weak_not_reproduced() -> None:
+    parts = [{"verdict": NOT_REPRODUCED, "reason": "r", "evidence": {"p_outside": 0.03}},
+             {"verdict": REPRODUCED, "reason": "r", "evidence": {"p_outside": 1.0}},
+             {"verdict": REPRODUCED, "reason": "r", "evidence": {"p_outside": 1.0}}]
+    verdict.adjust_parts(parts)
+    assert parts[0]["verdict"] == INCONCLUSIVE and "Holm" in parts[0]["reason"]
+    strong = [{"verdict": NOT_REPRODUCED, "reason": "r", "evidence": {"p_outside": 0.001}},
+              {"verdict": REPRODUCED, "reason": "r", "evidence": {"p_outside": 1.0}}]
+    verdict.adjust_parts(strong)
+    assert strong[0]["verdict"] == NOT_REPRODUCED
+
+
+def test_power_does_not_use_the_observed_effect() -> None:
+    # A null significance claim with no stated effect of interest reports no seeds-needed
+    # (it reported 3979 seeds per map from an observed difference of 0.004).
+    blk = _block("significance", a="a", b="b", metric="x", expect="significant")
+    rng = np.random.default_rng(15)
+    a = CellSample("a", False, ["m"], [rng.normal(0, 1, 20)])
+    b = CellSample("b", False, ["m"], [rng.normal(0.004, 1, 20)])
+    ev = verdict.evaluate_block(blk, {"a": a, "b": b}).evidence
+    assert ev["power"] is None and ev["seeds_needed"] is None
+    # A comparison's power is at its band, whatever the observed difference.
+    comp = _block("comparison", method="a", baseline="b", metric="x", difference="absolute",
+                  expect={"value": 1.0, "tolerance": {"absolute": 0.5}, "reason": "r"})
+    noise = rng.normal(0, 1, 20)
+    base = CellSample("b", False, ["m"], [noise])
+    p1 = verdict.evaluate_comparison(comp, CellSample("a", False, ["m"], [noise[::-1] + 1.0]),
+                                     [base], rng).evidence["power"]
+    p2 = verdict.evaluate_comparison(comp, CellSample("a", False, ["m"], [noise[::-1] + 3.0]),
+                                     [base], rng).evidence["power"]
+    assert p1 == pytest.approx(p2)
