@@ -1190,8 +1190,16 @@ def verify(
                   # Unusable run and claim-result entries met, recomputed and replaced.
                   "damaged": cache.damaged - damaged},
         "sensitivity": sensitivity,
+        "calibration": _calibration(),
     }
     return sanitize(out), runs
+
+
+def _calibration() -> dict[str, Any] | None:
+    """Return the statistics' measured calibration (docs/statistics.md), if recorded."""
+    from audit.verdict import calibration_summary
+
+    return calibration_summary()
 
 
 def write_results(results: dict[str, Any], runs: Any, out_dir: str | Path) -> list[Path]:

@@ -35,6 +35,7 @@ __all__ = [
     "Outcome",
     "adjust_parts",
     "band_of",
+    "calibration_summary",
     "combine",
     "decide_interval",
     "decide_point",
@@ -162,6 +163,19 @@ def decide_interval(ci: Sequence[float], band: Sequence[float]) -> str:
     return INCONCLUSIVE
 
 
+def calibration_summary() -> dict[str, Any] | None:
+    """Return the calibration figures `python -m benchmarks.calibration --write` recorded."""
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).with_name("calibration.json")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None
+
+
 def combine(verdicts: Sequence[str]) -> str:
     """Combine part verdicts of a conjunction: any not -> not, any error -> error, all -> all.
 
@@ -266,8 +280,16 @@ def _ci(
     if any(c.size < 2 for c, f in zip(cells, fixed, strict=True) if not f):
         return estimate, stats.Interval(
             math.nan, math.nan, "none: a single run of a stochastic solver has no spread"), False
+    stochastic = [c for c, f in zip(cells, fixed, strict=True) if not f]
+    wilson = single and binary and how == "mean"
+    if all(np.ptp(c) == 0 for c in stochastic) and not (binary and how in ("mean", "sum")):
+        # Every run of every stochastic cell agrees: that is no evidence that the next run
+        # would (a zero-width interval would treat the sample as exact).
+        return estimate, stats.Interval(
+            math.nan, math.nan, "none: every run of the stochastic solver agrees, so its "
+            "spread cannot be estimated"), False
     if how in ("mean", "sum"):
-        if single and binary and how == "mean":
+        if wilson:
             pooled = np.concatenate(list(cells))
             return estimate, stats.proportion_interval(int(round(pooled.sum())), pooled.size,
                                                        level=CI_LEVEL), False

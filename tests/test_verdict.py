@@ -148,9 +148,9 @@ def test_significance_direction() -> None:
 def test_sensitivity_directions() -> None:
     b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2], min_difference=0.5,
                metric="x")
-    x, y = _sample("x", [[3.0, 3.0]]), _sample("y", [[2.0, 2.0]])
+    x, y = _sample("x", [[3.0, 3.1]]), _sample("y", [[2.0, 2.1]])
     assert verdict.evaluate_sensitivity(b, x, y, np.random.default_rng(0)).verdict == REPRODUCED
-    y2 = _sample("y", [[2.9, 2.9]])
+    y2 = _sample("y", [[2.9, 3.0]])
     assert verdict.evaluate_sensitivity(b, x, y2, np.random.default_rng(0)).verdict == \
         NOT_REPRODUCED
 
@@ -275,3 +275,13 @@ def test_power_does_not_use_the_observed_effect() -> None:
     p2 = verdict.evaluate_comparison(comp, CellSample("a", False, ["m"], [noise[::-1] + 3.0]),
                                      [base], rng).evidence["power"]
     assert p1 == pytest.approx(p2)
+
+
+def test_constant_stochastic_counts_are_not_exact() -> None:
+    # The DQN's turns agreed on every seed of every map: that was "CI [45, 45], inside".
+    b = _block("comparison", method="m", baseline="b", metric="turns",
+               expect={"range": [40, 60], "reason": "r"})
+    m = _sample("m", [[4.0] * 5, [2.0] * 5])
+    base = _sample("b", [[8.0], [3.0]], deterministic=True)
+    out = verdict.evaluate_comparison(b, m, [base], np.random.default_rng(0))
+    assert out.verdict == INCONCLUSIVE and "agrees" in out.reason

@@ -237,6 +237,7 @@ class MetaItem:
     label: str
     value: str
     title: str = ""
+    href: str = ""
 
 
 @dataclass(frozen=True)
@@ -451,6 +452,15 @@ def _header(results: Mapping[str, Any], damaged: int = 0) -> HeaderVM:
                           f"{fmt_num(cache.get('misses', 0))} misses"
                           + (f" · {damaged_text(damaged)}" if damaged else "")),
     )
+    calib = results.get("calibration")
+    if isinstance(calib, Mapping) and not _is_missing(calib.get("false_positives")):
+        meta += (MetaItem(
+            "Statistics",
+            f"calibrated: false positives {fmt_num(100 * calib['false_positives'], 2)} %, "
+            f"coverage {fmt_num(100 * calib['coverage'], 3)} %",
+            title=f"{calib.get('cells_met')} of {calib.get('cells')} cells meet their target "
+                  f"over {calib.get('reps')} replicates ({calib.get('command')})",
+            href=f"../{calib.get('doc', 'docs/statistics.md')}"),)
     packages = tuple(sorted((str(k), str(v)) for k, v in (env.get("packages") or {}).items()))
     return HeaderVM(
         papers=tuple(str(p) for p in results.get("papers") or ()),
@@ -496,7 +506,7 @@ def _observed_text(claim: Mapping[str, Any], unit: Any) -> str:
 # List-valued evidence shown one row per entry rather than as a JSON dump.
 _EVIDENCE_LISTS = frozenset({"parts", "matched_baseline", "sensitivity"})
 _EVIDENCE_KNOWN = frozenset({
-    "aggregate", "ci", "ci_level", "statistic", "statistic_name", "p_value", "p_mc_se",
+    "aggregate", "ci", "ci_level", "ci_method", "statistic", "statistic_name", "p_value", "p_mc_se",
     "p_adjusted", "effect_size", "power", "seeds_run", "seeds_needed", "n", "deterministic",
     "alpha",
 })
@@ -513,6 +523,8 @@ def _evidence(claim: Mapping[str, Any]) -> tuple[EvidenceRow, ...]:
             level = ev.get("ci_level")
             level_text = f"{fmt_num(float(level) * 100, 3)} % CI" if level else "CI"
             note = f"{level_text} [{fmt_num(ci[0])}, {fmt_num(ci[1])}]"
+            if ev.get("ci_method"):
+                note += f" ({ev['ci_method']})"
         rows.append(EvidenceRow("Aggregate", fmt_value(ev["aggregate"], unit), note))
     observed = claim.get("observed")
     if not _is_missing(observed) and observed != ev.get("aggregate"):

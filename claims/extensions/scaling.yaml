@@ -123,6 +123,15 @@
           the mean sweeps over the seven maps of each size. Each evaluation's sweep count is
           bounded by the discount's contraction, whatever the number of states; only the
           number of improvement steps can grow with the route.
+  expected:
+    verdict: inconclusive
+    reason: >-
+      Moved from reproduced by issue 14 (statistics): the deterministic parts hold (A*(8)
+      and policy iteration reach the goal on every map; policy iteration's sweeps grow
+      more slowly than the side), but Q-learning is stochastic: that every one of its runs
+      reached the goal at 10×10 and 20×20 shows no spread to build an interval from, and
+      the 50×50 part is a single run of a stochastic solver. Neither establishes that
+      every run would reach the goal.
   figures:
     - kind: scaling
       options:

@@ -19,4 +19,11 @@ expect:
   reason: >-
     The original reports a route (distance and turns) for its DQN on every map, so its
     greedy policy reaches the goal; at least 90 % of (map, seed) runs must.
+expected:
+  verdict: inconclusive
+  reason: >-
+    Moved from reproduced by issue 14 (statistics): all 20 runs (5 seeds x 4 maps) reach
+    the goal, but a stochastic solver's sample is never exact; the Wilson interval of
+    20/20 is [0.839, 1], which straddles the band's lower edge 0.9. The report gives the
+    seeds per map at which the band decision has 80 % power (about 36).
 tags: [original, dqn, slow]

@@ -23,4 +23,13 @@ expect:
   reason: >-
     The claim holds when the seed-to-seed standard deviation of turns (pooled over the
     four maps' runs) is at least the 1.75-turn effect.
+expected:
+  verdict: inconclusive
+  reason: >-
+    Moved from reproduced by issue 14 (statistics): `missing: drop` leaves out the runs
+    whose greedy policy never reaches the goal, 56 of the 60 here (54 with the seeds
+    before issue 14), far more than the 25 % a claim may drop, so the spread rests on 4
+    runs and the claim is inconclusive. The spread is now the pooled within-map sd (the
+    old figure mixed differences between maps into seed variation); on the runs left it
+    is inside the band (chi-square 95 % CI [3.8, 45.8]).
 tags: [replication, q-learning, seeds, section-7-2]

@@ -28,4 +28,11 @@ parts:
     expect:
       range: [100, 999]
       reason: '"A few hundred node expansions" (Table 6: 285–620).'
+expected:
+  verdict: inconclusive
+  reason: >-
+    Moved from reproduced by issue 14 (statistics): replanning succeeds in all 60 runs at
+    every slip, but 60 of 60 of a stochastic solver is a Wilson interval [0.94, 1], which
+    cannot show a success rate of at least 99 % (the band); about 1 500 seeds per map
+    would give the band decision 80 % power. The node-expansion part is reproduced.
 tags: [replication, execution-noise, replanning, table-6]

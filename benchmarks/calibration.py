@@ -1,0 +1,294 @@
+"""Calibrate the statistics: error rates and coverage of the product's own verdicts.
+
+    python -m benchmarks.calibration [--reps 2000] [--quick] [--write] [--json FILE]
+
+Synthetic solvers are registered through the plugin API, as a third party would
+(`audit.registry.register_solver(SolverInfo(...))`); every run draws from the seed the
+engine hands it (`audit.engine.run_seed` of its run identity), and every replicate is
+decided by `audit.verdict.evaluate_block`, the function `audit verify` uses. Each figure
+is a rate over `--reps` replicates with its Monte-Carlo standard error
+sqrt(r (1 - r) / reps). `--write` replaces the table in docs/statistics.md and the summary
+the report's header shows (audit/calibration.json).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from audit import registry, spec, verdict
+from audit.engine import run_seed
+from audit.params import Metric
+from audit.registry import DomainInfo, SolverInfo
+
+__all__ = ["Cell", "main", "register", "run"]
+
+ROOT = Path(__file__).resolve().parent.parent
+DOC = ROOT / "docs" / "statistics.md"
+SUMMARY = ROOT / "audit" / "calibration.json"
+START, END = "<!-- calibration:start -->", "<!-- calibration:end -->"
+PERMUTATIONS = 2000  # per replicate: p's Monte-Carlo se <= 0.005 at alpha 0.05
+MAP_OFFSETS = (0.0, 0.7, -0.4, 1.3)  # fixed map effects (sd about 1 after scaling)
+BERNOULLI_P = (0.24, 0.10, 0.40, 0.30)  # per-map success rates, first = the 1-map case
+
+
+# --------------------------------------------------------------------------- the plugin
+
+def _load_map(spec_: Any) -> dict[str, Any]:
+    """Return a calibration map: its index and its fixed effect."""
+    return {"id": int(spec_)}
+
+
+def _calib(map_obj: dict[str, Any], *, seed: int | None, dist: str = "normal",
+           shift: float = 0.0, map_effect: float = 0.0, rep: int = 0, arm: str = "a"
+           ) -> dict[str, float]:
+    """Return one synthetic run's value: normal, lognormal or Bernoulli, seeded as documented.
+
+    `rep` and `arm` only name the run (replicate, condition): two conditions that are the
+    same run identity would be the same runs, as in `audit verify`.
+    """
+    rng = np.random.default_rng(seed)
+    i = map_obj["id"] - 1
+    if dist == "normal":
+        return {"score": float(rng.normal(shift + map_effect * MAP_OFFSETS[i], 1.0))}
+    if dist == "lognormal":
+        return {"score": float(rng.lognormal(shift + map_effect * MAP_OFFSETS[i], 1.0))}
+    p = min(1.0, BERNOULLI_P[i if map_effect else 0] + shift)
+    return {"score": float(rng.random() < p)}
+
+
+def _calib_batch(maps: list[dict[str, Any]], seeds: list[int], **params: Any) -> list[dict]:
+    """Return `_calib` for many runs (equal to the loop, as the solver contract says)."""
+    return [_calib(m, seed=s, **params) for m, s in zip(maps, seeds, strict=True)]
+
+
+def register() -> None:
+    """Register the calibration domain and its three solvers (continuous, binary)."""
+    registry.register_domain(DomainInfo("calibration", _load_map, lambda m: f"calib-{m['id']}",
+                                        lambda s: f"map {s}"))
+    for name, kind in (("calib_continuous", "continuous"), ("calib_binary", "binary")):
+        registry.register_solver(SolverInfo(
+            name, _calib, "calibration", False, metric_info=(Metric("score", kind),),
+            defaults={"dist": "normal", "shift": 0.0, "map_effect": 0.0, "rep": 0, "arm": "a"},
+            batch=_calib_batch), replace=True)
+
+
+def _sample(solver: str, name: str, n_maps: int, seeds: int, **params: Any
+            ) -> verdict.CellSample:
+    """Return one condition's runs as the engine would: per map, seeds 0..n-1."""
+    info = registry.get_solver(solver)
+    merged = {**dict(info.defaults), **params}
+    values = []
+    for m in range(1, n_maps + 1):
+        digest = f"calib-{m}"
+        runs = info.batch([{"id": m}] * seeds,
+                          [run_seed(solver, digest, merged, s) for s in range(seeds)], **merged)
+        values.append(np.array([r["score"] for r in runs]))
+    kind = info.metric("score").kind
+    return verdict.CellSample(name, False, [f"map {m}" for m in range(1, n_maps + 1)], values,
+                              kind=kind)
+
+
+# --------------------------------------------------------------------------- cells
+
+def _block(kind: str, **fields: Any) -> Any:
+    """Return a validated claim block (the spec's own model)."""
+    return spec._CLAIM.validate_python({
+        "id": "calibration", "title": "t", "source": {"paper": "p", "location": "l"},
+        "statement": "s", "kind": kind, "metric": "score", **fields})
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One line of the table: what is measured, its target and how one replicate goes."""
+
+    section: str
+    label: str
+    target: str
+    ok: Callable[[float], bool]
+    replicate: Callable[[int], bool]  # rep -> the event counted
+
+
+def _significance(dist: str, seeds: int, maps: int, effect: float, shift: float = 0.0,
+                  pooled: bool = False) -> Callable[[int], bool]:
+    solver = "calib_binary" if dist == "bernoulli" else "calib_continuous"
+    block = _block("significance", a="a", b="b", expect="significant",
+                   permutations=PERMUTATIONS)
+
+    def one(rep: int) -> bool:
+        a = _sample(solver, "a", maps, seeds, dist=dist, map_effect=effect, shift=shift, rep=rep)
+        b = _sample(solver, "b", maps, seeds, dist=dist, map_effect=effect, rep=rep, arm="b")
+        if pooled:  # the test before issue 14: maps concatenated, no strata
+            from audit import stats
+
+            rng = np.random.default_rng(rep)
+            res = stats.permutation_test(a.pooled(), b.pooled(), permutations=PERMUTATIONS,
+                                         rng=rng)
+            return res.p_value < 0.05
+        return bool(verdict.evaluate_block(block, {"a": a, "b": b}).evidence["significant"])
+    return one
+
+
+def _coverage(dist: str, how: str, seeds: int, maps: int) -> Callable[[int], bool]:
+    solver = "calib_binary" if dist == "bernoulli" else "calib_continuous"
+    effect = 1.0 if maps > 1 else 0.0
+    if dist == "normal":
+        truth = float(np.mean([effect * o for o in MAP_OFFSETS[:maps]]))  # mean = median
+    elif dist == "lognormal":
+        truth = float(np.mean([math.exp(effect * o + 0.5) for o in MAP_OFFSETS[:maps]]))
+    else:
+        truth = float(np.mean(BERNOULLI_P[:maps]) if maps > 1 else BERNOULLI_P[0])
+    block = _block("value", condition="m", aggregate=how,
+                   expect={"value": truth, "tolerance": {"absolute": 1.0}, "reason": "r"})
+
+    def one(rep: int) -> bool:
+        s = _sample(solver, "m", maps, seeds, dist=dist, map_effect=effect, rep=rep)
+        lo, hi = verdict.evaluate_block(block, {"m": s}).evidence["ci"]
+        return lo <= truth <= hi
+    return one
+
+
+def _band(kind: str, seeds: int, truth: float, counted: str) -> Callable[[int], bool]:
+    """A value (or absolute comparison) claim with band [-1, 1]; count `counted` verdicts."""
+    expect = {"value": 0.0, "tolerance": {"absolute": 1.0}, "reason": "r"}
+    if kind == "value":
+        block = _block("value", condition="m", expect=expect)
+    else:
+        block = _block("comparison", method="m", baseline="b", difference="absolute",
+                       expect=expect)
+
+    def one(rep: int) -> bool:
+        # sd 2 runs: at 5 to 30 seeds the interval is about as wide as the band.
+        m = _sample("calib_continuous", "m", 1, seeds, shift=truth / 2, rep=rep)
+        m.values = [2 * v for v in m.values]
+        samples = {"m": m}
+        if kind == "comparison":
+            b = _sample("calib_continuous", "b", 1, seeds, rep=rep, arm="b")
+            b.values = [2 * v for v in b.values]
+            samples["b"] = b
+        return verdict.evaluate_block(block, samples).verdict == counted
+    return one
+
+
+def cells(quick: bool = False) -> Iterator[Cell]:
+    """Yield every cell of the calibration table (a small subset when `quick`)."""
+    seeds_list = (5,) if quick else (5, 10, 30)
+    for dist in ("normal", "lognormal", "bernoulli"):
+        discrete = dist == "bernoulli"
+        target = "<= 5 %" if discrete else "4-6 %"
+        ok = (lambda r: r <= 0.05) if discrete else (lambda r: 0.04 <= r <= 0.06)
+        for seeds in seeds_list:
+            for maps, effect in ((1, 0.0), (4, 0.0), (4, 1.0)):
+                if quick and (dist != "normal" or maps == 1):
+                    continue
+                yield Cell("false positives (significance, alpha 0.05)",
+                           f"{dist}, {seeds} seeds x {maps} map{'s' * (maps > 1)}"
+                           f"{', map effects' if effect else ''}", target, ok,
+                           _significance(dist, seeds, maps, effect))
+    if not quick:
+        for pooled in (False, True):
+            yield Cell("power at a stated effect (0.4 sd, 10 seeds x 4 maps, map effects)",
+                       "pooled (before)" if pooled else "stratified (now)", "stratified > pooled",
+                       lambda r: True, _significance("normal", 10, 4, 1.0, 0.4, pooled))
+    for seeds in seeds_list:
+        for dist, how, maps in (("normal", "mean", 1), ("normal", "mean", 4),
+                                ("lognormal", "mean", 1), ("normal", "median", 1),
+                                ("bernoulli", "mean", 1), ("bernoulli", "mean", 4)):
+            if quick and (how != "mean" or dist == "lognormal"):
+                continue
+            what = "success rate" if dist == "bernoulli" else how
+            yield Cell("coverage of the 95 % interval", f"{what}, {dist}, {seeds} seeds x "
+                       f"{maps} map{'s' * (maps > 1)}", "93-97 %",
+                       lambda r: 0.93 <= r <= 0.97, _coverage(dist, how, seeds, maps))
+    for kind in ("value",) if quick else ("value", "comparison"):
+        for seeds in seeds_list:
+            for where, truth, counted in (("inside (at the centre)", 0.0, "not reproduced"),
+                                          ("outside (1.5 x the half-width)", 1.5, "reproduced"),
+                                          ("at the edge", 1.0, "reproduced")):
+                yield Cell(f"verdict errors of {kind} claims (band ±1, run sd 2)",
+                           f"truth {where}, {seeds} seeds: {counted}", "<= 5 %",
+                           lambda r: r <= 0.05, _band(kind, seeds, truth, counted))
+
+
+def _replicates(fn: Callable[[int], bool], reps: int, offset: int) -> float:
+    """Return the share of `reps` replicates for which `fn` holds (each its own run ids)."""
+    return sum(bool(fn(offset + r)) for r in range(reps)) / reps
+
+
+def run(reps: int = 2000, quick: bool = False) -> list[dict[str, Any]]:
+    """Return one row per cell: section, label, rate, Monte-Carlo se, target, met."""
+    register()
+    rows = []
+    for i, cell in enumerate(cells(quick)):
+        rate = _replicates(cell.replicate, reps, offset=i * 1_000_000)
+        rows.append({"section": cell.section, "label": cell.label, "rate": rate,
+                     "mc_se": math.sqrt(rate * (1 - rate) / reps), "reps": reps,
+                     "target": cell.target, "met": bool(cell.ok(rate))})
+    return rows
+
+
+def table(rows: list[dict[str, Any]]) -> str:
+    """Return the rows as Markdown, one table per section."""
+    out, section = [], None
+    for r in rows:
+        if r["section"] != section:
+            section = r["section"]
+            out += ["", f"**{section}**", "", "| cell | rate | MC s.e. | target | met |",
+                    "|---|---|---|---|---|"]
+        out.append(f"| {r['label']} | {100 * r['rate']:.1f} % | {100 * r['mc_se']:.1f} % | "
+                   f"{r['target']} | {'yes' if r['met'] else '**no**'} |")
+    return "\n".join(out).strip() + "\n"
+
+
+def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Return the report header's figures: mean false positives and mean coverage."""
+    fp = [r["rate"] for r in rows if r["section"].startswith("false positives")
+          and not r["label"].startswith("bernoulli")]
+    cov = [r["rate"] for r in rows if r["section"].startswith("coverage")]
+    return {"false_positives": float(np.mean(fp)) if fp else None,
+            "false_positives_range": [min(fp), max(fp)] if fp else None,
+            "coverage": float(np.mean(cov)) if cov else None,
+            "coverage_range": [min(cov), max(cov)] if cov else None,
+            "cells": len(rows), "cells_met": sum(r["met"] for r in rows),
+            "reps": rows[0]["reps"] if rows else 0,
+            "command": "python -m benchmarks.calibration --write", "doc": "docs/statistics.md"}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the calibration, print the table, optionally write the docs and the summary."""
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.calibration", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--reps", type=int, default=2000, help="replicates per cell")
+    parser.add_argument("--quick", action="store_true", help="a few cells only")
+    parser.add_argument("--write", action="store_true",
+                        help="write docs/statistics.md's table and audit/calibration.json")
+    parser.add_argument("--json", type=Path, help="write the rows to this JSON file")
+    args = parser.parse_args(argv)
+    started = time.perf_counter()
+    rows = run(args.reps, args.quick)
+    text = table(rows)
+    print(text)
+    print(f"{len(rows)} cells, {sum(r['met'] for r in rows)} meet their target, "
+          f"{args.reps} replicates each, {time.perf_counter() - started:.0f} s")
+    if args.json:
+        args.json.write_text(json.dumps({"rows": rows, "summary": summary(rows)}, indent=2))
+    if args.write:
+        doc = DOC.read_text(encoding="utf-8")
+        head, _, rest = doc.partition(START)
+        _, _, tail = rest.partition(END)
+        DOC.write_text(f"{head}{START}\n{text}{END}{tail}", encoding="utf-8")
+        SUMMARY.write_text(json.dumps(summary(rows), indent=2) + "\n", encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
