@@ -170,21 +170,21 @@ def run_identity(info: registry.SolverInfo, map_digest: str, params: dict[str, A
 # derived from the run's identity alone (solver name, map content digest, parameters, seed
 # index), never from code or package versions, so two conditions that differ only in a
 # parameter draw independent streams, and one run draws the same stream on every backend.
-SEED_STREAM = ("SeedSequence(int(sha256(canonical JSON of solver, map digest, params, seed "
-               "index))).generate_state(1, uint64) >> 1")
+SEED_STREAM = "int(sha256(canonical JSON of solver, map digest, params, seed index)[:8]) >> 1"
 
 
 def run_seed(solver: str, map_digest: str, params: dict[str, Any],
              seed: int | None) -> int | None:
-    """Return the 63-bit seed a solver receives for seed index `seed` (None stays None)."""
+    """Return the 63-bit seed a solver receives for seed index `seed` (None stays None).
+
+    The solver's `np.random.default_rng(seed)` (or `SeedSequence(seed)`) then hashes it
+    into its stream, so that is a SeedSequence whose entropy is the run identity's hash.
+    """
     if seed is None:
         return None
-    import numpy as np
-
     h = hashlib.sha256(canonical_json({"solver": solver, "map": map_digest, "params": params,
                                        "seed": seed}).encode("utf-8")).digest()
-    state = np.random.SeedSequence(int.from_bytes(h, "big")).generate_state(1, np.uint64)
-    return int(state[0]) >> 1  # non-negative in a signed 64-bit integer too
+    return int.from_bytes(h[:8], "big") >> 1  # non-negative in a signed 64-bit integer too
 
 
 def run_key(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],

@@ -1,6 +1,6 @@
 """Calibrate the statistics: error rates and coverage of the product's own verdicts.
 
-    python -m benchmarks.calibration [--reps 2000] [--quick] [--write] [--json FILE]
+    python -m benchmarks.calibration [--reps 2000] [--quick] [--jobs N] [--write] [--json FILE]
 
 Synthetic solvers are registered through the plugin API, as a third party would
 (`audit.registry.register_solver(SolverInfo(...))`); every run draws from the seed the
@@ -224,16 +224,25 @@ def _replicates(fn: Callable[[int], bool], reps: int, offset: int) -> float:
     return sum(bool(fn(offset + r)) for r in range(reps)) / reps
 
 
-def run(reps: int = 2000, quick: bool = False) -> list[dict[str, Any]]:
+def _run_cell(index: int, reps: int, quick: bool) -> dict[str, Any]:
+    """Return the row of cell `index` (in a worker: registers the plugin first)."""
+    register()
+    cell = list(cells(quick))[index]
+    rate = _replicates(cell.replicate, reps, offset=index * 1_000_000)
+    return {"section": cell.section, "label": cell.label, "rate": rate,
+            "mc_se": math.sqrt(rate * (1 - rate) / reps), "reps": reps,
+            "target": cell.target, "met": bool(cell.ok(rate))}
+
+
+def run(reps: int = 2000, quick: bool = False, jobs: int = 1) -> list[dict[str, Any]]:
     """Return one row per cell: section, label, rate, Monte-Carlo se, target, met."""
     register()
-    rows = []
-    for i, cell in enumerate(cells(quick)):
-        rate = _replicates(cell.replicate, reps, offset=i * 1_000_000)
-        rows.append({"section": cell.section, "label": cell.label, "rate": rate,
-                     "mc_se": math.sqrt(rate * (1 - rate) / reps), "reps": reps,
-                     "target": cell.target, "met": bool(cell.ok(rate))})
-    return rows
+    n = len(list(cells(quick)))
+    if jobs == 1:
+        return [_run_cell(i, reps, quick) for i in range(n)]
+    from joblib import Parallel, delayed
+
+    return list(Parallel(n_jobs=jobs)(delayed(_run_cell)(i, reps, quick) for i in range(n)))
 
 
 def table(rows: list[dict[str, Any]]) -> str:
@@ -272,9 +281,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", action="store_true",
                         help="write docs/statistics.md's table and audit/calibration.json")
     parser.add_argument("--json", type=Path, help="write the rows to this JSON file")
+    parser.add_argument("--jobs", type=int, default=1, help="cells run in parallel")
     args = parser.parse_args(argv)
     started = time.perf_counter()
-    rows = run(args.reps, args.quick)
+    rows = run(args.reps, args.quick, args.jobs)
     text = table(rows)
     print(text)
     print(f"{len(rows)} cells, {sum(r['met'] for r in rows)} meet their target, "

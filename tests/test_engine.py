@@ -323,26 +323,33 @@ def test_commit_is_the_claims_folders_not_the_packages(tmp_path: Path) -> None:
 TWINS = """\
 HEADER
 id: ID
-kind: value
+kind: comparison
 seeds: 6
-conditions: {m: {solver: toy_normal, maps: [1, 2], params: {mean: 5.0}}}
-condition: m
+conditions:
+  m: {solver: toy_normal, maps: [1, 2], params: {mean: 5.0}}
+  b: {solver: toy_normal, maps: [1, 2], params: {mean: 3.0}}
+method: m
+baseline: b
+difference: absolute
+per: pooled
 metric: score
-aggregate: median
-expect: {value: 5.5, tolerance: {absolute: 0.6}, reason: x}
+aggregate: AGG
+expect: {value: 2.5, tolerance: {absolute: 0.6}, reason: x}
 """
 
 
 def test_the_same_claim_under_other_ids_gets_the_same_numbers(write_claim, header,
                                                                tmp_path) -> None:
     # Before, the statistics' stream was seeded by the claim id: 30 copies got 2 verdicts.
-    loaded = []
-    for i in range(6):
-        loaded += _claim(write_claim, header, TWINS.replace("ID", f"twin-{i}"))
-    results, _ = engine.verify(loaded, cache=Cache(enabled=False), jobs=1)
-    seen = {json.dumps([c["verdict"], c["evidence"]["ci"], c["evidence"]["aggregate"]])
-            for c in results["claims"]}
-    assert len(seen) == 1
+    for agg in ("mean", "median"):  # a t-interval; a bootstrap (resampling)
+        loaded = []
+        for i in range(6):
+            loaded += _claim(write_claim, header,
+                             TWINS.replace("ID", f"twin-{agg}-{i}").replace("AGG", agg))
+        results, _ = engine.verify(loaded, cache=Cache(enabled=False), jobs=1)
+        seen = {json.dumps([c["verdict"], c["evidence"]["ci"], c["evidence"]["aggregate"]])
+                for c in results["claims"]}
+        assert len(seen) == 1, seen
 
 
 def test_every_run_gets_its_own_stream_from_its_identity() -> None:
