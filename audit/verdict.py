@@ -830,11 +830,11 @@ def _too_many_dropped(outcome: Outcome) -> Outcome:
     """Make an outcome inconclusive when more than MAX_DROPPED_SHARE of its runs were dropped."""
     ev = outcome.evidence
     share = ev.get("dropped_share") or 0.0
-    if share > MAX_DROPPED_SHARE and outcome.verdict in (REPRODUCED, NOT_REPRODUCED):
+    if share > MAX_DROPPED_SHARE and outcome.verdict != ERROR:
         total = ev["n"] + ev["dropped_runs"]
         outcome.reason = (f"inconclusive: {ev['dropped_runs']} of {total} runs had no finite "
                           f"value and were dropped (more than the {MAX_DROPPED_SHARE:.0%} a "
-                          f"claim may drop); else {outcome.verdict}: {outcome.reason}")
+                          f"claim may drop); on the rest, {outcome.verdict}: {outcome.reason}")
         outcome.verdict = INCONCLUSIVE
     return outcome
 

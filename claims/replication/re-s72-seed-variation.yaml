@@ -31,5 +31,6 @@ expected:
     before issue 14), far more than the 25 % a claim may drop, so the spread rests on 4
     runs and the claim is inconclusive. The spread is now the pooled within-map sd (the
     old figure mixed differences between maps into seed variation); on the runs left it
-    is inside the band (chi-square 95 % CI [3.8, 45.8]).
+    is 2.06 turns, with the chi-square 95 % CI [1.07, 12.96], which straddles the band's
+    edge 1.75 as well.
 tags: [replication, q-learning, seeds, section-7-2]
