@@ -1,0 +1,45 @@
+"""A fast subset of the calibration suite (benchmarks/calibration.py) as tests."""
+
+from __future__ import annotations
+
+import pytest
+
+from audit import registry
+from benchmarks import calibration
+
+
+@pytest.fixture(scope="module")
+def rows():
+    try:
+        yield {r["label"]: r for r in calibration.run(reps=300, quick=True)}
+    finally:
+        for name in ("calib_continuous", "calib_binary"):
+            registry.unregister(name)
+
+
+def test_the_synthetic_solvers_come_through_the_plugin_api(rows) -> None:
+    info = registry.get_solver("calib_binary")
+    assert info.metric("score").kind == "binary" and not info.deterministic
+
+
+def test_false_positives_are_near_alpha(rows) -> None:
+    # 300 replicates: a Monte-Carlo se of about 1.3 %; the full table has 2000.
+    for label in ("normal, 5 seeds x 4 maps", "normal, 5 seeds x 4 maps, map effects"):
+        assert 0.01 <= rows[label]["rate"] <= 0.095, rows[label]
+
+
+def test_intervals_cover_at_five_seeds(rows) -> None:
+    for label, row in rows.items():
+        if label.startswith(("mean", "success rate")):
+            assert row["rate"] >= 0.91, row
+
+
+def test_band_decisions_err_rarely(rows) -> None:
+    for label, row in rows.items():
+        if label.startswith("truth"):
+            assert row["rate"] <= 0.05 + 3 * max(row["mc_se"], 0.01), row
+
+
+def test_table_has_the_monte_carlo_error(rows) -> None:
+    text = calibration.table(list(rows.values()))
+    assert "MC s.e." in text and "false positives" in text
