@@ -21,10 +21,12 @@ expect:
   range: [3.2, 36]
   reason: The published range, read as the span of the mean reduction; no widening.
 expected:
-  verdict: not reproduced
+  verdict: inconclusive
   reason: >-
     A*(8) returns a shortest eight-action path, so no eight-action method can be shorter
     on the same grid (the [Re] paper's §6 argument); the DQN measured here is at best
-    equal: in all 20 runs with the float32 DQN of issue 19 (a mean reduction of 0), in
-    16 of 20 with the float64 one before it, the others longer (docs/dqn.md).
+    equal. Moved from not reproduced by issue 14 (statistics): its route is exactly as
+    long as A*(8)'s in all 20 runs (a reduction of 0), and a stochastic solver whose runs
+    all agree has no estimable spread, so no interval can exclude the band: inconclusive,
+    flagged zero_variance.
 tags: [original, dqn, distance, baseline, slow]

@@ -36,12 +36,11 @@ parts:
       range: [1, 100]
       reason: A mean reduction of at least one per cent; "superior" needs some gain.
 expected:
-  verdict: reproduced
+  verdict: inconclusive
   reason: >-
-    Measured with the float32 DQN (issue 19, DQNConfig.dtype): every one of the 20 runs at
-    5 seeds (and of 32 at 8) has A*(8)'s distance, so the per-map distance reduction is 0,
-    CI [0, 0], and fewer turns holds (43 %, CI [40, 45]; at 8 seeds CI [41.875, 45]). The
-    float64 implementation before it drew a different sample of runs from the same seeds,
-    three of them up to 1.9 % longer, and was inconclusive (distance CI [-1.9, 0] across
-    the -1 % edge): at 5 seeds this verdict rests on whether a run keeps a detour.
+    Moved from reproduced by issue 14 (statistics). With each run's own seed stream every
+    float32 DQN route is exactly as long as A*(8)'s and makes 45 % fewer turns, in every
+    seed on every map. A stochastic solver whose runs all agree has no estimable spread,
+    so neither part can be decided: inconclusive, flagged zero_variance. (With raw seeds
+    0-4: distance reduction 0 everywhere and turns 43 %, bootstrap CI [40, 45].)
 tags: [original, dqn, headline, slow]

@@ -24,13 +24,14 @@ expect:
     The headline 50 %, with the ±10 points that reconstructed maps allow
     (as for orig-turns-50pct).
 expected:
-  verdict: reproduced
+  verdict: inconclusive
   reason: >-
-    Measured with the float32 DQN (issue 19, DQNConfig.dtype): at 5 seeds per map a mean
-    reduction of 43 % with 95 % CI [40, 45], inside the band [40, 60] with its lower edge
-    on the band's; at 8 seeds (`--seeds 8`) 43.75 %, CI [41.875, 45]. The float64
-    implementation before it drew a different sample of runs from the same seeds and gave
-    42.75 %, CI [39.5, 45] at 5 seeds (inconclusive): at 5 seeds the verdict is on the edge.
+    Moved from reproduced by issue 14 (statistics). With each run's own seed stream
+    (engine.run_seed) the float32 DQN makes the same number of turns in every seed on
+    every map (a 45 % reduction each time). A stochastic solver whose runs all agree has
+    no estimable spread, so no interval can be built: inconclusive, flagged zero_variance.
+    With raw seeds 0-4 it was 43 %, bootstrap CI [40, 45] at 5 seeds (CI [41.875, 45] at
+    8), the lower edge on the band's.
 figures:
   - kind: routes
     options:
