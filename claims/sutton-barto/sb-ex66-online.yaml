@@ -55,11 +55,13 @@
   metric: late_return
   expect: {value: -25, tolerance: {absolute: 5}, reason: "Read off a plot whose y axis is ticked every 25: good to about a fifth of a tick."}
   expected:
-    verdict: inconclusive
+    verdict: reproduced
     reason: >-
-      Measured over 50 seeds: -28.5, 95 % CI [-31.1, -26.7], which straddles the band's
-      edge at -30; about 155 seeds would decide (the report's seeds_needed). The number of
-      runs is the `runs` choice, fixed for every sb- claim, not raised for this one.
+      Moved from inconclusive by issue 14 (statistics): with each run's own seed stream
+      and the Student-t interval of a mean (the bootstrap before undercovered at small n),
+      50 seeds give -28.0, 95 % CI [-29.5, -26.5], inside the band [-30, -20]. Before:
+      -28.5, bootstrap CI [-31.1, -26.7] across the edge at -30. The number of runs is the
+      `runs` choice, fixed for every sb- claim, not raised for this one.
   tags: [sutton-barto, example-6-6]
 
 - id: sb-ex66-decay-optimal

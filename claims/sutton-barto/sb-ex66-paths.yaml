@@ -34,6 +34,14 @@
   figures:
     - kind: cliff_paths
       options: {title: "Example 6.6: greedy paths after 500 episodes (most common path over 50 seeds)"}
+  expected:
+    verdict: inconclusive
+    reason: >-
+      Moved from reproduced by issue 14 (statistics): Q-learning's greedy route returns
+      -13 in 13 steps along the cliff edge in all 50 runs, but the learner is stochastic
+      and a sample whose runs all agree has no estimable spread, so no interval can put
+      the min or max of every future run inside the band: inconclusive, flagged
+      zero_variance (docs/statistics.md).
   tags: [sutton-barto, example-6-6]
 
 - id: sb-ex66-sarsa-longer-path
