@@ -291,7 +291,7 @@ def _ci(
     if how in ("mean", "sum"):
         if wilson:
             pooled = np.concatenate(list(cells))
-            return estimate, stats.proportion_interval(int(round(pooled.sum())), pooled.size,
+            return estimate, stats.proportion_interval(round(pooled.sum()), pooled.size,
                                                        level=CI_LEVEL), False
         return estimate, stats.delta_t_interval(cells, statistic, level=CI_LEVEL, binary=binary,
                                                 fixed=fixed), False

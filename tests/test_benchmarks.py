@@ -97,10 +97,21 @@ def test_harness_skips_slow_cases_in_quick_mode_and_keeps_figures(
 
 def test_verify_cases_measure_a_process_tree() -> None:
     import os
+    import subprocess
+    import sys
 
     from benchmarks import cases_verify
 
-    assert cases_verify._tree_rss(os.getpid()) >= cases_verify._rss(os.getpid()) > 0
+    # A sleeping child's resident set is stable, so the tree (this process plus the child)
+    # must hold at least it; comparing this process with itself raced its own allocations.
+    child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        own = cases_verify._rss(child.pid)
+        assert own > 0
+        assert cases_verify._tree_rss(os.getpid()) > own
+    finally:
+        child.kill()
+        child.wait()
     assert {"verify_cold", "verify_warm", "verify_peak_memory"} <= set(harness.CASES)
     assert harness.CASES["verify_peak_memory"].slow
 

@@ -388,10 +388,10 @@ def test_conditions_that_differ_in_a_parameter_draw_independent_streams(
     seeds_a = [p.requests[k].solver_seed for k in ra.keys[0]]
     seeds_b = [p.requests[k].solver_seed for k in rb.keys[0]]
     assert not set(seeds_a) & set(seeds_b)
-    results, runs = engine.verify(claims, cache=Cache(enabled=False), jobs=1)
+    _, runs = engine.verify(claims, cache=Cache(enabled=False), jobs=1)
     by_solver_params = runs.groupby("params")["score"].apply(list)
     x, y = by_solver_params.iloc[0], by_solver_params.iloc[1]
-    assert max(abs(u - v) for u, v in zip(x, y)) > 0.1
+    assert max(abs(u - v) for u, v in zip(x, y, strict=True)) > 0.1
 
 
 def test_batched_runs_equal_single_runs_with_derived_seeds(write_claim, header,

@@ -292,12 +292,15 @@ HARD_EXIT = _value("iso-kills-worker", "{solver: toy_exit, maps: [1], params: {h
 def test_failing_exiting_and_slow_solvers_fail_only_their_claims(write_claim, tmp_path: Path,
                                                                  jobs: int) -> None:
     # With worker processes, a solver may even kill its worker (os._exit).
-    path = write_claim(ISOLATION + (HARD_EXIT if jobs > 1 else ""))
+    done = tmp_path / "slow-finished"
+    claims = ISOLATION.replace("params: {seconds: 30.0}",
+                               f"params: {{seconds: 30.0, done_file: '{done}'}}")
+    path = write_claim(claims + (HARD_EXIT if jobs > 1 else ""))
     out = tmp_path / "r"
-    start = time.perf_counter()
     code = cli.main(["verify", str(path), "--out", str(out), "--jobs", str(jobs), "--no-cache",
                      "--timeout", "1"])
-    elapsed = time.perf_counter() - start
+    # The 30 s solver was stopped at its limit, not waited for: it never got to finish.
+    assert not done.exists()
     assert code == ExitCode.UNEXPECTED
     by_id = {c["id"]: c for c in _json(out / "results.json")["claims"]}
     good = {"iso-good", "iso-good-stochastic"}
@@ -310,10 +313,10 @@ def test_failing_exiting_and_slow_solvers_fail_only_their_claims(write_claim, tm
     assert "1 s" in by_id["iso-slow"]["error"]
     if jobs > 1:
         assert "WorkerDied" in by_id["iso-kills-worker"]["error"]
-    assert elapsed < 25  # the 30 s solver was stopped at its limit
 
 
-def test_spec_bounds_are_enforced_before_anything_is_built(write_claim) -> None:
+def test_spec_bounds_are_enforced_before_anything_is_built(write_claim,
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:
     # The bounds in one place, so docs/claims.md's "Limits" stay true.
     assert spec.MAX_FILE_BYTES == 1_000_000 and spec.MAX_DEPTH == 40
     assert spec.MAX_ALIASES == 200 and spec.MAX_EXPANDED_NODES == 200_000
@@ -329,10 +332,14 @@ condition: m
 metric: distance
 expect: {value: 1.0, tolerance: {absolute: 0.1}, reason: r}
 """)
-    start = time.perf_counter()
+    from audit.domains.gridworld.maps import GridMap
+
+    def built(*args: object, **kwargs: object) -> None:
+        raise AssertionError("validation built the out-of-bounds map")
+
+    monkeypatch.setattr(GridMap, "random", built)
     with pytest.raises(spec.SpecErrors) as info:
         spec.load_claims([path])
-    assert time.perf_counter() - start < 2
     (line,) = info.value.lines()
     assert "a 'size' in [2, 200]" in line
 

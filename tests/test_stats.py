@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -243,15 +242,15 @@ def _brute_stratified_p(xs, ys):
     """Return the exact two-sided stratified p by enumerating every within-map partition."""
     import itertools
 
-    w = np.array([len(x) * len(y) / (len(x) + len(y)) for x, y in zip(xs, ys)])
+    w = np.array([len(x) * len(y) / (len(x) + len(y)) for x, y in zip(xs, ys, strict=True)])
     w = w / w.sum()
     per = []
-    for x, y in zip(xs, ys):
+    for x, y in zip(xs, ys, strict=True):
         d = np.concatenate([x, y])
         per.append([(d[list(c)].mean() - np.delete(d, list(c)).mean())
                     for c in itertools.combinations(range(d.size), len(x))])
-    obs = sum(wi * (np.mean(x) - np.mean(y)) for wi, x, y in zip(w, xs, ys))
-    null = np.array([sum(wi * v for wi, v in zip(w, combo))
+    obs = sum(wi * (np.mean(x) - np.mean(y)) for wi, x, y in zip(w, xs, ys, strict=True))
+    null = np.array([sum(wi * v for wi, v in zip(w, combo, strict=True))
                      for combo in itertools.product(*per)])
     tol = 1e-9
     p_less = np.mean(null <= obs + tol)

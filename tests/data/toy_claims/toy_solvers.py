@@ -96,9 +96,13 @@ def toy_fail(map_obj: dict[str, Any], *, seed: int | None, when: str = "always")
     raise RuntimeError("toy solver failed on purpose")
 
 
-def toy_slow(map_obj: dict[str, Any], *, seed: int | None, seconds: float = 0.5) -> dict:
-    """Sleep, then return a score: a solver that takes its time."""
+def toy_slow(map_obj: dict[str, Any], *, seed: int | None, seconds: float = 0.5,
+             done_file: str = "") -> dict:
+    """Sleep, then return a score (and touch `done_file`): a solver that takes its time."""
     time.sleep(seconds)
+    if done_file:
+        with open(done_file, "w", encoding="ascii") as fh:
+            fh.write("finished\n")
     return {"score": 1.0}
 
 
@@ -120,7 +124,8 @@ for _info in (
     SolverInfo("toy_bernoulli", toy_bernoulli, "toy", False, _stochastic, ("success",),
                {"p": 0.5, "mode": "calm"}),
     SolverInfo("toy_fail", toy_fail, "toy", False, _stochastic, ("score",), {"when": "always"}),
-    SolverInfo("toy_slow", toy_slow, "toy", True, _actions, ("score",), {"seconds": 0.5}),
+    SolverInfo("toy_slow", toy_slow, "toy", True, _actions, ("score",),
+               {"seconds": 0.5, "done_file": ""}),
 ):
     register_solver(_info, replace=True)
 
