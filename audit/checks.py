@@ -5,10 +5,11 @@ A check is `fn(result, ctx) -> list[{"kind", "message"}]`, registered with `@che
 runs table, the plan (resolved conditions, hence the registry's metadata) and every
 result of the verification (for family-wide checks such as multiple testing).
 
-Two findings need runs the claims themselves do not ask for; `plan_variants` adds them to
-the plan: the matched baseline of a comparison whose method and baseline differ in
-capability, and (with `--sensitivity`) each claim re-run under each alternative of the
-domain's unstated choices (`fragile_spec`).
+Two findings need runs the claims themselves do not ask for; `audit.plan.plan_variants`
+adds them to the plan (the matched baseline of a comparison whose method and baseline
+differ in capability, and with `--sensitivity` each claim re-run under each alternative of
+the domain's unstated choices), and the checks here read them. Plugins add checks through
+the `audit_add_checks` hook (`audit.plugins.CheckInfo`); they run after the built-in ones.
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from audit import registry
+from audit import plugins
+from audit.plan import capabilities, capability_differences, matched_override
 from audit.spec import blocks
 
 __all__ = [
@@ -28,12 +30,12 @@ __all__ = [
     "CheckContext",
     "Finding",
     "adjust_family",
+    "all_checks",
     "capabilities",
     "capability_differences",
     "check",
     "claim_findings",
     "matched_override",
-    "plan_variants",
     "run_checks",
 ]
 
@@ -93,94 +95,6 @@ def _block_evidence(result: dict[str, Any]) -> Iterator[tuple[int, dict[str, Any
 def _prefix(result: dict[str, Any], label: str) -> str:
     """Return 'part X: ' for a part of an `all` claim, else ''."""
     return f"{label}: " if result["kind"] == "all" else ""
-
-
-# --------------------------------------------------------------------------- capabilities
-
-def capabilities(rc: Any) -> dict[str, Any]:
-    """Return the registry's capabilities of a resolved condition's solver with its params."""
-    try:
-        return dict(rc.info.capabilities(dict(rc.params)) or {})
-    except Exception:  # a capabilities function that cannot answer declares nothing
-        return {}
-
-
-def capability_differences(method: Any, baseline: Any) -> dict[str, tuple[Any, Any]]:
-    """Return capability -> (method's, baseline's) for every capability that differs."""
-    cm, cb = capabilities(method), capabilities(baseline)
-    return {k: (cm.get(k), cb.get(k)) for k in sorted(set(cm) | set(cb))
-            if cm.get(k) != cb.get(k)}
-
-
-def matched_override(method: Any, baseline: Any) -> dict[str, Any] | None:
-    """Return the baseline parameters that match the method's capabilities, or None."""
-    diffs = capability_differences(method, baseline)
-    override = {k: m for k, (m, _) in diffs.items()
-                if k in baseline.info.defaults and m is not None}
-    if not override:
-        return None
-    trial = type(baseline)(**{**baseline.__dict__, "params": {**baseline.params, **override}})
-    after = capabilities(trial)
-    if any(after.get(k) != v for k, v in override.items()):
-        return None  # the parameter exists but does not control that capability
-    return override
-
-
-def plan_variants(cp: Any, planner: Any, *, sensitivity: bool = False) -> list[Any]:
-    """Return the variants a claim needs: matched baselines, and choices under --sensitivity."""
-    from audit.engine import Variant
-
-    claim = cp.claim.spec
-    out: list[Any] = []
-    claim_blocks = blocks(claim)
-    for i, (label, block) in enumerate(claim_blocks):
-        if block.kind != "comparison":
-            continue
-        names = [block.baseline] if isinstance(block.baseline, str) else list(block.baseline)
-        method = cp.samples[i][block.method]
-        replace, meta = {}, {}
-        for name in names:
-            base = cp.samples[i][name]
-            override = matched_override(method, base)
-            if override is None:
-                continue
-            replace[name] = planner.with_params(base, claim, f"{name} (matched)", override)
-            meta[name] = {"solver": base.solver, "override": override}
-        if replace:
-            per_block = [replace if j == i else {} for j in range(len(claim_blocks))]
-            out.append(Variant("matched_baseline", f"{label}: matched baseline", per_block,
-                               {"block": label, "baselines": meta}, blocks=[i]))
-    if sensitivity:
-        out.extend(_choice_variants(cp, planner))
-    return out
-
-
-def _choice_variants(cp: Any, planner: Any) -> list[Any]:
-    """Return one variant per (unstated choice, alternative) the claim's solvers accept."""
-    from audit.engine import Variant
-
-    claim = cp.claim.spec
-    claim_blocks = blocks(claim)
-    domains = sorted({rc.info.domain for per in cp.samples for rc in per.values()})
-    out = []
-    for dname in domains:
-        for choice in registry.get_domain(dname).choices():
-            for alt in choice.alternatives:
-                per_block: list[dict[str, Any]] = []
-                for (_, block), conds in zip(claim_blocks, cp.samples, strict=True):
-                    swapped = {}
-                    for sname, rc in conds.items():
-                        pinned = choice.name in rc.pinned or (
-                            block.kind == "sensitivity" and block.parameter == choice.name)
-                        if choice.name in rc.info.defaults and not pinned:
-                            swapped[sname] = planner.with_params(rc, claim, rc.name,
-                                                                 {choice.name: alt})
-                    per_block.append(swapped)
-                if any(per_block):
-                    out.append(Variant("fragile_spec", f"{choice.name}={alt!r}", per_block,
-                                       {"choice": choice.name, "value": choice.value,
-                                        "alternative": alt, "reason": choice.reason}))
-    return out
 
 
 # --------------------------------------------------------------------------- helpers
@@ -422,6 +336,17 @@ def fragile_spec(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
     return out
 
 
+def all_checks() -> tuple[dict[str, CheckFn], set[str]]:
+    """Return every check (built-in, then the plugins'), and the kinds that are family-wide."""
+    fns, family = dict(CHECKS), set(FAMILY_CHECKS)
+    for kind, info in plugins.checks().items():
+        if kind not in CHECKS:  # a plugin adds findings; it never replaces a built-in one
+            fns[kind] = info.fn
+            if info.family:
+                family.add(kind)
+    return fns, family
+
+
 def _run_one(kind: str, fn: CheckFn, res: dict[str, Any], ctx: CheckContext) -> list[Finding]:
     """Return one check's findings; a broken check gives a check_error finding instead."""
     try:
@@ -439,8 +364,9 @@ def claim_findings(res: dict[str, Any], ctx: CheckContext) -> dict[str, list[Fin
     """
     if res["verdict"] == "error":
         return {}
-    return {kind: _run_one(kind, fn, res, ctx) for kind, fn in CHECKS.items()
-            if kind not in FAMILY_CHECKS}
+    fns, family = all_checks()
+    return {kind: _run_one(kind, fn, res, ctx) for kind, fn in fns.items()
+            if kind not in family}
 
 
 def run_checks(results: list[dict[str, Any]], ctx: CheckContext,
@@ -453,14 +379,15 @@ def run_checks(results: list[dict[str, Any]], ctx: CheckContext,
     """
     ctx.results = results
     adjust_family(results)
+    fns, family = all_checks()
     for i, res in enumerate(results):
         if res["verdict"] == "error":
             continue
         mine = own[i] if own is not None and own[i] is not None else None
         if mine is None:
             mine = claim_findings(res, ctx)
-        for kind, fn in CHECKS.items():
-            if kind in FAMILY_CHECKS:
+        for kind, fn in fns.items():
+            if kind in family:
                 res["findings"].extend(_run_one(kind, fn, res, ctx))
             else:
                 res["findings"].extend(mine.get(kind, []))

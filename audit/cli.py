@@ -1,4 +1,6 @@
-"""The command line: audit verify, validate, list, new, schema, solve, solvers, diff, maps.
+"""The command line: audit verify, validate, list, new, schema, solve, solvers, diff.
+
+Plugins add subcommands through the `audit_add_commands` hook (a domain may add its own).
 
 Start-up stays fast: NumPy, pandas and the statistics stack are imported inside the
 commands that need them. `main` catches every `AuditError` and prints it as one line
@@ -60,7 +62,7 @@ PathsArg = Annotated[list[Path], typer.Argument(
 PluginOpt = Annotated[
     list[str] | None,
     typer.Option("--plugin", metavar="MODULE",
-                 help="Import this dotted module first (it registers solvers)."),
+                 help="Load this dotted module as a plugin first (also: $AUDIT_PLUGINS)."),
 ]
 
 
@@ -105,13 +107,12 @@ def _err(text: str) -> None:
 
 
 def _load_plugins(plugins: list[str] | None) -> None:
-    """Import plugin modules named on the command line or in AUDIT_PLUGINS."""
-    from audit.registry import load_plugin_module
+    """Load the plugins: installed ones, $AUDIT_PLUGINS, and the modules named by --plugin."""
+    from audit import plugins as api
 
-    names = list(plugins or [])
-    names += [n for n in os.environ.get("AUDIT_PLUGINS", "").split(",") if n.strip()]
-    for name in names:
-        load_plugin_module(name.strip())
+    api.load()
+    for name in plugins or []:
+        api.load_plugin_module(name.strip())
 
 
 def _load(paths: list[Path], plugins: list[str] | None,
@@ -419,8 +420,9 @@ class _Starter:
 
     name: str
     metric: str
-    instance: str  # the map spec, as YAML
+    instance: str  # the instance spec, as YAML
     params: tuple[Any, ...]  # its Param declarations
+    seeds: int = 10  # its domain's default seeds per instance
 
 
 def _pick_solvers() -> tuple[_Starter, _Starter]:
@@ -430,11 +432,11 @@ def _pick_solvers() -> tuple[_Starter, _Starter]:
     the solver's first declared one. Without any registered solver the names are
     placeholders (the file then tells what to replace).
     """
-    from audit import registry
+    from audit import plugins
 
     try:
-        known = registry.solvers()
-        domains = registry.domains()
+        known = plugins.solvers()
+        domains = plugins.domains()
     except AuditError:
         known, domains = {}, {}
 
@@ -446,11 +448,12 @@ def _pick_solvers() -> tuple[_Starter, _Starter]:
         infos = [i for n, i in known.items() if i.deterministic == deterministic
                  and n == i.name and i.metrics]
         if not infos:
-            return _Starter("SOLVER", "METRIC", "1", ())
+            return _Starter("SOLVER", "METRIC", "INSTANCE", (), plugins.FALLBACK_SEEDS)
         info = sorted(infos, key=lambda i: (example(i) is None, i.name))[0]
         shown = example(info)
         return _Starter(info.name, info.metrics[0],
-                        json.dumps(1 if shown is None else shown), info.params)
+                        "INSTANCE" if shown is None else json.dumps(shown), info.params,
+                        plugins.default_seeds(info.domain))
 
     return first(True), first(False)
 
@@ -503,20 +506,20 @@ tags: [starter]
     det_cond = f"""conditions:
   method:                     # a name for a set of runs
     solver: {det}             # a registered solver (audit solvers)
-    maps: [{det_s.instance}]                 # instance specs of the solver's domain
+    instances: [{det_s.instance}]            # instance specs of the solver's domain
     params: {{}}                # solver parameters; the rest take their defaults
 {_params_comment(det_s, "    ")}  baseline:
     solver: {det}
-    maps: [{det_s.instance}]
+    instances: [{det_s.instance}]
 """
-    sto_cond = f"""seeds: 15                     # seeds per map for stochastic solvers
+    sto_cond = f"""seeds: {sto_s.seeds}                 # seeds per instance (stochastic solvers)
 conditions:
   a:
     solver: {sto}
-    maps: [{sto_s.instance}]
+    instances: [{sto_s.instance}]
 {_params_comment(sto_s, "    ")}  b:
     solver: {sto}
-    maps: [{sto_s.instance}]
+    instances: [{sto_s.instance}]
 """
     bodies = {
         "value": det_cond + f"""kind: value
@@ -665,12 +668,12 @@ def solve(
     plugin: PluginOpt = None,
 ) -> int:
     """Run one registered solver on one map and print its metrics."""
-    from audit import registry
+    from audit import plugins
     from audit.engine import sanitize
 
     _load_plugins(plugin)
-    info = registry.get_solver(solver)
-    domain = registry.get_domain(info.domain)
+    info = plugins.get_solver(solver)
+    domain = plugins.get_domain(info.domain)
     params = _solve_params(info, param or [])
     spec = _parse_value(map_spec, "--map")
     problems = domain.check_instance(spec)
@@ -754,14 +757,14 @@ def list_solvers(
     plugin: PluginOpt = None,
 ) -> int:
     """List the registered solvers: domain, parameters (type, default, range) and metrics."""
-    from audit import registry
+    from audit import plugins
 
     _load_plugins(plugin)
     if name is not None:
-        infos = [registry.get_solver(name)]
+        infos = [plugins.get_solver(name)]
     else:
         # A plugin solver is also registered under its `module:function` reference.
-        infos = sorted((i for n, i in registry.solvers().items() if n == i.name),
+        infos = sorted((i for n, i in plugins.solvers().items() if n == i.name),
                        key=lambda i: (i.domain, i.name))
     if as_json:
         print(json.dumps({"solvers": [_solver_record(i) for i in infos]}, indent=2,
@@ -791,20 +794,6 @@ def diff(
     sys.stdout.write(_lines(format_changes(changes, fmt=fmt, old_name=str(old),
                                            new_name=str(new))))
     return ExitCode.UNEXPECTED if any(c.regressed for c in changes) else ExitCode.OK
-
-
-@app.command()
-def maps() -> int:
-    """Draw the four built-in grid-world maps in the terminal."""
-    try:
-        from audit.domains.gridworld.maps import load_map, render_text
-    except ImportError as exc:
-        raise UsageError(f"'maps' needs the grid-world domain (got {exc})") from None
-    for i in range(1, 5):
-        print(f"map {i}")
-        print(render_text(load_map(i)))
-        print()
-    return ExitCode.OK
 
 
 # --------------------------------------------------------------------------- main
@@ -842,6 +831,16 @@ def _internal_error(exc: BaseException) -> int:
         where = f"no traceback saved: {io.strerror or io}"
     _err(f"audit: internal error: {what[:300]} ({where}; this is a bug in audit or a plugin)")
     return ExitCode.INTERNAL
+def _add_plugin_commands() -> None:
+    """Add the plugins' subcommands; a plugin that fails to load is named, not fatal here."""
+    from audit import plugins
+
+    try:
+        plugins.add_cli_commands(app)
+    except AuditError as exc:
+        # `audit --help` and `--version` still work; a lookup that needs the plugin fails
+        # later with the same one line.
+        _err(f"audit: warning: {' '.join(str(exc).split())}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -857,6 +856,7 @@ def main(argv: list[str] | None = None) -> int:
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
     except ValueError:  # not the main thread (embedded use): keep the default
         previous = None
+    _add_plugin_commands()
     try:
         code = app(args=argv, prog_name="audit", standalone_mode=False)
         return int(code) if isinstance(code, int) else ExitCode.OK

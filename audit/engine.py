@@ -29,10 +29,11 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from audit import __version__, registry
+from audit import __version__, plugins, registry
 from audit.cache import Cache, canonical_json, code_fingerprint, digest, to_jsonable
 from audit.errors import AuditError, ClaimTimeout, EvaluationError, RunFailed, UsageError
-from audit.spec import DEFAULT_SEEDS, LoadedClaim, blocks
+from audit.plan import Variant, capabilities, plan_variants
+from audit.spec import LoadedClaim, blocks
 
 __all__ = [
     "RESULTS_FORMAT",
@@ -102,17 +103,6 @@ class ResolvedCondition:
     def all_keys(self) -> list[str]:
         """Return every run key of this condition."""
         return [k for per_map in self.keys for k in per_map]
-
-
-@dataclass
-class Variant:
-    """The claim re-evaluated with some conditions replaced (matched baseline, a choice)."""
-
-    kind: str  # "matched_baseline" | "fragile_spec"
-    label: str
-    replace: list[dict[str, ResolvedCondition]]  # per block: sample name -> condition
-    meta: dict[str, Any] = field(default_factory=dict)
-    blocks: list[int] | None = None  # block indexes evaluated; None: all
 
 
 @dataclass
@@ -234,17 +224,18 @@ class _Planner:
     def resolve(self, name: str, cond: Any, claim: Any,
                 override: dict[str, Any] | None = None) -> ResolvedCondition:
         """Resolve one condition (with parameter overrides) and register its requests."""
-        info = registry.get_solver(cond.solver)
-        domain = registry.get_domain(info.domain)
+        info = plugins.get_solver(cond.solver)
+        domain = plugins.get_domain(info.domain)
         params = {**dict(info.defaults), **cond.params, **(override or {})}
         if info.deterministic:
             seeds: list[int | None] = [None]  # seeds are ignored: one run per map
         else:
-            n = self.seeds_override or cond.seeds or claim.seeds or DEFAULT_SEEDS
+            n = (self.seeds_override or cond.seeds or claim.seeds
+                 or plugins.default_seeds(info.domain))
             seeds = list(range(n))
         rc = ResolvedCondition(name, cond.solver, info, params, frozenset(cond.params), [], [],
                                [], seeds, source=name)
-        for spec in cond.maps:
+        for spec in cond.instances:
             _, d, label = self.load_map(domain, spec)
             rc.maps.append(spec)
             rc.labels.append(label)
@@ -300,8 +291,6 @@ def _block_samples(planner: _Planner, claim: Any, block: Any,
 def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
          sensitivity: bool = False) -> Plan:
     """Turn claims into deduplicated run requests and per-claim evaluation plans."""
-    from audit import checks
-
     if seeds is not None and not 1 <= seeds <= 1000:
         raise UsageError(f"'--seeds' must be between 1 and 1000 (got {seeds!r})")
     planner = _Planner(seeds)
@@ -313,7 +302,7 @@ def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
                     for name, cond in claim.conditions.items()}
             samples = [_block_samples(planner, claim, block, base) for _, block in blocks(claim)]
             cp = ClaimPlan(lc, samples)
-            cp.variants = checks.plan_variants(cp, planner, sensitivity=sensitivity)
+            cp.variants = plan_variants(cp, planner, sensitivity=sensitivity)
         except Exception as exc:  # a map or solver that fails at planning: this claim only
             cp = ClaimPlan(lc, [], error=_describe(exc))
         out.append(cp)
@@ -522,7 +511,7 @@ def execute(
     chunks = _chunks(misses, 1 if scheduler is None and n_jobs == 1 else n_jobs)
     tasks = []
     for chunk in chunks:
-        info = registry.get_solver(chunk[0].solver)
+        info = plugins.get_solver(chunk[0].solver)
         items = [(r.key, maps[r.map_digest], r.solver_seed) for r in chunk]
         tasks.append((info.fn, info.batch, dict(chunk[0].params), items, timeout))
 
@@ -731,7 +720,7 @@ def _claim_result(cp: ClaimPlan, *, plan_obj: Plan) -> dict[str, Any]:
         "figures": [f.model_dump() for f in claim.figures], "error": None, "reason": "",
         "conditions": {
             name: {"solver": c.solver, "label": c.label, "params": c.params,
-                   "maps": [to_jsonable(m) for m in c.maps]}
+                   "instances": [to_jsonable(m) for m in c.instances]}
             for name, c in claim.conditions.items()
         },
     }
@@ -870,8 +859,9 @@ def _evaluator_fingerprint() -> dict[str, Any]:
             except PackageNotFoundError:
                 _PACKAGES[name] = None
     # A plugin may register checks after the first verification: name their modules anew.
-    modules = {*_EVALUATOR_MODULES, *(_module_of(fn) for kind, fn in checks.CHECKS.items()
-                                      if kind not in checks.FAMILY_CHECKS)}
+    fns, family = checks.all_checks()  # the plugins' checks too
+    modules = {*_EVALUATOR_MODULES, *(_module_of(fn) for kind, fn in fns.items()
+                                      if kind not in family)}
     return {"code": code_fingerprint(*sorted(modules)), "packages": _PACKAGES}
 
 
@@ -945,10 +935,8 @@ def _check_claim_entry(payload: dict[str, Any]) -> None:
 
 def _layout(rc: ResolvedCondition) -> list[Any]:
     """Return what evaluation reads of a resolved condition besides its runs' outcomes."""
-    from audit import checks
-
     return [rc.name, rc.solver, rc.info.deterministic, rc.labels, rc.seeds, rc.keys,
-            checks.capabilities(rc)]
+            capabilities(rc)]
 
 
 def claim_result_key(cp: ClaimPlan, results: dict[str, dict[str, Any]], *,
@@ -956,6 +944,7 @@ def claim_result_key(cp: ClaimPlan, results: dict[str, dict[str, Any]], *,
     """Return the content address of a claim's evaluated result (see RESULT_CACHE_FORMAT)."""
     from audit import checks
 
+    fns, family = checks.all_checks()
     keys = cp.run_keys()
     return digest({
         "kind": "claim-result", "format": RESULT_CACHE_FORMAT, "audit_version": __version__,
@@ -966,7 +955,7 @@ def claim_result_key(cp: ClaimPlan, results: dict[str, dict[str, Any]], *,
                       [{n: _layout(rc) for n, rc in per.items()} for per in v.replace]]
                      for v in cp.variants],
         "stream": STATS_STREAM, "evaluator": _evaluator_fingerprint(),
-        "checks": [k for k in checks.CHECKS if k not in checks.FAMILY_CHECKS],
+        "checks": [k for k in fns if k not in family],
         "sensitivity": sensitivity, "timeout": timeout,
         # A time limit compares the runs' recorded seconds, so they count too.
         "seconds": sum(results[k]["seconds"] for k in keys) if timeout else None,
@@ -1046,10 +1035,11 @@ def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
         rows.append(row)
     base = ["run_id", "claim_ids", "solver", "map", "params", "seed", "cache_hit", "map_digest",
             "seconds", "error"]
-    extra_json = [c for c in json_cols if c != "path"]
-    columns = base + sorted(c for c in scalar_cols if c not in base) + extra_json + ["path"]
+    # Non-scalar outputs (JSON text) last, in the order solvers first returned them.
+    columns = base + sorted(c for c in scalar_cols if c not in base) + list(json_cols)
     df = pd.DataFrame(rows, columns=columns)
     df["seed"] = df["seed"].astype("Int64")
+    df.attrs["json_columns"] = list(json_cols)
     df.attrs["content_digest"] = None if content is None else content.hexdigest()
     return df
 
@@ -1075,8 +1065,10 @@ def _environment(claims: Sequence[LoadedClaim] = ()) -> dict[str, Any]:
     from importlib.metadata import PackageNotFoundError, version
 
     packages = {}
-    for name in ("audit", "numpy", "scipy", "pandas", "statsmodels", "pingouin", "pydantic",
-                 "pyyaml", "joblib", "dask", "distributed", "numba", "gymnasium"):
+    core = ("audit", "numpy", "scipy", "pandas", "statsmodels", "pingouin", "pydantic",
+            "pyyaml", "joblib", "dask", "distributed", "pluggy")
+    # The plugins say which packages their results depend on (DomainInfo.packages).
+    for name in dict.fromkeys([*core, *plugins.packages()]):
         try:
             packages[name] = version(name)
         except PackageNotFoundError:
@@ -1121,7 +1113,7 @@ def _choices(plan_obj: Plan) -> list[dict[str, Any]]:
     out = []
     for name in sorted(names):
         try:
-            domain = registry.get_domain(name)
+            domain = plugins.get_domain(name)
         except AuditError:
             continue
         for c in domain.choices():
@@ -1134,6 +1126,13 @@ def _seeds_used(plan_obj: Plan) -> list[int]:
     """Return the distinct seed counts per instance of the stochastic conditions run."""
     return sorted({len(rc.seeds) for cp in plan_obj.claims for per in cp.samples
                    for rc in per.values() if not rc.info.deterministic})
+
+
+def _default_seeds(plan_obj: Plan) -> dict[str, int]:
+    """Return, per domain of the verification, the seeds per instance it runs by default."""
+    names = sorted({rc.info.domain for cp in plan_obj.claims for per in cp.samples
+                    for rc in per.values()})
+    return {name: plugins.default_seeds(name) for name in names}
 
 
 def _summary(claims: list[dict[str, Any]]) -> dict[str, Any]:
@@ -1181,7 +1180,8 @@ def verify(
         "wall_time_s": time.perf_counter() - start,
         "environment": _environment(claims),
         "papers": sorted({c["source"]["paper"] for c in claim_results}),
-        "seeds": {"default": DEFAULT_SEEDS, "override": seeds, "used": _seeds_used(plan_obj)},
+        "seeds": {"default": _default_seeds(plan_obj), "override": seeds,
+                  "used": _seeds_used(plan_obj)},
         "choices": _choices(plan_obj),
         "summary": _summary(claim_results),
         "claims": claim_results,

@@ -182,12 +182,17 @@ class Param:
 
 @dataclass(frozen=True)
 class Metric:
-    """Declare one metric a solver returns: its name, unit, kind and meaning."""
+    """Declare one metric a solver returns: its name, unit, kind and meaning.
+
+    `scalar=False` declares a non-scalar output (a route, a learning curve): stored as
+    JSON text, drawn by figures, never a claim's metric, hidden from the report's tables.
+    """
 
     name: str
     kind: MetricKind = "continuous"
     unit: str | None = None
     description: str = ""
+    scalar: bool = True
 
     def __post_init__(self) -> None:
         if self.kind not in METRIC_KINDS:

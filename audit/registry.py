@@ -1,10 +1,10 @@
-"""Registry of solvers, domains and figures: the engine's only view of a domain.
+"""The typed store of solvers, domains, figures and checks that the core reads.
 
-A domain module registers its solvers with `register_solver` and itself with
-`register_domain`. Built-in domains are imported lazily on the first lookup so that
-`audit --help` never imports NumPy-heavy code. Third-party solvers plug in either as
-`package.module:function` in a claim's `solver:` field (dotted module names only) or
-through the entry-point group `audit.solvers`.
+It holds declarations only and discovers nothing: `audit.plugins` (the plugin API) loads
+plugins and registers what their hooks return here. A `package.module:function` reference
+in a claim's `solver:` is resolved here, to a declared `SolverInfo` object only (dotted
+module names only; nothing is called). The legacy entry-point group `audit.solvers` is read
+by `audit.plugins` too.
 """
 
 from __future__ import annotations
@@ -21,14 +21,15 @@ from audit.errors import PluginError, UnknownNameError
 from audit.params import Metric, Param, params_from_defaults
 
 __all__ = [
-    "BUILTIN_MODULES",
     "DECLARATION_ATTR",
-    "ENTRY_POINT_GROUP",
+    "LEGACY_ENTRY_POINT_GROUP",
+    "CheckInfo",
     "Choice",
     "DomainInfo",
     "Metric",
     "Param",
     "SolverInfo",
+    "checks",
     "domains",
     "figures",
     "get_domain",
@@ -36,6 +37,7 @@ __all__ = [
     "get_solver",
     "is_plugin_reference",
     "load_plugin_module",
+    "register_check",
     "register_domain",
     "register_figure",
     "register_solver",
@@ -45,12 +47,8 @@ __all__ = [
     "unregister",
 ]
 
-#: Modules imported on the first registry lookup; each registers its solvers and domain.
-BUILTIN_MODULES: tuple[str, ...] = ("audit.domains.gridworld.solvers",)
-#: Modules that register figures, imported on the first figure lookup.
-FIGURE_MODULES: tuple[str, ...] = ("audit.report.figures",)
-#: Entry-point group through which installed packages provide solvers.
-ENTRY_POINT_GROUP = "audit.solvers"
+#: The earlier entry-point group, of bare solver providers (a SolverInfo or a factory).
+LEGACY_ENTRY_POINT_GROUP = "audit.solvers"
 
 # A plugin reference names importable code, never a file: `a.b.c:attr`.
 _PLUGIN_RE = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*$")
@@ -103,7 +101,8 @@ class SolverInfo:
             object.__setattr__(self, "params", params_from_defaults(self.defaults))
         if self.metric_info:
             object.__setattr__(self, "metric_info", tuple(self.metric_info))
-            object.__setattr__(self, "metrics", tuple(m.name for m in self.metric_info))
+            object.__setattr__(self, "metrics",
+                               tuple(m.name for m in self.metric_info if m.scalar))
         else:
             object.__setattr__(self, "metrics", tuple(self.metrics))
             object.__setattr__(self, "metric_info", tuple(Metric(m) for m in self.metrics))
@@ -134,12 +133,18 @@ def _no_instance_problems(spec: Any) -> list[tuple[str, str]]:
 
 @dataclass(frozen=True)
 class DomainInfo:
-    """Describe a domain: how to load, hash and label the instances (maps) claims refer to.
+    """Describe a domain: how to load, hash and label the instances claims refer to.
 
+    A claim's condition lists instances (`instances:`, or `maps:`): `load_map` turns one
+    spec into the object a solver receives, `map_digest` hashes its content (cache keys
+    use content, never the spec) and `map_label` names it in tables.
     `check_instance(spec)` returns an (expected, got) pair for each defect of an instance
     spec, found cheaply from the spec alone (a size bound, say); validation calls it before
     `load_map`, and never loads a spec that has one, so a huge instance is refused without
-    being built.
+    being built. `default_seeds` is the seeds per instance of a stochastic condition that
+    sets none (the domain's protocol; None: the core's neutral
+    `audit.plugins.FALLBACK_SEEDS`); `packages` are the distributions whose versions the
+    report records.
     """
 
     name: str
@@ -150,13 +155,38 @@ class DomainInfo:
     check_instance: Callable[[Any], list[tuple[str, str]]] = _no_instance_problems
     #: An instance spec every solver of the domain accepts (`audit new` writes it).
     example_instance: Any = None
+    default_seeds: int | None = None
+    packages: tuple[str, ...] = ()
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if self.default_seeds is not None and (
+                isinstance(self.default_seeds, bool) or not isinstance(self.default_seeds, int)
+                or not 1 <= self.default_seeds <= 1000):
+            raise ValueError(f"'default_seeds' must be an integer in [1, 1000] "
+                             f"(got {self.default_seeds!r})")
+        object.__setattr__(self, "packages", tuple(self.packages))
+
+
+@dataclass(frozen=True)
+class CheckInfo:
+    """Describe a check: `fn(result, ctx) -> list[{"kind", "message"}]` reporting `kind`.
+
+    `family=True` marks a check that reads the other claims' results (`ctx.results`); any
+    other check must depend on its claim's result, plan and runs alone (its findings are
+    cached with the claim's result).
+    """
+
+    kind: str
+    fn: Callable[..., list[dict[str, str]]]
+    family: bool = False
 
 
 _lock = threading.RLock()
 _solvers: dict[str, SolverInfo] = {}
 _domains: dict[str, DomainInfo] = {}
 _figures: dict[str, Callable[..., Any]] = {}
-_loaded: set[str] = set()  # builtin modules and entry points already attempted
+_checks: dict[str, CheckInfo] = {}
 
 
 def register_solver(info: SolverInfo, *, replace: bool = False) -> SolverInfo:
@@ -193,24 +223,21 @@ def register_figure(name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
     return fn
 
 
+def register_check(info: CheckInfo) -> CheckInfo:
+    """Register a plugin's check under the finding kind it reports."""
+    if not isinstance(info, CheckInfo):
+        raise TypeError(f"'info' must be a CheckInfo (got {info!r})")
+    if not callable(info.fn):
+        raise TypeError(f"'fn' must be callable (got {info.fn!r})")
+    with _lock:
+        _checks[info.kind] = info
+    return info
+
+
 def unregister(name: str) -> None:
     """Remove a solver (tests use it to keep the registry clean)."""
     with _lock:
         _solvers.pop(name, None)
-
-
-def _import_builtins(modules: Iterable[str]) -> None:
-    """Import each built-in module once; a missing one is simply not available yet."""
-    for module in modules:
-        if module in _loaded:
-            continue
-        _loaded.add(module)
-        try:
-            importlib.import_module(module)
-        except ImportError as exc:
-            # Only a missing module is tolerated; a broken import inside it must surface.
-            if exc.name is None or not module.startswith(exc.name):
-                raise
 
 
 #: The attribute a declared solver function or solver factory carries (set by the decorators).
@@ -312,25 +339,6 @@ def _import(module: str, field: str, ref: str) -> Any:
                           f"{exc})") from None
 
 
-def _load_entry_points() -> None:
-    """Load every solver provider of the `audit.solvers` entry-point group, once."""
-    marker = "entry-points:" + ENTRY_POINT_GROUP
-    if marker in _loaded:
-        return
-    _loaded.add(marker)
-    from importlib.metadata import entry_points
-
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
-        try:
-            _register_loaded(ep.load(), f"{ep.name} = {ep.value}", provider=True)
-        except BaseException as exc:
-            if _stop_requested(exc):
-                raise
-            raise PluginError(
-                f"'entry point {ep.name}' must load cleanly (got {type(exc).__name__}: {exc})"
-            ) from exc
-
-
 def is_plugin_reference(name: str) -> bool:
     """Return whether `name` is a `package.module:function` plugin reference."""
     return ":" in name
@@ -364,6 +372,8 @@ def _load_plugin(ref: str) -> SolverInfo:
         raise PluginError(
             f"'solver' must name an attribute of {module_name} (got {ref!r})"
         ) from exc
+    # A claim names a declared solver object (a SolverInfo, an @solver function or an
+    # @solver_factory); nothing undeclared is ever called.
     infos = _register_loaded(obj, ref)
     if len(infos) != 1:
         raise PluginError(f"'solver' must provide exactly one SolverInfo (got {len(infos)})")
@@ -381,18 +391,13 @@ def _suggest(name: str, known: Iterable[str]) -> str:
 
 
 def get_solver(name: str) -> SolverInfo:
-    """Return the solver registered as `name`, importing builtins or plugins as needed."""
+    """Return the solver registered as `name`, resolving a `pkg.mod:attr` reference."""
     with _lock:
         if name in _solvers:
             return _solvers[name]
     if is_plugin_reference(name):
         return _load_plugin(name)
-    _import_builtins(BUILTIN_MODULES)
-    if name not in _solvers:
-        _load_entry_points()
     with _lock:
-        if name in _solvers:
-            return _solvers[name]
         known = sorted(_solvers)
     hint = _suggest(name, known)
     if not hint and _MODULE_RE.match(name) and "." in name:
@@ -403,9 +408,7 @@ def get_solver(name: str) -> SolverInfo:
 
 
 def solvers() -> dict[str, SolverInfo]:
-    """Return every registered solver by name (builtins and entry points included)."""
-    _import_builtins(BUILTIN_MODULES)
-    _load_entry_points()
+    """Return every registered solver by name."""
     with _lock:
         return dict(_solvers)
 
@@ -415,49 +418,32 @@ def get_domain(name: str) -> DomainInfo:
     with _lock:
         if name in _domains:
             return _domains[name]
-    _import_builtins(BUILTIN_MODULES)
-    with _lock:
-        if name in _domains:
-            return _domains[name]
         known = sorted(_domains)
     raise UnknownNameError(f"'domain' must be one of {known} (got {name!r}){_suggest(name, known)}")
 
 
 def domains() -> dict[str, DomainInfo]:
-    """Return every registered domain by name."""
-    _import_builtins(BUILTIN_MODULES)
+    """Return every registered domain by name, in registration order."""
     with _lock:
         return dict(_domains)
 
 
-def _module_figures() -> dict[str, Callable[..., Any]]:
-    """Return the figures figure modules declare in a BUILTIN_FIGURES mapping."""
-    import sys
-
-    out: dict[str, Callable[..., Any]] = {}
-    for module in FIGURE_MODULES:
-        declared = getattr(sys.modules.get(module), "BUILTIN_FIGURES", None)
-        if isinstance(declared, Mapping):
-            out.update(declared)
-    return out
-
-
 def get_figure(name: str) -> Callable[..., Any]:
-    """Return the figure function registered (or built into the report) as `name`."""
+    """Return the figure function registered as `name`."""
     with _lock:
         if name in _figures:
             return _figures[name]
-    _import_builtins(BUILTIN_MODULES + FIGURE_MODULES)
-    with _lock:
-        known_all = {**_module_figures(), **_figures}
-        if name in known_all:
-            return known_all[name]
-        known = sorted(known_all)
+        known = sorted(_figures)
     raise UnknownNameError(f"'figure' must be one of {known} (got {name!r}){_suggest(name, known)}")
 
 
 def figures() -> dict[str, Callable[..., Any]]:
     """Return every registered figure function by name."""
-    _import_builtins(BUILTIN_MODULES + FIGURE_MODULES)
     with _lock:
-        return {**_module_figures(), **_figures}
+        return dict(_figures)
+
+
+def checks() -> dict[str, CheckInfo]:
+    """Return every check a plugin registered, by finding kind."""
+    with _lock:
+        return dict(_checks)

@@ -19,6 +19,7 @@ from typing import Annotated, Any, Literal, Union
 
 import yaml
 from pydantic import (
+    AliasChoices,
     BaseModel,
     ConfigDict,
     Field,
@@ -32,7 +33,7 @@ from pydantic_core import PydanticCustomError
 from audit.errors import SpecError, SpecErrors
 
 __all__ = [
-    "DEFAULT_SEEDS",
+    "INSTANCES_ALIASES",
     "KINDS",
     "MAX_FILE_BYTES",
     "AllClaim",
@@ -66,7 +67,8 @@ __all__ = [
 ]
 
 KINDS = ("value", "comparison", "significance", "consistency", "sensitivity", "all")
-DEFAULT_SEEDS = 15  # the [Re] paper's protocol; overridable per claim, condition or CLI
+#: A condition's instance list: `instances:`, or `maps:` (the grid world's word for it).
+INSTANCES_ALIASES = ("instances", "maps")
 
 # Limits that keep a claim file from exhausting memory or time before anything runs.
 MAX_FILE_BYTES = 1_000_000
@@ -170,16 +172,18 @@ class Figure(_Model):
 
 
 class Condition(_Model):
-    """A named set of runs: one solver on some maps with fixed parameters."""
+    """A named set of runs: one solver on some instances with fixed parameters."""
 
     solver: Name = Field(description="Registered solver name or 'package.module:function'.")
-    maps: Annotated[list[MapSpec], Field(min_length=1, max_length=100)] = Field(
-        description="Map specs understood by the solver's domain."
+    instances: Annotated[list[MapSpec], Field(min_length=1, max_length=100)] = Field(
+        validation_alias=AliasChoices(*INSTANCES_ALIASES),
+        description="Instance specs the solver's domain interprets (the grid world's maps, "
+        "another paper's tasks or datasets); `maps:` is accepted as the same field.",
     )
     params: Annotated[dict[Name, ParamValue], Field(max_length=100)] = Field(
         default_factory=dict, description="Solver parameters; the rest take their defaults."
     )
-    seeds: Seeds | None = Field(None, description="Seeds per map (stochastic solvers only).")
+    seeds: Seeds | None = Field(None, description="Seeds per instance (stochastic solvers only).")
     label: Short | None = Field(None, description="Human label, e.g. 'A* (8 actions)'.")
 
 
@@ -218,7 +222,8 @@ class ComparisonBlock(_BlockBase):
     difference: Literal["relative_reduction", "relative_increase", "absolute", "ratio"] = (
         "relative_reduction"
     )
-    per: Literal["map", "pooled"] = "map"
+    # "map" (the grid world's word) and "instance" both mean per instance, then aggregated.
+    per: Literal["map", "instance", "pooled"] = "map"
     require: Literal["aggregate", "every"] = "aggregate"
     expect: Expect
 
@@ -373,10 +378,22 @@ def blocks(claim: Any) -> list[tuple[str, Any]]:
 def claim_json_schema() -> dict[str, Any]:
     """Return the JSON Schema of a claim file (one claim or a list of claims)."""
     schema = _CLAIM_FILE.json_schema()
+    _alias_instances(schema.get("$defs", {}).get("Condition"))
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "audit claim file"
     schema["description"] = "One claim, or a list of claims, of the audit toolkit."
     return schema
+
+
+def _alias_instances(cond: dict[str, Any] | None) -> None:
+    """Let the schema accept `maps:` as the same field as `instances:` (exactly one of them)."""
+    if not cond or "instances" not in cond.get("properties", {}):
+        return
+    prop = cond["properties"]["instances"]
+    for alias in INSTANCES_ALIASES[1:]:
+        cond["properties"][alias] = {**prop, "title": alias.title()}
+    cond["required"] = [r for r in cond.get("required", []) if r != "instances"]
+    cond["oneOf"] = [{"required": [a]} for a in INSTANCES_ALIASES]
 
 
 # --------------------------------------------------------------------------- YAML
@@ -631,6 +648,9 @@ def _walk(raw: Any, loc: Sequence[Any], missing: bool) -> tuple[list[Any], int |
     node, line, path = raw, getattr(raw, "line", None), []
     for i, part in enumerate(loc):
         last = i == len(loc) - 1
+        if part == INSTANCES_ALIASES[0] and isinstance(node, dict) and part not in node:
+            # the file says `maps:`: name the field as the user wrote it
+            part = next((a for a in INSTANCES_ALIASES if a in node), part)
         if isinstance(node, dict) and part in node:
             line = node.key_lines.get(part, line) if isinstance(node, _LineDict) else line
             node = node[part]
@@ -1087,22 +1107,24 @@ def _check_salvaged(entry: dict, exc_errors: list[SpecError], file: str,
 
 
 def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[SpecError]:
-    """Return the errors in a claim's references to solvers, metrics, parameters and maps."""
-    from audit import registry
+    """Return the errors in a claim's references to solvers, metrics, parameters, instances."""
+    from audit import plugins
     from audit.errors import AuditError
 
     errors: list[SpecError] = []
 
     def err(path: Sequence[Any], expected: str, got: str) -> None:
-        _, line = _walk(raw, list(path), missing=False)
-        errors.append(SpecError(file, line, prefix + format_path(path), expected, got))
+        walked, line = _walk(raw, list(path), missing=False)
+        # The walked path names fields as the file wrote them (`maps` for `instances`).
+        shown = walked if len(walked) == len(path) else path
+        errors.append(SpecError(file, line, prefix + format_path(shown), expected, got))
 
     infos: dict[str, Any] = {}
     total_runs = 0
     for name, cond in refs.conditions.items():
         base = ["conditions", name]
         try:
-            info = registry.get_solver(cond.solver)
+            info = plugins.get_solver(cond.solver)
         except AuditError as exc:
             err([*base, "solver"], "a registered solver", _reason(exc))
             continue
@@ -1110,20 +1132,23 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         for key, value in cond.params.items():
             _check_param(info, key, value, [*base, "params", key], err)
         try:
-            domain = registry.get_domain(info.domain)
+            domain = plugins.get_domain(info.domain)
         except AuditError as exc:
             err([*base, "solver"], "a solver whose domain is registered", _reason(exc))
             continue
-        for i, spec in enumerate(cond.maps):
-            _check_instance(domain, spec, [*base, "maps", i], err)
-        seeds = 1 if info.deterministic else (cond.seeds or refs.seeds or DEFAULT_SEEDS)
-        total_runs += len(cond.maps) * seeds
+        for i, spec in enumerate(cond.instances):
+            _check_instance(domain, spec, [*base, "instances", i], err)
+        seeds = 1 if info.deterministic else (cond.seeds or refs.seeds
+                                              or plugins.default_seeds(info.domain))
+        total_runs += len(cond.instances) * seeds
     if total_runs > MAX_RUNS_PER_CLAIM:
         err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim", f"{total_runs} runs")
     for block in refs.blocks:
         _check_block(block, list(block.path), refs.names, infos, err)
     for i, kind in refs.figures:
-        known = registry.figures()
+        from audit.report.figures import BUILTIN_FIGURES  # the core's generic kinds
+
+        known = {**BUILTIN_FIGURES, **plugins.figures()}
         if known and kind not in known:
             close = difflib.get_close_matches(kind, list(known), n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
@@ -1151,7 +1176,7 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> None:
     try:
         domain.load_map(spec)
     except (ValueError, TypeError, KeyError) as exc:
-        err(path, f"a {domain.name} map", _reason(exc))
+        err(path, f"a {domain.name} instance", _reason(exc))
 
 
 def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> None:

@@ -533,7 +533,7 @@ def evaluate_comparison(
     # cells: the (condition, map) arrays; the same array object is the same cell.
     units: list[tuple[str, str, list[np.ndarray], list[bool], int]] = []
     for base in baselines:
-        if block.per == "map":
+        if block.per in ("map", "instance"):
             for m, mv, bv in _pair_maps(method, base):
                 units.append((f"{m} vs {base.condition}", base.condition, [mv, bv],
                               [method.deterministic, base.deterministic], 1))

@@ -225,11 +225,11 @@ def test_solve_parses_values_by_the_declared_type(capsys) -> None:
 
 
 def test_solvers_lists_every_solver_from_its_declaration(capsys) -> None:
-    from audit import registry
+    from audit import plugins
 
     assert cli.main(["solvers"]) == ExitCode.OK
     text = capsys.readouterr().out
-    infos = {n: i for n, i in registry.solvers().items() if n == i.name}
+    infos = {n: i for n, i in plugins.solvers().items() if n == i.name}
     for name, info in infos.items():
         assert f"{name}  [{info.domain}, " in text, name
     assert "start_dx" in text and "a number in [-0.5, 0.5]" in text
@@ -237,12 +237,12 @@ def test_solvers_lists_every_solver_from_its_declaration(capsys) -> None:
 
 
 def test_solvers_json_is_the_declaration(capsys) -> None:
-    from audit import registry
+    from audit import plugins
 
     assert cli.main(["solvers", "--json"]) == ExitCode.OK
     data = json.loads(capsys.readouterr().out)
     by_name = {s["name"]: s for s in data["solvers"]}
-    infos = {n: i for n, i in registry.solvers().items() if n == i.name}
+    infos = {n: i for n, i in plugins.solvers().items() if n == i.name}
     assert set(by_name) == set(infos)
     for name, info in infos.items():
         record = by_name[name]
@@ -268,13 +268,13 @@ def test_solvers_name_shows_one_solver_or_exits_2(capsys) -> None:
 
 
 def test_new_writes_its_starter_from_the_declarations(tmp_path: Path) -> None:
-    from audit import registry
+    from audit import plugins
 
     for kind in ("value", "significance", "sensitivity"):
         cli.main(["new", f"s-{kind}", "--kind", kind, "--dir", str(tmp_path)])
         doc = yaml.safe_load((tmp_path / f"s-{kind}.yaml").read_text())
         for cond in doc["conditions"].values():
-            info = registry.get_solver(cond["solver"])
+            info = plugins.get_solver(cond["solver"])
             assert doc["metric"] in info.metrics
             assert all(info.param(k) is not None for k in cond.get("params", {}))
         if kind == "sensitivity":

@@ -49,7 +49,7 @@ def test_every_kind_end_to_end(toy_claims, tmp_path: Path) -> None:
     sto = by_id["toy-value-stochastic"]["evidence"]
     assert not sto["deterministic"] and sto["seeds_run"] == 12 and sto["n"] == 24
     assert results["format"] == 1 and results["summary"]["unexpected"] == 0
-    assert results["seeds"] == {"default": 15, "override": None, "used": [10, 12, 20]}
+    assert results["seeds"] == {"default": {"toy": 15}, "override": None, "used": [10, 12, 20]}
     assert {c["name"] for c in results["choices"]} == {"mode"}
     json.dumps(results, allow_nan=False)  # strict JSON throughout
 

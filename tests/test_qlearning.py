@@ -256,10 +256,10 @@ def test_choices_name_config_fields_and_the_observation() -> None:
 
 
 def test_registered_solver_passes_the_observation_through() -> None:
-    from audit import registry
+    from audit import plugins
     from audit.domains.gridworld import solvers
 
-    info = registry.get_solver("q_learning")
+    info = plugins.get_solver("q_learning")
     assert info.defaults["observation"] == "state"
     params = {"episodes": SHORT, "observation": "cell"}
     single = solvers.run_q_learning(load_map(2), seed=3, **params)

@@ -72,34 +72,6 @@ def test_plugin_module_errors() -> None:
         registry.get_solver("toy_solvers:load_map")  # callable returning the wrong thing
 
 
-def test_entry_points_are_loaded_once(monkeypatch: pytest.MonkeyPatch) -> None:
-    loaded = []
-
-    def provider():  # an entry point is declared by its package's metadata: no decorator
-        loaded.append(1)
-        return [SolverInfo("ep_solver", _fn, "toy", True, metrics=("score",))]
-
-    ep = SimpleNamespace(name="ep", value="x:provider", load=lambda: provider)
-    import importlib.metadata
-
-    monkeypatch.setattr(importlib.metadata, "entry_points",
-                        lambda group: [ep] if group == registry.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(registry, "_loaded", set(registry._loaded) - {
-        "entry-points:" + registry.ENTRY_POINT_GROUP})
-    try:
-        assert registry.get_solver("ep_solver").name == "ep_solver"
-        registry.solvers()
-        assert loaded == [1]
-    finally:
-        registry.unregister("ep_solver")
-
-
-def test_builtin_import_tolerates_a_missing_module(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(registry, "BUILTIN_MODULES", ("audit.no_such_domain.solvers",))
-    monkeypatch.setattr(registry, "_loaded", set())
-    assert "toy_const" in registry.solvers()
-
-
 def test_figures() -> None:
     def fig(runs, claim, **options):
         return None
@@ -232,11 +204,13 @@ def test_an_entry_point_provider_is_no_claim_reference(monkeypatch: pytest.Monke
     ep = SimpleNamespace(name="ep", value="x:provider", load=lambda: provider)
     import importlib.metadata
 
+    from audit import plugins
+
     monkeypatch.setattr(importlib.metadata, "entry_points",
-                        lambda group: [ep] if group == registry.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(registry, "_loaded", set(registry._loaded) - {
-        "entry-points:" + registry.ENTRY_POINT_GROUP})
+                        lambda group: [ep] if group == registry.LEGACY_ENTRY_POINT_GROUP
+                        else [])
     try:
+        plugins._load_legacy_entry_points()
         assert "ep_provided" in registry.solvers() and called == [1]
         with pytest.raises(PluginError, match="must be a declared solver"):
             registry._register_loaded(provider, "x:provider")

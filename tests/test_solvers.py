@@ -24,8 +24,8 @@ def test_domain_choices_include_every_q_learning_choice() -> None:
 
 
 def test_listing_choices_does_not_import_numba() -> None:
-    code = ("import sys; from audit import registry; d = registry.get_domain('gridworld'); "
-            "d.choices(); registry.get_solver('q_learning'); "
+    code = ("import sys; from audit import plugins; d = plugins.get_domain('gridworld'); "
+            "d.choices(); plugins.get_solver('q_learning'); "
             "print('numba' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
@@ -47,7 +47,7 @@ def test_every_learner_and_controller_value_is_listed_as_a_choice() -> None:
 
 def test_tracking_solver_starts_from_the_requested_offset() -> None:
     from audit.domains.gridworld.maps import load_map
-    from audit.registry import get_solver
+    from audit.plugins import get_solver
 
     info = get_solver("tracking")
     still = info.fn(load_map(2), seed=None, **info.defaults)
@@ -63,12 +63,12 @@ import math  # noqa: E402
 
 import pytest  # noqa: E402
 
-from audit import registry  # noqa: E402
+from audit import plugins  # noqa: E402
 from audit.domains.gridworld.maps import GridMap, check_map_spec, load_map  # noqa: E402
 from audit.domains.gridworld.model import Rules, blocked_moves  # noqa: E402
 from audit.domains.gridworld.trackingconfig import TrackingConfig  # noqa: E402
 
-GRID_SOLVERS = sorted(n for n, i in registry.solvers().items() if i.domain == "gridworld")
+GRID_SOLVERS = sorted(n for n, i in plugins.solvers().items() if i.domain == "gridworld")
 # Finite probes around every declared bound; NaN and inf are checked apart.
 PROBES = (-2.0, -1.0, -0.5, -1e-9, 0.0, 1e-9, 0.5, 0.99, 1.0, 1.0 + 1e-9, 1.5, 2.0, 10.0)
 
@@ -85,7 +85,7 @@ def _accepts(build, name: str, value: object) -> bool:
 def test_every_grid_solver_declares_its_parameters_and_metrics() -> None:
     assert len(GRID_SOLVERS) == 8
     for name in GRID_SOLVERS:
-        info = registry.get_solver(name)
+        info = plugins.get_solver(name)
         # Declared, not derived from defaults: every parameter says what it is.
         assert info.params and all(p.description for p in info.params), name
         assert info.metric_info and all(m.description for m in info.metric_info), name
@@ -101,7 +101,7 @@ def test_every_grid_solver_declares_its_parameters_and_metrics() -> None:
 def test_declared_ranges_are_the_code_s_own(build, fields) -> None:
     # The oracle is the code's own validation: a finite value is declared valid exactly
     # when the configuration the solver builds accepts it (never a tuned range).
-    params = {p.name: p for n in GRID_SOLVERS for p in registry.get_solver(n).params}
+    params = {p.name: p for n in GRID_SOLVERS for p in plugins.get_solver(n).params}
     for name in fields:
         param = params[name]
         probes = [int(v) for v in PROBES if v == int(v)] if param.type is int else PROBES
@@ -117,7 +117,7 @@ def test_declared_ranges_are_the_code_s_own(build, fields) -> None:
 
 def test_no_non_finite_number_is_ever_valid() -> None:
     for name in GRID_SOLVERS:
-        for param in registry.get_solver(name).params:
+        for param in plugins.get_solver(name).params:
             for value in (math.nan, math.inf, -math.inf):
                 assert param.check(value) is not None, (name, param.name, value)
 
@@ -127,7 +127,7 @@ def test_declared_choices_are_the_code_s_constants() -> None:
     from audit.domains.gridworld.astar import TIE_BREAKS
     from audit.domains.gridworld.dp import DEFAULT_THETA
 
-    params = {p.name: p for n in GRID_SOLVERS for p in registry.get_solver(n).params}
+    params = {p.name: p for n in GRID_SOLVERS for p in plugins.get_solver(n).params}
     assert params["corner"].choices == model.CORNER_RULES
     assert params["collision"].choices == model.COLLISIONS
     assert params["turn_penalty_mode"].choices == model.TURN_PENALTY_MODES
@@ -165,14 +165,14 @@ def test_an_unknown_corner_rule_is_refused_by_the_code_not_run_loose() -> None:
     ("q_learning", {"nope": 1}, "'nope' must be a parameter"),
 ])
 def test_every_solver_refuses_what_its_declaration_refuses(solver, params, needle) -> None:
-    info = registry.get_solver(solver)
+    info = plugins.get_solver(solver)
     with pytest.raises(ValueError) as exc:
         info.fn(load_map(1), seed=0, **{**info.defaults, **params})
     assert needle in str(exc.value)
 
 
 def test_the_q_learning_batch_is_checked_too() -> None:
-    info = registry.get_solver("q_learning")
+    info = plugins.get_solver("q_learning")
     with pytest.raises(ValueError, match="'alpha' must be"):
         info.batch([load_map(1)], [0], **{**info.defaults, "alpha": 0.0})
 
@@ -203,12 +203,12 @@ def test_the_bound_is_the_largest_map_policy_iteration_is_allowed() -> None:
 
     grid = resolve_map({"random": {"size": MAX_SIDE, "density": 0.0, "seed": 0}})
     assert isinstance(grid, GridMap) and grid.shape == (MAX_SIDE, MAX_SIDE)
-    assert registry.get_domain("gridworld").check_instance is check_map_spec
+    assert plugins.get_domain("gridworld").check_instance is check_map_spec
 
 
 @pytest.mark.parametrize("solver", GRID_SOLVERS)
 def test_declared_metrics_are_what_the_solver_returns_with_their_kinds(solver) -> None:
-    info = registry.get_solver(solver)
+    info = plugins.get_solver(solver)
     fast = {"episodes": 3} if solver in ("q_learning", "dqn") else {}
     fast |= {"trials": 2} if solver == "astar_under_slip" else {}
     out = info.fn(load_map(1), seed=0, **{**info.defaults, **fast})
@@ -229,7 +229,7 @@ def test_docs_list_the_declared_bounds() -> None:
     table = docs.split("<!-- gridworld-params")[1].split("<!-- /gridworld-params -->")[0]
     rows: dict[tuple[str, str, str], list[str]] = {}
     for name in GRID_SOLVERS:
-        for p in registry.get_solver(name).params:
+        for p in plugins.get_solver(name).params:
             rows.setdefault((p.name, p.expected(), p.unit or "-"), []).append(name)
     expected = [f"| `{n}` | {e} | {u} | {', '.join(s)} |" for (n, e, u), s in sorted(rows.items())]
     assert [line for line in table.splitlines() if line.startswith("| `")] == expected

@@ -95,10 +95,10 @@ BAD = [
     ("param-type", VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actions: eight}"),
      "conditions.m.params.actions", "an integer", 7),
     ("bad-map", VALUE_CLAIM.replace("maps: [1]", "maps: [9]"), "conditions.m.maps[0]",
-     "toy map", 7),
+     "toy instance", 7),
     # The core holds no size bound: the toy domain refuses the spec itself, in its words.
     ("map-size-bound", VALUE_CLAIM.replace("maps: [1]", "maps: [{size: 5000}]"),
-     "conditions.m.maps[0]", "a toy map", 7),
+     "conditions.m.maps[0]", "a toy instance", 7),
     ("bad-condition-ref", VALUE_CLAIM.replace("condition: m", "condition: n"), "condition",
      "a condition of this claim", 8),
     ("duplicate-key", VALUE_CLAIM + "metric: score\n", "metric", "each key once", 11),
@@ -389,11 +389,11 @@ def test_mutated_valid_claims_raise_only_spec_errors(tmp_path_factory, data) -> 
 
 
 def test_docs_examples_validate(tmp_path: Path) -> None:
-    from audit import registry
+    from audit import plugins
     from audit.errors import AuditError
 
     try:
-        registry.get_solver("q_learning")
+        plugins.get_solver("q_learning")
     except AuditError:
         pytest.skip("the grid-world domain is not available")
     text = (Path(__file__).resolve().parents[1] / "docs" / "claims.md").read_text()

@@ -409,7 +409,7 @@ def break_even_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: A
                 textcoords="offset points", fontsize=7.5, color=INK)
     ax.set_xlim(0, n_max)
     ax.set_ylim(0, None)
-    ax.set_xlabel(_plain(options.get("xlabel", "traversals")))
+    ax.set_xlabel(_plain(options.get("xlabel", "uses")))
     ax.set_ylabel(_plain(options.get("ylabel", "cumulative cost")))
     if options.get("title"):
         ax.set_title(_plain(options["title"]))
@@ -426,13 +426,11 @@ BUILTIN_FIGURES: dict[str, FigureFn] = {
 
 
 def _lookup(kind: str) -> FigureFn:
-    """Return the figure function for kind: a built-in one, else the registry's."""
+    """Return the figure function for kind: a built-in one, else a plugin's."""
     if kind in BUILTIN_FIGURES:
         return BUILTIN_FIGURES[kind]
-    try:
-        from audit.registry import get_figure
-    except ImportError:
-        raise FigureError(f"unknown figure kind {kind!r} (no figure registry available)") from None
+    from audit.plugins import get_figure
+
     try:
         return get_figure(kind)
     except KeyError as exc:

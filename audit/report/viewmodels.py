@@ -71,7 +71,9 @@ TOP_FINDINGS = 6
 _LOW_SEVERITY = frozenset({"zero_variance"})
 MAX_TABLE_ROWS = 200
 # Columns of the runs table that are bookkeeping rather than something to read per claim.
-_RUN_HIDDEN = frozenset({"claim_ids", "path", "curve"})
+# The claim ids column, and any non-scalar output (a route, a curve: JSON text the engine
+# lists in `runs.attrs["json_columns"]`), are not table cells.
+_RUN_HIDDEN = frozenset({"claim_ids"})
 _ITEM_COLUMNS = ("label", "map", "seed", "condition", "value")
 
 
@@ -417,17 +419,27 @@ class _Anchors:
         return anchor
 
 
+def _default_text(default: Any) -> str:
+    """Return the default seeds: one number, or each domain's ('a: 15, b: 10')."""
+    if isinstance(default, Mapping):
+        values = sorted(set(default.values()), key=str)
+        if len(values) == 1:
+            return fmt_num(values[0])
+        return ", ".join(f"{k}: {fmt_num(v)}" for k, v in sorted(default.items()))
+    return fmt_num(default)
+
+
 def _seed_text(seeds: Mapping[str, Any]) -> str:
     """Describe the seeds per instance that were run, not only the default."""
     if not _is_missing(seeds.get("override")):
         return f"{fmt_num(seeds['override'])} per instance (overridden on the command line)"
     used = [n for n in seeds.get("used") or () if not _is_missing(n)]
     if not used:  # results written before seed counts were recorded
-        return f"{fmt_num(seeds.get('default'))} per stochastic claim"
+        return f"{_default_text(seeds.get('default'))} per stochastic claim"
     if len(used) == 1:
         return f"{fmt_num(used[0])} per instance"
     return (f"{fmt_num(min(used))}–{fmt_num(max(used))} per instance, by claim "
-            f"(default {fmt_num(seeds.get('default'))})")
+            f"(default {_default_text(seeds.get('default'))})")
 
 
 def _header(results: Mapping[str, Any], damaged: int = 0) -> HeaderVM:
@@ -623,6 +635,8 @@ class _RunsIndex:
     def __init__(self, runs: pd.DataFrame | None) -> None:
         self.ok = runs is not None and "run_id" in runs.columns
         self.columns: list[Any] = list(runs.columns) if self.ok else []
+        self.hidden = _RUN_HIDDEN | frozenset(
+            (getattr(runs, "attrs", None) or {}).get("json_columns") or ())
         # Series.tolist gives the same Python scalars (and pd.NA) as itertuples did.
         self.values = {c: runs[c].tolist() for c in self.columns} if self.ok else {}
         self.present = {c: runs[c].notna().tolist() for c in self.columns} if self.ok else {}
@@ -654,7 +668,7 @@ def _runs_table(claim: Mapping[str, Any], runs: pd.DataFrame | _RunsIndex
     order = {rid: n for n, rid in enumerate(ids)}
     picked = sorted(i for rid in order for i in index.rows_of.get(rid, ()))
     picked.sort(key=lambda i: order[str(index.values["run_id"][i])])
-    cols = [c for c in index.columns if c not in _RUN_HIDDEN
+    cols = [c for c in index.columns if c not in index.hidden
             and any(index.present[c][i] for i in picked)]
     rows = tuple(tuple(index.cell(index.values[c][i]) for c in cols)
                  for i in picked[:MAX_TABLE_ROWS])

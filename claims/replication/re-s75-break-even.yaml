@@ -32,6 +32,7 @@ figures:
       one_off: mean_method      # measured training interactions (evidence key)
       per_use: mean_baseline    # measured nodes per replanned traversal (evidence key)
       labels: ["Q-learning: train once, then table look-up", "A*: replan every traversal"]
+      xlabel: traversals        # the figure's neutral default is "uses"
 expected:
   verdict: not reproduced
   reason: >-

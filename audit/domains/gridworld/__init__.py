@@ -1,18 +1,20 @@
 """The grid-world domain of the [Re] paper: maps, the MDP, planners and learners.
 
-Names are loaded on first use (PEP 562) so that importing one solver does not pay for
-Gymnasium or Numba. The one exception is ``astar``: the function shares its name with its
-module, and importing the submodule rebinds the package attribute to the module, so the
-function is bound here, once, eagerly (it needs only NumPy). The DQN, whose module is also
-called ``dqn``, is imported from its module: ``from audit.domains.gridworld.dqn import dqn``.
+Names are loaded on first use (PEP 562), so that importing the package (the plugin entry
+module ``plugin.py`` lives in it, and ``audit --help`` imports that) costs no NumPy, and
+importing one solver does not pay for Gymnasium or Numba. ``astar`` the function shares its
+name with its module: importing the submodule would rebind the package attribute to the
+module, so the package refuses that one rebinding and ``astar`` stays the function. The DQN,
+whose module is also called ``dqn``, is imported from its module:
+``from audit.domains.gridworld.dqn import dqn``.
 """
 
 from __future__ import annotations
 
 import importlib
+import sys
+import types
 from typing import Any
-
-from audit.domains.gridworld.astar import astar
 
 __all__ = [
     "GridMap",
@@ -38,6 +40,7 @@ __all__ = [
 ]
 
 _WHERE = {
+    "astar": "astar",
     "GridMap": "maps",
     "load_map": "maps",
     "resolve_map": "maps",
@@ -71,3 +74,15 @@ def __getattr__(name: str) -> Any:
 
 def __dir__() -> list[str]:
     return sorted(__all__)
+
+
+class _Package(types.ModuleType):
+    """The package module, keeping `astar` bound to the function, not its submodule."""
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name == "astar" and isinstance(value, types.ModuleType):
+            return  # the import system binding the submodule; it stays in sys.modules
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

@@ -2,7 +2,7 @@
 
 Each figure function has the registry's signature
 ``fn(runs: pandas.DataFrame, claim: dict, **options) -> matplotlib.figure.Figure`` and is
-registered on import (``audit.domains.gridworld.solvers`` imports this module last):
+declared in ``FIGURES`` and registered by ``plugin.py`` through the plugin API:
 
 * ``routes``: the [Re] paper's Figure 1, one panel per map with obstacles shaded, the start
   square, the goal star and each condition's route, drawn slightly off centre so shared
@@ -34,7 +34,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from audit.domains.gridworld.maps import GridMap, map_label, resolve_map
-from audit.registry import register_figure
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -221,14 +220,15 @@ def _claim_conditions(claim: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
                 "solver": str(cond["solver"]),
                 "label": cond.get("label"),
                 "params": dict(cond.get("params") or {}),
-                "maps": list(cond.get("maps") or []),
+                # the engine writes `instances`; a claim file may say `maps`
+                "maps": list(cond.get("instances") or cond.get("maps") or []),
             }
     return out
 
 
 def _solver_info(name: str) -> Any | None:
     """Return the registered solver `name`, or None if it is not registered."""
-    from audit.registry import get_solver
+    from audit.plugins import get_solver
 
     try:
         return get_solver(name)
@@ -1005,5 +1005,3 @@ def _plain_formatter() -> Any:
 
 
 FIGURES = {"routes": routes_figure, "tracking": tracking_figure, "scaling": scaling_figure}
-for _name, _fn in FIGURES.items():
-    register_figure(_name, _fn)

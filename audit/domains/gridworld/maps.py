@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections import deque
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -173,19 +174,34 @@ class GridMap:
             raise ValueError(f"'size' must be in [2, 500] (got {size!r})")
         if not 0.0 <= density < 1.0:
             raise ValueError(f"'density' must be in [0, 1) (got {density!r})")
-        # local: maps must not depend on solvers at import
-        from audit.domains.gridworld.astar import astar
-
         rng = np.random.default_rng(seed)
         for _ in range(max_tries):
             obstacles = rng.random((size, size)) < density
             obstacles[0, 0] = obstacles[-1, -1] = False
             grid = cls(obstacles, (0, 0), (size - 1, size - 1), name=f"random {size}x{size}")
-            if astar(grid, actions=4).success:
+            # Solvable means 4-connected: what A*(4) finds, without the map needing a solver.
+            if grid.reachable():
                 return grid
         raise ValueError(f"no solvable map at density {density} after {max_tries} draws")
 
     # ---- queries --------------------------------------------------------------------------
+
+    def reachable(self) -> bool:
+        """Return whether the goal is reachable from the start by cardinal moves (static map)."""
+        blocked = self.obstacles
+        rows, cols = blocked.shape
+        seen = np.zeros_like(blocked, dtype=bool)
+        seen[self.start] = True
+        frontier = deque([self.start])
+        while frontier:
+            r, c = frontier.popleft()
+            if (r, c) == self.goal:
+                return True
+            for nr, nc in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
+                if 0 <= nr < rows and 0 <= nc < cols and not blocked[nr, nc] and not seen[nr, nc]:
+                    seen[nr, nc] = True
+                    frontier.append((nr, nc))
+        return False
 
     @property
     def shape(self) -> tuple[int, int]:

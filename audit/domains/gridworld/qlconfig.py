@@ -112,7 +112,7 @@ OBSERVATION_CHOICE = (
 
 def choices() -> list[Any]:
     """Return Q-learning's unstated choices as registry ``Choice`` records."""
-    from audit.registry import Choice  # local: the domain does not depend on the registry
+    from audit.plugins import Choice  # local: the domain does not depend on the plugin API
 
     return [
         Choice(f"{name}", value, _REASONS[name], _ALTERNATIVES[name])

@@ -1,7 +1,8 @@
-"""Register the grid world's solvers, domain and unstated choices with the engine's registry.
+"""Declare the grid world's solvers, domain and unstated choices for the plugin API.
 
-This is the only module of the domain that knows the registry exists; everything else in
-``audit.domains.gridworld`` is plain functions over maps and arrays.
+This module and ``plugin.py`` (the hook implementations, found through the ``audit.plugins``
+entry point) are the only modules of the domain that know the plugin API exists; everything
+else in ``audit.domains.gridworld`` is plain functions over maps and arrays.
 """
 
 from __future__ import annotations
@@ -19,9 +20,10 @@ from audit.domains.gridworld.model import COLLISIONS, CORNER_RULES, TURN_PENALTY
 from audit.domains.gridworld.qlconfig import INITS, OBSERVATIONS
 from audit.domains.gridworld.trackingconfig import TrackingConfig
 from audit.params import Metric, Param, check_params
-from audit.registry import Choice, DomainInfo, SolverInfo, register_domain, register_solver
+from audit.plugins import Choice, DomainInfo, SolverInfo
 
-__all__ = ["CHOICES", "MAX_EPISODES", "RULE_DEFAULTS", "RULE_PARAMS", "choices"]
+__all__ = ["CHOICES", "DOMAIN_INFO", "MAX_EPISODES", "RULE_DEFAULTS", "RULE_PARAMS", "SOLVERS",
+           "choices"]
 
 # Unpublished policy-evaluation threshold (dp.DEFAULT_THETA, repeated so that registering
 # needs no Numba import; tests/test_solvers.py checks the two agree).
@@ -523,26 +525,38 @@ def _checked_batch(fn: Callable[..., list[dict]],
     return run
 
 
+#: Every solver of the domain, in the order `audit new` and `audit solvers` show them.
+SOLVERS: list[SolverInfo] = []
+
+
+def _declare(info: SolverInfo) -> SolverInfo:
+    """Add a solver to SOLVERS (the plugin hook returns them) and return it."""
+    SOLVERS.append(info)
+    return info
+
+
 def _solver(name: str, fn: Callable[..., dict], declared: tuple[Param, ...],
             metrics: tuple[Metric, ...], **info: Any) -> SolverInfo:
-    """Register one grid-world solver with its declarations, its callables checked by them."""
+    """Declare one grid-world solver with its declarations, its callables checked by them."""
     batch = info.pop("batch", None)
-    return register_solver(SolverInfo(
+    return _declare(SolverInfo(
         name=name, fn=_checked(fn, declared), domain=DOMAIN, params=declared,
         metric_info=metrics, batch=_checked_batch(batch, declared) if batch else None, **info,
     ))
 
 
-register_domain(
-    DomainInfo(
-        name=DOMAIN,
-        load_map=resolve_map,
-        map_digest=lambda grid: grid.digest(),
-        map_label=map_label,
-        choices=choices,
-        check_instance=check_map_spec,
-        example_instance=1,
-    )
+DOMAIN_INFO = DomainInfo(
+    name=DOMAIN,
+    load_map=resolve_map,
+    map_digest=lambda grid: grid.digest(),
+    map_label=map_label,
+    choices=choices,
+    check_instance=check_map_spec,
+    example_instance=1,
+    # The [Re] paper's protocol: 15 seeds per map (overridable per claim, condition or CLI).
+    default_seeds=15,
+    packages=("numba", "gymnasium"),
+    description="The [Re] paper's 10x10 grid world: maps, planners and learners",
 )
 
 _solver("astar", run_astar, ASTAR_PARAMS, ASTAR_METRICS, deterministic=True,
@@ -570,4 +584,3 @@ _solver("optimistic_replanning", run_optimistic_replanning, REPLAN_PARAMS, REPLA
 _solver("dqn", run_dqn, DQN_PARAMS, DQN_METRICS, deterministic=False,
         capabilities=_capabilities(8, "model-free"),
         description="The original study's deep Q-network (NumPy, two hidden layers of 64)")
-from audit.domains.gridworld import figures as _figures  # noqa: E402,F401  registers the domain's figures

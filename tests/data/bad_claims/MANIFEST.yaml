@@ -522,13 +522,13 @@
 - file: unknown-map.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: a gridworld map
+  expect: a gridworld instance
   category: references
   defect: a built-in map number that does not exist
 - file: unknown-map-kind.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: a gridworld map
+  expect: a gridworld instance
   category: references
   defect: a map spec of an unknown kind
 - file: ascii-map-no-goal.yaml
@@ -552,7 +552,7 @@
 - file: ascii-map-obstacle-on-goal.yaml
   line: 8
   field: conditions.m.maps[0]
-  expect: a gridworld map
+  expect: a gridworld instance
   category: references
   defect: an inline map whose moving obstacle patrols the goal
 - file: plugin-relative-path.yaml

@@ -115,7 +115,8 @@ def _stochastic(params: dict[str, Any]) -> dict[str, Any]:
     return {"actions": 8, "model": "model-free", "information": "full-map"}
 
 
-register_domain(DomainInfo("toy", load_map, map_digest, map_label, choices))
+register_domain(DomainInfo("toy", load_map, map_digest, map_label, choices,
+                           default_seeds=15, example_instance=1))
 for _info in (
     SolverInfo("toy_const", toy_const, "toy", True, _actions, ("score", "turns"),
                {"value": 10.0, "actions": 4, "undefined_on": 0}),

@@ -1,0 +1,60 @@
+"""The grid world as an `audit` plugin: the hook implementations the entry point names.
+
+Registered in pyproject.toml exactly as a third party's plugin would be
+(`[project.entry-points."audit.plugins"] gridworld = "audit.domains.gridworld.plugin"`).
+This module stays light: `audit --help` imports it to collect the `maps` command, so the
+domain's NumPy-heavy modules are imported inside the hooks, on the first lookup.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from typing import TYPE_CHECKING, Any
+
+from audit.plugins import DomainInfo, SolverInfo, hookimpl
+
+if TYPE_CHECKING:
+    import typer
+
+__all__ = ["audit_add_commands", "audit_add_domains", "audit_add_figures", "audit_add_solvers", "maps"]
+
+
+@hookimpl
+def audit_add_domains() -> Iterable[DomainInfo]:
+    """Return the grid-world domain."""
+    from audit.domains.gridworld.solvers import DOMAIN_INFO
+
+    return [DOMAIN_INFO]
+
+
+@hookimpl
+def audit_add_solvers() -> Iterable[SolverInfo]:
+    """Return the grid world's solvers."""
+    from audit.domains.gridworld.solvers import SOLVERS
+
+    return list(SOLVERS)
+
+
+@hookimpl
+def audit_add_figures() -> Mapping[str, Callable[..., Any]]:
+    """Return the grid world's figures: routes, tracking, scaling."""
+    from audit.domains.gridworld.figures import FIGURES
+
+    return FIGURES
+
+
+def maps() -> int:
+    """Draw the four built-in grid-world maps in the terminal."""
+    from audit.domains.gridworld.maps import load_map, render_text
+
+    for i in range(1, 5):
+        print(f"map {i}")
+        print(render_text(load_map(i)))
+        print()
+    return 0
+
+
+@hookimpl
+def audit_add_commands(app: typer.Typer) -> None:
+    """Add `audit maps`."""
+    app.command("maps")(maps)

@@ -1,0 +1,373 @@
+"""The plugin API: the one way domains, solvers, figures, checks and commands reach the core.
+
+A plugin is a module (or any object) with hook implementations marked `@hookimpl`; each
+hook returns declarations, never does work at import:
+
+    from audit.plugins import DomainInfo, Metric, Param, SolverInfo, hookimpl
+
+    @hookimpl
+    def audit_add_domains():
+        return [DomainInfo("toy", load_map, map_digest, map_label, default_seeds=10)]
+
+    @hookimpl
+    def audit_add_solvers():
+        return [SolverInfo("toy_score", solve, "toy", deterministic=False,
+                           params=(Param("size", int, 100, low=1, high=1_000_000),),
+                           metric_info=(Metric("score"),))]
+
+Discovery (`load`, once per process, on the first lookup): the entry-point group
+`audit.plugins` (`[project.entry-points."audit.plugins"] name = "pkg.plugin"`), the
+modules named by `--plugin MODULE` and `$AUDIT_PLUGINS` (comma-separated), and a claim's
+`solver: package.module:attr` (which must name a `SolverInfo` object). A plugin's entry
+module must be light (declarations only; NumPy and friends imported inside the solver
+functions or the hooks), because `audit --help` loads it to collect CLI commands.
+
+The hooks are `pluggy` hook specifications (the plugin manager pytest is built on); see
+`AuditHookSpec` and docs/plugins.md for the contract. The second half of this module is the
+core's side: lookups that load the plugins first.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import threading
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+import pluggy
+
+from audit import registry
+from audit.errors import PluginError
+from audit.params import Metric, Param
+from audit.registry import CheckInfo, Choice, DomainInfo, SolverInfo
+
+if TYPE_CHECKING:
+    import typer
+
+__all__ = [
+    # for plugin authors
+    "ENTRY_POINT_GROUP",
+    "ENV_VAR",
+    "FALLBACK_SEEDS",
+    "PROJECT",
+    "AuditHookSpec",
+    "CheckInfo",
+    "Choice",
+    "DomainInfo",
+    "Metric",
+    "Param",
+    "SolverInfo",
+    "hookimpl",
+    "hookspec",
+    # for the core
+    "add_cli_commands",
+    "checks",
+    "default_seeds",
+    "discover",
+    "domains",
+    "figures",
+    "get_domain",
+    "get_figure",
+    "get_solver",
+    "load",
+    "load_plugin_module",
+    "manager",
+    "packages",
+    "plugin_modules",
+    "register_plugin",
+    "solvers",
+]
+
+#: The pluggy project name: hook implementations are marked `@hookimpl` of this project.
+PROJECT = "audit"
+#: The entry-point group installed packages declare their plugin module in.
+ENTRY_POINT_GROUP = "audit.plugins"
+#: Environment variable naming plugin modules to load, comma-separated.
+ENV_VAR = "AUDIT_PLUGINS"
+#: Seeds per instance of a stochastic condition when neither the claim nor its domain says.
+#: Neutral on purpose: a domain declares its paper's protocol as `DomainInfo.default_seeds`.
+FALLBACK_SEEDS = 10
+
+hookspec = pluggy.HookspecMarker(PROJECT)
+hookimpl = pluggy.HookimplMarker(PROJECT)
+
+
+class AuditHookSpec:
+    """The hooks a plugin may implement (each optional; each returns declarations)."""
+
+    @hookspec
+    def audit_add_domains(self) -> Iterable[DomainInfo]:
+        """Return the domains this plugin provides."""
+
+    @hookspec
+    def audit_add_solvers(self) -> Iterable[SolverInfo]:
+        """Return the solvers this plugin provides (each names its domain)."""
+
+    @hookspec
+    def audit_add_figures(self) -> Mapping[str, Callable[..., Any]]:
+        """Return figure kind -> `fn(runs, claim, **options) -> matplotlib Figure`."""
+
+    @hookspec
+    def audit_add_checks(self) -> Iterable[CheckInfo]:
+        """Return the checks (findings) this plugin provides."""
+
+    @hookspec
+    def audit_add_commands(self, app: typer.Typer) -> None:
+        """Add subcommands to the `audit` command line (`app.command()(fn)`)."""
+
+
+class _CoreFigures:
+    """The core's own generic figures (band, bars, curve, break_even), registered as a plugin."""
+
+    @hookimpl
+    def audit_add_figures(self) -> Mapping[str, Callable[..., Any]]:
+        from audit.report.figures import BUILTIN_FIGURES
+
+        return BUILTIN_FIGURES
+
+
+_lock = threading.RLock()
+_manager: pluggy.PluginManager | None = None
+_collected: set[int] = set()  # id() of plugins whose declarations are in the registry
+_cli_done: set[int] = set()
+_failure: PluginError | None = None
+_legacy_done = False
+
+
+def manager() -> pluggy.PluginManager:
+    """Return the process's plugin manager, creating it (without loading plugins)."""
+    global _manager
+    with _lock:
+        if _manager is None:
+            pm = pluggy.PluginManager(PROJECT)
+            pm.add_hookspecs(AuditHookSpec)
+            pm.register(_CoreFigures(), name="audit.core-figures")
+            _manager = pm
+        return _manager
+
+
+def _env_modules() -> list[str]:
+    """Return the plugin modules named in $AUDIT_PLUGINS."""
+    return [n.strip() for n in os.environ.get(ENV_VAR, "").split(",") if n.strip()]
+
+
+def load() -> pluggy.PluginManager:
+    """Load every plugin once (entry points, $AUDIT_PLUGINS) and collect its declarations."""
+    pm = discover()
+    with _lock:
+        _collect(pm)
+    return pm
+
+
+def discover() -> pluggy.PluginManager:
+    """Import every plugin's entry module once, without asking for its declarations.
+
+    This is all `audit --help` does (to collect CLI commands): entry modules are light, and
+    the hooks that import a domain's heavy modules run on the first lookup (`load`).
+    """
+    global _failure
+    pm = manager()
+    with _lock:
+        if _failure is not None:
+            raise _failure
+        if not getattr(pm, "_audit_loaded", False):
+            pm._audit_loaded = True  # type: ignore[attr-defined]
+            try:
+                pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP)
+            except Exception as exc:
+                _failure = PluginError(
+                    f"'entry point of {ENTRY_POINT_GROUP}' must load cleanly "
+                    f"(got {type(exc).__name__}: {' '.join(str(exc).split())})")
+                raise _failure from exc
+            for module in _env_modules():
+                _register_module(module)
+    return pm
+
+
+def _load_legacy_entry_points() -> None:
+    """Register the providers of the earlier `audit.solvers` group (SolverInfo or factory)."""
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=registry.LEGACY_ENTRY_POINT_GROUP):
+        # Its package metadata declares it a provider, so a callable one is called.
+        try:
+            registry._register_loaded(ep.load(), f"{ep.name} = {ep.value}", provider=True)
+        except BaseException as exc:
+            if registry._stop_requested(exc):
+                raise
+            raise PluginError(
+                f"'entry point {ep.name}' must load cleanly (got {type(exc).__name__}: {exc})"
+            ) from exc
+
+
+def _register_module(module: str) -> None:
+    """Import a plugin module by its dotted name and register it with the manager."""
+    registry.load_plugin_module(module)  # checks the name, imports, one-line errors
+    mod = importlib.import_module(module)
+    pm = manager()
+    with _lock:
+        if not pm.is_registered(mod) and pm.get_plugin(module) is None:
+            pm.register(mod, name=module)
+
+
+def _results(pm: pluggy.PluginManager, hook: str, plugin: Any) -> list[Any]:
+    """Return what one plugin's implementation of `hook` returns ([] if it has none)."""
+    out = []
+    for impl in getattr(pm.hook, hook).get_hookimpls():
+        if impl.plugin is plugin:
+            out.append(impl.function())
+    return out
+
+
+def _collect(pm: pluggy.PluginManager) -> None:
+    """Register the declarations of every plugin not collected yet, domains first."""
+    global _legacy_done
+    if not _legacy_done:
+        _legacy_done = True
+        _load_legacy_entry_points()
+    for plugin in pm.get_plugins():
+        if id(plugin) in _collected:
+            continue
+        _collected.add(id(plugin))
+        name = pm.get_name(plugin) or repr(plugin)
+        try:
+            for result in _results(pm, "audit_add_domains", plugin):
+                for info in _declared(result, DomainInfo, name, "audit_add_domains"):
+                    registry.register_domain(info)
+            for result in _results(pm, "audit_add_solvers", plugin):
+                for info in _declared(result, SolverInfo, name, "audit_add_solvers"):
+                    registry.register_solver(info, replace=True)
+            for result in _results(pm, "audit_add_figures", plugin):
+                if not isinstance(result, Mapping):
+                    raise PluginError(f"'{name}.audit_add_figures' must return a mapping of "
+                                      f"kind -> function (got {type(result).__name__})")
+                for kind, fn in result.items():
+                    registry.register_figure(str(kind), fn)
+            for result in _results(pm, "audit_add_checks", plugin):
+                for info in _declared(result, CheckInfo, name, "audit_add_checks"):
+                    registry.register_check(info)
+        except PluginError:
+            raise
+        except Exception as exc:
+            raise PluginError(f"'plugin {name}' must declare its hooks cleanly "
+                              f"(got {type(exc).__name__}: {' '.join(str(exc).split())})"
+                              ) from exc
+
+
+def _declared(result: Any, kind: type, plugin: str, hook: str) -> list[Any]:
+    """Return a hook's result as a list of `kind`, or raise a one-line PluginError."""
+    items = [result] if isinstance(result, kind) else list(result or ())
+    for item in items:
+        if not isinstance(item, kind):
+            raise PluginError(f"'{plugin}.{hook}' must return {kind.__name__} objects "
+                              f"(got {item!r})")
+    return items
+
+
+def register_plugin(plugin: Any, name: str | None = None) -> None:
+    """Register a plugin object or module now (tests, embedding) and collect its hooks."""
+    pm = manager()
+    with _lock:
+        if not pm.is_registered(plugin):
+            pm.register(plugin, name=name)
+        _collect(pm)
+
+
+def load_plugin_module(module: str) -> None:
+    """Import a plugin module named by `--plugin` or $AUDIT_PLUGINS and register its hooks.
+
+    A module without hooks is still imported: it may register solvers itself (the
+    earlier style, `registry.register_solver(...)` at import).
+    """
+    _register_module(module)
+    with _lock:
+        _collect(manager())
+
+
+def add_cli_commands(app: typer.Typer) -> None:
+    """Let every discovered plugin add its subcommands to `app` (once per plugin)."""
+    pm = discover()
+    for plugin in pm.get_plugins():
+        if id(plugin) in _cli_done:
+            continue
+        _cli_done.add(id(plugin))
+        for impl in pm.hook.audit_add_commands.get_hookimpls():
+            if impl.plugin is plugin:
+                impl.function(app=app)
+
+
+# --------------------------------------------------------------------------- core lookups
+
+def get_solver(name: str) -> SolverInfo:
+    """Return the solver `name` (or `pkg.mod:attr`), loading the plugins first."""
+    if not registry.is_plugin_reference(name):
+        load()
+    return registry.get_solver(name)
+
+
+def solvers() -> dict[str, SolverInfo]:
+    """Return every registered solver by name, in registration order."""
+    load()
+    return registry.solvers()
+
+
+def get_domain(name: str) -> DomainInfo:
+    """Return the domain `name`, loading the plugins first."""
+    load()
+    return registry.get_domain(name)
+
+
+def domains() -> dict[str, DomainInfo]:
+    """Return every registered domain by name, in registration order."""
+    load()
+    return registry.domains()
+
+
+def get_figure(name: str) -> Callable[..., Any]:
+    """Return the figure function `name`, loading the plugins first."""
+    load()
+    return registry.get_figure(name)
+
+
+def figures() -> dict[str, Callable[..., Any]]:
+    """Return every figure function by kind."""
+    load()
+    return registry.figures()
+
+
+def checks() -> dict[str, CheckInfo]:
+    """Return every check the plugins provide, by finding kind."""
+    load()
+    return registry.checks()
+
+
+def default_seeds(domain: str | None) -> int:
+    """Return the seeds per instance a stochastic condition of `domain` runs by default."""
+    if domain is not None:
+        try:
+            declared = get_domain(domain).default_seeds
+        except Exception:  # an unknown domain is reported where it is looked up
+            declared = None
+        if declared is not None:
+            return declared
+    return FALLBACK_SEEDS
+
+
+def packages() -> list[str]:
+    """Return the distributions the loaded domains declare (their versions are reported)."""
+    out: dict[str, None] = {}
+    for info in domains().values():
+        out.update(dict.fromkeys(info.packages))
+    return list(out)
+
+
+def plugin_modules(infos: Sequence[SolverInfo]) -> list[str]:
+    """Return the top-level modules a worker must import to run these solvers."""
+    out: dict[str, None] = {}
+    for info in infos:
+        for fn in (info.fn, info.batch):
+            module = getattr(fn, "__module__", None)
+            if isinstance(module, str) and module and module != "__main__":
+                out[module] = None
+    return list(out)
