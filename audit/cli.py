@@ -325,6 +325,10 @@ def verify(
     scheduler: Annotated[str | None, typer.Option(
         "--scheduler", metavar="ADDRESS", help="Dask scheduler address, "
                          "or 'local' to start a local cluster.")] = None,
+    ship_plugins: Annotated[bool, typer.Option(
+        "--ship-plugins", metavar="", help="With --scheduler: upload the plugins' "
+                                "source to the Dask workers (for plugins not installed there)."
+                                )] = False,
     sensitivity: Annotated[bool, typer.Option(
         "--sensitivity", metavar="", help="Re-evaluate claims under "
                            "each alternative of the domain's unstated choices.")] = False,
@@ -356,7 +360,8 @@ def verify(
         warnings.simplefilter("always", CacheWarning)
         results, runs = run_verify(chosen, cache=cache, jobs=jobs, seeds=seeds,
                                    scheduler=scheduler, sensitivity=sensitivity,
-                                   timeout=timeout, on_progress=progress)
+                                   timeout=timeout, on_progress=progress,
+                                   ship_plugins=ship_plugins)
     for w in caught:
         if issubclass(w.category, CacheWarning):
             _err(f"audit: warning: {w.message}")

@@ -44,6 +44,7 @@ __all__ = [
     "RunRequest",
     "Variant",
     "build_runs_table",
+    "check_workers",
     "claim_result_key",
     "evaluate_claim",
     "execute",
@@ -483,8 +484,13 @@ def execute(
     scheduler: str | None = None,
     timeout: float | None = None,
     on_progress: ProgressFn | None = None,
+    ship_plugins: bool = False,
 ) -> dict[str, dict[str, Any]]:
-    """Run every request not in the cache; return key -> {metrics, error, seconds, cache_hit}."""
+    """Run every request not in the cache; return key -> {metrics, error, seconds, cache_hit}.
+
+    On a Dask cluster the workers must import every plugin module the runs need; that is
+    checked first (`ship_plugins` uploads the plugins' source to the workers instead).
+    """
     results: dict[str, dict[str, Any]] = {}
     misses: list[RunRequest] = []
     for key, req in requests.items():
@@ -510,8 +516,10 @@ def execute(
     n_jobs = resolve_jobs(jobs)
     chunks = _chunks(misses, 1 if scheduler is None and n_jobs == 1 else n_jobs)
     tasks = []
+    infos = []
     for chunk in chunks:
         info = plugins.get_solver(chunk[0].solver)
+        infos.append(info)
         items = [(r.key, maps[r.map_digest], r.solver_seed) for r in chunk]
         tasks.append((info.fn, info.batch, dict(chunk[0].params), items, timeout))
 
@@ -531,7 +539,8 @@ def execute(
             on_progress(done, total)
 
     if scheduler:
-        _execute_dask(tasks, scheduler, n_jobs, collect)
+        _execute_dask(tasks, scheduler, n_jobs, collect,
+                      modules=plugins.plugin_modules(infos), ship=ship_plugins)
     elif n_jobs == 1 or len(tasks) == 1:
         for t in tasks:
             collect(_run_chunk(*t))
@@ -568,8 +577,64 @@ def _run_isolated(tasks: list[tuple], collect: Callable[[list], None]) -> None:
             collect([(key, None, why, 0.0) for key, _, _ in task[3]])
 
 
+def _import_errors(modules: list[str]) -> dict[str, str]:
+    """Return module -> one-line import error, for the modules this process cannot import.
+
+    Run on every Dask worker (`Client.run`) before any task is sent: a task whose solver
+    lives in a module a worker lacks fails only as "Error during deserialization".
+    """
+    import importlib
+
+    out = {}
+    for module in modules:
+        try:
+            importlib.import_module(module)
+        except Exception as exc:
+            out[module] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+    return out
+
+
+def _ship(client: Any, modules: list[str]) -> None:
+    """Upload the source of each plugin's top-level package (or module) to every worker."""
+    import importlib
+    import tempfile
+    import zipfile
+
+    tops = dict.fromkeys(m.split(".")[0] for m in modules)
+    tops.pop("audit", None)  # audit itself must be installed on the workers
+    with tempfile.TemporaryDirectory(prefix="audit-ship-") as tmp:
+        for top in tops:
+            mod = importlib.import_module(top)
+            origin = Path(getattr(mod, "__file__", "") or "")
+            if origin.name == "__init__.py":  # a package: ship it as a zip on sys.path
+                archive = Path(tmp) / f"{top}.zip"
+                with zipfile.ZipFile(archive, "w") as zf:
+                    for f in sorted(origin.parent.rglob("*.py")):
+                        zf.write(f, Path(top) / f.relative_to(origin.parent))
+                client.upload_file(str(archive), load=False)
+            elif origin.suffix == ".py":
+                client.upload_file(str(origin), load=False)
+
+
+def check_workers(client: Any, modules: list[str], *, ship: bool = False) -> None:
+    """Fail in one line unless every worker imports `modules` (after shipping, if asked)."""
+    if ship:
+        _ship(client, modules)
+    missing = {w: errs for w, errs in client.run(_import_errors, modules).items() if errs}
+    if not missing:
+        return
+    bad = sorted({m for errs in missing.values() for m in errs})
+    first = next(errs[bad[0]] for errs in missing.values() if bad[0] in errs)
+    raise UsageError(
+        f"'--scheduler' workers must import the plugin module{'s' if len(bad) > 1 else ''} "
+        f"{', '.join(bad)} (got {first} on {len(missing)} of "
+        f"{len(client.scheduler_info()['workers'])} workers); install the plugin on the "
+        f"workers, or pass --ship-plugins to upload its source")
+
+
 def _execute_dask(tasks: list[tuple], scheduler: str, n_jobs: int,
-                  collect: Callable[[list], None]) -> None:
+                  collect: Callable[[list], None], *, modules: Sequence[str] = (),
+                  ship: bool = False) -> None:
     """Run chunk tasks on a Dask cluster: `local` starts one, anything else is an address."""
     try:
         from distributed import Client, LocalCluster, as_completed
@@ -587,6 +652,7 @@ def _execute_dask(tasks: list[tuple], scheduler: str, n_jobs: int,
             except OSError as exc:
                 raise UsageError(f"'--scheduler' must be a reachable Dask scheduler "
                                  f"(got {scheduler!r}: {exc})") from exc
+        check_workers(client, list(modules), ship=ship)
         futures = {client.submit(_run_chunk, *t, pure=False): t for t in tasks}
         for fut in as_completed(futures):
             try:
@@ -1158,6 +1224,7 @@ def verify(
     sensitivity: bool = False,
     timeout: float | None = None,
     on_progress: ProgressFn | None = None,
+    ship_plugins: bool = False,
 ) -> tuple[dict[str, Any], Any]:
     """Plan, execute and evaluate claims; return (results dict, runs DataFrame)."""
     from audit import checks
@@ -1167,7 +1234,8 @@ def verify(
     damaged = cache.damaged  # the cache may have served earlier verifications
     plan_obj = plan(claims, seeds=seeds, sensitivity=sensitivity)
     results = execute(plan_obj.requests, plan_obj.maps, cache=cache, jobs=jobs,
-                      scheduler=scheduler, timeout=timeout, on_progress=on_progress)
+                      scheduler=scheduler, timeout=timeout, on_progress=on_progress,
+                      ship_plugins=ship_plugins)
     runs = build_runs_table(plan_obj, results)
     ctx = checks.CheckContext(runs=runs, plan=plan_obj)
     claim_results, own = _evaluate_cached(plan_obj, results, timeout, ctx,

@@ -31,7 +31,7 @@ import numpy as np
 
 import audit.domains.gridworld.solvers  # noqa: F401  registers the solvers
 from audit.domains.gridworld.maps import resolve_map
-from audit.registry import get_solver
+from audit.plugins import get_solver
 from audit.stats import growth_exponent
 
 __all__ = ["INTERACTIVE_S", "Row", "main", "maps_of_size", "measure", "report"]

@@ -13,7 +13,7 @@ import pytest
 from audit.cache import canonical_json
 from audit.domains.gridworld import figures as gw_figures
 from audit.domains.gridworld.maps import map_label, resolve_map
-from audit.registry import figures, get_figure, get_solver
+from audit.plugins import figures, get_figure, get_solver
 from audit.report.figures import render_figure
 
 MAP1, MAP2 = 1, 2
@@ -96,7 +96,7 @@ def _svg_text(svg: str) -> str:
 # ------------------------------------------------------------------------ registration
 
 
-def test_figures_are_registered_with_the_registry():
+def test_figures_are_registered_through_the_plugin_api():
     for name, fn in (("routes", gw_figures.routes_figure),
                      ("tracking", gw_figures.tracking_figure),
                      ("scaling", gw_figures.scaling_figure)):
