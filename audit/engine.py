@@ -611,9 +611,9 @@ def _ship(client: Any, modules: list[str]) -> None:
                 with zipfile.ZipFile(archive, "w") as zf:
                     for f in sorted(origin.parent.rglob("*.py")):
                         zf.write(f, Path(top) / f.relative_to(origin.parent))
-                client.upload_file(str(archive), load=False)
+                client.upload_file(str(archive))  # load: puts the zip on sys.path
             elif origin.suffix == ".py":
-                client.upload_file(str(origin), load=False)
+                client.upload_file(str(origin))
 
 
 def check_workers(client: Any, modules: list[str], *, ship: bool = False) -> None:

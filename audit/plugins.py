@@ -117,16 +117,6 @@ class AuditHookSpec:
         """Add subcommands to the `audit` command line (`app.command()(fn)`)."""
 
 
-class _CoreFigures:
-    """The core's own generic figures (band, bars, curve, break_even), registered as a plugin."""
-
-    @hookimpl
-    def audit_add_figures(self) -> Mapping[str, Callable[..., Any]]:
-        from audit.report.figures import BUILTIN_FIGURES
-
-        return BUILTIN_FIGURES
-
-
 _lock = threading.RLock()
 _manager: pluggy.PluginManager | None = None
 _collected: set[int] = set()  # id() of plugins whose declarations are in the registry
@@ -142,7 +132,6 @@ def manager() -> pluggy.PluginManager:
         if _manager is None:
             pm = pluggy.PluginManager(PROJECT)
             pm.add_hookspecs(AuditHookSpec)
-            pm.register(_CoreFigures(), name="audit.core-figures")
             _manager = pm
         return _manager
 
@@ -331,7 +320,7 @@ def get_figure(name: str) -> Callable[..., Any]:
 
 
 def figures() -> dict[str, Callable[..., Any]]:
-    """Return every figure function by kind."""
+    """Return every plugin's figure function by kind (the core's own are in the report)."""
     load()
     return registry.figures()
 

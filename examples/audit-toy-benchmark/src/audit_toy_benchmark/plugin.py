@@ -25,6 +25,15 @@ def load_dataset(spec: Any) -> dict[str, Any]:
     return {"size": size, "separation": float(sep)}
 
 
+def check_dataset(spec: Any) -> list[tuple[str, str]]:
+    """Return (expected, got) for a dataset too large to draw (checked before building it)."""
+    blobs = spec.get("blobs") if isinstance(spec, dict) else None
+    size = blobs.get("size") if isinstance(blobs, dict) else None
+    if isinstance(size, int) and not isinstance(size, bool) and not 2 <= size <= 10_000_000:
+        return [("'size' in [2, 10000000]", repr(size))]
+    return []
+
+
 def dataset_digest(data: dict[str, Any]) -> str:
     """Return the content hash of a dataset spec (the data are drawn from it and the seed)."""
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
@@ -71,9 +80,9 @@ def audit_add_domains() -> list[DomainInfo]:
                                 (0.2, 0.8))],
         default_seeds=10,
         packages=("numpy",),
-        example_instances=({"blobs": {"size": 50_000, "separation": 2.0}},),
-        # The domain's own bounds: 50 000-point datasets and 200 000-point batches are fine.
-        bounds={"size": (2, 10_000_000), "batch_size": (1, 10_000_000)},
+        example_instance={"blobs": {"size": 50_000, "separation": 2.0}},
+        # The domain's own bound: a 50 000-point dataset is fine, 10**8 is refused unbuilt.
+        check_instance=check_dataset,
     )]
 
 

@@ -1,0 +1,314 @@
+"""Tests of the plugin API: discovery, hooks, a core that names no domain, no import cycle."""
+
+from __future__ import annotations
+
+import ast
+import importlib.metadata
+import json
+import os
+import re
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import networkx as nx
+import pytest
+
+from audit import plugins, registry
+from audit.errors import PluginError
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "audit"
+EXAMPLE = ROOT / "examples" / "audit-toy-benchmark"
+
+
+def test_public_names() -> None:
+    for name in plugins.__all__:
+        assert hasattr(plugins, name), name
+
+
+# --------------------------------------------------------------------------- structure
+
+def _core_files() -> list[Path]:
+    return [p for p in PACKAGE.rglob("*.py") if "domains" not in p.relative_to(PACKAGE).parts]
+
+
+def test_the_core_names_no_domain() -> None:
+    # grep -rnE "gridworld|audit.domains" audit --exclude-dir=domains finds nothing.
+    pattern = re.compile(r"gridworld|audit.domains")
+    hits = [f"{p.relative_to(ROOT)}:{n}: {line.strip()}"
+            for p in PACKAGE.rglob("*") if p.is_file() and "domains" not in
+            p.relative_to(PACKAGE).parts and p.suffix in (".py", ".j2", ".md", ".txt")
+            for n, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+            if pattern.search(line)]
+    assert hits == []
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _import_graph() -> nx.DiGraph:
+    """Return the import graph of `audit`: every import statement, function-local ones too.
+
+    A function-local (lazy) import cannot break initialisation, but it is still a
+    dependency: the cycles this test was written against (engine <-> checks, the map
+    module <-> A*) were all lazy, so they count. Only `if TYPE_CHECKING:` blocks (never
+    executed) are left out.
+    """
+    modules = {_module_name(p): p for p in PACKAGE.rglob("*.py")}
+    graph = nx.DiGraph()
+    graph.add_nodes_from(modules)
+    for name, path in modules.items():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        skipped = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
+                   and "TYPE_CHECKING" in ast.unparse(node.test) for n in ast.walk(node)}
+        for node in [tree]:
+            for sub in ast.walk(node):
+                if id(sub) in skipped:
+                    continue
+                targets: list[str] = []
+                if isinstance(sub, ast.Import):
+                    targets = [a.name for a in sub.names]
+                elif isinstance(sub, ast.ImportFrom):
+                    base = sub.module or ""
+                    if sub.level:
+                        base = ".".join(package.split(".")[: len(package.split(".")) - sub.level
+                                                            + 1] + ([base] if base else []))
+                    targets = [base] + [f"{base}.{a.name}" for a in sub.names]
+                for t in targets:
+                    # Importing a.b.c initialises a, a.b and a.b.c; a module's own ancestor
+                    # packages are always initialised (begun) before it, so those are not
+                    # dependencies of it.
+                    parts = t.split(".")
+                    for i in range(1, len(parts) + 1):
+                        mod = ".".join(parts[:i])
+                        if mod in modules and mod != name and not name.startswith(mod + "."):
+                            graph.add_edge(name, mod)
+    return graph
+
+
+def test_no_import_cycle_in_the_package() -> None:
+    graph = _import_graph()
+    cycles = list(nx.simple_cycles(graph))
+    assert cycles == [], cycles[:5]
+    assert graph.has_edge("audit.engine", "audit.plan")
+    assert graph.has_edge("audit.checks", "audit.plan")
+    assert not graph.has_edge("audit.checks", "audit.engine")
+
+
+def test_the_import_graph_sees_a_cycle(tmp_path: Path) -> None:
+    # The oracle works: a known two-module cycle is found by networkx.
+    g = nx.DiGraph([("a", "b"), ("b", "a")])
+    assert not nx.is_directed_acyclic_graph(g)
+
+
+# --------------------------------------------------------------------------- discovery
+
+def test_the_grid_world_is_an_entry_point_of_the_package() -> None:
+    pyproject = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    eps = pyproject["project"]["entry-points"][plugins.ENTRY_POINT_GROUP]
+    assert eps == {"gridworld": "audit.domains.gridworld.plugin"}
+    installed = {ep.name: ep.value for ep in
+                 importlib.metadata.entry_points(group=plugins.ENTRY_POINT_GROUP)}
+    assert installed.get("gridworld") == "audit.domains.gridworld.plugin"
+    pm = plugins.load()
+    assert pm.get_plugin("gridworld") is not None  # registered under its entry-point name
+    assert plugins.get_domain("gridworld").default_seeds == 15
+    assert plugins.get_solver("astar").domain == "gridworld"
+    assert "routes" in plugins.figures()
+
+
+def test_discovery_imports_no_numeric_stack() -> None:
+    code = ("import sys; from audit import plugins; pm = plugins.discover(); "
+            "print(sorted(n for n, _ in pm.list_name_plugin()), "
+            "[m for m in ('numpy', 'pandas', 'scipy') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, check=True)
+    assert "'gridworld'" in out.stdout and out.stdout.strip().endswith("[]")
+
+
+class _Plugin:
+    """A plugin object with every hook (tests register it directly)."""
+
+    def __init__(self, prefix: str) -> None:
+        self.prefix = prefix
+        self.calls = 0
+
+    @plugins.hookimpl
+    def audit_add_solvers(self):
+        self.calls += 1
+        return [plugins.SolverInfo(f"{self.prefix}_solver", lambda m, *, seed: {"x": 1.0},
+                                   "toy", True, metrics=("x",))]
+
+    @plugins.hookimpl
+    def audit_add_checks(self):
+        return [plugins.CheckInfo(f"{self.prefix}_check", lambda res, ctx: [])]
+
+
+def test_a_registered_plugin_is_collected_once() -> None:
+    plugin = _Plugin("once")
+    try:
+        plugins.register_plugin(plugin, name="test-once")
+        plugins.load()
+        plugins.register_plugin(plugin, name="test-once")
+        assert plugins.get_solver("once_solver").metrics == ("x",)
+        assert "once_check" in plugins.checks()
+        assert plugin.calls == 1
+    finally:
+        plugins.manager().unregister(plugin)
+        registry.unregister("once_solver")
+        registry._checks.pop("once_check", None)
+
+
+class _BadPlugin:
+    def __init__(self, bad) -> None:
+        self.bad = bad
+
+    @plugins.hookimpl
+    def audit_add_domains(self):
+        return self.bad
+
+
+@pytest.mark.parametrize("bad", [[3], ["astar"], 5])
+def test_a_hook_returning_the_wrong_thing_is_one_line(bad) -> None:
+    plugin = _BadPlugin(bad)
+    try:
+        with pytest.raises(PluginError, match=r"audit_add_domains' must|must declare"):
+            plugins.register_plugin(plugin, name=f"test-bad-{id(bad)}")
+    finally:
+        plugins.manager().unregister(plugin)
+
+
+def test_plugin_checks_run_with_the_builtins() -> None:
+    from audit import checks
+
+    plugin = _Plugin("extra")
+    try:
+        plugins.register_plugin(plugin, name="test-extra")
+        fns, family = checks.all_checks()
+        assert "extra_check" in fns and "extra_check" not in family
+        assert list(fns)[: len(checks.CHECKS)] == list(checks.CHECKS)
+    finally:
+        plugins.manager().unregister(plugin)
+        registry.unregister("extra_solver")
+        registry._checks.pop("extra_check", None)
+
+
+def test_plugin_module_from_the_environment(tmp_path: Path, audit_env) -> None:
+    (tmp_path / "envplug.py").write_text(
+        "from audit.plugins import hookimpl, SolverInfo\n"
+        "@hookimpl\n"
+        "def audit_add_solvers():\n"
+        "    return [SolverInfo('env_solver', lambda m, *, seed: {'x': 1.0}, 'toy', True,"
+        " metrics=('x',))]\n")
+    env = {**audit_env, "PYTHONPATH": os.pathsep.join([str(tmp_path), audit_env["PYTHONPATH"]]),
+           "AUDIT_PLUGINS": "toy_solvers,envplug"}
+    code = "from audit import plugins; print(plugins.get_solver('env_solver').name)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, env=env, check=True)
+    assert out.stdout.strip() == "env_solver"
+
+
+def test_the_starter_claim_reads_the_first_domain(monkeypatch: pytest.MonkeyPatch) -> None:
+    from audit import cli
+
+    domain = plugins.DomainInfo("first", lambda s: s, str, str, default_seeds=7,
+                                example_instances=({"task": "a"},))
+    solver = plugins.SolverInfo("first_sto", lambda m, *, seed: {"y": 1.0}, "first", False,
+                                metrics=("y",))
+    monkeypatch.setattr(plugins, "domains", lambda: {"first": domain})
+    monkeypatch.setattr(plugins, "solvers", lambda: {"first_sto": solver})
+    text = cli.starter_claim("x", "significance")
+    assert "seeds: 7 " in text and 'instances: [{"task": "a"}]' in text
+    assert "solver: first_sto" in text and "metric: y" in text
+
+
+# --------------------------------------------------------------------------- the example
+
+def _install_as_distribution(site: Path) -> dict[str, str]:
+    """Write the example's dist-info from its pyproject (what `pip install` records)."""
+    meta = tomllib.loads((EXAMPLE / "pyproject.toml").read_text())["project"]
+    info = site / f"{meta['name'].replace('-', '_')}-{meta['version']}.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {meta['name']}\n"
+                                   f"Version: {meta['version']}\n")
+    lines = []
+    for group, eps in meta["entry-points"].items():
+        lines.append(f"[{group}]")
+        lines += [f"{k} = {v}" for k, v in eps.items()]
+    (info / "entry_points.txt").write_text("\n".join(lines) + "\n")
+    return {"PYTHONPATH": os.pathsep.join([str(site), str(EXAMPLE / "src"), str(ROOT)])}
+
+
+def test_the_worked_example_validates_and_verifies_through_its_entry_point(tmp_path) -> None:
+    env = {**os.environ, **_install_as_distribution(tmp_path / "site"),
+           "AUDIT_CACHE_DIR": str(tmp_path / "cache")}
+    env.pop("AUDIT_PLUGINS", None)
+    run = [sys.executable, "-m", "audit"]
+    found = subprocess.run(
+        [sys.executable, "-c", "from audit import plugins; pm = plugins.load(); "
+         "print(pm.get_plugin('toybench').__name__)"],
+        capture_output=True, text=True, env=env, cwd=tmp_path, check=True)
+    assert found.stdout.strip() == "audit_toy_benchmark.plugin"  # loaded as an entry point
+    claims = EXAMPLE / "claims"
+    ok = subprocess.run([*run, "validate", str(claims)], capture_output=True, text=True,
+                        env=env, cwd=tmp_path)
+    assert ok.returncode == 0, ok.stderr  # size: 50000 and batch_size: 200000 are its bounds
+    out = tmp_path / "report"
+    done = subprocess.run([*run, "verify", str(claims), "--out", str(out), "-j", "1"],
+                          capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    results = json.loads((out / "results.json").read_text())
+    verdicts = {c["id"]: c["verdict"] for c in results["claims"]}
+    assert verdicts == {"toy-nc-near-bayes": "reproduced", "toy-bayes-rate": "reproduced",
+                        "toy-nc-beats-bayes": "not reproduced"}
+    assert results["seeds"]["default"] == {"toybench": 10}
+    assert "gridworld" not in json.dumps(results["choices"])
+    helptext = subprocess.run([*run, "--help"], capture_output=True, text=True, env=env,
+                              cwd=tmp_path, check=True).stdout
+    assert "toybench-datasets" in helptext and "maps" in helptext
+
+
+# --------------------------------------------------------------------------- Dask
+
+def test_a_plugin_the_workers_cannot_import_is_named_in_one_line(tmp_path: Path) -> None:
+    distributed = pytest.importorskip("distributed")
+    from audit.engine import check_workers
+    from audit.errors import UsageError
+
+    pkg = tmp_path / "clientonly_plugin"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "solver.py").write_text("def solve(m, *, seed=None):\n    return {'x': 1.0}\n")
+    import importlib.util
+
+    # Importable in this process only: loaded from its files into sys.modules, never put on
+    # sys.path (which worker processes would inherit).
+    for name, file in (("clientonly_plugin", pkg / "__init__.py"),
+                       ("clientonly_plugin.solver", pkg / "solver.py")):
+        spec = importlib.util.spec_from_file_location(
+            name, file, submodule_search_locations=[str(pkg)] if file.name == "__init__.py"
+            else None)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+    try:
+        with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                      dashboard_address=None, silence_logs=40) as cluster, \
+                distributed.Client(cluster) as client:
+            check_workers(client, ["audit.cache"])  # audit is installed on the workers
+            with pytest.raises(UsageError) as err:
+                check_workers(client, ["clientonly_plugin.solver"])
+            message = str(err.value)
+            assert "\n" not in message and "clientonly_plugin.solver" in message
+            assert "ModuleNotFoundError" in message and "--ship-plugins" in message
+            check_workers(client, ["clientonly_plugin.solver"], ship=True)  # uploaded: fine
+    finally:
+        for name in [m for m in sys.modules if m.startswith("clientonly_plugin")]:
+            del sys.modules[name]
