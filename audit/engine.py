@@ -1080,8 +1080,9 @@ def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
             params_json[id(req.params)] = canonical_json(req.params)
         row: dict[str, Any] = {
             "run_id": req.run_id, "claim_ids": ";".join(sorted(set(by_key.get(key, [])))),
-            "solver": req.solver, "map": req.map_label, "params": params_json[id(req.params)],
-            "seed": req.seed, "cache_hit": bool(res["cache_hit"]), "map_digest": req.map_digest,
+            "solver": req.solver, "instance": req.map_label,
+            "params": params_json[id(req.params)], "seed": req.seed,
+            "cache_hit": bool(res["cache_hit"]), "instance_digest": req.map_digest,
             "seconds": float(res["seconds"]), "error": res["error"],
         }
         checksum = res.get("checksum")
@@ -1099,7 +1100,9 @@ def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
                 row[name] = (str(value) if isinstance(value, EncodedJSON)
                              else json.dumps(value, separators=(",", ":")))
         rows.append(row)
-    base = ["run_id", "claim_ids", "solver", "map", "params", "seed", "cache_hit", "map_digest",
+    # `instance`: the label of the instance the run used (a map, a task, a dataset).
+    base = ["run_id", "claim_ids", "solver", "instance", "params", "seed", "cache_hit",
+            "instance_digest",
             "seconds", "error"]
     # Non-scalar outputs (JSON text) last, in the order solvers first returned them.
     columns = base + sorted(c for c in scalar_cols if c not in base) + list(json_cols)

@@ -56,7 +56,7 @@ def test_every_kind_end_to_end(toy_claims, tmp_path: Path) -> None:
 
 def test_runs_table_follows_the_contract(toy_claims, tmp_path: Path) -> None:
     _, runs = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
-    assert list(runs.columns[:7]) == ["run_id", "claim_ids", "solver", "map", "params", "seed",
+    assert list(runs.columns[:7]) == ["run_id", "claim_ids", "solver", "instance", "params", "seed",
                                       "cache_hit"]
     assert runs.columns[-1] == "path" and "score" in runs.columns
     assert runs["run_id"].is_unique
@@ -226,7 +226,8 @@ def test_write_results_fallback(toy_claims, tmp_path: Path) -> None:
     paths = engine.write_results(results, runs, tmp_path / "out")
     assert [p.name for p in paths] == ["results.json", "runs.csv"]
     assert json.loads(paths[0].read_text())["claims"][0]["id"] == toy_claims[0].id
-    assert paths[1].read_text().startswith("run_id,claim_ids,solver,map,params,seed,cache_hit")
+    assert paths[1].read_text().startswith(
+        "run_id,claim_ids,solver,instance,params,seed,cache_hit")
 
 
 PART_ERROR = """\

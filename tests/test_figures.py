@@ -29,8 +29,8 @@ def _row(solver: str, spec, claim_id: str, **params) -> dict:
     metrics = info.fn(grid, seed=None, **merged)
     run_id = hashlib.sha256(canonical_json([solver, grid.digest(), merged]).encode()).hexdigest()
     row = {"run_id": run_id[:16], "claim_ids": claim_id, "solver": solver,
-           "map": map_label(spec), "params": canonical_json(merged), "seed": None,
-           "cache_hit": False, "map_digest": grid.digest(), "seconds": 0.01, "error": None}
+           "instance": map_label(spec), "params": canonical_json(merged), "seed": None,
+           "cache_hit": False, "instance_digest": grid.digest(), "seconds": 0.01, "error": None}
     for k, v in metrics.items():
         row[k] = json.dumps(v) if isinstance(v, list) else v
     return row
@@ -132,7 +132,7 @@ def test_routes_draws_each_path_through_its_cells_slightly_off_centre(routes_dat
     routes = [ln for ln in panel.lines if len(ln.get_xdata()) > 2]
     assert len(routes) == 2
     for line, solver in zip(routes, ("policy_iteration", "astar"), strict=True):
-        path = json.loads(df[(df["solver"] == solver) & (df["map"] == "map 1")]["path"].iloc[0])
+        path = json.loads(df[(df["solver"] == solver) & (df["instance"] == "map 1")]["path"].iloc[0])
         centres = np.array(path, float)[:, ::-1] + 0.5
         drawn = np.column_stack((line.get_xdata(), line.get_ydata()))
         off = np.hypot(*(drawn - centres).T)
@@ -241,7 +241,7 @@ def test_scaling_fits_growth_exponents_per_solver_line(scaling_data):
     assert ax.get_xscale() == ax.get_yscale() == "log"
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert len(labels) == 2 and labels[0].startswith("A*(4)") and labels[1].startswith("A*(8)")
-    size = df["map_digest"].map(SIZES)
+    size = df["instance_digest"].map(SIZES)
     for label, actions in zip(labels, (4, 8), strict=True):
         mine = df["params"].map(lambda p, a=actions: json.loads(p)["actions"] == a)
         means = df[mine].groupby(size[mine])["expanded"].mean()  # over the maps of a size
@@ -257,7 +257,7 @@ def test_scaling_legend_gives_the_exponents_interval_from_stats(scaling_data):
     (ax,) = gw_figures.scaling_figure(df, claim).axes
     label = ax.get_legend().get_texts()[1].get_text()  # A*(8)
     mine = df["params"].map(lambda p: json.loads(p)["actions"] == 8)
-    size = df["map_digest"].map(SIZES)
+    size = df["instance_digest"].map(SIZES)
     means = df[mine].groupby(size[mine])["expanded"].mean()
     fit = growth_exponent(means.index.to_numpy(float), means.to_numpy(float))
     assert label.endswith(f"n^{{{fit.exponent:.2f}}}$ ± {(fit.ci[1] - fit.ci[0]) / 2:.2f}")

@@ -201,3 +201,20 @@ def test_render_text_marks_path():
     text = render_text(grid, astar(grid, 8).path)
     assert text.count("*") == len(astar(grid, 8).path) - 2
     assert "S" in text and "G" in text
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_reachable_agrees_with_networkx_and_astar(seed: int) -> None:
+    import networkx as nx
+
+    from audit.domains.gridworld.astar import astar
+
+    rng = np.random.default_rng(seed)
+    size = int(rng.integers(2, 12))
+    obstacles = rng.random((size, size)) < 0.35
+    obstacles[0, 0] = obstacles[-1, -1] = False
+    grid = GridMap(obstacles, (0, 0), (size - 1, size - 1))
+    g = nx.grid_2d_graph(size, size)
+    g.remove_nodes_from([tuple(map(int, c)) for c in np.argwhere(obstacles)])
+    expected = nx.has_path(g, (0, 0), (size - 1, size - 1))
+    assert grid.reachable() == expected == astar(grid, actions=4).success

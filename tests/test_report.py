@@ -37,7 +37,10 @@ def load_results() -> dict:
 
 
 def load_runs() -> pd.DataFrame:
-    return pd.read_csv(RUNS)
+    runs = pd.read_csv(RUNS)
+    # As the engine marks them: the non-scalar outputs, JSON text (hidden from tables).
+    runs.attrs["json_columns"] = [c for c in ("path", "curve") if c in runs.columns]
+    return runs
 
 
 @pytest.fixture(scope="module")
@@ -394,8 +397,8 @@ def test_unknown_figure_kind_raises_figure_error() -> None:
 
 
 def test_figure_lookup_without_registry(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setitem(sys.modules, "audit.registry", None)  # import now raises ImportError
-    with pytest.raises(FigureError, match="no figure registry"):
+    monkeypatch.setitem(sys.modules, "audit.plugins", None)  # import now raises ImportError
+    with pytest.raises(FigureError, match="no plugin API"):
         render_figure("routes", load_runs(), {"id": "x"}, {})
 
 
@@ -410,9 +413,9 @@ def test_figure_lookup_through_registry(monkeypatch: pytest.MonkeyPatch) -> None
         fig.add_subplot().plot([0, 1], [1, 0])
         return fig
 
-    fake = types.ModuleType("audit.registry")
+    fake = types.ModuleType("audit.plugins")
     fake.get_figure = lambda kind: {"routes": routes}[kind]
-    monkeypatch.setitem(sys.modules, "audit.registry", fake)
+    monkeypatch.setitem(sys.modules, "audit.plugins", fake)
     svg = render_figure("routes", load_runs(), {"id": "x"}, {"maps": [1], "caption": "c"})
     assert svg.startswith("<svg ")
     assert seen == {"maps": [1]}  # presentation options stay with the report

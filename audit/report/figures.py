@@ -429,8 +429,10 @@ def _lookup(kind: str) -> FigureFn:
     """Return the figure function for kind: a built-in one, else a plugin's."""
     if kind in BUILTIN_FIGURES:
         return BUILTIN_FIGURES[kind]
-    from audit.plugins import get_figure
-
+    try:
+        from audit.plugins import get_figure
+    except ImportError:
+        raise FigureError(f"unknown figure kind {kind!r} (no plugin API available)") from None
     try:
         return get_figure(kind)
     except KeyError as exc:

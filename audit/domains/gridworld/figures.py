@@ -292,9 +292,10 @@ def _claim_rows(runs: pd.DataFrame, claim: Mapping[str, Any], kind: str,
                 labels.add(map_label(spec))
                 with contextlib.suppress(ValueError, TypeError):  # the engine reports it
                     digests.add(_load_spec(_canonical(spec)).digest())
-        on_map = runs["map"].astype(str).isin(labels) if "map" in runs.columns else False
-        if "map_digest" in runs.columns:
-            on_map = on_map | runs["map_digest"].astype(str).isin(digests)
+        on_map = (runs["instance"].astype(str).isin(labels) if "instance" in runs.columns
+                  else False)
+        if "instance_digest" in runs.columns:
+            on_map = on_map | runs["instance_digest"].astype(str).isin(digests)
         solvers = {c["solver"] for c in conditions.values()}
         mine = mine | (runs["solver"].astype(str).isin(solvers) & on_map)
     df = runs[mine]
@@ -331,8 +332,8 @@ def _match_runs(runs: pd.DataFrame, claim: Mapping[str, Any], kind: str
     for i, (_, row) in enumerate(df.iterrows()):
         solver = str(row.get("solver", ""))
         params = _json_cell(row.get("params")) or {}
-        label = "" if _is_missing(row.get("map")) else str(row.get("map"))
-        digest = row.get("map_digest") if "map_digest" in row.index else None
+        label = "" if _is_missing(row.get("instance")) else str(row.get("instance"))
+        digest = row.get("instance_digest") if "instance_digest" in row.index else None
         digest = None if _is_missing(digest) else str(digest)
         seed = row.get("seed")
         seed = None if _is_missing(seed) else int(seed)
@@ -904,8 +905,9 @@ def scaling_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any)
                              "name one with option 'metric'")
     for m in metrics:
         if not isinstance(m, str) or m not in df.columns:
-            cols = [c for c in df.columns if c not in ("run_id", "claim_ids", "solver", "map",
-                                                       "params", "seed", "path", "map_digest")]
+            cols = [c for c in df.columns if c not in ("run_id", "claim_ids", "solver", "instance",
+                                                       "params", "seed", "path",
+                                                       "instance_digest")]
             raise ValueError(f"'scaling' option 'metric' must be a runs-table column, one of "
                              f"{cols} (got {m!r})")
     if by == "solver":
