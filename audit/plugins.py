@@ -23,8 +23,9 @@ module must be light (declarations only; NumPy and friends imported inside the s
 functions or the hooks), because `audit --help` loads it to collect CLI commands.
 
 The hooks are `pluggy` hook specifications (the plugin manager pytest is built on); see
-`AuditHookSpec` and docs/plugins.md for the contract. The second half of this module is the
-core's side: lookups that load the plugins first.
+`AuditHookSpec` and docs/plugins.md for the contract. A plugin author needs the
+declaration types, `hookimpl` and the constants; the functions (`load`, `get_solver`, ...)
+are the core's side: lookups that load the plugins first.
 """
 
 from __future__ import annotations
@@ -46,7 +47,6 @@ if TYPE_CHECKING:
     import typer
 
 __all__ = [
-    # for plugin authors
     "ENTRY_POINT_GROUP",
     "ENV_VAR",
     "FALLBACK_SEEDS",
@@ -58,9 +58,6 @@ __all__ = [
     "Metric",
     "Param",
     "SolverInfo",
-    "hookimpl",
-    "hookspec",
-    # for the core
     "add_cli_commands",
     "checks",
     "default_seeds",
@@ -70,6 +67,8 @@ __all__ = [
     "get_domain",
     "get_figure",
     "get_solver",
+    "hookimpl",
+    "hookspec",
     "load",
     "load_plugin_module",
     "manager",

@@ -132,7 +132,8 @@ def test_routes_draws_each_path_through_its_cells_slightly_off_centre(routes_dat
     routes = [ln for ln in panel.lines if len(ln.get_xdata()) > 2]
     assert len(routes) == 2
     for line, solver in zip(routes, ("policy_iteration", "astar"), strict=True):
-        path = json.loads(df[(df["solver"] == solver) & (df["instance"] == "map 1")]["path"].iloc[0])
+        mine = df[(df["solver"] == solver) & (df["instance"] == "map 1")]
+        path = json.loads(mine["path"].iloc[0])
         centres = np.array(path, float)[:, ::-1] + 0.5
         drawn = np.column_stack((line.get_xdata(), line.get_ydata()))
         off = np.hypot(*(drawn - centres).T)

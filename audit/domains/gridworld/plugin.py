@@ -16,7 +16,8 @@ from audit.plugins import DomainInfo, SolverInfo, hookimpl
 if TYPE_CHECKING:
     import typer
 
-__all__ = ["audit_add_commands", "audit_add_domains", "audit_add_figures", "audit_add_solvers", "maps"]
+__all__ = ["audit_add_commands", "audit_add_domains", "audit_add_figures", "audit_add_solvers",
+           "maps"]
 
 
 @hookimpl
