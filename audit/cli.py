@@ -110,9 +110,11 @@ def _load_plugins(plugins: list[str] | None) -> None:
     """Load the plugins: installed ones, $AUDIT_PLUGINS, and the modules named by --plugin."""
     from audit import plugins as api
 
+    # $AUDIT_PLUGINS is read on every command (load() reads it only once per process).
+    names = [*(plugins or []), *os.environ.get(api.ENV_VAR, "").split(",")]
+    for name in [n.strip() for n in names if n.strip()]:
+        api.load_plugin_module(name)
     api.load()
-    for name in plugins or []:
-        api.load_plugin_module(name.strip())
 
 
 def _load(paths: list[Path], plugins: list[str] | None,
