@@ -16,7 +16,7 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from audit import registry
+from audit import plugins
 from audit.domains.cliffwalking import config
 from audit.domains.cliffwalking.model import CliffMap, build_model, load_map
 from audit.domains.cliffwalking.td import epsilon_schedule, td_control, td_control_batch
@@ -157,16 +157,17 @@ def test_unknown_instances_are_refused(spec: object) -> None:
 
 
 def test_registered_through_the_entry_point_only() -> None:
-    eps = {ep.name: ep.value for ep in entry_points(group=registry.ENTRY_POINT_GROUP)}
-    assert eps.get("cliffwalking") == "audit.domains.cliffwalking.plugin:register"
-    assert not any("cliff" in m for m in registry.BUILTIN_MODULES)
+    eps = {ep.name: ep.value for ep in entry_points(group=plugins.ENTRY_POINT_GROUP)}
+    assert eps.get("cliffwalking") == "audit.domains.cliffwalking.plugin"
+    assert plugins.load().get_plugin("cliffwalking") is not None
+    assert plugins.get_domain("cliffwalking").default_seeds == config.RUNS
     for name in ("cliff_sarsa", "cliff_q_learning", "cliff_expected_sarsa"):
-        info = registry.get_solver(name)
+        info = plugins.get_solver(name)
         assert info.domain == "cliffwalking" and info.batch is not None
         assert {p.name for p in info.params} == set(config.DEFAULTS)
         assert all(p.description for p in info.params)
-    assert {"cliff_curves", "cliff_paths"} <= set(registry.figures())
-    names = {c.name for c in registry.get_domain("cliffwalking").choices()}
+    assert {"cliff_curves", "cliff_paths"} <= set(plugins.figures())
+    names = {c.name for c in plugins.get_domain("cliffwalking").choices()}
     assert {"q_init", "tie_break", "window", "decay_schedule", "runs",
             "curve.smoothing", "alpha"} <= names
 

@@ -113,7 +113,7 @@ def test_the_import_graph_sees_a_cycle(tmp_path: Path) -> None:
 def test_the_grid_world_is_an_entry_point_of_the_package() -> None:
     pyproject = tomllib.loads((ROOT / "pyproject.toml").read_text())
     eps = pyproject["project"]["entry-points"][plugins.ENTRY_POINT_GROUP]
-    assert eps == {"gridworld": "audit.domains.gridworld.plugin"}
+    assert eps["gridworld"] == "audit.domains.gridworld.plugin"
     installed = {ep.name: ep.value for ep in
                  importlib.metadata.entry_points(group=plugins.ENTRY_POINT_GROUP)}
     assert installed.get("gridworld") == "audit.domains.gridworld.plugin"

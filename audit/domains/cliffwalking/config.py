@@ -8,7 +8,7 @@ open is a `Choice` here, with its reason, and the report lists them.
 
 from __future__ import annotations
 
-from audit.registry import Choice
+from audit.plugins import Choice
 
 __all__ = [
     "ASYMPTOTIC_RUNS",

@@ -1,32 +1,30 @@
-"""Register the cliff-walking domain, its three learners and its figures with `audit`.
+"""The cliff-walking domain as an `audit` plugin: its domain, three learners and figures.
 
-The domain's only contact with the toolkit: loaded through the `audit.solvers` entry point
-(pyproject.toml, `cliffwalking = "audit.domains.cliffwalking.plugin:register"`), exactly as
-a third party's package would be, never through the registry's built-in modules. Numba and
-matplotlib are imported only when a run trains or a figure is drawn.
+The domain's only contact with the toolkit: loaded through the `audit.plugins` entry point
+(pyproject.toml, `cliffwalking = "audit.domains.cliffwalking.plugin"`), exactly as a third
+party's package would be. This module stays light (`audit --help` imports it): NumPy, Numba
+and matplotlib are imported only inside the hooks, when a run trains or a figure is drawn.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 from audit.domains.cliffwalking.config import (
     DECAY_SCHEDULES,
     DEFAULTS,
+    RUNS,
     TIE_BREAKS,
     choices,
 )
-from audit.domains.cliffwalking.model import CliffMap, load_map, map_label
-from audit.params import Metric, Param
-from audit.registry import (
-    DomainInfo,
-    SolverInfo,
-    register_domain,
-    register_figure,
-)
+from audit.plugins import DomainInfo, Metric, Param, SolverInfo, hookimpl
 
-__all__ = ["DOMAIN", "METRICS", "PARAMS", "SOLVERS", "register"]
+if TYPE_CHECKING:
+    from audit.domains.cliffwalking.model import CliffMap
+
+__all__ = ["DOMAIN", "METRICS", "PARAMS", "SOLVERS", "audit_add_domains", "audit_add_figures",
+           "audit_add_solvers"]
 
 DOMAIN = "cliffwalking"
 
@@ -145,13 +143,31 @@ SOLVERS: tuple[SolverInfo, ...] = (
 )
 
 
-def register() -> list[SolverInfo]:
-    """Register the domain and its figures; return the solvers for the registry to add."""
+def _digest(grid: CliffMap) -> str:
+    """Return a grid's content hash."""
+    return grid.digest()
+
+
+@hookimpl
+def audit_add_domains() -> Iterable[DomainInfo]:
+    """Return the cliff-walking domain (its instances are grids: `maps: [cliff]`)."""
+    from audit.domains.cliffwalking.model import load_map, map_label
+
+    return [DomainInfo(name=DOMAIN, load_map=load_map, map_digest=_digest,
+                       map_label=map_label, choices=choices, default_seeds=RUNS,
+                       packages=("numba", "gymnasium"),
+                       example_instances=("cliff",))]
+
+
+@hookimpl
+def audit_add_solvers() -> Iterable[SolverInfo]:
+    """Return the three learners."""
+    return list(SOLVERS)
+
+
+@hookimpl
+def audit_add_figures() -> Mapping[str, Callable[..., Any]]:
+    """Return the domain's figures (learning curves, greedy paths)."""
     from audit.domains.cliffwalking.figures import FIGURES
 
-    register_domain(DomainInfo(name=DOMAIN, load_map=load_map,
-                               map_digest=lambda grid: grid.digest(), map_label=map_label,
-                               choices=choices))
-    for name, fn in FIGURES.items():
-        register_figure(name, fn)
-    return list(SOLVERS)
+    return FIGURES
