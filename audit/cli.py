@@ -451,6 +451,11 @@ def _pick_solvers() -> tuple[_Starter, _Starter]:
         domain = domains.get(info.domain)
         return None if domain is None else domain.example_instance
 
+    def seeds(info: Any) -> int:
+        domain = domains.get(info.domain)
+        declared = None if domain is None else domain.default_seeds
+        return declared or plugins.FALLBACK_SEEDS
+
     def first(deterministic: bool) -> _Starter:
         infos = [i for n, i in known.items() if i.deterministic == deterministic
                  and n == i.name and i.metrics]
@@ -460,7 +465,7 @@ def _pick_solvers() -> tuple[_Starter, _Starter]:
         shown = example(info)
         return _Starter(info.name, info.metrics[0],
                         "INSTANCE" if shown is None else json.dumps(shown), info.params,
-                        plugins.default_seeds(info.domain))
+                        seeds(info))
 
     return first(True), first(False)
 

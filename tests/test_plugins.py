@@ -215,11 +215,12 @@ def test_plugin_module_from_the_environment(tmp_path: Path, audit_env) -> None:
     assert out.stdout.strip() == "env_solver"
 
 
-def test_the_starter_claim_reads_the_first_domain(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_starter_claim_reads_the_domains_declarations(
+        monkeypatch: pytest.MonkeyPatch) -> None:
     from audit import cli
 
     domain = plugins.DomainInfo("first", lambda s: s, str, str, default_seeds=7,
-                                example_instances=({"task": "a"},))
+                                example_instance={"task": "a"})
     solver = plugins.SolverInfo("first_sto", lambda m, *, seed: {"y": 1.0}, "first", False,
                                 metrics=("y",))
     monkeypatch.setattr(plugins, "domains", lambda: {"first": domain})

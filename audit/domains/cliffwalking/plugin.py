@@ -156,7 +156,7 @@ def audit_add_domains() -> Iterable[DomainInfo]:
     return [DomainInfo(name=DOMAIN, load_map=load_map, map_digest=_digest,
                        map_label=map_label, choices=choices, default_seeds=RUNS,
                        packages=("numba", "gymnasium"),
-                       example_instances=("cliff",))]
+                       example_instance="cliff")]
 
 
 @hookimpl
