@@ -41,7 +41,7 @@ import pluggy
 from audit import registry
 from audit.errors import PluginError
 from audit.params import Metric, Param
-from audit.registry import CheckInfo, Choice, DomainInfo, SolverInfo
+from audit.registry import CheckInfo, Choice, DomainInfo, SolverInfo, solver, solver_factory
 
 if TYPE_CHECKING:
     import typer
@@ -75,6 +75,8 @@ __all__ = [
     "packages",
     "plugin_modules",
     "register_plugin",
+    "solver",
+    "solver_factory",
     "solvers",
 ]
 
