@@ -154,9 +154,55 @@ def _block(ctx: CheckContext, result: dict[str, Any], index: int) -> tuple[Any, 
 
 # --------------------------------------------------------------------------- checks
 
+def _expects_no_difference(block: Any, outcome: dict[str, Any]) -> bool:
+    """Return whether a block's expected outcome is "no difference" (a small effect is it)."""
+    if block.kind == "significance":
+        return block.expect == "not significant"
+    if block.kind == "comparison":
+        # The published value (or range) is "no difference", not merely the band around it.
+        pub = outcome.get("published")
+        null = 1.0 if block.difference == "ratio" else 0.0
+        if isinstance(pub, list):
+            return pub[0] <= null <= pub[1]
+        return pub is not None and float(pub) == null
+    return False
+
+
+def _proportion_covered(block: Any, rc: Any, per_map: list[list[float]]) -> bool:
+    """Return whether a 0/1 metric is decided by a proportion interval or a test, not spread.
+
+    A success indicator that is 1 in every run still has its Wilson (or Agresti–Caffo)
+    interval when it is averaged, and a permutation test needs no spread, so constant
+    runs are evidence like any other there. Only a 0/1 metric's min, max, median or sd
+    has no interval when every run agrees.
+    """
+    declared = rc.info.metric(block.metric) if hasattr(rc.info, "metric") else None
+    kind = declared.kind if declared is not None else "continuous"
+    binary = kind == "binary" or (kind == "continuous" and all(
+        x in (0.0, 1.0) for v in per_map for x in v))
+    return binary and (block.kind == "significance" or (block.aggregate or "mean") in ("mean",
+                                                                                       "sum"))
+
+
+def _ignores_seed(ctx: CheckContext, rc: Any) -> bool:
+    """Return whether every scalar metric of a condition's runs is the same for every seed."""
+    metrics = [m for m in getattr(rc.info, "metrics", ()) if m in getattr(ctx.runs, "columns", ())]
+    for m in metrics:
+        for v in _values(ctx, rc, m):
+            if len(v) > 1 and max(v) != min(v):
+                return False
+    return bool(metrics)
+
+
 @check("zero_variance")
 def zero_variance(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
-    """Flag a stochastic condition whose metric never varies across seeds."""
+    """Flag a stochastic solver whose metric never varies across seeds, saying why it matters.
+
+    A 0/1 metric that is averaged is not flagged: its proportion interval (Wilson) already
+    says how little n agreeing runs prove. Any other metric that never varies has no spread
+    to build an interval from: either the solver ignores its seed (every metric it reports
+    agrees across seeds) or the seeds are too few to show the spread.
+    """
     out = []
     for i, _outcome, label in _block_evidence(result):
         block, cp = _block(ctx, result, i)
@@ -166,10 +212,25 @@ def zero_variance(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
             if rc.info.deterministic or len(rc.seeds) < 2:
                 continue
             per_map = _values(ctx, rc, block.metric)
-            if per_map and all(len(v) > 1 and max(v) == min(v) for v in per_map):
-                out.append({"kind": "zero_variance", "message": (
-                    f"{_prefix(result, label)}'{block.metric}' of {rc.name} does not vary across "
-                    f"its {len(rc.seeds)} seeds on any map; it was compared exactly")})
+            if not per_map or not all(len(v) > 1 and max(v) == min(v) for v in per_map):
+                continue
+            if _proportion_covered(block, rc, per_map):
+                continue
+            n = min(len(v) for v in per_map)
+            shown = ", ".join(sorted({f"{v[0]:.6g}" for v in per_map}))
+            head = (f"{_prefix(result, label)}'{block.metric}' of {rc.name} takes one value "
+                    f"({shown}) in all {n} runs on each map")
+            if _ignores_seed(ctx, rc):
+                why = ("; every metric its runs report is the same whatever the seed, so the "
+                       "solver appears to ignore its seed (declare it deterministic, or draw "
+                       "its random numbers from the seed it is given)")
+            else:
+                bound = 1.0 - 0.05 ** (1.0 / n)  # Clopper–Pearson upper bound at 0 of n
+                why = (f" although its other metrics vary, so the seed is used: {n} seeds per "
+                       f"map are too few to show this metric's spread (they bound the chance "
+                       f"of another value only to below {bound:.0%}, 95 %)")
+            out.append({"kind": "zero_variance", "severity": "low", "message": (
+                head + why + "; no interval can be built from its spread")})
     return out
 
 
@@ -179,7 +240,8 @@ def underpowered(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
 
     The power is the one the verdict computed (`evidence.power`) from the effect the claim
     cares about: its band (value, comparison), its margin (significance) or its stated
-    minimum (sensitivity); never the observed effect. A claim without one is not flagged.
+    minimum (sensitivity); never the observed effect. A claim without one is not flagged,
+    nor one that expects no significant difference (a small effect is its expected outcome).
     """
     out = []
     for i, outcome, label in _block_evidence(result):
@@ -187,9 +249,11 @@ def underpowered(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
         ev = outcome.get("evidence") or {}
         if block is None or block.kind == "consistency" or ev.get("deterministic", True):
             continue
+        if block.kind == "significance" and block.expect == "not significant":
+            continue
         stochastic = [rc for rc in cp.samples[i].values() if not rc.info.deterministic]
         if any(len(rc.seeds) == 1 for rc in stochastic):
-            out.append({"kind": "underpowered", "message": (
+            out.append({"kind": "underpowered", "severity": "low", "message": (
                 f"{_prefix(result, label)}rests on a single run per map of a stochastic solver; "
                 "its effect cannot be separated from seed variation")})
             continue
@@ -198,7 +262,7 @@ def underpowered(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
             continue
         tail = (f"about {need} seeds per map are needed for {POWER_TARGET:.0%}"
                 if need else f"no feasible number of seeds reaches {POWER_TARGET:.0%}")
-        out.append({"kind": "underpowered", "message": (
+        out.append({"kind": "underpowered", "severity": "low", "message": (
             f"{_prefix(result, label)}power {pw:.2f} at {len(stochastic[0].seeds)} seeds per "
             f"map at the effect of interest ({what}); {tail}")})
     return out
@@ -206,11 +270,17 @@ def underpowered(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
 
 @check("effect_within_seed_variation")
 def effect_within_seed_variation(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
-    """Flag a published (or observed) effect smaller than the run-to-run standard deviation."""
+    """Flag a published (or observed) effect smaller than the run-to-run standard deviation.
+
+    Not for a block that expects no difference ('not significant', or a comparison whose
+    published value is no difference): there a small effect is the expected outcome, not a defect.
+    """
     out = []
     for i, outcome, label in _block_evidence(result):
         block, cp = _block(ctx, result, i)
         if block is None or block.kind not in ("comparison", "significance", "sensitivity"):
+            continue
+        if _expects_no_difference(block, outcome):
             continue
         sd = _within_sd(ctx, list(cp.samples[i].values()), block.metric)
         if not sd:
@@ -225,7 +295,7 @@ def effect_within_seed_variation(result: dict[str, Any], ctx: CheckContext) -> l
         if effect is None or not math.isfinite(effect):
             continue
         if abs(effect) < sd:
-            out.append({"kind": "effect_within_seed_variation", "message": (
+            out.append({"kind": "effect_within_seed_variation", "severity": "low", "message": (
                 f"{_prefix(result, label)}the {what} effect {abs(effect):.3g} on "
                 f"'{block.metric}' is smaller than its run-to-run sd {sd:.3g}")})
     return out
@@ -243,7 +313,10 @@ def unstable_p(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
             continue
         lo, hi = ev.get("p_interval") or (None, None)
         settled = "still straddles" if ev.get("unstable_p") else "was settled by raising"
-        out.append({"kind": "unstable_p", "message": (
+        # Still straddling, the test cannot say which side of alpha p is: that questions the
+        # verdict; settled by more permutations, it only records how.
+        out.append({"kind": "unstable_p", "severity": "high" if ev.get("unstable_p") else "low",
+                    "message": (
             f"{_prefix(result, label)}p = {ev['p_value']:.4g} with Monte-Carlo interval "
             f"[{lo:.4g}, {hi:.4g}] around alpha = {ev['alpha']}; {settled} the permutations "
             f"({' -> '.join(str(t) for t in tried)})")})
@@ -280,7 +353,7 @@ def multiple_testing(result: dict[str, Any], ctx: CheckContext) -> list[Finding]
         changed = [f"{name} (p = {adj[key]:.4g})" for key, name in (("holm", "Holm"),
                    ("bh", "Benjamini–Hochberg")) if (adj[key] < alpha) != (p < alpha)]
         if changed:
-            out.append({"kind": "multiple_testing", "message": (
+            out.append({"kind": "multiple_testing", "severity": "high", "message": (
                 f"{_prefix(result, label)}{'significant' if p < alpha else 'not significant'} "
                 f"at alpha = {alpha} unadjusted (p = {p:.4g}) but not after "
                 f"{' or '.join(changed)} across the {adj['family_size']} significance tests "
@@ -330,7 +403,7 @@ def fragile_spec(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
     for v in result["evidence"].get("sensitivity", []):
         if v.get("verdict") in (None, "error") or v["verdict"] == result["verdict"]:
             continue
-        out.append({"kind": "fragile_spec", "message": (
+        out.append({"kind": "fragile_spec", "severity": "high", "message": (
             f"the verdict changes from {result['verdict']} to {v['verdict']} when the unstated "
             f"choice {v['choice']} is {v['alternative']!r} instead of {v['value']!r}")})
     return out

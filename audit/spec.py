@@ -321,6 +321,12 @@ class _ClaimBase(_Model):
     figures: Annotated[list[Figure], Field(max_length=20)] = Field(default_factory=list)
     unit: Short | None = None
     notes: Text | None = None
+    contrast: Annotated[list[Name], Field(max_length=20)] = Field(
+        default_factory=list,
+        description="Capabilities the claim compares on purpose (e.g. [model] for a "
+        "model-free method against a model-based baseline, [actions] for 4 against 8 actions): "
+        "a method and baseline differing in them is the claim's subject, not a baseline "
+        "mismatch.")
 
 
 class ValueClaim(_ClaimBase, ValueBlock):

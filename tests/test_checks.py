@@ -37,7 +37,7 @@ def test_public_names() -> None:
                                   "fragile_spec"}
 
 
-def test_zero_variance(write_claim) -> None:
+def test_a_01_metric_that_never_varies_is_not_zero_variance(write_claim) -> None:
     always = """\
 id: always
 kind: value
@@ -48,10 +48,45 @@ metric: success
 expect: {value: 1.0, tolerance: {absolute: 0.01}, reason: exact}
 """
     (c,) = _verify(write_claim, always)
-    # 5 of 5 successes of a stochastic solver are not "exactly 1": Wilson gives [0.57, 1].
-    assert "zero_variance" in _kinds(c) and c["verdict"] == "inconclusive"
+    # 5 of 5 successes of a stochastic solver are not "exactly 1": Wilson gives [0.57, 1],
+    # which says what the sample proves; it is not a finding, and nothing is compared exactly.
+    assert "zero_variance" not in _kinds(c) and c["verdict"] == "inconclusive"
     assert c["evidence"]["ci_method"] == "Wilson" and not c["evidence"]["exact"]
     assert c["evidence"]["ci"][0] < 0.6 and c["evidence"]["ci"][1] == 1.0
+    assert not any("compared exactly" in f["message"] for f in c["findings"])
+
+
+def test_zero_variance_of_a_continuous_metric_says_why(write_claim) -> None:
+    # sd 0: the score never varies, but 'success' does, so the solver uses its seed.
+    body = """\
+id: flat
+kind: value
+seeds: 6
+conditions: {m: {solver: toy_normal, maps: [1, 2], params: {mean: 2.0, sd: 0.0}}}
+condition: m
+metric: score
+expect: {value: 2.5, tolerance: {absolute: 1}, reason: r}
+"""
+    (c,) = _verify(write_claim, body)
+    (f,) = [f for f in c["findings"] if f["kind"] == "zero_variance"]
+    assert "compared exactly" not in f["message"]
+    assert "too few to show" in f["message"] and "6 runs" in f["message"]
+    assert f["severity"] == "low" and c["verdict"] == "inconclusive"
+
+
+def test_zero_variance_names_a_solver_that_ignores_its_seed(write_claim) -> None:
+    body = """\
+id: seedless
+kind: value
+seeds: 4
+conditions: {m: {solver: toy_seedless, maps: [1], params: {}}}
+condition: m
+metric: score
+expect: {value: 3.0, tolerance: {absolute: 1}, reason: r}
+"""
+    (c,) = _verify(write_claim, body)
+    (f,) = [f for f in c["findings"] if f["kind"] == "zero_variance"]
+    assert "ignore its seed" in f["message"]
 
 
 def test_no_zero_variance_for_varying_or_deterministic(toy_results) -> None:
@@ -97,6 +132,48 @@ expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
     assert found and "effect of interest" in found[0] and "seeds per map are needed" in found[0]
     assert "effect_within_seed_variation" in _kinds(c)
     assert c["evidence"]["power"] < 0.8
+
+
+_NOT_SIGNIFICANT = """\
+id: nodiff
+kind: significance
+seeds: 6
+conditions:
+  a: {solver: toy_normal, maps: [1, 2], params: {mean: 0.1}}
+  b: {solver: toy_normal, maps: [1, 2], params: {mean: 0.0}}
+a: a
+b: b
+metric: score
+expect: not significant
+margin: 0.2
+"""
+
+
+def test_no_power_or_seed_variation_finding_when_no_difference_is_expected(write_claim) -> None:
+    # A small effect is what 'not significant' expects: neither finding is a defect there.
+    (c,) = _verify(write_claim, _NOT_SIGNIFICANT)
+    assert c["evidence"]["power"] is not None and c["evidence"]["power"] < 0.8
+    assert abs(c["evidence"]["statistic"]) < c["evidence"]["sd"]
+    assert "underpowered" not in _kinds(c)
+    assert "effect_within_seed_variation" not in _kinds(c)
+
+
+def test_no_seed_variation_finding_for_a_published_no_difference(write_claim) -> None:
+    body = """\
+id: zero-effect
+kind: comparison
+seeds: 6
+conditions:
+  a: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
+  b: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
+method: a
+baseline: b
+metric: score
+difference: absolute
+expect: {value: 0, tolerance: {absolute: 3}, reason: r}
+"""
+    (c,) = _verify(write_claim, body)
+    assert "effect_within_seed_variation" not in _kinds(c)
 
 
 def test_not_underpowered_for_a_large_effect(toy_results) -> None:

@@ -162,3 +162,12 @@ for _info in (
     SolverInfo("toy_garbage", toy_garbage, "toy", True, _actions, ("score",), {"kind": "list"}),
 ):
     register_solver(_info, replace=True)
+
+
+def toy_seedless(map_obj: dict[str, Any], *, seed: int | None, value: float = 3.0) -> dict:
+    """Return the same numbers whatever the seed: a stochastic solver that ignores its seed."""
+    return {"score": value + map_obj["offset"], "turns": 2}
+
+
+register_solver(SolverInfo("toy_seedless", toy_seedless, "toy", False, _stochastic,
+                           ("score", "turns"), {"value": 3.0}), replace=True)
