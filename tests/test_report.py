@@ -517,13 +517,50 @@ def test_write_report_signature() -> None:
     assert all(p.kind is p.KEYWORD_ONLY for p in list(params.values())[3:])
 
 
-def test_low_severity_findings_rank_after_the_others() -> None:
+def test_findings_that_question_a_verdict_rank_first() -> None:
     from audit.report.viewmodels import _finding_rank
 
     high = _finding_rank("baseline_mismatch", "high")
     low = _finding_rank("baseline_mismatch", "low")
-    assert high < _finding_rank("underpowered", None) < low
+    assert high < _finding_rank("unstable_p", "high") < low
+    # A low-severity mismatch no longer outranks what questions a verdict.
+    assert _finding_rank("fragile_spec", None) < low
     assert _finding_rank("zero_variance", None) > _finding_rank("fragile_spec", None)
+
+
+def _with_findings(findings_by_claim: dict[str, list[dict]]) -> dict:
+    results = load_results()
+    for c in results["claims"]:
+        c["findings"] = findings_by_claim.get(c["id"], [])
+    results["summary"].pop("findings", None)
+    return results
+
+
+def test_summary_lists_only_findings_that_question_a_verdict() -> None:
+    results = _with_findings({
+        "pi-sweeps-550": [{"kind": "baseline_mismatch", "severity": "low", "message": "m-low"},
+                          {"kind": "zero_variance", "severity": "low", "message": "z"}],
+        "distance-reduction-range": [{"kind": "underpowered", "severity": "low",
+                                      "message": "u"},
+                                     {"kind": "unstable_p", "severity": "high",
+                                      "message": "p straddles"},
+                                     {"kind": "baseline_mismatch", "severity": "high",
+                                      "message": "m-high"}]})
+    vm = build_report(results, load_runs(), figures=False)
+    assert [f.message for f in vm.summary.top_findings] == ["m-high", "p straddles"]
+    assert [f.message for f in vm.summary.all_findings][:2] == ["m-high", "p straddles"]
+
+
+def test_summary_says_none_when_no_finding_questions_a_verdict(tmp_path) -> None:
+    results = _with_findings({"pi-sweeps-550": [
+        {"kind": "baseline_mismatch", "severity": "low", "message": "m-low"},
+        {"kind": "underpowered", "severity": "low", "message": "u"}]})
+    vm = build_report(results, load_runs(), figures=False)
+    assert vm.summary.top_findings == ()
+    write_report(results, load_runs(), tmp_path)
+    html = (tmp_path / "index.html").read_text(encoding="utf-8")
+    summary = html[html.index("Findings that matter most"):]
+    assert "None: no finding questions a verdict (2 qualify the evidence" in summary[:400]
 
 
 def test_bars_draw_only_the_groups_asked_for() -> None:

@@ -47,6 +47,7 @@ __all__ = [
     "fmt_duration",
     "fmt_num",
     "fmt_value",
+    "questions_verdict",
     "svg_data_uri",
 ]
 
@@ -67,8 +68,11 @@ FINDING_LABELS: dict[str, str] = {
 }
 _FINDING_RANK = {kind: rank for rank, kind in enumerate(FINDING_LABELS)}
 TOP_FINDINGS = 6
-# Findings that describe the evidence rather than question the verdict.
-_LOW_SEVERITY = frozenset({"zero_variance"})
+# A finding questions its claim's verdict when a check says so (severity "high": a matched
+# baseline or an unstated choice that flips it, a p whose interval straddles alpha, a
+# significance that Holm or BH reverses). Results written before checks gave a severity:
+# these kinds exist only when the verdict flips.
+_FLIPS_VERDICT = frozenset({"fragile_spec", "multiple_testing"})
 MAX_TABLE_ROWS = 200
 # Columns of the runs table that are bookkeeping rather than something to read per claim.
 # The claim ids column, and any non-scalar output (a route, a curve: JSON text the engine
@@ -274,6 +278,7 @@ class FindingVM:
     claim_id: str
     anchor: str
     rank: int
+    questions_verdict: bool = False
 
 
 @dataclass(frozen=True)
@@ -686,15 +691,22 @@ def _findings(claim: Mapping[str, Any], anchor: str) -> tuple[FindingVM, ...]:
             claim_id=str(claim.get("id", "")),
             anchor=anchor,
             rank=_finding_rank(kind, f.get("severity")),
+            questions_verdict=questions_verdict(kind, f.get("severity")),
         ))
     return tuple(out)
 
 
+def questions_verdict(kind: str, severity: Any) -> bool:
+    """Return whether a finding questions its claim's verdict rather than qualifying it."""
+    if severity in ("high", "low"):
+        return severity == "high"
+    return kind in _FLIPS_VERDICT
+
+
 def _finding_rank(kind: str, severity: Any) -> int:
-    """Return a finding's place in the summary: by kind, low-severity ones after all others."""
+    """Return a finding's place in the summary: those that question a verdict first, by kind."""
     rank = _FINDING_RANK.get(kind, len(_FINDING_RANK))
-    low = severity == "low" or kind in _LOW_SEVERITY
-    return rank + (len(_FINDING_RANK) + 1 if low else 0)
+    return rank + (0 if questions_verdict(kind, severity) else len(_FINDING_RANK) + 1)
 
 
 def _error_text(exc: BaseException) -> str:
@@ -771,7 +783,8 @@ def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM], damaged: int
         as_expected=int(given.get("as_expected", sum(c.row.as_expected for c in claims))),
         unexpected=int(given.get("unexpected", sum(not c.row.as_expected for c in claims))),
         finding_counts=finding_counts,
-        top_findings=ranked[:TOP_FINDINGS],
+        # Only a finding that questions a verdict "matters most"; none is shown as none.
+        top_findings=tuple(f for f in ranked if f.questions_verdict)[:TOP_FINDINGS],
         all_findings=ranked,
         unexpected_rows=tuple(c.row for c in claims if not c.row.as_expected),
         cache=f"{fmt_num(cache.get('hits', 0))} runs from cache · "
