@@ -29,4 +29,7 @@ expected:
     long as A*(8)'s in all 20 runs (a reduction of 0), and a stochastic solver whose runs
     all agree has no estimable spread, so no interval can exclude the band: inconclusive,
     flagged zero_variance.
+# The claim's subject is a model-free learner against a model-based planner: the
+# difference in 'model' is what it compares, not a mismatch (docs/findings.md).
+contrast: [model]
 tags: [original, dqn, distance, baseline, slow]

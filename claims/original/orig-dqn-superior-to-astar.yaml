@@ -43,4 +43,7 @@ expected:
     seed on every map. A stochastic solver whose runs all agree has no estimable spread,
     so neither part can be decided: inconclusive, flagged zero_variance. (With raw seeds
     0-4: distance reduction 0 everywhere and turns 43 %, bootstrap CI [40, 45].)
+# The claim's subject is a model-free learner against a model-based planner: the
+# difference in 'model' is what it compares, not a mismatch (docs/findings.md).
+contrast: [model]
 tags: [original, dqn, headline, slow]

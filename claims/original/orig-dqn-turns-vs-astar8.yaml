@@ -37,4 +37,7 @@ figures:
     options:
       conditions: [dqn, astar8]
       title: "The DQN's greedy route against A*(8)'s"
+# The claim's subject is a model-free learner against a model-based planner: the
+# difference in 'model' is what it compares, not a mismatch (docs/findings.md).
+contrast: [model]
 tags: [original, dqn, turns, slow]

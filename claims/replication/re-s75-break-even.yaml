@@ -43,4 +43,7 @@ expected:
     traversals, not 80. Both terms are measured, not fitted. Under the alternative cell-
     only observation it is 206 (docs/learning.md; `python -m benchmarks.tables
     --observation cell`).
+# The claim's subject is a model-free learner against a model-based planner: the
+# difference in 'model' is what it compares, not a mismatch (docs/findings.md).
+contrast: [model]
 tags: [replication, amortisation, section-7-5, figure-3]

@@ -47,4 +47,8 @@ expected:
     nodes on average (95 / 46 / 66 / 52 per map), not about 291. Node counts are a
     property of the layouts, which are reconstructions (docs/maps.md), and of the
     replanning trigger (replanning before every step instead gives 90-168).
+# The claim's subject (the [Re] paper §7.5: "the strongest argument for a model-free
+# method is that it requires no map") is a model-free learner against a planner that starts
+# without the map: 'model' and 'information' are what it compares (docs/findings.md).
+contrast: [model, information]
 tags: [replication, unknown-map, replanning, section-7-5]

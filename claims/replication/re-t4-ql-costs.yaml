@@ -63,4 +63,7 @@ expected:
     exists it is longer and turns more, as the [Re] paper says. Under the alternative
     cell-only observation every run reaches the goal with policy iteration's route (see
     the fragile_spec finding under --sensitivity).
+# The claim's subject is a model-free learner against a model-based planner: the
+# difference in 'model' is what it compares, not a mismatch (docs/findings.md).
+contrast: [model]
 tags: [replication, q-learning, model-free, table-4]

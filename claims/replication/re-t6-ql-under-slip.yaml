@@ -47,4 +47,7 @@ expected:
     / 100 / 100 / 95 / 90 %. The effort part reproduces (about 800 times replanning's
     nodes). Under the cell-only observation success is 100 / 92 / 93 / 95 / 88 %
     (docs/learning.md).
+# The claim's subject is a model-free learner against a model-based planner: the
+# difference in 'model' is what it compares, not a mismatch (docs/findings.md).
+contrast: [model]
 tags: [replication, q-learning, execution-noise, table-6]
