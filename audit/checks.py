@@ -20,7 +20,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from audit import plugins
-from audit.plan import capabilities, capability_differences, matched_override
+from audit.plan import (
+    capabilities,
+    capability_differences,
+    contrast_of,
+    matched_override,
+    mismatched_capabilities,
+)
 from audit.spec import blocks
 
 __all__ = [
@@ -35,7 +41,9 @@ __all__ = [
     "capability_differences",
     "check",
     "claim_findings",
+    "contrast_of",
     "matched_override",
+    "mismatched_capabilities",
     "run_checks",
 ]
 
@@ -363,7 +371,12 @@ def multiple_testing(result: dict[str, Any], ctx: CheckContext) -> list[Finding]
 
 @check("baseline_mismatch")
 def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
-    """Flag a comparison whose method and baseline differ in declared capability."""
+    """Flag a comparison whose method and baseline differ in a capability it is not about.
+
+    A capability in the claim's `contrast` is the claim's subject, and one solver against
+    itself under other parameters is an ablation of them (`mismatched_capabilities`). The
+    finding questions the verdict (severity high) when the matched baseline flips it.
+    """
     out = []
     matched = {m.get("block"): m for m in result["evidence"].get("matched_baseline", [])}
     for i, outcome, label in _block_evidence(result):
@@ -371,27 +384,35 @@ def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding
         if block is None or block.kind != "comparison":
             continue
         block_label = blocks(cp.claim.spec)[i][0]
+        contrast = contrast_of(cp.claim.spec)
         names = [block.baseline] if isinstance(block.baseline, str) else list(block.baseline)
         method = cp.samples[i][block.method]
         for name in names:
-            diffs = capability_differences(method, cp.samples[i][name])
+            diffs = mismatched_capabilities(method, cp.samples[i][name], contrast)
             if not diffs:
                 continue
             what = ", ".join(f"{k} {m!r} vs {b!r}" for k, (m, b) in diffs.items())
             msg = (f"{_prefix(result, label)}method {block.method} and baseline {name} differ in "
                    f"capability: {what}")
+            if contrast:
+                msg += f" (beyond the claim's contrast: {', '.join(contrast)})"
             entry = matched.get(block_label)
-            # A mismatch matters most when the matched baseline would change the verdict.
             severity = "low"
             if entry and name in entry.get("baselines", {}):
-                if entry["verdict"] != outcome.get("verdict"):
-                    severity = "high"
                 override = entry["baselines"][name]["override"]
                 obs = entry.get("observed")
                 shown = f"{obs:.4g}" if isinstance(obs, int | float) else "n/a"
                 how = ", ".join(f"{k}={v!r}" for k, v in override.items())
-                msg += (f"; against the matched baseline ({how}) the verdict is "
-                        f"{entry['verdict']} (observed {shown})")
+                verdict = outcome.get("verdict")
+                if entry["verdict"] != verdict:
+                    severity = "high"
+                    msg += (f"; against the matched baseline ({how}) the verdict is "
+                            f"{entry['verdict']} (observed {shown}), not {verdict}")
+                else:
+                    msg += (f"; against the matched baseline ({how}) the verdict is the same, "
+                            f"{entry['verdict']} (observed {shown})")
+            else:
+                msg += "; no parameter of the baseline matches it, so it is not re-run matched"
             out.append({"kind": "baseline_mismatch", "message": msg, "severity": severity})
     return out
 

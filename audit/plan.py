@@ -10,6 +10,7 @@ reads the other for it.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,7 +21,9 @@ __all__ = [
     "Variant",
     "capabilities",
     "capability_differences",
+    "contrast_of",
     "matched_override",
+    "mismatched_capabilities",
     "plan_variants",
 ]
 
@@ -51,9 +54,35 @@ def capability_differences(method: Any, baseline: Any) -> dict[str, tuple[Any, A
             if cm.get(k) != cb.get(k)}
 
 
-def matched_override(method: Any, baseline: Any) -> dict[str, Any] | None:
-    """Return the baseline parameters that match the method's capabilities, or None."""
-    diffs = capability_differences(method, baseline)
+def mismatched_capabilities(method: Any, baseline: Any, contrast: Iterable[str] = ()
+                            ) -> dict[str, tuple[Any, Any]]:
+    """Return the capability differences that make a comparison unfair, as (method's, baseline's).
+
+    Not a difference the claim compares on purpose (its `contrast`, e.g. `[model]` for a
+    learner against a planner), and none when method and baseline are one solver under
+    different parameters: that comparison is an ablation of those parameters (A*(4)
+    against A*(8) is about the action set), so matching them would compare it with itself.
+    """
+    if method.solver == baseline.solver:
+        return {}
+    on_purpose = set(contrast)
+    return {k: v for k, v in capability_differences(method, baseline).items()
+            if k not in on_purpose}
+
+
+def contrast_of(claim: Any) -> tuple[str, ...]:
+    """Return the capabilities a claim compares on purpose (its `contrast`)."""
+    return tuple(getattr(claim, "contrast", None) or ())
+
+
+def matched_override(method: Any, baseline: Any, contrast: Iterable[str] = ()
+                     ) -> dict[str, Any] | None:
+    """Return the baseline parameters that match the method's capabilities, or None.
+
+    Only the mismatched capabilities are matched: never the claim's contrast, never an
+    ablation's parameters.
+    """
+    diffs = mismatched_capabilities(method, baseline, contrast)
     override = {k: m for k, (m, _) in diffs.items()
                 if k in baseline.info.defaults and m is not None}
     if not override:
@@ -78,7 +107,7 @@ def plan_variants(cp: Any, planner: Any, *, sensitivity: bool = False) -> list[A
         replace, meta = {}, {}
         for name in names:
             base = cp.samples[i][name]
-            override = matched_override(method, base)
+            override = matched_override(method, base, contrast_of(claim))
             if override is None:
                 continue
             replace[name] = planner.with_params(base, claim, f"{name} (matched)", override)

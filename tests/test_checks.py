@@ -225,6 +225,43 @@ def test_baseline_mismatch_with_matched_baseline_side_by_side(toy_results) -> No
     assert f["severity"] == "high"  # the matched baseline flips the verdict
 
 
+_ACTIONS = """\
+id: {cid}
+kind: comparison
+conditions:
+  a: {{solver: toy_const, maps: [1], params: {{actions: 8}}}}
+  b: {{solver: {base}, maps: [1], params: {{actions: 4}}}}
+method: a
+baseline: b
+metric: score
+expect: {{value: 20, tolerance: {{absolute: 1}}, reason: r}}
+{extra}"""
+
+
+def test_one_solver_under_other_parameters_is_an_ablation(write_claim) -> None:
+    # A*(4) against A*(8) is about the action set: no mismatch, and no "matched" variant
+    # comparing the method with itself.
+    (c,) = _verify(write_claim, _ACTIONS.format(cid="ablation", base="toy_const", extra=""))
+    assert "baseline_mismatch" not in _kinds(c) and "matched_baseline" not in c["evidence"]
+
+
+def test_the_claims_contrast_is_not_a_mismatch(write_claim) -> None:
+    (c,) = _verify(write_claim, _ACTIONS.format(cid="contrast", base="toy_planner",
+                                                extra="contrast: [actions]\n"))
+    assert "baseline_mismatch" not in _kinds(c) and "matched_baseline" not in c["evidence"]
+
+
+def test_a_difference_beyond_the_contrast_is_still_a_mismatch(write_claim) -> None:
+    (c,) = _verify(write_claim, _ACTIONS.format(cid="beyond", base="toy_planner",
+                                                extra="contrast: [model]\n"))
+    (f,) = [f for f in c["findings"] if f["kind"] == "baseline_mismatch"]
+    assert "actions 8 vs 4" in f["message"] and "beyond the claim's contrast: model" in \
+        f["message"]
+    # The matched baseline (actions 8) gives a 0 % reduction: the verdict flips.
+    assert c["verdict"] == "reproduced" and f["severity"] == "high"
+    assert "the verdict is not reproduced (observed 0), not reproduced" in f["message"]
+
+
 def test_no_baseline_mismatch_when_capabilities_match(write_claim) -> None:
     body = """\
 id: matched
@@ -282,3 +319,36 @@ def test_a_broken_check_does_not_cost_the_verdict(toy_results, monkeypatch) -> N
     checks.run_checks(res, checks.CheckContext(runs=None, plan=engine.Plan([], {}, {})))
     assert {"kind": "check_error", "message": "broken failed: RuntimeError: bug"} in \
         res[0]["findings"]
+
+
+CLAIMS = Path(__file__).resolve().parents[1] / "claims"
+
+
+def test_only_real_mismatches_remain_in_the_shipped_claims() -> None:
+    # Planning only: which comparison of the shipped claims still has a mismatch?
+    p = engine.plan(spec.load_claims([CLAIMS]))
+    left = set()
+    for cp in p.claims:
+        contrast = checks.contrast_of(cp.claim.spec)
+        for i, (_label, block) in enumerate(spec.blocks(cp.claim.spec)):
+            if block.kind != "comparison":
+                continue
+            names = [block.baseline] if isinstance(block.baseline, str) else block.baseline
+            for name in names:
+                if checks.mismatched_capabilities(cp.samples[i][block.method],
+                                                  cp.samples[i][name], contrast):
+                    left.add(cp.claim.id)
+    assert left == {"orig-distance-range-vs-astar4"}
+
+
+def test_the_papers_mismatch_flips_its_verdict_and_the_ablation_carries_none() -> None:
+    claims = [c for c in spec.load_claims([CLAIMS]) if c.id in
+              ("orig-distance-range-vs-astar4", "re-t1-astar4-longer")]
+    results, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1)
+    by_id = {c["id"]: c for c in results["claims"]}
+    (f,) = [f for f in by_id["orig-distance-range-vs-astar4"]["findings"]
+            if f["kind"] == "baseline_mismatch"]
+    assert f["severity"] == "high" and "actions 8 vs 4" in f["message"]
+    assert "matched baseline (actions=8) the verdict is not reproduced" in f["message"]
+    assert "baseline_mismatch" not in _kinds(by_id["re-t1-astar4-longer"])
+    assert "matched_baseline" not in by_id["re-t1-astar4-longer"]["evidence"]

@@ -171,3 +171,8 @@ def toy_seedless(map_obj: dict[str, Any], *, seed: int | None, value: float = 3.
 
 register_solver(SolverInfo("toy_seedless", toy_seedless, "toy", False, _stochastic,
                            ("score", "turns"), {"value": 3.0}), replace=True)
+
+# The same scores as toy_const under another name: a second solver, so comparing the two is
+# not an ablation of one solver's parameters (tests of `baseline_mismatch`).
+register_solver(SolverInfo("toy_planner", toy_const, "toy", True, _actions, ("score", "turns"),
+                           {"value": 10.0, "actions": 4, "undefined_on": 0}), replace=True)
