@@ -1096,7 +1096,28 @@ def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError
     for (_, block), bpath in zip(blocks(model), part_paths, strict=True):
         if block.kind == "consistency":
             _check_consistency(block, bpath, err)
+    if model.contrast:
+        _check_contrast(model, err)
     return errors
+
+
+def _check_contrast(model: Any, err: Any) -> None:
+    """Check that each capability a claim's `contrast` names is one of its solvers declares."""
+    from audit import registry
+
+    declared: set[str] = set()
+    for cond in model.conditions.values():
+        try:
+            info = registry.get_solver(cond.solver)
+            declared |= set(info.capabilities({**info.defaults, **cond.params}) or {})
+        except Exception:  # an unknown solver is reported by the reference checks
+            continue
+    for i, name in enumerate(model.contrast):
+        if name not in declared:
+            close = difflib.get_close_matches(name, sorted(declared), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            err(["contrast", i], f"a capability the claim's solvers declare: "
+                f"{sorted(declared)}{hint}", repr(name))
 
 
 def _check_salvaged(entry: dict, exc_errors: list[SpecError], file: str,

@@ -119,6 +119,9 @@ BAD = [
         "expect: significant"), "permutations", "less than or equal to 1000000", 10),
     ("list-file", "- " + VALUE_CLAIM.replace("\n", "\n  ").rstrip() + "\n- {id: w}\n",
      "[1].kind", "got nothing", 11),
+    ("contrast-unknown-capability", VALUE_CLAIM + "contrast: [modle]\n", "contrast[0]",
+     "a capability the claim's solvers declare: ['actions', 'information', 'model'] (did you "
+     "mean 'model'?)", 11),
 ]
 
 
