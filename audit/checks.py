@@ -238,7 +238,7 @@ def zero_variance(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
                        f"map are too few to show this metric's spread (they bound the chance "
                        f"of another value only to below {bound:.0%}, 95 %)")
             out.append({"kind": "zero_variance", "severity": "low", "message": (
-                head + why + "; no interval can be built from its spread")})
+                head + why + "; the spread of these runs cannot be estimated")})
     return out
 
 
@@ -406,8 +406,8 @@ def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding
                 verdict = outcome.get("verdict")
                 if entry["verdict"] != verdict:
                     severity = "high"
-                    msg += (f"; against the matched baseline ({how}) the verdict is "
-                            f"{entry['verdict']} (observed {shown}), not {verdict}")
+                    msg += (f"; against the matched baseline ({how}) the verdict would be "
+                            f"{entry['verdict']} (observed {shown}) instead of {verdict}")
                 else:
                     msg += (f"; against the matched baseline ({how}) the verdict is the same, "
                             f"{entry['verdict']} (observed {shown})")

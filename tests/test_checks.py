@@ -259,7 +259,7 @@ def test_a_difference_beyond_the_contrast_is_still_a_mismatch(write_claim) -> No
         f["message"]
     # The matched baseline (actions 8) gives a 0 % reduction: the verdict flips.
     assert c["verdict"] == "reproduced" and f["severity"] == "high"
-    assert "the verdict is not reproduced (observed 0), not reproduced" in f["message"]
+    assert "verdict would be not reproduced (observed 0) instead of reproduced" in f["message"]
 
 
 def test_no_baseline_mismatch_when_capabilities_match(write_claim) -> None:
@@ -349,6 +349,6 @@ def test_the_papers_mismatch_flips_its_verdict_and_the_ablation_carries_none() -
     (f,) = [f for f in by_id["orig-distance-range-vs-astar4"]["findings"]
             if f["kind"] == "baseline_mismatch"]
     assert f["severity"] == "high" and "actions 8 vs 4" in f["message"]
-    assert "matched baseline (actions=8) the verdict is not reproduced" in f["message"]
+    assert "matched baseline (actions=8) the verdict would be not reproduced" in f["message"]
     assert "baseline_mismatch" not in _kinds(by_id["re-t1-astar4-longer"])
     assert "matched_baseline" not in by_id["re-t1-astar4-longer"]["evidence"]

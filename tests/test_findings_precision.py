@@ -347,7 +347,8 @@ metric: distance
 per: map
 require: every
 expect: {range: [3.2, 36], reason: r}
-""", contains="the verdict is not reproduced (observed 0), not reproduced", severity="high"),
+""", contains="the verdict would be not reproduced (observed 0) instead of reproduced",
+         severity="high"),
     Case("baseline_mismatch", "learner (8 actions) against planner (4), contrast [model]",
          SYNTH, True, f"""
 kind: comparison
