@@ -423,6 +423,33 @@ condition: m
 metric: success
 expect: {{range: [0.7, 1.0], reason: r}}
 """, sensitivity=True, contains="mode is 'wild' instead of 'calm'", severity="high"),
+    Case("fragile_spec", "policy iteration's routes as long as A*(8)'s: the strict corner "
+         "rule flips it", GRID, True, """
+kind: comparison
+conditions:
+  pi: {solver: policy_iteration, maps: [1, 2, 3, 4]}
+  astar8: {solver: astar, maps: [1, 2, 3, 4], params: {actions: 8}}
+method: pi
+baseline: astar8
+metric: distance
+difference: absolute
+per: map
+require: every
+expect: {value: 0, tolerance: {absolute: 0.001}, reason: r}
+""", sensitivity=True, contains="corner is 'strict' instead of 'free'", severity="high"),
+    Case("fragile_spec", "A*(4) longer than A*(8), under every alternative", GRID, False, """
+kind: comparison
+conditions:
+  astar4: {solver: astar, maps: [1, 2], params: {actions: 4}}
+  astar8: {solver: astar, maps: [1, 2], params: {actions: 8}}
+method: astar4
+baseline: astar8
+metric: distance
+difference: absolute
+per: map
+require: every
+expect: {range: [0.01, 1000], reason: r}
+""", sensitivity=True),
     Case("fragile_spec", "the same claim with the mode pinned by the claim", SYNTH, False, f"""
 kind: value
 seeds: 20
