@@ -184,12 +184,12 @@ def _proportion_covered(block: Any, rc: Any, per_map: list[list[float]]) -> bool
     runs are evidence like any other there. Only a 0/1 metric's min, max, median or sd
     has no interval when every run agrees.
     """
-    declared = rc.info.metric(block.metric) if hasattr(rc.info, "metric") else None
+    declared = rc.info.metric(block.metric)
     kind = declared.kind if declared is not None else "continuous"
     binary = kind == "binary" or (kind == "continuous" and all(
         x in (0.0, 1.0) for v in per_map for x in v))
-    return binary and (block.kind == "significance" or (block.aggregate or "mean") in ("mean",
-                                                                                       "sum"))
+    averaged = (block.aggregate or "mean") in ("mean", "sum")
+    return binary and (block.kind == "significance" or averaged)
 
 
 def _ignores_seed(ctx: CheckContext, rc: Any) -> bool:
