@@ -150,34 +150,6 @@ def _write_outputs(results: dict[str, Any], runs: Any, out: Path, cache: Any = N
             owned=(*REPORT_FILES, "figures"))
 
 
-class _Progress:
-    """A rich progress bar on stderr (only on a terminal: logs stay clean)."""
-
-    def __init__(self) -> None:
-        self._bar: Any = None
-        self._task: Any = None
-
-    def __enter__(self) -> _Progress:
-        if sys.stderr.isatty():
-            from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-            self._bar = Progress("[progress.description]{task.description}", BarColumn(),
-                                 MofNCompleteColumn(), TimeElapsedColumn(),
-                                 console=Console(stderr=True), transient=True)
-            self._bar.__enter__()
-            self._task = self._bar.add_task("runs", total=None)
-        return self
-
-    def __call__(self, done: int, total: int) -> None:
-        if self._bar is not None:
-            self._bar.update(self._task, completed=done, total=total)
-
-    def __exit__(self, *exc: Any) -> None:
-        if self._bar is not None:
-            self._bar.__exit__(*exc)
-
-
 _STYLE = {"reproduced": "green", "not reproduced": "red", "inconclusive": "yellow",
           "error": "bold magenta"}
 
@@ -210,11 +182,42 @@ def _summary_table(results: dict[str, Any], out: Path, damaged: int = 0) -> None
                         f"{results['cache']['misses']} computed"
                         f"{'; ' + damaged_text(damaged) if damaged else ''}; report in {out}/"),
                   highlight=False)
+    compared = results.get("compared_to")
+    if compared:
+        console.print(_cell(f"since {compared['source']}: "
+                            f"{_count(compared['changed'], 'claim')} changed, "
+                            f"{compared['regressed']} regressed"
+                            + (f", {compared['removed']} no longer verified"
+                               if compared["removed"] else "")), highlight=False)
     for c in results["claims"]:
         if c["verdict"] == "error":
             line = _cell("error", "magenta")
             line.append(_plain(f" {c['id']}: {c['error']}"))
             console.print(line, highlight=False)
+
+
+def _load_old(path: Path) -> dict[str, Any]:
+    """Read the results of `--compare-to` (a results.json or a report folder)."""
+    from audit.diff import load_results
+
+    try:
+        return load_results(path)
+    except UsageError as exc:
+        raise UsageError(f"'--compare-to' {exc}") from None
+
+
+def _comparison(old: dict[str, Any], new: dict[str, Any], source: Path) -> dict[str, Any]:
+    """Return the `compared_to` entry of results.json: what changed since `old`."""
+    from dataclasses import asdict
+
+    from audit.diff import compare
+
+    changes = compare(old, new)
+    return {"source": str(source), "created": old.get("created"),
+            "changed": sum(c.status != "removed" for c in changes),
+            "regressed": sum(c.regressed for c in changes),
+            "removed": sum(c.status == "removed" for c in changes),
+            "changes": [asdict(c) for c in changes]}
 
 
 def _kind_of_path(path: Path) -> str:
@@ -337,6 +340,9 @@ def verify(
     timeout: Annotated[float | None, typer.Option(
         "--timeout", metavar="SECONDS", help="Seconds each run (batched or not) and each "
         "claim's runs in all may take; over it, the claim's verdict is error.")] = None,
+    compare_to: Annotated[Path | None, typer.Option(
+        "--compare-to", metavar="OLD", help="A results.json or report folder of an earlier "
+        "verification: the report gets a 'changed since' column.")] = None,
     plugin: PluginOpt = None,
 ) -> int:
     """Run the claims' runs and statistics and write the report; exit 1 if any is unexpected."""
@@ -357,8 +363,14 @@ def verify(
     _check_out(out, paths, None if no_cache else cache_root)
     jobs = _cap_jobs(jobs, scheduler)
     chosen = _load(paths, plugin, select)
+    # Read before anything runs: a bad path fails fast, and `--compare-to reports` (the
+    # folder about to be replaced) still compares with the previous report.
+    old_results = _load_old(compare_to) if compare_to is not None else None
     cache = Cache(cache_root, enabled=not no_cache)
-    with warnings.catch_warnings(record=True) as caught, _Progress() as progress:
+    from audit.progress import progress_for
+
+    with warnings.catch_warnings(record=True) as caught, \
+            progress_for([c.id for c in chosen], sys.stderr) as progress:
         warnings.simplefilter("always", CacheWarning)
         results, runs = run_verify(chosen, cache=cache, jobs=jobs, seeds=seeds,
                                    scheduler=scheduler, sensitivity=sensitivity,
@@ -367,6 +379,8 @@ def verify(
     for w in caught:
         if issubclass(w.category, CacheWarning):
             _err(f"audit: warning: {w.message}")
+    if old_results is not None:
+        results["compared_to"] = _comparison(old_results, results, compare_to)
     _write_outputs(results, runs, out, cache)
     _summary_table(results, out, cache.damaged)  # runs, claim results and figures
     return ExitCode.OK if results["summary"]["unexpected"] == 0 else ExitCode.UNEXPECTED
@@ -616,6 +630,9 @@ def new(
         Path(".")),
     force: Annotated[bool, typer.Option(
         "--force", metavar="", help="Overwrite an existing file.")] = False,
+    parents: Annotated[bool, typer.Option(
+        "--parents", metavar="", help="Create a missing --dir outside the working "
+        "folder (inside it, missing folders are always created).")] = False,
 ) -> int:
     """Write a commented starter claim file ID.yaml."""
     import re
@@ -626,10 +643,34 @@ def new(
     if path.exists() and not force:
         raise UsageError(f"'ID' must not name an existing file (got {str(path)!r}; use --force)")
     text = starter_claim(claim_id, kind)
+    _check_new_dir(directory, parents)
     directory.mkdir(parents=True, exist_ok=True)
     path.write_text(text, encoding="utf-8")
     print(_plain(f"wrote {path}"))
     return ExitCode.OK
+
+
+def _check_new_dir(directory: Path, parents: bool) -> None:
+    """Refuse to create a missing `--dir` outside the working folder unless `--parents`.
+
+    A typo such as `--dir /claims` or `--dir ../../claims` would otherwise leave a tree of
+    folders somewhere the user never looks.
+    """
+    absolute = Path(os.path.abspath(directory))
+    if absolute.exists():
+        if not absolute.is_dir():
+            raise UsageError(f"'--dir' must be a folder (got {str(directory)!r}: "
+                             f"{_kind_of_path(absolute)})")
+        return
+    cwd = Path(os.path.abspath(Path.cwd()))
+    if parents or cwd in absolute.parents:
+        return
+    missing = absolute
+    while not missing.parent.exists():
+        missing = missing.parent
+    raise UsageError(f"'--dir' must be an existing folder or one inside the working folder "
+                     f"(got {str(directory)!r}: {str(missing)!r} does not exist; add "
+                     f"--parents to create it)")
 
 
 def _parse_value(text: str, what: str) -> Any:

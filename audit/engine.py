@@ -23,6 +23,7 @@ import signal
 import sys
 import threading
 import time
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -38,10 +39,13 @@ from audit.spec import LoadedClaim, blocks
 __all__ = [
     "RESULTS_FORMAT",
     "SEED_STREAM",
+    "ClaimEvaluated",
     "ClaimPlan",
     "Plan",
+    "ProgressEvent",
     "ResolvedCondition",
     "RunRequest",
+    "RunsProgress",
     "Variant",
     "build_runs_table",
     "check_workers",
@@ -61,7 +65,38 @@ __all__ = [
 ]
 
 RESULTS_FORMAT = 1
-ProgressFn = Callable[[int, int], None]
+
+
+# --------------------------------------------------------------------------- progress events
+# The engine reports what it is doing through these events and never prints: the CLI draws a
+# bar on a terminal and writes lines elsewhere, the pytest plugin ignores them.
+
+@dataclass(frozen=True)
+class RunsProgress:
+    """Runs done so far; `remaining` names the claims whose runs are still running."""
+
+    done: int
+    total: int
+    finished: tuple[str, ...] = ()  # run keys finished since the previous event
+    remaining: tuple[tuple[str, int], ...] = ()  # (claim id, runs left), claims with any left
+
+
+@dataclass(frozen=True)
+class ClaimEvaluated:
+    """One claim's verdict decided (`index` of `count`, counting from 1)."""
+
+    claim_id: str
+    verdict: str
+    expected_verdict: str
+    as_expected: bool
+    seconds: float  # its evaluation plus the compute time of the runs it needed (not cached)
+    index: int
+    count: int
+    cached: bool = False  # the verdict came from the claim-result cache
+
+
+ProgressEvent = RunsProgress | ClaimEvaluated
+ProgressFn = Callable[[ProgressEvent], None]
 
 
 # --------------------------------------------------------------------------- planning
@@ -510,7 +545,7 @@ def execute(
             misses.append(req)
     total, done = len(requests), len(results)
     if on_progress:
-        on_progress(done, total)
+        on_progress(RunsProgress(done, total, tuple(results)))
     if not misses:
         return results
     n_jobs = resolve_jobs(jobs)
@@ -536,7 +571,7 @@ def execute(
                     "seed": req.seed, "solver_seed": req.solver_seed})
         done += len(chunk_result)
         if on_progress:
-            on_progress(done, total)
+            on_progress(RunsProgress(done, total, tuple(k for k, *_ in chunk_result)))
 
     if scheduler:
         _execute_dask(tasks, scheduler, n_jobs, collect,
@@ -1029,13 +1064,15 @@ def claim_result_key(cp: ClaimPlan, results: dict[str, dict[str, Any]], *,
 
 
 def _evaluate_cached(plan_obj: Plan, results: dict[str, dict[str, Any]], timeout: float | None,
-                     ctx: Any, memo: Cache, *, sensitivity: bool
+                     ctx: Any, memo: Cache, *, sensitivity: bool,
+                     on_progress: ProgressFn | None = None,
                      ) -> tuple[list[dict[str, Any]], list[dict[str, list[Any]]]]:
     """Return every ClaimResult and its per-claim findings, from `memo` where it has them."""
     from audit import checks
 
     out, own = [], []
-    for cp in plan_obj.claims:
+    for index, cp in enumerate(plan_obj.claims, 1):
+        started = time.perf_counter()
         key = None
         if memo.enabled and cp.error is None and all(
                 k in results and results[k]["error"] is None for k in cp.run_keys()):
@@ -1054,7 +1091,52 @@ def _evaluate_cached(plan_obj: Plan, results: dict[str, dict[str, Any]], timeout
                                "findings": findings})
         out.append(res)
         own.append(findings)
+        if on_progress:
+            computed = sum(results[k]["seconds"] for k in cp.run_keys()
+                           if k in results and not results[k]["cache_hit"])
+            on_progress(ClaimEvaluated(
+                cp.claim.id, res["verdict"], res["expected_verdict"], res["as_expected"],
+                time.perf_counter() - started + computed, index, len(plan_obj.claims),
+                cached=hit is not None))
     return out, own
+
+
+@contextlib.contextmanager
+def _quiet_libraries() -> Iterator[None]:
+    """Silence the numerical libraries' warnings while claims are evaluated.
+
+    NumPy's empty-slice and degrees-of-freedom RuntimeWarnings and statsmodels' power-solver
+    warnings describe inputs the statistics already handle (a constant sample, a root the
+    solver cannot bracket) and say so in the evidence; printed, they only alarm the user.
+    Scoped to the evaluation, so a library user's own filters are left as they were.
+    """
+    with warnings.catch_warnings(), _np_errstate():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        warnings.filterwarnings("ignore", module=r"(numpy|scipy|statsmodels|pingouin)(\.|$)")
+        yield
+
+
+def _np_errstate() -> Any:
+    """Return NumPy's errstate ignoring floating-point notes (a nan is handled downstream)."""
+    import numpy as np
+
+    return np.errstate(all="ignore")
+
+
+def _claims_progress(plan_obj: Plan, on_progress: ProgressFn) -> ProgressFn:
+    """Return a callback that adds to each RunsProgress the claims whose runs are running."""
+    left = {cp.claim.id: set(cp.run_keys()) for cp in plan_obj.claims}
+    order = list(left)
+
+    def forward(event: ProgressEvent) -> None:
+        if isinstance(event, RunsProgress):
+            for keys in left.values():
+                keys.difference_update(event.finished)
+            event = RunsProgress(event.done, event.total, event.finished,
+                                 tuple((c, len(left[c])) for c in order if left[c]))
+        on_progress(event)
+
+    return forward
 
 
 # --------------------------------------------------------------------------- outputs
@@ -1236,14 +1318,18 @@ def verify(
     cache = cache if cache is not None else Cache()
     damaged = cache.damaged  # the cache may have served earlier verifications
     plan_obj = plan(claims, seeds=seeds, sensitivity=sensitivity)
+    if on_progress:
+        on_progress = _claims_progress(plan_obj, on_progress)
     results = execute(plan_obj.requests, plan_obj.maps, cache=cache, jobs=jobs,
                       scheduler=scheduler, timeout=timeout, on_progress=on_progress,
                       ship_plugins=ship_plugins)
     runs = build_runs_table(plan_obj, results)
     ctx = checks.CheckContext(runs=runs, plan=plan_obj)
-    claim_results, own = _evaluate_cached(plan_obj, results, timeout, ctx,
-                                          cache.child("results"), sensitivity=sensitivity)
-    checks.run_checks(claim_results, ctx, own)
+    with _quiet_libraries():
+        claim_results, own = _evaluate_cached(plan_obj, results, timeout, ctx,
+                                              cache.child("results"), sensitivity=sensitivity,
+                                              on_progress=on_progress)
+        checks.run_checks(claim_results, ctx, own)
     out = {
         "format": RESULTS_FORMAT,
         "audit_version": __version__,

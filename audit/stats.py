@@ -300,6 +300,10 @@ def effect_size(x: Any, y: Any) -> tuple[str, float]:
 
 def _power_engine(proportions: bool) -> Any:
     """Return the statsmodels power class suited to the effect size."""
+    # statsmodels imports its warning classes on the first failed solve, and that import sets
+    # "always" filters ahead of every other: imported here, before a caller's "ignore".
+    import statsmodels.tools.sm_exceptions  # noqa: F401
+
     if proportions:
         from statsmodels.stats.power import NormalIndPower
 
@@ -328,9 +332,12 @@ def power(
     if effect == 0:
         return float(alpha)
     alt = {"two-sided": "two-sided", "greater": "larger", "less": "larger"}[alternative]
+    # Imported before the filter: statsmodels' first import puts "always" filters for its
+    # warnings ahead of any already set, which would beat the "ignore" below.
+    engine = _power_engine(proportions)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        value = _power_engine(proportions).power(
+        value = engine.power(
             effect_size=effect, nobs1=n1, alpha=alpha, ratio=n2 / n1, alternative=alt
         )
     return float(min(max(value, 0.0), 1.0))
@@ -352,10 +359,11 @@ def seeds_for_power(
     if effect == 0 or not math.isfinite(effect):
         return None
     alt = {"two-sided": "two-sided", "greater": "larger", "less": "larger"}[alternative]
+    engine = _power_engine(proportions)  # imported before the filter, as in `power`
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            n = _power_engine(proportions).solve_power(
+            n = engine.solve_power(
                 effect_size=effect, power=target, alpha=alpha, ratio=1.0, alternative=alt
             )
     except Exception:  # statsmodels' root finder gives up on extreme inputs

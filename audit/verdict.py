@@ -707,13 +707,19 @@ def evaluate_significance(
         "p_level": P_LEVEL, "permutations": res.permutations, "permutations_tried": tried,
         "exact_test": res.exact, "alpha": block.alpha, "alternative": block.alternative,
         "unstable_p": unstable, "significant": significant,
-        "aggregate": res.statistic, "ci": None, "mean_a": float(np.mean(np.concatenate(xs))),
+        "aggregate": res.statistic, "mean_a": float(np.mean(np.concatenate(xs))),
         "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": {},
         "sd": _within_sd([a, b]) or 0.0,
         # Only a 'not significant' claim is sunk by a (false) significant result.
         "p_outside": res.p_value if block.expect == "not significant" else None,
         "alpha_outside": block.alpha,
     })
+    ci = _difference_interval(xs, ys, a, b)
+    ev.update({"ci": None if ci is None else ci.as_list(),
+               "ci_method": None if ci is None else ci.method})
+    if ev["sd"] > 0:  # the difference in units of the seed-to-seed spread
+        ev["observed_effect"] = {"name": "difference / pooled within-map sd",
+                                 "value": res.statistic / ev["sd"]}
     if equivalence is not None:
         ev["equivalence"] = {"test": "stratified TOST (Welch)", "margin": equivalence.margin,
                              "p_value": equivalence.p_value, "df": equivalence.df}
@@ -721,6 +727,26 @@ def evaluate_significance(
                            [a, b], nx, ny, block.alpha, len(maps), block.alternative))
     items = _map_items(a, "mean") + _map_items(b, "mean")
     return Outcome(verdict, res.statistic, None, None, None, ev, items, reason)
+
+
+def _difference_interval(xs: Sequence[np.ndarray], ys: Sequence[np.ndarray], a: CellSample,
+                         b: CellSample) -> stats.Interval | None:
+    """Return the CI of the permutation test's statistic (the effect), or None if undefined.
+
+    The statistic is a fixed-weight sum of per-map mean differences, so the delta-method
+    interval of cell means is exact in form; it is shown, never used for the verdict.
+    """
+    k = len(xs)
+    w = stats.stratum_weights(xs, ys)
+
+    def effect(*cells: np.ndarray, axis: int = -1) -> Any:
+        return sum(w[m] * (np.mean(cells[m], axis=axis) - np.mean(cells[k + m], axis=axis))
+                   for m in range(k))
+
+    ci = stats.delta_t_interval([*xs, *ys], effect, level=CI_LEVEL,
+                                binary=a.binary and b.binary,
+                                fixed=[a.deterministic] * k + [b.deterministic] * k)
+    return None if not (math.isfinite(ci.low) and math.isfinite(ci.high)) else ci
 
 
 def rounding_interval(value: float, decimals: int) -> tuple[float, float]:

@@ -256,11 +256,11 @@ def test_injection_is_inert_in_markdown(markdown: str) -> None:
     assert "&lt;script&gt;" in markdown
     assert "\\*\\*bold\\*\\*" in markdown and "**bold**" not in markdown
     assert "@someone" not in markdown  # no @-mention from claim text in a PR comment
-    # Every claims-table row has exactly seven cells: no claim text adds a column.
+    # Every claims-table row has exactly eight cells: no claim text adds a column.
     rows = [ln for ln in markdown.splitlines() if ln.startswith("| **")]
     assert len(rows) == len(load_results()["claims"])
     for row in rows:
-        assert len(re.findall(r"(?<!\\)\|", row)) == 8, row
+        assert len(re.findall(r"(?<!\\)\|", row)) == 9, row
 
 
 def test_injection_is_inert_in_junit(report_dir: Path) -> None:

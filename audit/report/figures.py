@@ -12,6 +12,7 @@ The generic kinds need no domain code:
 
 from __future__ import annotations
 
+import contextlib
 import fnmatch
 import functools
 import hashlib
@@ -20,7 +21,8 @@ import json
 import math
 import re
 import sys
-from collections.abc import Callable, Mapping
+import warnings
+from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING, Any
 
 from markupsafe import escape
@@ -172,6 +174,19 @@ def figure_to_svg(fig: Figure, *, label: str = "") -> str:
     return svg.strip()
 
 
+@contextlib.contextmanager
+def _quiet() -> Iterator[None]:
+    """Keep matplotlib's and NumPy's warnings about a figure's data off the user's terminal.
+
+    A figure of empty or constant data ("No artists with labels", a mean of an empty slice)
+    is still a correct figure; the warnings are scoped to drawing, not set process-wide.
+    """
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=UserWarning, module=r"matplotlib(\.|$)")
+        warnings.simplefilter("ignore", RuntimeWarning)
+        yield
+
+
 def _close(fig: Any) -> None:
     """Release a figure that a domain function may have made through pyplot."""
     plt = sys.modules.get("matplotlib.pyplot")
@@ -202,7 +217,11 @@ def _band(claim: Mapping[str, Any]) -> tuple[float | None, float | None] | None:
 
 
 def band_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) -> Figure | None:
-    """Plot a claim's per-item values against its tolerance band; None if nothing to plot."""
+    """Plot a claim's per-item values against its tolerance band; None if nothing to plot.
+
+    A significance claim's items are each condition's values but its observed value is their
+    difference: the difference, its CI and any band get an axis of their own on the right.
+    """
     items = _items(claim)
     band = _band(claim)
     observed = _finite(claim.get("observed"))
@@ -210,7 +229,12 @@ def band_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) ->
     if not items and observed is None:
         return None
     fig = _new_figure(options.get("size", BAND_SIZE), BAND_MARGINS)
-    ax = fig.add_subplot()
+    own_axis = claim.get("kind") == "significance" and bool(items) and observed is not None
+    if own_axis:
+        ax, dax = fig.subplots(1, 2, gridspec_kw={"width_ratios": [max(len(items), 2), 1.2],
+                                                  "wspace": 0.7})
+    else:
+        ax = dax = fig.add_subplot()
     conditions = list(dict.fromkeys(str(i.get("condition") or "") for i in items))
     xs = range(len(items))
     for k, cond in enumerate(conditions):
@@ -219,32 +243,41 @@ def band_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) ->
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", ms=3.5,
                 color=SERIES[k % len(SERIES)], label=_short(cond, 18) if cond else None, zorder=3)
     n = max(len(items), 1)
-    right = n - 0.5 + (0.9 if observed is not None else 0)
+    ax.set_xlim(-0.6, n - 0.5 + (0.9 if observed is not None and not own_axis else 0))
+    values = [i["value"] for i in items] if not own_axis else []
     if observed is not None:
-        x_obs = n + 0.2
+        x_obs = 0.0 if own_axis else n + 0.2
+        label = "a − b" if own_axis else "observed"
         if isinstance(ci, list | tuple) and len(ci) == 2 and None not in ci:
             lo, hi = float(ci[0]), float(ci[1])
-            ax.errorbar([x_obs], [observed], yerr=[[observed - lo], [hi - observed]], fmt="D",
-                        ms=4, color=INK, capsize=2.5, lw=1, zorder=4, label="observed ± CI")
+            dax.errorbar([x_obs], [observed], yerr=[[observed - lo], [hi - observed]], fmt="D",
+                         ms=4, color=INK, capsize=2.5, lw=1, zorder=4, label=f"{label} ± CI")
+            values += [lo, hi]
         else:
-            ax.plot([x_obs], [observed], "D", ms=4, color=INK, zorder=4, label="observed")
+            dax.plot([x_obs], [observed], "D", ms=4, color=INK, zorder=4, label=label)
+        values.append(observed)
+    if own_axis:
+        dax.set_xlim(-0.8, 0.8)
+        dax.set_xticks([])
+        dax.axhline(0.0, color=MUTED, lw=0.6, zorder=1)
+        dax.set_ylabel("difference")
+        values.append(0.0)
     published = _finite(claim.get("published"))
     if published is not None:
-        ax.axhline(published, color=MUTED, lw=0.9, ls="--", zorder=2, label="published")
-    ax.set_xlim(-0.6, right)
+        dax.axhline(published, color=MUTED, lw=0.9, ls="--", zorder=2, label="published")
+        values.append(published)
     if band is not None:
         # Open-ended bands are shaded to the edge of the data range.
-        ymin, ymax = ax.get_ylim()
+        ymin, ymax = dax.get_ylim()
         lo = band[0] if band[0] is not None else min(ymin, band[1])
         hi = band[1] if band[1] is not None else max(ymax, band[0])
         if hi == lo:  # a zero-width band is still drawn, as a line
-            ax.axhline(lo, color=BAND, lw=1.5, alpha=0.7, zorder=1, label="band")
+            dax.axhline(lo, color=BAND, lw=1.5, alpha=0.7, zorder=1, label="band")
         else:
-            ax.axhspan(lo, hi, color=BAND, alpha=0.14, lw=0, zorder=1, label="band")
-        values = [i["value"] for i in items]
-        values += [v for v in (observed, band[0], band[1]) if v is not None]
+            dax.axhspan(lo, hi, color=BAND, alpha=0.14, lw=0, zorder=1, label="band")
+        values += [v for v in band if v is not None]
         span = (max(values) - min(values)) or max(abs(max(values)), 1.0)
-        ax.set_ylim(min(values) - 0.12 * span, max(values) + 0.12 * span)
+        dax.set_ylim(min(values) - 0.12 * span, max(values) + 0.12 * span)
     if 0 < len(items) <= 12:
         ax.set_xticks(list(xs), [_short(i.get("label", "")) for i in items], rotation=30,
                       ha="right")
@@ -253,7 +286,11 @@ def band_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) ->
     ax.tick_params(axis="x", length=0)
     ylabel = claim.get("unit") or claim.get("metric") or ""
     ax.set_ylabel(_short(ylabel, 16))
-    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), handlelength=1.2, borderaxespad=0.2)
+    handles = [h for a in dict.fromkeys((ax, dax)) for h in a.get_legend_handles_labels()[0]]
+    labels = [lab for a in dict.fromkeys((ax, dax)) for lab in a.get_legend_handles_labels()[1]]
+    if handles:  # an unlabelled plot gets no (empty) legend, and no matplotlib warning
+        dax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 1.0),
+                   handlelength=1.2, borderaxespad=0.2)
     return fig
 
 
@@ -456,7 +493,7 @@ def render_figure(kind: str, runs: pd.DataFrame, claim: Mapping[str, Any],
     options = dict(options or {})
     fn = _lookup(kind)
     mpl = _matplotlib()
-    with mpl.rc_context(_RC):
+    with mpl.rc_context(_RC), _quiet():
         fig = fn(runs, claim, **{k: v for k, v in options.items() if k not in _REPORT_OPTIONS})
     if fig is None:
         raise FigureError(f"figure {kind!r} returned no figure")
@@ -469,7 +506,7 @@ def render_figure(kind: str, runs: pd.DataFrame, claim: Mapping[str, Any],
 def render_band_plot(runs: pd.DataFrame, claim: Mapping[str, Any]) -> str | None:
     """Return the claim's per-item band plot as inline SVG, or None if it has nothing to plot."""
     mpl = _matplotlib()
-    with mpl.rc_context(_RC):
+    with mpl.rc_context(_RC), _quiet():
         fig = band_figure(runs, claim)
     if fig is None:
         return None
@@ -480,7 +517,7 @@ def render_band_plot(runs: pd.DataFrame, claim: Mapping[str, Any]) -> str | None
 
 FIGURE_CACHE_FORMAT = 1
 # What a band plot draws of its claim (band_figure reads nothing else, and not the runs).
-_BAND_INPUTS = ("id", "items", "band", "observed", "published", "unit", "metric")
+_BAND_INPUTS = ("id", "kind", "items", "band", "observed", "published", "unit", "metric")
 @functools.cache
 def _matplotlib_version() -> str | None:
     """Return matplotlib's installed version without importing it."""

@@ -45,6 +45,7 @@ __all__ = [
     "build_report",
     "fmt_band",
     "fmt_duration",
+    "fmt_interval",
     "fmt_num",
     "fmt_value",
     "questions_verdict",
@@ -111,6 +112,40 @@ def fmt_num(x: Any, digits: int = 4) -> str:
     return str(x)
 
 
+def fmt_interval(lo: Any, hi: Any, digits: int = 4) -> str:
+    """Format an interval '[lo, hi]' with as many digits as tell its ends apart (at most 12).
+
+    Four significant digits by default, as every other number; more only where fewer would
+    print two different ends as one number.
+    """
+    def end(x: Any, d: int) -> str:
+        return "—" if _is_missing(x) else fmt_num(x, d)
+
+    d = digits
+    while d < 12 and not _is_missing(lo) and not _is_missing(hi) and lo != hi \
+            and end(lo, d) == end(hi, d):
+        d += 1
+    return f"[{end(lo, d)}, {end(hi, d)}]"
+
+
+def _is_pair(x: Any) -> bool:
+    """Return whether x is a two-number list: an interval or a band."""
+    return (isinstance(x, list | tuple) and len(x) == 2
+            and all(_is_missing(v) or (isinstance(v, int | float) and not isinstance(v, bool))
+                    for v in x))
+
+
+def _rounded(x: Any) -> Any:
+    """Return x with every float rounded to four significant digits (for a JSON cell)."""
+    if isinstance(x, Mapping):
+        return {k: _rounded(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_rounded(v) for v in x]
+    if isinstance(x, float) and math.isfinite(x):
+        return float(f"{x:.4g}")
+    return x
+
+
 def _with_unit(text: str, unit: str | None) -> str:
     """Append a unit to a formatted number, unless there is no number."""
     return text if not unit or text == "—" else f"{text} {unit}"
@@ -138,7 +173,7 @@ def fmt_band(band: Any, unit: str | None = None) -> str:
         return _with_unit(f"≤ {fmt_num(hi)}", unit)
     if lo == hi:
         return _with_unit(f"= {fmt_num(lo)}", unit)
-    return _with_unit(f"[{fmt_num(lo)}, {fmt_num(hi)}]", unit)
+    return _with_unit(fmt_interval(lo, hi), unit)
 
 
 def fmt_duration(seconds: Any) -> str:
@@ -171,8 +206,12 @@ def _fmt_tolerance(tol: Any, unit: str | None) -> str:
 
 def _fmt_cell(x: Any) -> str:
     """Format a table cell: numbers via fmt_num, structures as compact JSON."""
+    if _is_pair(x):
+        return fmt_interval(*x)
     if isinstance(x, Mapping | list | tuple):
-        return json.dumps(x, ensure_ascii=False, separators=(", ", ": "), default=str)
+        # Rounded like every other number: a dump of 0.02974476774229607 says nothing more.
+        return json.dumps(_rounded(x), ensure_ascii=False, separators=(", ", ": "),
+                          default=str)
     return fmt_num(x)
 
 
@@ -306,6 +345,8 @@ class ClaimRowVM:
     tolerance: str
     band: str
     as_expected: bool
+    why: str = ""      # what decided the verdict, for every kind (statistic, p, parts)
+    changed: str = ""  # with --compare-to: how this claim changed since then ("" if not)
 
 
 @dataclass(frozen=True)
@@ -393,6 +434,7 @@ class SummaryVM:
     unexpected_rows: tuple[ClaimRowVM, ...]
     cache: str
     damaged: int = 0  # unusable cache entries met (runs, claim results, figures), recomputed
+    compared: str = ""  # with --compare-to: "since X: 3 claims changed, 1 regressed"
 
 
 @dataclass(frozen=True)
@@ -489,7 +531,126 @@ def _header(results: Mapping[str, Any], damaged: int = 0) -> HeaderVM:
     )
 
 
-def _row(claim: Mapping[str, Any], anchor: str) -> ClaimRowVM:
+_P_NAMES = {"holm": "Holm", "bh": "BH"}
+
+
+def _adjusted(adjusted: Any) -> list[str]:
+    """Return 'Holm 0.00035', 'BH 8.7e-05' for a claim's adjusted p-values."""
+    if not isinstance(adjusted, Mapping):
+        return []
+    return [f"{_P_NAMES.get(k, k)} {fmt_num(v, 3)}" for k, v in adjusted.items()
+            if k in _P_NAMES and not _is_missing(v)]
+
+
+def _significance_why(ev: Mapping[str, Any], unit: Any) -> str:
+    """Return 'difference 0.483, 95 % CI [...], d = 1.98; p = 5e-05 (mid-p), Holm ...'."""
+    bits = []
+    if not _is_missing(ev.get("statistic")):
+        effect = f"difference {fmt_value(ev['statistic'], unit)}"
+        ci = ev.get("ci")
+        if _is_pair(ci) and not any(map(_is_missing, ci)):
+            effect += f", {_level_text(ev)} {fmt_interval(*ci)}"
+        std = ev.get("observed_effect")
+        if isinstance(std, Mapping) and not _is_missing(std.get("value")):
+            effect += f", standardised {fmt_num(std['value'], 3)}"
+        bits.append(effect)
+    if not _is_missing(ev.get("p_value")):
+        p = f"p = {fmt_num(ev['p_value'], 3)}{' (mid-p)' if ev.get('p_kind') == 'mid-p' else ''}"
+        adjusted = _adjusted(ev.get("p_adjusted"))
+        if adjusted:
+            p += ", adjusted " + ", ".join(adjusted)
+        if not _is_missing(ev.get("alpha")):
+            p += f"; α = {fmt_num(ev['alpha'])}"
+        bits.append(p)
+    equivalence = ev.get("equivalence")
+    if isinstance(equivalence, Mapping) and not _is_missing(equivalence.get("p_value")):
+        bits.append(f"equivalence within ±{fmt_num(equivalence.get('margin'))}: "
+                    f"p = {fmt_num(equivalence['p_value'], 3)}")
+    return "; ".join(bits)
+
+
+def _level_text(ev: Mapping[str, Any]) -> str:
+    """Return '95 % CI' from the evidence's CI level."""
+    level = ev.get("ci_level")
+    return f"{fmt_num(float(level) * 100, 3)} % CI" if not _is_missing(level) else "CI"
+
+
+def _why(claim: Mapping[str, Any]) -> str:
+    """Return what decided a claim's verdict, in one line, whatever its kind."""
+    ev = claim.get("evidence") or {}
+    kind = claim.get("kind")
+    if claim.get("verdict") == "error":
+        return str(claim.get("error") or claim.get("reason") or "")
+    if kind == "significance":
+        return _significance_why(ev, claim.get("unit")) or str(claim.get("reason") or "")
+    parts = _mappings(ev.get("parts"))
+    if parts:
+        return "; ".join(_part_why(p) for p in parts)
+    if claim.get("reason"):
+        return str(claim["reason"])
+    # Results written without a reason: the interval against the band says it.
+    ci, band = ev.get("ci"), fmt_band(claim.get("band"), claim.get("unit"))
+    if _is_pair(ci) and not any(map(_is_missing, ci)) and band != "—":
+        return f"{_level_text(ev)} {fmt_interval(*ci)} against the band {band}"
+    return ""
+
+
+def _part_why(part: Mapping[str, Any]) -> str:
+    """Return 'mean sweeps: not reproduced (5,475, band [487.8, 596.2])' for an all-of part."""
+    text = f"{part.get('label', '')}: {part.get('verdict', '')}"
+    shown = [fmt_value(part["observed"]) if not _is_missing(part.get("observed")) else "",
+             f"band {fmt_band(part.get('band'))}" if fmt_band(part.get("band")) != "—" else ""]
+    shown = [b for b in shown if b]
+    return text + (f" ({', '.join(shown)})" if shown else "")
+
+
+_CHANGE_TEXT = {"regressed": "regressed", "fixed": "fixed", "changed": "changed",
+                "added": "new"}
+
+
+def _change_text(change: Mapping[str, Any] | None) -> str:
+    """Return 'regressed: reproduced → not reproduced' or 'changed: 0.41 → 0.45'."""
+    if not change:
+        return ""
+    status = str(change.get("status") or "changed")
+    head = _CHANGE_TEXT.get(status, status)
+    if status == "added":
+        return head
+    old, new = change.get("old_verdict"), change.get("new_verdict")
+    if old != new:
+        return f"{head}: {old} → {new}"
+    return f"{head}: {fmt_num(change.get('old_observed'))} → {fmt_num(change.get('new_observed'))}"
+
+
+def _changes(results: Mapping[str, Any]) -> dict[str, Mapping[str, Any]]:
+    """Return the --compare-to changes by claim id (none without a comparison)."""
+    compared = results.get("compared_to")
+    if not isinstance(compared, Mapping):
+        return {}
+    return {str(c.get("id")): c for c in _mappings(compared.get("changes"))}
+
+
+def _compared_text(results: Mapping[str, Any]) -> str:
+    """Return 'Since reports-old (2026-12-15 16:34 UTC): 3 claims changed, 1 regressed'."""
+    compared = results.get("compared_to")
+    if not isinstance(compared, Mapping):
+        return ""
+    changes = _mappings(compared.get("changes"))
+    regressed = sum(c.get("status") == "regressed" for c in changes)
+    removed = [str(c.get("id")) for c in changes if c.get("status") == "removed"]
+    changed = len(changes) - len(removed)
+    when = _fmt_date(compared.get("created"))
+    text = (f"Since {compared.get('source', '')}{f' ({when})' if when != '—' else ''}: "
+            f"{changed} claim{'' if changed == 1 else 's'} changed, {regressed} regressed")
+    if removed:
+        shown = ", ".join(removed[:5]) + (f" and {len(removed) - 5} more"
+                                          if len(removed) > 5 else "")
+        text += f"; {len(removed)} no longer verified ({shown})"
+    return text
+
+
+def _row(claim: Mapping[str, Any], anchor: str,
+         changes: Mapping[str, Mapping[str, Any]] | None = None) -> ClaimRowVM:
     source = claim.get("source") or {}
     unit = claim.get("unit")
     verdict = str(claim.get("verdict") or "error")
@@ -508,7 +669,16 @@ def _row(claim: Mapping[str, Any], anchor: str) -> ClaimRowVM:
         tolerance=_fmt_tolerance(claim.get("tolerance"), unit),
         band=fmt_band(claim.get("band"), unit),
         as_expected=as_expected,
+        why=_why(claim),
+        changed=_row_change(str(claim.get("id", "")), changes),
     )
+
+
+def _row_change(claim_id: str, changes: Mapping[str, Mapping[str, Any]] | None) -> str:
+    """Return the claim's "changed since" cell: "" without a comparison, else its change."""
+    if changes is None:
+        return ""
+    return _change_text(changes[claim_id]) if claim_id in changes else "unchanged"
 
 
 def _observed_text(claim: Mapping[str, Any], unit: Any) -> str:
@@ -525,7 +695,7 @@ _EVIDENCE_LISTS = frozenset({"parts", "matched_baseline", "sensitivity"})
 _EVIDENCE_KNOWN = frozenset({
     "aggregate", "ci", "ci_level", "ci_method", "statistic", "statistic_name", "p_value", "p_mc_se",
     "p_adjusted", "effect_size", "power", "seeds_run", "seeds_needed", "n", "deterministic",
-    "alpha",
+    "alpha", "p_interval", "p_level", "observed_effect",
 })
 
 
@@ -537,9 +707,7 @@ def _evidence(claim: Mapping[str, Any]) -> tuple[EvidenceRow, ...]:
         note = ""
         ci = ev.get("ci")
         if isinstance(ci, list | tuple) and len(ci) == 2:
-            level = ev.get("ci_level")
-            level_text = f"{fmt_num(float(level) * 100, 3)} % CI" if level else "CI"
-            note = f"{level_text} [{fmt_num(ci[0])}, {fmt_num(ci[1])}]"
+            note = f"{_level_text(ev)} {fmt_interval(ci[0], ci[1])}"
             if ev.get("ci_method"):
                 note += f" ({ev['ci_method']})"
         rows.append(EvidenceRow("Aggregate", fmt_value(ev["aggregate"], unit), note))
@@ -556,14 +724,25 @@ def _evidence(claim: Mapping[str, Any]) -> tuple[EvidenceRow, ...]:
         note = ""
         if not _is_missing(ev.get("p_mc_se")):
             note = f"± {fmt_num(ev['p_mc_se'], 2)} Monte-Carlo s.e."
+        interval = ev.get("p_interval")
+        if _is_pair(interval) and not any(map(_is_missing, interval)):
+            level = ev.get("p_level")
+            note = (note + " · " if note else "") + (
+                f"{fmt_num(float(level) * 100, 3)} % " if not _is_missing(level) else "") + \
+                f"Monte-Carlo interval {fmt_interval(*interval, digits=3)}"
         if not _is_missing(ev.get("alpha")):
             note = (note + " · " if note else "") + f"α = {fmt_num(ev['alpha'])}"
         rows.append(EvidenceRow("p-value", fmt_num(ev["p_value"], 3), note))
-    adjusted = ev.get("p_adjusted")
-    if isinstance(adjusted, Mapping) and adjusted:
-        names = {"holm": "Holm", "bh": "BH"}
-        rows.append(EvidenceRow("Adjusted p", " · ".join(
-            f"{names.get(k, k)} {fmt_num(v, 3)}" for k, v in adjusted.items())))
+    adjusted = _adjusted(ev.get("p_adjusted"))
+    if adjusted:
+        family = (ev.get("p_adjusted") or {}).get("family_size")
+        rows.append(EvidenceRow("Adjusted p", " · ".join(adjusted),
+                                "" if _is_missing(family) else
+                                f"over a family of {fmt_num(family)} tests"))
+    observed_effect = ev.get("observed_effect")
+    if isinstance(observed_effect, Mapping) and not _is_missing(observed_effect.get("value")):
+        rows.append(EvidenceRow("Observed effect size", fmt_num(observed_effect["value"], 3),
+                                str(observed_effect.get("name") or "")))
     effect = ev.get("effect_size")
     if isinstance(effect, Mapping) and not _is_missing(effect.get("value")):
         rows.append(EvidenceRow("Effect size", fmt_num(effect["value"], 3),
@@ -608,11 +787,10 @@ def _outcome_note(outcome: Mapping[str, Any], evidence: Mapping[str, Any]) -> st
         bits.append(f"observed {fmt_num(outcome['observed'])}")
     ci = evidence.get("ci")
     if isinstance(ci, list | tuple) and len(ci) == 2 and not any(map(_is_missing, ci)):
-        bits.append(f"CI [{fmt_num(ci[0])}, {fmt_num(ci[1])}]")
+        bits.append(f"CI {fmt_interval(*ci)}")
     band = outcome.get("band")
     if isinstance(band, list | tuple) and len(band) == 2:
-        bits.append("band [" + ", ".join("—" if _is_missing(b) else fmt_num(b)
-                                         for b in band) + "]")
+        bits.append(f"band {fmt_interval(*band)}")
     if outcome.get("error") or (outcome.get("verdict") == "error" and outcome.get("reason")):
         bits.append(str(outcome.get("error") or outcome.get("reason")))
     return ", ".join(bits)
@@ -755,8 +933,8 @@ def _count(value: Any) -> int:
     return value if isinstance(value, int) and not isinstance(value, bool) and value > 0 else 0
 
 
-def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM], damaged: int = 0
-             ) -> SummaryVM:
+def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM], damaged: int = 0,
+             compared: str = "") -> SummaryVM:
     given = results.get("summary") or {}
     computed: dict[str, int] = {}
     for c in claims:
@@ -791,6 +969,7 @@ def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM], damaged: int
               f"{fmt_num(cache.get('misses', 0))} computed"
               + (f" · {damaged_text(damaged)}" if damaged else ""),
         damaged=damaged,
+        compared=compared,
     )
 
 
@@ -803,9 +982,10 @@ def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: boo
     anchors = _Anchors()
     claims: list[ClaimVM] = []
     index = _RunsIndex(runs)
+    changes = _changes(results) if isinstance(results.get("compared_to"), Mapping) else None
     for claim in results.get("claims") or []:
         anchor = anchors(str(claim.get("id", "")))
-        row = _row(claim, anchor)
+        row = _row(claim, anchor, changes)
         runs_table, missing = _runs_table(claim, index)
         tolerance = claim.get("tolerance") or {}
         claims.append(ClaimVM(
@@ -840,7 +1020,7 @@ def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: boo
     )
     return ReportVM(
         header=_header(results, damaged),
-        summary=_summary(results, claims, damaged),
+        summary=_summary(results, claims, damaged, _compared_text(results)),
         claims=tuple(claims),
         choices=choices,
         figures=tuple(f for c in claims for f in c.figures),
