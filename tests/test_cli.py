@@ -545,3 +545,71 @@ def test_jobs_above_the_cores_are_capped_with_a_note(write_claim, tmp_path: Path
     assert "audit: note: '--jobs' 24 is more than the 2 usable cores; running 2 workers" in \
         capsys.readouterr().err
     assert engine.resolve_jobs(24) == 2 and engine.resolve_jobs(None) == 2
+
+
+# --------------------------------------------------------------------------- issue 18
+
+@pytest.mark.parametrize("where", ["outside/a/b", "../outside-tree/x"])
+def test_new_refuses_to_create_a_tree_outside_the_working_folder(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys, where: str) -> None:
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    target = tmp_path / where if where.startswith("outside") else Path(where)
+    assert cli.main(["new", "c", "--dir", str(target)]) == ExitCode.USAGE
+    line = _one_line(capsys)
+    assert "'--dir'" in line and "--parents" in line
+    assert not (tmp_path / "outside").exists() and not (tmp_path / "outside-tree").exists()
+    assert cli.main(["new", "c", "--dir", str(target), "--parents"]) == ExitCode.OK
+    assert (work / target / "c.yaml").resolve().exists()
+
+
+def test_new_creates_missing_folders_inside_the_working_folder(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["new", "c", "--dir", "claims/new"]) == ExitCode.OK
+    assert (tmp_path / "claims" / "new" / "c.yaml").exists()
+
+
+def test_new_refuses_a_file_as_dir(tmp_path: Path, capsys) -> None:
+    (tmp_path / "f").write_text("x")
+    assert cli.main(["new", "c", "--dir", str(tmp_path / "f")]) == ExitCode.USAGE
+    assert "a file" in _one_line(capsys)
+
+
+def test_verify_compare_to_reports_what_changed(tmp_path: Path, capsys) -> None:
+    args = ["verify", str(TOY), "-j", "1", "--cache-dir", str(tmp_path / "c")]
+    assert cli.main([*args, "--out", str(tmp_path / "old")]) == ExitCode.OK
+    old = json.loads((tmp_path / "old" / "results.json").read_text())
+    first = old["claims"][0]
+    first["observed"] = (first["observed"] or 0) + 1.0
+    old["claims"].append({**first, "id": "retired-claim"})
+    (tmp_path / "old" / "results.json").write_text(json.dumps(old))
+    capsys.readouterr()
+    assert cli.main([*args, "--out", str(tmp_path / "new"),
+                     "--compare-to", str(tmp_path / "old")]) == ExitCode.OK
+    out = capsys.readouterr().out
+    assert "1 claim changed, 0 regressed, 1 no longer verified" in " ".join(out.split())
+    new = json.loads((tmp_path / "new" / "results.json").read_text())
+    compared = new["compared_to"]
+    assert (compared["changed"], compared["regressed"], compared["removed"]) == (1, 0, 1)
+    md = (tmp_path / "new" / "report.md").read_text(encoding="utf-8")
+    assert "Changed since" in md and "unchanged" in md
+    assert "changed: " in md
+
+
+def test_verify_compare_to_may_name_the_report_it_replaces(tmp_path: Path) -> None:
+    args = ["verify", str(TOY), "-j", "1", "--cache-dir", str(tmp_path / "c"),
+            "--out", str(tmp_path / "r")]
+    assert cli.main(args) == ExitCode.OK
+    assert cli.main([*args, "--compare-to", str(tmp_path / "r")]) == ExitCode.OK
+    compared = json.loads((tmp_path / "r" / "results.json").read_text())["compared_to"]
+    assert compared["changed"] == compared["regressed"] == 0
+
+
+def test_verify_compare_to_a_missing_file_exits_2_before_running(tmp_path: Path,
+                                                                 capsys) -> None:
+    assert cli.main(["verify", str(TOY), "--out", str(tmp_path / "r"), "--compare-to",
+                     str(tmp_path / "nothing")]) == ExitCode.USAGE
+    assert "'--compare-to'" in _one_line(capsys)
+    assert not (tmp_path / "r").exists()

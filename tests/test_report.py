@@ -618,3 +618,133 @@ def test_header_seeds_say_what_was_run(seeds: dict, text: str) -> None:
     from audit.report.viewmodels import _seed_text
 
     assert _seed_text(seeds) == text
+
+
+# --------------------------------------------------------------------------- issue 18
+
+_SIGNIFICANCE = {
+    "id": "sig", "kind": "significance", "verdict": "reproduced", "observed": 0.05,
+    "reason": "p = 0.0495 < alpha = 0.05", "published": None, "band": None,
+    "items": [{"label": "map 1", "condition": "a", "value": 0.85},
+              {"label": "map 1", "condition": "b", "value": 0.8},
+              {"label": "map 2", "condition": "a", "value": 0.65},
+              {"label": "map 2", "condition": "b", "value": 0.6}],
+    "evidence": {"statistic": 0.05, "aggregate": 0.05, "ci": [0.0004, 0.0996],
+                 "ci_level": 0.95, "p_value": 0.0495, "p_kind": "permutation",
+                 "p_interval": [0.0, 0.0002821199772501434], "p_level": 0.99,
+                 "p_adjusted": {"holm": 0.099, "bh": 0.0743, "family_size": 3},
+                 "observed_effect": {"name": "difference / pooled within-map sd",
+                                     "value": 0.74}, "alpha": 0.05},
+}
+
+
+def test_a_significance_claim_says_why_in_its_row() -> None:
+    from audit.report.viewmodels import _row
+
+    why = _row(_SIGNIFICANCE, "a").why
+    for needle in ("difference 0.05", "95 % CI [0.0004, 0.0996]", "standardised 0.74",
+                   "p = 0.0495", "Holm 0.099", "BH 0.0743", "α = 0.05"):
+        assert needle in why, (needle, why)
+    assert "family" not in why
+
+
+def test_an_all_claim_row_shows_its_parts_verdicts() -> None:
+    from audit.report.viewmodels import _row
+
+    claim = {"id": "all", "kind": "all", "verdict": "not reproduced", "observed": None,
+             "evidence": {"parts": [
+                 {"label": "mean sweeps", "verdict": "not reproduced", "observed": 5475.0,
+                  "band": [487.8, 596.2]},
+                 {"label": "fewest", "verdict": "reproduced", "observed": None, "band": None}]}}
+    assert _row(claim, "a").why == ("mean sweeps: not reproduced (5,475, band [487.8, 596.2]); "
+                                    "fewest: reproduced")
+
+
+@pytest.mark.parametrize(("lo", "hi", "text"), [
+    (0.0, 0.0002821199772501434, "[0, 0.0002821]"),
+    (0.02974476774229607, 0.0412, "[0.02974, 0.0412]"),
+    (26.05, 26.150000000000002, "[26.05, 26.15]"),
+    (1.00001, 1.00002, "[1.00001, 1.00002]"),  # more digits only where four print one number
+    (None, 3.0, "[—, 3]"),
+])
+def test_intervals_are_printed_at_the_precision_of_the_data(lo, hi, text) -> None:
+    from audit.report.viewmodels import fmt_interval
+
+    assert fmt_interval(lo, hi) == text
+
+
+def test_the_p_interval_is_a_readable_note_not_a_json_dump() -> None:
+    from audit.report.viewmodels import _evidence
+
+    rows = {r.label: r for r in _evidence(_SIGNIFICANCE)}
+    assert "99 % Monte-Carlo interval [0, 0.000282]" in rows["p-value"].note
+    assert "p interval" not in rows
+    assert rows["Adjusted p"].value == "Holm 0.099 · BH 0.0743"
+    assert rows["Adjusted p"].note == "over a family of 3 tests"
+    assert rows["Observed effect size"].value == "0.74"
+
+
+def test_no_page_prints_a_float_at_full_precision(page: str, markdown: str) -> None:
+    for text in (page, markdown):
+        assert not re.search(r"\d\.\d{9,}", re.sub(r"data:image[^\"]+", "", text))
+
+
+def test_the_difference_of_a_significance_claim_has_its_own_axis() -> None:
+    from audit.report.figures import band_figure
+
+    fig = band_figure(None, _SIGNIFICANCE)
+    values, difference = fig.axes[:2]
+    assert len(fig.axes) == 2
+    lo, hi = difference.get_ylim()
+    assert lo <= 0.0 and 0.0996 <= hi < 0.6  # the difference's scale, not the accuracies'
+    assert values.get_ylim()[1] >= 0.85
+    one = band_figure(None, {**_SIGNIFICANCE, "kind": "value"})
+    assert len(one.axes) == 1
+
+
+def test_a_band_plot_without_labels_warns_nothing() -> None:
+    import warnings
+
+    from audit.report.figures import render_band_plot
+
+    claim = {"id": "x", "kind": "value", "observed": None, "band": None,
+             "items": [{"label": "m", "value": 1.0}]}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert render_band_plot(None, claim).startswith("<svg")
+
+
+def _compared(status: str, **change) -> dict:
+    results = load_results()
+    first = results["claims"][0]["id"]
+    results["compared_to"] = {"source": "reports-old", "created": "2026-01-02T03:04:05+00:00",
+                              "changes": [{"id": first, "status": status, **change},
+                                          {"id": "gone", "status": "removed"}]}
+    return results
+
+
+def test_compare_to_adds_a_changed_since_column(tmp_path: Path) -> None:
+    results = _compared("regressed", old_verdict="reproduced", new_verdict="not reproduced",
+                        old_observed=1.0, new_observed=2.0)
+    vm = build_report(results, load_runs(), figures=False)
+    assert vm.claims[0].row.changed == "regressed: reproduced → not reproduced"
+    assert {c.row.changed for c in vm.claims[1:]} == {"unchanged"}
+    assert vm.summary.compared.startswith("Since reports-old (2026-01-02 03:04 UTC): "
+                                          "1 claim changed, 1 regressed; 1 no longer verified")
+    write_report(results, load_runs(), tmp_path)
+    md = (tmp_path / "report.md").read_text(encoding="utf-8")
+    page = (tmp_path / "index.html").read_text(encoding="utf-8")
+    assert "| Changed since |" in md and "regressed: reproduced → not reproduced" in md
+    assert ">Changed since</th>" in page and 'class="changed regressed"' in page
+    assert "1 claim changed, 1 regressed" in md and "1 claim changed, 1 regressed" in page
+
+
+def test_an_observed_change_shows_both_values() -> None:
+    results = _compared("changed", old_verdict="reproduced", new_verdict="reproduced",
+                        old_observed=0.41, new_observed=0.45)
+    row = build_report(results, load_runs(), figures=False).claims[0].row
+    assert row.changed == "changed: 0.41 → 0.45"
+
+
+def test_without_compare_to_there_is_no_changed_column(page: str, markdown: str) -> None:
+    assert "Changed since" not in page and "Changed since" not in markdown

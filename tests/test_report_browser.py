@@ -175,10 +175,19 @@ def test_phone_width_has_no_horizontal_overflow(browser: webdriver.Chrome, repor
     shot = _screenshot(browser, tmp_path / "report-phone.png", 375)
     print(f"phone screenshot: {shot}")
     assert browser.find_element(By.ID, "summary").is_displayed()
-    # Wide tables scroll inside their own box instead of widening the page.
+    # The claims table becomes one card per claim: it never scrolls sideways either.
     wrap = browser.find_element(By.CSS_SELECTOR, "#claims .table-wrap")
-    assert browser.execute_script("return arguments[0].scrollWidth > arguments[0].clientWidth",
+    assert browser.execute_script("return arguments[0].scrollWidth <= arguments[0].clientWidth",
                                   wrap)
+    # Every cell of it is inside the viewport, its label shown above its value.
+    right = browser.execute_script(
+        "return Math.max(...[...document.querySelectorAll('#claims td')]"
+        ".map(td => td.getBoundingClientRect().right))")
+    assert right <= inner, right
+    label = browser.execute_script(
+        "return getComputedStyle(document.querySelector('#claims td[data-label]'), '::before')"
+        ".content")
+    assert label == '"Verdict"', label
 
 
 # Cached SVG is untrusted: anyone who can write the cache folder writes these. Each passes

@@ -285,3 +285,29 @@ def test_constant_stochastic_counts_are_not_exact() -> None:
     base = _sample("b", [[8.0], [3.0]], deterministic=True)
     out = verdict.evaluate_comparison(b, m, [base], np.random.default_rng(0))
     assert out.verdict == INCONCLUSIVE and "agrees" in out.reason
+
+
+# --------------------------------------------------------------------------- issue 18
+
+def test_a_significance_claim_reports_its_effect_with_welchs_interval() -> None:
+    from scipy import stats as sps
+
+    g = np.random.default_rng(18)
+    x, y = g.normal(0.85, 0.1, 15), g.normal(0.8, 0.12, 12)
+    b = _block("significance", a="a", b="b", metric="x", expect="significant")
+    ev = verdict.evaluate_significance(b, _sample("a", [x]), _sample("b", [y]),
+                                       np.random.default_rng(0)).evidence
+    welch = sps.ttest_ind(x, y, equal_var=False).confidence_interval(0.95)
+    assert ev["ci"] == pytest.approx([welch.low, welch.high], rel=1e-6)
+    assert ev["ci"][0] < ev["statistic"] < ev["ci"][1]
+    assert ev["observed_effect"]["value"] == pytest.approx(ev["statistic"] / ev["sd"])
+
+
+def test_a_stratified_effect_interval_contains_the_statistic() -> None:
+    g = np.random.default_rng(3)
+    a = _sample("a", [g.normal(0.2, 0.05, 10), g.normal(0.8, 0.05, 20)])
+    b = _sample("b", [g.normal(0.1, 0.05, 10), g.normal(0.75, 0.05, 20)])
+    blk = _block("significance", a="a", b="b", metric="x", expect="significant")
+    ev = verdict.evaluate_significance(blk, a, b, np.random.default_rng(0)).evidence
+    assert ev["ci"][0] < ev["statistic"] < ev["ci"][1]
+    assert "delta-method" in ev["ci_method"]
