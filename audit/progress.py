@@ -48,10 +48,14 @@ def claim_line(event: ClaimEvaluated, width: int) -> str:
 
 
 def _clean(text: str) -> str:
-    """Return text fit for one terminal line (claim ids are user text)."""
-    from audit.cli import _plain
+    """Return text fit for one terminal line: every unprintable character shown as its escape.
 
-    return _plain(text)
+    Claim ids are user text; a control, bidi override or lone surrogate in one must neither
+    act on the terminal nor hide. (Unicode's "printable" excludes all of them.)
+    """
+    return "".join(ch if ch.isprintable() else
+                   f"\\x{ord(ch):02x}" if ord(ch) < 0x100 else f"\\u{ord(ch):04x}"
+                   for ch in " ".join(str(text).split()))
 
 
 class LineProgress:
@@ -123,8 +127,14 @@ class BarProgress:
 
     def __init__(self, console: Any = None) -> None:
         from rich.console import Console
-        from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
-                                   TimeElapsedColumn, TimeRemainingColumn)
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
 
         self._bar = Progress(TextColumn("{task.description}"), BarColumn(),
                              MofNCompleteColumn(), TimeElapsedColumn(),

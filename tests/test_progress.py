@@ -154,3 +154,9 @@ def test_quiet_libraries_is_scoped() -> None:
         assert not caught
         np.mean(np.array([]))  # outside: the user's filters apply again
         assert any(issubclass(w.category, RuntimeWarning) for w in caught)
+
+
+@pytest.mark.parametrize("bad", ["\x1b[31m", "\u202e", "\ud800", "\x9b", "\n\t"])
+def test_running_text_shows_controls_as_escapes(bad: str) -> None:
+    text = progress.running_text(((f"a{bad}b", 1),))
+    assert text.isprintable() and text.startswith("a") and "b (1 left)" in text

@@ -133,7 +133,7 @@ def test_claim_text_is_inert_in_every_output_format(write_claim, tmp_path: Path)
     assert "[link](javascript" not in md and "**bold**" not in md and "@someone" not in md
     assert "\n# not a heading" not in md
     rows = [ln for ln in md.splitlines() if ln.startswith("| **")]
-    assert len(rows) == 1 and rows[0].count("|") - rows[0].count("\\|") == 8, rows
+    assert len(rows) == 1 and rows[0].count("|") - rows[0].count("\\|") == 9, rows
 
     # JUnit: well-formed XML whose text round-trips exactly (CDATA end included).
     root = ET.parse(out / "junit.xml").getroot()
