@@ -163,7 +163,10 @@ def _summary_table(results: dict[str, Any], out: Path, damaged: int = 0) -> None
 
     console = Console(soft_wrap=False, width=max(120, shutil.get_terminal_size().columns))
     table = Table(title="audit verdicts", show_lines=False)
-    for col in ("claim", "kind", "verdict", "expected", "observed", "findings"):
+    # A claim id is what a user copies into --select: never broken across lines.
+    table.add_column("claim", no_wrap=True,
+                     min_width=max((len(c["id"]) for c in results["claims"]), default=5))
+    for col in ("kind", "verdict", "expected", "observed", "findings"):
         table.add_column(col, overflow="fold")
     for c in results["claims"]:
         obs = c["observed"]

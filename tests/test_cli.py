@@ -354,6 +354,17 @@ def test_list_never_breaks_an_id(write_claim, capsys: pytest.CaptureFixture[str]
     assert long_id in capsys.readouterr().out
 
 
+def test_verify_summary_never_breaks_an_id(write_claim, tmp_path: Path,
+                                           capsys: pytest.CaptureFixture[str],
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    long_id = "toy-" + "y" * 60
+    path = write_claim(UNEXPECTED.replace("toy-unexpected", long_id))
+    monkeypatch.setenv("COLUMNS", "80")
+    assert cli.main(["verify", str(path), "--plugin", "toy_solvers", "--out",
+                     str(tmp_path / "r"), "-j", "1"]) == ExitCode.UNEXPECTED
+    assert long_id in capsys.readouterr().out
+
+
 # --------------------------------------------------------------------------- exit codes
 
 GOOD = HEAD + """\
