@@ -37,6 +37,7 @@ from audit.plan import Variant, capabilities, plan_variants
 from audit.spec import LoadedClaim, blocks
 
 __all__ = [
+    "DEFAULT_RUN_COST",
     "RESULTS_FORMAT",
     "SEED_STREAM",
     "ClaimEvaluated",
@@ -474,18 +475,60 @@ def _run_chunk(fn: Callable[..., dict], batch: Callable[..., list[dict]] | None,
     return out
 
 
+# Seconds a run of a solver that declares no `cost` is taken to take: most solvers are cheap.
+DEFAULT_RUN_COST = 0.01
+# A chunk of a solver without a batch call gains nothing from being long, so it is kept
+# short: a long run never waits behind others of its kind while a worker idles.
+_UNBATCHED_CHUNK_SECONDS = 1.0
+
+
+def _run_cost(info: registry.SolverInfo, params: dict[str, Any]) -> float:
+    """Return the estimated seconds of one run (the solver's `cost`, else the default)."""
+    if info.cost is None:
+        return DEFAULT_RUN_COST
+    try:
+        cost = float(info.cost(params))
+    except Exception:  # an estimate only: a broken one must not stop the verification
+        return DEFAULT_RUN_COST
+    return cost if math.isfinite(cost) and cost > 0 else DEFAULT_RUN_COST
+
+
+def _solver_or_none(name: str) -> registry.SolverInfo | None:
+    """Return the registered solver `name`, or None (its runs then fail in `_run_chunk`)."""
+    try:
+        return registry.get_solver(name)
+    except AuditError:
+        return None
+
+
 def _chunks(misses: list[RunRequest], jobs: int) -> list[list[RunRequest]]:
-    """Group misses by (solver, params), then cut groups so each worker gets several chunks."""
+    """Group misses by (solver, params) and cut them into chunks, the costliest first.
+
+    Each chunk costs at most 1/(4 x workers) of the estimated total (about four chunks per
+    worker balance load without paying per-run overhead), and the chunks are handed out
+    longest first (LPT scheduling), so the long runs (the DQN, large Q-learning batches)
+    start at once and the cheap ones fill in at the end instead of a long run being the
+    tail that the whole verification waits for.
+    """
     groups: dict[tuple[str, str], list[RunRequest]] = {}
     for r in misses:
         groups.setdefault((r.solver, canonical_json(r.params)), []).append(r)
-    # About four chunks per worker balances load without paying per-run overhead.
-    size = max(1, math.ceil(len(misses) / (max(jobs, 1) * 4)))
-    out = []
-    for group in groups.values():
+    infos = {gk: _solver_or_none(group[0].solver) for gk, group in groups.items()}
+    costs = {gk: DEFAULT_RUN_COST if infos[gk] is None else
+             _run_cost(infos[gk], group[0].params) for gk, group in groups.items()}
+    total = sum(costs[gk] * len(g) for gk, g in groups.items())
+    target = total / (max(jobs, 1) * 4)
+    out: list[tuple[float, list[RunRequest]]] = []
+    for gk, group in groups.items():
+        each = costs[gk]
+        batched = infos[gk] is not None and infos[gk].batch is not None
+        limit = target if batched else min(target, _UNBATCHED_CHUNK_SECONDS)
+        size = max(1, min(len(group), math.floor(limit / each)))
         for i in range(0, len(group), size):
-            out.append(group[i : i + size])
-    return out
+            piece = group[i : i + size]
+            out.append((each * len(piece), piece))
+    out.sort(key=lambda cost_chunk: -cost_chunk[0])  # stable: ties keep the plan's order
+    return [chunk for _, chunk in out]
 
 
 def usable_cores() -> int:

@@ -91,6 +91,10 @@ class SolverInfo:
     description: str = ""
     params: tuple[Param, ...] = ()
     metric_info: tuple[Metric, ...] = ()
+    #: Estimated seconds of one run with these parameters on one core: the engine starts
+    #: the longest runs first and cuts them into small chunks. Scheduling only; it never
+    #: changes a result. None: `DEFAULT_RUN_COST`.
+    cost: Callable[[Mapping[str, Any]], float] | None = None
 
     def __post_init__(self) -> None:
         # One declaration, two views: derive whichever side the solver did not give.

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import json
 import textwrap
+from typing import Any
 from pathlib import Path
 
 import pytest
 
-from audit import engine, spec
+from audit import engine, registry, spec
 from audit.cache import Cache
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
@@ -219,6 +220,48 @@ def test_chunks_give_each_worker_many_runs() -> None:
     chunks = engine._chunks(reqs, jobs=2)
     assert all(len({c.params["a"] for c in chunk}) == 1 for chunk in chunks)
     assert 8 <= len(chunks) <= 10 and sum(map(len, chunks)) == 100
+
+
+def _costed(monkeypatch: pytest.MonkeyPatch, name: str, cost: Any, batch: Any = None) -> None:
+    """Register a throwaway solver `name` with a scheduling cost, for this test only."""
+    info = registry.SolverInfo(name, lambda m, *, seed=None, **p: {"v": 1.0}, "toy", False,
+                               metrics=("v",), batch=batch, cost=cost)
+    monkeypatch.setitem(registry._solvers, name, info)
+
+
+def test_chunks_start_the_costliest_runs_first(monkeypatch: pytest.MonkeyPatch) -> None:
+    # Issue 19: the DQN's runs (declared costly, no batch call) were one chunk handed out
+    # last, so a cold verification waited on them; they must go first, one or few a chunk.
+    _costed(monkeypatch, "sched_cheap", lambda p: 0.01, batch=lambda ms, ss, **p: [])
+    _costed(monkeypatch, "sched_dear", lambda p: 1.0 * p["episodes"] / 1000)
+    cheap = [engine.RunRequest(f"a{i:063x}", "sched_cheap", 1, "m", "d", {}, i)
+             for i in range(40)]
+    dear = [engine.RunRequest(f"b{i:063x}", "sched_dear", 1, "m", "d", {"episodes": 1000}, i)
+            for i in range(20)]
+    chunks = engine._chunks(cheap + dear, jobs=2)
+    assert sum(map(len, chunks)) == 60
+    assert all(r.solver == "sched_dear" for chunk in chunks[:20] for r in chunk)
+    assert all(len(chunk) == 1 for chunk in chunks if chunk[0].solver == "sched_dear")
+    # A batched group stays in large chunks (its batch call amortises per-run overhead).
+    assert [len(c) for c in chunks if c[0].solver == "sched_cheap"] == [40]
+    costs = [len(c) * (1.0 if c[0].solver == "sched_dear" else 0.01) for c in chunks]
+    assert costs == sorted(costs, reverse=True)
+
+
+@pytest.mark.parametrize("cost", [lambda p: 1 / 0, lambda p: float("nan"), lambda p: -1.0,
+                                  lambda p: "many"])
+def test_a_broken_cost_estimate_falls_back(monkeypatch: pytest.MonkeyPatch, cost: Any) -> None:
+    _costed(monkeypatch, "sched_broken", cost)
+    info = registry.get_solver("sched_broken")
+    assert engine._run_cost(info, {}) == engine.DEFAULT_RUN_COST
+
+
+def test_declared_costs_put_the_dqn_before_q_learning() -> None:
+    dqn, ql = registry.get_solver("dqn"), registry.get_solver("q_learning")
+    assert engine._run_cost(dqn, dict(dqn.defaults)) > 20 * engine._run_cost(
+        ql, dict(ql.defaults))
+    assert engine._run_cost(ql, {**ql.defaults, "episodes": 20_000}) > engine._run_cost(
+        ql, dict(ql.defaults))
 
 
 def test_write_results_fallback(toy_claims, tmp_path: Path) -> None:

@@ -535,6 +535,23 @@ def _declare(info: SolverInfo) -> SolverInfo:
     return info
 
 
+# Scheduling estimates (SolverInfo.cost), measured on the 2-core development machine in a
+# cold `audit verify claims/` (benchmarks/README.md): a float32 DQN run of 1000 episodes
+# takes about 1.1 s, a 1000-episode Q-learning run on a 10x10 map about 15 ms. They order
+# the work only; no result depends on them.
+DQN_SECONDS_PER_EPISODE = 1.1e-3
+QL_SECONDS_PER_EPISODE = 1.5e-5
+
+
+def _per_episode(seconds: float, default_episodes: int) -> Callable[[Mapping[str, Any]], float]:
+    """Return a cost estimate proportional to a run's training episodes."""
+
+    def cost(params: Mapping[str, Any]) -> float:
+        return seconds * float(params.get("episodes", default_episodes))
+
+    return cost
+
+
 def _solver(name: str, fn: Callable[..., dict], declared: tuple[Param, ...],
             metrics: tuple[Metric, ...], **info: Any) -> SolverInfo:
     """Declare one grid-world solver with its declarations, its callables checked by them."""
@@ -574,6 +591,7 @@ _solver("tracking", run_tracking, TRACKING_PARAMS, TRACKING_METRICS, determinist
         description="A planner's path tracked by a Lyapunov (Kanayama) controller on a unicycle")
 _solver("q_learning", run_q_learning, QL_PARAMS, QL_METRICS, deterministic=False,
         capabilities=_capabilities(8, "model-free"), batch=batch_q_learning,
+        cost=_per_episode(QL_SECONDS_PER_EPISODE, QL_DEFAULTS["episodes"]),
         description="Tabular Q-learning on the policy-iteration state and reward (the [Re] §7.2)")
 _solver("astar_under_slip", run_astar_under_slip, SLIP_PARAMS, SLIP_METRICS,
         deterministic=False, capabilities=_capabilities(8, "model-based"),
@@ -583,4 +601,5 @@ _solver("optimistic_replanning", run_optimistic_replanning, REPLAN_PARAMS, REPLA
         description="A*(8) on an unknown map: unseen cells assumed free, replan on discovery")
 _solver("dqn", run_dqn, DQN_PARAMS, DQN_METRICS, deterministic=False,
         capabilities=_capabilities(8, "model-free"),
+        cost=_per_episode(DQN_SECONDS_PER_EPISODE, 1000),
         description="The original study's deep Q-network (NumPy, two hidden layers of 64)")
