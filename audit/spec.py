@@ -438,13 +438,15 @@ _ALLOWED_TAGS = {
 _SURROGATE = re.compile("[\ud800-\udfff]")
 
 
-class _Loader(yaml.SafeLoader):
-    """A SafeLoader that bounds aliases and depth, refuses tags and duplicate keys, keeps lines."""
+class _Bounds:
+    """The loader's limits: bounded aliases and depth, no tags, no lone surrogates.
 
-    def __init__(self, stream: str) -> None:
-        super().__init__(stream)
-        self._aliases = 0
-        self._depth = 0
+    Mixed into both loaders below, in front of PyYAML's (pure-Python) composer, so both
+    apply exactly the same checks to the same event stream.
+    """
+
+    _aliases: int
+    _depth: int
 
     def construct_scalar(self, node: Any) -> Any:
         value = super().construct_scalar(node)
@@ -476,6 +478,40 @@ class _Loader(yaml.SafeLoader):
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
+
+
+class _Loader(_Bounds, yaml.SafeLoader):
+    """A SafeLoader that bounds aliases and depth, refuses tags and duplicate keys, keeps lines."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._aliases = 0
+        self._depth = 0
+
+
+try:
+    from yaml._yaml import CParser as _CParser
+except ImportError:  # PyYAML built without libyaml: the pure-Python loader does it all
+    _CParser = None
+
+if _CParser is not None:
+    class _FastLoader(_Bounds, yaml.composer.Composer, _CParser,  # type: ignore[misc,valid-type]
+                      yaml.constructor.SafeConstructor, yaml.resolver.Resolver):
+        """`_Loader` with libyaml's C scanner and parser under the same Python composer.
+
+        Scanning and parsing are most of the time a claim file takes to load; the C parser
+        emits the same events with the same marks (lines), and composing them here (not
+        in C) keeps every check of `_Bounds` and every line number. Anything it refuses is
+        parsed again by `_Loader`, so errors read exactly as before.
+        """
+
+        def __init__(self, stream: str) -> None:
+            _CParser.__init__(self, stream)
+            yaml.composer.Composer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+            self._aliases = 0
+            self._depth = 0
 
 
 def _construct_map(loader: _Loader, node: yaml.MappingNode) -> Any:
@@ -521,6 +557,11 @@ _Loader.add_constructor("tag:yaml.org,2002:seq", _construct_seq)
 _Loader.add_constructor(None, _reject_undefined)
 for _tag in ("binary", "timestamp", "set", "omap", "pairs"):
     _Loader.add_constructor(f"tag:yaml.org,2002:{_tag}", _reject_undefined)
+if _CParser is not None:
+    # The very same constructors and resolvers: the two loaders differ in the parser only.
+    _FastLoader.yaml_constructors = _Loader.yaml_constructors
+    _FastLoader.yaml_implicit_resolvers = _Loader.yaml_implicit_resolvers
+    _FastLoader.yaml_path_resolvers = _Loader.yaml_path_resolvers
 
 
 def _expanded_size(node: yaml.Node) -> int:
@@ -557,6 +598,23 @@ def parse_yaml(text: str, file: str = "<string>") -> Any:
     errors = _tab_errors(text, file)
     if errors:
         raise SpecErrors(errors)
+    if _CParser is not None and not yaml.reader.Reader.NON_PRINTABLE.search(text):
+        loader = _FastLoader(text)
+        try:
+            node = loader.get_single_node()
+            if node is None:
+                return None
+            _expanded_size(node)
+            return loader.construct_document(node)
+        except (_Fail, yaml.YAMLError, RecursionError):
+            pass  # an invalid file: the pure-Python loader says why, as it always has
+        finally:
+            loader.dispose()
+    return _parse_slowly(text, file)
+
+
+def _parse_slowly(text: str, file: str) -> Any:
+    """Parse YAML text with the pure-Python loader, raising SpecError for any defect."""
     try:
         loader = _Loader(text)
     except yaml.reader.ReaderError as exc:
