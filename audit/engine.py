@@ -239,6 +239,38 @@ def _module_of(fn: Any) -> str:
     return str(getattr(fn, "__module__", None) or type(fn).__module__)
 
 
+_ENCODE = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=True,
+                           allow_nan=True).encode  # canonical_json of data already plain
+
+
+class _RunNamer:
+    """Name the runs of one condition: `run_key` and `run_seed`, the parameters encoded once.
+
+    Planning names thousands of runs that differ only in map and seed; this writes the
+    same canonical JSON as `run_identity`, `run_key` and `run_seed` (a test holds them
+    equal), with the condition's part serialised once instead of once per run.
+    """
+
+    def __init__(self, info: registry.SolverInfo, params: dict[str, Any], code: str) -> None:
+        self.solver = _ENCODE(info.name)
+        self.params = canonical_json(params)
+        self.key_head = (f'{{"audit_version":{_ENCODE(__version__)},"code":{_ENCODE(code)},'
+                         f'"run":')
+        self.key_tail = (f',"seed_stream":{_ENCODE(SEED_STREAM)},'
+                         f'"solver_version":{_ENCODE(info.version)}}}')
+
+    def name(self, map_digest: str, seed: int | None) -> tuple[str, int | None]:
+        """Return (run key, solver seed) of the run on `map_digest` with seed index `seed`."""
+        identity_text = (f'{{"map":{_ENCODE(map_digest)},"params":{self.params},'
+                         f'"seed":{_ENCODE(seed)},"solver":{self.solver}}}')
+        h = hashlib.sha256(identity_text.encode("ascii"))
+        identity = h.hexdigest()
+        key = hashlib.sha256((self.key_head + _ENCODE(identity) + self.key_tail)
+                             .encode("ascii")).hexdigest()
+        solver_seed = None if seed is None else int.from_bytes(h.digest()[:8], "big") >> 1
+        return key, solver_seed
+
+
 class _Planner:
     """Resolve conditions once each, loading each map once, registering every request."""
 
@@ -247,6 +279,7 @@ class _Planner:
         self.requests: dict[str, RunRequest] = {}
         self.maps: dict[str, Any] = {}
         self._map_cache: dict[tuple[str, str], tuple[Any, str, str]] = {}
+        self._fingerprints: dict[str, str] = {}
 
     def load_map(self, domain: registry.DomainInfo, spec: Any) -> tuple[Any, str, str]:
         """Return (map object, digest, label) of a map spec, loading it once."""
@@ -272,6 +305,7 @@ class _Planner:
             seeds = list(range(n))
         rc = ResolvedCondition(name, cond.solver, info, params, frozenset(cond.params), [], [],
                                [], seeds, source=name)
+        namer = _RunNamer(info, params, self._fingerprint(info))
         for spec in cond.instances:
             _, d, label = self.load_map(domain, spec)
             rc.maps.append(spec)
@@ -279,13 +313,19 @@ class _Planner:
             rc.digests.append(d)
             per_map = []
             for s in seeds:
-                key = run_key(info, d, params, s)
+                key, solver_seed = namer.name(d, s)
                 per_map.append(key)
                 if key not in self.requests:
                     self.requests[key] = RunRequest(key, cond.solver, spec, label, d, params, s,
-                                                    run_seed(info.name, d, params, s))
+                                                    solver_seed)
             rc.keys.append(per_map)
         return rc
+
+    def _fingerprint(self, info: registry.SolverInfo) -> str:
+        """Return `solver_fingerprint(info)`, worked out once per solver per plan."""
+        if info.name not in self._fingerprints:
+            self._fingerprints[info.name] = solver_fingerprint(info)
+        return self._fingerprints[info.name]
 
     def with_params(self, rc: ResolvedCondition, claim: Any, name: str,
                     override: dict[str, Any]) -> ResolvedCondition:
@@ -1186,56 +1226,74 @@ def _claims_progress(plan_obj: Plan, on_progress: ProgressFn) -> ProgressFn:
 
 def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
     """Return the tidy runs table: one row per run, one column per scalar metric."""
-    import json
-
     import pandas as pd
 
     by_key = plan_obj.claim_ids_by_key()
+    n = len(plan_obj.requests)
+    # Built once, column by column (a list per column, never a dict per row): pandas then
+    # converts each list in one go.
+    cols: dict[str, list[Any]] = {c: [] for c in _BASE_COLUMNS}
+    metric_cols: dict[str, list[Any]] = {}
     scalar_cols: dict[str, None] = {}
     json_cols: dict[str, None] = {}
-    rows = []
     # The table's content apart from `cache_hit`: each row's run key, labels and the checksum
     # of its stored outcome. Figures drawn from the table are cached under it (None: unknown).
     content: Any = hashlib.sha256()
     params_json: dict[int, str] = {}  # the requests of one condition share one params dict
-    for key, req in plan_obj.requests.items():
-        res = results.get(key, {"metrics": None, "error": "not run", "seconds": 0.0,
-                                "cache_hit": False})
+    missing = {"metrics": None, "error": "not run", "seconds": 0.0, "cache_hit": False}
+    for i, (key, req) in enumerate(plan_obj.requests.items()):
+        res = results.get(key, missing)
         if id(req.params) not in params_json:
             params_json[id(req.params)] = canonical_json(req.params)
-        row: dict[str, Any] = {
-            "run_id": req.run_id, "claim_ids": ";".join(sorted(set(by_key.get(key, [])))),
-            "solver": req.solver, "instance": req.map_label,
-            "params": params_json[id(req.params)], "seed": req.seed,
-            "cache_hit": bool(res["cache_hit"]), "instance_digest": req.map_digest,
-            "seconds": float(res["seconds"]), "error": res["error"],
-        }
+        claim_ids = ";".join(sorted(set(by_key.get(key, ()))))
+        cols["run_id"].append(req.run_id)
+        cols["claim_ids"].append(claim_ids)
+        cols["solver"].append(req.solver)
+        cols["instance"].append(req.map_label)
+        cols["params"].append(params_json[id(req.params)])
+        cols["seed"].append(req.seed)
+        cols["cache_hit"].append(bool(res["cache_hit"]))
+        cols["instance_digest"].append(req.map_digest)
+        cols["seconds"].append(float(res["seconds"]))
+        cols["error"].append(res["error"])
         checksum = res.get("checksum")
         if content is not None and (checksum is not None or res["metrics"] is None):
-            content.update(canonical_json([key, row["claim_ids"], req.map_label, res["error"],
-                                           checksum]).encode("ascii") + b"\n")
+            # canonical_json of these plain strings (and None), without its generic walk
+            content.update(_ENCODE([key, claim_ids, req.map_label, res["error"], checksum])
+                           .encode("ascii") + b"\n")
         else:
             content = None
         for name, value in (res["metrics"] or {}).items():
+            col = metric_cols.get(name)
+            if col is None:
+                col = metric_cols[name] = [_ABSENT] * n
             if _is_scalar(value):
                 scalar_cols.setdefault(name, None)
-                row[name] = value
+                col[i] = value
             else:
                 json_cols.setdefault(name, None)
-                row[name] = (str(value) if isinstance(value, EncodedJSON)
-                             else json.dumps(value, separators=(",", ":")))
-        rows.append(row)
+                col[i] = (str(value) if isinstance(value, EncodedJSON)
+                          else json.dumps(value, separators=(",", ":")))
+    data: dict[str, Any] = dict(cols)
+    for name, values in metric_cols.items():
+        if name in cols:  # a metric named like a base column overrides it where it is given
+            data[name] = [b if v is _ABSENT else v for b, v in zip(cols[name], values,
+                                                                      strict=True)]
+        else:
+            data[name] = [math.nan if v is _ABSENT else v for v in values]
     # `instance`: the label of the instance the run used (a map, a task, a dataset).
-    base = ["run_id", "claim_ids", "solver", "instance", "params", "seed", "cache_hit",
-            "instance_digest",
-            "seconds", "error"]
     # Non-scalar outputs (JSON text) last, in the order solvers first returned them.
-    columns = base + sorted(c for c in scalar_cols if c not in base) + list(json_cols)
-    df = pd.DataFrame(rows, columns=columns)
+    columns = [*_BASE_COLUMNS, *sorted(c for c in scalar_cols if c not in cols), *json_cols]
+    df = pd.DataFrame(data, columns=columns)
     df["seed"] = df["seed"].astype("Int64")
     df.attrs["json_columns"] = list(json_cols)
     df.attrs["content_digest"] = None if content is None else content.hexdigest()
     return df
+
+
+_BASE_COLUMNS = ("run_id", "claim_ids", "solver", "instance", "params", "seed", "cache_hit",
+                 "instance_digest", "seconds", "error")
+_ABSENT = object()  # a run without this metric (NaN in the table, as pandas fills a gap)
 
 
 def sanitize(value: Any) -> Any:

@@ -8,6 +8,8 @@ from typing import Any
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from audit import engine, registry, spec
 from audit.cache import Cache
@@ -449,3 +451,60 @@ def test_batched_runs_equal_single_runs_with_derived_seeds(write_claim, header,
     for key, req in p.requests.items():
         single = info.fn(p.maps[req.map_digest], seed=req.solver_seed, **req.params)
         assert batched[key]["metrics"]["score"] == single["score"]
+
+
+_PARAM_VALUES = st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=6)
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.dictionaries(st.text(max_size=8), st.recursive(
+           _PARAM_VALUES, lambda kids: st.lists(kids, max_size=3)
+           | st.dictionaries(st.text(max_size=4), kids, max_size=3), max_leaves=8),
+           max_size=5),
+       st.text(max_size=12), st.none() | st.integers(0, 10**6), st.sampled_from(
+           ["q_learning", "dqn", "astar"]))
+def test_the_run_namer_names_runs_as_run_key_and_run_seed(params, map_digest, seed, solver):
+    # Planning names runs with `_RunNamer` (the parameters encoded once per condition);
+    # it must give exactly `run_key` and `run_seed`, or every cache entry and seed moves.
+    info = registry.get_solver(solver)
+    namer = engine._RunNamer(info, params, engine.solver_fingerprint(info))
+    assert namer.name(map_digest, seed) == (engine.run_key(info, map_digest, params, seed),
+                                            engine.run_seed(info.name, map_digest, params, seed))
+
+
+def test_the_runs_table_is_the_table_of_its_rows() -> None:
+    # The table is built column by column (issue 19); it must be exactly the table of one
+    # dict per run, as pandas builds it, including a metric named like a base column
+    # (given, it wins), one scalar in one run and JSON in another, and runs without it.
+    import pandas as pd
+
+    reqs = {f"{i:064x}": engine.RunRequest(f"{i:064x}", "s", 1, f"m{i}", "d", {"a": i % 2}, i)
+            for i in range(4)}
+    keys = list(reqs)
+    enc = engine.EncodedJSON
+    results = {
+        keys[0]: {"metrics": {"x": 1.0, "seconds": 9.0, "p": enc("[1]")}, "error": None,
+                  "seconds": 0.5, "cache_hit": True, "checksum": "c"},
+        keys[1]: {"metrics": {"x": enc("[2]"), "y": True}, "error": None, "seconds": 0.25,
+                  "cache_hit": False, "checksum": "d"},
+        keys[2]: {"metrics": None, "error": "boom", "seconds": 0.0, "cache_hit": False,
+                  "checksum": None},
+    }
+    table = engine.build_runs_table(engine.Plan([], reqs, {}), results)
+    rows = []
+    for key, req in reqs.items():
+        res = results.get(key, {"metrics": None, "error": "not run", "seconds": 0.0,
+                                "cache_hit": False})
+        rows.append({"run_id": req.run_id, "claim_ids": "", "solver": "s",
+                     "instance": req.map_label,
+                     "params": json.dumps(req.params, separators=(",", ":")),
+                     "seed": req.seed, "cache_hit": res["cache_hit"], "instance_digest": "d",
+                     "seconds": res["seconds"], "error": res["error"],
+                     **{k: str(v) for k, v in (res["metrics"] or {}).items()
+                        if isinstance(v, engine.EncodedJSON)},
+                     **{k: v for k, v in (res["metrics"] or {}).items()
+                        if not isinstance(v, engine.EncodedJSON)}})
+    expected = pd.DataFrame(rows, columns=[*engine._BASE_COLUMNS, "x", "y", "p", "x"])
+    expected["seed"] = expected["seed"].astype("Int64")
+    pd.testing.assert_frame_equal(table, expected)
+    assert table.attrs["json_columns"] == ["p", "x"]
