@@ -131,7 +131,8 @@ def _solver(name: str, method: str, fn: Any, batch: Any) -> SolverInfo:
                                      "information": "full-map"},
         params=PARAMS, metric_info=METRICS, version="1",
         # Scheduling only: about 9 us (Sarsa) and 1 us per episode measured (benchmarks/).
-        cost=lambda p: (9e-6 if method == "sarsa" else 1e-6) * float(p.get("episodes", DEFAULTS["episodes"])),
+        cost=lambda p: ((9e-6 if method == "sarsa" else 1e-6)
+                        * float(p.get("episodes", DEFAULTS["episodes"]))),
         description=f"Tabular {_LABELS[method]}, epsilon-greedy, on Gymnasium's "
                     "CliffWalking-v1 (Sutton & Barto, Example 6.6)",
     )
