@@ -1,0 +1,85 @@
+"""Replay a cold verification's recorded run seconds through the chunk schedules.
+
+    python -m benchmarks.schedule CACHE_DIR [--claims claims/] [--workers 2]
+
+Reads each run's recorded `seconds` from a run cache that a cold `audit verify` filled,
+then computes the makespan of the execution phase on `--workers` workers (each chunk to
+the first free worker, in order, as joblib hands them out) under the chunking of before
+issue 19 (`count_chunks`, frozen here: count-sized chunks in plan order) and today's
+(`engine._chunks`: cost-sized, costliest first). The other jobs on a shared machine move
+wall times a lot; this replay compares the two schedules on the very same run times.
+"""
+
+from __future__ import annotations
+
+import argparse
+import heapq
+import json
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+from audit import engine, spec
+from audit.cache import canonical_json
+
+__all__ = ["count_chunks", "makespan", "recorded_seconds"]
+
+
+def count_chunks(misses: list[engine.RunRequest], jobs: int) -> list[list[engine.RunRequest]]:
+    """Return the chunks of before issue 19: groups cut to len/(4 x jobs) runs, plan order."""
+    groups: dict[tuple[str, str], list[engine.RunRequest]] = {}
+    for r in misses:
+        groups.setdefault((r.solver, canonical_json(r.params)), []).append(r)
+    size = max(1, math.ceil(len(misses) / (max(jobs, 1) * 4)))
+    return [g[i : i + size] for g in groups.values() for i in range(0, len(g), size)]
+
+
+def recorded_seconds(cache_dir: Path) -> dict[tuple, float]:
+    """Return each cached run's recorded seconds by (solver, instance digest, params, seed)."""
+    out = {}
+    for f in cache_dir.glob("[0-9a-f][0-9a-f]/*"):
+        try:
+            d = json.loads(f.read_text(encoding="utf-8").split("\n", 1)[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        if "solver" in d and "seconds" in d:
+            digest = d.get("map_digest") or d.get("instance_digest")
+            out[(d["solver"], digest, canonical_json(d["params"]), d["seed"])] = d["seconds"]
+    return out
+
+
+def makespan(chunks: list[list[engine.RunRequest]], seconds: Callable[[engine.RunRequest],
+             float], workers: int) -> float:
+    """Return when the last worker finishes, each chunk going to the first free worker."""
+    free = [0.0] * workers
+    for chunk in chunks:
+        start = heapq.heappop(free)
+        heapq.heappush(free, start + sum(seconds(r) for r in chunk))
+    return max(free)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Print the ideal, old and new makespans of a recorded cold verification."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cache_dir", type=Path)
+    ap.add_argument("--claims", default="claims/")
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args(argv)
+    plan = engine.plan(spec.load_claims([args.claims]))
+    recorded = recorded_seconds(args.cache_dir)
+    runs = [r for r in plan.requests.values()
+            if (r.solver, r.map_digest, canonical_json(r.params), r.seed) in recorded]
+
+    def seconds(r: engine.RunRequest) -> float:
+        return recorded[(r.solver, r.map_digest, canonical_json(r.params), r.seed)]
+
+    total = sum(seconds(r) for r in runs)
+    old = makespan(count_chunks(runs, args.workers), seconds, args.workers)
+    new = makespan(engine._chunks(runs, args.workers), seconds, args.workers)
+    print(f"{len(runs)} of {len(plan.requests)} runs recorded; {total:.1f} s in all, "
+          f"{total / args.workers:.1f} s ideal on {args.workers} workers")
+    print(f"before issue 19: {old:.1f} s   now: {new:.1f} s   ratio {old / new:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
