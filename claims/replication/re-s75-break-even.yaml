@@ -38,9 +38,9 @@ expected:
   reason: >-
     Under the specified observation (the learner sees the policy-iteration state: cell and
     previous heading) zero-initialised Q-learning has not converged at the 1000-episode
-    budget: training costs 192 776 interactions (vs 34 612 published) while a replanned
-    traversal at slip 0.2 costs 278 nodes (vs 434), so the break-even is about 693
-    traversals, not 80. Both terms are measured, not fitted. Under the alternative cell-
+    budget: training costs about 193 000 interactions (vs 34 612
+    published) while a replanned traversal at slip 0.2 costs under 300 nodes (vs 434), so
+    the break-even is about 697 traversals, not 80. Both terms are measured, not fitted. Under the alternative cell-
     only observation it is 206 (docs/learning.md; `python -m benchmarks.tables
     --observation cell`).
 # The claim's subject is a model-free learner against a model-based planner: the

@@ -58,7 +58,8 @@ expected:
   reason: >-
     Under the specified observation (the learner sees the policy-iteration state: cell and
     previous heading) zero-initialised Q-learning has not converged at the 1000-episode
-    budget: its greedy route reaches the goal in 6 of 60 runs (none on map 4) and it uses
+    budget: its greedy route reaches the goal in 4 of 60 runs (none on maps
+    1 and 3) and it uses
     about 193 000 state visits, not tens of thousands (docs/learning.md). Where a route
     exists it is longer and turns more, as the [Re] paper says. Under the alternative
     cell-only observation every run reaches the goal with policy iteration's route (see

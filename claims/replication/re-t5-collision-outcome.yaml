@@ -35,8 +35,8 @@ expected:
   reason: >-
     Under the specified observation (the learner sees the policy-iteration state: cell and
     previous heading) zero-initialised Q-learning has not converged at the 1000-episode
-    budget: with recoverable collisions success is only 40 % (slip 0.2) and 36 % (slip
-    0.3), against about 1 % when a collision ends the episode. The direction of the effect
+    budget: with recoverable collisions success is only 40 % (slip 0.2) and 31 % (slip
+    0.3), against under 1 % when a collision ends the episode (gaps of 39 and 31 points). The direction of the effect
     reproduces, its size (at least 70 points) does not; under the cell-only observation
     the gap is 93 and 95 points (docs/learning.md).
 tags: [replication, q-learning, unstated-spec, sensitivity, table-5]

@@ -22,7 +22,8 @@ parts:
 expected:
   verdict: not reproduced
   reason: >-
-    Measured: open-loop A* succeeds in 24 % of trials at slip 0.1 and 4 % at slip 0.2. An
+    Measured: open-loop A* succeeds in 26 % of trials at slip 0.1 and
+    6.5 % at slip 0.2. An
     open-loop executor fails only when a slip fires, so it succeeds with probability about
     (1 - slip)^n for a route of n moves: 0.9^14 = 23 % at slip 0.1. The published 0 % at
     slip 0.1 is not attainable with the slip model the [Re] paper describes (§7.4).

@@ -43,9 +43,9 @@ expected:
   reason: >-
     Under the specified observation (the learner sees the policy-iteration state: cell and
     previous heading) zero-initialised Q-learning has not converged at the 1000-episode
-    budget: success is 10 / 41 / 40 / 36 / 28 % at slip 0 / 0.1 / 0.2 / 0.3 / 0.4, not 100
-    / 100 / 100 / 95 / 90 %. The effort part reproduces (about 800 times replanning's
-    nodes). Under the cell-only observation success is 100 / 92 / 93 / 95 / 88 %
+    budget: success is 7 / 37 / 40 / 31 / 29 % at slip 0 / 0.1 / 0.2 / 0.3 /
+    0.4, not 100
+    / 100 / 100 / 95 / 90 %. The effort part reproduces (795 and 802 times replanning's nodes at slip 0 and 0.4). Under the cell-only observation success is 100 / 92 / 93 / 95 / 88 %
     (docs/learning.md).
 # The claim's subject is a model-free learner against a model-based planner: the
 # difference in 'model' is what it compares, not a mismatch (docs/findings.md).

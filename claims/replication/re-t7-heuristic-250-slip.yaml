@@ -23,8 +23,8 @@ expected:
   reason: >-
     Under the specified observation (the learner sees the policy-iteration state: cell and
     previous heading) zero-initialised Q-learning has not converged at the 1000-episode
-    budget: at 250 episodes zero initialisation reaches 0.283 success against 0.689 for
-    the heuristic (p = 0.0001, 20 000 permutations), so the gap the [Re] paper finds
+    budget: at 250 episodes zero initialisation reaches 0.271 success against 0.732 for the
+    heuristic (p = 0.0001, permutation test stratified by map, 20 000 permutations), so the gap the [Re] paper finds
     closed by this budget is still open. The heuristic's gain in sample efficiency
     reproduces; the convergence of both by this budget does not (under the cell-only
     observation too: docs/learning.md).

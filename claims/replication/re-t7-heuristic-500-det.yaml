@@ -23,8 +23,8 @@ expected:
   reason: >-
     Under the specified observation (the learner sees the policy-iteration state: cell and
     previous heading) zero-initialised Q-learning has not converged at the 1000-episode
-    budget: at 500 episodes zero initialisation reaches 0.000 success against 0.533 for
-    the heuristic (p = 0.0001, 20 000 permutations), so the gap the [Re] paper finds
+    budget: at 500 episodes zero initialisation reaches 0.017 success against 0.317 for the
+    heuristic (mid-p = 0.00005, permutation test stratified by map, 20 000 permutations), so the gap the [Re] paper finds
     closed by this budget is still open. The heuristic's gain in sample efficiency
     reproduces; the convergence of both by this budget does not (under the cell-only
     observation too: docs/learning.md).
