@@ -320,26 +320,25 @@ def verify(
         "--jobs", "-j", metavar="N", help="Local worker processes (default: all cores).")] = None,
     seeds: Annotated[int | None, typer.Option(
         "--seeds", metavar="N", help="Override every stochastic "
-                                              "condition's seeds per map.")] = None,
+        "condition's seeds per map.")] = None,
     select: Annotated[list[str] | None, typer.Option("--select", "-k", metavar="PATTERN",
                       help="Only claims whose id or a tag contains this word or matches this "
                       "glob; '!PATTERN' leaves them out. Repeatable.")] = None,
     no_cache: Annotated[bool, typer.Option(
         "--no-cache", metavar="", help="Ignore and do not fill the "
-                                           "caches (runs, claim results, figures).")] = False,
+        "caches (runs, claim results, figures).")] = False,
     cache_dir: Annotated[Path | None, typer.Option(
         "--cache-dir", metavar="DIR", help="Cache folder (default: "
-                         "$AUDIT_CACHE_DIR or .audit-cache).")] = None,
+        "$AUDIT_CACHE_DIR or .audit-cache).")] = None,
     scheduler: Annotated[str | None, typer.Option(
         "--scheduler", metavar="ADDRESS", help="Dask scheduler address, "
-                         "or 'local' to start a local cluster.")] = None,
+        "or 'local' to start a local cluster.")] = None,
     ship_plugins: Annotated[bool, typer.Option(
         "--ship-plugins", metavar="", help="With --scheduler: upload the plugins' "
-                                "source to the Dask workers (for plugins not installed there)."
-                                )] = False,
+        "source to the Dask workers (for plugins not installed there).")] = False,
     sensitivity: Annotated[bool, typer.Option(
         "--sensitivity", metavar="", help="Re-evaluate claims under "
-                           "each alternative of the domain's unstated choices.")] = False,
+        "each alternative of the domain's unstated choices.")] = False,
     timeout: Annotated[float | None, typer.Option(
         "--timeout", metavar="SECONDS", help="Seconds each run (batched or not) and each "
         "claim's runs in all may take; over it, the claim's verdict is error.")] = None,
@@ -627,7 +626,7 @@ def new(
     claim_id: Annotated[str, typer.Argument(metavar="ID", help="The new claim's id (a slug).")],
     kind: Annotated[str, typer.Option(
         "--kind", metavar="KIND", help="value | comparison | significance | "
-                                      "consistency | sensitivity | all")] = "value",
+        "consistency | sensitivity | all")] = "value",
     directory: Annotated[Path, typer.Option(
         "--dir", metavar="DIR", help="Folder to write ID.yaml in.")] = (
         Path(".")),
@@ -839,7 +838,7 @@ def diff(
         metavar="NEW", help="The later results.json, or its report folder.")],
     fmt: Annotated[str, typer.Option(
         "--format", metavar="text|md", help="Table format: text or md (for a "
-                                     "pull-request comment).")] = "text",
+        "pull-request comment).")] = "text",
 ) -> int:
     """Show the claims whose verdict, status or observed value changed; exit 1 on a regression."""
     from audit.diff import compare, format_changes, load_results

@@ -601,16 +601,21 @@ def parse_yaml(text: str, file: str = "<string>") -> Any:
     if _CParser is not None and not yaml.reader.Reader.NON_PRINTABLE.search(text):
         loader = _FastLoader(text)
         try:
-            node = loader.get_single_node()
-            if node is None:
-                return None
-            _expanded_size(node)
-            return loader.construct_document(node)
+            return _load_document(loader)
         except (_Fail, yaml.YAMLError, RecursionError):
             pass  # an invalid file: the pure-Python loader says why, as it always has
         finally:
             loader.dispose()
     return _parse_slowly(text, file)
+
+
+def _load_document(loader: Any) -> Any:
+    """Compose the single document, bound its expanded size, then construct it."""
+    node = loader.get_single_node()
+    if node is None:
+        return None
+    _expanded_size(node)
+    return loader.construct_document(node)
 
 
 def _parse_slowly(text: str, file: str) -> Any:
@@ -622,11 +627,7 @@ def _parse_slowly(text: str, file: str) -> Any:
         raise SpecError(file, line, "yaml", "printable text",
                         f"the control character #x{exc.character:04x}") from None
     try:
-        node = loader.get_single_node()
-        if node is None:
-            return None
-        _expanded_size(node)
-        return loader.construct_document(node)
+        return _load_document(loader)
     except _Fail as fail:
         raise SpecError(file, *fail.args4) from None
     except yaml.MarkedYAMLError as exc:

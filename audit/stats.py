@@ -63,6 +63,16 @@ _ALTERNATIVES = ("two-sided", "greater", "less")
 _BATCH_ELEMENTS = 2_500_000
 
 
+def _check_test_args(alternative: str, permutations: Any, rng: Any) -> None:
+    """Refuse a permutation test's alternative, permutation count or generator if invalid."""
+    if alternative not in _ALTERNATIVES:
+        raise ValueError(f"'alternative' must be one of {_ALTERNATIVES} (got {alternative!r})")
+    if int(permutations) != permutations or permutations < 1:
+        raise ValueError(f"'permutations' must be a positive integer (got {permutations!r})")
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"'rng' must be a numpy.random.Generator (got {rng!r})")
+
+
 def _as_1d(x: Any, name: str) -> np.ndarray:
     """Return `x` as a finite float64 vector, or raise naming the argument."""
     arr = np.asarray(x, dtype=float)
@@ -142,12 +152,7 @@ def permutation_test(
     xa, ya = _as_1d(x, "x"), _as_1d(y, "y")
     if xa.size < 2 or ya.size < 2:
         raise ValueError(f"'x' and 'y' must hold two or more values (got {xa.size} and {ya.size})")
-    if alternative not in _ALTERNATIVES:
-        raise ValueError(f"'alternative' must be one of {_ALTERNATIVES} (got {alternative!r})")
-    if int(permutations) != permutations or permutations < 1:
-        raise ValueError(f"'permutations' must be a positive integer (got {permutations!r})")
-    if not isinstance(rng, np.random.Generator):
-        raise TypeError(f"'rng' must be a numpy.random.Generator (got {rng!r})")
+    _check_test_args(alternative, permutations, rng)
     n_max = math.comb(xa.size + ya.size, xa.size)
     if method == "scipy" or permutations >= n_max:
         # Few enough partitions to enumerate: scipy's exact test is cheap and exact.
@@ -486,12 +491,7 @@ def stratified_permutation_test(
     if len(xa) != len(ya):
         raise ValueError(f"'ys' must have one stratum per stratum of 'xs' (got {len(ya)} "
                          f"for {len(xa)})")
-    if alternative not in _ALTERNATIVES:
-        raise ValueError(f"'alternative' must be one of {_ALTERNATIVES} (got {alternative!r})")
-    if int(permutations) != permutations or permutations < 1:
-        raise ValueError(f"'permutations' must be a positive integer (got {permutations!r})")
-    if not isinstance(rng, np.random.Generator):
-        raise TypeError(f"'rng' must be a numpy.random.Generator (got {rng!r})")
+    _check_test_args(alternative, permutations, rng)
     if sum(x.size for x in xa) < 2 or sum(y.size for y in ya) < 2:
         raise ValueError("'xs' and 'ys' must hold two or more values each")
     if len(xa) == 1 and not mid_p:
