@@ -21,6 +21,7 @@ __all__ = [
     "EquivalenceResult",
     "GrowthFit",
     "Interval",
+    "PSEUDO_COUNTS",
     "PermutationResult",
     "adjust_pvalues",
     "aggregate",
@@ -41,11 +42,13 @@ __all__ = [
     "pooled_sd_interval",
     "power",
     "proportion_interval",
+    "quantile_mc_range",
     "seeds_for_power",
     "seeds_for_tost",
     "stratified_permutation_test",
     "stratified_tost",
     "stratum_weights",
+    "studentized_interval",
     "tost_power",
 ]
 
@@ -228,6 +231,35 @@ def mc_interval(p: float, n: int, level: float = 0.99) -> tuple[float, float]:
     return (max(0.0, p - z * se), min(1.0, p + z * se))
 
 
+def quantile_mc_range(sorted_draws: np.ndarray, q: float, *, level: float = 0.99
+                      ) -> tuple[float, float]:
+    """Return the Monte-Carlo interval of the q-quantile of B sorted resampled draws.
+
+    Distribution-free: the count of draws below the true quantile is Binomial(B, q), so
+    the order statistics at B·q ± z·sqrt(B q (1 - q)) bracket it at `level`.
+    """
+    from statistics import NormalDist
+
+    b = sorted_draws.size
+    z = NormalDist().inv_cdf(0.5 + level / 2)
+    spread = z * math.sqrt(b * q * (1 - q))
+    lo = int(min(b - 1, max(0, math.floor(b * q - spread))))
+    hi = int(min(b - 1, max(0, math.ceil(b * q + spread))))
+    return float(sorted_draws[lo]), float(sorted_draws[hi])
+
+
+def _mc_of(draws: np.ndarray, endpoints: tuple[float, float]) -> tuple[tuple[float, float], ...]:
+    """Return the Monte-Carlo range of each endpoint, located as a quantile of the draws."""
+    d = np.sort(draws[np.isfinite(draws)])
+    if d.size < 2:
+        return ((math.nan, math.nan), (math.nan, math.nan))
+    out = []
+    for e in endpoints:
+        q = min(max(float(np.searchsorted(d, e)) / d.size, 1.0 / d.size), 1 - 1.0 / d.size)
+        out.append(quantile_mc_range(d, q))
+    return tuple(out)
+
+
 def bootstrap_ci(
     samples: Sequence[Any],
     statistic: Callable[..., Any],
@@ -235,12 +267,14 @@ def bootstrap_ci(
     level: float = 0.95,
     n_resamples: int = 9999,
     rng: np.random.Generator,
-) -> tuple[float, float]:
+) -> Interval:
     """Return a bootstrap CI of `statistic(*samples, axis=-1)`; each sample (n_i,).
 
-    Samples are resampled independently (strata). A statistic of constant samples is
-    returned exactly as (value, value), never as a NaN interval; constant samples among
-    varying ones are held fixed, which is what resampling them would do anyway.
+    BCa for one varying sample, the percentile interval for several; samples are
+    resampled independently (strata). A statistic of constant samples is returned exactly
+    as (value, value), never as a NaN interval; constant samples among varying ones are
+    held fixed, which is what resampling them would do anyway. The interval carries the
+    Monte-Carlo range of each endpoint (`Interval.mc`).
     """
     arrays = [_as_1d(s, f"samples[{i}]") for i, s in enumerate(samples)]
     if not arrays:
@@ -250,7 +284,7 @@ def bootstrap_ci(
     value = float(statistic(*arrays, axis=-1))
     varying = [i for i, a in enumerate(arrays) if a.size > 1 and np.ptp(a) > 0]
     if not varying:
-        return (value, value)
+        return Interval(value, value, "constant sample (zero spread)")
     from scipy import stats
 
     def stat(*resampled: np.ndarray, axis: int = -1) -> np.ndarray:
@@ -271,8 +305,73 @@ def bootstrap_ci(
         lo, hi = float(res.confidence_interval.low), float(res.confidence_interval.high)
         if math.isfinite(lo) and math.isfinite(hi):
             # BCa can land an endpoint a hair beyond the estimate on near-degenerate data.
-            return (min(lo, value), max(hi, value))
-    return (math.nan, math.nan)
+            lo, hi = min(lo, value), max(hi, value)
+            name = "bootstrap BCa" if method == "BCa" else "bootstrap percentile"
+            if len(arrays) > 1:
+                name += ", stratified"
+            return Interval(lo, hi, name, resamples=n_resamples,
+                            mc=_mc_of(np.asarray(res.bootstrap_distribution), (lo, hi)))
+    return Interval(math.nan, math.nan, "bootstrap (undefined on these data)")
+
+
+def studentized_interval(
+    cells: Sequence[np.ndarray],
+    statistic: Callable[..., Any],
+    *,
+    level: float = 0.95,
+    n_resamples: int = 9999,
+    rng: np.random.Generator,
+    fixed: Sequence[bool] | None = None,
+) -> Interval:
+    """Return the stratified studentised-bootstrap (bootstrap-t) interval of a mean.
+
+    `statistic` must be linear in the cell means (the mean or sum of concatenated cells).
+    Each stochastic cell is resampled on its own; t* = (θ* - θ) / se*, with se the
+    delta-method standard error of `delta_t_interval`, and the interval is
+    [θ - t*₉₇.₅ se, θ - t*₂.₅ se]. Unlike the t-interval it does not assume normal runs,
+    so it follows skewed data (second-order accurate; docs/statistics.md has its coverage).
+    """
+    cells = [_as_1d(c, f"cells[{i}]") for i, c in enumerate(cells)]
+    estimate = float(statistic(*cells, axis=-1))
+    terms = _gradient_terms(cells, statistic, fixed, binary=False)
+    if terms is None:
+        return Interval(math.nan, math.nan, "bootstrap-t (a single stochastic run has no "
+                        "variance)")
+    var = sum(g * g * v / c.size for c, g, v in terms)
+    if not math.isfinite(estimate):
+        return Interval(math.nan, math.nan, "bootstrap-t")
+    if var == 0:
+        return Interval(estimate, estimate, "constant sample (zero spread)")
+    se = math.sqrt(var)
+    t = np.empty(n_resamples)
+    rows = max(1, _BATCH_ELEMENTS // sum(c.size for c, _, _ in terms))
+    for start in range(0, n_resamples, rows):
+        b = min(rows, n_resamples - start)
+        shift = np.zeros(b)
+        var_b = np.zeros(b)
+        for c, g, _ in terms:
+            draw = c[rng.integers(0, c.size, size=(b, c.size))]
+            shift += g * (draw.mean(axis=1) - c.mean())
+            var_b += g * g * draw.var(axis=1, ddof=1) / c.size
+        se_b = np.sqrt(var_b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            # A resample of one repeated value has no spread: its t is ±inf (or 0).
+            t[start:start + b] = np.where(se_b > 0, shift / np.where(se_b > 0, se_b, 1.0),
+                                          np.sign(shift) * np.inf)
+    t = np.nan_to_num(t, nan=0.0)
+    alpha = (1 - level) / 2
+    t_sorted = np.sort(t)
+    q_lo, q_hi = np.quantile(t_sorted, [alpha, 1 - alpha])
+    lo, hi = estimate - q_hi * se, estimate - q_lo * se
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return Interval(math.nan, math.nan, "bootstrap-t (too few distinct resamples)")
+    (a_lo, a_hi), (b_lo, b_hi) = (quantile_mc_range(t_sorted, 1 - alpha),
+                                  quantile_mc_range(t_sorted, alpha))
+    mc = ((estimate - a_hi * se, estimate - a_lo * se), (estimate - b_hi * se, estimate - b_lo * se))
+    name = "studentised bootstrap (bootstrap-t)"
+    if len(terms) > 1:
+        name += ", stratified"
+    return Interval(lo, hi, name, resamples=n_resamples, mc=mc)
 
 
 def hedges_g(x: Any, y: Any) -> float:
@@ -562,10 +661,29 @@ class Interval:
     high: float
     method: str
     df: float | None = None  # degrees of freedom of a t-based interval
+    resamples: int | None = None  # bootstrap resamples behind a resampled interval
+    # Monte-Carlo range (99 %) of each endpoint of a resampled interval: ((lo, hi), (lo, hi)).
+    mc: tuple[tuple[float, float], ...] | None = None
 
     def as_list(self) -> list[float]:
         """Return [low, high]."""
         return [self.low, self.high]
+
+    def mc_error(self) -> float | None:
+        """Return the largest Monte-Carlo half-range of an endpoint (None: not resampled)."""
+        if self.mc is None:
+            return None
+        return max((b - a) / 2 for a, b in self.mc)
+
+    def unsettled(self, edges: Sequence[float]) -> bool:
+        """Return whether a band edge lies in an endpoint's Monte-Carlo range.
+
+        There, another resampling could move the endpoint across the edge and flip the
+        decision: the caller raises the resamples.
+        """
+        if self.mc is None:
+            return False
+        return any(a <= e <= b for a, b in self.mc for e in edges if math.isfinite(e))
 
 
 def proportion_interval(successes: int, n: int, *, level: float = 0.95,
@@ -580,11 +698,18 @@ def proportion_interval(successes: int, n: int, *, level: float = 0.95,
     return Interval(float(lo), float(hi), name)
 
 
-def _cell_variance(cell: np.ndarray, binary: bool) -> float:
-    """Return a cell's variance estimate: sample variance, or p~(1-p~) with p~ = (x+1)/(n+2)."""
+# Pseudo-counts of a 0/1 cell's variance p~(1 - p~), p~ = (x + a) / (n + 2a): Agresti-Caffo's
+# one success and one failure per arm for a difference of rates, Jeffreys' half of each
+# (the Beta(1/2, 1/2) posterior mean) for one rate over several maps, where +1/+2 over-covers
+# (97.4 % at 5 seeds x 4 maps; docs/statistics.md).
+PSEUDO_COUNTS = {"agresti-caffo": 1.0, "jeffreys": 0.5}
+
+
+def _cell_variance(cell: np.ndarray, binary: bool, pseudo: float = 1.0) -> float:
+    """Return a cell's variance estimate: sample variance, or p~(1-p~) for a 0/1 cell."""
     if binary:
-        # Agresti–Caffo: add one success and one failure, so 20/20 is not a zero variance.
-        pt = (cell.sum() + 1.0) / (cell.size + 2.0)
+        # The pseudo-counts keep 20/20 from being a zero variance.
+        pt = (cell.sum() + pseudo) / (cell.size + 2.0 * pseudo)
         return float(pt * (1 - pt))
     return float(np.var(cell, ddof=1))
 
@@ -596,6 +721,7 @@ def delta_t_interval(
     level: float = 0.95,
     binary: bool = False,
     fixed: Sequence[bool] | None = None,
+    pseudo: str = "agresti-caffo",
 ) -> Interval:
     """Return a delta-method Student-t interval of a smooth function of cell means.
 
@@ -603,19 +729,51 @@ def delta_t_interval(
     aggregate "mean" or "sum" of concatenated cells, and differences or ratios of those).
     Its gradient with respect to each distinct cell's mean is taken numerically; the
     variance is sum g_c^2 var_c / n_c and the degrees of freedom Welch–Satterthwaite's.
-    `fixed[c]` marks a deterministic cell (no sampling variance). Cells that are the same
+    `fixed[c]` marks a deterministic cell (no sampling variance); `pseudo` names the
+    pseudo-counts of 0/1 cells' variances (PSEUDO_COUNTS). Cells that are the same
     array object are one cell (a method shared by several baselines). With one cell this is
     the textbook t-interval of a mean, exact under normality at any n.
     """
     from scipy import stats as sps
 
     cells = list(cells)
-    fixed = [False] * len(cells) if fixed is None else list(fixed)
     estimate = float(statistic(*cells, axis=-1))
+    found = _gradient_terms(cells, statistic, fixed, binary=binary,
+                            pseudo=PSEUDO_COUNTS[pseudo])
+    if found is None:
+        return Interval(math.nan, math.nan, "t (a single stochastic run has no variance)")
+    terms = [g * g * v / c.size for c, g, v in found]
+    dfs = [c.size - 1 for c, _, _ in found]
+    var = float(sum(terms))
+    if not math.isfinite(estimate):
+        return Interval(math.nan, math.nan, "delta-method t")
+    if var == 0:
+        return Interval(estimate, estimate, "constant sample (zero spread)")
+    df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
+    half = float(sps.t.ppf(0.5 + level / 2, df)) * math.sqrt(var)
+    name = "t" if len(cells) == 1 else "delta-method t (Welch-Satterthwaite df)"
+    if binary:
+        name += {"agresti-caffo": ", Agresti-Caffo variances",
+                 "jeffreys": ", Jeffreys variances"}[pseudo]
+    return Interval(estimate - half, estimate + half, name, float(df))
+
+
+def _gradient_terms(
+    cells: Sequence[np.ndarray], statistic: Callable[..., Any], fixed: Sequence[bool] | None,
+    *, binary: bool, pseudo: float = 1.0,
+) -> list[tuple[np.ndarray, float, float]] | None:
+    """Return (cell, gradient, variance) per distinct stochastic cell the statistic moves with.
+
+    The gradient of `statistic` in the cell's mean is taken numerically; cells that are the
+    same array object are one cell (a method shared by several baselines); deterministic
+    cells (`fixed`) have no sampling variance. None when a cell that matters has one run.
+    """
+    cells = list(cells)
+    fixed = [False] * len(cells) if fixed is None else list(fixed)
     groups: dict[int, list[int]] = {}
     for i, c in enumerate(cells):
         groups.setdefault(id(c), []).append(i)
-    terms, dfs = [], []
+    terms = []
     for idx in groups.values():
         c = cells[idx[0]]
         if fixed[idx[0]]:
@@ -628,20 +786,9 @@ def delta_t_interval(
         if g == 0:
             continue
         if c.size < 2:
-            return Interval(math.nan, math.nan, "t (a single stochastic run has no variance)")
-        terms.append(g * g * _cell_variance(c, binary) / c.size)
-        dfs.append(c.size - 1)
-    var = float(sum(terms))
-    if not math.isfinite(estimate):
-        return Interval(math.nan, math.nan, "delta-method t")
-    if var == 0:
-        return Interval(estimate, estimate, "constant sample (zero spread)")
-    df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
-    half = float(sps.t.ppf(0.5 + level / 2, df)) * math.sqrt(var)
-    name = "t" if len(cells) == 1 else "delta-method t (Welch-Satterthwaite df)"
-    if binary:
-        name += ", Agresti-Caffo variances"
-    return Interval(estimate - half, estimate + half, name, float(df))
+            return None
+        terms.append((c, g, _cell_variance(c, binary, pseudo)))
+    return terms
 
 
 def median_interval(x: Any, *, level: float = 0.95) -> Interval:
@@ -656,14 +803,23 @@ def median_interval(x: Any, *, level: float = 0.95) -> Interval:
     # [x(k), x(n+1-k)] (1-based) covers the median with 1 - 2 P(Bin(n, 1/2) <= k - 1): take
     # the largest k that reaches `level`, or k = 1 (the range) when none does (n <= 5).
     n = xa.size
-    k = 1
-    for cand in range(n // 2, 0, -1):
-        if 1 - 2 * sps.binom.cdf(cand - 1, n, 0.5) >= level:
-            k = cand
-            break
-    cover = 1 - 2 * float(sps.binom.cdf(k - 1, n, 0.5))
-    return Interval(float(xa[k - 1]), float(xa[n - k]),
-                    f"order statistics (distribution-free, coverage {cover:.3g})")
+    # [x(k), x(n+1-k)] (1-based) covers the median with γ_k = 1 - 2 P(Bin(n, 1/2) <= k - 1).
+    # No k need give `level` exactly (at n = 10, γ_2 = 97.9 %, γ_3 = 89.1 %), so interpolate
+    # between the two neighbouring order statistics as Hettmansperger & Sheather (1986) do;
+    # at n <= 5 even the range (k = 1) falls short and is returned with its coverage.
+    def gamma(k: int) -> float:
+        return 1 - 2 * float(sps.binom.cdf(k - 1, n, 0.5))
+
+    k = next((c for c in range(n // 2, 0, -1) if gamma(c) >= level), 1)
+    if gamma(k) < level or k >= (n + 1) // 2 or gamma(k) == level:
+        return Interval(float(xa[k - 1]), float(xa[n - k]),
+                        f"order statistics (distribution-free, coverage {gamma(k):.3g})")
+    share = (gamma(k) - level) / (gamma(k) - gamma(k + 1))
+    lam = (n - k) * share / (k + (n - 2 * k) * share)
+    low = lam * xa[k] + (1 - lam) * xa[k - 1]
+    high = lam * xa[n - k - 1] + (1 - lam) * xa[n - k]
+    return Interval(float(low), float(high),
+                    "order statistics, interpolated (Hettmansperger-Sheather)")
 
 
 def pooled_sd(cells: Sequence[Any]) -> tuple[float, int]:

@@ -61,6 +61,14 @@ CI_LEVEL = 0.95
 P_LEVEL = 0.99  # level of the Monte-Carlo interval of a permutation p-value
 MAX_PERMUTATIONS = 200_000  # ceiling when raising permutations to settle an unstable p
 MAX_SEEDS_TO_DECIDE = 100_000
+# Bootstrap resamples of an interval, raised (x4) up to MAX_RESAMPLES while a band edge lies
+# in an endpoint's Monte-Carlo range, so resampling noise does not decide a verdict.
+BOOTSTRAP_RESAMPLES = 9999
+MAX_RESAMPLES = 159_984
+# Below 10 runs per cell the studentised bootstrap's endpoints swing with the sample's own
+# skew (five normal draws with mean 0.45 gave [0.10, 3.10]); the t-interval, exact for
+# normal runs, is used there and its shortfall on skewed runs stated (docs/statistics.md).
+BOOTSTRAP_T_MIN_RUNS = 10
 # A band decision is an equivalence test: "the 95 % interval lies inside the band" is TOST
 # with each one-sided test at (1 - CI_LEVEL) / 2 = 2.5 % (docs/statistics.md).
 TOST_ALPHA = (1 - CI_LEVEL) / 2
@@ -264,14 +272,17 @@ def evidence_rng(block: Any, samples: dict[str, CellSample]) -> np.random.Genera
 def _ci(
     cells: Sequence[np.ndarray], statistic: Callable[..., Any], rng: np.random.Generator, *,
     how: str, fixed: Sequence[bool], binary: bool = False, single: bool = False,
+    band: Sequence[float] = (),
 ) -> tuple[float, stats.Interval, bool]:
     """Return (estimate, interval, exact) of a statistic over per-(condition, map) cells.
 
     Exactness comes from the solvers (`fixed`: deterministic cells), never from constant
     data. The interval fits the aggregate and the metric's kind (docs/statistics.md):
-    Wilson for the success rate of one condition, a delta-method Student-t interval for
-    means (Agresti–Caffo variances for 0/1 metrics), order statistics for the median of
-    one condition, else the bootstrap.
+    Wilson for the success rate of one condition, the studentised bootstrap for the mean
+    of one condition (BOOTSTRAP_T_MIN_RUNS or more runs per map), a delta-method Student-t interval for comparisons of means
+    (Agresti–Caffo variances for 0/1 metrics), interpolated order statistics for the
+    median of one condition, else the bootstrap. A resampled interval whose endpoint's
+    Monte-Carlo range holds an edge of `band` is redrawn with more resamples.
     """
     with np.errstate(all="ignore"):
         estimate = float(statistic(*cells, axis=-1))
@@ -281,28 +292,47 @@ def _ci(
         return estimate, stats.Interval(
             math.nan, math.nan, "none: a single run of a stochastic solver has no spread"), False
     stochastic = [c for c, f in zip(cells, fixed, strict=True) if not f]
-    wilson = single and binary and how == "mean"
     if all(np.ptp(c) == 0 for c in stochastic) and not (binary and how in ("mean", "sum")):
         # Every run of every stochastic cell agrees: that is no evidence that the next run
         # would (a zero-width interval would treat the sample as exact).
         return estimate, stats.Interval(
             math.nan, math.nan, "none: every run of the stochastic solver agrees, so its "
             "spread cannot be estimated"), False
-    if how in ("mean", "sum"):
-        if wilson:
-            pooled = np.concatenate(list(cells))
-            return estimate, stats.proportion_interval(round(pooled.sum()), pooled.size,
-                                                       level=CI_LEVEL), False
+    if how in ("mean", "sum") and single and binary and how == "mean":
+        pooled = np.concatenate(list(cells))
+        return estimate, stats.proportion_interval(round(pooled.sum()), pooled.size,
+                                                   level=CI_LEVEL), False
+    if how in ("mean", "sum") and (binary or not single or min(c.size for c in stochastic)
+                                   < BOOTSTRAP_T_MIN_RUNS):
+        pseudo = "jeffreys" if single else "agresti-caffo"
         return estimate, stats.delta_t_interval(cells, statistic, level=CI_LEVEL, binary=binary,
-                                                fixed=fixed), False
+                                                fixed=fixed, pseudo=pseudo), False
     if how == "median" and single:
         return estimate, stats.median_interval(np.concatenate(list(cells)), level=CI_LEVEL), False
     if how == "std" and single:
         sd, _ = stats.pooled_sd(cells)
         return sd, stats.pooled_sd_interval(cells, level=CI_LEVEL), False
-    lo, hi = stats.bootstrap_ci(cells, statistic, level=CI_LEVEL, rng=rng)
-    method = "bootstrap BCa" if len(cells) == 1 else "bootstrap percentile, stratified"
-    return estimate, stats.Interval(lo, hi, method), False
+
+    def draw(resamples: int) -> stats.Interval:
+        if how in ("mean", "sum"):
+            return stats.studentized_interval(cells, statistic, level=CI_LEVEL, rng=rng,
+                                              fixed=fixed, n_resamples=resamples)
+        return stats.bootstrap_ci(cells, statistic, level=CI_LEVEL, rng=rng,
+                                  n_resamples=resamples)
+
+    resamples = BOOTSTRAP_RESAMPLES
+    ci = draw(resamples)
+    while ci.unsettled(band) and resamples < MAX_RESAMPLES:
+        resamples = min(resamples * 4, MAX_RESAMPLES)
+        ci = draw(resamples)
+    return estimate, ci, False
+
+
+def _resampling(ci: stats.Interval) -> dict[str, Any]:
+    """Return the evidence of a resampled interval: resamples and endpoint Monte-Carlo error."""
+    if ci.resamples is None:
+        return {}
+    return {"ci_resamples": ci.resamples, "ci_mc_error": ci.mc_error()}
 
 
 def _half_quantile(ci: stats.Interval) -> float:
@@ -316,8 +346,9 @@ def _half_quantile(ci: stats.Interval) -> float:
 def p_outside(estimate: float, ci: stats.Interval, band: Sequence[float]) -> float | None:
     """Return the two-sided p of "the true value is inside the band" (small: outside).
 
-    Read off the interval as estimate ± q·se, so p < 1 - CI_LEVEL where the interval is
-    disjoint from the band (for a symmetric interval exactly). None without an interval.
+    Read off the interval as estimate - q·se on the side facing the band, so
+    p < 1 - CI_LEVEL exactly where the interval is disjoint from the band. None without an
+    interval.
     """
     from scipy import stats as sps
 
@@ -326,7 +357,10 @@ def p_outside(estimate: float, ci: stats.Interval, band: Sequence[float]) -> flo
     if band[0] <= estimate <= band[1]:
         return 1.0
     dist = estimate - band[1] if estimate > band[1] else band[0] - estimate
-    se = (ci.high - ci.low) / (2 * _half_quantile(ci))
+    # The half-width on the side facing the band: an asymmetric (bootstrap) interval is
+    # disjoint from the band exactly when this p is below 1 - CI_LEVEL.
+    facing = estimate - ci.low if estimate > band[1] else ci.high - estimate
+    se = facing / _half_quantile(ci)
     if se <= 0:
         return 0.0
     tail = sps.t.sf(dist / se, ci.df) if ci.df else sps.norm.sf(dist / se)
@@ -488,11 +522,12 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
         return stats.aggregate(_broadcast_concat(cells), how, axis=axis)
 
     fixed = [sample.deterministic] * len(sample.values)
-    estimate, ci, exact = _ci(sample.values, statistic, rng, how=how, fixed=fixed,
+    estimate, ci, exact = _ci(sample.values, statistic, rng, how=how, fixed=fixed, band=band,
                               binary=sample.binary, single=True)
     verdict, reason = _decide_band(estimate, ci, exact, band)
     ev = _base_evidence([sample])
     ev.update({"aggregate": estimate, "ci": ci.as_list(), "ci_method": ci.method,
+               **_resampling(ci),
                "exact": exact, "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
                "p_outside": None if exact else p_outside(estimate, ci, band),
                "alpha_outside": 1 - CI_LEVEL,
@@ -571,14 +606,15 @@ def evaluate_comparison(
         bad = [it["label"] for it in items if it["value"] is None]
         raise EvaluationError(f"'difference' must be finite (got undefined for {bad}; "
                               "a baseline of 0?)")
-    estimate, ci, exact = _ci(flat, overall, rng, how=how, fixed=flat_fixed, binary=binary)
+    estimate, ci, exact = _ci(flat, overall, rng, how=how, fixed=flat_fixed, binary=binary,
+                              band=band)
     n_maps = len(method.maps)
     if block.require == "aggregate":
         verdict, reason = _decide_band(estimate, ci, exact, band)
     else:
         for it, (_label, _cond, cells, fixed, k) in zip(items, units, strict=True):
             est, ici, iexact = _ci(cells, unit_stat(k), rng, how=how, fixed=fixed,
-                                   binary=binary)
+                                   binary=binary, band=band)
             v, _ = _decide_band(est, ici, iexact, band)
             it.update({"ci": ici.as_list(), "ci_method": ici.method, "verdict": v,
                        "p_outside": None if iexact else p_outside(est, ici, band),
@@ -592,6 +628,7 @@ def evaluate_comparison(
         if notes:
             reason += "; " + "; ".join(notes)
     ev.update({"aggregate": estimate, "ci": ci.as_list(), "ci_method": ci.method,
+               **_resampling(ci),
                "exact": exact, "difference": diff, "per": block.per, "require": block.require,
                "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
                "p_outside": None if exact or block.require != "aggregate"
@@ -808,7 +845,7 @@ def evaluate_sensitivity(
 
     fixed = [x.deterministic] * k + [y.deterministic] * len(y.values)
     estimate, interval, exact = _ci([*x.values, *y.values], statistic, rng, how=how,
-                                    fixed=fixed, binary=x.binary and y.binary)
+                                    fixed=fixed, binary=x.binary and y.binary, band=(-m, m))
     lo, hi = interval.low, interval.high
     if not (math.isfinite(lo) and math.isfinite(hi)):
         band = [-m, m]
@@ -832,6 +869,7 @@ def evaluate_sensitivity(
               f"[{lo:.6g}, {hi:.6g}] ({interval.method}), required |difference| >= {m:g}")
     ev = _base_evidence([x, y])
     ev.update({"aggregate": estimate, "ci": interval.as_list(), "ci_method": interval.method,
+               **_resampling(interval),
                "exact": exact, "parameter": block.parameter, "settings": list(block.settings),
                "min_difference": m, "seeds_needed": None,
                "aggregate_x": float(stats.aggregate(x.pooled(), how)),

@@ -49,20 +49,24 @@ def _load_map(spec_: Any) -> dict[str, Any]:
 
 
 def _calib(map_obj: dict[str, Any], *, seed: int | None, dist: str = "normal",
-           shift: float = 0.0, map_effect: float = 0.0, rep: int = 0, arm: str = "a"
-           ) -> dict[str, float]:
-    """Return one synthetic run's value: normal, lognormal or Bernoulli, seeded as documented.
+           shift: float = 0.0, map_effect: float = 0.0, rep: int = 0, arm: str = "a",
+           ps: list[float] | None = None) -> dict[str, float]:
+    """Return one synthetic run's value: normal, lognormal, exponential or Bernoulli.
 
-    `rep` and `arm` only name the run (replicate, condition): two conditions that are the
-    same run identity would be the same runs, as in `audit verify`.
+    Seeded as documented. `rep` and `arm` only name the run (replicate, condition): two
+    conditions that are the same run identity would be the same runs, as in `audit verify`.
+    `ps` gives each map's success rate (else BERNOULLI_P).
     """
     rng = np.random.default_rng(seed)
     i = map_obj["id"] - 1
+    location = shift + map_effect * MAP_OFFSETS[i]
     if dist == "normal":
-        return {"score": float(rng.normal(shift + map_effect * MAP_OFFSETS[i], 1.0))}
+        return {"score": float(rng.normal(location, 1.0))}
     if dist == "lognormal":
-        return {"score": float(rng.lognormal(shift + map_effect * MAP_OFFSETS[i], 1.0))}
-    p = min(1.0, BERNOULLI_P[i if map_effect else 0] + shift)
+        return {"score": float(rng.lognormal(location, 1.0))}
+    if dist == "exponential":
+        return {"score": float(rng.exponential(math.exp(location)))}
+    p = ps[i] if ps is not None else min(1.0, BERNOULLI_P[i if map_effect else 0] + shift)
     return {"score": float(rng.random() < p)}
 
 
@@ -78,7 +82,8 @@ def register() -> None:
     for name, kind in (("calib_continuous", "continuous"), ("calib_binary", "binary")):
         registry.register_solver(SolverInfo(
             name, _calib, "calibration", False, metric_info=(Metric("score", kind),),
-            defaults={"dist": "normal", "shift": 0.0, "map_effect": 0.0, "rep": 0, "arm": "a"},
+            defaults={"dist": "normal", "shift": 0.0, "map_effect": 0.0, "rep": 0, "arm": "a",
+                      "ps": None},
             batch=_calib_batch), replace=True)
 
 
@@ -138,22 +143,42 @@ def _significance(dist: str, seeds: int, maps: int, effect: float, shift: float 
     return one
 
 
-def _coverage(dist: str, how: str, seeds: int, maps: int) -> Callable[[int], bool]:
+def _rates(rep: int, maps: int) -> list[float]:
+    """Return a replicate's per-map success rates, uniform on [0.05, 0.95]."""
+    return [float(p) for p in np.random.default_rng([rep, 14]).uniform(0.05, 0.95, maps)]
+
+
+def _coverage(dist: str, how: str, seeds: int, maps: int, varied_p: bool = False
+              ) -> Callable[[int], bool]:
+    """Count replicates whose interval holds the truth.
+
+    `varied_p`: each replicate draws its maps' success rates afresh, so the rate is the
+    coverage averaged over p. A 0/1 metric's coverage at one fixed p is a saw-tooth in p
+    and n for every interval (Brown, Cai & DasGupta 2001: Wilson at n = 5 covers 98.7 % at
+    p = 0.24 and 86 % at its worst), so the average is the figure that judges the method.
+    """
     solver = "calib_binary" if dist == "bernoulli" else "calib_continuous"
     effect = 1.0 if maps > 1 else 0.0
     if dist == "normal":
         truth = float(np.mean([effect * o for o in MAP_OFFSETS[:maps]]))  # mean = median
     elif dist == "lognormal":
         truth = float(np.mean([math.exp(effect * o + 0.5) for o in MAP_OFFSETS[:maps]]))
+    elif dist == "exponential":
+        truth = float(np.mean([math.exp(effect * o) for o in MAP_OFFSETS[:maps]]))
     else:
         truth = float(np.mean(BERNOULLI_P[:maps]) if maps > 1 else BERNOULLI_P[0])
-    block = _block("value", condition="m", aggregate=how,
-                   expect={"value": truth, "tolerance": {"absolute": 1.0}, "reason": "r"})
 
     def one(rep: int) -> bool:
-        s = _sample(solver, "m", maps, seeds, dist=dist, map_effect=effect, rep=rep)
+        params: dict[str, Any] = {"dist": dist, "map_effect": effect, "rep": rep}
+        target = truth
+        if varied_p:
+            params["ps"] = _rates(rep, maps)
+            target = float(np.mean(params["ps"]))
+        block = _block("value", condition="m", aggregate=how,
+                       expect={"value": target, "tolerance": {"absolute": 1.0}, "reason": "r"})
+        s = _sample(solver, "m", maps, seeds, **params)
         lo, hi = verdict.evaluate_block(block, {"m": s}).evidence["ci"]
-        return lo <= truth <= hi
+        return lo <= target <= hi
     return one
 
 
@@ -200,15 +225,24 @@ def cells(quick: bool = False) -> Iterator[Cell]:
                        "pooled (before)" if pooled else "stratified (now)", "stratified > pooled",
                        lambda r: True, _significance("normal", 10, 4, 1.0, 0.4, pooled))
     for seeds in seeds_list:
-        for dist, how, maps in (("normal", "mean", 1), ("normal", "mean", 4),
-                                ("lognormal", "mean", 1), ("normal", "median", 1),
-                                ("bernoulli", "mean", 1), ("bernoulli", "mean", 4)):
-            if quick and (how != "mean" or dist == "lognormal"):
+        for dist, how, maps, varied in (
+                ("normal", "mean", 1, False), ("normal", "mean", 4, False),
+                ("lognormal", "mean", 1, False), ("exponential", "mean", 1, False),
+                ("normal", "median", 1, False), ("bernoulli", "mean", 1, True),
+                ("bernoulli", "mean", 4, True), ("bernoulli", "mean", 1, False)):
+            if quick and (how != "mean" or dist in ("lognormal", "exponential") or not varied
+                          and dist == "bernoulli"):
                 continue
             what = "success rate" if dist == "bernoulli" else how
+            if dist == "bernoulli":
+                what += (", p uniform on [0.05, 0.95] per map" if varied else
+                         f", p = {BERNOULLI_P[0]} fixed")
+            fixed_p = dist == "bernoulli" and not varied
             yield Cell("coverage of the 95 % interval", f"{what}, {dist}, {seeds} seeds x "
-                       f"{maps} map{'s' * (maps > 1)}", "93-97 %",
-                       lambda r: 0.93 <= r <= 0.97, _coverage(dist, how, seeds, maps))
+                       f"{maps} map{'s' * (maps > 1)}",
+                       "reported (saw-tooth in p)" if fixed_p else "93-97 %",
+                       (lambda r: True) if fixed_p else (lambda r: 0.93 <= r <= 0.97),
+                       _coverage(dist, how, seeds, maps, varied))
     for kind in ("value",) if quick else ("value", "comparison"):
         for seeds in seeds_list:
             for where, truth, counted in (("inside (at the centre)", 0.0, "not reproduced"),
@@ -262,7 +296,8 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Return the report header's figures: mean false positives and mean coverage."""
     fp = [r["rate"] for r in rows if r["section"].startswith("false positives")
           and not r["label"].startswith("bernoulli")]
-    cov = [r["rate"] for r in rows if r["section"].startswith("coverage")]
+    cov = [r["rate"] for r in rows if r["section"].startswith("coverage")
+           and r["target"] == "93-97 %"]
     return {"false_positives": float(np.mean(fp)) if fp else None,
             "false_positives_range": [min(fp), max(fp)] if fp else None,
             "coverage": float(np.mean(cov)) if cov else None,

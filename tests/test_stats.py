@@ -95,15 +95,18 @@ def test_mc_interval_contains_p_and_is_clipped() -> None:
 
 def test_bootstrap_zero_variance_is_exact_not_nan() -> None:
     rng = np.random.default_rng(0)
-    assert stats.bootstrap_ci([np.full(15, 3.0)], np.mean, rng=rng) == (3.0, 3.0)
-    assert stats.bootstrap_ci([np.array([5.0])], np.mean, rng=rng) == (5.0, 5.0)
+    assert stats.bootstrap_ci([np.full(15, 3.0)], np.mean, rng=rng).as_list() == [3.0, 3.0]
+    assert stats.bootstrap_ci([np.array([5.0])], np.mean, rng=rng).as_list() == [5.0, 5.0]
 
 
 def test_bootstrap_is_seeded_and_covers_the_mean() -> None:
     x = np.random.default_rng(1).normal(10, 1, 40)
     a = stats.bootstrap_ci([x], np.mean, rng=np.random.default_rng(3))
     b = stats.bootstrap_ci([x], np.mean, rng=np.random.default_rng(3))
-    assert a == b and a[0] < x.mean() < a[1] and a[1] - a[0] < 1.5
+    assert a == b and a.low < x.mean() < a.high and a.high - a.low < 1.5
+    assert a.method == "bootstrap BCa" and a.resamples == 9999
+    (l0, l1), (h0, h1) = a.mc
+    assert l0 <= a.low <= l1 and h0 <= a.high <= h1 and 0 < a.mc_error() < 0.05
 
 
 def test_bootstrap_holds_constant_strata_fixed() -> None:
@@ -112,7 +115,8 @@ def test_bootstrap_holds_constant_strata_fixed() -> None:
     def diff(a, b, axis=-1):
         return np.mean(a, axis=axis) - np.mean(b, axis=axis)
 
-    lo, hi = stats.bootstrap_ci([x, np.array([1.0])], diff, rng=np.random.default_rng(0))
+    lo, hi = stats.bootstrap_ci([x, np.array([1.0])], diff,
+                                rng=np.random.default_rng(0)).as_list()
     assert lo < x.mean() - 1.0 < hi
 
 
@@ -361,3 +365,81 @@ def test_pooled_sd_is_within_maps() -> None:
     assert sd == pytest.approx(1.0) and df == 4
     ci = stats.pooled_sd_interval(cells)
     assert ci.low < 1.0 < ci.high
+
+
+# ------------------------------------------------------------------ studentised bootstrap
+
+def _textbook_bootstrap_t(x: np.ndarray, resamples: int, seed: int) -> tuple[float, float]:
+    """Return the bootstrap-t interval of a mean computed the textbook way, resample by resample."""
+    rng = np.random.default_rng(seed)
+    m, se = x.mean(), x.std(ddof=1) / np.sqrt(x.size)
+    ts = []
+    for _ in range(resamples):
+        d = x[rng.integers(0, x.size, size=(1, x.size))][0]
+        s = d.std(ddof=1) / np.sqrt(x.size)
+        ts.append((d.mean() - m) / s if s > 0 else np.sign(d.mean() - m) * np.inf)
+    q_lo, q_hi = np.quantile(np.nan_to_num(ts, nan=0.0), [0.025, 0.975])
+    return m - q_hi * se, m - q_lo * se
+
+
+def test_studentized_interval_matches_the_textbook_loop() -> None:
+    x = np.random.default_rng(4).lognormal(0, 1, 12)
+    ci = stats.studentized_interval([x], lambda c, axis=-1: np.mean(c, axis=axis),
+                                    n_resamples=2000, rng=np.random.default_rng(9))
+    assert (ci.low, ci.high) == pytest.approx(_textbook_bootstrap_t(x, 2000, 9), rel=1e-8)
+    assert ci.method == "studentised bootstrap (bootstrap-t)" and ci.resamples == 2000
+
+
+def test_studentized_interval_is_skewed_like_the_data() -> None:
+    # Right-skewed runs: the interval reaches further above the mean than below it,
+    # where the t-interval is symmetric and undercovers (docs/statistics.md).
+    x = np.random.default_rng(5).lognormal(0, 1, 10)
+    ci = stats.studentized_interval([x], lambda c, axis=-1: np.mean(c, axis=axis),
+                                    rng=np.random.default_rng(0))
+    assert ci.high - x.mean() > 1.3 * (x.mean() - ci.low)
+
+
+def test_studentized_interval_stratifies_and_holds_deterministic_cells_fixed() -> None:
+    rng = np.random.default_rng(6)
+    a, b = rng.normal(0, 1, 8), rng.normal(5, 1, 8)
+
+    def mean(*cells, axis=-1):
+        return np.mean(np.concatenate(cells, axis=-1), axis=axis)
+
+    ci = stats.studentized_interval([a, b], mean, rng=np.random.default_rng(1))
+    assert ci.method.endswith("stratified") and ci.low < 2.5 < ci.high
+    # A stratified resample never mixes maps: far narrower than pooling a and b would be.
+    pooled = np.concatenate([a, b])
+    assert ci.high - ci.low < 0.6 * 2 * 1.96 * pooled.std(ddof=1) / np.sqrt(pooled.size)
+    fixed = stats.studentized_interval([a, b], mean, rng=np.random.default_rng(1),
+                                       fixed=[False, True])
+    # With b deterministic only a is resampled: the interval of mean(a)/2 + mean(b)/2.
+    alone = stats.studentized_interval([a], mean, rng=np.random.default_rng(1))
+    assert [fixed.low, fixed.high] == pytest.approx(
+        [alone.low / 2 + b.mean() / 2, alone.high / 2 + b.mean() / 2], rel=1e-6)
+
+
+def test_quantile_mc_range_brackets_the_quantile() -> None:
+    draws = np.sort(np.random.default_rng(7).normal(size=10_000))
+    lo, hi = stats.quantile_mc_range(draws, 0.975)
+    assert lo < 1.96 < hi and hi - lo < 0.15
+
+
+# ------------------------------------------------------------------ median interval
+
+@pytest.mark.parametrize("n", [6, 10, 17, 30])
+def test_median_interval_is_interpolated_to_the_level(n: int) -> None:
+    from scipy import stats as sps
+
+    x = np.random.default_rng(n).normal(size=n)
+    ci = stats.median_interval(x)
+    xs = np.sort(x)
+    k = max(c for c in range(1, n // 2 + 1) if 1 - 2 * sps.binom.cdf(c - 1, n, 0.5) >= 0.95)
+    # Between the exact interval at k (over-covers) and the one at k + 1 (under-covers).
+    assert xs[k - 1] <= ci.low <= xs[k] and xs[n - k - 1] <= ci.high <= xs[n - k]
+    assert "Hettmansperger" in ci.method
+
+
+def test_median_interval_at_five_is_the_range_with_its_coverage() -> None:
+    ci = stats.median_interval(np.array([3.0, 1.0, 2.0, 5.0, 4.0]))
+    assert ci.as_list() == [1.0, 5.0] and "0.938" in ci.method

@@ -311,3 +311,28 @@ def test_a_stratified_effect_interval_contains_the_statistic() -> None:
     ev = verdict.evaluate_significance(blk, a, b, np.random.default_rng(0)).evidence
     assert ev["ci"][0] < ev["statistic"] < ev["ci"][1]
     assert "delta-method" in ev["ci_method"]
+
+
+def test_a_band_edge_inside_the_bootstrap_noise_raises_the_resamples() -> None:
+    # Place the band's lower edge exactly on the 9999-resample interval's lower endpoint:
+    # resampling noise alone would decide, so the interval is redrawn with more resamples.
+    x = _sample("m", [np.random.default_rng(3).lognormal(2.0, 0.5, 10)])
+    probe = _block("value", condition="m", metric="x",
+                   expect={"range": [-1e9, 1e9], "tolerance": {"absolute": 0}, "reason": "r"})
+    first = verdict.evaluate_block(probe, {"m": x}).evidence
+    assert first["ci_resamples"] == verdict.BOOTSTRAP_RESAMPLES
+    edge = first["ci"][0]
+    block = _block("value", condition="m", metric="x",
+                   expect={"range": [edge, 1e9], "tolerance": {"absolute": 0}, "reason": "r"})
+    ev = verdict.evaluate_block(block, {"m": x}).evidence
+    assert ev["ci_resamples"] > verdict.BOOTSTRAP_RESAMPLES
+    assert ev["ci_mc_error"] < first["ci_mc_error"]
+
+
+def test_the_mean_of_skewed_runs_gets_the_studentised_bootstrap() -> None:
+    x = _sample("m", [np.random.default_rng(4).lognormal(0, 1, 10)])
+    out = verdict.evaluate_block(_block("value", condition="m", metric="x", expect=EXPECT),
+                                 {"m": x})
+    assert out.evidence["ci_method"] == "studentised bootstrap (bootstrap-t)"
+    lo, hi = out.evidence["ci"]
+    assert hi - out.evidence["aggregate"] > out.evidence["aggregate"] - lo
