@@ -18,10 +18,10 @@ import numpy as np
 
 __all__ = [
     "AGGREGATES",
+    "PSEUDO_COUNTS",
     "EquivalenceResult",
     "GrowthFit",
     "Interval",
-    "PSEUDO_COUNTS",
     "PermutationResult",
     "adjust_pvalues",
     "aggregate",
@@ -365,9 +365,10 @@ def studentized_interval(
     lo, hi = estimate - q_hi * se, estimate - q_lo * se
     if not (math.isfinite(lo) and math.isfinite(hi)):
         return Interval(math.nan, math.nan, "bootstrap-t (too few distinct resamples)")
-    (a_lo, a_hi), (b_lo, b_hi) = (quantile_mc_range(t_sorted, 1 - alpha),
-                                  quantile_mc_range(t_sorted, alpha))
-    mc = ((estimate - a_hi * se, estimate - a_lo * se), (estimate - b_hi * se, estimate - b_lo * se))
+    # The low endpoint comes from t*'s upper quantile and the high one from its lower.
+    mc = tuple((estimate - b * se, estimate - a * se)
+               for a, b in (quantile_mc_range(t_sorted, 1 - alpha),
+                            quantile_mc_range(t_sorted, alpha)))
     name = "studentised bootstrap (bootstrap-t)"
     if len(terms) > 1:
         name += ", stratified"

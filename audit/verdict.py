@@ -279,8 +279,9 @@ def _ci(
     Exactness comes from the solvers (`fixed`: deterministic cells), never from constant
     data. The interval fits the aggregate and the metric's kind (docs/statistics.md):
     Wilson for the success rate of one condition, the studentised bootstrap for the mean
-    of one condition (BOOTSTRAP_T_MIN_RUNS or more runs per map), a delta-method Student-t interval for comparisons of means
-    (Agresti–Caffo variances for 0/1 metrics), interpolated order statistics for the
+    of one condition (BOOTSTRAP_T_MIN_RUNS or more runs per map), a delta-method Student-t
+    interval for comparisons of means and small samples (Agresti–Caffo variances for 0/1
+    metrics, Jeffreys' for one rate over several maps), interpolated order statistics for the
     median of one condition, else the bootstrap. A resampled interval whose endpoint's
     Monte-Carlo range holds an edge of `band` is redrawn with more resamples.
     """

@@ -230,8 +230,8 @@ def cells(quick: bool = False) -> Iterator[Cell]:
                 ("lognormal", "mean", 1, False), ("exponential", "mean", 1, False),
                 ("normal", "median", 1, False), ("bernoulli", "mean", 1, True),
                 ("bernoulli", "mean", 4, True), ("bernoulli", "mean", 1, False)):
-            if quick and (how != "mean" or dist in ("lognormal", "exponential") or not varied
-                          and dist == "bernoulli"):
+            if quick and (how != "mean" or dist in ("lognormal", "exponential") or (not varied
+                          and dist == "bernoulli")):
                 continue
             what = "success rate" if dist == "bernoulli" else how
             if dist == "bernoulli":
