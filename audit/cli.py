@@ -29,7 +29,57 @@ from audit.errors import AuditError, ExitCode, Interrupted, SpecErrors, UsageErr
 
 __all__ = ["app", "main", "starter_claim"]
 
-app = typer.Typer(
+def _argument_name(param: Any) -> str:
+    """Return an argument as click spells it: PATH, PATH... or [PATH]."""
+    name = param.metavar or param.name.upper()
+    if param.nargs != 1:
+        name += "..."
+    return name if param.required else f"[{name}]"
+
+
+class _Command(typer.core.TyperCommand):
+    """A command whose arguments read as click's: `PATH...`, not `{PATH}...` or `<list[Path]>`.
+
+    Typer 0.29 braces required arguments in the usage line and prints their Python type
+    in the Arguments list; the options already read as the tools people know.
+    """
+
+    def collect_usage_pieces(self, ctx: Any) -> list[str]:
+        """Return the usage line's pieces with click's argument names."""
+        pieces = [self.options_metavar] if self.options_metavar else []
+        for param in self.get_params(ctx):
+            if param.param_type_name == "argument":
+                pieces.append(_argument_name(param))
+            else:
+                pieces.extend(param.get_usage_pieces(ctx))
+        return pieces
+
+    def format_options(self, ctx: Any, formatter: Any) -> None:
+        """Write the Arguments and Options sections, arguments without a Python type."""
+        args, opts = [], []
+        for param in self.get_params(ctx):
+            record = param.get_help_record(ctx)
+            if record is None:
+                continue
+            if param.param_type_name == "argument":
+                args.append((_argument_name(param).strip("[]"), record[1]))
+            else:
+                opts.append(record)
+        for title, rows in (("Arguments", args), ("Options", opts)):
+            if rows:
+                with formatter.section(title):
+                    formatter.write_dl(rows)
+
+
+class _App(typer.Typer):
+    """Typer whose commands, the plugins' included, are `_Command`s."""
+
+    def command(self, *args: Any, cls: Any = None, **kwargs: Any) -> Any:
+        """Register a command (see `typer.Typer.command`), spelt as `_Command` spells it."""
+        return super().command(*args, cls=cls or _Command, **kwargs)
+
+
+app = _App(
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,

@@ -64,6 +64,24 @@ def test_short_and_long_help(flag: str, capsys: pytest.CaptureFixture[str]) -> N
     assert "--select" in capsys.readouterr().out
 
 
+@pytest.mark.parametrize("command", ["verify", "validate", "list", "new", "schema", "solve",
+                                     "solvers", "diff", "maps"])
+def test_arguments_read_as_click_spells_them(command: str, capsys) -> None:
+    # Typer 0.29 would print `{PATH}...` in the usage line and `PATH <list[Path]>` in the
+    # Arguments list; `maps` comes from the grid world's plugin through the same hook.
+    assert cli.main([command, "-h"]) == ExitCode.OK
+    out = capsys.readouterr().out
+    usage = out.splitlines()[0]
+    assert usage.startswith(f"Usage: audit {command} [OPTIONS]") and "{" not in usage
+    assert "<list[" not in out and "<path>" not in out.lower()
+
+
+def test_a_missing_argument_is_named_plainly(capsys) -> None:
+    assert cli.main(["verify"]) == ExitCode.USAGE
+    err = capsys.readouterr().err
+    assert "Usage: audit verify [OPTIONS] PATH..." in err and "'PATH'" in err
+
+
 def test_version(capsys: pytest.CaptureFixture[str]) -> None:
     from audit import __version__
 
