@@ -1,6 +1,7 @@
 """Calibrate the statistics: error rates and coverage of the product's own verdicts.
 
     python -m benchmarks.calibration [--reps 2000] [--quick] [--jobs N] [--write] [--json FILE]
+    python -m benchmarks.calibration --from FILE --write   # the table of a recorded run
 
 Synthetic solvers are registered through the plugin API, as a third party would
 (`audit.registry.register_solver(SolverInfo(...))`); every run draws from the seed the
@@ -317,13 +318,19 @@ def main(argv: list[str] | None = None) -> int:
                         help="write docs/statistics.md's table and audit/calibration.json")
     parser.add_argument("--json", type=Path, help="write the rows to this JSON file")
     parser.add_argument("--jobs", type=int, default=1, help="cells run in parallel")
+    parser.add_argument("--from", dest="recorded", type=Path, metavar="FILE",
+                        help="use the rows a --json run recorded instead of running")
     args = parser.parse_args(argv)
     started = time.perf_counter()
-    rows = run(args.reps, args.quick, args.jobs)
+    if args.recorded:
+        rows = json.loads(args.recorded.read_text(encoding="utf-8"))["rows"]
+    else:
+        rows = run(args.reps, args.quick, args.jobs)
     text = table(rows)
     print(text)
+    reps = rows[0]["reps"] if rows else 0
     print(f"{len(rows)} cells, {sum(r['met'] for r in rows)} meet their target, "
-          f"{args.reps} replicates each, {time.perf_counter() - started:.0f} s")
+          f"{reps} replicates each, {time.perf_counter() - started:.0f} s")
     if args.json:
         args.json.write_text(json.dumps({"rows": rows, "summary": summary(rows)}, indent=2))
     if args.write:

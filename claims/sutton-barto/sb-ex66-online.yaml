@@ -57,9 +57,10 @@
   expected:
     verdict: reproduced
     reason: >-
-      Moved from inconclusive by issue 14 (statistics): with each run's own seed stream
-      and the Student-t interval of a mean (the bootstrap before undercovered at small n),
-      50 seeds give -28.0, 95 % CI [-29.5, -26.5], inside the band [-30, -20]. Before:
+      Moved from inconclusive by issue 14 (statistics): with each run's own seed stream,
+      50 seeds give -28.0 with the studentised-bootstrap interval of a mean (which follows
+      skewed returns; the BCa interval before undercovered at small n) [-29.7, -26.6],
+      inside the band [-30, -20] (the Student-t interval was [-29.5, -26.5]). Before:
       -28.5, bootstrap CI [-31.1, -26.7] across the edge at -30. The number of runs is the
       `runs` choice, fixed for every sb- claim, not raised for this one.
   tags: [sutton-barto, example-6-6]
