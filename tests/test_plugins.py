@@ -11,6 +11,7 @@ import subprocess
 import sys
 import tomllib
 from pathlib import Path
+from typing import Any
 
 import networkx as nx
 import pytest
@@ -19,6 +20,7 @@ from audit import plugins, registry
 from audit.errors import PluginError
 
 ROOT = Path(__file__).resolve().parents[1]
+TOY_DIR = ROOT / "tests" / "data" / "toy_claims"
 PACKAGE = ROOT / "audit"
 EXAMPLE = ROOT / "examples" / "audit-toy-benchmark"
 
@@ -313,3 +315,84 @@ def test_a_plugin_the_workers_cannot_import_is_named_in_one_line(tmp_path: Path)
     finally:
         for name in [m for m in sys.modules if m.startswith("clientonly_plugin")]:
             del sys.modules[name]
+
+
+def _start(cmd: list[str], env: dict[str, str], log: Path) -> subprocess.Popen:
+    return subprocess.Popen(cmd, env=env, stdout=log.open("w"), stderr=subprocess.STDOUT,
+                            start_new_session=True)
+
+
+@pytest.fixture
+def dask_cluster(tmp_path: Path):
+    """Start a real `dask scheduler` and one `dask worker` process; yield the address.
+
+    The worker's environment has `audit` (installed) but not the test's toy plugin folder,
+    as a cluster would whose machines only got `pip install audit`.
+    """
+    pytest.importorskip("distributed")
+    import shutil
+    import time
+
+    dask = shutil.which("dask", path=str(Path(sys.executable).parent)) or shutil.which("dask")
+    if dask is None:
+        pytest.skip("the `dask` command (distributed) is not installed")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    file = tmp_path / "scheduler.json"
+    procs = [_start([dask, "scheduler", "--scheduler-file", str(file), "--port", "0",
+                     "--no-dashboard"], env, tmp_path / "scheduler.log")]
+    try:
+        deadline = time.monotonic() + 60
+        while not file.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        procs.append(_start([dask, "worker", "--scheduler-file", str(file), "--nworkers", "1",
+                             "--nthreads", "1", "--no-dashboard"], env, tmp_path / "worker.log"))
+        address = json.loads(file.read_text())["address"]
+        from distributed import Client
+
+        with Client(address, timeout=60) as client:
+            client.wait_for_workers(1, timeout=60)
+        yield address
+    finally:
+        import signal
+
+        for p in procs:
+            os.killpg(p.pid, signal.SIGTERM)
+        for p in procs:
+            p.wait(timeout=30)
+
+
+def _verify(args: list[str], out: Path, cwd: Path, env: dict[str, str]
+            ) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "audit", "verify", *args, "--out", str(out),
+                           "--no-cache"], capture_output=True, text=True, env=env, cwd=cwd,
+                          timeout=600)
+
+
+def _numbers(out: Path) -> dict[str, tuple[str, Any]]:
+    results = json.loads((out / "results.json").read_text())
+    return {c["id"]: (c["verdict"], c["observed"]) for c in results["claims"]}
+
+
+def test_a_real_cluster_gives_the_local_numbers_and_names_a_missing_plugin(
+        dask_cluster: str, tmp_path: Path) -> None:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT), str(TOY_DIR)])
+    # The grid world (installed on the workers): one planner claim, one learner claim.
+    grid = [str(ROOT / "claims/replication/re-t1-astar4-longer.yaml"),
+            str(ROOT / "claims/replication/re-t4-ql-costs.yaml"), "--seeds", "2"]
+    local = _verify(grid, tmp_path / "local", tmp_path, env)
+    remote = _verify([*grid, "--scheduler", dask_cluster], tmp_path / "remote", tmp_path, env)
+    assert local.returncode == remote.returncode == 0, remote.stderr
+    assert _numbers(tmp_path / "remote") == _numbers(tmp_path / "local")
+    # A plugin importable only here: refused before any run, in one line, with the fix.
+    toy = [str(TOY_DIR / "value.yaml"), "--plugin", "toy_solvers"]
+    refused = _verify([*toy, "--scheduler", dask_cluster], tmp_path / "refused", tmp_path, env)
+    assert refused.returncode == 2, refused.stderr
+    errors = [line for line in refused.stderr.splitlines() if "error" in line]
+    assert len(errors) == 1 and "toy_solvers" in errors[0] and "--ship-plugins" in errors[0]
+    assert "Traceback" not in refused.stderr and not (tmp_path / "refused").exists()
+    shipped = _verify([*toy, "--scheduler", dask_cluster, "--ship-plugins"],
+                      tmp_path / "shipped", tmp_path, env)
+    here = _verify(toy, tmp_path / "here", tmp_path, env)
+    assert shipped.returncode == here.returncode, shipped.stderr
+    assert _numbers(tmp_path / "shipped") == _numbers(tmp_path / "here")
