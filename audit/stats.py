@@ -18,7 +18,6 @@ import numpy as np
 
 __all__ = [
     "AGGREGATES",
-    "PSEUDO_COUNTS",
     "EquivalenceResult",
     "GrowthFit",
     "Interval",
@@ -699,18 +698,11 @@ def proportion_interval(successes: int, n: int, *, level: float = 0.95,
     return Interval(float(lo), float(hi), name)
 
 
-# Pseudo-counts of a 0/1 cell's variance p~(1 - p~), p~ = (x + a) / (n + 2a): Agresti-Caffo's
-# one success and one failure per arm for a difference of rates, Jeffreys' half of each
-# (the Beta(1/2, 1/2) posterior mean) for one rate over several maps, where +1/+2 over-covers
-# (97.4 % at 5 seeds x 4 maps; docs/statistics.md).
-PSEUDO_COUNTS = {"agresti-caffo": 1.0, "jeffreys": 0.5}
-
-
-def _cell_variance(cell: np.ndarray, binary: bool, pseudo: float = 1.0) -> float:
-    """Return a cell's variance estimate: sample variance, or p~(1-p~) for a 0/1 cell."""
+def _cell_variance(cell: np.ndarray, binary: bool) -> float:
+    """Return a cell's variance estimate: sample variance, or p~(1-p~) with p~ = (x+1)/(n+2)."""
     if binary:
-        # The pseudo-counts keep 20/20 from being a zero variance.
-        pt = (cell.sum() + pseudo) / (cell.size + 2.0 * pseudo)
+        # Agresti–Caffo: add one success and one failure, so 20/20 is not a zero variance.
+        pt = (cell.sum() + 1.0) / (cell.size + 2.0)
         return float(pt * (1 - pt))
     return float(np.var(cell, ddof=1))
 
@@ -722,7 +714,6 @@ def delta_t_interval(
     level: float = 0.95,
     binary: bool = False,
     fixed: Sequence[bool] | None = None,
-    pseudo: str = "agresti-caffo",
 ) -> Interval:
     """Return a delta-method Student-t interval of a smooth function of cell means.
 
@@ -730,8 +721,7 @@ def delta_t_interval(
     aggregate "mean" or "sum" of concatenated cells, and differences or ratios of those).
     Its gradient with respect to each distinct cell's mean is taken numerically; the
     variance is sum g_c^2 var_c / n_c and the degrees of freedom Welch–Satterthwaite's.
-    `fixed[c]` marks a deterministic cell (no sampling variance); `pseudo` names the
-    pseudo-counts of 0/1 cells' variances (PSEUDO_COUNTS). Cells that are the same
+    `fixed[c]` marks a deterministic cell (no sampling variance). Cells that are the same
     array object are one cell (a method shared by several baselines). With one cell this is
     the textbook t-interval of a mean, exact under normality at any n.
     """
@@ -739,8 +729,7 @@ def delta_t_interval(
 
     cells = list(cells)
     estimate = float(statistic(*cells, axis=-1))
-    found = _gradient_terms(cells, statistic, fixed, binary=binary,
-                            pseudo=PSEUDO_COUNTS[pseudo])
+    found = _gradient_terms(cells, statistic, fixed, binary=binary)
     if found is None:
         return Interval(math.nan, math.nan, "t (a single stochastic run has no variance)")
     terms = [g * g * v / c.size for c, g, v in found]
@@ -754,14 +743,13 @@ def delta_t_interval(
     half = float(sps.t.ppf(0.5 + level / 2, df)) * math.sqrt(var)
     name = "t" if len(cells) == 1 else "delta-method t (Welch-Satterthwaite df)"
     if binary:
-        name += {"agresti-caffo": ", Agresti-Caffo variances",
-                 "jeffreys": ", Jeffreys variances"}[pseudo]
+        name += ", Agresti-Caffo variances"
     return Interval(estimate - half, estimate + half, name, float(df))
 
 
 def _gradient_terms(
     cells: Sequence[np.ndarray], statistic: Callable[..., Any], fixed: Sequence[bool] | None,
-    *, binary: bool, pseudo: float = 1.0,
+    *, binary: bool,
 ) -> list[tuple[np.ndarray, float, float]] | None:
     """Return (cell, gradient, variance) per distinct stochastic cell the statistic moves with.
 
@@ -788,7 +776,7 @@ def _gradient_terms(
             continue
         if c.size < 2:
             return None
-        terms.append((c, g, _cell_variance(c, binary, pseudo)))
+        terms.append((c, g, _cell_variance(c, binary)))
     return terms
 
 

@@ -281,7 +281,7 @@ def _ci(
     Wilson for the success rate of one condition, the studentised bootstrap for the mean
     of one condition (BOOTSTRAP_T_MIN_RUNS or more runs per map), a delta-method Student-t
     interval for comparisons of means and small samples (Agresti–Caffo variances for 0/1
-    metrics, Jeffreys' for one rate over several maps), interpolated order statistics for the
+    metrics), interpolated order statistics for the
     median of one condition, else the bootstrap. A resampled interval whose endpoint's
     Monte-Carlo range holds an edge of `band` is redrawn with more resamples.
     """
@@ -305,9 +305,8 @@ def _ci(
                                                    level=CI_LEVEL), False
     if how in ("mean", "sum") and (binary or not single or min(c.size for c in stochastic)
                                    < BOOTSTRAP_T_MIN_RUNS):
-        pseudo = "jeffreys" if single else "agresti-caffo"
         return estimate, stats.delta_t_interval(cells, statistic, level=CI_LEVEL, binary=binary,
-                                                fixed=fixed, pseudo=pseudo), False
+                                                fixed=fixed), False
     if how == "median" and single:
         return estimate, stats.median_interval(np.concatenate(list(cells)), level=CI_LEVEL), False
     if how == "std" and single:
