@@ -47,6 +47,7 @@ __all__ = [
     "CacheWarning",
     "canonical_json",
     "code_fingerprint",
+    "code_modules",
     "damaged_text",
     "default_cache_dir",
     "digest",
@@ -273,12 +274,23 @@ def code_fingerprint(*modules: str) -> str:
 
     The code is each module's source file and, transitively, those of the modules of its
     own top-level package that it imports anywhere (lazy imports inside functions too) and
-    the `__init__` of every package on the way; other packages are named by their versions
-    elsewhere. Imports are read from the source (nothing is imported), once per process: a
-    process runs the code it imported at its start, so a later edit is for the next one.
+    the `__init__` of every package on the way (`code_modules`); other packages are named by
+    their versions elsewhere. Imports are read from the source (nothing is imported), once
+    per process: a process runs the code it imported at its start, so a later edit is for
+    the next one.
     """
     from audit import __version__
 
+    return digest({"audit_version": __version__, "modules": _code_digests(modules)})
+
+
+def code_modules(*modules: str) -> tuple[str, ...]:
+    """Return the modules whose source files `code_fingerprint(*modules)` hashes, sorted."""
+    return tuple(_code_digests(modules))
+
+
+def _code_digests(modules: tuple[str, ...]) -> dict[str, str]:
+    """Return {module: SHA-256 of its file} over the code `modules` run, sorted by name."""
     seen: dict[str, str] = {}
     for module in modules:
         top = module.partition(".")[0]
@@ -293,8 +305,7 @@ def code_fingerprint(*modules: str) -> str:
                 if imported.partition(".")[0] == top and imported not in seen:
                     todo.extend([imported, *_ancestors(imported)])
     # A name that is not a module (`from pkg import function`) has no file: left out.
-    return digest({"audit_version": __version__,
-                   "modules": {n: d for n, d in sorted(seen.items()) if d}})
+    return {n: d for n, d in sorted(seen.items()) if d}
 
 
 def _ancestors(name: str) -> list[str]:

@@ -29,7 +29,6 @@ from typing import Any
 
 import numpy as np
 
-import audit.domains.gridworld.solvers  # noqa: F401  registers the solvers
 from audit.domains.gridworld.maps import resolve_map
 from audit.plugins import get_solver
 from audit.stats import growth_exponent

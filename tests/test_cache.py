@@ -246,3 +246,116 @@ def test_the_fingerprint_is_computed_once_per_process(fppkg: Path) -> None:
     (fppkg / "fppkg/far.py").write_text("thing = 2\n")
     # The process still runs the code it imported: its fingerprint stays that code's.
     assert code_fingerprint("fppkg.sub.solver") == before
+
+
+# --------------------------------------------------------------------------- a solver's own code
+# The built-in domains as a third party's package would be: each solver's runs are keyed by
+# the code its function runs and by nothing else of the domain (issue 15: "an edit to a
+# solver's code invalidates exactly the runs it produced").
+
+DOMAINS = Path(__file__).parents[1] / "audit" / "domains"
+
+
+@pytest.fixture
+def copied_domain(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, request: pytest.FixtureRequest
+                  ) -> Iterator[tuple[Path, dict]]:
+    """Copy a built-in domain to a top-level package of its own; yield its folder and solvers."""
+    import importlib
+    import shutil
+
+    domain, package = request.param
+    root = tmp_path / package
+    shutil.copytree(DOMAINS / domain, root, ignore=shutil.ignore_patterns("__pycache__"))
+    for path in root.rglob("*.py"):
+        path.write_text(path.read_text("utf-8").replace(f"audit.domains.{domain}", package),
+                        encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    plugin = importlib.import_module(f"{package}.plugin")
+    yield root, {info.name: info for info in plugin.audit_add_solvers()}
+    for name in [m for m in sys.modules if m == package or m.startswith(package + ".")]:
+        del sys.modules[name]
+    code_fingerprint.cache_clear()
+    _module_code.cache_clear()
+
+
+def _solver_fingerprint(info: object) -> str:
+    """Return the fingerprint of a solver's runs as a new process would compute it."""
+    from audit.engine import solver_fingerprint
+
+    code_fingerprint.cache_clear()
+    _module_code.cache_clear()
+    return solver_fingerprint(info)
+
+
+@pytest.mark.parametrize("copied_domain", [("gridworld", "gwcopy")], indirect=True)
+@pytest.mark.parametrize(("solver", "edited", "changes"), [
+    ("astar", "dqn.py", False),
+    ("astar", "qlearning.py", False),
+    ("astar", "dp.py", False),
+    ("astar", "tracking.py", False),
+    ("astar", "figures.py", False),
+    ("astar", "domain.py", False),
+    ("astar", "solvers/dqn.py", False),
+    ("astar", "astar.py", True),
+    ("astar", "solvers/astar.py", True),
+    ("astar", "solvers/declarations.py", True),
+    ("astar", "model.py", True),
+    ("astar", "maps.py", True),
+    ("policy_iteration", "dqn.py", False),
+    ("policy_iteration", "astar.py", False),
+    ("policy_iteration", "dp.py", True),
+    ("q_learning", "dqn.py", False),
+    ("q_learning", "qlconfig.py", True),
+    ("q_learning", "qlearning.py", True),
+    ("dqn", "astar.py", False),
+    ("dqn", "qlearning.py", False),
+    ("dqn", "dqn.py", True),
+    ("dqn", "dqnconfig.py", True),
+    ("astar_under_slip", "dqn.py", False),
+    ("astar_under_slip", "astar.py", True),  # it plans with A*
+    ("tracking", "qlearning.py", False),
+    ("tracking", "astar.py", True),  # A* is one of its planners
+    ("tracking", "trackingconfig.py", True),
+])
+def test_an_edit_to_the_grid_world_invalidates_exactly_the_runs_of_the_code_it_changes(
+        copied_domain: tuple[Path, dict], solver: str, edited: str, changes: bool) -> None:
+    root, infos = copied_domain
+    before = _solver_fingerprint(infos[solver])
+    (root / edited).write_text((root / edited).read_text("utf-8") + "# edited\n", "utf-8")
+    assert (_solver_fingerprint(infos[solver]) != before) is changes
+
+
+@pytest.mark.parametrize("copied_domain", [("cliffwalking", "cwcopy")], indirect=True)
+@pytest.mark.parametrize(("edited", "changes"), [
+    ("figures.py", False),
+    ("plugin.py", False),
+    ("td.py", True),
+    ("config.py", True),
+    ("model.py", True),
+    ("solvers.py", True),
+])
+def test_an_edit_to_the_cliff_walking_invalidates_exactly_the_runs_of_the_code_it_changes(
+        copied_domain: tuple[Path, dict], edited: str, changes: bool) -> None:
+    root, infos = copied_domain
+    before = {name: _solver_fingerprint(info) for name, info in infos.items()}
+    (root / edited).write_text((root / edited).read_text("utf-8") + "# edited\n", "utf-8")
+    after = {name: _solver_fingerprint(info) for name, info in infos.items()}
+    assert [after[n] != before[n] for n in infos] == [changes] * 3
+
+
+@pytest.mark.parametrize(("module", "not_used"), [
+    ("audit.domains.gridworld.solvers.astar", "dqn"),
+    ("audit.domains.gridworld.solvers.astar", "qlearning"),
+    ("audit.domains.gridworld.solvers.dp", "astar"),
+    ("audit.domains.gridworld.solvers.qlearning", "dqn"),
+    # GridMap.random checks solvability by its own breadth-first search, not A*.
+    ("audit.domains.gridworld.maps", "astar"),
+    ("audit.domains.gridworld.maps", "model"),
+])
+def test_a_module_s_code_leaves_out_what_it_does_not_import(module: str, not_used: str) -> None:
+    from audit.cache import code_modules
+
+    modules = code_modules(module)
+    assert module in modules and "audit.domains.gridworld.maps" in modules
+    assert f"audit.domains.gridworld.{not_used}" not in modules
+

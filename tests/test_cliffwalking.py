@@ -238,10 +238,10 @@ def test_figures_draw_from_a_runs_table() -> None:
 
 
 def test_plugin_batch_equals_one_run_at_a_time() -> None:
-    from audit.domains.cliffwalking import plugin
+    from audit.domains.cliffwalking import solvers
 
     grids, seeds = [CliffMap()] * 4, [3, 0, 3, 9]
-    batch = plugin.batch_expected_sarsa(grids, seeds, episodes=40, alpha=0.9)
-    assert batch == [plugin.run_expected_sarsa(g, seed=s, episodes=40, alpha=0.9)
+    batch = solvers.batch_expected_sarsa(grids, seeds, episodes=40, alpha=0.9)
+    assert batch == [solvers.run_expected_sarsa(g, seed=s, episodes=40, alpha=0.9)
                      for g, s in zip(grids, seeds, strict=True)]
     assert batch[0] == batch[2]

@@ -257,7 +257,7 @@ def test_choices_name_config_fields_and_the_observation() -> None:
 
 def test_registered_solver_passes_the_observation_through() -> None:
     from audit import plugins
-    from audit.domains.gridworld import solvers
+    from audit.domains.gridworld.solvers import qlearning as solvers
 
     info = plugins.get_solver("q_learning")
     assert info.defaults["observation"] == "state"

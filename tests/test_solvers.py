@@ -6,21 +6,23 @@ import subprocess
 import sys
 from dataclasses import asdict
 
-from audit.domains.gridworld import qlconfig, qlearning, solvers
+from audit.domains.gridworld import domain, qlconfig, qlearning
+from audit.domains.gridworld.solvers import dp as dp_solvers
+from audit.domains.gridworld.solvers import qlearning as ql_solvers
 
 
 def test_q_learning_defaults_are_the_config_defaults() -> None:
-    assert asdict(qlearning.DEFAULTS) == solvers.QL_DEFAULTS
-    assert list(solvers.QL_DEFAULTS) == list(qlearning.QLConfig.__dataclass_fields__)
+    assert asdict(qlearning.DEFAULTS) == ql_solvers.QL_DEFAULTS
+    assert list(ql_solvers.QL_DEFAULTS) == list(qlearning.QLConfig.__dataclass_fields__)
     assert qlearning.QLConfig is qlconfig.QLConfig and qlearning.DEFAULTS is qlconfig.DEFAULTS
 
 
 def test_domain_choices_include_every_q_learning_choice() -> None:
-    names = [c.name for c in solvers.choices()]
+    names = [c.name for c in domain.choices()]
     assert len(names) == len(set(names))
     assert qlearning.choices() == qlconfig.choices()
     assert set(c.name for c in qlearning.choices()) <= set(names)
-    assert solvers.choices()[: len(solvers.CHOICES)] == list(solvers.CHOICES)
+    assert domain.choices()[: len(domain.CHOICES)] == list(domain.CHOICES)
 
 
 def test_listing_choices_does_not_import_numba() -> None:
@@ -35,8 +37,8 @@ def test_listing_choices_does_not_import_numba() -> None:
 def test_every_learner_and_controller_value_is_listed_as_a_choice() -> None:
     from dataclasses import fields
 
+    from audit.domains.gridworld.domain import choices
     from audit.domains.gridworld.dqnconfig import DQNConfig
-    from audit.domains.gridworld.solvers import choices
     from audit.domains.gridworld.trackingconfig import TrackingConfig
 
     names = {c.name for c in choices()}
@@ -137,7 +139,7 @@ def test_declared_choices_are_the_code_s_constants() -> None:
     assert params["trigger"].choices == execution.TRIGGERS
     assert params["init"].choices == qlearning.INITS
     assert params["observation"].choices == qlearning.OBSERVATIONS
-    assert params["theta"].default == DEFAULT_THETA == solvers.DEFAULT_THETA
+    assert params["theta"].default == DEFAULT_THETA == dp_solvers.DEFAULT_THETA
     assert params["actions"].choices == (4, 8)
 
 

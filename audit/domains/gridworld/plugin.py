@@ -23,17 +23,20 @@ __all__ = ["audit_add_commands", "audit_add_domains", "audit_add_figures", "audi
 @hookimpl
 def audit_add_domains() -> Iterable[DomainInfo]:
     """Return the grid-world domain."""
-    from audit.domains.gridworld.solvers import DOMAIN_INFO
+    from audit.domains.gridworld.domain import DOMAIN_INFO
 
     return [DOMAIN_INFO]
 
 
 @hookimpl
 def audit_add_solvers() -> Iterable[SolverInfo]:
-    """Return the grid world's solvers."""
-    from audit.domains.gridworld.solvers import SOLVERS
+    """Return the grid world's solvers, in the order `audit new` and `audit solvers` show them."""
+    # One module per solver family, each importing only the code its solvers run, so a
+    # run's cache key names that code and no other solver's.
+    from audit.domains.gridworld.solvers import astar, dp, dqn, execution, qlearning, tracking
 
-    return list(SOLVERS)
+    return [*astar.SOLVERS, *dp.SOLVERS, *tracking.SOLVERS, *qlearning.SOLVERS,
+            *execution.SOLVERS, *dqn.SOLVERS]
 
 
 @hookimpl
