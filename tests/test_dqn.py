@@ -6,6 +6,7 @@ import importlib
 import json
 import math
 import re
+from dataclasses import asdict
 
 import numpy as np
 import pytest
@@ -15,7 +16,6 @@ from audit.domains.gridworld.dqn import (
     DQNConfig,
     adam_step,
     backward,
-    config_choices,
     dqn,
     encode_states,
     forward,
@@ -299,12 +299,16 @@ def test_rollout_success_under_slip() -> None:
 
 
 def test_config_choices_cover_every_field() -> None:
-    choices = config_choices()
-    assert [c["name"] for c in choices] == list(DQNConfig.__dataclass_fields__)
-    published = {c["name"] for c in choices if c["published"]}
-    assert published == {"learning_rate", "epsilon_start", "epsilon_end", "epsilon_decay",
-                         "target_update", "memory", "hidden", "gamma"}
-    assert all(c["reason"] for c in choices)
+    from audit.domains.gridworld.domain import config_choices
+
+    choices = config_choices(DQNConfig(), "dqn")
+    assert [c.name for c in choices] == [f"dqn.{n}" for n in DQNConfig.__dataclass_fields__]
+    assert [c.value for c in choices] == list(asdict(DQNConfig()).values())
+    published = {c.name for c in choices if c.reason.startswith("Published. ")}
+    assert published == {f"dqn.{n}" for n in ("learning_rate", "epsilon_start", "epsilon_end",
+                                               "epsilon_decay", "target_update", "memory",
+                                               "hidden", "gamma")}
+    assert all(c.reason.removeprefix("Published. ") and not c.alternatives for c in choices)
 
 
 def test_public_names() -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -64,9 +65,14 @@ def test_config_is_frozen_and_every_choice_has_a_unit_and_reason() -> None:
     config = TrackingConfig()
     with pytest.raises(AttributeError):
         config.v_max = 1.0  # type: ignore[misc]
-    choices = tracking.config_choices(config)
-    assert {c["name"] for c in choices} >= {"v_max", "omega_max", "a_max", "alpha_max", "dt"}
-    assert all(c["reason"] and c["unit"] for c in choices)
+    from audit.domains.gridworld.domain import config_choices
+
+    choices = config_choices(replace(config, v_max=0.75), "tracking")
+    assert {c.name for c in choices} >= {f"tracking.{n}" for n in
+                                         ("v_max", "omega_max", "a_max", "alpha_max", "dt")}
+    assert next(c.value for c in choices if c.name == "tracking.v_max") == 0.75
+    assert next(c.reason for c in choices if c.name == "tracking.v_max").endswith("(m/s)")
+    assert all(c.reason and c.reason.endswith(")") for c in choices)
 
 
 @pytest.mark.parametrize(

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from audit.domains.gridworld.maps import Cell, GridMap
-from audit.domains.gridworld.metrics import path_distance, path_turns
+from audit.domains.gridworld.metrics import path_distance, path_turns, route
 from audit.domains.gridworld.model import CARDINAL, HEADINGS, blocked_moves
 
 __all__ = ["TIE_BREAKS", "AStarResult", "astar", "heuristic"]
@@ -37,7 +37,7 @@ class AStarResult:
             "turns": self.turns,
             "expanded": self.expanded,
             "success": float(self.success),
-            "path": [list(c) for c in self.path],
+            "path": route(self.path),
         }
 
 

@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 
 from audit.domains.gridworld.maps import Cell, GridMap
-from audit.domains.gridworld.metrics import path_distance, path_turns
+from audit.domains.gridworld.metrics import path_distance, path_turns, route
 from audit.domains.gridworld.model import Model, Rules, build_model
 
 __all__ = [
@@ -51,7 +51,7 @@ class DPResult:
             "success": float(self.success),
             "sweeps": self.sweeps,
             "iterations": self.iterations,
-            "path": [list(c) for c in self.path],
+            "path": route(self.path),
         }
 
 

@@ -22,7 +22,12 @@ from numba import njit
 
 from audit.domains.gridworld.dp import greedy_path
 from audit.domains.gridworld.maps import Cell, GridMap
-from audit.domains.gridworld.metrics import TURN_DEFINITIONS, path_distance, path_turns
+from audit.domains.gridworld.metrics import (
+    TURN_DEFINITIONS,
+    learner_metrics,
+    path_distance,
+    path_turns,
+)
 from audit.domains.gridworld.model import N_HEADINGS, Model, Rules, build_model
 
 __all__ = [
@@ -32,7 +37,6 @@ __all__ = [
     "DQNResult",
     "adam_step",
     "backward",
-    "config_choices",
     "dqn",
     "encode_states",
     "forward",
@@ -52,7 +56,6 @@ from audit.domains.gridworld.dqnconfig import (
     LOSSES,
     N_ACTIONS,
     DQNConfig,
-    config_choices,
 )
 
 # ----------------------------------------------------------------------------- state encoding
@@ -257,19 +260,10 @@ class DQNResult:
 
     def to_metrics(self) -> dict:
         """Return the solver-registry metrics dict."""
-        return {
-            "success": self.success,
-            "distance": self.distance,
-            "turns": self.turns,
-            "reached": float(self.reached),
-            "visits": self.visits,
-            "updates": self.updates,
-            "episodes": self.episodes,
-            "final_return": float(self.curve[-1]) if len(self.curve) else float("nan"),
-            "wall_time": self.wall_time,
-            "path": [list(c) for c in self.path],
-            "curve": [float(x) for x in self.curve],
-        }
+        return learner_metrics(
+            self, updates=self.updates, episodes=self.episodes,
+            final_return=float(self.curve[-1]) if len(self.curve) else float("nan"),
+            wall_time=self.wall_time)
 
 
 # ----------------------------------------------------------------------------- training

@@ -11,7 +11,7 @@ import numbers
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-__all__ = ["DTYPES", "ENCODINGS", "INITS", "LOSSES", "N_ACTIONS", "DQNConfig", "config_choices"]
+__all__ = ["DTYPES", "ENCODINGS", "INITS", "LOSSES", "N_ACTIONS", "DQNConfig"]
 
 N_ACTIONS = 8
 ENCODINGS = ("onehot", "coords")
@@ -148,16 +148,3 @@ class DQNConfig:
             if getattr(self, name) not in allowed:
                 raise ValueError(f"'{name}' must be one of {allowed} (got {getattr(self, name)!r})")
 
-
-def config_choices(config: DQNConfig | None = None) -> list[dict[str, Any]]:
-    """List each config value with its reason and whether it is published, for the report."""
-    config = DQNConfig() if config is None else config
-    return [
-        {
-            "name": f.name,
-            "value": getattr(config, f.name),
-            "published": f.metadata["published"],
-            "reason": f.metadata["reason"],
-        }
-        for f in fields(config)
-    ]

@@ -19,7 +19,7 @@ import numpy as np
 
 from audit.domains.gridworld.astar import AStarResult, astar
 from audit.domains.gridworld.maps import Cell, GridMap
-from audit.domains.gridworld.metrics import path_distance, path_turns
+from audit.domains.gridworld.metrics import path_distance, path_turns, route
 from audit.domains.gridworld.model import HEADINGS, Model, Rules, build_model
 
 __all__ = [
@@ -58,7 +58,7 @@ class SlipResult:
             "expanded": self.expanded,
             "steps": self.steps,
             "trials": self.trials,
-            "path": [list(c) for c in self.path],
+            "path": route(self.path),
         }
 
 
@@ -85,7 +85,7 @@ class ReplanResult:
             "collisions": self.collisions,
             "distance": self.distance,
             "turns": self.turns,
-            "path": [list(c) for c in self.path],
+            "path": route(self.path),
         }
 
 

@@ -1,12 +1,14 @@
-"""Path metrics: Euclidean distance, turns (two definitions), success."""
+"""Path metrics: Euclidean distance, turns (two definitions), and the metrics dicts of results."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
-__all__ = ["TURN_DEFINITIONS", "heading_indices", "path_distance", "path_turns"]
+__all__ = ["TURN_DEFINITIONS", "heading_indices", "learner_metrics", "path_distance",
+           "path_turns", "route"]
 
 TURN_DEFINITIONS = ("change", "angle")
 
@@ -51,3 +53,27 @@ def path_turns(path: Sequence[Sequence[int]], definition: str = "change") -> flo
     if definition == "change":
         return float(np.count_nonzero(delta))
     return float(delta.sum() / 2.0)
+
+
+def route(path: Sequence[Sequence[int]]) -> list[list[int]]:
+    """Return a path of cells as JSON-ready ``[row, col]`` lists (a run's ``path`` output)."""
+    return [list(c) for c in path]
+
+
+def learner_metrics(result: Any, **more: Any) -> dict[str, Any]:
+    """Return a learner's metrics dict: greedy success and route, training effort, curve.
+
+    ``result`` has ``success``, ``distance``, ``turns``, ``reached``, ``visits``, ``path``
+    and ``curve`` (the (episodes,) return of each training episode); ``more`` adds the
+    learner's own scalars after the effort, in their order.
+    """
+    return {
+        "success": result.success,
+        "distance": result.distance,
+        "turns": result.turns,
+        "reached": float(result.reached),
+        "visits": result.visits,
+        **more,
+        "path": route(result.path),
+        "curve": np.asarray(result.curve, dtype=np.float64).tolist(),
+    }

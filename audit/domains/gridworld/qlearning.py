@@ -32,7 +32,7 @@ import numpy as np
 from numba import njit
 
 from audit.domains.gridworld.maps import Cell, GridMap
-from audit.domains.gridworld.metrics import path_distance, path_turns
+from audit.domains.gridworld.metrics import learner_metrics, path_distance, path_turns
 from audit.domains.gridworld.model import HEADINGS, N_HEADINGS, Model, Rules, build_model
 
 # Re-exported: the configuration and choices are plain data, kept where Numba is not needed.
@@ -102,17 +102,8 @@ class QLResult:
 
     def to_metrics(self) -> dict:
         """Return the solver-registry metrics dict."""
-        return {
-            "success": self.success,
-            "distance": self.distance,
-            "turns": self.turns,
-            "reached": float(self.reached),
-            "visits": self.visits,
-            "episodes": self.episodes,
-            "train_success": float(self.goal_hits.mean()),
-            "path": [list(c) for c in self.path],
-            "curve": self.curve.tolist(),
-        }
+        return learner_metrics(self, episodes=self.episodes,
+                               train_success=float(self.goal_hits.mean()))
 
 
 def _config(episodes: Any, hyper: dict[str, Any]) -> QLConfig:

@@ -40,7 +40,6 @@ __all__ = [
     "Reference",
     "TrackingConfig",
     "TrackingResult",
-    "config_choices",
     "lyapunov",
     "reference_from_path",
     "simulate",
@@ -50,7 +49,7 @@ __all__ = [
 ]
 
 
-from audit.domains.gridworld.trackingconfig import TrackingConfig, config_choices
+from audit.domains.gridworld.trackingconfig import TrackingConfig
 
 # --------------------------------------------------------------------------- path input
 

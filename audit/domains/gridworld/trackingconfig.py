@@ -11,7 +11,7 @@ import numbers
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-__all__ = ["TrackingConfig", "config_choices"]
+__all__ = ["TrackingConfig"]
 
 
 def _reason(default: float, unit: str, reason: str) -> Any:
@@ -108,16 +108,3 @@ class TrackingConfig:
         if self.headroom > 1:
             raise ValueError(f"'headroom' must be in (0, 1] (got {self.headroom!r})")
 
-
-def config_choices(config: TrackingConfig | None = None) -> list[dict[str, Any]]:
-    """List each config value with its unit and reason, for the report's unstated choices."""
-    config = TrackingConfig() if config is None else config
-    return [
-        {
-            "name": f.name,
-            "value": getattr(config, f.name),
-            "unit": f.metadata["unit"],
-            "reason": f.metadata["reason"],
-        }
-        for f in fields(config)
-    ]
