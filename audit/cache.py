@@ -39,6 +39,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from audit.messages import one_line
+
 __all__ = [
     "CACHE_ENV",
     "CACHE_FORMAT",
@@ -75,8 +77,8 @@ def _shape_error(check: Check, payload: dict[str, Any]) -> str | None:
     try:
         check(payload)
     except (ValueError, TypeError) as exc:
-        text = " ".join(str(exc).split())
-        return (text[:200] + "…") if len(text) > 200 else (text or type(exc).__name__)
+        text = one_line(exc)
+        return (text[:200] + "…") if len(text) > 200 else text
     return None
 
 

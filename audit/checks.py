@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from audit import plugins
+from audit.claims import blocks
 from audit.plan import (
     capabilities,
     capability_differences,
@@ -27,7 +28,6 @@ from audit.plan import (
     matched_override,
     mismatched_capabilities,
 )
-from audit.spec import blocks
 
 __all__ = [
     "CHECKS",

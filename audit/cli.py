@@ -26,6 +26,7 @@ from typing import Annotated, Any
 import typer
 
 from audit.errors import AuditError, ExitCode, Interrupted, SpecErrors, UsageError
+from audit.messages import described, did_you_mean
 
 __all__ = ["app", "main", "starter_claim"]
 
@@ -477,7 +478,7 @@ def schema(
         "--out", metavar="FILE", help="Write to this file.")] = None,
 ) -> int:
     """Print the JSON Schema of a claim file (for editors and CI)."""
-    from audit.spec import claim_json_schema
+    from audit.claims import claim_json_schema
 
     text = json.dumps(claim_json_schema(), indent=2) + "\n"
     if out is None:
@@ -727,7 +728,7 @@ def _check_new_dir(directory: Path, parents: bool) -> None:
 
 def _parse_value(text: str, what: str) -> Any:
     """Parse a command-line value as YAML (so 8 is an int, {a: 1} a mapping)."""
-    from audit.spec import parse_yaml
+    from audit.documents import parse_yaml
 
     try:
         return parse_yaml(text, what)
@@ -737,8 +738,6 @@ def _parse_value(text: str, what: str) -> Any:
 
 def _solve_params(info: Any, items: list[str]) -> dict[str, Any]:
     """Parse `--param KEY=VALUE` items by the solver's declaration; refuse a bad one."""
-    import difflib
-
     names = [p.name for p in info.params]
     params: dict[str, Any] = {}
     for item in items:
@@ -747,10 +746,8 @@ def _solve_params(info: Any, items: list[str]) -> dict[str, Any]:
             raise UsageError(f"'--param' must be KEY=VALUE (got {item!r})")
         declared = info.param(key)
         if declared is None:
-            close = difflib.get_close_matches(key, names, n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
             raise UsageError(f"'--param' must name a parameter of {info.name}: "
-                             f"{sorted(names)} (got {key!r}{hint})")
+                             f"{sorted(names)}{did_you_mean(key, names)} (got {key!r})")
         try:
             params[key] = declared.parse(value)
         except ValueError:
@@ -927,7 +924,7 @@ def _crash_report(exc: BaseException) -> str:
 
 def _internal_error(exc: BaseException) -> int:
     """Report an unexpected exception in one line, its traceback in a file; return 3."""
-    what = _plain(f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__)
+    what = _plain(described(exc))
     if isinstance(exc, SystemExit):
         what = f"something called sys.exit({exc.code!r})"
     try:

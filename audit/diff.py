@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from audit.errors import UsageError
+from audit.messages import described
 
 __all__ = ["ClaimChange", "compare", "format_changes", "load_results"]
 
@@ -57,7 +58,7 @@ def load_results(path: str | Path) -> dict[str, Any]:
                          f"(got nothing at {p})") from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise UsageError(f"'{path}' must be a readable results.json (got "
-                         f"{type(exc).__name__}: {exc})") from None
+                         f"{described(exc)})") from None
     if not isinstance(data, dict) or not isinstance(data.get("claims"), list):
         raise UsageError(f"'{path}' must be an audit results.json with a 'claims' list "
                          f"(got {type(data).__name__})")

@@ -32,9 +32,9 @@ from typing import Any
 
 from audit import __version__, plugins, registry
 from audit.cache import Cache, canonical_json, code_fingerprint, digest, to_jsonable
+from audit.claims import LoadedClaim, blocks
 from audit.errors import AuditError, ClaimTimeout, EvaluationError, RunFailed, UsageError
 from audit.plan import Variant, capabilities, plan_variants
-from audit.spec import LoadedClaim, blocks
 
 __all__ = [
     "DEFAULT_RUN_COST",

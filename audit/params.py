@@ -14,6 +14,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
+from audit.messages import show
+
 __all__ = [
     "METRIC_KINDS",
     "Metric",
@@ -30,12 +32,6 @@ _TYPES: dict[type, str] = {bool: "a boolean", int: "an integer", float: "a numbe
                            str: "a string"}
 _BOOLS = {"true": True, "false": False, "yes": True, "no": False, "on": True, "off": False}
 _NULLS = ("null", "none", "~")
-
-
-def _show(value: Any) -> str:
-    """Return a short repr of a user's value for an error message."""
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _number(value: float) -> str:
@@ -77,7 +73,7 @@ class Param:
         problem = self.check(self.default)
         if problem is not None:
             raise ValueError(
-                f"'{self.name}' default must be {problem} (got {_show(self.default)})"
+                f"'{self.name}' default must be {problem} (got {show(self.default)})"
             )
 
     # ------------------------------------------------------------------ checking
@@ -154,7 +150,7 @@ class Param:
             value = self._parse_one(raw if self.type is not str else text)
         problem = self.check(value)
         if problem is not None:
-            raise ValueError(f"'{self.name}' must be {problem} (got {_show(text)})")
+            raise ValueError(f"'{self.name}' must be {problem} (got {show(text)})")
         return value
 
     def _parse_one(self, text: str) -> Any:
@@ -245,5 +241,5 @@ def check_params(declared: Iterable[Param],
             continue
         problem = param.check(value)
         if problem is not None:
-            out.append((name, problem, _show(value)))
+            out.append((name, problem, show(value)))
     return out

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from audit import plugins
-from audit.spec import blocks
+from audit.claims import blocks
 
 __all__ = [
     "Variant",

@@ -40,6 +40,7 @@ import pluggy
 
 from audit import registry
 from audit.errors import PluginError
+from audit.messages import described
 from audit.params import Metric, Param
 from audit.registry import CheckInfo, Choice, DomainInfo, SolverInfo, solver, solver_factory
 
@@ -168,7 +169,7 @@ def discover() -> pluggy.PluginManager:
             except Exception as exc:
                 _failure = PluginError(
                     f"'entry point of {ENTRY_POINT_GROUP}' must load cleanly "
-                    f"(got {type(exc).__name__}: {' '.join(str(exc).split())})")
+                    f"(got {described(exc)})")
                 raise _failure from exc
             for module in _env_modules():
                 _register_module(module)
@@ -187,7 +188,7 @@ def _load_legacy_entry_points() -> None:
             if registry._stop_requested(exc):
                 raise
             raise PluginError(
-                f"'entry point {ep.name}' must load cleanly (got {type(exc).__name__}: {exc})"
+                f"'entry point {ep.name}' must load cleanly (got {described(exc)})"
             ) from exc
 
 
@@ -241,8 +242,7 @@ def _collect(pm: pluggy.PluginManager) -> None:
             raise
         except Exception as exc:
             raise PluginError(f"'plugin {name}' must declare its hooks cleanly "
-                              f"(got {type(exc).__name__}: {' '.join(str(exc).split())})"
-                              ) from exc
+                              f"(got {described(exc)})") from exc
 
 
 def _declared(result: Any, kind: type, plugin: str, hook: str) -> list[Any]:

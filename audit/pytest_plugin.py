@@ -69,6 +69,7 @@ class AuditFile(pytest.File):
     def collect(self) -> list[ClaimItem]:
         """Load and validate the file; yield its claims."""
         from audit.errors import AuditError, SpecErrors
+        from audit.messages import one_line
         from audit.spec import load_file
 
         try:
@@ -76,7 +77,7 @@ class AuditFile(pytest.File):
         except SpecErrors as exc:
             raise _SpecFailure("\n".join(exc.lines())) from None
         except AuditError as exc:
-            raise _SpecFailure(" ".join(str(exc).split())) from None
+            raise _SpecFailure(one_line(exc)) from None
         return [ClaimItem.from_parent(self, name=c.id, claim=c) for c in claims]
 
     def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException]) -> str:  # type: ignore[override]

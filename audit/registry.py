@@ -9,7 +9,6 @@ by `audit.plugins` too.
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import re
 import threading
@@ -18,6 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from audit.errors import PluginError, UnknownNameError
+from audit.messages import described, did_you_mean, suggestion
 from audit.params import Metric, Param, params_from_defaults
 
 __all__ = [
@@ -286,7 +286,7 @@ def _call_factory(fn: Callable[[], Any], origin: str) -> Any:
         if _stop_requested(exc):
             raise
         raise PluginError(
-            f"'{origin}' must return SolverInfo objects (got {type(exc).__name__}: {exc})"
+            f"'{origin}' must return SolverInfo objects (got {described(exc)})"
         ) from None
 
 
@@ -339,8 +339,8 @@ def _import(module: str, field: str, ref: str) -> Any:
             raise
         what = ("an importable module" if isinstance(exc, ImportError)
                 else "a module that imports cleanly")
-        raise PluginError(f"'{field}' must name {what} (got {ref!r}: {type(exc).__name__}: "
-                          f"{exc})") from None
+        raise PluginError(f"'{field}' must name {what} (got {ref!r}: {described(exc)})"
+                          ) from None
 
 
 def is_plugin_reference(name: str) -> bool:
@@ -388,12 +388,6 @@ def _load_plugin(ref: str) -> SolverInfo:
     return info
 
 
-def _suggest(name: str, known: Iterable[str]) -> str:
-    """Return a ' (did you mean ...?)' hint or ''."""
-    close = difflib.get_close_matches(name, list(known), n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
 def get_solver(name: str) -> SolverInfo:
     """Return the solver registered as `name`, resolving a `pkg.mod:attr` reference."""
     with _lock:
@@ -403,11 +397,11 @@ def get_solver(name: str) -> SolverInfo:
         return _load_plugin(name)
     with _lock:
         known = sorted(_solvers)
-    hint = _suggest(name, known)
+    hint = did_you_mean(name, known)
     if not hint and _MODULE_RE.match(name) and "." in name:
         # `pkg.mod.fn` is a plugin reference written with a dot where the colon goes.
         module, _, attr = name.rpartition(".")
-        hint = f" (did you mean {module + ':' + attr!r}?)"
+        hint = suggestion(f"{module}:{attr}")
     raise UnknownNameError(f"'solver' must be one of {known} (got {name!r}){hint}")
 
 
@@ -423,7 +417,8 @@ def get_domain(name: str) -> DomainInfo:
         if name in _domains:
             return _domains[name]
         known = sorted(_domains)
-    raise UnknownNameError(f"'domain' must be one of {known} (got {name!r}){_suggest(name, known)}")
+    raise UnknownNameError(f"'domain' must be one of {known} (got {name!r})"
+                           f"{did_you_mean(name, known)}")
 
 
 def domains() -> dict[str, DomainInfo]:
@@ -438,7 +433,8 @@ def get_figure(name: str) -> Callable[..., Any]:
         if name in _figures:
             return _figures[name]
         known = sorted(_figures)
-    raise UnknownNameError(f"'figure' must be one of {known} (got {name!r}){_suggest(name, known)}")
+    raise UnknownNameError(f"'figure' must be one of {known} (got {name!r})"
+                           f"{did_you_mean(name, known)}")
 
 
 def figures() -> dict[str, Callable[..., Any]]:

@@ -26,7 +26,8 @@ from typing import Any
 
 import numpy as np
 
-from audit import registry, spec, verdict
+from audit import registry, verdict
+from audit.claims import validate_claim
 from audit.engine import run_seed
 from audit.params import Metric
 from audit.registry import DomainInfo, SolverInfo
@@ -108,7 +109,7 @@ def _sample(solver: str, name: str, n_maps: int, seeds: int, **params: Any
 
 def _block(kind: str, **fields: Any) -> Any:
     """Return a validated claim block (the spec's own model)."""
-    return spec._CLAIM.validate_python({
+    return validate_claim({
         "id": "calibration", "title": "t", "source": {"paper": "p", "location": "l"},
         "statement": "s", "kind": kind, "metric": "score", **fields})
 

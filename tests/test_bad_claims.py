@@ -29,7 +29,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from strategies import VALUE_CLAIM, mutated_claim_file, yaml_values
 
-from audit import cli, spec
+from audit import cli, documents, spec
+from audit.claims import FIELD_NAMES
 from audit.errors import ExitCode, SpecErrors
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -81,7 +82,7 @@ def _generate(name: str, where: Path) -> Path:
             fh.write(VALUE_CLAIM.replace("id: v\n", "id: bad-large-file\n"))
             fh.write("notes: >-\n")
             line = "  " + "lorem ipsum " * 8 + "\n"
-            while fh.tell() <= spec.MAX_FILE_BYTES + 10_000:
+            while fh.tell() <= documents.MAX_FILE_BYTES + 10_000:
                 fh.write(line)
     elif name == "inline-map-huge":
         # 990x990 cells, under the file-size limit: policy iteration on it would climb past
@@ -103,7 +104,7 @@ def _generate(name: str, where: Path) -> Path:
 
 GENERATED = [
     Case("large-file", "large-file.yaml", "large-file.yaml",
-         (Expected(1, "file", f"at most {spec.MAX_FILE_BYTES} bytes"),), generated=True),
+         (Expected(1, "file", f"at most {documents.MAX_FILE_BYTES} bytes"),), generated=True),
     Case("long-statement", "long-statement.yaml", "long-statement.yaml",
          (Expected(4, "statement", "at most 20000 characters"),), generated=True),
     Case("inline-map-huge", "inline-map-huge.yaml", "inline-map-huge.yaml",
@@ -341,7 +342,7 @@ def test_nested_value_mutations_raise_only_spec_errors(tmp_path_factory, claim_f
     elif action == "delete":
         del parent[path[-1]]
     elif isinstance(parent, dict):
-        parent[data.draw(st.sampled_from(sorted(spec._FIELD_NAMES)))] = data.draw(yaml_values)
+        parent[data.draw(st.sampled_from(sorted(FIELD_NAMES)))] = data.draw(yaml_values)
     else:
         parent.append(data.draw(yaml_values))
     target = tmp_path_factory.mktemp("nested") / "c.yaml"

@@ -8,6 +8,7 @@ import pytest
 
 from audit import checks, engine, spec
 from audit.cache import Cache
+from audit.claims import blocks
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\n"
@@ -330,7 +331,7 @@ def test_only_real_mismatches_remain_in_the_shipped_claims() -> None:
     left = set()
     for cp in p.claims:
         contrast = checks.contrast_of(cp.claim.spec)
-        for i, (_label, block) in enumerate(spec.blocks(cp.claim.spec)):
+        for i, (_label, block) in enumerate(blocks(cp.claim.spec)):
             if block.kind != "comparison":
                 continue
             names = [block.baseline] if isinstance(block.baseline, str) else block.baseline

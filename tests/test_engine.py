@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from audit import engine, registry, spec
 from audit.cache import Cache
+from audit.claims import KINDS
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 VOLATILE = {"created", "wall_time_s", "environment", "cache"}
@@ -40,7 +41,7 @@ def test_public_names() -> None:
 def test_every_kind_end_to_end(toy_claims, tmp_path: Path) -> None:
     results, _ = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
     by_id = {c["id"]: c for c in results["claims"]}
-    assert {c["kind"] for c in results["claims"]} == set(spec.KINDS)
+    assert {c["kind"] for c in results["claims"]} == set(KINDS)
     assert all(c["verdict"] == "reproduced" and c["as_expected"] for c in by_id.values()), \
         {k: (c["verdict"], c["reason"]) for k, c in by_id.items()}
     sig = by_id["toy-significant"]["evidence"]

@@ -23,9 +23,10 @@ from typing import Any
 
 import pytest
 
-from audit import cli, engine, registry, spec
+from audit import claims as claim_model
+from audit import cli, documents, engine, registry, spec
 from audit.cache import Cache, CacheWarning
-from audit.errors import ExitCode, PluginError, UnknownNameError
+from audit.errors import ExitCode, PluginError, SpecErrors, UnknownNameError
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\n"
@@ -318,9 +319,9 @@ def test_failing_exiting_and_slow_solvers_fail_only_their_claims(write_claim, tm
 def test_spec_bounds_are_enforced_before_anything_is_built(write_claim,
                                                          monkeypatch: pytest.MonkeyPatch) -> None:
     # The bounds in one place, so docs/claims.md's "Limits" stay true.
-    assert spec.MAX_FILE_BYTES == 1_000_000 and spec.MAX_DEPTH == 40
-    assert spec.MAX_ALIASES == 200 and spec.MAX_EXPANDED_NODES == 200_000
-    assert spec.MAX_SEEDS == 1000 and spec.MAX_PERMUTATIONS == 1_000_000
+    assert documents.MAX_FILE_BYTES == 1_000_000 and documents.MAX_DEPTH == 40
+    assert documents.MAX_ALIASES == 200 and documents.MAX_EXPANDED_NODES == 200_000
+    assert claim_model.MAX_SEEDS == 1000 and claim_model.MAX_PERMUTATIONS == 1_000_000
     assert spec.MAX_RUNS_PER_CLAIM == 200_000
     # Parameter and map bounds are the solvers' and the domain's own (`audit solvers`).
     # An out-of-bounds map is reported without being built (it would take minutes).
@@ -338,7 +339,7 @@ expect: {value: 1.0, tolerance: {absolute: 0.1}, reason: r}
         raise AssertionError("validation built the out-of-bounds map")
 
     monkeypatch.setattr(GridMap, "random", built)
-    with pytest.raises(spec.SpecErrors) as info:
+    with pytest.raises(SpecErrors) as info:
         spec.load_claims([path])
     (line,) = info.value.lines()
     assert "a 'size' in [2, 200]" in line
@@ -376,7 +377,7 @@ GRID = """\
 
 
 @pytest.fixture(scope="module")
-def mixed_claims(tmp_path_factory) -> list[spec.LoadedClaim]:
+def mixed_claims(tmp_path_factory) -> list[claim_model.LoadedClaim]:
     """Return the toy claims plus two small real grid-world (Q-learning) claims."""
     path = tmp_path_factory.mktemp("grid") / "grid.yaml"
     path.write_text(GRID)

@@ -14,7 +14,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from strategies import VALUE_CLAIM, yaml_values
 
-from audit import spec
+from audit import claims as claim_model
+from audit import documents, spec
 from audit.errors import SpecError, SpecErrors
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
@@ -32,14 +33,15 @@ def _errors(path: Path) -> list[str]:
     return lines
 
 
-def test_all_names_exported() -> None:
-    for name in spec.__all__:
-        assert hasattr(spec, name)
+@pytest.mark.parametrize("module", [spec, claim_model, documents])
+def test_all_names_exported(module) -> None:
+    for name in module.__all__:
+        assert hasattr(module, name)
 
 
 def test_toy_claims_load_with_every_kind() -> None:
     claims = spec.load_claims([TOY])
-    assert {c.spec.kind for c in claims} == set(spec.KINDS)
+    assert {c.spec.kind for c in claims} == set(claim_model.KINDS)
     assert len({c.id for c in claims}) == len(claims)
     first = next(c for c in claims if c.id == "toy-value-stochastic")
     assert first.line > 1 and "toy-value-stochastic" in first.yaml
@@ -47,7 +49,7 @@ def test_toy_claims_load_with_every_kind() -> None:
 
 
 def test_json_schema_validates_every_toy_claim_file() -> None:
-    schema = spec.claim_json_schema()
+    schema = claim_model.claim_json_schema()
     jsonschema.Draft202012Validator.check_schema(schema)
     validator = jsonschema.Draft202012Validator(schema)
     files = sorted(TOY.glob("*.yaml"))
@@ -59,7 +61,7 @@ def test_json_schema_validates_every_toy_claim_file() -> None:
 
 
 def test_json_schema_rejects_unknown_key() -> None:
-    validator = jsonschema.Draft202012Validator(spec.claim_json_schema())
+    validator = jsonschema.Draft202012Validator(claim_model.claim_json_schema())
     data = yaml.safe_load(VALUE_CLAIM)
     data["metrc"] = "score"
     assert list(validator.iter_errors(data))
@@ -188,10 +190,11 @@ def test_salvage_survives_a_part_missing_its_parameter(write_claim) -> None:
     assert fields == ["parts[1].parameter"]
 
 
-def test_the_core_holds_no_domain_parameter_bounds() -> None:
-    # Bounds live in each solver's declaration; spec keeps only its own limits.
-    assert not hasattr(spec, "PARAM_BOUNDS")
-    source = Path(spec.__file__).read_text("utf-8")
+@pytest.mark.parametrize("module", [spec, claim_model, documents])
+def test_the_core_holds_no_domain_parameter_bounds(module) -> None:
+    # Bounds live in each solver's declaration; loading keeps only its own limits.
+    assert not hasattr(module, "PARAM_BOUNDS")
+    source = Path(module.__file__).read_text("utf-8")
     for name in ("episodes", "batch_size", "memory", "width", "height", "gridworld"):
         assert f'"{name}"' not in source, name
 
@@ -291,7 +294,7 @@ def test_non_utf8_binary_and_large_files(tmp_path: Path) -> None:
     binary.write_bytes(b"\x00\x01\x02")
     assert "NUL byte" in _errors(binary)[0]
     large = tmp_path / "large.yaml"
-    large.write_text(VALUE_CLAIM + "notes: '" + "x" * (spec.MAX_FILE_BYTES + 10) + "'\n")
+    large.write_text(VALUE_CLAIM + "notes: '" + "x" * (documents.MAX_FILE_BYTES + 10) + "'\n")
     assert "at most 1000000 bytes" in _errors(large)[0]
 
 
@@ -407,67 +410,3 @@ def test_docs_examples_validate(tmp_path: Path) -> None:
         path = tmp_path / f"example{i}.yaml"
         path.write_text(body)
         spec.load_file(path)
-
-
-# --------------------------------------------------------------------------- the C parser
-
-def _same_tree(a: object, b: object, path: str = "$") -> None:
-    """Assert two parsed documents hold the same data, types and line numbers."""
-    assert type(a) is type(b), path
-    if isinstance(a, dict):
-        assert (a.line, a.key_lines, list(a)) == (b.line, b.key_lines, list(b)), path
-        for k in a:
-            _same_tree(a[k], b[k], f"{path}.{k}")
-    elif isinstance(a, list):
-        assert (a.line, a.item_lines, len(a)) == (b.line, b.item_lines, len(b)), path
-        for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            _same_tree(x, y, f"{path}[{i}]")
-    else:
-        assert a == b or (a != a and b != b), (path, a, b)
-
-
-CLAIM_FILES = sorted((Path(__file__).parents[1] / "claims").rglob("*.yaml"))
-
-
-@pytest.mark.skipif(spec._CParser is None, reason="PyYAML built without libyaml")
-@pytest.mark.parametrize("path", CLAIM_FILES, ids=lambda p: p.name)
-def test_the_c_parser_reads_every_claim_file_as_the_python_one(path: Path) -> None:
-    text = path.read_text(encoding="utf-8")
-    _same_tree(spec.parse_yaml(text), spec._parse_slowly(text, str(path)))
-
-
-@pytest.mark.skipif(spec._CParser is None, reason="PyYAML built without libyaml")
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.recursive(st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=8),
-                    lambda kids: st.lists(kids, max_size=4)
-                    | st.dictionaries(st.text(max_size=6), kids, max_size=4), max_leaves=20),
-       st.booleans())
-def test_the_c_parser_gives_the_same_data_and_lines(data: object, flow: bool) -> None:
-    text = yaml.safe_dump({"root": data}, default_flow_style=flow, allow_unicode=True)
-    try:
-        slow = spec._parse_slowly(text, "x.yaml")
-    except SpecError as exc:  # e.g. a lone surrogate: the fast path must refuse it alike
-        with pytest.raises(SpecError) as fast:
-            spec.parse_yaml(text, "x.yaml")
-        assert str(fast.value) == str(exc)
-        return
-    _same_tree(spec.parse_yaml(text, "x.yaml"), slow)
-
-
-@pytest.mark.parametrize("text", [
-    "a: 1\na: 2\n",  # a duplicate key
-    "a: !!python/object:os.system x\n",  # a tag
-    "a: &x [1]\n" + "".join(f"b{i}: *x\n" for i in range(spec.MAX_ALIASES + 1)),
-    "a: " + "[" * (spec.MAX_DEPTH + 2) + "]" * (spec.MAX_DEPTH + 2) + "\n",
-    "a: [1, 2\n",  # unclosed
-    "a: \x07\n",  # a control character
-    'a: "\\ud800"\n',  # a lone surrogate
-    "a: b: c\n",
-    "{[1]: 2}\n",  # a mapping key that is a list
-])
-def test_the_c_parser_refuses_what_the_python_one_does_in_its_words(text: str) -> None:
-    with pytest.raises(SpecError) as slow:
-        spec._parse_slowly(text, "x.yaml")
-    with pytest.raises(SpecError) as fast:
-        spec.parse_yaml(text, "x.yaml")
-    assert str(fast.value) == str(slow.value) and fast.value.line == slow.value.line

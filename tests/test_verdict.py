@@ -10,7 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from strategies import intervals
 
-from audit import spec, verdict
+from audit import verdict
+from audit.claims import validate_claim
 from audit.errors import EvaluationError
 from audit.verdict import INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED, CellSample
 
@@ -21,7 +22,7 @@ def _sample(name, values, deterministic=False):
 
 
 def _block(kind, **fields):
-    return spec._CLAIM.validate_python({
+    return validate_claim({
         "id": "b", "title": "t", "source": {"paper": "p", "location": "l"}, "statement": "s",
         "kind": kind, **fields})
 
