@@ -218,3 +218,11 @@ def test_reachable_agrees_with_networkx_and_astar(seed: int) -> None:
     g.remove_nodes_from([tuple(map(int, c)) for c in np.argwhere(obstacles)])
     expected = nx.has_path(g, (0, 0), (size - 1, size - 1))
     assert grid.reachable() == expected == astar(grid, actions=4).success
+
+
+def test_a_random_map_is_drawn_once_per_process_per_argument_set() -> None:
+    # Validation and planning both resolve a claim's maps: the second asks for the same map.
+    a, b = GridMap.random(30, 0.25, 7), GridMap.random(30, 0.25, 7)
+    assert a is b and not a.obstacles.flags.writeable
+    c = GridMap.random(30, 0.25, 8)
+    assert c is not a and not np.array_equal(c.obstacles, a.obstacles)

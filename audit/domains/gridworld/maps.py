@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from collections import deque
@@ -170,6 +171,15 @@ class GridMap:
     @classmethod
     def random(cls, size: int, density: float, seed: int, *, max_tries: int = 1000) -> GridMap:
         """Draw a solvable size×size map, corner start and goal, at an obstacle density."""
+        if cls is GridMap:
+            # A pure function of its arguments, and maps are read-only: validating a claim
+            # and planning its runs draw each map once per process, not once each.
+            return _random_map(size, density, seed, max_tries)
+        return cls._draw(size, density, seed, max_tries)
+
+    @classmethod
+    def _draw(cls, size: int, density: float, seed: int, max_tries: int) -> GridMap:
+        """Draw the map `random` returns (rejection sampling until the goal is reachable)."""
         if not 2 <= size <= 500:
             raise ValueError(f"'size' must be in [2, 500] (got {size!r})")
         if not 0.0 <= density < 1.0:
@@ -290,6 +300,12 @@ def scaled_map(number: int, size: int) -> GridMap:
     obstacles = base.obstacles[np.ix_(idx, idx)]
     obstacles[0, 0] = obstacles[-1, -1] = False
     return GridMap(obstacles, (0, 0), (size - 1, size - 1), name=f"map {number} at {size}x{size}")
+
+
+@functools.lru_cache(maxsize=512)
+def _random_map(size: int, density: float, seed: int, max_tries: int) -> GridMap:
+    """Return `GridMap.random(size, density, seed)`, drawn once per process per argument set."""
+    return GridMap._draw(size, density, seed, max_tries)
 
 
 def resolve_map(spec: Any) -> GridMap:
