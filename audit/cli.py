@@ -19,6 +19,7 @@ import shutil
 import signal
 import sys
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
@@ -188,16 +189,16 @@ def _load(paths: list[Path], plugins: list[str] | None,
 
 # --------------------------------------------------------------------------- verify
 
-def _write_outputs(results: dict[str, Any], runs: Any, out: Path, cache: Any = None) -> None:
+def _write_outputs(results: dict[str, Any], runs: Any, out: Path,
+                   figures: Mapping[str, Any] | None = None) -> None:
     """Render the report into a staging folder and publish it as `out`, whole, in one step.
 
-    `cache` (the run cache) also keeps the report's rendered figures, in its `figures` folder.
+    `figures` are the figure stage's rendered figures by claim id.
     """
     from audit.report import REPORT_FILES, write_report
     from audit.report.output import publish
 
-    figure_cache = cache.child("figures") if cache is not None else None
-    publish(out, lambda staging: write_report(results, runs, staging, figure_cache=figure_cache),
+    publish(out, lambda staging: write_report(results, runs, staging, figures=figures),
             owned=(*REPORT_FILES, "figures"))
 
 
@@ -425,16 +426,17 @@ def verify(
     with warnings.catch_warnings(record=True) as caught, \
             progress_for([c.id for c in chosen], sys.stderr) as progress:
         warnings.simplefilter("always", CacheWarning)
+        figures: dict[str, Any] = {}
         results, runs = run_verify(chosen, cache=cache, jobs=jobs, seeds=seeds,
                                    scheduler=scheduler, sensitivity=sensitivity,
                                    timeout=timeout, on_progress=progress,
-                                   ship_plugins=ship_plugins)
+                                   ship_plugins=ship_plugins, on_figures=figures.update)
     for w in caught:
         if issubclass(w.category, CacheWarning):
             _err(f"audit: warning: {w.message}")
     if old_results is not None:
         results["compared_to"] = _comparison(old_results, results, compare_to)
-    _write_outputs(results, runs, out, cache)
+    _write_outputs(results, runs, out, figures)
     _summary_table(results, out, cache.damaged)  # runs, claim results and figures
     return ExitCode.OK if results["summary"]["unexpected"] == 0 else ExitCode.UNEXPECTED
 

@@ -150,6 +150,9 @@ class ClaimPlan:
     samples: list[dict[str, ResolvedCondition]]  # per block: sample name -> condition
     variants: list[Variant] = field(default_factory=list)
     error: str | None = None
+    # Every condition of the claim file, resolved, in its order (figures draw those no
+    # block reads too, e.g. a condition shown for contrast).
+    conditions: dict[str, ResolvedCondition] = field(default_factory=dict)
 
     def run_keys(self, *, variants: bool = True) -> list[str]:
         """Return the run keys of the claim's blocks (and of its variants)."""
@@ -378,7 +381,7 @@ def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
             base = {name: planner.resolve(name, cond, claim)
                     for name, cond in claim.conditions.items()}
             samples = [_block_samples(planner, claim, block, base) for _, block in blocks(claim)]
-            cp = ClaimPlan(lc, samples)
+            cp = ClaimPlan(lc, samples, conditions=base)
             cp.variants = plan_variants(cp, planner, sensitivity=sensitivity)
         except Exception as exc:  # a map or solver that fails at planning: this claim only
             cp = ClaimPlan(lc, [], error=_describe(exc))
@@ -1411,8 +1414,14 @@ def verify(
     timeout: float | None = None,
     on_progress: ProgressFn | None = None,
     ship_plugins: bool = False,
+    on_figures: Callable[[dict[str, Any]], None] | None = None,
 ) -> tuple[dict[str, Any], Any]:
-    """Plan, execute and evaluate claims; return (results dict, runs DataFrame)."""
+    """Plan, execute and evaluate claims; return (results dict, runs DataFrame).
+
+    With `on_figures`, the figure stage runs after the evaluation (`audit.figures.draw`,
+    its SVG kept in the cache's `figures` folder) and `on_figures` receives its claim id ->
+    rendered figures, which the report takes apart from the results.
+    """
     from audit import checks
 
     start = time.perf_counter()
@@ -1431,6 +1440,11 @@ def verify(
                                               cache.child("results"), sensitivity=sensitivity,
                                               on_progress=on_progress)
         checks.run_checks(claim_results, ctx, own)
+    if on_figures is not None:  # before `out`, whose damaged count includes figure entries
+        from audit.figures import draw
+
+        on_figures(draw(plan_obj, results, sanitize(claim_results),
+                        cache=cache.child("figures")))
     out = {
         "format": RESULTS_FORMAT,
         "audit_version": __version__,

@@ -24,7 +24,9 @@ functions or the hooks), because `audit --help` loads it to collect CLI commands
 
 The hooks are `pluggy` hook specifications (the plugin manager pytest is built on); see
 `AuditHookSpec` and docs/plugins.md for the contract. A plugin author needs the
-declaration types, `hookimpl` and the constants; the functions (`load`, `get_solver`, ...)
+declaration types, `hookimpl` and the constants (and, for a figure, `audit.figures`'
+`FigureInput` and `audit.drawing`'s helpers: not imported here, so that no solver's code
+fingerprint names the figure code); the functions (`load`, `get_solver`, ...)
 are the core's side: lookups that load the plugins first.
 """
 
@@ -108,7 +110,7 @@ class AuditHookSpec:
 
     @hookspec
     def audit_add_figures(self) -> Mapping[str, Callable[..., Any]]:
-        """Return figure kind -> `fn(runs, claim, **options) -> matplotlib Figure`."""
+        """Return figure kind -> `fn(figure: FigureInput) -> matplotlib Figure | None`."""
 
     @hookspec
     def audit_add_checks(self) -> Iterable[CheckInfo]:
@@ -321,7 +323,7 @@ def get_figure(name: str) -> Callable[..., Any]:
 
 
 def figures() -> dict[str, Callable[..., Any]]:
-    """Return every plugin's figure function by kind (the core's own are in the report)."""
+    """Return every plugin's figure function by kind (the core's own are `audit.charts`)."""
     load()
     return registry.figures()
 

@@ -219,7 +219,7 @@ def register_domain(info: DomainInfo, *, replace: bool = True) -> DomainInfo:
 
 
 def register_figure(name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
-    """Register a figure function `fn(runs, claim, **options) -> Figure` under `name`."""
+    """Register a figure function `fn(figure: FigureInput) -> Figure` under `name`."""
     if not callable(fn):
         raise TypeError(f"'fn' must be callable (got {fn!r})")
     with _lock:

@@ -493,9 +493,9 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
     for block in refs.blocks:
         _check_block(block, list(block.path), refs.names, infos, err)
     for i, kind in refs.figures:
-        from audit.report.figures import BUILTIN_FIGURES  # the core's generic kinds
+        from audit.charts import CHARTS  # the core's generic kinds
 
-        known = {**BUILTIN_FIGURES, **plugins.figures()}
+        known = {**CHARTS, **plugins.figures()}
         if known and kind not in known:
             err(["figures", i, "kind"], f"a registered figure{did_you_mean(kind, known)}",
                 repr(kind))

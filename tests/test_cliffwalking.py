@@ -211,30 +211,36 @@ def test_claims_quote_the_book_and_use_the_fixed_numbers_of_runs() -> None:
             assert cond["maps"] == ["cliff"]
 
 
-def test_figures_draw_from_a_runs_table() -> None:
-    import pandas as pd
-
+def test_figures_draw_each_condition_from_its_runs() -> None:
     from audit.domains.cliffwalking.figures import curves_figure, paths_figure
+    from audit.drawing import FigureError
+    from audit.figures import FigureCondition, FigureInput, FigureInstance, FigureResult, FigureRun
 
-    rows = []
-    for solver, method in (("cliff_sarsa", "sarsa"), ("cliff_q_learning", "q_learning")):
+    def condition(name: str, solver: str, method: str, label: str) -> FigureCondition:
+        runs = []
         for seed in range(3):
             m = td_control(CliffMap(), method=method, seed=seed, episodes=60).to_metrics()
-            rows.append({"run_id": f"{solver}{seed}", "solver": solver, "seed": seed,
-                         "params": json.dumps({**config.DEFAULTS, "episodes": 60}),
-                         "curve": json.dumps(m["curve"]), "path": json.dumps(m["path"])})
-    # No part reads the runs ("runs" empty): a condition's rows are found by solver and
-    # resolved parameters, so a condition drawn only for contrast is drawn too.
-    claim = {"id": "x", "runs": [], "conditions": {
-        "s": {"solver": "cliff_sarsa", "label": "Sarsa", "params": {"episodes": 60}},
-        "q": {"solver": "cliff_q_learning", "label": "Q-learning", "params": {"episodes": 60}}}}
-    runs = pd.DataFrame(rows)
+            runs.append(FigureRun(f"{solver}{seed}", seed, None, 0.01,
+                                  {"greedy_return": m["greedy_return"]},
+                                  {"curve": json.dumps(m["curve"]),
+                                   "path": json.dumps(m["path"])}))
+        return FigureCondition("x", name, label, solver, False,
+                               {**config.DEFAULTS, "episodes": 60},
+                               (FigureInstance("cliff", "cliff", "d", CliffMap(), tuple(runs)),))
+
+    result = FigureResult("all", None, None, None, None, None, None, None, (), {})
+    # No part need read a condition: each is drawn from the runs the plan gave it, in the
+    # claim's order.
+    conds = (condition("q", "cliff_q_learning", "q_learning", "Q-learning"),
+             condition("s", "cliff_sarsa", "sarsa", "Sarsa"))
+    figure = FigureInput("x", "cliff_paths", {}, conds, result)
     for fn in (curves_figure, paths_figure):
-        fig = fn(runs, claim)
+        fig = fn(figure)
         labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-        assert any("Sarsa" in t for t in labels) and any("Q-learning" in t for t in labels)
-    with pytest.raises(ValueError, match="no runs"):
-        curves_figure(runs.iloc[:0], claim)
+        assert labels[0].startswith("Q-learning") and labels[1].startswith("Sarsa")
+    empty = FigureInput("x", "cliff_curves", {}, (), result)
+    with pytest.raises(FigureError, match="no runs"):
+        curves_figure(empty)
 
 
 def test_plugin_batch_equals_one_run_at_a_time() -> None:

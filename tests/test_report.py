@@ -7,8 +7,6 @@ import importlib
 import json
 import os
 import re
-import sys
-import types
 import xml.etree.ElementTree as ET
 from html.parser import HTMLParser
 from pathlib import Path
@@ -19,21 +17,29 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import audit.report
-from audit.report import REPORT_FILES, build_report, render_figure, write_atomic, write_report
+from audit.figures import RenderedFigure
+from audit.report import REPORT_FILES, build_report, write_atomic, write_report
 from audit.report import html as html_mod
-from audit.report.figures import FigureError
 from audit.report.markdown import md_escape
 
 DATA = Path(__file__).parent / "data"
 GOLD = DATA / "report_gold"
 RESULTS = DATA / "report_fixture_results.json"
 RUNS = DATA / "report_fixture_runs.csv"
+# What the figure stage drew for the fixture's claims (small stand-in SVG; the gold files
+# keep only where each figure goes), and the one it could not draw.
+FIGURES = DATA / "report_fixture_figures.json"
 INJECTED_ID = 'inject-<b>&"x"</b>'
 SCRIPT = '<script>window.__pwned=1;document.title="PWNED";alert(1)</script>'
 
 
 def load_results() -> dict:
     return json.loads(RESULTS.read_text(encoding="utf-8"))
+
+
+def load_figures() -> dict[str, tuple[RenderedFigure, ...]]:
+    data = json.loads(FIGURES.read_text(encoding="utf-8"))
+    return {cid: tuple(RenderedFigure(**f) for f in figs) for cid, figs in data.items()}
 
 
 def load_runs() -> pd.DataFrame:
@@ -46,7 +52,7 @@ def load_runs() -> pd.DataFrame:
 @pytest.fixture(scope="module")
 def report_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("report")
-    write_report(load_results(), load_runs(), out)
+    write_report(load_results(), load_runs(), out, figures=load_figures())
     return out
 
 
@@ -121,8 +127,8 @@ def test_gold_is_stable_when_volatile_fields_change() -> None:
     results["audit_version"] = "9.8.7"
     results["environment"]["git_commit"] = "f" * 40
     results["environment"]["python"] = "3.13.1"
-    vm = build_report(results, load_runs(), figures=False)
-    again = build_report(load_results(), load_runs(), figures=False)
+    vm = build_report(results, load_runs(), figures=load_figures())
+    again = build_report(load_results(), load_runs(), figures=load_figures())
     assert scrub(html_mod.render_html(vm)) == scrub(html_mod.render_html(again))
 
 
@@ -376,61 +382,30 @@ def test_write_atomic_replaces_and_is_readable(tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- figures
 
 
-@pytest.mark.parametrize(("claim_id", "kind"), [
-    ("table3-distance-consistency", "bars"),
-    ("heuristic-init-100", "curve"),
-    ("break-even-80", "break_even"),
-])
-def test_generic_figures_render_deterministic_svg(claim_id: str, kind: str) -> None:
-    claim = next(c for c in load_results()["claims"] if c["id"] == claim_id)
-    options = claim["figures"][0]["options"]
-    first = render_figure(kind, load_runs(), claim, options)
-    second = render_figure(kind, load_runs(), claim, options)
-    assert first.startswith("<svg ") and first.endswith("</svg>")
-    assert "<?xml" not in first and "<metadata" not in first and "<!DOCTYPE" not in first
-    assert first == second
-
-
-def test_unknown_figure_kind_raises_figure_error() -> None:
-    with pytest.raises(FigureError, match="no_such"):
-        render_figure("no_such", load_runs(), {"id": "x"}, {})
-
-
-def test_figure_lookup_without_registry(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setitem(sys.modules, "audit.plugins", None)  # import now raises ImportError
-    with pytest.raises(FigureError, match="no plugin API"):
-        render_figure("routes", load_runs(), {"id": "x"}, {})
-
-
-def test_figure_lookup_through_registry(monkeypatch: pytest.MonkeyPatch) -> None:
-    from matplotlib.figure import Figure
-
-    seen = {}
-
-    def routes(runs: pd.DataFrame, claim: dict, **options: object) -> Figure:
-        seen.update(options)
-        fig = Figure(figsize=(2, 2))
-        fig.add_subplot().plot([0, 1], [1, 0])
-        return fig
-
-    fake = types.ModuleType("audit.plugins")
-    fake.get_figure = lambda kind: {"routes": routes}[kind]
-    monkeypatch.setitem(sys.modules, "audit.plugins", fake)
-    svg = render_figure("routes", load_runs(), {"id": "x"}, {"maps": [1], "caption": "c"})
-    assert svg.startswith("<svg ")
-    assert seen == {"maps": [1]}  # presentation options stay with the report
-
-
-def test_a_failing_figure_becomes_a_note(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
-    from audit.report import figures
-
-    def broken(runs: pd.DataFrame, claim: dict, **options: object) -> None:
-        raise ValueError("cannot draw <this>")
-
-    monkeypatch.setitem(figures.BUILTIN_FIGURES, "bars", broken)
-    write_report(load_results(), load_runs(), tmp_path)
+def test_given_figures_are_images_and_a_failed_one_a_note(tmp_path: Path) -> None:
+    results = load_results()
+    claim = results["claims"][0]["id"]
+    svg = '<svg xmlns="http://www.w3.org/2000/svg"><script>alert(1)</script></svg>'
+    figures = {claim: (RenderedFigure("band", "per-item values", svg),
+                       RenderedFigure("bars", "Bars", None, "ValueError: cannot draw <this>",
+                                      "", 0),
+                       RenderedFigure("routes", "Routes", svg, None, "Both routes.", 1))}
+    write_report(results, load_runs(), tmp_path, figures=figures)
     page = (tmp_path / "index.html").read_text(encoding="utf-8")
-    assert "ValueError: cannot draw &lt;this&gt;" in page
+    assert "ValueError: cannot draw &lt;this&gt;" in page and "Both routes." in page
+    assert page.count('<img class="plot" src="data:image/svg+xml;base64,') == 2
+    assert "<script" not in page  # the SVG is an image's data, never markup
+    vm = build_report(results, load_runs(), figures=figures)
+    first = vm.claims[0]
+    assert first.plot is not None and first.plot.alt == "per-item values"
+    assert [(f.kind, f.error is None) for f in first.figures] == [("bars", False),
+                                                                   ("routes", True)]
+    assert vm.figures == first.figures
+
+
+def test_without_figures_the_report_has_none() -> None:
+    vm = build_report(load_results(), load_runs())
+    assert vm.figures == () and all(c.plot is None for c in vm.claims)
 
 
 # --------------------------------------------------------------------------- robustness
@@ -479,7 +454,7 @@ def test_rendering_forty_claims(tmp_path: Path) -> None:
 
 
 def test_badges_mark_expected_and_unexpected_outcomes() -> None:
-    vm = build_report(load_results(), load_runs(), figures=False)
+    vm = build_report(load_results(), load_runs(), figures=load_figures())
     labels = {c.row.id: c.row.badge.label for c in vm.claims}
     assert labels["pi-sweeps-550"] == "reproduced"
     assert labels["distance-reduction-range"] == "not reproduced · expected"
@@ -500,7 +475,7 @@ def test_templates_ship_as_package_data() -> None:
 @pytest.mark.parametrize("module", [
     "audit.report", "audit.report.output", "audit.report.viewmodels", "audit.report.html",
     "audit.report.markdown", "audit.report.jsonreport", "audit.report.csvreport",
-    "audit.report.junit", "audit.report.figures",
+    "audit.report.junit",
 ])
 def test_public_names_are_curated(module: str) -> None:
     mod = importlib.import_module(module)
@@ -546,7 +521,7 @@ def test_summary_lists_only_findings_that_question_a_verdict() -> None:
                                       "message": "p straddles"},
                                      {"kind": "baseline_mismatch", "severity": "high",
                                       "message": "m-high"}]})
-    vm = build_report(results, load_runs(), figures=False)
+    vm = build_report(results, load_runs(), figures=load_figures())
     assert [f.message for f in vm.summary.top_findings] == ["m-high", "p straddles"]
     assert [f.message for f in vm.summary.all_findings][:2] == ["m-high", "p straddles"]
 
@@ -555,25 +530,12 @@ def test_summary_says_none_when_no_finding_questions_a_verdict(tmp_path) -> None
     results = _with_findings({"pi-sweeps-550": [
         {"kind": "baseline_mismatch", "severity": "low", "message": "m-low"},
         {"kind": "underpowered", "severity": "low", "message": "u"}]})
-    vm = build_report(results, load_runs(), figures=False)
+    vm = build_report(results, load_runs(), figures=load_figures())
     assert vm.summary.top_findings == ()
     write_report(results, load_runs(), tmp_path)
     html = (tmp_path / "index.html").read_text(encoding="utf-8")
     summary = html[html.index("Findings that matter most"):]
     assert "None: no finding questions a verdict (2 qualify the evidence" in summary[:400]
-
-
-def test_bars_draw_only_the_groups_asked_for() -> None:
-    from audit.report.figures import bars_figure
-
-    claim = {"items": [{"label": "map 1", "part": "a", "value": 1.0},
-                       {"label": "map 1", "part": "b", "value": 2.0},
-                       {"label": "map 1", "part": "c", "value": 3.0}]}
-    fig = bars_figure(load_runs(), claim, group="part", groups=["a", "c"])
-    heights = sorted(p.get_height() for p in fig.axes[0].patches)
-    assert heights == [1.0, 3.0]
-    with pytest.raises(FigureError):
-        bars_figure(load_runs(), claim, group="part", groups=["z"])
 
 
 def test_parts_and_variants_are_rows_not_json() -> None:
@@ -689,31 +651,6 @@ def test_no_page_prints_a_float_at_full_precision(page: str, markdown: str) -> N
         assert not re.search(r"\d\.\d{9,}", re.sub(r"data:image[^\"]+", "", text))
 
 
-def test_the_difference_of_a_significance_claim_has_its_own_axis() -> None:
-    from audit.report.figures import band_figure
-
-    fig = band_figure(None, _SIGNIFICANCE)
-    values, difference = fig.axes[:2]
-    assert len(fig.axes) == 2
-    lo, hi = difference.get_ylim()
-    assert lo <= 0.0 and 0.0996 <= hi < 0.6  # the difference's scale, not the accuracies'
-    assert values.get_ylim()[1] >= 0.85
-    one = band_figure(None, {**_SIGNIFICANCE, "kind": "value"})
-    assert len(one.axes) == 1
-
-
-def test_a_band_plot_without_labels_warns_nothing() -> None:
-    import warnings
-
-    from audit.report.figures import render_band_plot
-
-    claim = {"id": "x", "kind": "value", "observed": None, "band": None,
-             "items": [{"label": "m", "value": 1.0}]}
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        assert render_band_plot(None, claim).startswith("<svg")
-
-
 def _compared(status: str, **change) -> dict:
     results = load_results()
     first = results["claims"][0]["id"]
@@ -726,7 +663,7 @@ def _compared(status: str, **change) -> dict:
 def test_compare_to_adds_a_changed_since_column(tmp_path: Path) -> None:
     results = _compared("regressed", old_verdict="reproduced", new_verdict="not reproduced",
                         old_observed=1.0, new_observed=2.0)
-    vm = build_report(results, load_runs(), figures=False)
+    vm = build_report(results, load_runs(), figures=load_figures())
     assert vm.claims[0].row.changed == "regressed: reproduced → not reproduced"
     assert {c.row.changed for c in vm.claims[1:]} == {"unchanged"}
     assert vm.summary.compared.startswith("Since reports-old (2026-01-02 03:04 UTC): "
@@ -742,7 +679,7 @@ def test_compare_to_adds_a_changed_since_column(tmp_path: Path) -> None:
 def test_an_observed_change_shows_both_values() -> None:
     results = _compared("changed", old_verdict="reproduced", new_verdict="reproduced",
                         old_observed=0.41, new_observed=0.45)
-    row = build_report(results, load_runs(), figures=False).claims[0].row
+    row = build_report(results, load_runs(), figures=load_figures()).claims[0].row
     assert row.changed == "changed: 0.41 → 0.45"
 
 

@@ -13,6 +13,7 @@ import pandas as pd
 import pytest
 
 from audit.cache import Cache
+from audit.figures import FigureInput, FigureResult, RenderedFigure, render
 from audit.report import write_report
 
 pytestmark = pytest.mark.browser
@@ -40,7 +41,16 @@ from selenium.webdriver.common.by import By  # noqa: E402
 def report(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("browser-report")
     results = json.loads((DATA / "report_fixture_results.json").read_text(encoding="utf-8"))
-    write_report(results, pd.read_csv(DATA / "report_fixture_runs.csv"), out)
+    drawn = json.loads((DATA / "report_fixture_figures.json").read_text(encoding="utf-8"))
+    # The fixture's stand-in SVGs replaced by a figure the stage draws (report-wide, as
+    # real figures are), so the page is tested with what it really shows.
+    real = render(FigureInput("x", "bars", {}, (), FigureResult(
+        "value", None, "score", "%", None, None, None, None,
+        ({"label": "map 1", "value": 1.0}, {"label": "map 2", "value": 2.0}), {})),
+        label="bars")
+    figures = {cid: tuple(RenderedFigure(**{**f, "svg": real if f["svg"] else None})
+                          for f in figs) for cid, figs in drawn.items()}
+    write_report(results, pd.read_csv(DATA / "report_fixture_runs.csv"), out, figures=figures)
     return out / "index.html"
 
 
@@ -208,16 +218,23 @@ MALICIOUS_SVG = (
 @pytest.mark.parametrize("svg", MALICIOUS_SVG, ids=["html-after-svg", "script-in-svg"])
 def test_a_malicious_cached_figure_neither_navigates_nor_runs_script(
         browser: webdriver.Chrome, tmp_path: Path, svg: str) -> None:
-    results = json.loads((DATA / "report_fixture_results.json").read_text(encoding="utf-8"))
-    runs = pd.read_csv(DATA / "report_fixture_runs.csv")
-    runs.attrs["content_digest"] = "d" * 64  # so the claims' own figures are cached too
-    store = Cache(tmp_path / "figures")
-    write_report(results, runs, tmp_path / "cold", figure_cache=store)
-    keys = [p.stem for p in (tmp_path / "figures").rglob("*.json")]
+    from audit import engine, spec
+
+    claims = spec.load_claims([DATA / "toy_claims"])
+
+    def report(out: Path) -> None:
+        drawn: dict = {}
+        results, runs = engine.verify(claims, cache=Cache(tmp_path / "c"), jobs=1,
+                                      on_figures=drawn.update)
+        write_report(results, runs, out, figures=drawn)
+
+    report(tmp_path / "cold")
+    store = Cache(tmp_path / "c" / "figures")
+    keys = [p.stem for p in (tmp_path / "c" / "figures").rglob("*.json")]
     assert keys
     for key in keys:  # every figure entry now holds the attacker's markup
         store.put(key, {"svg": svg})
-    write_report(results, runs, tmp_path / "warm", figure_cache=store)
+    report(tmp_path / "warm")
     page = tmp_path / "warm" / "index.html"
 
     _emulate(browser, 1280)

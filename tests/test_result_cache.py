@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -11,7 +12,6 @@ import pytest
 
 from audit import engine, spec
 from audit.cache import Cache, CacheWarning
-from audit.report import figures as figs
 from audit.report import write_report
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
@@ -53,9 +53,10 @@ def test_warm_results_equal_cold_and_uncached_ones(toy_claims, tmp_path, monkeyp
 
 def test_no_cache_writes_nothing(toy_claims, tmp_path) -> None:
     off = Cache(tmp_path / "c", enabled=False)
-    results, runs = engine.verify(toy_claims[:3], cache=off, jobs=1)
-    write_report(results, runs, tmp_path / "out", figure_cache=off.child("figures"))
-    assert not (tmp_path / "c").exists()
+    drawn: dict = {}
+    results, runs = engine.verify(toy_claims[:3], cache=off, jobs=1, on_figures=drawn.update)
+    write_report(results, runs, tmp_path / "out", figures=drawn)
+    assert drawn and not (tmp_path / "c").exists()
     assert runs.attrs["content_digest"] is None  # no stored outcomes to name the runs by
 
 
@@ -144,39 +145,30 @@ figures: [{kind: bars, options: {title: Bars}}]
 """
 
 
+def _report(claims: list, cache: Cache, out: Path) -> str:
+    """Verify with the figure stage and write the report; return its page."""
+    drawn: dict = {}
+    results, runs = engine.verify(claims, cache=cache, jobs=1, on_figures=drawn.update)
+    write_report(results, runs, out, figures=drawn)
+    return (out / "index.html").read_text()
+
+
 def test_figures_come_from_the_cache_when_their_data_is_unchanged(
         write_claim, header, tmp_path, monkeypatch) -> None:
+    import audit.drawing
+
     claims = spec.load_claims([write_claim(FIGURE_CLAIM.replace("HEADER\n", header))])
-    cache = Cache(tmp_path / "c")
-    results, runs = engine.verify(claims, cache=cache, jobs=1)
-    write_report(results, runs, tmp_path / "cold", figure_cache=cache.child("figures"))
+    cold = _report(claims, Cache(tmp_path / "c"), tmp_path / "cold")
     assert len(list((tmp_path / "c" / "figures").rglob("*.json"))) == 2  # band + bars
 
     def boom(*args, **kwargs):
         raise AssertionError("a figure was drawn despite a cached one")
 
     with monkeypatch.context() as m:
-        m.setattr(figs, "_matplotlib", boom)  # every drawing starts here
-        write_report(results, runs, tmp_path / "warm", figure_cache=cache.child("figures"))
-    html = (tmp_path / "warm" / "index.html").read_text()
-    assert html == (tmp_path / "cold" / "index.html").read_text()
-    assert html.count('<img class="plot" src="data:image/svg+xml;base64,') >= 2
-    # Other data, other figure: a changed observation is drawn again, not served stale.
-    changed = json.loads(json.dumps(results))
-    changed["claims"][0]["items"][0]["value"] = 99.0
-    fc = figs.FigureCache(cache.child("figures"))
-    fc.band_plot(runs, changed["claims"][0])
-    assert (fc.hits, fc.misses) == (0, 1)
-
-
-def test_a_figure_that_cannot_be_drawn_is_cached_as_its_error(tmp_path) -> None:
-    fc = figs.FigureCache(Cache(tmp_path))
-    runs = type("Runs", (), {"attrs": {"content_digest": "d" * 64}})()
-    claim = {"id": "c", "items": []}
-    for _ in range(2):
-        with pytest.raises(figs.FigureError, match="no items with numeric values"):
-            fc.figure("bars", runs, claim, {})
-    assert (fc.hits, fc.misses) == (1, 1)
+        m.setattr(audit.drawing, "matplotlib", boom)  # every drawing starts here
+        warm = _report(claims, Cache(tmp_path / "c"), tmp_path / "warm")
+    images = re.compile(r'<img class="plot" src="(data:image/svg\+xml;base64,[^"]+)"')
+    assert images.findall(warm) == images.findall(cold) and len(images.findall(cold)) == 2
 
 
 def test_a_warm_verify_imports_no_statistics_or_plotting(audit_env, tmp_path) -> None:
@@ -213,10 +205,10 @@ PLUGIN = {
         from audit.registry import register_figure
         from editpkg import drawing
 
-        def score_bars(runs, claim, **options):
+        def score_bars(figure):
             from matplotlib.figure import Figure
             fig = Figure(figsize=(2, 1))
-            fig.add_subplot().bar([0], [claim["observed"]], color=drawing.COLOUR)
+            fig.add_subplot().bar([0], [figure.result.observed], color=drawing.COLOUR)
             return fig
 
         register_figure("edit_bars", score_bars)
@@ -309,13 +301,13 @@ def test_an_edit_invalidates_exactly_what_the_edited_code_produced(
     assert {k: len(v) for k, v in new.items()} == {"runs": 0, "results": 0, "figures": 1}
     assert (out / "index.html").read_text() != page
 
-    # The per-claim check's code: the claim result is recomputed with the new finding (and
-    # the figure drawn from the claim result with it; the band plot does not read findings).
+    # The per-claim check's code: the claim result is recomputed with the new finding; no
+    # figure reads findings, so none is drawn again.
     edit("editpkg/checks.py", "note v1", "note v2")
     checked, new = verify()
     (c,) = checked["claims"]
     assert [f["message"] for f in c["findings"] if f["kind"] == "edit_note"] == ["note v2"]
-    assert {k: len(v) for k, v in new.items()} == {"runs": 0, "results": 1, "figures": 1}
+    assert {k: len(v) for k, v in new.items()} == {"runs": 0, "results": 1, "figures": 0}
 
 
 def test_run_identity_leaves_out_the_code_and_the_cache_key_names_it(monkeypatch) -> None:
@@ -415,16 +407,11 @@ def test_a_garbage_claim_result_entry_is_recomputed_not_served(
 def test_a_figure_entry_of_the_wrong_shape_is_drawn_again_and_counted(
         write_claim, header, tmp_path, payload) -> None:
     claims = spec.load_claims([write_claim(FIGURE_CLAIM.replace("HEADER\n", header))])
-    cache = Cache(tmp_path / "c")
-    results, runs = engine.verify(claims, cache=cache, jobs=1)
-    write_report(results, runs, tmp_path / "cold", figure_cache=cache.child("figures"))
-    cold = (tmp_path / "cold" / "index.html").read_text()
+    cold = _report(claims, Cache(tmp_path / "c"), tmp_path / "cold")
     n = _overwrite(Cache(tmp_path / "c" / "figures"), payload)
     assert n == 2
     with pytest.warns(CacheWarning, match="not a valid entry"):
-        write_report(results, runs, tmp_path / "warm",
-                     figure_cache=Cache(tmp_path / "c").child("figures"))
-    warm = (tmp_path / "warm" / "index.html").read_text()
+        warm = _report(claims, Cache(tmp_path / "c"), tmp_path / "warm")
     assert "2 damaged cache entries recomputed" in warm
     assert json.loads((tmp_path / "warm" / "results.json").read_text())["cache"]["damaged"] == 2
     assert warm.count("data:image/svg+xml;base64,") == cold.count("data:image/svg+xml;base64,")

@@ -1,16 +1,17 @@
 """The reproducibility report: HTML, Markdown, JSON, CSV and JUnit from one results dict.
 
-Data flows one way: results dict + runs table -> view-models (viewmodels.py) -> one renderer
-per format -> files written atomically by output.py. The report reads nothing else.
+Data flows one way: results dict + runs table + the figure stage's rendered figures ->
+view-models (viewmodels.py) -> one renderer per format -> files written atomically by
+output.py. The report reads nothing else and draws nothing: no matplotlib, no domain.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from audit.report.csvreport import render_csv
-from audit.report.figures import FigureCache, FigureError, render_figure
 from audit.report.html import render_html
 from audit.report.jsonreport import FORMAT_VERSION, render_json
 from audit.report.junit import render_junit
@@ -21,14 +22,13 @@ from audit.report.viewmodels import ReportVM, build_report
 if TYPE_CHECKING:
     import pandas as pd
 
+    from audit.figures import RenderedFigure
+
 __all__ = [
     "FORMAT_VERSION",
     "REPORT_FILES",
-    "FigureCache",
-    "FigureError",
     "ReportVM",
     "build_report",
-    "render_figure",
     "write_atomic",
     "write_report",
 ]
@@ -37,20 +37,16 @@ REPORT_FILES = ("results.json", "runs.csv", "junit.xml", "report.md", "index.htm
 
 
 def write_report(results: dict[str, Any], runs: pd.DataFrame, out_dir: Path, *,
-                 figure_cache: Any = None) -> list[Path]:
+                 figures: Mapping[str, Sequence[RenderedFigure]] | None = None) -> list[Path]:
     """Render every report format and write them into out_dir; return the paths written.
 
-    Everything is rendered in memory before the first file is touched, and each file is
-    replaced atomically, so a render that fails (or is interrupted) leaves the previous
-    report as it was. `figure_cache` (an `audit.cache.Cache`) keeps rendered figures by
-    content, so an unchanged figure is not drawn again.
+    `figures` is the figure stage's claim id -> rendered figures (`engine.verify`'s
+    `on_figures`); without it the report has no figures. Everything is rendered in memory
+    before the first file is touched, and each file is replaced atomically, so a render
+    that fails (or is interrupted) leaves the previous report as it was.
     """
     out_dir = Path(out_dir)
-    cache = FigureCache(figure_cache) if figure_cache is not None else None
-    vm = build_report(results, runs, figure_cache=cache)
-    if vm.summary.damaged:  # results.json counts the damaged figure entries too
-        results = {**results, "cache": {**(results.get("cache") or {}),
-                                        "damaged": vm.summary.damaged}}
+    vm = build_report(results, runs, figures=figures)
     rendered = {
         "results.json": render_json(results),
         "runs.csv": render_csv(runs),

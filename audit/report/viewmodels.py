@@ -2,9 +2,11 @@
 
 Templates receive only these dataclasses, with every number already formatted, so the
 formats (HTML, Markdown, JUnit) agree on what a value looks like and templates hold no logic
-beyond layout. View-models carry no markup: a figure's SVG (drawn here or read from the
-cache, so untrusted) reaches the page only as a `data:` URI of an `<img>`, where it can
-neither run script nor navigate.
+beyond layout. Figures arrive finished from the figure stage (`audit.figures`), as
+`RenderedFigure`s apart from the results: the report draws nothing, and imports neither
+matplotlib nor a domain. View-models carry no markup: a figure's SVG (possibly read from
+the cache folder, so untrusted) reaches the page only as a `data:` URI of an `<img>`,
+where it can neither run script nor navigate.
 """
 
 from __future__ import annotations
@@ -19,10 +21,11 @@ from datetime import datetime
 from typing import TYPE_CHECKING, Any
 
 from audit.cache import damaged_text
-from audit.report import figures as figs
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from audit.figures import RenderedFigure
 
 __all__ = [
     "FINDING_LABELS",
@@ -887,45 +890,28 @@ def _finding_rank(kind: str, severity: Any) -> int:
     return rank + (0 if questions_verdict(kind, severity) else len(_FINDING_RANK) + 1)
 
 
-def _error_text(exc: BaseException) -> str:
-    """Return a one-line description of why a figure failed."""
-    return f"{type(exc).__name__}: {exc}" if not isinstance(exc, figs.FigureError) else str(exc)
-
-
-def _band_plot(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str,
-               cache: figs.FigureCache | None = None) -> FigureVM | None:
-    claim_id = str(claim.get("id", ""))
-    try:
-        svg = cache.band_plot(runs, claim) if cache else figs.render_band_plot(runs, claim)
-    except Exception as exc:  # a broken plot must not take the whole report down
-        return FigureVM("band", "", "", None, _error_text(exc), claim_id, anchor)
-    if svg is None:
-        return None
-    return FigureVM("band", "", "", svg_data_uri(svg), None, claim_id, anchor,
-                    alt=f"per-item values of {claim_id} against the band")
-
-
 def svg_data_uri(svg: str) -> str:
     """Return SVG text as a `data:` URI for an `<img>`: shown, but never run as a document."""
     return "data:image/svg+xml;base64," + base64.b64encode(svg.encode("utf-8")).decode("ascii")
 
 
-def _claim_figures(claim: Mapping[str, Any], runs: pd.DataFrame, anchor: str,
-                   cache: figs.FigureCache | None = None) -> tuple[FigureVM, ...]:
-    out = []
-    claim_id = str(claim.get("id", ""))
-    for request in claim.get("figures") or []:
-        kind = str(request.get("kind", ""))
-        options = dict(request.get("options") or {})
-        title = str(options.get("title") or f"{kind} — {claim_id}")
-        caption = str(options.get("caption") or "")
-        try:
-            render = cache.figure if cache else figs.render_figure
-            src, error = svg_data_uri(render(kind, runs, claim, options)), None
-        except Exception as exc:  # noted in the report; the other figures go on
-            src, error = None, _error_text(exc)
-        out.append(FigureVM(kind, title, caption, src, error, claim_id, anchor, alt=title))
-    return tuple(out)
+def _figure_vm(figure: RenderedFigure, claim_id: str, anchor: str) -> FigureVM:
+    """Return the view-model of a rendered figure: its SVG as an image URI, or its error."""
+    src = svg_data_uri(figure.svg) if figure.svg is not None and figure.error is None else None
+    error = None if src is not None else (figure.error or "no figure was drawn")
+    if figure.index is None:  # the band plot: its title is the image's alternative text
+        return FigureVM(figure.kind, "", "", src, error, claim_id, anchor,
+                        alt=figure.title if src is not None else "")
+    return FigureVM(figure.kind, figure.title, figure.caption, src, error, claim_id, anchor,
+                    alt=figure.title)
+
+
+def _claim_figures(drawn: Sequence[RenderedFigure], claim_id: str, anchor: str
+                   ) -> tuple[FigureVM | None, tuple[FigureVM, ...]]:
+    """Return a claim's band plot (or None) and its requested figures, in their order."""
+    plot = next((_figure_vm(f, claim_id, anchor) for f in drawn if f.index is None), None)
+    requested = sorted((f for f in drawn if f.index is not None), key=lambda f: f.index or 0)
+    return plot, tuple(_figure_vm(f, claim_id, anchor) for f in requested)
 
 
 def _count(value: Any) -> int:
@@ -973,11 +959,12 @@ def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM], damaged: int
     )
 
 
-def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: bool = True,
-                 figure_cache: figs.FigureCache | None = None) -> ReportVM:
-    """Build the report's view-models from the results dict and the runs table.
+def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *,
+                 figures: Mapping[str, Sequence[RenderedFigure]] | None = None) -> ReportVM:
+    """Build the report's view-models from the results dict, the runs table and figures.
 
-    With `figure_cache`, figures whose data did not change are taken from it, not drawn.
+    `figures` is the figure stage's claim id -> rendered figures (`audit.figures.draw`);
+    a claim it does not name has none. Nothing is drawn here.
     """
     anchors = _Anchors()
     claims: list[ClaimVM] = []
@@ -987,6 +974,8 @@ def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: boo
         anchor = anchors(str(claim.get("id", "")))
         row = _row(claim, anchor, changes)
         runs_table, missing = _runs_table(claim, index)
+        plot, claim_figures = _claim_figures((figures or {}).get(str(claim.get("id", ""))) or (),
+                                             str(claim.get("id", "")), anchor)
         tolerance = claim.get("tolerance") or {}
         claims.append(ClaimVM(
             row=row,
@@ -1002,16 +991,15 @@ def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *, figures: boo
             else "",
             evidence=_evidence(claim),
             items=_items_table(claim),
-            plot=_band_plot(claim, runs, anchor, figure_cache) if figures else None,
+            plot=plot,
             findings=_findings(claim, anchor),
             runs=runs_table,
             run_ids=tuple(str(r) for r in claim.get("runs") or ()),
             missing_runs=missing,
-            figures=_claim_figures(claim, runs, anchor, figure_cache) if figures else (),
+            figures=claim_figures,
         ))
-    # Damaged entries met while verifying, and while drawing these figures just now.
+    # Damaged entries met while verifying and drawing the figures (all counted there).
     damaged = _count((results.get("cache") or {}).get("damaged"))
-    damaged += figure_cache.damaged if figure_cache is not None else 0
     choices = tuple(
         ChoiceVM(name=str(ch.get("name", "")), value=_plain_value(ch.get("value")),
                  reason=str(ch.get("reason") or ""),

@@ -1,6 +1,6 @@
 """Figures of the cliff-walking domain: learning curves and greedy paths on the 4 x 12 grid.
 
-Each function has the registry's signature ``fn(runs, claim, **options) -> Figure``:
+Each function is ``fn(figure: audit.figures.FigureInput) -> Figure``:
 
 * ``cliff_curves``: sum of rewards per episode against episodes, one line per condition:
   each run's curve smoothed by a moving average of ``config.SMOOTHING`` episodes (printed
@@ -9,25 +9,26 @@ Each function has the registry's signature ``fn(runs, claim, **options) -> Figur
 * ``cliff_paths``: the grid with the cliff shaded and, per condition, its most common
   greedy path after training, with how many seeds walk it.
 
-A condition's rows are the runs-table rows with its solver and resolved parameters.
-matplotlib is imported only here, when a figure is drawn.
+A condition's runs are those the plan gave it (every condition of the claim file, also
+one no part reads, drawn for contrast), in the claim's order. matplotlib is imported
+only here, when a figure is drawn.
 """
 
 from __future__ import annotations
 
-import json
 from collections import Counter
-from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from audit.domains.cliffwalking.config import DEFAULTS, SMOOTHING
+from audit.domains.cliffwalking.config import SMOOTHING
 from audit.domains.cliffwalking.model import CliffMap
+from audit.drawing import FigureError, new_figure, plain
 
 if TYPE_CHECKING:
-    import pandas as pd
     from matplotlib.figure import Figure
+
+    from audit.figures import FigureInput
 
 __all__ = ["FIGURES", "curves_figure", "paths_figure"]
 
@@ -36,42 +37,19 @@ PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
 CLIFF = "#9ca3af"
 
 
-def _new_figure(width: float, height: float) -> Figure:
-    """Return a pyplot-free Figure on the Agg backend."""
-    import sys
-
-    import matplotlib
-
-    if "matplotlib.pyplot" not in sys.modules:
-        matplotlib.use("Agg")
-    from matplotlib.figure import Figure
-
-    return Figure(figsize=(width, height))
-
-
-def _series(runs: pd.DataFrame, claim: Mapping[str, Any], column: str
-            ) -> list[tuple[str, list[Any]]]:
-    """Return (label, parsed `column` cells) per claim condition, in the claim's order.
-
-    A condition's runs are the rows with its solver and its resolved parameters (the
-    defaults overridden by the condition's): runs are content-addressed, so those rows are
-    its runs even when no part of the claim reads them (a condition drawn for contrast).
-    """
-    conditions = claim.get("conditions") or {}
-    wanted = {name: (c.get("solver"), {**DEFAULTS, **(c.get("params") or {})})
-              for name, c in conditions.items()}
-    out: dict[str, list[Any]] = {}
-    for _, row in runs.iterrows():
-        params = json.loads(row["params"]) if isinstance(row["params"], str) else row["params"]
-        name = next((n for n, (solver, full) in wanted.items()
-                     if row["solver"] == solver and params == full), None)
-        if name is None or column not in row.index or not isinstance(row[column], str):
+def _series(figure: FigureInput, output: str) -> list[tuple[str, list[Any]]]:
+    """Return (label, each successful run's `output`) per condition, in the claim's order."""
+    out: list[tuple[str, list[Any]]] = []
+    for cond in figure.conditions:
+        if not cond.declared:
             continue
-        label = conditions[name].get("label") or name
-        out.setdefault(label, []).append(json.loads(row[column]))
+        values = [run.output(output) for run in cond.runs() if run.error is None]
+        values = [v for v in values if v is not None]
+        if values:
+            out.append((plain(cond.label), values))
     if not out:
-        raise ValueError(f"claim {claim.get('id')!r} has no runs with a {column!r} to draw")
-    return list(out.items())
+        raise FigureError(f"claim {figure.claim_id!r} has no runs with a {output!r} to draw")
+    return out
 
 
 def _smooth(values: np.ndarray, width: int) -> np.ndarray:
@@ -82,17 +60,17 @@ def _smooth(values: np.ndarray, width: int) -> np.ndarray:
     return (c[n] - c[lo]) / (n - lo)
 
 
-def curves_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) -> Figure:
+def curves_figure(figure: FigureInput) -> Figure:
     """Draw each condition's sum of rewards per episode: median over seeds and 25-75 % band.
 
     Each run's curve is first smoothed (moving average of `smoothing` episodes, so a fall
     into the cliff counts in its neighbourhood), then the median and quartiles are taken
     over the seeds, per episode.
     """
-    width = int(options.get("smoothing", SMOOTHING))
-    fig = _new_figure(6.4, 3.0)
+    width = int(figure.options.get("smoothing", SMOOTHING))
+    fig = new_figure((6.4, 3.0))
     ax = fig.add_axes((0.14, 0.16, 0.83, 0.78))
-    for k, (label, curves) in enumerate(_series(runs, claim, "curve")):
+    for k, (label, curves) in enumerate(_series(figure, "curve")):
         arr = np.asarray([_smooth(np.asarray(c, dtype=float), width) for c in curves])
         q25, med, q75 = np.percentile(arr, [25, 50, 75], axis=0)  # (episodes,) each
         x = np.arange(1, arr.shape[1] + 1)
@@ -108,10 +86,10 @@ def curves_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) 
     return fig
 
 
-def paths_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) -> Figure:
+def paths_figure(figure: FigureInput) -> Figure:
     """Draw the grid, its cliff, and each condition's most common greedy path."""
     grid = CliffMap()
-    fig = _new_figure(6.4, 2.6)
+    fig = new_figure((6.4, 2.6))
     ax = fig.add_axes((0.02, 0.22, 0.96, 0.72))
     from matplotlib.patches import Rectangle
 
@@ -120,7 +98,7 @@ def paths_figure(runs: pd.DataFrame, claim: Mapping[str, Any], **options: Any) -
     ax.text(5.5, 3, "The Cliff", ha="center", va="center", color="white", fontsize=8)
     for r, c, text in ((*grid.start, "S"), (*grid.goal, "G")):
         ax.text(c, r, text, ha="center", va="center", fontsize=9, fontweight="bold")
-    series = _series(runs, claim, "path")
+    series = _series(figure, "path")
     handles = []
     for k, (label, paths) in enumerate(series):
         common, count = Counter(tuple(map(tuple, p)) for p in paths).most_common(1)[0]

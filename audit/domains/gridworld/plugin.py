@@ -41,10 +41,12 @@ def audit_add_solvers() -> Iterable[SolverInfo]:
 
 @hookimpl
 def audit_add_figures() -> Mapping[str, Callable[..., Any]]:
-    """Return the grid world's figures: routes, tracking, scaling."""
-    from audit.domains.gridworld.figures import FIGURES
+    """Return the grid world's figures: routes, tracking, scaling (a module each)."""
+    from audit.domains.gridworld.figures.routes import routes_figure
+    from audit.domains.gridworld.figures.scaling import scaling_figure
+    from audit.domains.gridworld.figures.tracking import tracking_figure
 
-    return FIGURES
+    return {"routes": routes_figure, "tracking": tracking_figure, "scaling": scaling_figure}
 
 
 def maps() -> int:

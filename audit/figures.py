@@ -1,0 +1,535 @@
+"""The figure stage: a claim's resolved plan and its runs -> figure functions -> finished SVG.
+
+It runs after the claims are evaluated and before the report (`engine.verify(...,
+figures=True)`), and hands the report `RenderedFigure`s, so the report renders data only
+and never imports matplotlib or a domain. For every claim it draws the band plot
+(`charts.band_figure`) and each figure its `figures:` list asks for. A figure function
+receives one `FigureInput`: the claim's conditions as resolved by the plan (parameters
+merged with the solver's defaults, instance objects loaded by their domain), each
+condition's runs found by their run keys (never by comparing parameters), the figure's
+options and what the evaluation found. It returns a matplotlib Figure (or SVG text, or
+None for nothing to draw); a figure that cannot be drawn raises `ValueError` (a
+`FigureError` is one), which the report shows in its place.
+
+Rendered figures are cached (`FigureCache`) under `figure_key`: the figure's kind,
+options, the identity of its input (the claim's outcome, its conditions, each run's key
+and stored outcome checksum) and the fingerprint of the code that draws it, so an
+unchanged figure is served without importing matplotlib.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import functools
+import json
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from audit.drawing import FigureError, finite
+
+__all__ = [
+    "FIGURE_CACHE_FORMAT",
+    "STAGE_OPTIONS",
+    "FigureCache",
+    "FigureCondition",
+    "FigureError",
+    "FigureInput",
+    "FigureInstance",
+    "FigureResult",
+    "FigureRun",
+    "RenderedFigure",
+    "builtin_figures",
+    "draw",
+    "figure_key",
+    "lookup",
+    "render",
+]
+
+FIGURE_CACHE_FORMAT = 2
+# Options the stage reads itself and never hands to a figure function: the page prints
+# the title and caption, and `scope`/`claims` choose the conditions the input holds.
+STAGE_OPTIONS = frozenset({"caption", "claims", "scope", "title"})
+
+_EMPTY: Mapping[str, Any] = MappingProxyType({})
+
+
+# --------------------------------------------------------------------------- figure input
+
+
+@dataclass(frozen=True)
+class FigureRun:
+    """One run of a condition on one instance: its seed index and what it produced."""
+
+    key: str  # the run key (its cache address; `run_id` is its first 16 characters)
+    seed: int | None  # the seed index 0..n-1 (None: a deterministic solver's one run)
+    error: str | None  # why the run failed; None for a successful run
+    seconds: float  # the run's wall time
+    metrics: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)  # scalars by name
+    # Non-scalar outputs (a route, a curve) as JSON text, parsed only when drawn.
+    outputs: Mapping[str, str] = field(default_factory=lambda: _EMPTY)
+
+    @property
+    def run_id(self) -> str:
+        """Return the short run id the runs table shows."""
+        return self.key[:16]
+
+    def value(self, name: str) -> float | None:
+        """Return a scalar metric as a finite float (`seconds`: the wall time), else None."""
+        if name in self.metrics:
+            return finite(self.metrics[name])
+        return self.seconds if name == "seconds" else None
+
+    def output(self, name: str) -> Any:
+        """Return a non-scalar output parsed from its JSON text, or None if absent."""
+        text = self.outputs.get(name)
+        return None if text is None else json.loads(text)
+
+
+@dataclass(frozen=True)
+class FigureInstance:
+    """One instance of a condition: its spec, label, content digest, object and runs."""
+
+    spec: Any  # as the claim file gives it (the grid world's `1`, `{ascii: ...}`)
+    label: str  # the domain's `map_label` of the spec
+    digest: str  # the domain's `map_digest` of the object
+    instance: Any  # the object the domain's `load_map` built (what the solver ran on)
+    runs: tuple[FigureRun, ...]  # one per seed, in seed order
+
+
+@dataclass(frozen=True)
+class FigureCondition:
+    """A condition of a claim as the plan resolved it, with its runs per instance."""
+
+    claim_id: str  # the claim declaring it (another claim's, with the `claims` option)
+    name: str  # its name in the claim ("pi"; "pi (gamma=0.9)" for a sensitivity setting)
+    label: str  # the claim's `label`, else the name
+    solver: str
+    deterministic: bool
+    params: Mapping[str, Any]  # every parameter: the solver's defaults, then the claim's
+    instances: tuple[FigureInstance, ...]
+    declared: bool = True  # a condition of the claim file (False: a block's own setting)
+
+    def runs(self) -> tuple[FigureRun, ...]:
+        """Return every run of the condition, instance by instance, in seed order."""
+        return tuple(r for inst in self.instances for r in inst.runs)
+
+
+@dataclass(frozen=True)
+class FigureResult:
+    """What the claim's evaluation found, as far as figures draw it."""
+
+    kind: str  # the claim's kind: value, comparison, significance, ...
+    verdict: str | None
+    metric: str | None
+    unit: str | None
+    observed: float | None
+    published: Any  # a number, [lo, hi] or None
+    band: tuple[float | None, float | None] | None  # None for an open end
+    ci: tuple[float, float] | None
+    items: tuple[Mapping[str, Any], ...]  # per-item values: label, condition, value, ...
+    evidence: Mapping[str, Any]
+
+
+@dataclass(frozen=True)
+class FigureInput:
+    """Everything a figure function draws from: `fn(figure: FigureInput) -> Figure`."""
+
+    claim_id: str
+    kind: str  # the figure kind asked for
+    options: Mapping[str, Any]  # the claim's options for it, without STAGE_OPTIONS
+    conditions: tuple[FigureCondition, ...]  # the claim's, in its file's order
+    result: FigureResult
+
+    def condition(self, name: str) -> FigureCondition:
+        """Return the claim's condition `name` (KeyError naming the known ones if absent)."""
+        for cond in self.conditions:
+            if cond.name == name and cond.claim_id == self.claim_id:
+                return cond
+        known = [c.name for c in self.conditions if c.claim_id == self.claim_id]
+        raise KeyError(f"'condition' must be one of {known} (got {name!r})")
+
+
+@dataclass(frozen=True)
+class RenderedFigure:
+    """A finished figure for the report: SVG text, or why it could not be drawn."""
+
+    kind: str
+    title: str  # the page's title of the figure (the band plot: its alternative text)
+    svg: str | None  # an `<svg>` element; untrusted (it may come from the cache folder)
+    error: str | None = None
+    caption: str = ""
+    index: int | None = None  # position in the claim's `figures:`; None: the band plot
+
+
+# --------------------------------------------------------------------------- from the plan
+
+
+def _tuple_pair(value: Any) -> tuple[Any, Any] | None:
+    """Return a two-element list or tuple as a tuple, else None."""
+    return tuple(value) if isinstance(value, list | tuple) and len(value) == 2 else None
+
+
+def _result(claim: Mapping[str, Any]) -> FigureResult:
+    """Return what figures read of a claim result (the stage's one read of the result)."""
+    evidence = claim.get("evidence") or {}
+    band = _tuple_pair(claim.get("band"))
+    if band is not None:
+        band = (finite(band[0]), finite(band[1]))
+        band = None if band == (None, None) else band
+    ci = _tuple_pair(evidence.get("ci"))
+    if ci is not None and (finite(ci[0]) is None or finite(ci[1]) is None):
+        ci = None
+    return FigureResult(
+        kind=str(claim.get("kind") or ""), verdict=claim.get("verdict"),
+        metric=claim.get("metric"), unit=claim.get("unit"),
+        observed=finite(claim.get("observed")), published=claim.get("published"),
+        band=band, ci=None if ci is None else (float(ci[0]), float(ci[1])),
+        items=tuple(MappingProxyType(dict(i)) for i in claim.get("items") or ()
+                    if isinstance(i, Mapping)),
+        evidence=MappingProxyType(dict(evidence)))
+
+
+def _run(key: str, seed: int | None, outcome: Mapping[str, Any] | None) -> FigureRun:
+    """Return a run of the plan from its outcome in `execute`'s results."""
+    if outcome is None:
+        return FigureRun(key, seed, "not run", 0.0)
+    metrics = outcome.get("metrics") or {}
+    # Non-scalars are JSON text (`engine.EncodedJSON`); a scalar is never a string.
+    return FigureRun(key, seed, outcome.get("error"), float(outcome.get("seconds") or 0.0),
+                     MappingProxyType({k: v for k, v in metrics.items()
+                                       if not isinstance(v, str)}),
+                     MappingProxyType({k: str(v) for k, v in metrics.items()
+                                       if isinstance(v, str)}))
+
+
+class _Inputs:
+    """Build the figure inputs of the claims of one plan, each condition once."""
+
+    def __init__(self, plan: Any, runs: Mapping[str, Mapping[str, Any]]) -> None:
+        self.plan = plan
+        self.runs = runs
+        self._conditions: dict[str, tuple[FigureCondition, ...]] = {}
+        self._identities: dict[str, list[Any] | None] = {}
+
+    def _resolved(self, cp: Any) -> list[tuple[Any, bool]]:
+        """Return (resolved condition, declared) of a claim: its file's, then its blocks'."""
+        out = [(rc, True) for rc in cp.conditions.values()]
+        seen = set(cp.conditions)
+        for per_block in cp.samples:
+            for rc in per_block.values():
+                if rc.name not in seen:  # a sensitivity block's two settings
+                    seen.add(rc.name)
+                    out.append((rc, False))
+        return out
+
+    def conditions(self, cp: Any) -> tuple[FigureCondition, ...]:
+        """Return a claim's conditions with their instance objects and runs."""
+        cid = cp.claim.id
+        if cid not in self._conditions:
+            spec_conditions = cp.claim.spec.conditions
+            out = []
+            for rc, declared in self._resolved(cp):
+                source = spec_conditions.get(rc.source or rc.name)
+                label = (source.label if declared and source is not None else None) or rc.name
+                instances = tuple(
+                    FigureInstance(spec, label_i, digest, self.plan.maps.get(digest),
+                                   tuple(_run(k, s, self.runs.get(k))
+                                         for k, s in zip(keys, rc.seeds, strict=True)))
+                    for spec, label_i, digest, keys in zip(rc.maps, rc.labels, rc.digests,
+                                                           rc.keys, strict=True))
+                out.append(FigureCondition(cid, rc.name, str(label), rc.solver,
+                                           bool(rc.info.deterministic),
+                                           MappingProxyType(dict(rc.params)), instances,
+                                           declared))
+            self._conditions[cid] = tuple(out)
+        return self._conditions[cid]
+
+    def identity(self, cp: Any) -> list[Any] | None:
+        """Return what a claim's conditions are, as the cache key names them (None: unknown).
+
+        Each run is named by its key and the checksum of its stored outcome (or its error),
+        so the key changes exactly when a drawn number can; a run whose outcome was not
+        stored (`--no-cache`) leaves the figure without a key: drawn, never served.
+        """
+        cid = cp.claim.id
+        if cid not in self._identities:
+            out: list[Any] | None = []
+            for rc, declared in self._resolved(cp):
+                runs = []
+                for k in rc.all_keys():
+                    outcome = self.runs.get(k) or {}
+                    checksum, error = outcome.get("checksum"), outcome.get("error")
+                    if checksum is None and error is None:
+                        out = None
+                        break
+                    runs.append([k, checksum, error])
+                if out is None:
+                    break
+                out.append({"name": rc.name, "declared": declared, "solver": rc.solver,
+                            "params": rc.params, "labels": rc.labels, "digests": rc.digests,
+                            "seeds": rc.seeds, "runs": runs})
+            self._identities[cid] = out
+        return self._identities[cid]
+
+    def claims_for(self, cp: Any, options: Mapping[str, Any]) -> list[Any]:
+        """Return the claim plans whose conditions a figure draws (`scope`, `claims`)."""
+        scope = options.get("scope", "claim")
+        if scope not in ("claim", "all"):
+            raise FigureError(f"'scope' must be 'claim' or 'all' (got {scope!r})")
+        patterns = options.get("claims")
+        if patterns is None:
+            return list(self.plan.claims) if scope == "all" else [cp]
+        # `claims: "re-t7-*"` draws the conditions of every claim whose id matches.
+        patterns = [patterns] if isinstance(patterns, str) else list(patterns)
+        chosen = [c for c in self.plan.claims
+                  if any(fnmatch.fnmatchcase(c.claim.id, str(p)) for p in patterns)]
+        if not chosen:
+            raise FigureError(f"'claims' must match the id of a claim being verified "
+                              f"(got {options.get('claims')!r})")
+        return chosen
+
+
+def _options(options: Mapping[str, Any]) -> dict[str, Any]:
+    """Return the options a figure function receives (the stage keeps its own)."""
+    return {k: v for k, v in options.items() if k not in STAGE_OPTIONS}
+
+
+# --------------------------------------------------------------------------- drawing
+
+
+def builtin_figures() -> dict[str, Callable[..., Any]]:
+    """Return the core's generic figure kinds (`audit.charts`) by name."""
+    from audit.charts import CHARTS
+
+    return dict(CHARTS)
+
+
+def lookup(kind: str) -> Callable[..., Any]:
+    """Return the figure function for kind: a generic one, else a registered plugin's.
+
+    The registry is read directly: the plan the figures are drawn for has loaded the
+    plugins (planning looks up every solver).
+    """
+    builtin = builtin_figures()
+    if kind in builtin:
+        return builtin[kind]
+    from audit.registry import get_figure
+
+    try:
+        return get_figure(kind)
+    except KeyError as exc:
+        # The registry's KeyError carries a full sentence (known names, suggestion); keep it.
+        message = exc.args[0] if exc.args else f"unknown figure kind {kind!r}"
+        raise FigureError(str(message)) from None
+
+
+def _checked_svg(text: str) -> str:
+    """Return SVG text a figure function returned, or raise FigureError if it is not SVG."""
+    svg = text.strip()
+    if not (svg.startswith("<svg") and svg.endswith("</svg>")):
+        raise FigureError(f"a figure function must return a Figure or an <svg> element "
+                          f"(got {svg[:40]!r})")
+    return svg
+
+
+def render(figure: FigureInput, *, label: str = "", fn: Callable[..., Any] | None = None
+           ) -> str | None:
+    """Draw one figure and return it as an `<svg>` element; None if it has nothing to draw.
+
+    `fn` defaults to the function of `figure.kind`. The house style (`drawing.STYLE`) is
+    in force while it draws; its ValueErrors (FigureErrors) propagate with their message.
+    """
+    from audit.drawing import STYLE, close, matplotlib, quiet, to_svg
+
+    fn = fn if fn is not None else lookup(figure.kind)
+    with matplotlib().rc_context(STYLE), quiet():
+        fig = fn(figure)
+    if fig is None or isinstance(fig, str):
+        return None if fig is None else _checked_svg(fig)
+    try:
+        return to_svg(fig, label=label or figure.kind)
+    finally:
+        close(fig)
+
+
+@functools.cache
+def _matplotlib_version() -> str | None:
+    """Return matplotlib's installed version without importing it."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("matplotlib")
+    except PackageNotFoundError:
+        return None
+
+
+def _module_of(fn: Any) -> str:
+    """Return the name of the module defining a figure function (through partials)."""
+    while isinstance(fn, functools.partial):
+        fn = fn.func
+    return str(getattr(fn, "__module__", None) or __name__)
+
+
+def figure_key(kind: str, options: Mapping[str, Any], data: Any, fn: Any = None) -> str:
+    """Return the content address of a rendered figure.
+
+    It names the figure kind, its options, the identity of the data it draws (`data`), the
+    code that draws it (`cache.code_fingerprint` of this module and of the figure
+    function's module: their source and that of the modules of their package they import,
+    such as a domain's controller), matplotlib's and audit's versions: the SVG is a pure
+    function of these.
+    """
+    from audit import __version__
+    from audit.cache import code_fingerprint, digest
+
+    module = _module_of(fn) if fn is not None else __name__
+    return digest({"kind": "figure", "format": FIGURE_CACHE_FORMAT, "figure": kind,
+                   "options": dict(options), "data": data, "audit_version": __version__,
+                   "matplotlib": _matplotlib_version(),
+                   "code": code_fingerprint(*sorted({__name__, module}))})
+
+
+def _check_entry(payload: dict[str, Any]) -> None:
+    """Raise ValueError unless a cached payload is a figure: `{"svg": ...}` or `{"error": ...}`.
+
+    The SVG is still untrusted (the page embeds it as an image, never as markup); this only
+    refuses what could not be a figure at all.
+    """
+    if set(payload) == {"error"} and isinstance(payload["error"], str):
+        return
+    if set(payload) != {"svg"}:
+        raise ValueError(f"a figure entry must hold 'svg' or 'error' (got {sorted(payload)})")
+    svg = payload["svg"]
+    if svg is not None and not (isinstance(svg, str) and svg.startswith("<svg")
+                                and svg.rstrip().endswith("</svg>")):
+        raise ValueError(f"'svg' must be an SVG element or null (got {svg!r:.40})")
+
+
+def _failure_text(exc: BaseException) -> str:
+    """Return why a figure failed, as the report shows it."""
+    if isinstance(exc, FigureError):
+        return str(exc)
+    return f"{type(exc).__name__}: {exc}"
+
+
+class FigureCache:
+    """Rendered SVG kept in a cache folder, so an unchanged figure never imports matplotlib.
+
+    `store` is an `audit.cache.Cache` (or anything with its `get`/`put`, or None: draw
+    every figure). A figure that cannot be drawn from its data is cached too, as its error.
+    """
+
+    def __init__(self, store: Any = None) -> None:
+        self.store = store
+        self.hits = 0
+        self.misses = 0
+
+    def get(self, key: str | None, draw: Callable[[], str | None]
+            ) -> tuple[str | None, str | None]:
+        """Return (svg, error) of the figure under `key`, drawing and storing it on a miss."""
+        usable = key is not None and self.store is not None and getattr(
+            self.store, "enabled", True)
+        if usable:
+            hit = self.store.get(key, _check_entry)
+            if hit is not None:
+                self.hits += 1
+                return (None, hit["error"]) if "error" in hit else (hit["svg"], None)
+        self.misses += 1
+        try:
+            svg = draw()
+        except (MemoryError, OSError) as exc:  # may not happen again: shown, not cached
+            return None, _failure_text(exc)
+        except Exception as exc:  # the figure's failure is shown in its place
+            error = _failure_text(exc)
+            if usable:
+                self.store.put(key, {"error": error})
+            return None, error
+        if usable:
+            self.store.put(key, {"svg": svg})
+        return svg, None
+
+
+def _band(cache: FigureCache, cp: Any, result: FigureResult) -> RenderedFigure | None:
+    """Return the claim's band plot (drawn for every claim), or None if it has no data."""
+    from audit.charts import band_figure
+
+    cid = cp.claim.id
+    title = f"per-item values of {cid} against the band"
+    figure = FigureInput(cid, "band", _EMPTY, (), result)
+    # The band plot reads the claim's outcome only, never its runs.
+    key = figure_key("band", {}, {"claim": cid, "result": _jsonable(result)}, band_figure)
+    svg, error = cache.get(key, lambda: render(figure, label=title, fn=band_figure))
+    if svg is None and error is None:
+        return None
+    return RenderedFigure("band", title, svg, error)
+
+
+def _jsonable(result: FigureResult) -> dict[str, Any]:
+    """Return a FigureResult as plain data for its cache key."""
+    return {"kind": result.kind, "verdict": result.verdict, "metric": result.metric,
+            "unit": result.unit, "observed": result.observed, "published": result.published,
+            "band": result.band, "ci": result.ci, "items": [dict(i) for i in result.items],
+            "evidence": dict(result.evidence)}
+
+
+def _requested(inputs: _Inputs, cache: FigureCache, cp: Any, result: FigureResult,
+               index: int, kind: str, options: Mapping[str, Any]) -> RenderedFigure:
+    """Return one figure the claim's `figures:` asks for, drawn or with its error."""
+    cid = cp.claim.id
+    title = str(options.get("title") or f"{kind} — {cid}")
+    caption = str(options.get("caption") or "")
+    try:
+        fn = lookup(kind)
+        sources = inputs.claims_for(cp, options)
+    except FigureError as exc:
+        return RenderedFigure(kind, title, None, str(exc), caption, index)
+    identities = [inputs.identity(c) for c in sources]
+    key = None
+    if all(i is not None for i in identities):
+        key = figure_key(kind, options, {"claim": cid, "result": _jsonable(result),
+                                         "conditions": identities}, fn)
+
+    def draw() -> str | None:
+        conditions = tuple(c for src in sources for c in inputs.conditions(src))
+        figure = FigureInput(cid, kind, MappingProxyType(_options(options)), conditions,
+                             result)
+        svg = render(figure, label=str(options.get("title") or kind), fn=fn)
+        if svg is None:
+            raise FigureError(f"figure {kind!r} returned no figure")
+        return svg
+
+    svg, error = cache.get(key, draw)
+    return RenderedFigure(kind, title, svg, error, caption, index)
+
+
+def draw(plan: Any, runs: Mapping[str, Mapping[str, Any]],
+         claim_results: Sequence[Mapping[str, Any]], *, cache: Any = None
+         ) -> dict[str, tuple[RenderedFigure, ...]]:
+    """Draw every claim's band plot and requested figures; return claim id -> figures.
+
+    `plan` is the engine's `Plan` (its claim plans in the order of `claim_results`, and its
+    instance objects by digest), `runs` what `engine.execute` returned (run key ->
+    outcome) and `cache` an `audit.cache.Cache` for the rendered SVG (None: draw all).
+    A figure that fails is a `RenderedFigure` with its error; the others go on.
+    """
+    store = cache if isinstance(cache, FigureCache) else FigureCache(cache)
+    inputs = _Inputs(plan, runs)
+    out: dict[str, tuple[RenderedFigure, ...]] = {}
+    for cp, claim in zip(plan.claims, claim_results, strict=True):
+        result = _result(claim)
+        drawn: list[RenderedFigure] = []
+        band = _band(store, cp, result)
+        if band is not None:
+            drawn.append(band)
+        for i, request in enumerate(_figure_requests(cp)):
+            kind, options = request
+            drawn.append(_requested(inputs, store, cp, result, i, kind, options))
+        out[cp.claim.id] = tuple(drawn)
+    return out
+
+
+def _figure_requests(cp: Any) -> Iterable[tuple[str, Mapping[str, Any]]]:
+    """Return (kind, options) of each figure a claim's file asks for."""
+    return [(str(f.kind), dict(f.options or {})) for f in cp.claim.spec.figures]
