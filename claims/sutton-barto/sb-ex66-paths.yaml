@@ -10,8 +10,10 @@
   kind: all
   seeds: 50
   conditions:
-    ql: {solver: cliff_q_learning, maps: [cliff], label: "Q-learning"}
+    # Sarsa first: the paths figure draws the conditions in this order, in the colours
+    # of the learning-curves figure (sb-ex66-online-sarsa-better).
     sarsa: {solver: cliff_sarsa, maps: [cliff], label: "Sarsa"}
+    ql: {solver: cliff_q_learning, maps: [cliff], label: "Q-learning"}
   metric: greedy_return
   parts:
     - kind: value
