@@ -272,6 +272,10 @@ def test_the_worked_example_validates_and_verifies_through_its_entry_point(tmp_p
     assert verdicts == {"toy-nc-near-bayes": "reproduced", "toy-bayes-rate": "reproduced",
                         "toy-nc-beats-bayes": "not reproduced"}
     assert results["seeds"]["default"] == {"toybench": 10}
+    # Its figure, drawn by the stage from the plan (the contrast condition too), not a note.
+    page = (out / "index.html").read_text()
+    assert "Accuracy per seed against the Bayes rate" in page
+    assert "could not be drawn" not in page
     assert "gridworld" not in json.dumps(results["choices"])
     helptext = subprocess.run([*run, "--help"], capture_output=True, text=True, env=env,
                               cwd=tmp_path, check=True).stdout

@@ -10,6 +10,9 @@
       solver: nearest_centroid
       instances: [{blobs: {size: 50000, separation: 2.0}}]
       params: {batch_size: 200000}
+      label: Nearest centroid
+    # Drawn for contrast only: no part reads it, the figure shows it.
+    bayes: {solver: bayes_rate, instances: [{blobs: {size: 50000, separation: 2.0}}], label: Bayes rate}
   kind: value
   condition: nc
   metric: accuracy
@@ -17,6 +20,9 @@
     value: 0.841
     tolerance: {absolute: 0.01}
     reason: The table rounds to one decimal of a percentage; 0.01 allows sampling error.
+  figures:
+    - kind: toybench_accuracy
+      options: {title: "Accuracy per seed against the Bayes rate"}
 
 - id: toy-bayes-rate
   title: The Bayes accuracy at separation 2 is 84.1 %

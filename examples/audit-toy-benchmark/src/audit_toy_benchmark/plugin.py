@@ -1,4 +1,5 @@
-"""The plugin's entry module: declarations only (NumPy is imported inside the solvers)."""
+"""The plugin's entry module: declarations only (NumPy is imported inside the solvers,
+the figure module inside its hook)."""
 
 from __future__ import annotations
 
@@ -104,6 +105,14 @@ def audit_add_solvers() -> list[SolverInfo]:
             metric_info=(Metric("accuracy", unit="share"),),
             description="The Bayes-optimal accuracy, Phi(d / 2)"),
     ]
+
+
+@hookimpl
+def audit_add_figures() -> dict[str, Any]:
+    """Return the benchmark's figure (its module, and matplotlib, imported only here)."""
+    from audit_toy_benchmark.figures import FIGURES
+
+    return FIGURES
 
 
 def datasets() -> int:
