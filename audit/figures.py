@@ -234,11 +234,11 @@ class _Inputs:
                 source = spec_conditions.get(rc.source or rc.name)
                 label = (source.label if declared and source is not None else None) or rc.name
                 instances = tuple(
-                    FigureInstance(spec, label_i, digest, self.plan.maps.get(digest),
+                    FigureInstance(spec, inst_label, digest, self.plan.maps.get(digest),
                                    tuple(_run(k, s, self.runs.get(k))
                                          for k, s in zip(keys, rc.seeds, strict=True)))
-                    for spec, label_i, digest, keys in zip(rc.maps, rc.labels, rc.digests,
-                                                           rc.keys, strict=True))
+                    for spec, inst_label, digest, keys in zip(rc.maps, rc.labels, rc.digests,
+                                                              rc.keys, strict=True))
                 out.append(FigureCondition(cid, rc.name, str(label), rc.solver,
                                            bool(rc.info.deterministic),
                                            MappingProxyType(dict(rc.params)), instances,
@@ -255,23 +255,24 @@ class _Inputs:
         """
         cid = cp.claim.id
         if cid not in self._identities:
-            out: list[Any] | None = []
-            for rc, declared in self._resolved(cp):
-                runs = []
-                for k in rc.all_keys():
-                    outcome = self.runs.get(k) or {}
-                    checksum, error = outcome.get("checksum"), outcome.get("error")
-                    if checksum is None and error is None:
-                        out = None
-                        break
-                    runs.append([k, checksum, error])
-                if out is None:
-                    break
-                out.append({"name": rc.name, "declared": declared, "solver": rc.solver,
-                            "params": rc.params, "labels": rc.labels, "digests": rc.digests,
-                            "seeds": rc.seeds, "runs": runs})
-            self._identities[cid] = out
+            self._identities[cid] = self._identity(cp)
         return self._identities[cid]
+
+    def _identity(self, cp: Any) -> list[Any] | None:
+        """Return `identity(cp)`, worked out."""
+        out = []
+        for rc, declared in self._resolved(cp):
+            runs = []
+            for k in rc.all_keys():
+                outcome = self.runs.get(k) or {}
+                checksum, error = outcome.get("checksum"), outcome.get("error")
+                if checksum is None and error is None:
+                    return None
+                runs.append([k, checksum, error])
+            out.append({"name": rc.name, "declared": declared, "solver": rc.solver,
+                        "params": rc.params, "labels": rc.labels, "digests": rc.digests,
+                        "seeds": rc.seeds, "runs": runs})
+        return out
 
     def claims_for(self, cp: Any, options: Mapping[str, Any]) -> list[Any]:
         """Return the claim plans whose conditions a figure draws (`scope`, `claims`)."""
