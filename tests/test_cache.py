@@ -293,7 +293,8 @@ def _solver_fingerprint(info: object) -> str:
     ("astar", "qlearning.py", False),
     ("astar", "dp.py", False),
     ("astar", "tracking.py", False),
-    ("astar", "figures.py", False),
+    ("astar", "figures/common.py", False),
+    ("astar", "figures/routes.py", False),
     ("astar", "domain.py", False),
     ("astar", "solvers/dqn.py", False),
     ("astar", "astar.py", True),
@@ -316,6 +317,7 @@ def _solver_fingerprint(info: object) -> str:
     ("tracking", "qlearning.py", False),
     ("tracking", "astar.py", True),  # A* is one of its planners
     ("tracking", "trackingconfig.py", True),
+    ("tracking", "figures/tracking.py", False),  # the figure simulates; the run does not draw
 ])
 def test_an_edit_to_the_grid_world_invalidates_exactly_the_runs_of_the_code_it_changes(
         copied_domain: tuple[Path, dict], solver: str, edited: str, changes: bool) -> None:

@@ -414,24 +414,16 @@ def test_a_figure_key_names_the_code_that_draws_it(monkeypatch: pytest.MonkeyPat
 
 
 def test_no_solver_code_fingerprint_names_the_figure_code() -> None:
-    # An edit to the figure stage must not invalidate every cached run.
-    from audit.cache import code_fingerprint
+    # An edit to the figure stage or a figure must not invalidate any cached run.
+    from audit.cache import code_modules
+    from audit.plugins import solvers
 
-    code_fingerprint.cache_clear()
-    for name in ("astar", "tracking", "q_learning"):
-        info = get_solver(name)
-        modules = {engine._module_of(info.fn)}
-        for mod in modules:
-            from audit import cache
-
-            todo, seen = [mod], set()
-            while todo:
-                m = todo.pop()
-                if m in seen:
-                    continue
-                seen.add(m)
-                todo.extend(i for i in cache._module_code(m)[1] if i.startswith("audit"))
-            assert not seen & {"audit.figures", "audit.drawing", "audit.charts"}, name
+    infos = solvers()
+    assert {"astar", "tracking", "q_learning", "cliff_sarsa"} <= set(infos)
+    for info in infos.values():
+        modules = set(code_modules(engine._module_of(info.fn)))
+        assert not {m for m in modules if m in ("audit.figures", "audit.drawing", "audit.charts")
+                    or ".figures" in m}, info.name
 
 
 # =========================================================================== generic kinds
