@@ -53,6 +53,8 @@ __all__ = [
     "damaged_text",
     "default_cache_dir",
     "digest",
+    "encode_plain",
+    "module_of",
     "to_jsonable",
 ]
 
@@ -104,6 +106,12 @@ def canonical_json(value: Any) -> str:
     """Return the canonical JSON text of `value`: sorted keys, no spaces, NaN allowed."""
     return json.dumps(to_jsonable(value), sort_keys=True, separators=(",", ":"),
                       ensure_ascii=True, allow_nan=True)
+
+
+#: `canonical_json` of data that is already plain JSON (str, numbers, None, lists, dicts),
+#: without its generic walk: for hot paths that encode many small known-plain values.
+encode_plain = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=True,
+                                allow_nan=True).encode
 
 
 def digest(value: Any) -> str:
@@ -269,6 +277,17 @@ class Cache:
 
 
 # --------------------------------------------------------------------------- code fingerprints
+
+def module_of(fn: Any) -> str:
+    """Return the name of the module that defines a function (through partials, wrappers)."""
+    import inspect
+
+    while isinstance(fn, functools.partial):
+        fn = fn.func
+    with contextlib.suppress(ValueError):  # a wrapper cycle: keep the outermost
+        fn = inspect.unwrap(fn)
+    return str(getattr(fn, "__module__", None) or type(fn).__module__)
+
 
 @functools.cache
 def code_fingerprint(*modules: str) -> str:

@@ -79,7 +79,7 @@ class CheckContext:
     """What checks may consult besides the claim result itself."""
 
     runs: Any  # pandas.DataFrame, the runs table
-    plan: Any  # audit.engine.Plan
+    plan: Any  # audit.plan.Plan
     results: list[dict[str, Any]] = field(default_factory=list)
     alpha: float = 0.05
 

@@ -353,7 +353,7 @@ def _nearest_existing(path: Path) -> Path:
 
 def _cap_jobs(jobs: int | None, scheduler: str | None) -> int | None:
     """Return `jobs` capped at the usable cores, with a note when it was capped."""
-    from audit.engine import usable_cores
+    from audit.execution import usable_cores
 
     cores = usable_cores()
     if jobs is not None and jobs > cores and scheduler in (None, "local"):
@@ -773,7 +773,7 @@ def solve(
 ) -> int:
     """Run one registered solver on one map and print its metrics."""
     from audit import plugins
-    from audit.engine import sanitize
+    from audit.results import sanitize
 
     _load_plugins(plugin)
     info = plugins.get_solver(solver)
@@ -788,7 +788,7 @@ def solve(
         map_obj = domain.load_map(spec)
     except (ValueError, TypeError, KeyError) as exc:
         raise UsageError(f"'--map' must be a {info.domain} map (got {map_spec!r}: {exc})") from None
-    from audit.engine import run_seed
+    from audit.plan import run_seed
 
     merged = {**dict(info.defaults), **params}
     # The seed the engine hands this run at seed index `seed` (docs/architecture.md).

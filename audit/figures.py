@@ -196,7 +196,7 @@ def _run(key: str, seed: int | None, outcome: Mapping[str, Any] | None) -> Figur
     if outcome is None:
         return FigureRun(key, seed, "not run", 0.0)
     metrics = outcome.get("metrics") or {}
-    # Non-scalars are JSON text (`engine.EncodedJSON`); a scalar is never a string.
+    # Non-scalars are JSON text (`results.EncodedJSON`); a scalar is never a string.
     return FigureRun(key, seed, outcome.get("error"), float(outcome.get("seconds") or 0.0),
                      MappingProxyType({k: v for k, v in metrics.items()
                                        if not isinstance(v, str)}),
@@ -511,7 +511,7 @@ def draw(plan: Any, runs: Mapping[str, Mapping[str, Any]],
     """Draw every claim's band plot and requested figures; return claim id -> figures.
 
     `plan` is the engine's `Plan` (its claim plans in the order of `claim_results`, and its
-    instance objects by digest), `runs` what `engine.execute` returned (run key ->
+    instance objects by digest), `runs` what `execution.execute` returned (run key ->
     outcome) and `cache` an `audit.cache.Cache` for the rendered SVG (None: draw all).
     A figure that fails is a `RenderedFigure` with its error; the others go on.
     """

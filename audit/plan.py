@@ -1,31 +1,319 @@
-"""Variant planning and capabilities: what the engine plans and the checks read.
+"""Planning: claims -> deduplicated run requests, their variants, and capabilities.
 
-A claim's comparison whose method and baseline differ in a declared capability (actions,
-model, information) gets a *matched baseline* variant; with `--sensitivity` a claim gets
-one variant per alternative of each unstated choice of its domains. The engine plans the
-variants' runs (its planner is passed in: anything with `with_params(rc, claim, name,
-override)`), the checks turn their verdicts into findings. Both read this module; neither
-reads the other for it.
+`plan` resolves each claim's conditions (solver, merged parameters, instances, seeds) and
+names every run by its identity (`run_identity`, `run_seed`) and its cache address
+(`run_key`), sharing identical requests across claims. A claim's comparison whose method
+and baseline differ in a declared capability (actions, model, information) gets a *matched
+baseline* variant; with `--sensitivity` a claim gets one variant per alternative of each
+unstated choice of its domains. Execution runs the requests, evaluation reads the plans,
+the checks turn the variants' verdicts into findings; all of them read this module and
+none of them is read by it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import hashlib
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from audit import plugins
-from audit.claims import blocks
+from audit import __version__, plugins, registry
+from audit.cache import canonical_json, code_fingerprint, digest, encode_plain, module_of
+from audit.claims import LoadedClaim, blocks
+from audit.errors import UsageError
+from audit.messages import described
 
 __all__ = [
+    "SEED_STREAM",
+    "ClaimPlan",
+    "Plan",
+    "ResolvedCondition",
+    "RunRequest",
     "Variant",
     "capabilities",
     "capability_differences",
     "contrast_of",
     "matched_override",
     "mismatched_capabilities",
+    "plan",
     "plan_variants",
+    "run_identity",
+    "run_key",
+    "run_seed",
+    "solver_fingerprint",
 ]
+
+
+@dataclass(frozen=True)
+class RunRequest:
+    """One run: a solver on one map with fully resolved parameters and one seed."""
+
+    key: str
+    solver: str
+    map_spec: Any
+    map_label: str
+    map_digest: str
+    params: dict[str, Any]
+    seed: int | None  # the seed index 0..n-1 (None: a deterministic solver's one run)
+    solver_seed: int | None = None  # what the solver receives: `run_seed` of the run
+
+    @property
+    def run_id(self) -> str:
+        """Return the short run id shown in tables."""
+        return self.key[:16]
+
+
+@dataclass
+class ResolvedCondition:
+    """A claim's condition with its solver, merged parameters, maps and seeds resolved."""
+
+    name: str
+    solver: str
+    info: registry.SolverInfo
+    params: dict[str, Any]
+    pinned: frozenset[str]  # parameters the claim file sets explicitly
+    maps: list[Any]
+    labels: list[str]
+    digests: list[str]
+    seeds: list[int | None]
+    keys: list[list[str]] = field(default_factory=list)  # per map, per seed
+    source: str = ""  # the claim file's condition this one derives from
+
+    def all_keys(self) -> list[str]:
+        """Return every run key of this condition."""
+        return [k for per_map in self.keys for k in per_map]
+
+
+@dataclass
+class ClaimPlan:
+    """Everything needed to evaluate one claim once its runs are done."""
+
+    claim: LoadedClaim
+    samples: list[dict[str, ResolvedCondition]]  # per block: sample name -> condition
+    variants: list[Variant] = field(default_factory=list)
+    error: str | None = None
+    # Every condition of the claim file, resolved, in its order (figures draw those no
+    # block reads too, e.g. a condition shown for contrast).
+    conditions: dict[str, ResolvedCondition] = field(default_factory=dict)
+
+    def run_keys(self, *, variants: bool = True) -> list[str]:
+        """Return the run keys of the claim's blocks (and of its variants)."""
+        out: list[str] = []
+        for per_block in self.samples:
+            for cond in per_block.values():
+                out.extend(cond.all_keys())
+        if variants:
+            for v in self.variants:
+                for per_block in v.replace:
+                    for cond in per_block.values():
+                        out.extend(cond.all_keys())
+        return list(dict.fromkeys(out))
+
+
+@dataclass
+class Plan:
+    """Run requests deduplicated across claims, and the per-claim plans that use them."""
+
+    claims: list[ClaimPlan]
+    requests: dict[str, RunRequest]
+    maps: dict[str, Any]  # map digest -> map object
+    seeds_override: int | None = None
+
+    def claim_ids_by_key(self) -> dict[str, list[str]]:
+        """Return, per run key, the ids of the claims that need it."""
+        out: dict[str, list[str]] = {}
+        for cp in self.claims:
+            for k in cp.run_keys():
+                out.setdefault(k, []).append(cp.claim.id)
+        return out
+
+
+def run_identity(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],
+                 seed: int | None) -> str:
+    """Return what a run is, whatever code runs it: solver name, map content, params, seed.
+
+    No code fingerprint or version: a run's identity (and whatever is derived from it)
+    stays the same when its solver's code is edited; only its cache key changes.
+    """
+    return digest({"solver": info.name, "map": map_digest, "params": params, "seed": seed})
+
+
+# The solver contract's one source of randomness (docs/architecture.md): a run's `seed` is
+# derived from the run's identity alone (solver name, map content digest, parameters, seed
+# index), never from code or package versions, so two conditions that differ only in a
+# parameter draw independent streams, and one run draws the same stream on every backend.
+SEED_STREAM = "int(sha256(canonical JSON of solver, map digest, params, seed index)[:8]) >> 1"
+
+
+def run_seed(solver: str, map_digest: str, params: dict[str, Any],
+             seed: int | None) -> int | None:
+    """Return the 63-bit seed a solver receives for seed index `seed` (None stays None).
+
+    The solver's `np.random.default_rng(seed)` (or `SeedSequence(seed)`) then hashes it
+    into its stream, so that is a SeedSequence whose entropy is the run identity's hash.
+    """
+    if seed is None:
+        return None
+    h = hashlib.sha256(canonical_json({"solver": solver, "map": map_digest, "params": params,
+                                       "seed": seed}).encode("utf-8")).digest()
+    return int.from_bytes(h[:8], "big") >> 1  # non-negative in a signed 64-bit integer too
+
+
+def run_key(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],
+            seed: int | None) -> str:
+    """Return the cache address of a run: its identity and the code that computes it."""
+    return digest({"run": run_identity(info, map_digest, params, seed),
+                   "solver_version": info.version, "code": solver_fingerprint(info),
+                   "audit_version": __version__, "seed_stream": SEED_STREAM})
+
+
+def solver_fingerprint(info: registry.SolverInfo) -> str:
+    """Return the fingerprint of the code a solver's runs execute (`cache.code_fingerprint`)."""
+    return code_fingerprint(*sorted({module_of(f) for f in (info.fn, info.batch)
+                                     if f is not None}))
+
+
+class _RunNamer:
+    """Name the runs of one condition: `run_key` and `run_seed`, the parameters encoded once.
+
+    Planning names thousands of runs that differ only in map and seed; this writes the
+    same canonical JSON as `run_identity`, `run_key` and `run_seed` (a test holds them
+    equal), with the condition's part serialised once instead of once per run.
+    """
+
+    def __init__(self, info: registry.SolverInfo, params: dict[str, Any], code: str) -> None:
+        self.solver = encode_plain(info.name)
+        self.params = canonical_json(params)
+        self.key_head = (f'{{"audit_version":{encode_plain(__version__)},'
+                         f'"code":{encode_plain(code)},"run":')
+        self.key_tail = (f',"seed_stream":{encode_plain(SEED_STREAM)},'
+                         f'"solver_version":{encode_plain(info.version)}}}')
+
+    def name(self, map_digest: str, seed: int | None) -> tuple[str, int | None]:
+        """Return (run key, solver seed) of the run on `map_digest` with seed index `seed`."""
+        identity_text = (f'{{"map":{encode_plain(map_digest)},"params":{self.params},'
+                         f'"seed":{encode_plain(seed)},"solver":{self.solver}}}')
+        h = hashlib.sha256(identity_text.encode("ascii"))
+        identity = h.hexdigest()
+        key = hashlib.sha256((self.key_head + encode_plain(identity) + self.key_tail)
+                             .encode("ascii")).hexdigest()
+        solver_seed = None if seed is None else int.from_bytes(h.digest()[:8], "big") >> 1
+        return key, solver_seed
+
+
+class _Planner:
+    """Resolve conditions once each, loading each map once, registering every request."""
+
+    def __init__(self, seeds_override: int | None) -> None:
+        self.seeds_override = seeds_override
+        self.requests: dict[str, RunRequest] = {}
+        self.maps: dict[str, Any] = {}
+        self._map_cache: dict[tuple[str, str], tuple[Any, str, str]] = {}
+        self._fingerprints: dict[str, str] = {}
+
+    def load_map(self, domain: registry.DomainInfo, spec: Any) -> tuple[Any, str, str]:
+        """Return (map object, digest, label) of a map spec, loading it once."""
+        ck = (domain.name, canonical_json(spec))
+        if ck not in self._map_cache:
+            obj = domain.load_map(spec)
+            d = str(domain.map_digest(obj))
+            self._map_cache[ck] = (obj, d, str(domain.map_label(spec)))
+            self.maps.setdefault(d, obj)
+        return self._map_cache[ck]
+
+    def resolve(self, name: str, cond: Any, claim: Any,
+                override: dict[str, Any] | None = None) -> ResolvedCondition:
+        """Resolve one condition (with parameter overrides) and register its requests."""
+        info = plugins.get_solver(cond.solver)
+        domain = plugins.get_domain(info.domain)
+        params = {**dict(info.defaults), **cond.params, **(override or {})}
+        if info.deterministic:
+            seeds: list[int | None] = [None]  # seeds are ignored: one run per map
+        else:
+            n = (self.seeds_override or cond.seeds or claim.seeds
+                 or plugins.default_seeds(info.domain))
+            seeds = list(range(n))
+        rc = ResolvedCondition(name, cond.solver, info, params, frozenset(cond.params), [], [],
+                               [], seeds, source=name)
+        namer = _RunNamer(info, params, self._fingerprint(info))
+        for spec in cond.instances:
+            _, d, label = self.load_map(domain, spec)
+            rc.maps.append(spec)
+            rc.labels.append(label)
+            rc.digests.append(d)
+            per_map = []
+            for s in seeds:
+                key, solver_seed = namer.name(d, s)
+                per_map.append(key)
+                if key not in self.requests:
+                    self.requests[key] = RunRequest(key, cond.solver, spec, label, d, params, s,
+                                                    solver_seed)
+            rc.keys.append(per_map)
+        return rc
+
+    def _fingerprint(self, info: registry.SolverInfo) -> str:
+        """Return `solver_fingerprint(info)`, worked out once per solver per plan."""
+        if info.name not in self._fingerprints:
+            self._fingerprints[info.name] = solver_fingerprint(info)
+        return self._fingerprints[info.name]
+
+    def with_params(self, rc: ResolvedCondition, claim: Any, name: str,
+                    override: dict[str, Any]) -> ResolvedCondition:
+        """Return a copy of a resolved condition with some parameters replaced."""
+        source = rc.source or rc.name
+        cond = claim.conditions[source]
+        out = self.resolve(source, cond, claim, {**_overrides(rc, cond), **override})
+        out.name = name
+        return out
+
+
+def _overrides(rc: ResolvedCondition, cond: Any) -> dict[str, Any]:
+    """Return the parameters of a resolved condition that differ from its claim file's."""
+    base = {**dict(rc.info.defaults), **cond.params}
+    return {k: v for k, v in rc.params.items() if base.get(k) != v}
+
+
+def _block_samples(planner: _Planner, claim: Any, block: Any,
+                   base: dict[str, ResolvedCondition]) -> dict[str, ResolvedCondition]:
+    """Return the conditions a block reads, by the sample name `evaluate_block` expects."""
+    if block.kind == "consistency":
+        return {}
+    if block.kind == "sensitivity":
+        rc = base[block.condition]
+        p, (sx, sy) = block.parameter, block.settings
+        return {
+            "x": planner.with_params(rc, claim, f"{rc.name} ({p}={sx!r})", {p: sx}),
+            "y": planner.with_params(rc, claim, f"{rc.name} ({p}={sy!r})", {p: sy}),
+        }
+    if block.kind == "value":
+        names = [block.condition]
+    elif block.kind == "comparison":
+        names = [block.method, *([block.baseline] if isinstance(block.baseline, str)
+                                 else block.baseline)]
+    else:
+        names = [block.a, block.b]
+    return {n: base[n] for n in names}
+
+
+def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
+         sensitivity: bool = False) -> Plan:
+    """Turn claims into deduplicated run requests and per-claim evaluation plans."""
+    if seeds is not None and not 1 <= seeds <= 1000:
+        raise UsageError(f"'--seeds' must be between 1 and 1000 (got {seeds!r})")
+    planner = _Planner(seeds)
+    out: list[ClaimPlan] = []
+    for lc in claims:
+        claim = lc.spec
+        try:
+            base = {name: planner.resolve(name, cond, claim)
+                    for name, cond in claim.conditions.items()}
+            samples = [_block_samples(planner, claim, block, base) for _, block in blocks(claim)]
+            cp = ClaimPlan(lc, samples, conditions=base)
+            cp.variants = plan_variants(cp, planner, sensitivity=sensitivity)
+        except Exception as exc:  # a map or solver that fails at planning: this claim only
+            cp = ClaimPlan(lc, [], error=described(exc))
+        out.append(cp)
+    return Plan(out, planner.requests, planner.maps, seeds)
 
 
 @dataclass
@@ -34,7 +322,7 @@ class Variant:
 
     kind: str  # "matched_baseline" | "fragile_spec"
     label: str
-    replace: list[dict[str, Any]]  # per block: sample name -> engine.ResolvedCondition
+    replace: list[dict[str, Any]]  # per block: sample name -> ResolvedCondition
     meta: dict[str, Any] = field(default_factory=dict)
     blocks: list[int] | None = None  # block indexes evaluated; None: all
 

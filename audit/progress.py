@@ -1,10 +1,11 @@
-"""Feedback while `audit verify` runs, drawn from the engine's progress events.
+"""Progress events, and the feedback `audit verify` draws from them while it runs.
 
 On a terminal: a rich progress bar with the runs done, an ETA and the claims whose runs are
 still running, then a bar of claims evaluated. Off a terminal (CI, pipes): one line per
 claim with its verdict and time, like `pytest -v`, and a runs line at the start, at the end
 and after every `interval` seconds without output, so a log is never silent for minutes.
-The engine never prints; this module is the only reader of its events.
+The engine never prints: execution and evaluation emit the frozen events defined here
+(`RunsProgress`, `ClaimEvaluated`), and this module is the only reader of them.
 """
 
 from __future__ import annotations
@@ -12,11 +13,54 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import IO, Any
 
-from audit.engine import ClaimEvaluated, ProgressEvent, RunsProgress
+__all__ = [
+    "BarProgress",
+    "ClaimEvaluated",
+    "LineProgress",
+    "ProgressEvent",
+    "ProgressFn",
+    "RunsProgress",
+    "claim_line",
+    "progress_for",
+    "running_text",
+]
 
-__all__ = ["BarProgress", "LineProgress", "claim_line", "progress_for", "running_text"]
+# --------------------------------------------------------------------------- events
+# Execution and evaluation report what they are doing through these events and never print:
+# the CLI draws a bar on a terminal and writes lines elsewhere, the pytest plugin ignores them.
+
+@dataclass(frozen=True)
+class RunsProgress:
+    """Runs done so far; `remaining` names the claims whose runs are still running."""
+
+    done: int
+    total: int
+    finished: tuple[str, ...] = ()  # run keys finished since the previous event
+    remaining: tuple[tuple[str, int], ...] = ()  # (claim id, runs left), claims with any left
+
+
+@dataclass(frozen=True)
+class ClaimEvaluated:
+    """One claim's verdict decided (`index` of `count`, counting from 1)."""
+
+    claim_id: str
+    verdict: str
+    expected_verdict: str
+    as_expected: bool
+    seconds: float  # its evaluation plus the compute time of the runs it needed (not cached)
+    index: int
+    count: int
+    cached: bool = False  # the verdict came from the claim-result cache
+
+
+ProgressEvent = RunsProgress | ClaimEvaluated
+ProgressFn = Callable[[ProgressEvent], None]
+
+
+# --------------------------------------------------------------------------- feedback
 
 # Off a terminal, a runs line after this many seconds without output (CI kills silent jobs
 # after ten minutes; a minute of silence already looks hung).

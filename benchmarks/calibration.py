@@ -28,8 +28,8 @@ import numpy as np
 
 from audit import registry, verdict
 from audit.claims import validate_claim
-from audit.engine import run_seed
 from audit.params import Metric
+from audit.plan import run_seed
 from audit.registry import DomainInfo, SolverInfo
 
 __all__ = ["Cell", "main", "register", "run"]

@@ -6,7 +6,7 @@ Reads each run's recorded `seconds` from a run cache that a cold `audit verify` 
 then computes the makespan of the execution phase on `--workers` workers (each chunk to
 the first free worker, in order, as joblib hands them out) under the chunking of before
 issue 19 (`count_chunks`, frozen here: count-sized chunks in plan order) and today's
-(`engine._chunks`: cost-sized, costliest first). The other jobs on a shared machine move
+(`execution._chunks`: cost-sized, costliest first). The other jobs on a shared machine move
 wall times a lot; this replay compares the two schedules on the very same run times.
 """
 
@@ -19,15 +19,15 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
-from audit import engine, spec
+from audit import execution, plan, spec
 from audit.cache import canonical_json
 
 __all__ = ["count_chunks", "makespan", "recorded_seconds"]
 
 
-def count_chunks(misses: list[engine.RunRequest], jobs: int) -> list[list[engine.RunRequest]]:
+def count_chunks(misses: list[plan.RunRequest], jobs: int) -> list[list[plan.RunRequest]]:
     """Return the chunks of before issue 19: groups cut to len/(4 x jobs) runs, plan order."""
-    groups: dict[tuple[str, str], list[engine.RunRequest]] = {}
+    groups: dict[tuple[str, str], list[plan.RunRequest]] = {}
     for r in misses:
         groups.setdefault((r.solver, canonical_json(r.params)), []).append(r)
     size = max(1, math.ceil(len(misses) / (max(jobs, 1) * 4)))
@@ -48,7 +48,7 @@ def recorded_seconds(cache_dir: Path) -> dict[tuple, float]:
     return out
 
 
-def makespan(chunks: list[list[engine.RunRequest]], seconds: Callable[[engine.RunRequest],
+def makespan(chunks: list[list[plan.RunRequest]], seconds: Callable[[plan.RunRequest],
              float], workers: int) -> float:
     """Return when the last worker finishes, each chunk going to the first free worker."""
     free = [0.0] * workers
@@ -65,18 +65,18 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--claims", default="claims/")
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args(argv)
-    plan = engine.plan(spec.load_claims([args.claims]))
+    planned = plan.plan(spec.load_claims([args.claims]))
     recorded = recorded_seconds(args.cache_dir)
-    runs = [r for r in plan.requests.values()
+    runs = [r for r in planned.requests.values()
             if (r.solver, r.map_digest, canonical_json(r.params), r.seed) in recorded]
 
-    def seconds(r: engine.RunRequest) -> float:
+    def seconds(r: plan.RunRequest) -> float:
         return recorded[(r.solver, r.map_digest, canonical_json(r.params), r.seed)]
 
     total = sum(seconds(r) for r in runs)
     old = makespan(count_chunks(runs, args.workers), seconds, args.workers)
-    new = makespan(engine._chunks(runs, args.workers), seconds, args.workers)
-    print(f"{len(runs)} of {len(plan.requests)} runs recorded; {total:.1f} s in all, "
+    new = makespan(execution._chunks(runs, args.workers), seconds, args.workers)
+    print(f"{len(runs)} of {len(planned.requests)} runs recorded; {total:.1f} s in all, "
           f"{total / args.workers:.1f} s ideal on {args.workers} workers")
     print(f"before issue 19: {old:.1f} s   now: {new:.1f} s   ratio {old / new:.2f}x")
 

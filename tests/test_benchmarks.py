@@ -153,18 +153,18 @@ def test_scaling_study_measures_and_fits_each_series() -> None:
 def test_schedule_replay_puts_a_long_tail_first() -> None:
     # The replay of issue 19: 20 one-second runs in one count-sized chunk handed out last
     # leave one worker busy long after the other; longest first they spread over both.
-    from audit import engine
+    from audit import execution, plan
     from benchmarks import schedule
 
-    cheap = [engine.RunRequest(f"a{i:063x}", "q_learning", 1, "m", "d", {}, i)
+    cheap = [plan.RunRequest(f"a{i:063x}", "q_learning", 1, "m", "d", {}, i)
              for i in range(140)]
-    dear = [engine.RunRequest(f"b{i:063x}", "dqn", 1, "m", "d", {}, i) for i in range(20)]
+    dear = [plan.RunRequest(f"b{i:063x}", "dqn", 1, "m", "d", {}, i) for i in range(20)]
     runs = cheap + dear
 
-    def seconds(r: engine.RunRequest) -> float:
+    def seconds(r: plan.RunRequest) -> float:
         return 1.0 if r.solver == "dqn" else 0.01
 
     old = schedule.makespan(schedule.count_chunks(runs, 2), seconds, 2)
-    new = schedule.makespan(engine._chunks(runs, 2), seconds, 2)
+    new = schedule.makespan(execution._chunks(runs, 2), seconds, 2)
     assert old >= 20.0  # the DQN chunk (20 runs) on one worker, after the cheap ones
     assert new <= (20 + 1.4) / 2 + 1.0  # within one run of the ideal split

@@ -280,7 +280,7 @@ def copied_domain(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, request: pyte
 
 def _solver_fingerprint(info: object) -> str:
     """Return the fingerprint of a solver's runs as a new process would compute it."""
-    from audit.engine import solver_fingerprint
+    from audit.plan import solver_fingerprint
 
     code_fingerprint.cache_clear()
     _module_code.cache_clear()

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from audit import checks, engine, spec
+from audit import checks, engine, plan, spec
 from audit.cache import Cache
 from audit.claims import blocks
 
@@ -191,7 +191,7 @@ def _sig_result(cid: str, p: float, alpha: float = 0.05) -> dict:
 def test_multiple_testing_flags_verdicts_that_change() -> None:
     family = [_sig_result("a", 0.03), _sig_result("b", 0.04), _sig_result("c", 0.5),
               _sig_result("d", 0.0001)]
-    ctx = checks.CheckContext(runs=None, plan=engine.Plan([], {}, {}))
+    ctx = checks.CheckContext(runs=None, plan=plan.Plan([], {}, {}))
     checks.adjust_family(family)
     flagged = {r["id"] for r in family if checks.multiple_testing(r, ctx)}
     assert flagged == {"a", "b"}
@@ -202,12 +202,12 @@ def test_multiple_testing_flags_verdicts_that_change() -> None:
 def test_multiple_testing_is_quiet_for_a_single_test() -> None:
     family = [_sig_result("a", 0.03)]
     checks.adjust_family(family)
-    ctx = checks.CheckContext(runs=None, plan=engine.Plan([], {}, {}))
+    ctx = checks.CheckContext(runs=None, plan=plan.Plan([], {}, {}))
     assert checks.multiple_testing(family[0], ctx) == []
 
 
 def test_unstable_p() -> None:
-    ctx = checks.CheckContext(runs=None, plan=engine.Plan([], {}, {}))
+    ctx = checks.CheckContext(runs=None, plan=plan.Plan([], {}, {}))
     r = _sig_result("a", 0.05)
     r["evidence"].update({"unstable_p": True, "p_interval": [0.046, 0.054],
                           "permutations_tried": [20000, 100000, 200000]})
@@ -317,7 +317,7 @@ def test_a_broken_check_does_not_cost_the_verdict(toy_results, monkeypatch) -> N
 
     monkeypatch.setitem(checks.CHECKS, "broken", broken)
     res = [dict(toy_results["toy-value-deterministic"], findings=[])]
-    checks.run_checks(res, checks.CheckContext(runs=None, plan=engine.Plan([], {}, {})))
+    checks.run_checks(res, checks.CheckContext(runs=None, plan=plan.Plan([], {}, {})))
     assert {"kind": "check_error", "message": "broken failed: RuntimeError: bug"} in \
         res[0]["findings"]
 
@@ -327,7 +327,7 @@ CLAIMS = Path(__file__).resolve().parents[1] / "claims"
 
 def test_only_real_mismatches_remain_in_the_shipped_claims() -> None:
     # Planning only: which comparison of the shipped claims still has a mismatch?
-    p = engine.plan(spec.load_claims([CLAIMS]))
+    p = plan.plan(spec.load_claims([CLAIMS]))
     left = set()
     for cp in p.claims:
         contrast = checks.contrast_of(cp.claim.spec)

@@ -557,9 +557,9 @@ def test_select_never_imports_the_plugin_of_a_claim_left_out(
 
 def test_jobs_above_the_cores_are_capped_with_a_note(write_claim, tmp_path: Path, capsys,
                                                      monkeypatch: pytest.MonkeyPatch) -> None:
-    from audit import engine
+    from audit import engine, execution
 
-    monkeypatch.setattr(engine, "usable_cores", lambda: 2)
+    monkeypatch.setattr(execution, "usable_cores", lambda: 2)
     seen = []
     real = engine.verify
 
@@ -573,7 +573,7 @@ def test_jobs_above_the_cores_are_capped_with_a_note(write_claim, tmp_path: Path
     assert seen == [2]
     assert "audit: note: '--jobs' 24 is more than the 2 usable cores; running 2 workers" in \
         capsys.readouterr().err
-    assert engine.resolve_jobs(24) == 2 and engine.resolve_jobs(None) == 2
+    assert execution.resolve_jobs(24) == 2 and execution.resolve_jobs(None) == 2
 
 
 # --------------------------------------------------------------------------- issue 18

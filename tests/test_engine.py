@@ -11,7 +11,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from audit import engine, registry, spec
+from audit import engine, execution, plan, plugins, registry, spec
+from audit import results as results_mod
 from audit.cache import Cache
 from audit.claims import KINDS
 
@@ -33,9 +34,11 @@ def _claim(write_claim, header, body: str, name: str | None = None):
     return spec.load_claims([write_claim(body.replace("HEADER\n", header), name)])
 
 
-def test_public_names() -> None:
-    for name in engine.__all__:
-        assert hasattr(engine, name)
+@pytest.mark.parametrize("module", [engine, plan, execution, results_mod],
+                         ids=lambda m: m.__name__)
+def test_public_names(module) -> None:
+    for name in module.__all__:
+        assert hasattr(module, name)
 
 
 def test_every_kind_end_to_end(toy_claims, tmp_path: Path) -> None:
@@ -89,23 +92,23 @@ def test_identical_requests_run_once(write_claim, header) -> None:
     """
     hdr = "\n  ".join(header.strip().splitlines())
     claims = spec.load_claims([write_claim(textwrap.dedent(body).replace("HEADER", hdr))])
-    p = engine.plan(claims)
+    p = plan.plan(claims)
     assert len(p.requests) == 10  # 2 maps x 5 seeds, shared by both claims
-    assert engine.plan(claims, seeds=3).requests.__len__() == 6
+    assert plan.plan(claims, seeds=3).requests.__len__() == 6
 
 
 def test_run_key_depends_on_the_run_only() -> None:
     from audit import registry
 
     info = registry.get_solver("toy_normal")
-    k = engine.run_key(info, "d" * 64, {"mean": 0.0}, 1)
-    assert k == engine.run_key(info, "d" * 64, {"mean": 0.0}, 1)
-    assert k != engine.run_key(info, "d" * 64, {"mean": 0.0}, 2)
-    assert k != engine.run_key(info, "e" * 64, {"mean": 0.0}, 1)
+    k = plan.run_key(info, "d" * 64, {"mean": 0.0}, 1)
+    assert k == plan.run_key(info, "d" * 64, {"mean": 0.0}, 1)
+    assert k != plan.run_key(info, "d" * 64, {"mean": 0.0}, 2)
+    assert k != plan.run_key(info, "e" * 64, {"mean": 0.0}, 1)
     import dataclasses
 
     bumped = dataclasses.replace(info, version="2")
-    assert k != engine.run_key(bumped, "d" * 64, {"mean": 0.0}, 1)
+    assert k != plan.run_key(bumped, "d" * 64, {"mean": 0.0}, 1)
 
 
 INCONCLUSIVE = """\
@@ -212,15 +215,15 @@ def test_batch_is_used_and_a_failing_batch_falls_back() -> None:
         raise RuntimeError("no batch today")
 
     items = [(f"{i:064x}", {}, i) for i in range(4)]
-    good = engine._run_chunk(fn, batch, {"k": 2}, items, None)
+    good = execution._run_chunk(fn, batch, {"k": 2}, items, None)
     assert calls == [4] and [r[1]["v"] for r in good] == [0, 2, 4, 6]
-    assert [r[1] for r in engine._run_chunk(fn, broken, {"k": 2}, items, None)] == \
+    assert [r[1] for r in execution._run_chunk(fn, broken, {"k": 2}, items, None)] == \
         [r[1] for r in good]
 
 
 def test_chunks_give_each_worker_many_runs() -> None:
-    reqs = [engine.RunRequest(f"{i:064x}", "s", 1, "m", "d", {"a": i % 2}, i) for i in range(100)]
-    chunks = engine._chunks(reqs, jobs=2)
+    reqs = [plan.RunRequest(f"{i:064x}", "s", 1, "m", "d", {"a": i % 2}, i) for i in range(100)]
+    chunks = execution._chunks(reqs, jobs=2)
     assert all(len({c.params["a"] for c in chunk}) == 1 for chunk in chunks)
     assert 8 <= len(chunks) <= 10 and sum(map(len, chunks)) == 100
 
@@ -237,11 +240,11 @@ def test_chunks_start_the_costliest_runs_first(monkeypatch: pytest.MonkeyPatch) 
     # last, so a cold verification waited on them; they must go first, one or few a chunk.
     _costed(monkeypatch, "sched_cheap", lambda p: 0.01, batch=lambda ms, ss, **p: [])
     _costed(monkeypatch, "sched_dear", lambda p: 1.0 * p["episodes"] / 1000)
-    cheap = [engine.RunRequest(f"a{i:063x}", "sched_cheap", 1, "m", "d", {}, i)
+    cheap = [plan.RunRequest(f"a{i:063x}", "sched_cheap", 1, "m", "d", {}, i)
              for i in range(40)]
-    dear = [engine.RunRequest(f"b{i:063x}", "sched_dear", 1, "m", "d", {"episodes": 1000}, i)
+    dear = [plan.RunRequest(f"b{i:063x}", "sched_dear", 1, "m", "d", {"episodes": 1000}, i)
             for i in range(20)]
-    chunks = engine._chunks(cheap + dear, jobs=2)
+    chunks = execution._chunks(cheap + dear, jobs=2)
     assert sum(map(len, chunks)) == 60
     assert all(r.solver == "sched_dear" for chunk in chunks[:20] for r in chunk)
     assert all(len(chunk) == 1 for chunk in chunks if chunk[0].solver == "sched_dear")
@@ -256,20 +259,20 @@ def test_chunks_start_the_costliest_runs_first(monkeypatch: pytest.MonkeyPatch) 
 def test_a_broken_cost_estimate_falls_back(monkeypatch: pytest.MonkeyPatch, cost: Any) -> None:
     _costed(monkeypatch, "sched_broken", cost)
     info = registry.get_solver("sched_broken")
-    assert engine._run_cost(info, {}) == engine.DEFAULT_RUN_COST
+    assert execution._run_cost(info, {}) == execution.DEFAULT_RUN_COST
 
 
 def test_declared_costs_put_the_dqn_before_q_learning() -> None:
-    dqn, ql = registry.get_solver("dqn"), registry.get_solver("q_learning")
-    assert engine._run_cost(dqn, dict(dqn.defaults)) > 20 * engine._run_cost(
+    dqn, ql = plugins.get_solver("dqn"), plugins.get_solver("q_learning")  # loads the domains
+    assert execution._run_cost(dqn, dict(dqn.defaults)) > 20 * execution._run_cost(
         ql, dict(ql.defaults))
-    assert engine._run_cost(ql, {**ql.defaults, "episodes": 20_000}) > engine._run_cost(
+    assert execution._run_cost(ql, {**ql.defaults, "episodes": 20_000}) > execution._run_cost(
         ql, dict(ql.defaults))
 
 
 def test_write_results_fallback(toy_claims, tmp_path: Path) -> None:
     results, runs = engine.verify(toy_claims[:1], cache=Cache(tmp_path / "c"), jobs=1)
-    paths = engine.write_results(results, runs, tmp_path / "out")
+    paths = results_mod.write_results(results, runs, tmp_path / "out")
     assert [p.name for p in paths] == ["results.json", "runs.csv"]
     assert json.loads(paths[0].read_text())["claims"][0]["id"] == toy_claims[0].id
     assert paths[1].read_text().startswith(
@@ -400,14 +403,14 @@ def test_the_same_claim_under_other_ids_gets_the_same_numbers(write_claim, heade
 
 
 def test_every_run_gets_its_own_stream_from_its_identity() -> None:
-    a = engine.run_seed("toy_normal", "d1", {"mean": 0.0}, 0)
-    assert a == engine.run_seed("toy_normal", "d1", {"mean": 0.0}, 0)
-    others = {engine.run_seed("toy_normal", "d1", {"mean": 0.01}, 0),
-              engine.run_seed("toy_normal", "d2", {"mean": 0.0}, 0),
-              engine.run_seed("toy_normal", "d1", {"mean": 0.0}, 1),
-              engine.run_seed("toy_const", "d1", {"mean": 0.0}, 0)}
+    a = plan.run_seed("toy_normal", "d1", {"mean": 0.0}, 0)
+    assert a == plan.run_seed("toy_normal", "d1", {"mean": 0.0}, 0)
+    others = {plan.run_seed("toy_normal", "d1", {"mean": 0.01}, 0),
+              plan.run_seed("toy_normal", "d2", {"mean": 0.0}, 0),
+              plan.run_seed("toy_normal", "d1", {"mean": 0.0}, 1),
+              plan.run_seed("toy_const", "d1", {"mean": 0.0}, 0)}
     assert a not in others and len(others) == 4
-    assert 0 <= a < 2 ** 63 and engine.run_seed("toy_normal", "d1", {}, None) is None
+    assert 0 <= a < 2 ** 63 and plan.run_seed("toy_normal", "d1", {}, None) is None
 
 
 PARAM_ONLY = """\
@@ -430,7 +433,7 @@ def test_conditions_that_differ_in_a_parameter_draw_independent_streams(
     # A plugin seeding `default_rng(seed)` gave both conditions the same draws (a
     # difference of exactly 0.001 on every seed, p = 0.99) when it received raw seeds.
     claims = _claim(write_claim, header, PARAM_ONLY)
-    p = engine.plan(claims)
+    p = plan.plan(claims)
     ra, rb = (p.claims[0].samples[0][n] for n in ("a", "b"))
     seeds_a = [p.requests[k].solver_seed for k in ra.keys[0]]
     seeds_b = [p.requests[k].solver_seed for k in rb.keys[0]]
@@ -444,8 +447,8 @@ def test_conditions_that_differ_in_a_parameter_draw_independent_streams(
 def test_batched_runs_equal_single_runs_with_derived_seeds(write_claim, header,
                                                           tmp_path) -> None:
     claims = _claim(write_claim, header, PARAM_ONLY)
-    p = engine.plan(claims)
-    batched = engine.execute(p.requests, p.maps, cache=Cache(enabled=False), jobs=1)
+    p = plan.plan(claims)
+    batched = execution.execute(p.requests, p.maps, cache=Cache(enabled=False), jobs=1)
     from audit import registry
 
     info = registry.get_solver("toy_normal")
@@ -468,9 +471,9 @@ def test_the_run_namer_names_runs_as_run_key_and_run_seed(params, map_digest, se
     # Planning names runs with `_RunNamer` (the parameters encoded once per condition);
     # it must give exactly `run_key` and `run_seed`, or every cache entry and seed moves.
     info = registry.get_solver(solver)
-    namer = engine._RunNamer(info, params, engine.solver_fingerprint(info))
-    assert namer.name(map_digest, seed) == (engine.run_key(info, map_digest, params, seed),
-                                            engine.run_seed(info.name, map_digest, params, seed))
+    namer = plan._RunNamer(info, params, plan.solver_fingerprint(info))
+    assert namer.name(map_digest, seed) == (plan.run_key(info, map_digest, params, seed),
+                                            plan.run_seed(info.name, map_digest, params, seed))
 
 
 def test_the_runs_table_is_the_table_of_its_rows() -> None:
@@ -479,10 +482,10 @@ def test_the_runs_table_is_the_table_of_its_rows() -> None:
     # (given, it wins), one scalar in one run and JSON in another, and runs without it.
     import pandas as pd
 
-    reqs = {f"{i:064x}": engine.RunRequest(f"{i:064x}", "s", 1, f"m{i}", "d", {"a": i % 2}, i)
+    reqs = {f"{i:064x}": plan.RunRequest(f"{i:064x}", "s", 1, f"m{i}", "d", {"a": i % 2}, i)
             for i in range(4)}
     keys = list(reqs)
-    enc = engine.EncodedJSON
+    enc = results_mod.EncodedJSON
     results = {
         keys[0]: {"metrics": {"x": 1.0, "seconds": 9.0, "p": enc("[1]")}, "error": None,
                   "seconds": 0.5, "cache_hit": True, "checksum": "c"},
@@ -491,7 +494,7 @@ def test_the_runs_table_is_the_table_of_its_rows() -> None:
         keys[2]: {"metrics": None, "error": "boom", "seconds": 0.0, "cache_hit": False,
                   "checksum": None},
     }
-    table = engine.build_runs_table(engine.Plan([], reqs, {}), results)
+    table = results_mod.build_runs_table(plan.Plan([], reqs, {}), results)
     rows = []
     for key, req in reqs.items():
         res = results.get(key, {"metrics": None, "error": "not run", "seconds": 0.0,
@@ -502,10 +505,10 @@ def test_the_runs_table_is_the_table_of_its_rows() -> None:
                      "seed": req.seed, "cache_hit": res["cache_hit"], "instance_digest": "d",
                      "seconds": res["seconds"], "error": res["error"],
                      **{k: str(v) for k, v in (res["metrics"] or {}).items()
-                        if isinstance(v, engine.EncodedJSON)},
+                        if isinstance(v, results_mod.EncodedJSON)},
                      **{k: v for k, v in (res["metrics"] or {}).items()
-                        if not isinstance(v, engine.EncodedJSON)}})
-    expected = pd.DataFrame(rows, columns=[*engine._BASE_COLUMNS, "x", "y", "p", "x"])
+                        if not isinstance(v, results_mod.EncodedJSON)}})
+    expected = pd.DataFrame(rows, columns=[*results_mod._BASE_COLUMNS, "x", "y", "p", "x"])
     expected["seed"] = expected["seed"].astype("Int64")
     pd.testing.assert_frame_equal(table, expected)
     assert table.attrs["json_columns"] == ["p", "x"]

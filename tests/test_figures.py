@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from audit import engine, registry, spec
-from audit.cache import Cache, digest
+from audit import engine, plan, registry, spec
+from audit.cache import Cache, digest, module_of
 from audit.domains.gridworld.figures import common, routes, scaling, tracking
 from audit.domains.gridworld.maps import map_label, resolve_map
 from audit.drawing import FigureError
@@ -151,17 +151,17 @@ def probe(monkeypatch: pytest.MonkeyPatch) -> list[FigureInput]:
 
 def test_a_figure_gets_every_condition_with_its_runs_by_key(write_claim, header, probe):
     claims = spec.load_claims([write_claim(_claim_text(header))])
-    plan = engine.plan(claims)
+    planned = plan.plan(claims)
     _, drawn = _verify(claims)
     (figure,) = probe
     assert [c.name for c in figure.conditions] == ["m", "unused"]  # the file's order
-    cp = plan.claims[0]
+    cp = planned.claims[0]
     for cond in figure.conditions:  # no block reads `unused`: its runs are there anyway
         rc = cp.conditions[cond.name]
         assert [[r.key for r in inst.runs] for inst in cond.instances] == rc.keys
         assert [inst.digest for inst in cond.instances] == rc.digests
         assert dict(cond.params) == rc.params
-        assert all(inst.instance == plan.maps[inst.digest] for inst in cond.instances)
+        assert all(inst.instance == planned.maps[inst.digest] for inst in cond.instances)
     m = figure.condition("m")
     assert m.label == "The method" and m.solver == "toy_const" and m.deterministic
     (run,) = m.instances[0].runs
@@ -421,7 +421,7 @@ def test_no_solver_code_fingerprint_names_the_figure_code() -> None:
     infos = solvers()
     assert {"astar", "tracking", "q_learning", "cliff_sarsa"} <= set(infos)
     for info in infos.values():
-        modules = set(code_modules(engine._module_of(info.fn)))
+        modules = set(code_modules(module_of(info.fn)))
         assert not {m for m in modules if m in ("audit.figures", "audit.drawing", "audit.charts")
                     or ".figures" in m}, info.name
 

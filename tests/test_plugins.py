@@ -286,8 +286,8 @@ def test_the_worked_example_validates_and_verifies_through_its_entry_point(tmp_p
 
 def test_a_plugin_the_workers_cannot_import_is_named_in_one_line(tmp_path: Path) -> None:
     distributed = pytest.importorskip("distributed")
-    from audit.engine import check_workers
     from audit.errors import UsageError
+    from audit.execution import check_workers
 
     pkg = tmp_path / "clientonly_plugin"
     pkg.mkdir()

@@ -12,10 +12,10 @@ from pathlib import Path
 
 import pytest
 
-from audit import cli, engine, progress
+from audit import cli, engine, evaluation, progress
 from audit.cache import Cache
-from audit.engine import ClaimEvaluated, RunsProgress
 from audit.errors import ExitCode
+from audit.progress import ClaimEvaluated, RunsProgress
 from audit.spec import load_claims
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -149,7 +149,7 @@ def test_quiet_libraries_is_scoped() -> None:
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        with engine._quiet_libraries():
+        with evaluation.quiet_libraries():
             np.mean(np.array([]))
         assert not caught
         np.mean(np.array([]))  # outside: the user's filters apply again

@@ -24,7 +24,7 @@ from typing import Any
 import pytest
 
 from audit import claims as claim_model
-from audit import cli, documents, engine, registry, spec
+from audit import cli, documents, engine, execution, registry, spec
 from audit.cache import Cache, CacheWarning
 from audit.errors import ExitCode, PluginError, SpecErrors, UnknownNameError
 
@@ -677,20 +677,21 @@ def _slow_seed_batch(maps, seeds, **params):
 def test_the_timeout_applies_to_each_run_inside_a_batch() -> None:
     # Before, a batch of n runs had n times the limit, so a run 3x over it passed unnoticed.
     items = [(f"k{s}", None, s) for s in range(6)]
-    out = engine._run_chunk(_slow_seed, _slow_seed_batch, {"slow": 3}, items, 1.0)
+    out = execution._run_chunk(_slow_seed, _slow_seed_batch, {"slow": 3}, items, 1.0)
     errors = {key: error for key, _, error, _ in out}
     assert errors.pop("k3").startswith("ClaimTimeout: 'run' must finish within 1 s")
     assert set(errors.values()) == {None}
     # Without a slow run the batch is used as it is, and gives the same numbers.
-    fast = engine._run_chunk(_slow_seed, _slow_seed_batch, {"slow": -1}, items, 1.0)
+    fast = execution._run_chunk(_slow_seed, _slow_seed_batch, {"slow": -1}, items, 1.0)
     assert [m["score"] for _, m, _, _ in fast] == [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
 
 
 def test_jobs_never_exceed_the_usable_cores() -> None:
-    cores = engine.usable_cores()
-    assert engine.resolve_jobs(cores + 22) == cores
-    assert engine.resolve_jobs(None) == engine.resolve_jobs(0) == engine.resolve_jobs(-1) == cores
-    assert engine.resolve_jobs(1) == 1
+    cores = execution.usable_cores()
+    assert execution.resolve_jobs(cores + 22) == cores
+    assert execution.resolve_jobs(None) == execution.resolve_jobs(0) == cores
+    assert execution.resolve_jobs(-1) == cores
+    assert execution.resolve_jobs(1) == 1
 
 
 # --------------------------------------------------------------------------- input hygiene

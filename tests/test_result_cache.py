@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from audit import engine, spec
+from audit import engine, evaluation, plan, spec
 from audit.cache import Cache, CacheWarning
 from audit.report import write_report
 
@@ -100,18 +100,18 @@ def test_a_changed_claim_file_or_changed_runs_invalidate_its_result(
 
 def test_key_names_the_spec_runs_and_flags(write_claim, header) -> None:
     def key(claims, **kw):
-        p = engine.plan(claims, sensitivity=kw.pop("sensitivity", False))
+        p = plan.plan(claims, sensitivity=kw.pop("sensitivity", False))
         results = {k: {"error": None, "seconds": 1.0} for k in p.requests}
-        return engine.claim_result_key(p.claims[0], results, sensitivity=False, timeout=None,
+        return evaluation.claim_result_key(p.claims[0], results, sensitivity=False, timeout=None,
                                        **kw)
 
     base = key(_sig(write_claim, header))
     assert base == key(_sig(write_claim, header))  # deterministic
     assert base != key(_sig(write_claim, header, expect="not significant"))
     assert base != key(_sig(write_claim, header, seeds=9))
-    p = engine.plan(_sig(write_claim, header))
+    p = plan.plan(_sig(write_claim, header))
     results = {k: {"error": None, "seconds": 1.0} for k in p.requests}
-    keys = {engine.claim_result_key(p.claims[0], results, sensitivity=s, timeout=t)
+    keys = {evaluation.claim_result_key(p.claims[0], results, sensitivity=s, timeout=t)
             for s in (False, True) for t in (None, 5.0)}
     assert len(keys) == 4
 
@@ -315,11 +315,11 @@ def test_run_identity_leaves_out_the_code_and_the_cache_key_names_it(monkeypatch
 
     info = registry.get_solver("toy_const")
     args = (info, "d" * 64, {"value": 1.0}, None)
-    identity, key = engine.run_identity(*args), engine.run_key(*args)
+    identity, key = plan.run_identity(*args), plan.run_key(*args)
     assert identity != key
-    monkeypatch.setattr(engine, "solver_fingerprint", lambda info: "0" * 64)
-    assert engine.run_identity(*args) == identity  # the identity never names the code
-    assert engine.run_key(*args) != key
+    monkeypatch.setattr(plan, "solver_fingerprint", lambda info: "0" * 64)
+    assert plan.run_identity(*args) == identity  # the identity never names the code
+    assert plan.run_key(*args) != key
 
 
 # --------------------------------------------------------------------------- damaged entries
