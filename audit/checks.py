@@ -1,9 +1,12 @@
 """Audit findings no other tool makes, one small function each.
 
-A check is `fn(result, ctx) -> list[{"kind", "message"}]`, registered with `@check(kind)`:
-`result` is one ClaimResult dict (after its verdict), `ctx` a `CheckContext` holding the
-runs table, the plan (resolved conditions, hence the registry's metadata) and every
-result of the verification (for family-wide checks such as multiple testing).
+A check is `fn(result, ctx) -> [Finding, ...]`, registered with `@check(kind)`: `result` is
+one frozen `audit.results.ClaimResult` (after its verdict), `ctx` a `CheckContext` holding
+the runs table, the plan (resolved conditions, hence the registry's metadata) and, for the
+family-wide checks such as multiple testing, every result of the verification. A check
+returns findings and never changes a result (it cannot: results are frozen); the pipeline
+attaches the findings (`run_checks` returns them per claim). A plugin's check may still
+return `{"kind", "message", "severity"}` mappings: they are read as Findings.
 
 Two findings need runs the claims themselves do not ask for; `audit.plan.plan_variants`
 adds them to the plan (the matched baseline of a comparison whose method and baseline
@@ -15,8 +18,8 @@ the `audit_add_checks` hook (`audit.plugins.CheckInfo`); they run after the buil
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, replace
 from typing import Any
 
 from audit import plugins
@@ -28,6 +31,7 @@ from audit.plan import (
     matched_override,
     mismatched_capabilities,
 )
+from audit.results import ClaimResult, Finding, PAdjusted, Part
 
 __all__ = [
     "CHECKS",
@@ -47,8 +51,7 @@ __all__ = [
     "run_checks",
 ]
 
-Finding = dict[str, str]
-CheckFn = Callable[[dict[str, Any], "CheckContext"], list[Finding]]
+CheckFn = Callable[[ClaimResult, "CheckContext"], Iterable[Finding]]
 CHECKS: dict[str, CheckFn] = {}
 # Checks that read other claims' results (ctx.results): they run after every claim is
 # evaluated, on every verification, so a claim result cached alone stays valid.
@@ -74,13 +77,13 @@ def check(kind: str, *, family: bool = False) -> Callable[[CheckFn], CheckFn]:
     return deco
 
 
-@dataclass
+@dataclass(frozen=True)
 class CheckContext:
     """What checks may consult besides the claim result itself."""
 
     runs: Any  # pandas.DataFrame, the runs table
     plan: Any  # audit.plan.Plan
-    results: list[dict[str, Any]] = field(default_factory=list)
+    results: tuple[ClaimResult, ...] = ()  # every result of the verification (family checks)
     alpha: float = 0.05
 
     def claim_plan(self, claim_id: str) -> Any:
@@ -91,18 +94,23 @@ class CheckContext:
         return None
 
 
-def _block_evidence(result: dict[str, Any]) -> Iterator[tuple[int, dict[str, Any], str]]:
-    """Yield (block index, block outcome dict, label) for a claim or each part of it."""
-    if result["kind"] == "all":
-        for i, part in enumerate(result["evidence"].get("parts", [])):
-            yield i, part, part["label"]
+# A block's outcome: a part of an all-of claim, or the claim's result itself (its only block);
+# both have the kind, verdict, observed and published values, band and evidence read here.
+Outcome = Part | ClaimResult
+
+
+def _block_evidence(result: ClaimResult) -> Iterator[tuple[int, Outcome, str]]:
+    """Yield (block index, block outcome, label) for a claim or each part of it."""
+    if result.kind == "all":
+        for i, part in enumerate(result.evidence.parts):
+            yield i, part, part.label
     else:
-        yield 0, result, result["id"]
+        yield 0, result, result.id
 
 
-def _prefix(result: dict[str, Any], label: str) -> str:
+def _prefix(result: ClaimResult, label: str) -> str:
     """Return 'part X: ' for a part of an `all` claim, else ''."""
-    return f"{label}: " if result["kind"] == "all" else ""
+    return f"{label}: " if result.kind == "all" else ""
 
 
 # --------------------------------------------------------------------------- helpers
@@ -133,13 +141,13 @@ def _within_sd(ctx: CheckContext, conds: list[Any], metric: str) -> float | None
     return math.sqrt(sum(variances) / len(variances)) if variances else None
 
 
-def _published_effect(block: Any, outcome: dict[str, Any]) -> float | None:
+def _published_effect(block: Any, outcome: Outcome) -> float | None:
     """Return a comparison's published effect in metric units (method minus baseline)."""
-    pub = outcome.get("published")
+    pub = outcome.published
     if pub is None:
         return None
-    pub = (pub[0] + pub[1]) / 2 if isinstance(pub, list) else float(pub)
-    b = outcome["evidence"].get("mean_baseline")
+    pub = (pub[0] + pub[1]) / 2 if isinstance(pub, tuple) else float(pub)
+    b = outcome.evidence.mean_baseline
     how = block.difference
     if how == "absolute":
         return pub
@@ -152,9 +160,9 @@ def _published_effect(block: Any, outcome: dict[str, Any]) -> float | None:
     return (pub - 1.0) * b  # ratio
 
 
-def _block(ctx: CheckContext, result: dict[str, Any], index: int) -> tuple[Any, Any]:
+def _block(ctx: CheckContext, result: ClaimResult, index: int) -> tuple[Any, Any]:
     """Return (block spec, ClaimPlan) of a result's block."""
-    cp = ctx.claim_plan(result["id"])
+    cp = ctx.claim_plan(result.id)
     if cp is None or not cp.samples:
         return None, cp
     return blocks(cp.claim.spec)[index][1], cp
@@ -162,15 +170,15 @@ def _block(ctx: CheckContext, result: dict[str, Any], index: int) -> tuple[Any, 
 
 # --------------------------------------------------------------------------- checks
 
-def _expects_no_difference(block: Any, outcome: dict[str, Any]) -> bool:
+def _expects_no_difference(block: Any, outcome: Outcome) -> bool:
     """Return whether a block's expected outcome is "no difference" (a small effect is it)."""
     if block.kind == "significance":
         return block.expect == "not significant"
     if block.kind == "comparison":
         # The published value (or range) is "no difference", not merely the band around it.
-        pub = outcome.get("published")
+        pub = outcome.published
         null = 1.0 if block.difference == "ratio" else 0.0
-        if isinstance(pub, list):
+        if isinstance(pub, tuple):
             return pub[0] <= null <= pub[1]
         return pub is not None and float(pub) == null
     return False
@@ -203,7 +211,7 @@ def _ignores_seed(ctx: CheckContext, rc: Any) -> bool:
 
 
 @check("zero_variance")
-def zero_variance(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+def zero_variance(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     """Flag a stochastic solver whose metric never varies across seeds, saying why it matters.
 
     A 0/1 metric that is averaged is not flagged: its proportion interval (Wilson) already
@@ -237,13 +245,13 @@ def zero_variance(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
                 why = (f" although its other metrics vary, so the seed is used: {n} seeds per "
                        f"map are too few to show this metric's spread (they bound the chance "
                        f"of another value only to below {bound:.0%}, 95 %)")
-            out.append({"kind": "zero_variance", "severity": "low", "message": (
-                head + why + "; the spread of these runs cannot be estimated")})
+            out.append(Finding(kind="zero_variance", severity="low", message=(
+                head + why + "; the spread of these runs cannot be estimated")))
     return out
 
 
 @check("underpowered")
-def underpowered(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+def underpowered(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     """Flag single-run stochastic claims and claims under 80 % power at their effect of interest.
 
     The power is the one the verdict computed (`evidence.power`) from the effect the claim
@@ -254,30 +262,30 @@ def underpowered(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
     out = []
     for i, outcome, label in _block_evidence(result):
         block, cp = _block(ctx, result, i)
-        ev = outcome.get("evidence") or {}
-        if block is None or block.kind == "consistency" or ev.get("deterministic", True):
+        ev = outcome.evidence
+        if block is None or block.kind == "consistency" or ev.deterministic is not False:
             continue
         if block.kind == "significance" and block.expect == "not significant":
             continue
         stochastic = [rc for rc in cp.samples[i].values() if not rc.info.deterministic]
         if any(len(rc.seeds) == 1 for rc in stochastic):
-            out.append({"kind": "underpowered", "severity": "low", "message": (
+            out.append(Finding(kind="underpowered", severity="low", message=(
                 f"{_prefix(result, label)}rests on a single run per map of a stochastic solver; "
-                "its effect cannot be separated from seed variation")})
+                "its effect cannot be separated from seed variation")))
             continue
-        pw, what, need = ev.get("power"), ev.get("power_effect"), ev.get("seeds_needed")
+        pw, what, need = ev.power, ev.power_effect, ev.seeds_needed
         if pw is None or not math.isfinite(pw) or pw >= POWER_TARGET:
             continue
         tail = (f"about {need} seeds per map are needed for {POWER_TARGET:.0%}"
                 if need else f"no feasible number of seeds reaches {POWER_TARGET:.0%}")
-        out.append({"kind": "underpowered", "severity": "low", "message": (
+        out.append(Finding(kind="underpowered", severity="low", message=(
             f"{_prefix(result, label)}power {pw:.2f} at {len(stochastic[0].seeds)} seeds per "
-            f"map at the effect of interest ({what}); {tail}")})
+            f"map at the effect of interest ({what}); {tail}")))
     return out
 
 
 @check("effect_within_seed_variation")
-def effect_within_seed_variation(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+def effect_within_seed_variation(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     """Flag a published (or observed) effect smaller than the run-to-run standard deviation.
 
     Not for a block that expects no difference ('not significant', or a comparison whose
@@ -293,84 +301,95 @@ def effect_within_seed_variation(result: dict[str, Any], ctx: CheckContext) -> l
         sd = _within_sd(ctx, list(cp.samples[i].values()), block.metric)
         if not sd:
             continue
-        ev = outcome.get("evidence") or {}
+        ev = outcome.evidence
         if block.kind == "comparison":
             effect, what = _published_effect(block, outcome), "published"
         elif block.kind == "significance":
-            effect, what = ev.get("statistic"), "observed"
+            effect, what = ev.statistic, "observed"
         else:
-            effect, what = ev.get("aggregate"), "observed"
+            effect, what = ev.aggregate, "observed"
         if effect is None or not math.isfinite(effect):
             continue
         if abs(effect) < sd:
-            out.append({"kind": "effect_within_seed_variation", "severity": "low", "message": (
+            out.append(Finding(kind="effect_within_seed_variation", severity="low", message=(
                 f"{_prefix(result, label)}the {what} effect {abs(effect):.3g} on "
-                f"'{block.metric}' is smaller than its run-to-run sd {sd:.3g}")})
+                f"'{block.metric}' is smaller than its run-to-run sd {sd:.3g}")))
     return out
 
 
 @check("unstable_p")
-def unstable_p(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+def unstable_p(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     """Flag a permutation p-value whose Monte-Carlo interval straddled alpha."""
     out = []
     for _i, outcome, label in _block_evidence(result):
-        ev = outcome.get("evidence") or {}
-        tried = ev.get("permutations_tried") or []
-        if outcome.get("kind", result["kind"]) != "significance" or (
-                not ev.get("unstable_p") and len(tried) < 2):
+        ev = outcome.evidence
+        tried = ev.permutations_tried or ()
+        if outcome.kind != "significance" or (not ev.unstable_p and len(tried) < 2):
             continue
-        lo, hi = ev.get("p_interval") or (None, None)
-        settled = "still straddles" if ev.get("unstable_p") else "was settled by raising"
+        lo, hi = ev.p_interval or (None, None)
+        settled = "still straddles" if ev.unstable_p else "was settled by raising"
         # Still straddling, the test cannot say which side of alpha p is: that questions the
         # verdict; settled by more permutations, it only records how.
-        out.append({"kind": "unstable_p", "severity": "high" if ev.get("unstable_p") else "low",
-                    "message": (
-            f"{_prefix(result, label)}p = {ev['p_value']:.4g} with Monte-Carlo interval "
-            f"[{lo:.4g}, {hi:.4g}] around alpha = {ev['alpha']}; {settled} the permutations "
-            f"({' -> '.join(str(t) for t in tried)})")})
+        out.append(Finding(kind="unstable_p", severity="high" if ev.unstable_p else "low",
+                           message=(
+            f"{_prefix(result, label)}p = {ev.p_value:.4g} with Monte-Carlo interval "
+            f"[{lo:.4g}, {hi:.4g}] around alpha = {ev.alpha}; {settled} the permutations "
+            f"({' -> '.join(str(t) for t in tried)})")))
     return out
 
 
-def adjust_family(results: list[dict[str, Any]]) -> list[tuple[dict[str, Any], dict[str, Any]]]:
-    """Adjust every significance p-value of the verification (Holm, BH); store p_adjusted."""
+def adjust_family(results: Sequence[ClaimResult]) -> list[ClaimResult]:
+    """Return the results with every significance p-value adjusted across them (Holm, BH)."""
     from audit import stats
 
-    family = [(res, outcome) for res in results if res["verdict"] != "error"
-              for _i, outcome, _l in _block_evidence(res)
-              if outcome.get("kind", res["kind"]) == "significance"
-              and (outcome.get("evidence") or {}).get("p_value") is not None]
+    family = [(i, j if res.kind == "all" else None, outcome.evidence.p_value)
+              for i, res in enumerate(results) if res.verdict != "error"
+              for j, outcome, _l in _block_evidence(res)
+              if outcome.kind == "significance" and outcome.evidence.p_value is not None]
+    out = list(results)
     if not family:
-        return family
-    ps = [o["evidence"]["p_value"] for _, o in family]
+        return out
+    ps = [p for _, _, p in family]
     holm, bh = stats.adjust_pvalues(ps, "holm"), stats.adjust_pvalues(ps, "bh")
-    for (_res, outcome), h, b in zip(family, holm, bh, strict=True):
-        outcome["evidence"]["p_adjusted"] = {"holm": h, "bh": b, "family_size": len(ps)}
-    return family
+    for (i, part, _), h, b in zip(family, holm, bh, strict=True):
+        out[i] = _with_p_adjusted(out[i], part, PAdjusted(holm=float(h), bh=float(b),
+                                                          family_size=len(ps)))
+    return out
+
+
+def _with_p_adjusted(res: ClaimResult, part: int | None, adjusted: PAdjusted) -> ClaimResult:
+    """Return a result with `adjusted` in its evidence, or in that of its part `part`."""
+    if part is None:
+        return replace(res, evidence=replace(res.evidence, p_adjusted=adjusted))
+    parts = list(res.evidence.parts)
+    parts[part] = replace(parts[part], evidence=replace(parts[part].evidence,
+                                                        p_adjusted=adjusted))
+    return replace(res, evidence=replace(res.evidence, parts=tuple(parts)))
 
 
 @check("multiple_testing", family=True)
-def multiple_testing(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+def multiple_testing(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     """Flag a significance verdict that changes under Holm or BH adjustment."""
     out = []
     for _i, outcome, label in _block_evidence(result):
-        ev = outcome.get("evidence") or {}
-        adj = ev.get("p_adjusted") or {}
-        if outcome.get("kind", result["kind"]) != "significance" or not adj:
+        ev = outcome.evidence
+        adj = ev.p_adjusted
+        if outcome.kind != "significance" or adj is None:
             continue
-        alpha, p = ev["alpha"], ev["p_value"]
-        changed = [f"{name} (p = {adj[key]:.4g})" for key, name in (("holm", "Holm"),
-                   ("bh", "Benjamini–Hochberg")) if (adj[key] < alpha) != (p < alpha)]
+        alpha, p = ev.alpha, ev.p_value
+        changed = [f"{name} (p = {q:.4g})" for q, name in ((adj.holm, "Holm"),
+                   (adj.bh, "Benjamini–Hochberg")) if q is not None and (q < alpha) != (p < alpha)]
         if changed:
-            out.append({"kind": "multiple_testing", "severity": "high", "message": (
+            out.append(Finding(kind="multiple_testing", severity="high", message=(
                 f"{_prefix(result, label)}{'significant' if p < alpha else 'not significant'} "
                 f"at alpha = {alpha} unadjusted (p = {p:.4g}) but not after "
-                f"{' or '.join(changed)} across the {adj['family_size']} significance tests "
-                "of this verification")})
+                f"{' or '.join(changed)} across the {adj.family_size} significance tests "
+                "of this verification")))
     return out
 
 
 @check("baseline_mismatch")
-def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+def baseline_mismatch(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     """Flag a comparison whose method and baseline differ in a capability it is not about.
 
     A capability in the claim's `contrast` is the claim's subject, and one solver against
@@ -378,7 +397,7 @@ def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding
     finding questions the verdict (severity high) when the matched baseline flips it.
     """
     out = []
-    matched = {m.get("block"): m for m in result["evidence"].get("matched_baseline", [])}
+    matched = {m.block: m for m in result.evidence.matched_baseline}
     for i, outcome, label in _block_evidence(result):
         block, cp = _block(ctx, result, i)
         if block is None or block.kind != "comparison":
@@ -398,35 +417,35 @@ def baseline_mismatch(result: dict[str, Any], ctx: CheckContext) -> list[Finding
                 msg += f" (beyond the claim's contrast: {', '.join(contrast)})"
             entry = matched.get(block_label)
             severity = "low"
-            if entry and name in entry.get("baselines", {}):
-                override = entry["baselines"][name]["override"]
-                obs = entry.get("observed")
+            if entry and name in (entry.baselines or {}):
+                override = entry.baselines[name].override
+                obs = entry.observed
                 shown = f"{obs:.4g}" if isinstance(obs, int | float) else "n/a"
                 how = ", ".join(f"{k}={v!r}" for k, v in override.items())
-                verdict = outcome.get("verdict")
-                if entry["verdict"] != verdict:
+                verdict = outcome.verdict
+                if entry.verdict != verdict:
                     severity = "high"
                     msg += (f"; against the matched baseline ({how}) the verdict would be "
-                            f"{entry['verdict']} (observed {shown}) instead of {verdict}")
+                            f"{entry.verdict} (observed {shown}) instead of {verdict}")
                 else:
                     msg += (f"; against the matched baseline ({how}) the verdict is the same, "
-                            f"{entry['verdict']} (observed {shown})")
+                            f"{entry.verdict} (observed {shown})")
             else:
                 msg += "; no parameter of the baseline matches it, so it is not re-run matched"
-            out.append({"kind": "baseline_mismatch", "message": msg, "severity": severity})
+            out.append(Finding(kind="baseline_mismatch", message=msg, severity=severity))
     return out
 
 
 @check("fragile_spec")
-def fragile_spec(result: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+def fragile_spec(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     """Flag a claim whose verdict changes under an alternative of an unstated choice."""
     out = []
-    for v in result["evidence"].get("sensitivity", []):
-        if v.get("verdict") in (None, "error") or v["verdict"] == result["verdict"]:
+    for v in result.evidence.sensitivity:
+        if v.verdict == "error" or v.verdict == result.verdict:
             continue
-        out.append({"kind": "fragile_spec", "severity": "high", "message": (
-            f"the verdict changes from {result['verdict']} to {v['verdict']} when the unstated "
-            f"choice {v['choice']} is {v['alternative']!r} instead of {v['value']!r}")})
+        out.append(Finding(kind="fragile_spec", severity="high", message=(
+            f"the verdict changes from {result.verdict} to {v.verdict} when the unstated "
+            f"choice {v.choice} is {v.alternative!r} instead of {v.value!r}")))
     return out
 
 
@@ -441,47 +460,60 @@ def all_checks() -> tuple[dict[str, CheckFn], set[str]]:
     return fns, family
 
 
-def _run_one(kind: str, fn: CheckFn, res: dict[str, Any], ctx: CheckContext) -> list[Finding]:
+def _run_one(kind: str, fn: CheckFn, res: ClaimResult, ctx: CheckContext
+             ) -> tuple[Finding, ...]:
     """Return one check's findings; a broken check gives a check_error finding instead."""
     try:
-        return list(fn(res, ctx))
+        return tuple(_as_finding(f) for f in fn(res, ctx))
     except Exception as exc:  # a broken check must not cost the claim its verdict
-        return [{"kind": "check_error",
-                 "message": f"{kind} failed: {type(exc).__name__}: {exc}"}]
+        return (Finding(kind="check_error", message=f"{kind} failed: {type(exc).__name__}: {exc}"),)
 
 
-def claim_findings(res: dict[str, Any], ctx: CheckContext) -> dict[str, list[Finding]]:
+def _as_finding(found: Any) -> Finding:
+    """Return a check's finding as a Finding (a plugin's may be a mapping of the same fields)."""
+    if isinstance(found, Finding):
+        return found
+    if isinstance(found, Mapping):
+        return Finding.from_json({k: found[k] for k in ("kind", "message", "severity")
+                                  if k in found})
+    raise TypeError(f"'finding' must be a Finding (got {found!r:.60})")
+
+
+def claim_findings(res: ClaimResult, ctx: CheckContext) -> dict[str, tuple[Finding, ...]]:
     """Return the findings of every per-claim check of one result, keyed by check kind.
 
-    These depend on the claim alone (they may add to its evidence, e.g. power), so they
-    can be cached with the claim's result; family checks are left to `run_checks`.
+    These depend on the claim alone, so they can be cached with the claim's result; family
+    checks are left to `run_checks`.
     """
-    if res["verdict"] == "error":
+    if res.verdict == "error":
         return {}
     fns, family = all_checks()
     return {kind: _run_one(kind, fn, res, ctx) for kind, fn in fns.items()
             if kind not in family}
 
 
-def run_checks(results: list[dict[str, Any]], ctx: CheckContext,
-               own: list[dict[str, list[Finding]] | None] | None = None) -> None:
-    """Adjust p-values across the family, then add every check's findings to each result.
+def run_checks(results: Sequence[ClaimResult], ctx: CheckContext,
+               own: Sequence[Mapping[str, Sequence[Finding]] | None] | None = None
+               ) -> list[tuple[Finding, ...]]:
+    """Return every check's findings for each result (its family's p-values already adjusted).
 
     `own[i]`, if given and not None, holds the per-claim findings of `results[i]` already
-    made by `claim_findings` (a cached claim result); the family step is always recomputed.
-    Findings are listed in the order the checks were registered.
+    made by `claim_findings` (a cached claim result); the family checks always run here,
+    with `ctx.results` set to `results`. Findings are listed in the order the checks were
+    registered. A result is never changed: the caller attaches the findings.
     """
-    ctx.results = results
-    adjust_family(results)
+    ctx = replace(ctx, results=tuple(results))
     fns, family = all_checks()
+    out: list[tuple[Finding, ...]] = []
     for i, res in enumerate(results):
-        if res["verdict"] == "error":
+        if res.verdict == "error":
+            out.append(())
             continue
         mine = own[i] if own is not None and own[i] is not None else None
         if mine is None:
             mine = claim_findings(res, ctx)
+        found: list[Finding] = []
         for kind, fn in fns.items():
-            if kind in family:
-                res["findings"].extend(_run_one(kind, fn, res, ctx))
-            else:
-                res["findings"].extend(mine.get(kind, []))
+            found.extend(_run_one(kind, fn, res, ctx) if kind in family else mine.get(kind, ()))
+        out.append(tuple(found))
+    return out

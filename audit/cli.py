@@ -20,14 +20,17 @@ import signal
 import sys
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from audit.errors import AuditError, ExitCode, Interrupted, SpecErrors, UsageError
 from audit.messages import described, did_you_mean
+
+if TYPE_CHECKING:
+    from audit.results import Comparison, Results
 
 __all__ = ["app", "main", "starter_claim"]
 
@@ -189,7 +192,7 @@ def _load(paths: list[Path], plugins: list[str] | None,
 
 # --------------------------------------------------------------------------- verify
 
-def _write_outputs(results: dict[str, Any], runs: Any, out: Path,
+def _write_outputs(results: Results, runs: Any, out: Path,
                    figures: Mapping[str, Any] | None = None) -> None:
     """Render the report into a staging folder and publish it as `out`, whole, in one step.
 
@@ -206,7 +209,7 @@ _STYLE = {"reproduced": "green", "not reproduced": "red", "inconclusive": "yello
           "error": "bold magenta"}
 
 
-def _summary_table(results: dict[str, Any], out: Path, damaged: int = 0) -> None:
+def _summary_table(results: Results, out: Path, damaged: int = 0) -> None:
     """Print the table of verdicts and a one-line summary (with the damaged cache entries)."""
     from rich.console import Console
     from rich.table import Table
@@ -217,43 +220,42 @@ def _summary_table(results: dict[str, Any], out: Path, damaged: int = 0) -> None
     table = Table(title="audit verdicts", show_lines=False)
     # A claim id is what a user copies into --select: never broken across lines.
     table.add_column("claim", no_wrap=True,
-                     min_width=max((len(c["id"]) for c in results["claims"]), default=5))
+                     min_width=max((len(c.id) for c in results.claims), default=5))
     for col in ("kind", "verdict", "expected", "observed", "findings"):
         table.add_column(col, overflow="fold")
-    for c in results["claims"]:
-        obs = c["observed"]
-        shown = f"{obs:.4g}" if isinstance(obs, int | float) else "—"
-        verdict = _cell(c["verdict"], _STYLE.get(c["verdict"], ""))
-        if not c["as_expected"]:
+    for c in results.claims:
+        shown = f"{c.observed:.4g}" if c.observed is not None else "—"
+        verdict = _cell(c.verdict, _STYLE.get(c.verdict, ""))
+        if not c.as_expected:
             verdict.append(" (unexpected)", style="bold red")
-        table.add_row(_cell(c["id"]), _cell(c["kind"]), verdict, _cell(c["expected_verdict"]),
-                      shown, _cell(", ".join(sorted({f["kind"] for f in c["findings"]})) or "—"))
+        table.add_row(_cell(c.id), _cell(c.kind), verdict, _cell(c.expected_verdict),
+                      shown, _cell(", ".join(sorted({f.kind for f in c.findings})) or "—"))
     console.print(table)
-    s = results["summary"]
-    counts = ", ".join(f"{n} {v}" for v, n in s["counts"].items() if n)
-    console.print(_cell(f"{_count(len(results['claims']), 'claim')}: {counts}; "
-                        f"{s['as_expected']} as expected, {s['unexpected']} unexpected; "
-                        f"runs: {results['cache']['hits']} cached, "
-                        f"{results['cache']['misses']} computed"
+    s = results.summary
+    counts = ", ".join(f"{n} {v}" for v, n in s.counts.items() if n)
+    console.print(_cell(f"{_count(len(results.claims), 'claim')}: {counts}; "
+                        f"{s.as_expected} as expected, {s.unexpected} unexpected; "
+                        f"runs: {results.cache.hits} cached, "
+                        f"{results.cache.misses} computed"
                         f"{'; ' + damaged_text(damaged) if damaged else ''}; report in {out}/"),
                   highlight=False)
-    compared = results.get("compared_to")
+    compared = results.compared_to
     if compared:
-        console.print(_cell(f"since {compared['source']}: "
-                            f"{_count(compared['changed'], 'claim')} changed, "
-                            f"{compared['regressed']} regressed"
-                            + (f", {compared['removed']} no longer verified"
-                               if compared["removed"] else "")), highlight=False)
-    for c in results["claims"]:
-        if c["verdict"] == "error":
+        console.print(_cell(f"since {compared.source}: "
+                            f"{_count(compared.changed, 'claim')} changed, "
+                            f"{compared.regressed} regressed"
+                            + (f", {compared.removed} no longer verified"
+                               if compared.removed else "")), highlight=False)
+    for c in results.claims:
+        if c.verdict == "error":
             line = _cell("error", "magenta")
-            line.append(_plain(f" {c['id']}: {c['error']}"))
+            line.append(_plain(f" {c.id}: {c.error}"))
             console.print(line, highlight=False)
 
 
-def _load_old(path: Path) -> dict[str, Any]:
+def _load_old(path: Path) -> Results:
     """Read the results of `--compare-to` (a results.json or a report folder)."""
-    from audit.diff import load_results
+    from audit.results import load_results
 
     try:
         return load_results(path)
@@ -261,18 +263,17 @@ def _load_old(path: Path) -> dict[str, Any]:
         raise UsageError(f"'--compare-to' {exc}") from None
 
 
-def _comparison(old: dict[str, Any], new: dict[str, Any], source: Path) -> dict[str, Any]:
+def _comparison(old: Results, new: Results, source: Path) -> Comparison:
     """Return the `compared_to` entry of results.json: what changed since `old`."""
-    from dataclasses import asdict
-
     from audit.diff import compare
+    from audit.results import Comparison
 
     changes = compare(old, new)
-    return {"source": str(source), "created": old.get("created"),
-            "changed": sum(c.status != "removed" for c in changes),
-            "regressed": sum(c.regressed for c in changes),
-            "removed": sum(c.status == "removed" for c in changes),
-            "changes": [asdict(c) for c in changes]}
+    return Comparison(source=str(source), created=old.created,
+                      changed=sum(c.status != "removed" for c in changes),
+                      regressed=sum(c.regressed for c in changes),
+                      removed=sum(c.status == "removed" for c in changes),
+                      changes=tuple(changes))
 
 
 def _kind_of_path(path: Path) -> str:
@@ -435,10 +436,10 @@ def verify(
         if issubclass(w.category, CacheWarning):
             _err(f"audit: warning: {w.message}")
     if old_results is not None:
-        results["compared_to"] = _comparison(old_results, results, compare_to)
+        results = replace(results, compared_to=_comparison(old_results, results, compare_to))
     _write_outputs(results, runs, out, figures)
     _summary_table(results, out, cache.damaged)  # runs, claim results and figures
-    return ExitCode.OK if results["summary"]["unexpected"] == 0 else ExitCode.UNEXPECTED
+    return ExitCode.OK if results.summary.unexpected == 0 else ExitCode.UNEXPECTED
 
 
 # --------------------------------------------------------------------------- other commands

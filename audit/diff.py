@@ -4,72 +4,23 @@
 lists each claim whose verdict, as-expected status or observed value changed. A claim that
 was as expected and no longer is a *regression*; the command exits 1 on any, as asv's
 `compare` does for benchmarks, so a lab's CI can keep a paper's claims from breaking
-silently as its code evolves.
+silently as its code evolves. Both files are read by `audit.results.load_results`, so one
+written by an earlier version (results format 1) compares with a current one.
 """
 
 from __future__ import annotations
 
-import json
 import math
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, Literal
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Literal
 
-from audit.errors import UsageError
-from audit.messages import described
+from audit.results import ChangeStatus, ClaimChange, ClaimResult, Results, load_results
 
 __all__ = ["ClaimChange", "compare", "format_changes", "load_results"]
 
-Status = Literal["regressed", "fixed", "changed", "added", "removed"]
-
 # Observed values closer than this (relative) are the same number printed twice.
 _REL_TOL = 1e-9
-
-
-@dataclass(frozen=True)
-class ClaimChange:
-    """One claim that differs between two verifications."""
-
-    id: str
-    status: Status
-    old_verdict: str | None
-    new_verdict: str | None
-    old_as_expected: bool | None
-    new_as_expected: bool | None
-    old_observed: float | None
-    new_observed: float | None
-
-    @property
-    def regressed(self) -> bool:
-        """Return whether the claim was as expected before and is not now."""
-        return self.status == "regressed"
-
-
-def load_results(path: str | Path) -> dict[str, Any]:
-    """Read a results.json, or the one inside a report folder; raise UsageError if unusable."""
-    p = Path(path)
-    if p.is_dir():
-        p = p / "results.json"
-    try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise UsageError(f"'{path}' must be a results.json or a report folder holding one "
-                         f"(got nothing at {p})") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise UsageError(f"'{path}' must be a readable results.json (got "
-                         f"{described(exc)})") from None
-    if not isinstance(data, dict) or not isinstance(data.get("claims"), list):
-        raise UsageError(f"'{path}' must be an audit results.json with a 'claims' list "
-                         f"(got {type(data).__name__})")
-    return data
-
-
-def _number(value: Any) -> float | None:
-    """Return a finite float, or None for anything else."""
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        return None
-    return float(value) if math.isfinite(value) else None
 
 
 def _same_number(a: float | None, b: float | None) -> bool:
@@ -79,12 +30,12 @@ def _same_number(a: float | None, b: float | None) -> bool:
     return math.isclose(a, b, rel_tol=_REL_TOL, abs_tol=0.0)
 
 
-def _by_id(results: Mapping[str, Any]) -> dict[str, Mapping[str, Any]]:
-    """Index a results document's claims by id."""
-    return {str(c.get("id")): c for c in results["claims"] if isinstance(c, Mapping)}
+def _by_id(results: Results) -> dict[str, ClaimResult]:
+    """Index a verification's claims by id."""
+    return {c.id: c for c in results.claims}
 
 
-def compare(old: Mapping[str, Any], new: Mapping[str, Any]) -> list[ClaimChange]:
+def compare(old: Results, new: Results) -> list[ClaimChange]:
     """Return the claims that differ between `old` and `new`, in `new`'s order, then removed."""
     before, after = _by_id(old), _by_id(new)
     out: list[ClaimChange] = []
@@ -93,15 +44,15 @@ def compare(old: Mapping[str, Any], new: Mapping[str, Any]) -> list[ClaimChange]
         change = ClaimChange(
             id=cid,
             status="changed",
-            old_verdict=o.get("verdict") if o else None,
-            new_verdict=n.get("verdict") if n else None,
-            old_as_expected=bool(o.get("as_expected")) if o else None,
-            new_as_expected=bool(n.get("as_expected")) if n else None,
-            old_observed=_number(o.get("observed")) if o else None,
-            new_observed=_number(n.get("observed")) if n else None,
+            old_verdict=o.verdict if o else None,
+            new_verdict=n.verdict if n else None,
+            old_as_expected=o.as_expected if o else None,
+            new_as_expected=n.as_expected if n else None,
+            old_observed=_finite(o.observed) if o else None,
+            new_observed=_finite(n.observed) if n else None,
         )
         if o is None:
-            status: Status = "added"
+            status: ChangeStatus = "added"
         elif n is None:
             status = "removed"
         elif change.old_as_expected and not change.new_as_expected:
@@ -113,8 +64,13 @@ def compare(old: Mapping[str, Any], new: Mapping[str, Any]) -> list[ClaimChange]
             continue
         else:
             status = "changed"
-        out.append(ClaimChange(**{**change.__dict__, "status": status}))
+        out.append(replace(change, status=status))
     return out
+
+
+def _finite(value: float | None) -> float | None:
+    """Return a finite observed value, or None."""
+    return value if value is not None and math.isfinite(value) else None
 
 
 def _verdict(verdict: str | None, as_expected: bool | None) -> str:

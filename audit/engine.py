@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from datetime import UTC, datetime
 from typing import Any
 
@@ -22,6 +23,7 @@ from audit.evaluation import evaluate_all, quiet_libraries
 from audit.execution import execute
 from audit.plan import SEED_STREAM, Plan, plan, run_seed
 from audit.progress import ClaimEvaluated, ProgressEvent, ProgressFn, RunsProgress
+from audit.results import CacheStats, Calibration, Results, Seeds
 
 __all__ = [
     "SEED_STREAM",
@@ -45,12 +47,12 @@ def verify(
     on_progress: ProgressFn | None = None,
     ship_plugins: bool = False,
     on_figures: Callable[[dict[str, Any]], None] | None = None,
-) -> tuple[dict[str, Any], Any]:
-    """Plan, execute and evaluate claims; return (results dict, runs DataFrame).
+) -> tuple[Results, Any]:
+    """Plan, execute and evaluate claims; return (the typed results, the runs DataFrame).
 
-    With `on_figures`, the figure stage runs after the evaluation (`audit.figures.draw`,
-    its SVG kept in the cache's `figures` folder) and `on_figures` receives its claim id ->
-    rendered figures, which the report takes apart from the results.
+    With `on_figures`, the figure stage runs after the evaluation and the checks
+    (`audit.figures.draw`, its SVG kept in the cache's `figures` folder) and `on_figures`
+    receives its claim id -> rendered figures, which the report takes apart from the results.
     """
     from audit import checks
 
@@ -60,48 +62,56 @@ def verify(
     plan_obj = plan(claims, seeds=seeds, sensitivity=sensitivity)
     if on_progress:
         on_progress = _claims_progress(plan_obj, on_progress)
-    results = execute(plan_obj.requests, plan_obj.maps, cache=cache, jobs=jobs,
+    records = execute(plan_obj.requests, plan_obj.maps, cache=cache, jobs=jobs,
                       scheduler=scheduler, timeout=timeout, on_progress=on_progress,
                       ship_plugins=ship_plugins)
-    runs = results_doc.build_runs_table(plan_obj, results)
+    runs = results_doc.build_runs_table(plan_obj, records)
     ctx = checks.CheckContext(runs=runs, plan=plan_obj)
     with quiet_libraries():
-        claim_results, own = evaluate_all(plan_obj, results, timeout, ctx,
+        claim_results, own = evaluate_all(plan_obj, records, timeout, ctx,
                                           cache.child("results"), sensitivity=sensitivity,
                                           on_progress=on_progress)
-        checks.run_checks(claim_results, ctx, own)
+        # The one cross-claim step, on every verification (a cached result holds none of it):
+        # adjust p across the family, then attach every check's findings.
+        claim_results = checks.adjust_family(claim_results)
+        findings = checks.run_checks(claim_results, ctx, own)
+    claim_results = [replace(r, findings=f) for r, f in zip(claim_results, findings, strict=True)]
     if on_figures is not None:  # before `out`, whose damaged count includes figure entries
         from audit.figures import draw
 
-        on_figures(draw(plan_obj, results, results_doc.sanitize(claim_results),
-                        cache=cache.child("figures")))
-    out = {
-        "format": results_doc.RESULTS_FORMAT,
-        "audit_version": __version__,
-        "created": datetime.now(UTC).isoformat(timespec="seconds"),
-        "wall_time_s": time.perf_counter() - start,
-        "environment": results_doc.environment(claims),
-        "papers": sorted({c["source"]["paper"] for c in claim_results}),
-        "seeds": {"default": results_doc.default_seeds(plan_obj), "override": seeds,
-                  "used": results_doc.seeds_used(plan_obj)},
-        "choices": results_doc.choices(plan_obj),
-        "summary": results_doc.summary(claim_results),
-        "claims": claim_results,
-        "cache": {"hits": sum(1 for r in results.values() if r["cache_hit"]),
-                  "misses": sum(1 for r in results.values() if not r["cache_hit"]),
-                  # Unusable run and claim-result entries met, recomputed and replaced.
-                  "damaged": cache.damaged - damaged},
-        "sensitivity": sensitivity,
-        "calibration": _calibration(),
-    }
-    return results_doc.sanitize(out), runs
+        on_figures(draw(plan_obj, records, claim_results, cache=cache.child("figures")))
+    out = Results(
+        audit_version=__version__,
+        created=datetime.now(UTC).isoformat(timespec="seconds"),
+        wall_time_s=time.perf_counter() - start,
+        environment=results_doc.environment(claims),
+        papers=tuple(sorted({c.source.paper for c in claim_results})),
+        seeds=Seeds(default=results_doc.default_seeds(plan_obj), override=seeds,
+                    used=tuple(results_doc.seeds_used(plan_obj))),
+        choices=results_doc.choices(plan_obj),
+        summary=results_doc.summary(claim_results),
+        claims=tuple(claim_results),
+        cache=CacheStats(hits=sum(1 for r in records.values() if r.cache_hit),
+                         misses=sum(1 for r in records.values() if not r.cache_hit),
+                         # Unusable run and claim-result entries met, recomputed and replaced.
+                         damaged=cache.damaged - damaged),
+        sensitivity=sensitivity,
+        calibration=_calibration(),
+    )
+    return out, runs
 
 
-def _calibration() -> dict[str, Any] | None:
+def _calibration() -> Calibration | None:
     """Return the statistics' measured calibration (docs/statistics.md), if recorded."""
     from audit.verdict import calibration_summary
 
-    return calibration_summary()
+    recorded = calibration_summary()
+    if recorded is None:
+        return None
+    try:  # a file the benchmarks write: fields this version does not know are left out
+        return Calibration.from_json(results_doc.sanitize(recorded), lenient=True)
+    except ValueError:
+        return None
 
 
 def _claims_progress(plan_obj: Plan, on_progress: ProgressFn) -> ProgressFn:

@@ -9,20 +9,37 @@ result in the claim-result cache (`claim_result_key` names everything a result d
 from __future__ import annotations
 
 import contextlib
-import functools
 import math
 import time
 import warnings
-from collections.abc import Iterator
-from typing import Any
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import replace
+from typing import TYPE_CHECKING, Any
 
 from audit import __version__
 from audit.cache import Cache, code_fingerprint, digest, module_of, to_jsonable
 from audit.claims import blocks
 from audit.errors import AuditError, ClaimTimeout, EvaluationError, RunFailed
 from audit.messages import described
-from audit.plan import ClaimPlan, Plan, ResolvedCondition, capabilities
+from audit.plan import ClaimPlan, Plan, ResolvedCondition, Variant, capabilities
 from audit.progress import ClaimEvaluated, ProgressFn
+from audit.results import (
+    ClaimResult,
+    ConditionRecord,
+    Evidence,
+    FigureRequest,
+    Finding,
+    MatchedBaseline,
+    Part,
+    RunRecord,
+    Source,
+    VariantPart,
+    VariantResult,
+    sanitize,
+)
+
+if TYPE_CHECKING:
+    from audit.verdict import Outcome
 
 __all__ = [
     "RESULT_CACHE_FORMAT",
@@ -34,7 +51,7 @@ __all__ = [
 ]
 
 
-def _sample(rc: ResolvedCondition, metric: str, results: dict[str, dict[str, Any]],
+def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord],
             missing: str = "error") -> Any:
     """Return a condition's metric values as a CellSample (runs must have succeeded).
 
@@ -49,12 +66,12 @@ def _sample(rc: ResolvedCondition, metric: str, results: dict[str, dict[str, Any
     for label, keys in zip(rc.labels, rc.keys, strict=True):
         vals, map_ids = [], []
         for k in keys:
-            res = results[k]
-            if res["error"] is not None:
+            res = records[k]
+            if res.error is not None or res.metrics is None:
                 raise RunFailed(f"run {k[:16]} ({rc.solver} on {label}, seed "
-                                f"{_seed_text(rc, keys, k)}) failed: {res['error']}")
-            v = res["metrics"].get(metric)
-            seen_metric = seen_metric or metric in res["metrics"]
+                                f"{_seed_text(rc, keys, k)}) failed: {res.error}")
+            v = res.metrics.get(metric)
+            seen_metric = seen_metric or metric in res.metrics
             if isinstance(v, bool):
                 v = float(v)
             if isinstance(v, int | float) and math.isfinite(v):
@@ -87,18 +104,18 @@ def _seed_text(rc: ResolvedCondition, keys: list[str], key: str) -> str:
     return str(rc.seeds[keys.index(key)])
 
 
-def _outcome_dict(label: str, block: Any, outcome: Any) -> dict[str, Any]:
-    """Return the ClaimResult fields an Outcome fills."""
-    return {"label": label, "kind": block.kind, "verdict": outcome.verdict,
-            "observed": outcome.observed, "published": outcome.published, "band": outcome.band,
-            "tolerance": outcome.tolerance, "evidence": outcome.evidence,
-            "items": outcome.items, "reason": outcome.reason, "metric": block.metric}
+def _part(label: str, block: Any, outcome: Outcome) -> Part:
+    """Return the evaluated part of a block from its Outcome."""
+    return Part(label=label, kind=block.kind, verdict=outcome.verdict,
+                observed=outcome.observed, published=outcome.published, band=outcome.band,
+                tolerance=outcome.tolerance, evidence=outcome.evidence, items=outcome.items,
+                reason=outcome.reason, metric=block.metric)
 
 
-def evaluate_claim(cp: ClaimPlan, results: dict[str, dict[str, Any]],
+def evaluate_claim(cp: ClaimPlan, records: Mapping[str, RunRecord],
                    replace: list[dict[str, ResolvedCondition]] | None = None,
-                   only: list[int] | None = None) -> list[dict[str, Any]]:
-    """Evaluate a claim's blocks from run results; return one outcome dict per block."""
+                   only: list[int] | None = None) -> list[Part]:
+    """Evaluate a claim's blocks from its runs' records; return one Part per block."""
     from audit.verdict import evaluate_block
 
     claim = cp.claim.spec
@@ -110,7 +127,7 @@ def evaluate_claim(cp: ClaimPlan, results: dict[str, dict[str, Any]],
         conds = {**cp.samples[i], **(replace[i] if replace else {})}
         try:
             missing = getattr(block, "missing", "error")
-            samples = {name: _sample(rc, block.metric, results, missing)
+            samples = {name: _sample(rc, block.metric, records, missing)
                        for name, rc in conds.items()}
             # The statistics' stream comes from the evidence (the samples and the block's
             # expectation), never from the claim's id: `verdict.evidence_rng`.
@@ -120,141 +137,133 @@ def evaluate_claim(cp: ClaimPlan, results: dict[str, dict[str, Any]],
                 raise
             # One part of an all-of claim that cannot be evaluated must not hide a part
             # that decides the claim; `combine` weighs the error against the others.
-            out.append(_error_part(label, block, str(exc)))
+            out.append(Part(label=label, kind=block.kind, verdict="error", reason=str(exc),
+                            metric=block.metric))
             continue
-        out.append(_outcome_dict(label, block, outcome))
+        out.append(_part(label, block, outcome))
     if len(parts) > 1 and only is None:
         from audit.verdict import adjust_parts
 
-        adjust_parts(out)
+        out = adjust_parts(out)
     return out
 
 
-def _error_part(label: str, block: Any, message: str) -> dict[str, Any]:
-    """Return the outcome dict of a part that could not be evaluated."""
-    return {"label": label, "kind": block.kind, "verdict": "error", "observed": None,
-            "published": None, "band": None, "tolerance": None, "evidence": {}, "items": [],
-            "reason": message, "metric": block.metric}
-
-
-def _claim_result(cp: ClaimPlan, *, plan_obj: Plan) -> dict[str, Any]:
-    """Return the ClaimResult skeleton of a claim (before its verdict)."""
+def _skeleton(cp: ClaimPlan) -> ClaimResult:
+    """Return a claim's result as its claim file gives it, before evaluation (an error)."""
     from audit.verdict import expected_of
 
     lc, claim = cp.claim, cp.claim.spec
     expected, reason = expected_of(claim)
-    run_ids = [k[:16] for k in cp.run_keys()]
-    return {
-        "id": claim.id, "title": claim.title, "kind": claim.kind, "file": lc.file,
-        "line": lc.line, "yaml": lc.yaml,
-        "source": {"paper": claim.source.paper, "location": claim.source.location},
-        "statement": claim.statement, "tags": list(claim.tags),
-        "verdict": None, "expected_verdict": expected, "expected_reason": reason,
-        "as_expected": False, "observed": None, "published": None, "band": None,
-        "tolerance": None, "metric": claim.metric,
-        "unit": claim.unit, "evidence": {}, "items": [], "findings": [], "runs": run_ids,
-        "figures": [f.model_dump() for f in claim.figures], "error": None, "reason": "",
-        "conditions": {
-            name: {"solver": c.solver, "label": c.label, "params": c.params,
-                   "instances": [to_jsonable(m) for m in c.instances]}
-            for name, c in claim.conditions.items()
-        },
-    }
+    return ClaimResult(
+        id=claim.id, title=claim.title, kind=claim.kind, file=lc.file, line=lc.line,
+        yaml=lc.yaml, source=Source(paper=claim.source.paper, location=claim.source.location),
+        statement=claim.statement, tags=tuple(claim.tags), verdict="error",
+        expected_verdict=expected, expected_reason=reason, metric=claim.metric,
+        unit=claim.unit, runs=tuple(k[:16] for k in cp.run_keys()),
+        figures=tuple(FigureRequest.from_json(sanitize(f.model_dump())) for f in claim.figures),
+        conditions={name: ConditionRecord.from_json(sanitize(
+            {"solver": c.solver, "label": c.label, "params": c.params,
+             "instances": [to_jsonable(m) for m in c.instances]}))
+            for name, c in claim.conditions.items()})
 
 
-def _fill(result: dict[str, Any], parts: list[dict[str, Any]], kind: str) -> None:
-    """Fill a ClaimResult from its block outcomes (one for simple claims, many for `all`)."""
+def _filled(skeleton: ClaimResult, parts: list[Part], kind: str) -> ClaimResult:
+    """Return a claim's result from its parts (one for simple claims, many for `all`)."""
     from audit.verdict import combine
 
     if kind != "all":
-        p = parts[0]
-        for k in ("verdict", "observed", "published", "band", "tolerance", "evidence", "items",
-                  "reason"):
-            result[k] = p[k]
-        result["metric"] = p["metric"] or result["metric"]
-        return
-    result["verdict"] = combine([p["verdict"] for p in parts])
-    result["evidence"] = {
-        "parts": parts,
-        "deterministic": all(p["evidence"].get("deterministic", True) for p in parts),
-        "seeds_run": min((p["evidence"]["seeds_run"] for p in parts
-                          if p["evidence"].get("seeds_run") is not None), default=None),
-        "n": sum(p["evidence"].get("n") or 0 for p in parts),
-    }
-    result["items"] = [{**it, "part": p["label"]} for p in parts for it in p["items"]]
-    result["reason"] = "; ".join(f"{p['label']}: {p['verdict']}" for p in parts)
-    if result["verdict"] == "error":
-        result["error"] = "; ".join(f"{p['label']}: {p['reason']}" for p in parts
-                                    if p["verdict"] == "error")
+        (p,) = parts
+        return replace(skeleton, verdict=p.verdict, observed=p.observed, published=p.published,
+                       band=p.band, tolerance=p.tolerance, evidence=p.evidence, items=p.items,
+                       reason=p.reason, metric=p.metric or skeleton.metric)
+    verdict = combine([p.verdict for p in parts])
+    evidence = Evidence(
+        parts=tuple(parts),
+        deterministic=all(p.evidence.deterministic is not False for p in parts),
+        seeds_run=min((p.evidence.seeds_run for p in parts
+                       if p.evidence.seeds_run is not None), default=None),
+        n=sum(p.evidence.n or 0 for p in parts))
+    error = None
+    if verdict == "error":
+        error = "; ".join(f"{p.label}: {p.reason}" for p in parts if p.verdict == "error")
+    return replace(skeleton, verdict=verdict, evidence=evidence,
+                   items=tuple(replace(it, part=p.label) for p in parts for it in p.items),
+                   reason="; ".join(f"{p.label}: {p.verdict}" for p in parts), error=error)
 
 
-def _timeout_error(cp: ClaimPlan, results: dict[str, dict[str, Any]],
+def _timeout_error(cp: ClaimPlan, records: Mapping[str, RunRecord],
                    timeout: float | None) -> str | None:
     """Return why a claim exceeded its time limit, or None."""
     if not timeout:
         return None
-    total = sum(results[k]["seconds"] for k in cp.run_keys(variants=False) if k in results)
+    total = sum(records[k].seconds for k in cp.run_keys(variants=False) if k in records)
     if total > timeout:
         return (f"ClaimTimeout: 'runs' must finish within {timeout:g} s per claim "
                 f"(got {total:.3g} s)")
     return None
 
 
-def _evaluate_all(plan_obj: Plan, results: dict[str, dict[str, Any]],
-                  timeout: float | None) -> list[dict[str, Any]]:
-    """Evaluate every claim in isolation; return its ClaimResult."""
-    return [_evaluate_one(cp, plan_obj, results, timeout)[0] for cp in plan_obj.claims]
-
-
-def _evaluate_one(cp: ClaimPlan, plan_obj: Plan, results: dict[str, dict[str, Any]],
-                  timeout: float | None) -> tuple[dict[str, Any], bool]:
+def _evaluate_one(cp: ClaimPlan, records: Mapping[str, RunRecord],
+                  timeout: float | None) -> tuple[ClaimResult, bool]:
     """Evaluate one claim in isolation; return (its ClaimResult, whether it may be cached).
 
     A result is not cached when an unexpected exception (not an AuditError) made it an
     error: that may not happen again.
     """
-    res = _claim_result(cp, plan_obj=plan_obj)
+    skeleton = _skeleton(cp)
     cacheable = True
     try:
         if cp.error:
             raise RunFailed(cp.error)
-        err = _timeout_error(cp, results, timeout)
+        err = _timeout_error(cp, records, timeout)
         if err:
             raise ClaimTimeout(err)
-        parts = evaluate_claim(cp, results)
-        _fill(res, parts, cp.claim.spec.kind)
-        _evaluate_variants(cp, results, res)
+        res = _filled(skeleton, evaluate_claim(cp, records), cp.claim.spec.kind)
+        res = _with_variants(cp, records, res)
     except Exception as exc:  # isolation: this claim errs, the others go on
         msg = str(exc) if isinstance(exc, AuditError) else described(exc)
         cacheable = isinstance(exc, AuditError)
-        res.update({"verdict": "error", "error": msg, "reason": msg})
-    res["as_expected"] = res["verdict"] == res["expected_verdict"]
-    return res, cacheable
+        res = replace(skeleton, verdict="error", error=msg, reason=msg)
+    return replace(res, as_expected=res.verdict == res.expected_verdict), cacheable
 
 
-def _evaluate_variants(cp: ClaimPlan, results: dict[str, dict[str, Any]],
-                       res: dict[str, Any]) -> None:
-    """Evaluate a claim's variants and store them in its evidence."""
+def _variant(cp: ClaimPlan, records: Mapping[str, RunRecord], v: Variant) -> VariantResult:
+    """Return one variant of a claim evaluated (its verdict, or why it could not be)."""
     from audit.verdict import combine
 
-    for v in cp.variants:
-        entry: dict[str, Any] = {"label": v.label, **v.meta}
-        try:
-            parts = evaluate_claim(cp, results, v.replace, v.blocks)
-            entry["verdict"] = combine([p["verdict"] for p in parts])
-            entry["parts"] = [{k: p[k] for k in ("label", "verdict", "observed", "band",
-                                                 "reason", "items")}
-                              | {"ci": p["evidence"].get("ci")} for p in parts]
-            if len(parts) == 1:
-                entry.update({k: parts[0][k] for k in ("observed", "band", "reason", "items")})
-                entry["ci"] = parts[0]["evidence"].get("ci")
-        except Exception as exc:
-            entry.update({"verdict": "error", "error": str(exc) if isinstance(exc, AuditError)
-                          else described(exc)})
-        if v.kind == "matched_baseline":
-            res["evidence"].setdefault("matched_baseline", []).append(entry)
-        else:
-            res["evidence"].setdefault("sensitivity", []).append(entry)
+    if v.kind == "matched_baseline":
+        meta: dict[str, Any] = {"block": v.meta["block"], "baselines": {
+            name: MatchedBaseline(solver=m["solver"], override=sanitize(m["override"]))
+            for name, m in v.meta["baselines"].items()}}
+    else:
+        meta = {"choice": v.meta["choice"], "value": sanitize(v.meta["value"]),
+                "alternative": sanitize(v.meta["alternative"]),
+                "choice_reason": v.meta["reason"]}
+    try:
+        parts = evaluate_claim(cp, records, v.replace, v.blocks)
+    except Exception as exc:
+        return VariantResult(label=v.label, verdict="error", **meta, error=str(exc)
+                             if isinstance(exc, AuditError) else described(exc))
+    shown = tuple(VariantPart(label=p.label, verdict=p.verdict, observed=p.observed,
+                              band=p.band, reason=p.reason, items=p.items, ci=p.evidence.ci)
+                  for p in parts)
+    # One part re-evaluated: its numbers are the variant's own.
+    own = ({"observed": shown[0].observed, "band": shown[0].band, "reason": shown[0].reason,
+            "items": shown[0].items, "ci": shown[0].ci} if len(shown) == 1 else {})
+    return VariantResult(label=v.label, verdict=combine([p.verdict for p in parts]),
+                         parts=shown, **own, **meta)
+
+
+def _with_variants(cp: ClaimPlan, records: Mapping[str, RunRecord],
+                   res: ClaimResult) -> ClaimResult:
+    """Return a claim's result with its variants evaluated and kept in its evidence."""
+    if not cp.variants:
+        return res
+    done = [(v.kind, _variant(cp, records, v)) for v in cp.variants]
+    return replace(res, evidence=replace(
+        res.evidence,
+        matched_baseline=tuple(r for kind, r in done if kind == "matched_baseline"),
+        sensitivity=tuple(r for kind, r in done if kind != "matched_baseline")))
 
 
 # --------------------------------------------------------------------------- claim-result cache
@@ -265,18 +274,16 @@ def _evaluate_variants(cp: ClaimPlan, results: dict[str, dict[str, Any]],
 # unchanged claims and runs skips the statistics (and their imports) entirely. The one
 # cross-claim step, multiple-testing adjustment, is not cached: `checks.run_checks` redoes
 # it from the cached per-claim parts on every verification.
-RESULT_CACHE_FORMAT = 1
+RESULT_CACHE_FORMAT = 2  # 2: entries are `results` records, written and read by its codec
 # How the statistics draw random numbers (`verdict.evidence_rng`): SHA-256 of the block's
 # expectation and test settings and of its samples' values seeds a SeedSequence for NumPy's
 # default generator. Change it with `evidence_rng`.
 STATS_STREAM = "sha256(block expectation, sample values) -> SeedSequence -> PCG64"
-# The ClaimResult fields evaluation fills; the others come from the claim file, every time.
-_EVALUATED = ("verdict", "observed", "published", "band", "tolerance", "metric", "evidence",
-              "items", "reason", "error")
 # The modules whose code decides a claim's result (a result cached by other code is stale);
 # `code_fingerprint` adds the core modules they import. The solvers' code is named by the
 # run keys, the per-claim checks' by their modules.
-_EVALUATOR_MODULES = ("audit.evaluation", "audit.verdict", "audit.stats", "audit.checks")
+_EVALUATOR_MODULES = ("audit.evaluation", "audit.verdict", "audit.stats", "audit.checks",
+                      "audit.results")
 _STATS_PACKAGES = ("numpy", "scipy", "statsmodels", "pingouin")
 
 
@@ -304,69 +311,27 @@ def _evaluator_fingerprint() -> dict[str, Any]:
 _PACKAGES: dict[str, str | None] | None = None
 
 
-@functools.cache
-def _claim_entry_model() -> Any:
-    """Return the pydantic model of a cached claim result (built on first use)."""
-    from typing import Annotated, Literal
+def _read_entry(skeleton: ClaimResult, payload: Any
+                ) -> tuple[ClaimResult, dict[str, tuple[Finding, ...]]]:
+    """Return (the claim's result, its per-claim findings by kind) of a cached entry.
 
-    from pydantic import BaseModel, ConfigDict, Field
-
-    from audit.verdict import VERDICTS
-
-    Verdict = Literal[VERDICTS]  # type: ignore[valid-type]
-    Number = float | None
-    Pair = Annotated[list[Number], Field(min_length=2, max_length=2)]
-    strict = ConfigDict(strict=True, extra="allow")
-
-    class Evidence(BaseModel):
-        # Only what the checks and the report read; the rest is passed through as it is.
-        model_config = strict
-        ci: Pair | None = None
-        p_value: Number = None
-        p_adjusted: dict[str, Any] | None = None
-        n: int | None = None
-        seeds_run: int | None = None
-        seeds_needed: int | None = None
-        deterministic: bool | None = None
-        parts: list[Part] | None = None
-
-    class Part(BaseModel):
-        model_config = strict
-        label: str
-        verdict: Verdict
-        evidence: Evidence = Field(default_factory=Evidence)
-
-    class Evaluated(BaseModel):
-        model_config = ConfigDict(strict=True, extra="forbid")
-        verdict: Verdict
-        observed: Number
-        published: Number | list[Number]
-        band: Pair | None
-        tolerance: dict[str, Any] | None
-        metric: str | None
-        evidence: Evidence
-        items: list[dict[str, Any]]
-        reason: str
-        error: str | None
-
-    class Finding(BaseModel):
-        model_config = strict
-        kind: str
-        message: str
-
-    class Entry(BaseModel):
-        model_config = ConfigDict(strict=True, extra="forbid")
-        result: Evaluated
-        findings: dict[str, list[Finding]]
-
-    Evidence.model_rebuild(_types_namespace={"Part": Part})
-    assert set(Evaluated.model_fields) == set(_EVALUATED)
-    return Entry
+    Raise ValueError unless the entry is exactly what `_entry` writes: the evaluated fields
+    of a ClaimResult and the findings of each per-claim check, each read by the results codec.
+    """
+    if not isinstance(payload, Mapping) or set(payload) != {"result", "findings"}:
+        got = sorted(payload) if isinstance(payload, Mapping) else type(payload).__name__
+        raise ValueError(f"a claim-result entry must hold 'result' and 'findings' (got {got})")
+    res = skeleton.with_evaluated(payload["result"])
+    found = payload["findings"]
+    if not isinstance(found, Mapping) or not all(isinstance(v, list) for v in found.values()):
+        raise ValueError(f"'findings' must map each check to a list (got {found!r:.40})")
+    return res, {str(kind): tuple(Finding.from_json(f) for f in fs) for kind, fs in found.items()}
 
 
-def _check_claim_entry(payload: dict[str, Any]) -> None:
-    """Raise ValueError unless a cached payload is a claim result `verify` can serve."""
-    _claim_entry_model().model_validate(payload)
+def _entry(res: ClaimResult, findings: Mapping[str, Sequence[Finding]]) -> dict[str, Any]:
+    """Return the cache entry of a claim's evaluated result and its per-claim findings."""
+    return {"result": res.evaluated_json(),
+            "findings": {kind: [f.to_json() for f in fs] for kind, fs in findings.items()}}
 
 
 def _layout(rc: ResolvedCondition) -> list[Any]:
@@ -375,7 +340,7 @@ def _layout(rc: ResolvedCondition) -> list[Any]:
             capabilities(rc)]
 
 
-def claim_result_key(cp: ClaimPlan, results: dict[str, dict[str, Any]], *,
+def claim_result_key(cp: ClaimPlan, records: Mapping[str, RunRecord], *,
                      sensitivity: bool, timeout: float | None) -> str:
     """Return the content address of a claim's evaluated result (see RESULT_CACHE_FORMAT)."""
     from audit import checks
@@ -394,15 +359,29 @@ def claim_result_key(cp: ClaimPlan, results: dict[str, dict[str, Any]], *,
         "checks": [k for k in fns if k not in family],
         "sensitivity": sensitivity, "timeout": timeout,
         # A time limit compares the runs' recorded seconds, so they count too.
-        "seconds": sum(results[k]["seconds"] for k in keys) if timeout else None,
+        "seconds": sum(records[k].seconds for k in keys) if timeout else None,
     })
 
 
-def evaluate_all(plan_obj: Plan, results: dict[str, dict[str, Any]], timeout: float | None,
-                     ctx: Any, memo: Cache, *, sensitivity: bool,
-                     on_progress: ProgressFn | None = None,
-                     ) -> tuple[list[dict[str, Any]], list[dict[str, list[Any]]]]:
-    """Return every ClaimResult and its per-claim findings, from `memo` where it has them."""
+def _from_cache(memo: Cache, key: str, skeleton: ClaimResult
+                ) -> tuple[ClaimResult, dict[str, tuple[Finding, ...]]] | None:
+    """Return (result, findings) cached under `key`, or None: a miss (a damaged entry is one)."""
+    read = []
+
+    def check(payload: Any) -> None:  # the cache's shape check: read once, kept if it passes
+        read.append(_read_entry(skeleton, payload))
+
+    return read[-1] if memo.get(key, check) is not None else None
+
+
+def evaluate_all(plan_obj: Plan, records: Mapping[str, RunRecord], timeout: float | None,
+                 ctx: Any, memo: Cache, *, sensitivity: bool,
+                 on_progress: ProgressFn | None = None,
+                 ) -> tuple[list[ClaimResult], list[dict[str, tuple[Finding, ...]]]]:
+    """Return every ClaimResult and its per-claim findings by check, from `memo` where it has them.
+
+    The results carry no findings yet: `checks.run_checks` adds the family-wide step.
+    """
     from audit import checks
 
     out, own = [], []
@@ -410,27 +389,23 @@ def evaluate_all(plan_obj: Plan, results: dict[str, dict[str, Any]], timeout: fl
         started = time.perf_counter()
         key = None
         if memo.enabled and cp.error is None and all(
-                k in results and results[k]["error"] is None for k in cp.run_keys()):
-            key = claim_result_key(cp, results, sensitivity=sensitivity, timeout=timeout)
-        hit = memo.get(key, _check_claim_entry) if key else None
+                k in records and records[k].error is None for k in cp.run_keys()):
+            key = claim_result_key(cp, records, sensitivity=sensitivity, timeout=timeout)
+        hit = _from_cache(memo, key, _skeleton(cp)) if key else None
         if hit is not None:
-            res = _claim_result(cp, plan_obj=plan_obj)
-            res.update(hit["result"])
-            res["as_expected"] = res["verdict"] == res["expected_verdict"]
-            findings = hit["findings"]
+            res, findings = hit
         else:
-            res, cacheable = _evaluate_one(cp, plan_obj, results, timeout)
+            res, cacheable = _evaluate_one(cp, records, timeout)
             findings = checks.claim_findings(res, ctx)
             if key and cacheable:
-                memo.put(key, {"result": {k: res[k] for k in _EVALUATED},
-                               "findings": findings})
+                memo.put(key, _entry(res, findings))
         out.append(res)
         own.append(findings)
         if on_progress:
-            computed = sum(results[k]["seconds"] for k in cp.run_keys()
-                           if k in results and not results[k]["cache_hit"])
+            computed = sum(records[k].seconds for k in cp.run_keys()
+                           if k in records and not records[k].cache_hit)
             on_progress(ClaimEvaluated(
-                cp.claim.id, res["verdict"], res["expected_verdict"], res["as_expected"],
+                cp.claim.id, res.verdict, res.expected_verdict, res.as_expected,
                 time.perf_counter() - started + computed, index, len(plan_obj.claims),
                 cached=hit is not None))
     return out, own

@@ -28,7 +28,7 @@ from audit.errors import AuditError, ClaimTimeout, UsageError
 from audit.messages import described
 from audit.plan import RunRequest
 from audit.progress import ProgressFn, RunsProgress
-from audit.results import EncodedJSON, is_scalar
+from audit.results import EncodedJSON, RunRecord, is_scalar
 
 __all__ = [
     "DEFAULT_RUN_COST",
@@ -232,13 +232,13 @@ def execute(
     timeout: float | None = None,
     on_progress: ProgressFn | None = None,
     ship_plugins: bool = False,
-) -> dict[str, dict[str, Any]]:
-    """Run every request not in the cache; return key -> {metrics, error, seconds, cache_hit}.
+) -> dict[str, RunRecord]:
+    """Run every request not in the cache; return run key -> its RunRecord.
 
     On a Dask cluster the workers must import every plugin module the runs need; that is
     checked first (`ship_plugins` uploads the plugins' source to the workers instead).
     """
-    results: dict[str, dict[str, Any]] = {}
+    results: dict[str, RunRecord] = {}
     misses: list[RunRequest] = []
     for key, req in requests.items():
         found = cache.get_entry(key, _check_run_record)
@@ -250,9 +250,8 @@ def execute(
             checksum = cache.put(key, {**payload, **_run_record(metrics)})
         if metrics is not None:
             # `checksum` names this run's outcome exactly (figures drawn from it are cached).
-            results[key] = {"metrics": metrics, "error": None,
-                            "seconds": float(payload.get("seconds", 0.0)), "cache_hit": True,
-                            "checksum": checksum}
+            results[key] = RunRecord(metrics, None, float(payload.get("seconds", 0.0)), True,
+                                     checksum)
         else:
             misses.append(req)
     total, done = len(requests), len(results)
@@ -273,14 +272,14 @@ def execute(
     def collect(chunk_result: list[tuple[str, dict | None, str | None, float]]) -> None:
         nonlocal done
         for key, metrics, error, seconds in chunk_result:
-            results[key] = {"metrics": metrics, "error": error, "seconds": seconds,
-                            "cache_hit": False, "checksum": None}
+            checksum = None
             if metrics is not None:
                 req = requests[key]
-                results[key]["checksum"] = cache.put(key, {
+                checksum = cache.put(key, {
                     **_run_record(metrics), "seconds": seconds, "solver": req.solver,
                     "map": req.map_label, "map_digest": req.map_digest, "params": req.params,
                     "seed": req.seed, "solver_seed": req.solver_seed})
+            results[key] = RunRecord(metrics, error, seconds, False, checksum)
         done += len(chunk_result)
         if on_progress:
             on_progress(RunsProgress(done, total, tuple(k for k, *_ in chunk_result)))

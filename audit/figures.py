@@ -28,6 +28,7 @@ from types import MappingProxyType
 from typing import Any
 
 from audit.drawing import FigureError, finite
+from audit.results import ClaimResult, RunRecord, as_json
 
 __all__ = [
     "FIGURE_CACHE_FORMAT",
@@ -166,38 +167,33 @@ class RenderedFigure:
 # --------------------------------------------------------------------------- from the plan
 
 
-def _tuple_pair(value: Any) -> tuple[Any, Any] | None:
-    """Return a two-element list or tuple as a tuple, else None."""
-    return tuple(value) if isinstance(value, list | tuple) and len(value) == 2 else None
+def _result(claim: ClaimResult) -> FigureResult:
+    """Return what figures read of a claim result (the stage's one read of the result).
 
-
-def _result(claim: Mapping[str, Any]) -> FigureResult:
-    """Return what figures read of a claim result (the stage's one read of the result)."""
-    evidence = claim.get("evidence") or {}
-    band = _tuple_pair(claim.get("band"))
-    if band is not None:
-        band = (finite(band[0]), finite(band[1]))
-        band = None if band == (None, None) else band
-    ci = _tuple_pair(evidence.get("ci"))
-    if ci is not None and (finite(ci[0]) is None or finite(ci[1]) is None):
+    Items and evidence reach a figure function as read-only mappings of their JSON form
+    (the fields set: a figure option names an item field or an evidence field by key).
+    """
+    band = claim.band if claim.band != (None, None) else None
+    ci = claim.evidence.ci
+    if ci is not None and (ci[0] is None or ci[1] is None):
         ci = None
+    evidence = {k: v for k, v in claim.evidence.to_json().items() if k != "extra"}
     return FigureResult(
-        kind=str(claim.get("kind") or ""), verdict=claim.get("verdict"),
-        metric=claim.get("metric"), unit=claim.get("unit"),
-        observed=finite(claim.get("observed")), published=claim.get("published"),
-        band=band, ci=None if ci is None else (float(ci[0]), float(ci[1])),
-        items=tuple(MappingProxyType(dict(i)) for i in claim.get("items") or ()
-                    if isinstance(i, Mapping)),
-        evidence=MappingProxyType(dict(evidence)))
+        kind=claim.kind, verdict=claim.verdict, metric=claim.metric, unit=claim.unit,
+        observed=claim.observed, published=as_json(claim.published), band=band,
+        ci=None if ci is None else (float(ci[0]), float(ci[1])),
+        items=tuple(MappingProxyType({**{k: v for k, v in i.to_json().items() if k != "extra"},
+                                      **i.extra}) for i in claim.items),
+        evidence=MappingProxyType({**evidence, **claim.evidence.extra}))
 
 
-def _run(key: str, seed: int | None, outcome: Mapping[str, Any] | None) -> FigureRun:
-    """Return a run of the plan from its outcome in `execute`'s results."""
+def _run(key: str, seed: int | None, outcome: RunRecord | None) -> FigureRun:
+    """Return a run of the plan from its record in `execute`'s results."""
     if outcome is None:
         return FigureRun(key, seed, "not run", 0.0)
-    metrics = outcome.get("metrics") or {}
+    metrics = outcome.metrics or {}
     # Non-scalars are JSON text (`results.EncodedJSON`); a scalar is never a string.
-    return FigureRun(key, seed, outcome.get("error"), float(outcome.get("seconds") or 0.0),
+    return FigureRun(key, seed, outcome.error, float(outcome.seconds or 0.0),
                      MappingProxyType({k: v for k, v in metrics.items()
                                        if not isinstance(v, str)}),
                      MappingProxyType({k: str(v) for k, v in metrics.items()
@@ -207,7 +203,7 @@ def _run(key: str, seed: int | None, outcome: Mapping[str, Any] | None) -> Figur
 class _Inputs:
     """Build the figure inputs of the claims of one plan, each condition once."""
 
-    def __init__(self, plan: Any, runs: Mapping[str, Mapping[str, Any]]) -> None:
+    def __init__(self, plan: Any, runs: Mapping[str, RunRecord]) -> None:
         self.plan = plan
         self.runs = runs
         self._conditions: dict[str, tuple[FigureCondition, ...]] = {}
@@ -264,8 +260,9 @@ class _Inputs:
         for rc, declared in self._resolved(cp):
             runs = []
             for k in rc.all_keys():
-                outcome = self.runs.get(k) or {}
-                checksum, error = outcome.get("checksum"), outcome.get("error")
+                outcome = self.runs.get(k)
+                checksum = outcome.checksum if outcome is not None else None
+                error = outcome.error if outcome is not None else None
                 if checksum is None and error is None:
                     return None
                 runs.append([k, checksum, error])
@@ -505,8 +502,8 @@ def _requested(inputs: _Inputs, cache: FigureCache, cp: Any, result: FigureResul
     return RenderedFigure(kind, title, svg, error, caption, index)
 
 
-def draw(plan: Any, runs: Mapping[str, Mapping[str, Any]],
-         claim_results: Sequence[Mapping[str, Any]], *, cache: Any = None
+def draw(plan: Any, runs: Mapping[str, RunRecord],
+         claim_results: Sequence[ClaimResult], *, cache: Any = None
          ) -> dict[str, tuple[RenderedFigure, ...]]:
     """Draw every claim's band plot and requested figures; return claim id -> figures.
 

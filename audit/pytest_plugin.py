@@ -19,9 +19,12 @@ from __future__ import annotations
 import math
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pytest
+
+if TYPE_CHECKING:
+    from audit.results import ClaimResult
 
 __all__ = ["AuditFile", "ClaimFailed", "ClaimItem"]
 
@@ -93,7 +96,7 @@ class ClaimItem(pytest.Item):
     def __init__(self, *, claim: Any, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.claim = claim
-        self.result: dict[str, Any] | None = None
+        self.result: ClaimResult | None = None
         # `-k dqn` selects by tag as well as by id.
         self.extra_keyword_matches.update(claim.spec.tags)
 
@@ -111,18 +114,18 @@ class ClaimItem(pytest.Item):
             warnings.simplefilter("ignore")
             results, _runs = verify([self.claim], cache=cache, jobs=opt("audit_jobs"),
                                     seeds=opt("audit_seeds"))
-        (self.result,) = results["claims"]
-        if self.result["verdict"] == "error":
-            raise ClaimError(self.result.get("error") or "the claim could not be evaluated")
+        (self.result,) = results.claims
+        if self.result.verdict == "error":
+            raise ClaimError(self.result.error or "the claim could not be evaluated")
 
     def runtest(self) -> None:
         """Pass, xfail or fail by the claim's verdict and expected outcome."""
         r = self.result
         assert r is not None
-        if not r["as_expected"]:
+        if not r.as_expected:
             raise ClaimFailed(summary(r))
-        if r["verdict"] != "reproduced":
-            pytest.xfail(f"{r['verdict']} (expected): {r.get('expected_reason') or ''}".strip())
+        if r.verdict != "reproduced":
+            pytest.xfail(f"{r.verdict} (expected): {r.expected_reason or ''}".strip())
 
     def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None) -> str:  # type: ignore[override]
         """Show a claim failure or error as its evidence, without a traceback."""
@@ -144,14 +147,14 @@ def _num(value: Any) -> str:
     return f"{value:.4g}"
 
 
-def summary(result: dict[str, Any]) -> str:
+def summary(result: ClaimResult) -> str:
     """Return the one-line evidence summary of a claim result: verdict, observed, band, CI, p."""
-    ev = result.get("evidence") or {}
-    parts = [f"{result['verdict']} (expected {result.get('expected_verdict', 'reproduced')})",
-             f"observed {_num(result.get('observed'))}",
-             f"band {_num(result.get('band'))}"]
-    if ev.get("ci") is not None:
-        parts.append(f"interval {_num(ev['ci'])}")
-    if ev.get("p_value") is not None:
-        parts.append(f"p = {_num(ev['p_value'])}")
+    ev = result.evidence
+    parts = [f"{result.verdict} (expected {result.expected_verdict})",
+             f"observed {_num(result.observed)}",
+             f"band {_num(result.band)}"]
+    if ev.ci is not None:
+        parts.append(f"interval {_num(ev.ci)}")
+    if ev.p_value is not None:
+        parts.append(f"p = {_num(ev.p_value)}")
     return "; ".join(parts)

@@ -1,47 +1,846 @@
-"""Results: the run records, the runs table and results.json's document.
+"""Typed results: claim results, their evidence and findings, run records, results.json.
 
-A run's outcome is its metrics (non-scalars held as `EncodedJSON` text); the runs table has
-one row per run (`build_runs_table`); the results document records the environment, the
-seeds, the unstated choices, a summary and every claim's result (`write_results` writes it
-with the runs table, where no report is wanted).
+Every stage after execution hands the next frozen dataclasses from this module: a run's
+outcome (`RunRecord`), one claim's verdict with everything that shows why (`ClaimResult`:
+its `Evidence`, per-item values `Item`, the parts of an all-of claim `Part`, the variants
+re-evaluated with a matched baseline or another unstated choice `VariantResult`), the
+checks' `Finding`s, and the whole verification (`Results`: environment, seeds, choices,
+summary, claims, cache counts). A record is never modified: a later stage makes a new one
+(`dataclasses.replace`), so the checks see the results they are given and return findings.
+
+One codec serialises every record (`to_json`, `from_json`): fields in declaration order,
+sparse records (evidence, items, tolerances, variants) without their unset fields, and a
+strict reader that refuses an unknown field, a missing one or a value of the wrong type with
+one line naming it (`'claims[3].evidence.ci' must be ...`). `results.json` carries
+`RESULTS_FORMAT`; `Results.from_json` also reads the previous format (1), upgrading it.
+The claim-result cache stores and restores its entries through the same codec.
+
+The module also builds the outputs around the claims: the runs table (`build_runs_table`),
+the environment, the choices, the seed counts and the summary, and writes results.json with
+runs.csv where no report is wanted (`write_results`).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import hashlib
 import json
 import math
 import os
 import platform
 import sys
-from collections.abc import Sequence
+import types
+import typing
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar, Literal, Self
 
 from audit import plugins
 from audit.cache import canonical_json, encode_plain, to_jsonable
-from audit.errors import AuditError
+from audit.errors import AuditError, UsageError
+from audit.messages import described
 
 if TYPE_CHECKING:
     from audit.claims import LoadedClaim
     from audit.plan import Plan
 
 __all__ = [
+    "EVALUATED",
     "RESULTS_FORMAT",
+    "CacheStats",
+    "Calibration",
+    "ChangeStatus",
+    "ChoiceRecord",
+    "ClaimChange",
+    "ClaimResult",
+    "Comparison",
+    "ConditionRecord",
+    "Effect",
     "EncodedJSON",
+    "Environment",
+    "Equivalence",
+    "Evidence",
+    "FigureRequest",
+    "Finding",
+    "Item",
+    "MatchedBaseline",
+    "PAdjusted",
+    "Part",
+    "Results",
+    "Rounding",
+    "RunRecord",
+    "Seeds",
+    "Source",
+    "Summary",
+    "Tolerance",
+    "VariantPart",
+    "VariantResult",
+    "Verdict",
+    "as_json",
     "build_runs_table",
     "choices",
     "default_seeds",
     "environment",
     "is_scalar",
+    "load_results",
+    "results_text",
     "sanitize",
     "seeds_used",
     "summary",
     "write_results",
 ]
 
-RESULTS_FORMAT = 1
+#: The version of results.json's shape. 2: typed records (sparse evidence and items, findings
+#: with a severity, variants' choice reasons apart from their outcome's reason); 1 is still read.
+RESULTS_FORMAT = 2
+_READABLE_FORMATS = (1, 2)
 
+Verdict = Literal["reproduced", "not reproduced", "inconclusive", "error"]
+Severity = Literal["high", "low"]
+ChangeStatus = Literal["regressed", "fixed", "changed", "added", "removed"]
+#: An interval or a band: (lo, hi), None for an open or undefined end.
+Pair = tuple[float | None, float | None]
+#: A published value: a number, or the range [lo, hi] a paper gives.
+Published = float | tuple[float, float]
+
+
+# --------------------------------------------------------------------------- the codec
+
+class _Record:
+    """A frozen record that reads and writes itself as JSON data through the one codec."""
+
+    __slots__ = ()
+    #: Sparse records leave out the fields at their default (evidence differs by claim kind).
+    _sparse: ClassVar[bool] = False
+
+    def to_json(self) -> dict[str, Any]:
+        """Return the record as JSON data (dicts, lists, str, numbers, bool, None)."""
+        return _encode(self)
+
+    @classmethod
+    def from_json(cls, data: Any, *, lenient: bool = False) -> Self:
+        """Return the record read from JSON data; raise ValueError naming a wrong field.
+
+        `lenient`: an unknown field is left out (kept in `extra` where the record has one)
+        instead of refused; for data another program wrote (the calibration file).
+        """
+        return _decode_record(cls, data, "", lenient=lenient)
+
+
+_REQUIRED = object()
+
+
+@functools.cache
+def _fields(cls: type) -> tuple[tuple[str, Any, Any], ...]:
+    """Return (name, type, default or _REQUIRED) of each field of a record class, in order."""
+    hints = typing.get_type_hints(cls)
+    out = []
+    for f in dataclasses.fields(cls):
+        if f.default is not dataclasses.MISSING:
+            default = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            default = f.default_factory()
+        else:
+            default = _REQUIRED
+        out.append((f.name, hints[f.name], default))
+    return tuple(out)
+
+
+def _encode(value: Any) -> Any:
+    """Return a record, or data holding records, as JSON data."""
+    if isinstance(value, _Record):
+        sparse = type(value)._sparse
+        out = {}
+        for name, _tp, default in _fields(type(value)):
+            v = getattr(value, name)
+            if sparse and default is not _REQUIRED and (
+                    v is None if default is None else v == default):
+                continue
+            out[name] = _encode(v)
+        return out
+    if isinstance(value, list | tuple):
+        return [_encode(v) for v in value]
+    if isinstance(value, Mapping):
+        return {str(k): _encode(v) for k, v in value.items()}
+    if type(value) not in _PLAIN and callable(getattr(value, "item", None)):
+        value = value.item()  # a NumPy scalar in a record built by hand
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+_PLAIN = frozenset({str, int, float, bool, type(None)})
+
+
+def as_json(value: Any) -> Any:
+    """Return a record, or data holding records (tuples, mappings), as plain JSON data."""
+    return _encode(value)
+
+
+def _at(path: str, name: str | int) -> str:
+    """Return the path of a field or an element below `path`."""
+    if isinstance(name, int):
+        return f"{path}[{name}]"
+    return f"{path}.{name}" if path else name
+
+
+def _shown(value: Any) -> str:
+    """Return a value as an error message shows it: its repr, cut short."""
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _type_text(tp: Any) -> str:
+    """Return what a type asks for, in words."""
+    if tp is type(None):
+        return "null"
+    if tp in (float, int):
+        return "a number" if tp is float else "an integer"
+    if tp is str:
+        return "text"
+    if tp is bool:
+        return "true or false"
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin is Literal:
+        return "one of " + ", ".join(repr(a) for a in args)
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_type_text(a) for a in args)
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            return f"a list of {_type_text(args[0])}"
+        return f"a list of {len(args)}"
+    if origin in (Mapping, dict):
+        return "an object"
+    if isinstance(tp, type) and issubclass(tp, _Record):
+        return f"a {tp.__name__} object"
+    return "JSON data"
+
+
+def _json_data(data: Any, path: str) -> Any:
+    """Return a copy of plain JSON data; raise ValueError for anything else (NaN included)."""
+    if data is None or isinstance(data, bool | str):
+        return data
+    if isinstance(data, int | float):
+        if isinstance(data, float) and not math.isfinite(data):
+            raise ValueError(f"'{path}' must be JSON data (got {data!r})")
+        return data
+    if isinstance(data, list | tuple):
+        return [_json_data(v, _at(path, i)) for i, v in enumerate(data)]
+    if isinstance(data, Mapping) and all(isinstance(k, str) for k in data):
+        return {k: _json_data(v, _at(path, k)) for k, v in data.items()}
+    raise ValueError(f"'{path}' must be JSON data (got {_shown(data)})")
+
+
+def _decode(tp: Any, data: Any, path: str, lenient: bool) -> Any:
+    """Return `data` read as type `tp`; raise ValueError naming `path` if it is not one."""
+    if tp is Any:
+        return _json_data(data, path)
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin in (typing.Union, types.UnionType):
+        for alt in args:
+            try:
+                return _decode(alt, data, path, lenient)
+            except ValueError:
+                continue
+        raise ValueError(f"'{path}' must be {_type_text(tp)} (got {_shown(data)})")
+    ok = True
+    if tp is type(None):
+        ok = data is None
+    elif origin is Literal:
+        ok = isinstance(data, str) and data in args
+    elif tp is bool:
+        ok = isinstance(data, bool)
+    elif tp is int:
+        ok = isinstance(data, int) and not isinstance(data, bool)
+    elif tp is float:
+        ok = (isinstance(data, int | float) and not isinstance(data, bool)
+              and math.isfinite(data))
+        if ok:
+            return float(data)
+    elif tp is str:
+        ok = isinstance(data, str)
+    elif origin is tuple:
+        ok = isinstance(data, list | tuple)
+        if ok and len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_decode(args[0], v, _at(path, i), lenient) for i, v in enumerate(data))
+        if ok and len(data) == len(args):
+            return tuple(_decode(a, v, _at(path, i), lenient)
+                         for i, (a, v) in enumerate(zip(args, data, strict=True)))
+        ok = False
+    elif origin in (Mapping, dict):
+        ok = isinstance(data, Mapping) and all(isinstance(k, str) for k in data)
+        if ok:
+            return {k: _decode(args[1], v, _at(path, k), lenient) for k, v in data.items()}
+    elif isinstance(tp, type) and issubclass(tp, _Record):
+        return _decode_record(tp, data, path, lenient)
+    else:  # a field type the codec does not know: the records are wrong, not the data
+        raise TypeError(f"'{path}' has a type the results codec cannot read: {tp!r}")
+    if not ok:
+        raise ValueError(f"'{path}' must be {_type_text(tp)} (got {_shown(data)})")
+    return data
+
+
+def _decode_record(cls: type, data: Any, path: str, lenient: bool) -> Any:
+    """Return a record of class `cls` read from a JSON object.
+
+    Strict: an unknown field is refused. Lenient (results of an earlier format, the
+    calibration file): an unknown field is kept in `extra` where the record has one, else
+    left out.
+    """
+    if not isinstance(data, Mapping):
+        raise ValueError(f"'{path or cls.__name__}' must be {_type_text(cls)} "
+                         f"(got {_shown(data)})")
+    fields = _fields(cls)
+    names = {name for name, _, _ in fields}
+    kwargs: dict[str, Any] = {}
+    unknown = [k for k in data if k not in names]
+    if unknown and not lenient:
+        raise ValueError(f"'{_at(path, str(unknown[0]))}' must be a field of {cls.__name__} "
+                         f"(got an unknown field)")
+    for name, tp, default in fields:
+        if name in data:
+            kwargs[name] = _decode(tp, data[name], _at(path, name), lenient)
+        elif default is _REQUIRED:
+            raise ValueError(f"'{_at(path, name)}' must be given (got nothing)")
+    if unknown and "extra" in names:
+        kwargs["extra"] = {**kwargs.get("extra", {}),
+                           **{str(k): _json_data(data[k], _at(path, str(k))) for k in unknown}}
+    return cls(**kwargs)
+
+
+# --------------------------------------------------------------------------- findings
+
+@dataclass(frozen=True, kw_only=True)
+class Finding(_Record):
+    """An audit finding about one claim: what a check found, and whether it questions the verdict.
+
+    `severity` "high": the finding questions the verdict (a matched baseline or an unstated
+    choice flips it, p's interval straddles alpha); "low": it qualifies how sure the verdict
+    is; None: not said (results of format 1, a plugin's check).
+    """
+
+    kind: str
+    message: str
+    severity: Severity | None = None
+    _sparse: ClassVar[bool] = True
+
+
+# --------------------------------------------------------------------------- one block's outcome
+
+@dataclass(frozen=True, kw_only=True)
+class Rounding(_Record):
+    """The roundings a consistency claim allows: of its items and of the published value."""
+
+    decimals: int
+    published_decimals: int
+
+
+@dataclass(frozen=True, kw_only=True)
+class Tolerance(_Record):
+    """How far from the published value the band reaches, and why (`reason`)."""
+
+    absolute: float | None = None
+    relative: float | None = None  # a fraction of the published value
+    range: tuple[float, float] | None = None  # a published range, widened by the above
+    rounding: Rounding | None = None
+    reason: str | None = None
+    _sparse: ClassVar[bool] = True
+
+
+@dataclass(frozen=True, kw_only=True)
+class Item(_Record):
+    """One per-item value of a claim: a map's aggregate, one comparison unit, a published item."""
+
+    label: str
+    map: str | None = None  # the instance's label
+    seed: int | None = None
+    condition: str | None = None
+    value: float | None = None
+    n: int | None = None  # runs aggregated
+    sd: float | None = None  # their seed-to-seed sd
+    setting: Any = None  # a sensitivity claim: the parameter's value
+    ci: Pair | None = None  # a comparison required of every item: its own interval
+    ci_method: str | None = None
+    verdict: Verdict | None = None
+    p_outside: float | None = None
+    alpha_outside: float | None = None
+    p_outside_holm: float | None = None
+    holm_note: str | None = None
+    part: str | None = None  # the part of an all-of claim it belongs to
+    extra: Mapping[str, Any] = field(default_factory=dict)  # an earlier format's other fields
+    _sparse: ClassVar[bool] = True
+
+
+@dataclass(frozen=True, kw_only=True)
+class Effect(_Record):
+    """A standardised effect: its value and what it divides by what."""
+
+    name: str
+    value: float | None
+
+
+@dataclass(frozen=True, kw_only=True)
+class Equivalence(_Record):
+    """The equivalence test of an expected 'not significant' (stratified TOST)."""
+
+    test: str
+    margin: float
+    p_value: float | None
+    df: float | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class PAdjusted(_Record):
+    """A significance p-value adjusted across the verification's family of tests."""
+
+    holm: float | None
+    bh: float | None
+    family_size: int | None = None  # None: not recorded (results of format 1)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MatchedBaseline(_Record):
+    """A baseline re-run with the parameters that match the method's capabilities."""
+
+    solver: str
+    override: Mapping[str, Any]
+
+
+@dataclass(frozen=True, kw_only=True)
+class VariantPart(_Record):
+    """What a variant shows of one part it re-evaluated."""
+
+    label: str
+    verdict: Verdict
+    observed: float | None = None
+    band: Pair | None = None
+    reason: str = ""
+    items: tuple[Item, ...] = ()
+    ci: Pair | None = None
+    _sparse: ClassVar[bool] = True
+
+
+@dataclass(frozen=True, kw_only=True)
+class VariantResult(_Record):
+    """A claim re-evaluated with a matched baseline, or under another unstated choice.
+
+    With one part re-evaluated, its observed value, band, reason, items and interval are
+    the variant's own too.
+    """
+
+    label: str
+    verdict: Verdict
+    parts: tuple[VariantPart, ...] = ()
+    observed: float | None = None
+    band: Pair | None = None
+    reason: str = ""
+    items: tuple[Item, ...] = ()
+    ci: Pair | None = None
+    error: str | None = None
+    # A matched baseline: the part re-run, and each baseline's matching parameters.
+    block: str | None = None
+    baselines: Mapping[str, MatchedBaseline] | None = None
+    # An unstated choice (--sensitivity): its name, the value in force, the alternative tried.
+    choice: str | None = None
+    value: Any = None
+    alternative: Any = None
+    choice_reason: str | None = None
+    _sparse: ClassVar[bool] = True
+
+
+@dataclass(frozen=True, kw_only=True)
+class Evidence(_Record):
+    """Everything that shows why a block got its verdict; which fields are set depends on its kind.
+
+    The fields are grouped as the report lists them: the sample, the estimate and its
+    interval, what a comparison or a sensitivity claim computes, the permutation test, the
+    band decision as a test, effect and power, and for an all-of claim its parts. `extra`
+    keeps what results of an earlier format recorded that this version does not model.
+    """
+
+    # the sample
+    deterministic: bool | None = None
+    seeds_run: int | None = None  # the fewest runs on any instance
+    n: int | None = None
+    dropped_runs: int | None = None  # runs without a finite value (`missing: drop`)
+    dropped_share: float | None = None
+    metric_kind: str | None = None  # continuous | count | binary
+    # the estimate and its interval
+    aggregate: float | None = None
+    ci: Pair | None = None
+    ci_level: float | None = None
+    ci_method: str | None = None
+    ci_resamples: int | None = None  # a resampled interval: the resamples drawn
+    ci_mc_error: float | None = None  # and its endpoints' largest Monte-Carlo half-range
+    exact: bool | None = None  # a deterministic value, compared with the band directly
+    # a comparison: how method and baseline are compared
+    difference: str | None = None
+    per: str | None = None
+    require: str | None = None
+    # a sensitivity claim: the parameter, its two settings and the least difference
+    parameter: str | None = None
+    settings: tuple[Any, ...] | None = None
+    min_difference: float | None = None
+    aggregate_x: float | None = None
+    aggregate_y: float | None = None
+    # a significance claim: the stratified permutation test
+    statistic: float | None = None
+    statistic_name: str | None = None
+    strata: int | None = None
+    p_value: float | None = None
+    p_kind: str | None = None  # permutation | mid-p
+    p_mc_se: float | None = None
+    p_interval: Pair | None = None  # p's Monte-Carlo interval at p_level
+    p_level: float | None = None
+    permutations: int | None = None
+    permutations_tried: tuple[int, ...] | None = None
+    exact_test: bool | None = None
+    alpha: float | None = None
+    alternative: str | None = None
+    unstable_p: bool | None = None
+    significant: bool | None = None
+    mean_a: float | None = None
+    mean_b: float | None = None
+    p_adjusted: PAdjusted | None = None  # set across the verification (checks.adjust_family)
+    # the band decision read as a test of "the truth is outside the band"
+    band_test: str | None = None
+    p_outside: float | None = None
+    alpha_outside: float | None = None
+    p_outside_holm: float | None = None  # a part of an all-of claim, Holm across the parts
+    # effect and power, at the effect of interest (never the observed one)
+    sd: float | None = None  # pooled within-instance sd of the stochastic runs
+    observed_effect: Effect | None = None
+    equivalence: Equivalence | None = None
+    effect_size: Effect | None = None
+    power: float | None = None
+    seeds_needed: int | None = None
+    power_target: float | None = None
+    power_effect: str | None = None
+    # a comparison's means, as run
+    mean_method: float | None = None
+    mean_baseline: float | None = None
+    # a consistency claim: interval arithmetic over the published roundings
+    interval: str | None = None
+    check: str | None = None
+    # an all-of claim's parts; the variants of a claim
+    parts: tuple[Part, ...] = ()
+    matched_baseline: tuple[VariantResult, ...] = ()
+    sensitivity: tuple[VariantResult, ...] = ()
+    extra: Mapping[str, Any] = field(default_factory=dict)
+    _sparse: ClassVar[bool] = True
+
+
+@dataclass(frozen=True, kw_only=True)
+class Part(_Record):
+    """One block of a claim evaluated: a part of an all-of claim, or a claim's only block."""
+
+    label: str
+    kind: str
+    verdict: Verdict
+    observed: float | None = None
+    published: Published | None = None
+    band: Pair | None = None
+    tolerance: Tolerance | None = None
+    evidence: Evidence = field(default_factory=Evidence)
+    items: tuple[Item, ...] = ()
+    reason: str = ""
+    metric: str | None = None
+
+
+# --------------------------------------------------------------------------- a claim's result
+
+@dataclass(frozen=True, kw_only=True)
+class Source(_Record):
+    """Where a claim is published."""
+
+    paper: str = ""
+    location: str = ""
+
+
+@dataclass(frozen=True, kw_only=True)
+class ConditionRecord(_Record):
+    """A claim file's condition as written: solver, label, parameters, instance specs."""
+
+    solver: str
+    label: str | None = None
+    params: Mapping[str, Any] = field(default_factory=dict)
+    instances: tuple[Any, ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True)
+class FigureRequest(_Record):
+    """A figure a claim asks the report to draw."""
+
+    kind: str
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+
+#: The fields of a ClaimResult that evaluation decides (the others come from the claim file).
+EVALUATED = ("verdict", "observed", "published", "band", "tolerance", "metric", "evidence",
+             "items", "reason", "error")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ClaimResult(_Record):
+    """One claim's verdict, its expected outcome, the evidence and the findings about it."""
+
+    id: str
+    title: str = ""
+    kind: str = ""
+    file: str = ""
+    line: int = 0
+    yaml: str = ""  # the claim file's text
+    source: Source = field(default_factory=Source)
+    statement: str = ""
+    tags: tuple[str, ...] = ()
+    verdict: Verdict
+    expected_verdict: Verdict = "reproduced"
+    expected_reason: str | None = None
+    as_expected: bool = False
+    observed: float | None = None
+    published: Published | None = None
+    band: Pair | None = None
+    tolerance: Tolerance | None = None
+    metric: str | None = None
+    unit: str | None = None
+    evidence: Evidence = field(default_factory=Evidence)
+    items: tuple[Item, ...] = ()
+    findings: tuple[Finding, ...] = ()
+    runs: tuple[str, ...] = ()  # the run ids of the runs table it read
+    figures: tuple[FigureRequest, ...] = ()
+    error: str | None = None
+    reason: str = ""
+    # None: not recorded (results of format 1 written before conditions were).
+    conditions: Mapping[str, ConditionRecord] | None = None
+
+    def evaluated_json(self) -> dict[str, Any]:
+        """Return the fields evaluation decided (`EVALUATED`) as JSON data."""
+        return {name: _encode(getattr(self, name)) for name in EVALUATED}
+
+    def with_evaluated(self, data: Any) -> ClaimResult:
+        """Return this result with the evaluated fields read from `evaluated_json()` data.
+
+        Exactly those fields must be given; `as_expected` follows from the verdict read.
+        """
+        if not isinstance(data, Mapping) or set(data) != set(EVALUATED):
+            got = sorted(data) if isinstance(data, Mapping) else _shown(data)
+            raise ValueError(f"'result' must hold exactly {list(EVALUATED)} (got {got})")
+        hints = {name: tp for name, tp, _ in _fields(ClaimResult)}
+        values = {name: _decode(hints[name], data[name], name, False) for name in EVALUATED}
+        return dataclasses.replace(self, **values,
+                                   as_expected=values["verdict"] == self.expected_verdict)
+
+
+# --------------------------------------------------------------------------- the verification
+
+@dataclass(frozen=True, kw_only=True)
+class Environment(_Record):
+    """The versions and machine facts a verification's numbers depend on."""
+
+    python: str | None = None
+    platform: str | None = None
+    machine: str | None = None
+    cpu_count: int | None = None
+    git_commit: str | None = None  # of the claims' repository; '+': uncommitted claim edits
+    packages: Mapping[str, str | None] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Seeds(_Record):
+    """Seeds per instance: each domain's default, the --seeds override, the counts run."""
+
+    default: Mapping[str, int] = field(default_factory=dict)
+    override: int | None = None
+    used: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True)
+class ChoiceRecord(_Record):
+    """An unstated choice in force during the verification, with its reason."""
+
+    domain: str | None = None
+    name: str
+    value: Any = None
+    reason: str = ""
+    alternatives: tuple[Any, ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True)
+class Summary(_Record):
+    """Verdict counts, how many were as expected, and the findings by kind."""
+
+    counts: Mapping[str, int] = field(default_factory=dict)
+    as_expected: int = 0
+    unexpected: int = 0
+    findings: Mapping[str, int] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, kw_only=True)
+class CacheStats(_Record):
+    """Runs served from the cache, runs computed, and unusable cache entries recomputed."""
+
+    hits: int = 0
+    misses: int = 0
+    damaged: int = 0
+
+
+@dataclass(frozen=True, kw_only=True)
+class Calibration(_Record):
+    """The statistics' measured calibration (`python -m benchmarks.calibration --write`)."""
+
+    false_positives: float | None = None
+    false_positives_range: Pair | None = None
+    coverage: float | None = None
+    coverage_range: Pair | None = None
+    cells: int | None = None
+    cells_met: int | None = None
+    reps: int | None = None
+    command: str | None = None
+    doc: str | None = None
+    _sparse: ClassVar[bool] = True
+
+
+@dataclass(frozen=True, kw_only=True)
+class ClaimChange(_Record):
+    """One claim that differs between two verifications (`audit diff`, `--compare-to`)."""
+
+    id: str
+    status: ChangeStatus
+    old_verdict: Verdict | None = None
+    new_verdict: Verdict | None = None
+    old_as_expected: bool | None = None
+    new_as_expected: bool | None = None
+    old_observed: float | None = None
+    new_observed: float | None = None
+
+    @property
+    def regressed(self) -> bool:
+        """Return whether the claim was as expected before and is not now."""
+        return self.status == "regressed"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Comparison(_Record):
+    """What changed since an earlier verification (`audit verify --compare-to OLD`)."""
+
+    source: str
+    created: str | None = None
+    changed: int = 0
+    regressed: int = 0
+    removed: int = 0
+    changes: tuple[ClaimChange, ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True)
+class Results(_Record):
+    """A whole verification: what ran, where, with which seeds and choices, and every claim."""
+
+    audit_version: str = ""
+    created: str | None = None  # ISO 8601
+    wall_time_s: float | None = None
+    environment: Environment = field(default_factory=Environment)
+    papers: tuple[str, ...] = ()
+    seeds: Seeds = field(default_factory=Seeds)
+    choices: tuple[ChoiceRecord, ...] = ()
+    summary: Summary = field(default_factory=Summary)
+    claims: tuple[ClaimResult, ...] = ()
+    cache: CacheStats = field(default_factory=CacheStats)
+    sensitivity: bool = False
+    calibration: Calibration | None = None
+    compared_to: Comparison | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        """Return results.json's document: the format first, then the fields in order."""
+        return {"format": RESULTS_FORMAT, **_encode(self)}
+
+    @classmethod
+    def from_json(cls, data: Any, *, lenient: bool = False) -> Results:
+        """Return the results of a results.json document of format 2, or 1 (upgraded)."""
+        if not isinstance(data, Mapping):
+            raise ValueError(f"'results' must be an object (got {_shown(data)})")
+        fmt = data.get("format", 1)
+        if fmt not in _READABLE_FORMATS:
+            raise ValueError(f"'format' must be one of {list(_READABLE_FORMATS)} "
+                             f"(got {fmt!r}: written by another version of audit)")
+        body = {k: v for k, v in data.items() if k != "format"}
+        if fmt == 1:
+            return _decode_record(cls, _upgrade_1(body), "", lenient=True)
+        return _decode_record(cls, body, "", lenient=lenient)
+
+
+def _upgrade_1(data: Mapping[str, Any]) -> dict[str, Any]:
+    """Return a format-1 document in format 2's shape (the lenient reader does the rest).
+
+    Format 1 wrote one seed count as the default where format 2 keeps one per domain, an
+    empty object for a p-value not yet adjusted, and a variant's choice reason under
+    `reason`; its unknown evidence fields are kept in `extra`, other unknown fields dropped.
+    """
+    out = dict(data)
+    seeds = out.get("seeds")
+    if isinstance(seeds, Mapping) and isinstance(seeds.get("default"), int):
+        out["seeds"] = {**seeds, "default": {"*": seeds["default"]}}
+    if isinstance(out.get("claims"), list):
+        out["claims"] = [_upgrade_claim_1(c) for c in out["claims"]]
+    return out
+
+
+def _upgrade_claim_1(claim: Any) -> Any:
+    """Return a format-1 claim result (or a part) with its evidence in format 2's shape."""
+    if not isinstance(claim, Mapping):
+        return claim
+    out = dict(claim)
+    ev = out.get("evidence")
+    if isinstance(ev, Mapping):
+        ev = {k: v for k, v in ev.items() if v is not None}  # format 1 wrote unset as null
+        if ev.get("p_adjusted") == {}:
+            del ev["p_adjusted"]
+        if isinstance(ev.get("parts"), list):
+            ev["parts"] = [_upgrade_claim_1(p) for p in ev["parts"]]
+        for kind in ("matched_baseline", "sensitivity"):
+            if isinstance(ev.get(kind), list):
+                ev[kind] = [_upgrade_variant_1(v) for v in ev[kind]]
+        out["evidence"] = ev
+    if out.get("tolerance") == {}:
+        out["tolerance"] = None
+    return out
+
+
+def _upgrade_variant_1(entry: Any) -> Any:
+    """Return a format-1 variant entry with a choice's reason under `choice_reason`."""
+    if not isinstance(entry, Mapping) or "choice" not in entry:
+        return entry
+    out = dict(entry)
+    # One part re-evaluated: `reason` was that part's; else (several, or an error) the choice's.
+    if len(out.get("parts") or ()) != 1 and "reason" in out:
+        out["choice_reason"] = out.pop("reason")
+    return out
+
+
+def load_results(path: str | Path) -> Results:
+    """Read a results.json, or the one inside a report folder; raise UsageError if unusable."""
+    p = Path(path)
+    if p.is_dir():
+        p = p / "results.json"
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise UsageError(f"'{path}' must be a results.json or a report folder holding one "
+                         f"(got nothing at {p})") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise UsageError(f"'{path}' must be a readable results.json (got "
+                         f"{described(exc)})") from None
+    if not isinstance(data, dict) or not isinstance(data.get("claims"), list):
+        raise UsageError(f"'{path}' must be an audit results.json with a 'claims' list "
+                         f"(got {type(data).__name__})")
+    try:
+        return Results.from_json(data)
+    except ValueError as exc:
+        raise UsageError(f"'{path}' must be an audit results.json ({exc})") from None
+
+
+# --------------------------------------------------------------------------- run records
 
 class EncodedJSON(str):
     """A non-scalar metric (a path, a learning curve) held as its compact JSON text.
@@ -59,7 +858,24 @@ def is_scalar(value: Any) -> bool:
         value, EncodedJSON)
 
 
-def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
+@dataclass(frozen=True)
+class RunRecord:
+    """The outcome of one run: its metrics (None if it failed) or why it failed.
+
+    `checksum` names the stored outcome exactly (the run cache's checksum of its entry), so
+    what is drawn from it can be cached; None when the outcome was not stored.
+    """
+
+    metrics: Mapping[str, Any] | None
+    error: str | None
+    seconds: float
+    cache_hit: bool
+    checksum: str | None = None
+
+
+# --------------------------------------------------------------------------- outputs
+
+def build_runs_table(plan_obj: Plan, records: Mapping[str, RunRecord]) -> Any:
     """Return the tidy runs table: one row per run, one column per scalar metric."""
     import pandas as pd
 
@@ -75,9 +891,9 @@ def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
     # of its stored outcome. Figures drawn from the table are cached under it (None: unknown).
     content: Any = hashlib.sha256()
     params_json: dict[int, str] = {}  # the requests of one condition share one params dict
-    missing = {"metrics": None, "error": "not run", "seconds": 0.0, "cache_hit": False}
+    missing = RunRecord(None, "not run", 0.0, False)
     for i, (key, req) in enumerate(plan_obj.requests.items()):
-        res = results.get(key, missing)
+        res = records.get(key, missing)
         if id(req.params) not in params_json:
             params_json[id(req.params)] = canonical_json(req.params)
         claim_ids = ";".join(sorted(set(by_key.get(key, ()))))
@@ -87,18 +903,18 @@ def build_runs_table(plan_obj: Plan, results: dict[str, dict[str, Any]]) -> Any:
         cols["instance"].append(req.map_label)
         cols["params"].append(params_json[id(req.params)])
         cols["seed"].append(req.seed)
-        cols["cache_hit"].append(bool(res["cache_hit"]))
+        cols["cache_hit"].append(bool(res.cache_hit))
         cols["instance_digest"].append(req.map_digest)
-        cols["seconds"].append(float(res["seconds"]))
-        cols["error"].append(res["error"])
-        checksum = res.get("checksum")
-        if content is not None and (checksum is not None or res["metrics"] is None):
+        cols["seconds"].append(float(res.seconds))
+        cols["error"].append(res.error)
+        checksum = res.checksum
+        if content is not None and (checksum is not None or res.metrics is None):
             # canonical_json of these plain strings (and None), without its generic walk
-            content.update(encode_plain([key, claim_ids, req.map_label, res["error"], checksum])
+            content.update(encode_plain([key, claim_ids, req.map_label, res.error, checksum])
                            .encode("ascii") + b"\n")
         else:
             content = None
-        for name, value in (res["metrics"] or {}).items():
+        for name, value in (res.metrics or {}).items():
             col = metric_cols.get(name)
             if col is None:
                 col = metric_cols[name] = [_ABSENT] * n
@@ -147,7 +963,7 @@ def _finite_only(value: Any) -> Any:
     return value
 
 
-def environment(claims: Sequence[LoadedClaim] = ()) -> dict[str, Any]:
+def environment(claims: Sequence[LoadedClaim] = ()) -> Environment:
     """Return the versions and machine facts a result depends on."""
     from importlib.metadata import PackageNotFoundError, version
 
@@ -160,9 +976,9 @@ def environment(claims: Sequence[LoadedClaim] = ()) -> dict[str, Any]:
             packages[name] = version(name)
         except PackageNotFoundError:
             packages[name] = None
-    return {"python": sys.version.split()[0], "platform": platform.platform(),
-            "machine": platform.machine(), "cpu_count": os.cpu_count(),
-            "git_commit": _git_commit(_claims_folder(claims)), "packages": packages}
+    return Environment(python=sys.version.split()[0], platform=platform.platform(),
+                       machine=platform.machine(), cpu_count=os.cpu_count(),
+                       git_commit=_git_commit(_claims_folder(claims)), packages=packages)
 
 
 def _claims_folder(claims: Sequence[LoadedClaim]) -> Path:
@@ -193,7 +1009,7 @@ def _git_commit(folder: Path) -> str | None:
     return commit + ("+" if git("status", "--porcelain", "--", ".") else "")
 
 
-def choices(plan_obj: Plan) -> list[dict[str, Any]]:
+def choices(plan_obj: Plan) -> tuple[ChoiceRecord, ...]:
     """Return the unstated choices of every domain the verification used."""
     names = {rc.info.domain for cp in plan_obj.claims for per in cp.samples
              for rc in per.values()}
@@ -204,9 +1020,11 @@ def choices(plan_obj: Plan) -> list[dict[str, Any]]:
         except AuditError:
             continue
         for c in domain.choices():
-            out.append({"domain": name, "name": c.name, "value": c.value, "reason": c.reason,
-                        "alternatives": list(c.alternatives)})
-    return out
+            # A plugin's values may be NumPy scalars or non-finite: made plain JSON first.
+            out.append(ChoiceRecord.from_json(sanitize(
+                {"domain": name, "name": c.name, "value": c.value, "reason": c.reason,
+                 "alternatives": list(c.alternatives)})))
+    return tuple(out)
 
 
 def seeds_used(plan_obj: Plan) -> list[int]:
@@ -222,28 +1040,30 @@ def default_seeds(plan_obj: Plan) -> dict[str, int]:
     return {name: plugins.default_seeds(name) for name in names}
 
 
-def summary(claims: list[dict[str, Any]]) -> dict[str, Any]:
+def summary(claims: Sequence[ClaimResult]) -> Summary:
     """Return verdict counts, expected/unexpected counts and finding counts."""
-    counts = {v: 0 for v in ("reproduced", "not reproduced", "inconclusive", "error")}
+    counts = {v: 0 for v in typing.get_args(Verdict)}
     findings: dict[str, int] = {}
     for c in claims:
-        counts[c["verdict"]] = counts.get(c["verdict"], 0) + 1
-        for f in c["findings"]:
-            findings[f["kind"]] = findings.get(f["kind"], 0) + 1
-    expected = sum(1 for c in claims if c["as_expected"])
-    return {"counts": counts, "as_expected": expected, "unexpected": len(claims) - expected,
-            "findings": findings}
+        counts[c.verdict] = counts.get(c.verdict, 0) + 1
+        for f in c.findings:
+            findings[f.kind] = findings.get(f.kind, 0) + 1
+    expected = sum(1 for c in claims if c.as_expected)
+    return Summary(counts=counts, as_expected=expected, unexpected=len(claims) - expected,
+                   findings=findings)
 
 
 
-def write_results(results: dict[str, Any], runs: Any, out_dir: str | Path) -> list[Path]:
+def write_results(results: Results, runs: Any, out_dir: str | Path) -> list[Path]:
     """Write results.json and runs.csv into `out_dir` (the fallback without the report)."""
-    import json
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / "results.json", out / "runs.csv"]
-    paths[0].write_text(json.dumps(sanitize(results), indent=2, sort_keys=False,
-                                   allow_nan=False) + "\n", encoding="utf-8")
+    paths[0].write_text(results_text(results), encoding="utf-8")
     runs.to_csv(paths[1], index=False)
     return paths
+
+
+def results_text(results: Results) -> str:
+    """Return results.json's text: strict JSON (no NaN), UTF-8 claim text kept readable."""
+    return json.dumps(results.to_json(), indent=2, ensure_ascii=False, allow_nan=False) + "\n"

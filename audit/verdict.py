@@ -11,13 +11,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from audit import stats
 from audit.errors import EvaluationError
+from audit.results import Evidence, Item, Part, Published, Tolerance, sanitize
 
 __all__ = [
     "CI_LEVEL",
@@ -112,18 +113,32 @@ class CellSample:
         return min(v.size for v in self.values)
 
 
-@dataclass
+@dataclass(frozen=True)
 class Outcome:
-    """The verdict of one claim block with everything needed to show why."""
+    """The verdict of one claim block with everything needed to show why (typed, finite)."""
 
     verdict: str
     observed: float | None = None
-    published: float | list[float] | None = None
-    band: list[float] | None = None
-    tolerance: dict[str, Any] | None = None
-    evidence: dict[str, Any] = field(default_factory=dict)
-    items: list[dict[str, Any]] = field(default_factory=list)
+    published: Published | None = None
+    band: tuple[float | None, float | None] | None = None
+    tolerance: Tolerance | None = None
+    evidence: Evidence = field(default_factory=Evidence)
+    items: tuple[Item, ...] = ()
     reason: str = ""
+
+
+def _outcome(verdict: str, observed: Any, published: Any, band: Any,
+             tolerance: dict[str, Any] | None, evidence: dict[str, Any],
+             items: list[dict[str, Any]], reason: str) -> Outcome:
+    """Return the Outcome of an evaluation's working values: plain, finite (NaN: None), typed."""
+    plain = sanitize({"observed": observed, "published": published, "band": band})
+    pub = plain["published"]
+    return Outcome(
+        verdict, plain["observed"], tuple(pub) if isinstance(pub, list) else pub,
+        None if plain["band"] is None else tuple(plain["band"]),
+        None if tolerance is None else Tolerance.from_json(sanitize(tolerance)),
+        Evidence.from_json(sanitize(evidence)),
+        tuple(Item.from_json(it) for it in sanitize(items)), reason)
 
 
 # --------------------------------------------------------------------------- bands
@@ -435,20 +450,24 @@ def _holm_downgrade(entries: list[dict[str, Any]], what: str) -> None:
                               f"{len(tested)} {what} (p = {p:.4g})")
 
 
-def adjust_parts(parts: list[dict[str, Any]]) -> None:
-    """Holm-adjust the 'not reproduced' decisions across the parts of an `all` claim."""
+def adjust_parts(parts: Sequence[Part]) -> list[Part]:
+    """Return the parts of an `all` claim with 'not reproduced' decisions Holm-adjusted."""
     entries = []
     for part in parts:
-        ev = part.get("evidence") or {}
-        entries.append({"verdict": part["verdict"], "p_outside": ev.get("p_outside"),
-                        "alpha_outside": ev.get("alpha_outside", 1 - CI_LEVEL)})
+        ev = part.evidence
+        entries.append({"verdict": part.verdict, "p_outside": ev.p_outside,
+                        "alpha_outside": 1 - CI_LEVEL if ev.alpha_outside is None
+                        else ev.alpha_outside})
     _holm_downgrade(entries, "parts")
+    out = []
     for part, e in zip(parts, entries, strict=True):
         if "p_outside_holm" in e:
-            part["evidence"]["p_outside_holm"] = e["p_outside_holm"]
-        if e["verdict"] != part["verdict"]:
-            part["verdict"] = e["verdict"]
-            part["reason"] += "; " + e["holm_note"]
+            part = replace(part, evidence=replace(part.evidence,
+                                                  p_outside_holm=float(e["p_outside_holm"])))
+        if e["verdict"] != part.verdict:
+            part = replace(part, verdict=e["verdict"], reason=part.reason + "; " + e["holm_note"])
+        out.append(part)
+    return out
 
 
 def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
@@ -539,7 +558,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
         reason += (f"; about {ev['seeds_needed']} seeds per map give "
                    f"{POWER_TARGET:.0%} power to decide")
-    return Outcome(verdict, estimate, published, band, tol, ev, _map_items(sample, how), reason)
+    return _outcome(verdict, estimate, published, band, tol, ev, _map_items(sample, how), reason)
 
 
 def _pair_maps(method: CellSample, base: CellSample) -> list[tuple[str, np.ndarray, np.ndarray]]:
@@ -645,7 +664,7 @@ def evaluate_comparison(
                    f"{POWER_TARGET:.0%} power to decide")
     ev["mean_method"] = float(np.mean(method.pooled()))
     ev["mean_baseline"] = float(np.mean(np.concatenate([b.pooled() for b in baselines])))
-    return Outcome(verdict, estimate, published, band, tol, ev, items, reason)
+    return _outcome(verdict, estimate, published, band, tol, ev, items, reason)
 
 
 def _strata_of(a: CellSample, b: CellSample) -> tuple[list[str], list[np.ndarray],
@@ -745,7 +764,7 @@ def evaluate_significance(
         "exact_test": res.exact, "alpha": block.alpha, "alternative": block.alternative,
         "unstable_p": unstable, "significant": significant,
         "aggregate": res.statistic, "mean_a": float(np.mean(np.concatenate(xs))),
-        "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": {},
+        "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": None,
         "sd": _within_sd([a, b]) or 0.0,
         # Only a 'not significant' claim is sunk by a (false) significant result.
         "p_outside": res.p_value if block.expect == "not significant" else None,
@@ -763,7 +782,7 @@ def evaluate_significance(
     ev.update(_shift_power(None if margin is None else float(margin), "the margin",
                            [a, b], nx, ny, block.alpha, len(maps), block.alternative))
     items = _map_items(a, "mean") + _map_items(b, "mean")
-    return Outcome(verdict, res.statistic, None, None, None, ev, items, reason)
+    return _outcome(verdict, res.statistic, None, None, None, ev, items, reason)
 
 
 def _difference_interval(xs: Sequence[np.ndarray], ys: Sequence[np.ndarray], a: CellSample,
@@ -828,7 +847,7 @@ def evaluate_consistency(block: Any) -> Outcome:
           "n": len(items), "seeds_run": None, "seeds_needed": None, "interval": "rounding",
           "check": block.check}
     out_items = [{"label": it.label, "value": it.value} for it in items]
-    return Outcome(verdict, point, float(block.published), [plo, phi], tdict, ev, out_items,
+    return _outcome(verdict, point, float(block.published), [plo, phi], tdict, ev, out_items,
                    reason)
 
 
@@ -886,20 +905,20 @@ def evaluate_sensitivity(
                            * len(y.maps), strict=True):
         it["setting"] = setting
     shown_band = [b if math.isfinite(b) else None for b in band]
-    return Outcome(verdict, estimate, m, shown_band, {"absolute": m, "reason":
+    return _outcome(verdict, estimate, m, shown_band, {"absolute": m, "reason":
                    "the claim states the least difference"}, ev, items, reason)
 
 
 def _too_many_dropped(outcome: Outcome) -> Outcome:
     """Make an outcome inconclusive when more than MAX_DROPPED_SHARE of its runs were dropped."""
     ev = outcome.evidence
-    share = ev.get("dropped_share") or 0.0
+    share = ev.dropped_share or 0.0
     if share > MAX_DROPPED_SHARE and outcome.verdict != ERROR:
-        total = ev["n"] + ev["dropped_runs"]
-        outcome.reason = (f"inconclusive: {ev['dropped_runs']} of {total} runs had no finite "
-                          f"value and were dropped (more than the {MAX_DROPPED_SHARE:.0%} a "
-                          f"claim may drop); on the rest, {outcome.verdict}: {outcome.reason}")
-        outcome.verdict = INCONCLUSIVE
+        total = ev.n + ev.dropped_runs
+        return replace(outcome, verdict=INCONCLUSIVE, reason=(
+            f"inconclusive: {ev.dropped_runs} of {total} runs had no finite value and were "
+            f"dropped (more than the {MAX_DROPPED_SHARE:.0%} a claim may drop); on the rest, "
+            f"{outcome.verdict}: {outcome.reason}"))
     return outcome
 
 

@@ -141,7 +141,7 @@ def _significance(dist: str, seeds: int, maps: int, effect: float, shift: float 
             res = stats.permutation_test(a.pooled(), b.pooled(), permutations=PERMUTATIONS,
                                          rng=rng)
             return res.p_value < 0.05
-        return bool(verdict.evaluate_block(block, {"a": a, "b": b}).evidence["significant"])
+        return bool(verdict.evaluate_block(block, {"a": a, "b": b}).evidence.significant)
     return one
 
 
@@ -179,8 +179,9 @@ def _coverage(dist: str, how: str, seeds: int, maps: int, varied_p: bool = False
         block = _block("value", condition="m", aggregate=how,
                        expect={"value": target, "tolerance": {"absolute": 1.0}, "reason": "r"})
         s = _sample(solver, "m", maps, seeds, **params)
-        lo, hi = verdict.evaluate_block(block, {"m": s}).evidence["ci"]
-        return lo <= target <= hi
+        lo, hi = verdict.evaluate_block(block, {"m": s}).evidence.ci or (None, None)
+        # An undefined end (None: no interval) covers nothing.
+        return lo is not None and hi is not None and lo <= target <= hi
     return one
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -9,6 +10,7 @@ import pytest
 from audit import checks, engine, plan, spec
 from audit.cache import Cache
 from audit.claims import blocks
+from audit.results import ClaimResult, Finding
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\n"
@@ -17,17 +19,17 @@ HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\n"
 def _verify(write_claim, body: str, **kwargs):
     claims = spec.load_claims([write_claim(HEAD + body)])
     results, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1, **kwargs)
-    return results["claims"]
+    return results.claims
 
 
 def _kinds(result) -> set[str]:
-    return {f["kind"] for f in result["findings"]}
+    return {f.kind for f in result.findings}
 
 
 @pytest.fixture(scope="module")
 def toy_results():
     results, _ = engine.verify(spec.load_claims([TOY]), cache=Cache(enabled=False), jobs=1)
-    return {c["id"]: c for c in results["claims"]}
+    return {c.id: c for c in results.claims}
 
 
 def test_public_names() -> None:
@@ -51,10 +53,10 @@ expect: {value: 1.0, tolerance: {absolute: 0.01}, reason: exact}
     (c,) = _verify(write_claim, always)
     # 5 of 5 successes of a stochastic solver are not "exactly 1": Wilson gives [0.57, 1],
     # which says what the sample proves; it is not a finding, and nothing is compared exactly.
-    assert "zero_variance" not in _kinds(c) and c["verdict"] == "inconclusive"
-    assert c["evidence"]["ci_method"] == "Wilson" and not c["evidence"]["exact"]
-    assert c["evidence"]["ci"][0] < 0.6 and c["evidence"]["ci"][1] == 1.0
-    assert not any("compared exactly" in f["message"] for f in c["findings"])
+    assert "zero_variance" not in _kinds(c) and c.verdict == "inconclusive"
+    assert c.evidence.ci_method == "Wilson" and not c.evidence.exact
+    assert c.evidence.ci[0] < 0.6 and c.evidence.ci[1] == 1.0
+    assert not any("compared exactly" in f.message for f in c.findings)
 
 
 def test_zero_variance_of_a_continuous_metric_says_why(write_claim) -> None:
@@ -69,10 +71,10 @@ metric: score
 expect: {value: 2.5, tolerance: {absolute: 1}, reason: r}
 """
     (c,) = _verify(write_claim, body)
-    (f,) = [f for f in c["findings"] if f["kind"] == "zero_variance"]
-    assert "compared exactly" not in f["message"]
-    assert "too few to show" in f["message"] and "6 runs" in f["message"]
-    assert f["severity"] == "low" and c["verdict"] == "inconclusive"
+    (f,) = [f for f in c.findings if f.kind == "zero_variance"]
+    assert "compared exactly" not in f.message
+    assert "too few to show" in f.message and "6 runs" in f.message
+    assert f.severity == "low" and c.verdict == "inconclusive"
 
 
 def test_zero_variance_names_a_solver_that_ignores_its_seed(write_claim) -> None:
@@ -86,8 +88,8 @@ metric: score
 expect: {value: 3.0, tolerance: {absolute: 1}, reason: r}
 """
     (c,) = _verify(write_claim, body)
-    (f,) = [f for f in c["findings"] if f["kind"] == "zero_variance"]
-    assert "ignore its seed" in f["message"]
+    (f,) = [f for f in c.findings if f.kind == "zero_variance"]
+    assert "ignore its seed" in f.message
 
 
 def test_no_zero_variance_for_varying_or_deterministic(toy_results) -> None:
@@ -110,7 +112,7 @@ difference: absolute
 expect: {value: 1.0, tolerance: {absolute: 0.5}, reason: r}
 """
     (c,) = _verify(write_claim, body)
-    msgs = [f["message"] for f in c["findings"] if f["kind"] == "underpowered"]
+    msgs = [f.message for f in c.findings if f.kind == "underpowered"]
     assert msgs and "single run" in msgs[0]
 
 
@@ -129,10 +131,10 @@ difference: absolute
 expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
 """
     (c,) = _verify(write_claim, body)
-    found = [f["message"] for f in c["findings"] if f["kind"] == "underpowered"]
+    found = [f.message for f in c.findings if f.kind == "underpowered"]
     assert found and "effect of interest" in found[0] and "seeds per map are needed" in found[0]
     assert "effect_within_seed_variation" in _kinds(c)
-    assert c["evidence"]["power"] < 0.8
+    assert c.evidence.power < 0.8
 
 
 _NOT_SIGNIFICANT = """\
@@ -153,8 +155,8 @@ margin: 0.2
 def test_no_power_or_seed_variation_finding_when_no_difference_is_expected(write_claim) -> None:
     # A small effect is what 'not significant' expects: neither finding is a defect there.
     (c,) = _verify(write_claim, _NOT_SIGNIFICANT)
-    assert c["evidence"]["power"] is not None and c["evidence"]["power"] < 0.8
-    assert abs(c["evidence"]["statistic"]) < c["evidence"]["sd"]
+    assert c.evidence.power is not None and c.evidence.power < 0.8
+    assert abs(c.evidence.statistic) < c.evidence.sd
     assert "underpowered" not in _kinds(c)
     assert "effect_within_seed_variation" not in _kinds(c)
 
@@ -182,48 +184,48 @@ def test_not_underpowered_for_a_large_effect(toy_results) -> None:
     assert "effect_within_seed_variation" not in _kinds(toy_results["toy-significant"])
 
 
-def _sig_result(cid: str, p: float, alpha: float = 0.05) -> dict:
-    return {"id": cid, "kind": "significance", "verdict": "reproduced", "findings": [],
-            "evidence": {"p_value": p, "alpha": alpha, "permutations_tried": [20000],
-                         "p_interval": [p, p], "unstable_p": False}}
+def _sig_result(cid: str, p: float, alpha: float = 0.05, **evidence) -> ClaimResult:
+    return ClaimResult.from_json(
+        {"id": cid, "kind": "significance", "verdict": "reproduced", "findings": [],
+         "evidence": {"p_value": p, "alpha": alpha, "permutations_tried": [20000],
+                      "p_interval": [p, p], "unstable_p": False, **evidence}})
 
 
 def test_multiple_testing_flags_verdicts_that_change() -> None:
     family = [_sig_result("a", 0.03), _sig_result("b", 0.04), _sig_result("c", 0.5),
               _sig_result("d", 0.0001)]
     ctx = checks.CheckContext(runs=None, plan=plan.Plan([], {}, {}))
-    checks.adjust_family(family)
-    flagged = {r["id"] for r in family if checks.multiple_testing(r, ctx)}
+    adjusted = checks.adjust_family(family)
+    assert all(r.evidence.p_adjusted is None for r in family)  # new results, not changed ones
+    flagged = {r.id for r in adjusted if checks.multiple_testing(r, ctx)}
     assert flagged == {"a", "b"}
-    assert family[0]["evidence"]["p_adjusted"]["family_size"] == 4
-    assert family[0]["evidence"]["p_adjusted"]["holm"] >= 0.03
+    assert adjusted[0].evidence.p_adjusted.family_size == 4
+    assert adjusted[0].evidence.p_adjusted.holm >= 0.03
 
 
 def test_multiple_testing_is_quiet_for_a_single_test() -> None:
-    family = [_sig_result("a", 0.03)]
-    checks.adjust_family(family)
+    (alone,) = checks.adjust_family([_sig_result("a", 0.03)])
     ctx = checks.CheckContext(runs=None, plan=plan.Plan([], {}, {}))
-    assert checks.multiple_testing(family[0], ctx) == []
+    assert checks.multiple_testing(alone, ctx) == []
 
 
 def test_unstable_p() -> None:
     ctx = checks.CheckContext(runs=None, plan=plan.Plan([], {}, {}))
-    r = _sig_result("a", 0.05)
-    r["evidence"].update({"unstable_p": True, "p_interval": [0.046, 0.054],
-                          "permutations_tried": [20000, 100000, 200000]})
+    r = _sig_result("a", 0.05, unstable_p=True, p_interval=[0.046, 0.054],
+                    permutations_tried=[20000, 100000, 200000])
     (f,) = checks.unstable_p(r, ctx)
-    assert "still straddles" in f["message"] and "20000 -> 100000 -> 200000" in f["message"]
+    assert "still straddles" in f.message and "20000 -> 100000 -> 200000" in f.message
     assert checks.unstable_p(_sig_result("b", 0.001), ctx) == []
 
 
 def test_baseline_mismatch_with_matched_baseline_side_by_side(toy_results) -> None:
     c = toy_results["toy-comparison"]
-    (f,) = [f for f in c["findings"] if f["kind"] == "baseline_mismatch"]
-    assert "actions 8 vs 4" in f["message"] and "matched baseline (actions=8)" in f["message"]
-    (m,) = c["evidence"]["matched_baseline"]
-    assert m["verdict"] == "not reproduced" and m["observed"] == 0.0
-    assert c["verdict"] == "reproduced"
-    assert f["severity"] == "high"  # the matched baseline flips the verdict
+    (f,) = [f for f in c.findings if f.kind == "baseline_mismatch"]
+    assert "actions 8 vs 4" in f.message and "matched baseline (actions=8)" in f.message
+    (m,) = c.evidence.matched_baseline
+    assert m.verdict == "not reproduced" and m.observed == 0.0
+    assert c.verdict == "reproduced"
+    assert f.severity == "high"  # the matched baseline flips the verdict
 
 
 _ACTIONS = """\
@@ -243,24 +245,24 @@ def test_one_solver_under_other_parameters_is_an_ablation(write_claim) -> None:
     # A*(4) against A*(8) is about the action set: no mismatch, and no "matched" variant
     # comparing the method with itself.
     (c,) = _verify(write_claim, _ACTIONS.format(cid="ablation", base="toy_const", extra=""))
-    assert "baseline_mismatch" not in _kinds(c) and "matched_baseline" not in c["evidence"]
+    assert "baseline_mismatch" not in _kinds(c) and not c.evidence.matched_baseline
 
 
 def test_the_claims_contrast_is_not_a_mismatch(write_claim) -> None:
     (c,) = _verify(write_claim, _ACTIONS.format(cid="contrast", base="toy_planner",
                                                 extra="contrast: [actions]\n"))
-    assert "baseline_mismatch" not in _kinds(c) and "matched_baseline" not in c["evidence"]
+    assert "baseline_mismatch" not in _kinds(c) and not c.evidence.matched_baseline
 
 
 def test_a_difference_beyond_the_contrast_is_still_a_mismatch(write_claim) -> None:
     (c,) = _verify(write_claim, _ACTIONS.format(cid="beyond", base="toy_planner",
                                                 extra="contrast: [model]\n"))
-    (f,) = [f for f in c["findings"] if f["kind"] == "baseline_mismatch"]
-    assert "actions 8 vs 4" in f["message"] and "beyond the claim's contrast: model" in \
-        f["message"]
+    (f,) = [f for f in c.findings if f.kind == "baseline_mismatch"]
+    assert "actions 8 vs 4" in f.message and "beyond the claim's contrast: model" in \
+        f.message
     # The matched baseline (actions 8) gives a 0 % reduction: the verdict flips.
-    assert c["verdict"] == "reproduced" and f["severity"] == "high"
-    assert "verdict would be not reproduced (observed 0) instead of reproduced" in f["message"]
+    assert c.verdict == "reproduced" and f.severity == "high"
+    assert "verdict would be not reproduced (observed 0) instead of reproduced" in f.message
 
 
 def test_no_baseline_mismatch_when_capabilities_match(write_claim) -> None:
@@ -276,7 +278,7 @@ metric: score
 expect: {value: 20, tolerance: {absolute: 1}, reason: r}
 """
     (c,) = _verify(write_claim, body)
-    assert "baseline_mismatch" not in _kinds(c) and "matched_baseline" not in c["evidence"]
+    assert "baseline_mismatch" not in _kinds(c) and not c.evidence.matched_baseline
 
 
 def test_fragile_spec_under_sensitivity(write_claim) -> None:
@@ -290,11 +292,11 @@ metric: success
 expect: {range: [0.8, 1.0], reason: r}
 """
     (plain,) = _verify(write_claim, body)
-    assert "fragile_spec" not in _kinds(plain) and "sensitivity" not in plain["evidence"]
+    assert "fragile_spec" not in _kinds(plain) and not plain.evidence.sensitivity
     (c,) = _verify(write_claim, body, sensitivity=True)
-    (f,) = [f for f in c["findings"] if f["kind"] == "fragile_spec"]
-    assert "mode is 'wild' instead of 'calm'" in f["message"]
-    assert c["evidence"]["sensitivity"][0]["verdict"] == "not reproduced"
+    (f,) = [f for f in c.findings if f.kind == "fragile_spec"]
+    assert "mode is 'wild' instead of 'calm'" in f.message
+    assert c.evidence.sensitivity[0].verdict == "not reproduced"
 
 
 def test_a_pinned_choice_is_not_varied(write_claim) -> None:
@@ -308,7 +310,7 @@ metric: success
 expect: {range: [0.8, 1.0], reason: r}
 """
     (c,) = _verify(write_claim, body, sensitivity=True)
-    assert "sensitivity" not in c["evidence"] and "fragile_spec" not in _kinds(c)
+    assert not c.evidence.sensitivity and "fragile_spec" not in _kinds(c)
 
 
 def test_a_broken_check_does_not_cost_the_verdict(toy_results, monkeypatch) -> None:
@@ -316,10 +318,10 @@ def test_a_broken_check_does_not_cost_the_verdict(toy_results, monkeypatch) -> N
         raise RuntimeError("bug")
 
     monkeypatch.setitem(checks.CHECKS, "broken", broken)
-    res = [dict(toy_results["toy-value-deterministic"], findings=[])]
-    checks.run_checks(res, checks.CheckContext(runs=None, plan=plan.Plan([], {}, {})))
-    assert {"kind": "check_error", "message": "broken failed: RuntimeError: bug"} in \
-        res[0]["findings"]
+    res = [replace(toy_results["toy-value-deterministic"], findings=())]
+    (found,) = checks.run_checks(res, checks.CheckContext(runs=None, plan=plan.Plan([], {}, {})))
+    assert Finding(kind="check_error", message="broken failed: RuntimeError: bug") in found
+    assert res[0].findings == ()  # the result is left as it was: the caller attaches them
 
 
 CLAIMS = Path(__file__).resolve().parents[1] / "claims"
@@ -346,10 +348,10 @@ def test_the_papers_mismatch_flips_its_verdict_and_the_ablation_carries_none() -
     claims = [c for c in spec.load_claims([CLAIMS]) if c.id in
               ("orig-distance-range-vs-astar4", "re-t1-astar4-longer")]
     results, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1)
-    by_id = {c["id"]: c for c in results["claims"]}
-    (f,) = [f for f in by_id["orig-distance-range-vs-astar4"]["findings"]
-            if f["kind"] == "baseline_mismatch"]
-    assert f["severity"] == "high" and "actions 8 vs 4" in f["message"]
-    assert "matched baseline (actions=8) the verdict would be not reproduced" in f["message"]
+    by_id = {c.id: c for c in results.claims}
+    (f,) = [f for f in by_id["orig-distance-range-vs-astar4"].findings
+            if f.kind == "baseline_mismatch"]
+    assert f.severity == "high" and "actions 8 vs 4" in f.message
+    assert "matched baseline (actions=8) the verdict would be not reproduced" in f.message
     assert "baseline_mismatch" not in _kinds(by_id["re-t1-astar4-longer"])
-    assert "matched_baseline" not in by_id["re-t1-astar4-longer"]["evidence"]
+    assert not by_id["re-t1-astar4-longer"].evidence.matched_baseline

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from audit import cli
 from audit.diff import compare, format_changes, load_results
 from audit.errors import ExitCode, UsageError
+from audit.results import RESULTS_FORMAT, Results, results_text
 
 
 def _claim(cid: str, verdict: str = "reproduced", as_expected: bool = True,
@@ -20,8 +21,13 @@ def _claim(cid: str, verdict: str = "reproduced", as_expected: bool = True,
     return {"id": cid, "verdict": verdict, "as_expected": as_expected, "observed": observed}
 
 
-def _results(*claims: dict[str, Any]) -> dict[str, Any]:
+def _doc(*claims: dict[str, Any]) -> dict[str, Any]:
+    """Return a results document of format 1 holding `claims` (as an earlier audit wrote)."""
     return {"format": 1, "claims": list(claims)}
+
+
+def _results(*claims: dict[str, Any]) -> Results:
+    return Results.from_json(_doc(*claims))
 
 
 def _write(path: Path, data: dict[str, Any]) -> Path:
@@ -79,8 +85,31 @@ def test_markdown_table_escapes_pipes_and_counts_regressions() -> None:
 
 
 def test_load_results_reads_a_report_folder(tmp_path: Path) -> None:
-    _write(tmp_path / "rep" / "results.json", _results(_claim("a")))
-    assert load_results(tmp_path / "rep")["claims"][0]["id"] == "a"
+    _write(tmp_path / "rep" / "results.json", _doc(_claim("a")))
+    assert load_results(tmp_path / "rep").claims[0].id == "a"
+
+
+def test_a_file_of_the_previous_format_compares_with_a_current_one(tmp_path: Path) -> None:
+    old = _write(tmp_path / "old.json", _doc(_claim("a"), _claim("b")))
+    current = _results(_claim("a"), _claim("b", "not reproduced", False, 0.2))
+    new = tmp_path / "new.json"
+    new.write_text(results_text(current), encoding="utf-8")
+    assert json.loads(new.read_text())["format"] == RESULTS_FORMAT == 2
+    (change,) = compare(load_results(old), load_results(new))
+    assert (change.id, change.status, change.new_observed) == ("b", "regressed", 0.2)
+
+
+@pytest.mark.parametrize(("doc", "match"), [
+    ({"format": 3, "claims": []}, r"'format' must be one of \[1, 2\] \(got 3"),
+    ({"format": 2, "claims": [{"id": "a", "verdict": "splendid"}]},
+     r"'claims\[0\]\.verdict' must be one of"),
+    ({"format": 2, "claims": [{"id": "a", "verdict": "reproduced", "colour": "red"}]},
+     r"'claims\[0\]\.colour' must be a field of ClaimResult"),
+])
+def test_a_damaged_or_newer_results_file_is_refused_in_one_line(tmp_path: Path, doc: dict,
+                                                                 match: str) -> None:
+    with pytest.raises(UsageError, match=match):
+        load_results(_write(tmp_path / "results.json", doc))
 
 
 @pytest.mark.parametrize("content", [None, "not json", "[1, 2]", '{"claims": 3}'])
@@ -94,10 +123,10 @@ def test_load_results_refuses_what_is_not_a_results_file(tmp_path: Path,
 
 
 def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    old = _write(tmp_path / "old" / "results.json", _results(_claim("a"), _claim("b")))
-    same = _write(tmp_path / "same.json", _results(_claim("a"), _claim("b")))
+    old = _write(tmp_path / "old" / "results.json", _doc(_claim("a"), _claim("b")))
+    same = _write(tmp_path / "same.json", _doc(_claim("a"), _claim("b")))
     worse = _write(tmp_path / "worse.json",
-                   _results(_claim("a"), _claim("b", "not reproduced", False, 0.2)))
+                   _doc(_claim("a"), _claim("b", "not reproduced", False, 0.2)))
     assert cli.main(["diff", str(old), str(same)]) == ExitCode.OK
     assert cli.main(["diff", str(tmp_path / "old"), str(worse)]) == ExitCode.UNEXPECTED
     out = capsys.readouterr().out

@@ -15,14 +15,16 @@ from audit import engine, execution, plan, plugins, registry, spec
 from audit import results as results_mod
 from audit.cache import Cache
 from audit.claims import KINDS
+from audit.results import Results, RunRecord, Seeds
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 VOLATILE = {"created", "wall_time_s", "environment", "cache"}
 
 
-def _numbers(results: dict) -> str:
+def _numbers(results: Results) -> str:
     """Return the results without volatile fields, for comparisons across runs."""
-    return json.dumps({k: v for k, v in results.items() if k not in VOLATILE}, sort_keys=True)
+    return json.dumps({k: v for k, v in results.to_json().items() if k not in VOLATILE},
+                      sort_keys=True)
 
 
 @pytest.fixture(scope="module")
@@ -43,22 +45,22 @@ def test_public_names(module) -> None:
 
 def test_every_kind_end_to_end(toy_claims, tmp_path: Path) -> None:
     results, _ = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
-    by_id = {c["id"]: c for c in results["claims"]}
-    assert {c["kind"] for c in results["claims"]} == set(KINDS)
-    assert all(c["verdict"] == "reproduced" and c["as_expected"] for c in by_id.values()), \
-        {k: (c["verdict"], c["reason"]) for k, c in by_id.items()}
-    sig = by_id["toy-significant"]["evidence"]
-    assert sig["p_value"] < 0.001 and sig["p_mc_se"] > 0 and sig["permutations"] == 20_000
-    ns = by_id["toy-not-significant"]["evidence"]
-    assert ns["p_value"] > 0.05 and set(ns["p_adjusted"]) >= {"holm", "bh"}
-    det = by_id["toy-value-deterministic"]["evidence"]
-    assert det["deterministic"] and det["seeds_run"] == 1 and det["ci"] == [12.5, 12.5]
-    sto = by_id["toy-value-stochastic"]["evidence"]
-    assert not sto["deterministic"] and sto["seeds_run"] == 12 and sto["n"] == 24
-    assert results["format"] == 1 and results["summary"]["unexpected"] == 0
-    assert results["seeds"] == {"default": {"toy": 15}, "override": None, "used": [10, 12, 20]}
-    assert {c["name"] for c in results["choices"]} == {"mode"}
-    json.dumps(results, allow_nan=False)  # strict JSON throughout
+    by_id = {c.id: c for c in results.claims}
+    assert {c.kind for c in results.claims} == set(KINDS)
+    assert all(c.verdict == "reproduced" and c.as_expected for c in by_id.values()), \
+        {k: (c.verdict, c.reason) for k, c in by_id.items()}
+    sig = by_id["toy-significant"].evidence
+    assert sig.p_value < 0.001 and sig.p_mc_se > 0 and sig.permutations == 20_000
+    ns = by_id["toy-not-significant"].evidence
+    assert ns.p_value > 0.05 and ns.p_adjusted.holm >= ns.p_value and ns.p_adjusted.bh
+    det = by_id["toy-value-deterministic"].evidence
+    assert det.deterministic and det.seeds_run == 1 and det.ci == (12.5, 12.5)
+    sto = by_id["toy-value-stochastic"].evidence
+    assert not sto.deterministic and sto.seeds_run == 12 and sto.n == 24
+    assert results.to_json()["format"] == 2 and results.summary.unexpected == 0
+    assert results.seeds == Seeds(default={"toy": 15}, override=None, used=(10, 12, 20))
+    assert {c.name for c in results.choices} == {"mode"}
+    json.dumps(results.to_json(), allow_nan=False)  # strict JSON throughout
 
 
 def test_runs_table_follows_the_contract(toy_claims, tmp_path: Path) -> None:
@@ -136,24 +138,24 @@ expect: {value: 0.0, tolerance: {absolute: 1}, reason: anything}
 def test_inconclusive_says_how_many_seeds_would_decide(write_claim, header, tmp_path) -> None:
     results, _ = engine.verify(_claim(write_claim, header, INCONCLUSIVE), cache=Cache(tmp_path),
                                jobs=1)
-    (c,) = results["claims"]
-    assert c["verdict"] == "inconclusive" and not c["as_expected"]
-    assert "straddles" in c["reason"]
-    assert c["evidence"]["seeds_needed"] is None or c["evidence"]["seeds_needed"] > 5
+    (c,) = results.claims
+    assert c.verdict == "inconclusive" and not c.as_expected
+    assert "straddles" in c.reason
+    assert c.evidence.seeds_needed is None or c.evidence.seeds_needed > 5
 
 
 def test_an_error_in_one_claim_leaves_the_others(write_claim, header, toy_claims,
                                                   tmp_path) -> None:
     bad = _claim(write_claim, header, ERRORED)
     results, runs = engine.verify([*bad, *toy_claims[:2]], cache=Cache(tmp_path), jobs=1)
-    by_id = {c["id"]: c for c in results["claims"]}
-    assert by_id["toy-error"]["verdict"] == "error"
-    assert "toy solver failed on purpose" in by_id["toy-error"]["error"]
-    assert all(c["verdict"] == "reproduced" for k, c in by_id.items() if k != "toy-error")
+    by_id = {c.id: c for c in results.claims}
+    assert by_id["toy-error"].verdict == "error"
+    assert "toy solver failed on purpose" in by_id["toy-error"].error
+    assert all(c.verdict == "reproduced" for k, c in by_id.items() if k != "toy-error")
     assert runs[runs["solver"] == "toy_fail"]["error"].notna().all()
     # Failed runs are not cached: a second verification tries them again.
     again, _ = engine.verify(bad, cache=Cache(tmp_path), jobs=1)
-    assert again["cache"]["misses"] == 2
+    assert again.cache.misses == 2
 
 
 def test_timeout_gives_error_for_that_claim(write_claim, header, tmp_path) -> None:
@@ -168,14 +170,14 @@ expect: {value: 1.0, tolerance: {absolute: 0.1}, reason: exact}
 """
     results, _ = engine.verify(_claim(write_claim, header, body), cache=Cache(tmp_path), jobs=1,
                                timeout=0.3)
-    (c,) = results["claims"]
-    assert c["verdict"] == "error" and "0.3 s" in c["error"]
+    (c,) = results.claims
+    assert c.verdict == "error" and "0.3 s" in c.error
 
 
 def test_second_run_is_all_cache_hits(toy_claims, tmp_path: Path) -> None:
     first, r1 = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
     second, r2 = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
-    assert first["cache"]["hits"] == 0 and second["cache"]["misses"] == 0
+    assert first.cache.hits == 0 and second.cache.misses == 0
     assert r2["cache_hit"].all() and not r1["cache_hit"].any()
     assert _numbers(first) == _numbers(second)
 
@@ -195,10 +197,10 @@ def test_a_claims_numbers_do_not_depend_on_its_neighbours(toy_claims) -> None:
     alone, _ = engine.verify([c for c in toy_claims if c.id == "toy-significant"],
                              cache=Cache(enabled=False), jobs=1)
     together, _ = engine.verify(list(reversed(toy_claims)), cache=Cache(enabled=False), jobs=1)
-    a = alone["claims"][0]
-    b = next(c for c in together["claims"] if c["id"] == "toy-significant")
+    a = alone.claims[0]
+    b = next(c for c in together.claims if c.id == "toy-significant")
     for key in ("statistic", "p_value", "p_interval"):
-        assert a["evidence"][key] == b["evidence"][key]
+        assert getattr(a.evidence, key) == getattr(b.evidence, key)
 
 
 def test_batch_is_used_and_a_failing_batch_falls_back() -> None:
@@ -275,6 +277,7 @@ def test_write_results_fallback(toy_claims, tmp_path: Path) -> None:
     paths = results_mod.write_results(results, runs, tmp_path / "out")
     assert [p.name for p in paths] == ["results.json", "runs.csv"]
     assert json.loads(paths[0].read_text())["claims"][0]["id"] == toy_claims[0].id
+    assert Results.from_json(json.loads(paths[0].read_text())) == results
     assert paths[1].read_text().startswith(
         "run_id,claim_ids,solver,instance,params,seed,cache_hit")
 
@@ -304,13 +307,13 @@ def test_a_part_that_cannot_be_evaluated_does_not_hide_a_deciding_part(
         write_claim, header, tmp_path, band, verdict) -> None:
     body = PART_ERROR.replace("BAND", str(band))
     results, _ = engine.verify(_claim(write_claim, header, body), cache=Cache(tmp_path), jobs=1)
-    (c,) = results["claims"]
-    assert c["verdict"] == verdict, c["reason"]
-    parts = {p["label"]: p for p in c["evidence"]["parts"]}
-    assert parts["undefined"]["verdict"] == "error"
-    assert "must be finite" in parts["undefined"]["reason"]
+    (c,) = results.claims
+    assert c.verdict == verdict, c.reason
+    parts = {p.label: p for p in c.evidence.parts}
+    assert parts["undefined"].verdict == "error"
+    assert "must be finite" in parts["undefined"].reason
     if verdict == "error":
-        assert "undefined:" in c["error"]
+        assert "undefined:" in c.error
 
 
 MISSING = """\
@@ -329,20 +332,20 @@ def test_missing_drop_pools_the_maps_that_have_values(write_claim, header, tmp_p
     one_undefined = MISSING.replace("VALUE", "10, undefined_on: 2")
     results, _ = engine.verify(_claim(write_claim, header, one_undefined.replace(
         "MISSING", "drop")), cache=Cache(tmp_path), jobs=1)
-    (c,) = results["claims"]
+    (c,) = results.claims
     # One of its two runs dropped: more than MAX_DROPPED_SHARE, so it rests on too little.
-    assert c["verdict"] == "inconclusive" and c["evidence"]["dropped_runs"] == 1
-    assert "1 of 2 runs" in c["reason"]
+    assert c.verdict == "inconclusive" and c.evidence.dropped_runs == 1
+    assert "1 of 2 runs" in c.reason
     results, _ = engine.verify(_claim(write_claim, header, one_undefined.replace(
         "MISSING", "error")), cache=Cache(tmp_path), jobs=1)
-    assert results["claims"][0]["verdict"] == "error"
+    assert results.claims[0].verdict == "error"
     undefined = MISSING.replace("VALUE", ".nan")
     for mode in ("drop", "error"):
         body = undefined.replace("MISSING", mode)
         results, _ = engine.verify(_claim(write_claim, header, body), cache=Cache(tmp_path),
                                    jobs=1)
-        (c,) = results["claims"]
-        assert c["verdict"] == "error" and "must be finite" in c["error"]
+        (c,) = results.claims
+        assert c.verdict == "error" and "must be finite" in c.error
 
 
 def test_commit_is_the_claims_folders_not_the_packages(tmp_path: Path) -> None:
@@ -362,10 +365,10 @@ def test_commit_is_the_claims_folders_not_the_packages(tmp_path: Path) -> None:
     git("add", "value.yaml")
     git("-c", "user.email=a@b", "-c", "user.name=a", "commit", "-q", "-m", "claims")
     results, _ = engine.verify(spec.load_claims([repo]), cache=Cache(tmp_path / "c"), jobs=1)
-    assert results["environment"]["git_commit"] == git("rev-parse", "HEAD")
+    assert results.environment.git_commit == git("rev-parse", "HEAD")
     (repo / "value.yaml").write_text((repo / "value.yaml").read_text() + "\n")
     results, _ = engine.verify(spec.load_claims([repo]), cache=Cache(tmp_path / "c"), jobs=1)
-    assert results["environment"]["git_commit"] == git("rev-parse", "HEAD") + "+"
+    assert results.environment.git_commit == git("rev-parse", "HEAD") + "+"
 
 
 # --------------------------------------------------------------------------- issue 14
@@ -397,8 +400,8 @@ def test_the_same_claim_under_other_ids_gets_the_same_numbers(write_claim, heade
             loaded += _claim(write_claim, header,
                              TWINS.replace("ID", f"twin-{agg}-{i}").replace("AGG", agg))
         results, _ = engine.verify(loaded, cache=Cache(enabled=False), jobs=1)
-        seen = {json.dumps([c["verdict"], c["evidence"]["ci"], c["evidence"]["aggregate"]])
-                for c in results["claims"]}
+        seen = {json.dumps([c.verdict, c.evidence.ci, c.evidence.aggregate])
+                for c in results.claims}
         assert len(seen) == 1, seen
 
 
@@ -454,7 +457,7 @@ def test_batched_runs_equal_single_runs_with_derived_seeds(write_claim, header,
     info = registry.get_solver("toy_normal")
     for key, req in p.requests.items():
         single = info.fn(p.maps[req.map_digest], seed=req.solver_seed, **req.params)
-        assert batched[key]["metrics"]["score"] == single["score"]
+        assert batched[key].metrics["score"] == single["score"]
 
 
 _PARAM_VALUES = st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=6)
@@ -486,27 +489,23 @@ def test_the_runs_table_is_the_table_of_its_rows() -> None:
             for i in range(4)}
     keys = list(reqs)
     enc = results_mod.EncodedJSON
-    results = {
-        keys[0]: {"metrics": {"x": 1.0, "seconds": 9.0, "p": enc("[1]")}, "error": None,
-                  "seconds": 0.5, "cache_hit": True, "checksum": "c"},
-        keys[1]: {"metrics": {"x": enc("[2]"), "y": True}, "error": None, "seconds": 0.25,
-                  "cache_hit": False, "checksum": "d"},
-        keys[2]: {"metrics": None, "error": "boom", "seconds": 0.0, "cache_hit": False,
-                  "checksum": None},
+    records = {
+        keys[0]: RunRecord({"x": 1.0, "seconds": 9.0, "p": enc("[1]")}, None, 0.5, True, "c"),
+        keys[1]: RunRecord({"x": enc("[2]"), "y": True}, None, 0.25, False, "d"),
+        keys[2]: RunRecord(None, "boom", 0.0, False, None),
     }
-    table = results_mod.build_runs_table(plan.Plan([], reqs, {}), results)
+    table = results_mod.build_runs_table(plan.Plan([], reqs, {}), records)
     rows = []
     for key, req in reqs.items():
-        res = results.get(key, {"metrics": None, "error": "not run", "seconds": 0.0,
-                                "cache_hit": False})
+        res = records.get(key, RunRecord(None, "not run", 0.0, False))
         rows.append({"run_id": req.run_id, "claim_ids": "", "solver": "s",
                      "instance": req.map_label,
                      "params": json.dumps(req.params, separators=(",", ":")),
-                     "seed": req.seed, "cache_hit": res["cache_hit"], "instance_digest": "d",
-                     "seconds": res["seconds"], "error": res["error"],
-                     **{k: str(v) for k, v in (res["metrics"] or {}).items()
+                     "seed": req.seed, "cache_hit": res.cache_hit, "instance_digest": "d",
+                     "seconds": res.seconds, "error": res.error,
+                     **{k: str(v) for k, v in (res.metrics or {}).items()
                         if isinstance(v, results_mod.EncodedJSON)},
-                     **{k: v for k, v in (res["metrics"] or {}).items()
+                     **{k: v for k, v in (res.metrics or {}).items()
                         if not isinstance(v, results_mod.EncodedJSON)}})
     expected = pd.DataFrame(rows, columns=[*results_mod._BASE_COLUMNS, "x", "y", "p", "x"])
     expected["seed"] = expected["seed"].astype("Int64")

@@ -350,8 +350,9 @@ def test_the_report_renders_given_figures_without_matplotlib_or_a_domain(tmp_pat
         import pandas as pd
         from audit.figures import RenderedFigure
         from audit.report import write_report
-        results = json.loads(Path(sys.argv[1]).read_text())
-        claim = results["claims"][0]["id"]
+        from audit.results import load_results
+        results = load_results(sys.argv[1])
+        claim = results.claims[0].id
         svg = '<svg xmlns="http://www.w3.org/2000/svg"><text>given</text></svg>'
         figures = {claim: (RenderedFigure("band", "per-item values", svg),
                            RenderedFigure("routes", "Routes", None, "no runs <here>", "", 0),

@@ -496,18 +496,18 @@ def _verify(case: Case, tmp_path: Path) -> dict:
     path.write_text(_body(case), encoding="utf-8")
     results, _ = engine.verify(spec.load_claims([path]), cache=Cache(enabled=False), jobs=1,
                                sensitivity=case.sensitivity)
-    return results["claims"][0]
+    return results.claims[0]
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
 def test_finding_fires_exactly_where_it_must(case: Case, tmp_path: Path) -> None:
     claim = _verify(case, tmp_path)
-    assert claim["verdict"] != "error", claim.get("reason")
-    found = [f for f in claim["findings"] if f["kind"] == case.kind]
+    assert claim.verdict != "error", claim.reason
+    found = [f for f in claim.findings if f.kind == case.kind]
     if case.fires:
-        assert found, f"{case.kind} did not fire: {claim['findings']}"
-        assert any(case.contains in f["message"] for f in found), found
-        assert {f["severity"] for f in found} == {case.severity}, found
+        assert found, f"{case.kind} did not fire: {claim.findings}"
+        assert any(case.contains in f.message for f in found), found
+        assert {f.severity for f in found} == {case.severity}, found
     else:
         assert not found, found
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from audit import pytest_plugin
+from audit.results import ClaimResult
 
 pytest_plugins = ["pytester"]
 
@@ -96,8 +97,9 @@ def test_runs_in_xdist_workers(pytester: pytest.Pytester, claims_dir: Path) -> N
 
 
 def test_summary_formats_intervals_and_p() -> None:
-    text = pytest_plugin.summary({"verdict": "inconclusive", "expected_verdict": "reproduced",
-                                  "observed": 0.029744767742, "band": [0.0, 0.05],
-                                  "evidence": {"ci": [0.0123456, 0.0456789], "p_value": 0.0312}})
+    text = pytest_plugin.summary(ClaimResult.from_json(
+        {"id": "c", "verdict": "inconclusive", "expected_verdict": "reproduced",
+         "observed": 0.029744767742, "band": [0.0, 0.05],
+         "evidence": {"ci": [0.0123456, 0.0456789], "p_value": 0.0312}}))
     assert text == ("inconclusive (expected reproduced); observed 0.02974; band [0, 0.05]; "
                     "interval [0.01235, 0.04568]; p = 0.0312")

@@ -27,6 +27,7 @@ from audit import claims as claim_model
 from audit import cli, documents, engine, execution, registry, spec
 from audit.cache import Cache, CacheWarning
 from audit.errors import ExitCode, PluginError, SpecErrors, UnknownNameError
+from audit.results import CacheStats, ClaimResult
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\n"
@@ -265,7 +266,7 @@ def test_two_verify_processes_sharing_one_cache(tmp_path: Path, audit_env) -> No
     assert stored == a["cache"]["hits"] + a["cache"]["misses"]
     # A third verification finds every run, intact.
     third, _ = engine.verify(spec.load_claims([TOY]), cache=Cache(cache), jobs=1)
-    assert third["cache"] == {"hits": stored, "misses": 0, "damaged": 0}
+    assert third.cache == CacheStats(hits=stored, misses=0, damaged=0)
 
 
 # --------------------------------------------------------------------------- isolation
@@ -402,13 +403,13 @@ def test_results_are_identical_across_runs_jobs_and_dask(mixed_claims, tmp_path:
     assert any(r["solver"] == "q_learning" for r in first[1])
 
 
-def _claim_numbers(result: dict[str, Any]) -> str:
+def _claim_numbers(result: ClaimResult) -> str:
     """Return a claim's result without what depends on the whole verification.
 
     Holm and BH adjust p across every significance test of a verification (by design), so
     `p_adjusted` and the `multiple_testing` finding are left out.
     """
-    claim = json.loads(json.dumps(result))
+    claim = result.to_json()
     claim["evidence"].pop("p_adjusted", None)
     claim["findings"] = [f for f in claim["findings"] if f["kind"] != "multiple_testing"]
     return json.dumps(claim, sort_keys=True)
@@ -419,8 +420,8 @@ def test_a_runs_numbers_do_not_depend_on_its_neighbours(mixed_claims) -> None:
     sig = [c for c in mixed_claims if c.id == "toy-significant"]
     alone, _ = engine.verify([*grid, *sig], cache=Cache(enabled=False), jobs=1)
     mixed, runs = engine.verify(list(reversed(mixed_claims)), cache=Cache(enabled=False), jobs=1)
-    first = {c["id"]: _claim_numbers(c) for c in alone["claims"]}
-    second = {c["id"]: _claim_numbers(c) for c in mixed["claims"]}
+    first = {c.id: _claim_numbers(c) for c in alone.claims}
+    second = {c.id: _claim_numbers(c) for c in mixed.claims}
     assert first == {k: second[k] for k in first}
     # The two grid claims share the heuristic runs, and they ran once.
     shared = runs[runs["claim_ids"] == "grid-heuristic-distance;grid-heuristic-init"]

@@ -21,6 +21,7 @@ from audit.figures import RenderedFigure
 from audit.report import REPORT_FILES, build_report, write_atomic, write_report
 from audit.report import html as html_mod
 from audit.report.markdown import md_escape
+from audit.results import ClaimResult, Results, Seeds
 
 DATA = Path(__file__).parent / "data"
 GOLD = DATA / "report_gold"
@@ -34,12 +35,23 @@ SCRIPT = '<script>window.__pwned=1;document.title="PWNED";alert(1)</script>'
 
 
 def load_results() -> dict:
+    """Return the fixture's results document (format 1, as an earlier audit wrote it)."""
     return json.loads(RESULTS.read_text(encoding="utf-8"))
 
 
 def load_figures() -> dict[str, tuple[RenderedFigure, ...]]:
     data = json.loads(FIGURES.read_text(encoding="utf-8"))
     return {cid: tuple(RenderedFigure(**f) for f in figs) for cid, figs in data.items()}
+
+
+def R(doc: dict) -> Results:
+    """Return a results document read as the typed results the report renders."""
+    return Results.from_json(doc)
+
+
+def C(claim: dict) -> ClaimResult:
+    """Return one claim result read from its JSON form."""
+    return ClaimResult.from_json(claim)
 
 
 def load_runs() -> pd.DataFrame:
@@ -52,7 +64,7 @@ def load_runs() -> pd.DataFrame:
 @pytest.fixture(scope="module")
 def report_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("report")
-    write_report(load_results(), load_runs(), out, figures=load_figures())
+    write_report(R(load_results()), load_runs(), out, figures=load_figures())
     return out
 
 
@@ -127,8 +139,8 @@ def test_gold_is_stable_when_volatile_fields_change() -> None:
     results["audit_version"] = "9.8.7"
     results["environment"]["git_commit"] = "f" * 40
     results["environment"]["python"] = "3.13.1"
-    vm = build_report(results, load_runs(), figures=load_figures())
-    again = build_report(load_results(), load_runs(), figures=load_figures())
+    vm = build_report(R(results), load_runs(), figures=load_figures())
+    again = build_report(R(load_results()), load_runs(), figures=load_figures())
     assert scrub(html_mod.render_html(vm)) == scrub(html_mod.render_html(again))
 
 
@@ -136,7 +148,7 @@ def test_gold_is_stable_when_volatile_fields_change() -> None:
 
 
 def test_write_report_writes_every_format(tmp_path: Path) -> None:
-    paths = write_report(load_results(), load_runs(), tmp_path)
+    paths = write_report(R(load_results()), load_runs(), tmp_path)
     assert [p.name for p in paths] == list(REPORT_FILES)
     assert all(p.stat().st_size > 0 for p in paths)
     assert not list(tmp_path.glob(".*.tmp")), "temporary files left behind"
@@ -279,7 +291,8 @@ def test_injection_is_inert_in_junit(report_dir: Path) -> None:
 
 
 def test_injection_round_trips_in_json_and_csv(report_dir: Path) -> None:
-    assert json.loads((report_dir / "results.json").read_text(encoding="utf-8")) == load_results()
+    written = json.loads((report_dir / "results.json").read_text(encoding="utf-8"))
+    assert written["format"] == 2 and R(written) == R(load_results())
     pd.testing.assert_frame_equal(pd.read_csv(report_dir / "runs.csv"), load_runs())
 
 
@@ -320,7 +333,7 @@ def test_junit_maps_verdicts_to_outcomes(report_dir: Path) -> None:
 
 def test_failed_render_leaves_previous_report_intact(tmp_path: Path,
                                                      monkeypatch: pytest.MonkeyPatch) -> None:
-    write_report(load_results(), load_runs(), tmp_path)
+    write_report(R(load_results()), load_runs(), tmp_path)
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
 
     from jinja2 import ChoiceLoader, DictLoader, Environment
@@ -338,7 +351,7 @@ def test_failed_render_leaves_previous_report_intact(tmp_path: Path,
     changed = load_results()
     changed["claims"][0]["title"] = "a different title"
     with pytest.raises(RuntimeError, match="mid-way"):
-        write_report(changed, load_runs(), tmp_path)
+        write_report(R(changed), load_runs(), tmp_path)
     after = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
     assert after == before
 
@@ -383,8 +396,8 @@ def test_write_atomic_replaces_and_is_readable(tmp_path: Path) -> None:
 
 
 def test_given_figures_are_images_and_a_failed_one_a_note(tmp_path: Path) -> None:
-    results = load_results()
-    claim = results["claims"][0]["id"]
+    results = R(load_results())
+    claim = results.claims[0].id
     svg = '<svg xmlns="http://www.w3.org/2000/svg"><script>alert(1)</script></svg>'
     figures = {claim: (RenderedFigure("band", "per-item values", svg),
                        RenderedFigure("bars", "Bars", None, "ValueError: cannot draw <this>",
@@ -404,7 +417,7 @@ def test_given_figures_are_images_and_a_failed_one_a_note(tmp_path: Path) -> Non
 
 
 def test_without_figures_the_report_has_none() -> None:
-    vm = build_report(load_results(), load_runs())
+    vm = build_report(R(load_results()), load_runs())
     assert vm.figures == () and all(c.plot is None for c in vm.claims)
 
 
@@ -413,24 +426,28 @@ def test_without_figures_the_report_has_none() -> None:
 
 def test_minimal_results_render(tmp_path: Path) -> None:
     results = {"format": 1, "claims": []}
-    write_report(results, pd.DataFrame(), tmp_path)
+    write_report(R(results), pd.DataFrame(), tmp_path)
     assert "0 claims" in (tmp_path / "index.html").read_text(encoding="utf-8")
     assert ET.parse(tmp_path / "junit.xml").getroot().get("tests") == "0"
 
 
 def test_claim_with_missing_optional_fields_renders(tmp_path: Path) -> None:
     results = {"format": 1, "claims": [{"id": "bare", "verdict": "error", "error": "boom"}]}
-    write_report(results, pd.DataFrame(columns=["run_id"]), tmp_path)
+    write_report(R(results), pd.DataFrame(columns=["run_id"]), tmp_path)
     assert "boom" in (tmp_path / "index.html").read_text(encoding="utf-8")
 
 
 def test_json_report_is_strict(tmp_path: Path) -> None:
+    from dataclasses import replace
+
     import numpy as np
 
-    results = load_results()
-    results["claims"][0]["observed"] = float("nan")
-    results["claims"][0]["evidence"]["n"] = np.int64(4)
-    write_report(results, load_runs(), tmp_path)
+    results = R(load_results())
+    first = results.claims[0]
+    # Records built by hand may hold a NaN or a NumPy scalar: results.json stays strict JSON.
+    first = replace(first, observed=float("nan"),
+                    evidence=replace(first.evidence, n=np.int64(4)))
+    write_report(replace(results, claims=(first, *results.claims[1:])), load_runs(), tmp_path)
     text = (tmp_path / "results.json").read_text(encoding="utf-8")
     data = json.loads(text)
     assert data["claims"][0]["observed"] is None and data["claims"][0]["evidence"]["n"] == 4
@@ -446,7 +463,7 @@ def test_rendering_forty_claims(tmp_path: Path) -> None:
             claim["id"] = f"{claim['id']}-{k}"
             claims.append(claim)
     results["claims"] = claims[:40]
-    write_report(results, load_runs(), tmp_path)
+    write_report(R(results), load_runs(), tmp_path)
     page = (tmp_path / "index.html").read_text(encoding="utf-8")
     # Every claim has its evidence section, copies included, each with its own anchor.
     anchors = re.findall(r'<article class="card claim" id="([^"]+)"', page)
@@ -454,7 +471,7 @@ def test_rendering_forty_claims(tmp_path: Path) -> None:
 
 
 def test_badges_mark_expected_and_unexpected_outcomes() -> None:
-    vm = build_report(load_results(), load_runs(), figures=load_figures())
+    vm = build_report(R(load_results()), load_runs(), figures=load_figures())
     labels = {c.row.id: c.row.badge.label for c in vm.claims}
     assert labels["pi-sweeps-550"] == "reproduced"
     assert labels["distance-reduction-range"] == "not reproduced · expected"
@@ -521,7 +538,7 @@ def test_summary_lists_only_findings_that_question_a_verdict() -> None:
                                       "message": "p straddles"},
                                      {"kind": "baseline_mismatch", "severity": "high",
                                       "message": "m-high"}]})
-    vm = build_report(results, load_runs(), figures=load_figures())
+    vm = build_report(R(results), load_runs(), figures=load_figures())
     assert [f.message for f in vm.summary.top_findings] == ["m-high", "p straddles"]
     assert [f.message for f in vm.summary.all_findings][:2] == ["m-high", "p straddles"]
 
@@ -530,9 +547,9 @@ def test_summary_says_none_when_no_finding_questions_a_verdict(tmp_path) -> None
     results = _with_findings({"pi-sweeps-550": [
         {"kind": "baseline_mismatch", "severity": "low", "message": "m-low"},
         {"kind": "underpowered", "severity": "low", "message": "u"}]})
-    vm = build_report(results, load_runs(), figures=load_figures())
+    vm = build_report(R(results), load_runs(), figures=load_figures())
     assert vm.summary.top_findings == ()
-    write_report(results, load_runs(), tmp_path)
+    write_report(R(results), load_runs(), tmp_path)
     html = (tmp_path / "index.html").read_text(encoding="utf-8")
     summary = html[html.index("Findings that matter most"):]
     assert "None: no finding questions a verdict (2 qualify the evidence" in summary[:400]
@@ -541,12 +558,13 @@ def test_summary_says_none_when_no_finding_questions_a_verdict(tmp_path) -> None
 def test_parts_and_variants_are_rows_not_json() -> None:
     from audit.report.viewmodels import _evidence
 
-    claim = {"evidence": {
-        "parts": [{"label": "slip 0.1", "verdict": "not reproduced", "observed": 0.24,
-                   "band": [0.0, 0.05], "evidence": {"ci": [0.21, 0.26]}}],
-        "matched_baseline": [{"verdict": "not reproduced", "observed": 0.0, "band": [3.2, 36]}],
+    claim = C({"id": "all", "kind": "all", "verdict": "not reproduced", "evidence": {
+        "parts": [{"label": "slip 0.1", "kind": "value", "verdict": "not reproduced",
+                   "observed": 0.24, "band": [0.0, 0.05], "evidence": {"ci": [0.21, 0.26]}}],
+        "matched_baseline": [{"label": "matched", "verdict": "not reproduced", "observed": 0.0,
+                              "band": [3.2, 36]}],
         "sensitivity": [{"label": "collision = 'terminal'", "verdict": "reproduced"}],
-    }}
+    }})
     rows = {r.label: r for r in _evidence(claim)}
     part = rows["Part: slip 0.1"]
     assert part.value == "not reproduced"
@@ -559,27 +577,31 @@ def test_parts_and_variants_are_rows_not_json() -> None:
 def test_all_claims_show_how_many_parts_reproduced() -> None:
     from audit.report.viewmodels import _observed_text
 
-    claim = {"observed": None, "evidence": {"parts": [{"verdict": "reproduced"},
-                                                      {"verdict": "not reproduced"}]}}
+    claim = C({"id": "a", "verdict": "not reproduced", "observed": None, "evidence": {"parts": [
+        {"label": "x", "kind": "value", "verdict": "reproduced"},
+        {"label": "y", "kind": "value", "verdict": "not reproduced"}]}})
     assert _observed_text(claim, None) == "1 of 2 parts reproduced"
-    assert _observed_text({"observed": 2.5, "evidence": {}}, None) == "2.5"
+    assert _observed_text(C({"id": "v", "verdict": "reproduced", "observed": 2.5}),
+                          None) == "2.5"
 
 
 @pytest.mark.parametrize(
     ("seeds", "text"),
     [
-        ({"default": 15, "override": None, "used": [15]}, "15 per instance"),
-        ({"default": 15, "override": None, "used": [5, 15, 60]},
+        ({"default": {"gridworld": 15}, "override": None, "used": [15]}, "15 per instance"),
+        ({"default": {"gridworld": 15}, "override": None, "used": [5, 15, 60]},
          "5–60 per instance, by claim (default 15)"),
-        ({"default": 15, "override": 3, "used": [3]},
+        ({"default": {"gridworld": 15, "toy": 10}, "override": None, "used": [5, 15]},
+         "5–15 per instance, by claim (default gridworld: 15, toy: 10)"),
+        ({"default": {"gridworld": 15}, "override": 3, "used": [3]},
          "3 per instance (overridden on the command line)"),
-        ({"default": 15, "override": None}, "15 per stochastic claim"),
+        ({"default": {"gridworld": 15}, "override": None}, "15 per stochastic claim"),
     ],
 )
 def test_header_seeds_say_what_was_run(seeds: dict, text: str) -> None:
     from audit.report.viewmodels import _seed_text
 
-    assert _seed_text(seeds) == text
+    assert _seed_text(Seeds.from_json(seeds)) == text
 
 
 # --------------------------------------------------------------------------- issue 18
@@ -603,7 +625,7 @@ _SIGNIFICANCE = {
 def test_a_significance_claim_says_why_in_its_row() -> None:
     from audit.report.viewmodels import _row
 
-    why = _row(_SIGNIFICANCE, "a").why
+    why = _row(C(_SIGNIFICANCE), "a").why
     for needle in ("difference 0.05", "95 % CI [0.0004, 0.0996]", "standardised 0.74",
                    "p = 0.0495", "Holm 0.099", "BH 0.0743", "α = 0.05"):
         assert needle in why, (needle, why)
@@ -613,11 +635,12 @@ def test_a_significance_claim_says_why_in_its_row() -> None:
 def test_an_all_claim_row_shows_its_parts_verdicts() -> None:
     from audit.report.viewmodels import _row
 
-    claim = {"id": "all", "kind": "all", "verdict": "not reproduced", "observed": None,
-             "evidence": {"parts": [
-                 {"label": "mean sweeps", "verdict": "not reproduced", "observed": 5475.0,
-                  "band": [487.8, 596.2]},
-                 {"label": "fewest", "verdict": "reproduced", "observed": None, "band": None}]}}
+    claim = C({"id": "all", "kind": "all", "verdict": "not reproduced", "observed": None,
+               "evidence": {"parts": [
+                   {"label": "mean sweeps", "kind": "value", "verdict": "not reproduced",
+                    "observed": 5475.0, "band": [487.8, 596.2]},
+                   {"label": "fewest", "kind": "value", "verdict": "reproduced",
+                    "observed": None, "band": None}]}})
     assert _row(claim, "a").why == ("mean sweeps: not reproduced (5,475, band [487.8, 596.2]); "
                                     "fewest: reproduced")
 
@@ -638,7 +661,7 @@ def test_intervals_are_printed_at_the_precision_of_the_data(lo, hi, text) -> Non
 def test_the_p_interval_is_a_readable_note_not_a_json_dump() -> None:
     from audit.report.viewmodels import _evidence
 
-    rows = {r.label: r for r in _evidence(_SIGNIFICANCE)}
+    rows = {r.label: r for r in _evidence(C(_SIGNIFICANCE))}
     assert "99 % Monte-Carlo interval [0, 0.000282]" in rows["p-value"].note
     assert "p interval" not in rows
     assert rows["Adjusted p"].value == "Holm 0.099 · BH 0.0743"
@@ -663,12 +686,12 @@ def _compared(status: str, **change) -> dict:
 def test_compare_to_adds_a_changed_since_column(tmp_path: Path) -> None:
     results = _compared("regressed", old_verdict="reproduced", new_verdict="not reproduced",
                         old_observed=1.0, new_observed=2.0)
-    vm = build_report(results, load_runs(), figures=load_figures())
+    vm = build_report(R(results), load_runs(), figures=load_figures())
     assert vm.claims[0].row.changed == "regressed: reproduced → not reproduced"
     assert {c.row.changed for c in vm.claims[1:]} == {"unchanged"}
     assert vm.summary.compared.startswith("Since reports-old (2026-01-02 03:04 UTC): "
                                           "1 claim changed, 1 regressed; 1 no longer verified")
-    write_report(results, load_runs(), tmp_path)
+    write_report(R(results), load_runs(), tmp_path)
     md = (tmp_path / "report.md").read_text(encoding="utf-8")
     page = (tmp_path / "index.html").read_text(encoding="utf-8")
     assert "| Changed since |" in md and "regressed: reproduced → not reproduced" in md
@@ -679,7 +702,7 @@ def test_compare_to_adds_a_changed_since_column(tmp_path: Path) -> None:
 def test_an_observed_change_shows_both_values() -> None:
     results = _compared("changed", old_verdict="reproduced", new_verdict="reproduced",
                         old_observed=0.41, new_observed=0.45)
-    row = build_report(results, load_runs(), figures=load_figures()).claims[0].row
+    row = build_report(R(results), load_runs(), figures=load_figures()).claims[0].row
     assert row.changed == "changed: 0.41 → 0.45"
 
 

@@ -15,6 +15,7 @@ import pytest
 from audit.cache import Cache
 from audit.figures import FigureInput, FigureResult, RenderedFigure, render
 from audit.report import write_report
+from audit.results import load_results
 
 pytestmark = pytest.mark.browser
 
@@ -40,7 +41,7 @@ from selenium.webdriver.common.by import By  # noqa: E402
 @pytest.fixture(scope="module")
 def report(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("browser-report")
-    results = json.loads((DATA / "report_fixture_results.json").read_text(encoding="utf-8"))
+    results = load_results(DATA / "report_fixture_results.json")
     drawn = json.loads((DATA / "report_fixture_figures.json").read_text(encoding="utf-8"))
     # The fixture's stand-in SVGs replaced by a figure the stage draws (report-wide, as
     # real figures are), so the page is tested with what it really shows.

@@ -13,15 +13,16 @@ import pytest
 from audit import engine, evaluation, plan, spec
 from audit.cache import Cache, CacheWarning
 from audit.report import write_report
+from audit.results import CacheStats, PAdjusted, Results, RunRecord
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 VOLATILE = {"created", "wall_time_s", "environment", "cache"}
 HEAVY = ("scipy.stats", "statsmodels", "pingouin", "matplotlib", "numba")
 
 
-def _numbers(results: dict) -> str:
+def _numbers(results: Results) -> str:
     """Return the results without volatile fields, for comparisons across runs."""
-    return json.dumps({k: v for k, v in results.items() if k not in VOLATILE})
+    return json.dumps({k: v for k, v in results.to_json().items() if k not in VOLATILE})
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +46,7 @@ def test_warm_results_equal_cold_and_uncached_ones(toy_claims, tmp_path, monkeyp
     uncached, _ = engine.verify(toy_claims, cache=Cache(enabled=False), jobs=1)
     _no_statistics(monkeypatch)
     warm, runs_warm = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
-    assert warm["cache"]["misses"] == 0
+    assert warm.cache.misses == 0
     assert _numbers(cold) == _numbers(warm) == _numbers(uncached)  # key order included
     assert runs_cold.drop(columns="cache_hit").equals(runs_warm.drop(columns="cache_hit"))
     assert runs_cold.attrs["content_digest"] == runs_warm.attrs["content_digest"] is not None
@@ -84,25 +85,25 @@ def _sig(write_claim, header, seeds: int = 8, expect: str = "significant"):
 def test_a_changed_claim_file_or_changed_runs_invalidate_its_result(
         write_claim, header, tmp_path) -> None:
     cache = Cache(tmp_path / "c")
-    (first,) = engine.verify(_sig(write_claim, header), cache=cache, jobs=1)[0]["claims"]
-    assert first["verdict"] == "reproduced"
+    (first,) = engine.verify(_sig(write_claim, header), cache=cache, jobs=1)[0].claims
+    assert first.verdict == "reproduced"
     # The claim file changed: its expectation flips the verdict; a stale result would not.
     (flipped,) = engine.verify(_sig(write_claim, header, expect="not significant"),
-                               cache=cache, jobs=1)[0]["claims"]
-    assert flipped["verdict"] == "not reproduced"
+                               cache=cache, jobs=1)[0].claims
+    assert flipped.verdict == "not reproduced"
     # More seeds: other runs, so other numbers, exactly as without any cache.
     more, _ = engine.verify(_sig(write_claim, header, seeds=12), cache=cache, jobs=1)
     fresh, _ = engine.verify(_sig(write_claim, header, seeds=12), cache=Cache(enabled=False),
                              jobs=1)
-    assert more["claims"][0]["evidence"]["n"] == 24
+    assert more.claims[0].evidence.n == 24
     assert _numbers(more) == _numbers(fresh)
 
 
 def test_key_names_the_spec_runs_and_flags(write_claim, header) -> None:
     def key(claims, **kw):
         p = plan.plan(claims, sensitivity=kw.pop("sensitivity", False))
-        results = {k: {"error": None, "seconds": 1.0} for k in p.requests}
-        return evaluation.claim_result_key(p.claims[0], results, sensitivity=False, timeout=None,
+        records = {k: RunRecord({"x": 1.0}, None, 1.0, False) for k in p.requests}
+        return evaluation.claim_result_key(p.claims[0], records, sensitivity=False, timeout=None,
                                        **kw)
 
     base = key(_sig(write_claim, header))
@@ -110,8 +111,8 @@ def test_key_names_the_spec_runs_and_flags(write_claim, header) -> None:
     assert base != key(_sig(write_claim, header, expect="not significant"))
     assert base != key(_sig(write_claim, header, seeds=9))
     p = plan.plan(_sig(write_claim, header))
-    results = {k: {"error": None, "seconds": 1.0} for k in p.requests}
-    keys = {evaluation.claim_result_key(p.claims[0], results, sensitivity=s, timeout=t)
+    records = {k: RunRecord({"x": 1.0}, None, 1.0, False) for k in p.requests}
+    keys = {evaluation.claim_result_key(p.claims[0], records, sensitivity=s, timeout=t)
             for s in (False, True) for t in (None, 5.0)}
     assert len(keys) == 4
 
@@ -121,13 +122,13 @@ def test_multiple_testing_is_recomputed_for_the_family_at_hand(
     both = [c for c in toy_claims if c.id in ("toy-significant", "toy-not-significant")]
     cache = Cache(tmp_path)
     full, _ = engine.verify(both, cache=cache, jobs=1)
-    assert {c["evidence"]["p_adjusted"]["family_size"] for c in full["claims"]} == {2}
+    assert {c.evidence.p_adjusted.family_size for c in full.claims} == {2}
     alone_fresh, _ = engine.verify(both[:1], cache=Cache(enabled=False), jobs=1)
     _no_statistics(monkeypatch)
     alone_warm, _ = engine.verify(both[:1], cache=cache, jobs=1)
-    (c,) = alone_warm["claims"]
-    assert c["evidence"]["p_adjusted"] == {"holm": c["evidence"]["p_value"],
-                                           "bh": c["evidence"]["p_value"], "family_size": 1}
+    (c,) = alone_warm.claims
+    assert c.evidence.p_adjusted == PAdjusted(holm=c.evidence.p_value, bh=c.evidence.p_value,
+                                              family_size=1)
     assert _numbers(alone_warm) == _numbers(alone_fresh)
     again, _ = engine.verify(both, cache=cache, jobs=1)
     assert _numbers(again) == _numbers(full)
@@ -357,12 +358,12 @@ def test_a_run_entry_of_the_wrong_shape_is_recomputed_and_counted(
     assert n >= 1
     with pytest.warns(CacheWarning, match="not a (valid entry|JSON object)"):
         again, _ = engine.verify(claims, cache=Cache(tmp_path / "c"), jobs=1)
-    assert again["claims"][0]["verdict"] == "reproduced", again["claims"][0]["error"]
+    assert again.claims[0].verdict == "reproduced", again.claims[0].error
     assert _numbers(again) == _numbers(fresh)
-    assert again["cache"] == {"hits": 0, "misses": n, "damaged": n}
+    assert again.cache == CacheStats(hits=0, misses=n, damaged=n)
     # Replaced: the next verification is served from the cache, with nothing damaged.
     third, _ = engine.verify(claims, cache=Cache(tmp_path / "c"), jobs=1)
-    assert third["cache"] == {"hits": n, "misses": 0, "damaged": 0}
+    assert third.cache == CacheStats(hits=n, misses=0, damaged=0)
 
 
 GOOD_RESULT = {"verdict": "reproduced", "observed": 1.0, "published": 1.0, "band": [0.9, 1.1],
@@ -381,8 +382,15 @@ GOOD_RESULT = {"verdict": "reproduced", "observed": 1.0, "published": 1.0, "band
     {"result": GOOD_RESULT, "findings": {"zero_variance": "none"}},
     {"result": GOOD_RESULT, "findings": {"zero_variance": [{"kind": 1}]}},
     {"result": GOOD_RESULT},
+    {"result": GOOD_RESULT, "findings": {}, "more": 1},
+    {"result": {**GOOD_RESULT, "evidence": {"colour": "red"}}, "findings": {}},
+    {"result": {**GOOD_RESULT, "band": [0.9]}, "findings": {}},
+    {"result": {**GOOD_RESULT, "items": [{"value": 1.0}]}, "findings": {}},
+    {"result": GOOD_RESULT, "findings": {"zero_variance": [{"kind": "z", "message": "m",
+                                                            "severity": "severe"}]}},
 ], ids=["string", "verdict", "observed", "items", "p-value", "part", "missing-field",
-        "findings", "finding", "no-findings"])
+        "findings", "finding", "no-findings", "unknown-key", "unknown-evidence", "short-band",
+        "item-without-label", "severity"])
 def test_a_garbage_claim_result_entry_is_recomputed_not_served(
         toy_claims, tmp_path, payload) -> None:
     cache = Cache(tmp_path / "c")
@@ -392,9 +400,9 @@ def test_a_garbage_claim_result_entry_is_recomputed_not_served(
     with pytest.warns(CacheWarning, match="not a valid entry"):
         again, _ = engine.verify(toy_claims, cache=Cache(tmp_path / "c"), jobs=1)
     assert _numbers(again) == _numbers(fresh)
-    assert again["cache"]["damaged"] == n
+    assert again.cache.damaged == n
     third, _ = engine.verify(toy_claims, cache=Cache(tmp_path / "c"), jobs=1)
-    assert third["cache"]["damaged"] == 0 and _numbers(third) == _numbers(fresh)
+    assert third.cache.damaged == 0 and _numbers(third) == _numbers(fresh)
 
 
 @pytest.mark.parametrize("payload", [

@@ -13,6 +13,7 @@ from strategies import intervals
 from audit import verdict
 from audit.claims import validate_claim
 from audit.errors import EvaluationError
+from audit.results import Evidence, Part
 from audit.verdict import INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED, CellSample
 
 
@@ -82,11 +83,11 @@ def test_combine() -> None:
 def test_value_deterministic_exact_and_stochastic_inconclusive() -> None:
     b = _block("value", condition="m", metric="x", expect=EXPECT)
     out = verdict.evaluate_value(b, _sample("m", [[10.4]], True), np.random.default_rng(0))
-    assert out.verdict == REPRODUCED and out.evidence["ci"] == [10.4, 10.4]
+    assert out.verdict == REPRODUCED and out.evidence.ci == (10.4, 10.4)
     noisy = np.random.default_rng(1).normal(11.0, 2.0, 8)
     out = verdict.evaluate_value(b, _sample("m", [noisy]), np.random.default_rng(0))
     assert out.verdict == INCONCLUSIVE
-    assert out.evidence["seeds_needed"] is None or out.evidence["seeds_needed"] > 8
+    assert out.evidence.seeds_needed is None or out.evidence.seeds_needed > 8
     assert "power to decide" in out.reason
 
 
@@ -96,7 +97,7 @@ def test_comparison_relative_reduction_per_map_every() -> None:
     m = _sample("m", [[8.0], [9.0]], True)
     base = _sample("b", [[10.0], [10.0]], True)
     out = verdict.evaluate_comparison(b, m, [base], np.random.default_rng(0))
-    assert [it["value"] for it in out.items] == pytest.approx([20.0, 10.0])
+    assert [it.value for it in out.items] == pytest.approx([20.0, 10.0])
     assert out.verdict == REPRODUCED and out.observed == pytest.approx(15.0)
     base2 = _sample("b", [[10.0], [9.0]], True)
     out = verdict.evaluate_comparison(b, m, [base2], np.random.default_rng(0))
@@ -132,8 +133,8 @@ def test_significance_unstable_p_raises_permutations_then_is_inconclusive() -> N
                permutations=100, alpha=min(max(p, 0.01), 0.99))
     out = verdict.evaluate_significance(b, _sample("a", [x]), _sample("b", [y]),
                                         np.random.default_rng(9), max_permutations=2500)
-    assert len(out.evidence["permutations_tried"]) > 1
-    if out.evidence["unstable_p"]:
+    assert len(out.evidence.permutations_tried) > 1
+    if out.evidence.unstable_p:
         assert out.verdict == INCONCLUSIVE and "straddles" in out.reason
 
 
@@ -179,7 +180,7 @@ def test_zero_effect_over_two_strata_is_calibrated() -> None:
     hits = 0
     for _ in range(200):
         a, b = _two_strata(rng, 0.0, 10)
-        hits += verdict.evaluate_block(blk, {"a": a, "b": b}).evidence["significant"]
+        hits += verdict.evaluate_block(blk, {"a": a, "b": b}).evidence.significant
     assert 4 <= hits <= 18
 
 
@@ -188,7 +189,7 @@ def test_small_effect_over_two_strata_is_found() -> None:
     blk = _block("significance", a="a", b="b", metric="x", expect="significant")
     a, b = _two_strata(np.random.default_rng(12), 0.05, 15)
     out = verdict.evaluate_block(blk, {"a": a, "b": b})
-    assert out.evidence["p_value"] < 0.001 and out.evidence["strata"] == 2
+    assert out.evidence.p_value < 0.001 and out.evidence.strata == 2
 
 
 def test_not_significant_needs_an_equivalence_margin() -> None:
@@ -197,26 +198,26 @@ def test_not_significant_needs_an_equivalence_margin() -> None:
     b = CellSample("b", False, ["m"], [rng.normal(0.113, 1, 60)])
     bare = _block("significance", a="a", b="b", metric="x", expect="not significant")
     out = verdict.evaluate_block(bare, {"a": a, "b": b})
-    if not out.evidence["significant"]:
+    if not out.evidence.significant:
         assert out.verdict == INCONCLUSIVE and "margin" in out.reason
     wide = _block("significance", a="a", b="b", metric="x", expect="not significant",
                   margin=1.0)
     out = verdict.evaluate_block(wide, {"a": a, "b": b})
-    assert out.verdict == REPRODUCED and out.evidence["equivalence"]["p_value"] < 0.05
+    assert out.verdict == REPRODUCED and out.evidence.equivalence.p_value < 0.05
 
 
 def test_single_stochastic_run_is_inconclusive() -> None:
     b = _block("value", condition="m", metric="x", expect=EXPECT)
     out = verdict.evaluate_value(b, _sample("m", [[10.2]]), np.random.default_rng(0))
-    assert out.verdict == INCONCLUSIVE and not out.evidence["exact"]
+    assert out.verdict == INCONCLUSIVE and not out.evidence.exact
 
 
 def test_constant_stochastic_successes_are_not_exact() -> None:
     b = _block("value", condition="m", metric="success",
                expect={"range": [0.9, 1.0], "reason": "r"})
     out = verdict.evaluate_value(b, _sample("m", [[1.0] * 5] * 4), np.random.default_rng(0))
-    assert out.verdict == INCONCLUSIVE and out.evidence["ci_method"] == "Wilson"
-    assert out.evidence["ci"][0] == pytest.approx(0.8389, abs=1e-3)
+    assert out.verdict == INCONCLUSIVE and out.evidence.ci_method == "Wilson"
+    assert out.evidence.ci[0] == pytest.approx(0.8389, abs=1e-3)
 
 
 def test_std_is_the_pooled_within_map_sd() -> None:
@@ -246,15 +247,17 @@ def test_value_at_the_band_edge_is_rarely_reproduced() -> None:
 
 
 def test_holm_across_parts_downgrades_a_weak_not_reproduced() -> None:
-    parts = [{"verdict": NOT_REPRODUCED, "reason": "r", "evidence": {"p_outside": 0.03}},
-             {"verdict": REPRODUCED, "reason": "r", "evidence": {"p_outside": 1.0}},
-             {"verdict": REPRODUCED, "reason": "r", "evidence": {"p_outside": 1.0}}]
-    verdict.adjust_parts(parts)
-    assert parts[0]["verdict"] == INCONCLUSIVE and "Holm" in parts[0]["reason"]
-    strong = [{"verdict": NOT_REPRODUCED, "reason": "r", "evidence": {"p_outside": 0.001}},
-              {"verdict": REPRODUCED, "reason": "r", "evidence": {"p_outside": 1.0}}]
-    verdict.adjust_parts(strong)
-    assert strong[0]["verdict"] == NOT_REPRODUCED
+    def part(v: str, p: float) -> Part:
+        return Part(label="x", kind="value", verdict=v, reason="r",
+                    evidence=Evidence(p_outside=p))
+
+    parts = [part(NOT_REPRODUCED, 0.03), part(REPRODUCED, 1.0), part(REPRODUCED, 1.0)]
+    adjusted = verdict.adjust_parts(parts)
+    assert adjusted[0].verdict == INCONCLUSIVE and "Holm" in adjusted[0].reason
+    assert adjusted[0].evidence.p_outside_holm == pytest.approx(0.09)
+    assert parts[0].verdict == NOT_REPRODUCED  # new parts: the ones given are left as they are
+    strong = verdict.adjust_parts([part(NOT_REPRODUCED, 0.001), part(REPRODUCED, 1.0)])
+    assert strong[0].verdict == NOT_REPRODUCED
 
 
 def test_power_does_not_use_the_observed_effect() -> None:
@@ -265,16 +268,16 @@ def test_power_does_not_use_the_observed_effect() -> None:
     a = CellSample("a", False, ["m"], [rng.normal(0, 1, 20)])
     b = CellSample("b", False, ["m"], [rng.normal(0.004, 1, 20)])
     ev = verdict.evaluate_block(blk, {"a": a, "b": b}).evidence
-    assert ev["power"] is None and ev["seeds_needed"] is None
+    assert ev.power is None and ev.seeds_needed is None
     # A comparison's power is at its band, whatever the observed difference.
     comp = _block("comparison", method="a", baseline="b", metric="x", difference="absolute",
                   expect={"value": 1.0, "tolerance": {"absolute": 0.5}, "reason": "r"})
     noise = rng.normal(0, 1, 20)
     base = CellSample("b", False, ["m"], [noise])
     p1 = verdict.evaluate_comparison(comp, CellSample("a", False, ["m"], [noise[::-1] + 1.0]),
-                                     [base], rng).evidence["power"]
+                                     [base], rng).evidence.power
     p2 = verdict.evaluate_comparison(comp, CellSample("a", False, ["m"], [noise[::-1] + 3.0]),
-                                     [base], rng).evidence["power"]
+                                     [base], rng).evidence.power
     assert p1 == pytest.approx(p2)
 
 
@@ -299,9 +302,9 @@ def test_a_significance_claim_reports_its_effect_with_welchs_interval() -> None:
     ev = verdict.evaluate_significance(b, _sample("a", [x]), _sample("b", [y]),
                                        np.random.default_rng(0)).evidence
     welch = sps.ttest_ind(x, y, equal_var=False).confidence_interval(0.95)
-    assert ev["ci"] == pytest.approx([welch.low, welch.high], rel=1e-6)
-    assert ev["ci"][0] < ev["statistic"] < ev["ci"][1]
-    assert ev["observed_effect"]["value"] == pytest.approx(ev["statistic"] / ev["sd"])
+    assert ev.ci == pytest.approx([welch.low, welch.high], rel=1e-6)
+    assert ev.ci[0] < ev.statistic < ev.ci[1]
+    assert ev.observed_effect.value == pytest.approx(ev.statistic / ev.sd)
 
 
 def test_a_stratified_effect_interval_contains_the_statistic() -> None:
@@ -310,8 +313,8 @@ def test_a_stratified_effect_interval_contains_the_statistic() -> None:
     b = _sample("b", [g.normal(0.1, 0.05, 10), g.normal(0.75, 0.05, 20)])
     blk = _block("significance", a="a", b="b", metric="x", expect="significant")
     ev = verdict.evaluate_significance(blk, a, b, np.random.default_rng(0)).evidence
-    assert ev["ci"][0] < ev["statistic"] < ev["ci"][1]
-    assert "delta-method" in ev["ci_method"]
+    assert ev.ci[0] < ev.statistic < ev.ci[1]
+    assert "delta-method" in ev.ci_method
 
 
 def test_a_band_edge_inside_the_bootstrap_noise_raises_the_resamples() -> None:
@@ -321,19 +324,19 @@ def test_a_band_edge_inside_the_bootstrap_noise_raises_the_resamples() -> None:
     probe = _block("value", condition="m", metric="x",
                    expect={"range": [-1e9, 1e9], "tolerance": {"absolute": 0}, "reason": "r"})
     first = verdict.evaluate_block(probe, {"m": x}).evidence
-    assert first["ci_resamples"] == verdict.BOOTSTRAP_RESAMPLES
-    edge = first["ci"][0]
+    assert first.ci_resamples == verdict.BOOTSTRAP_RESAMPLES
+    edge = first.ci[0]
     block = _block("value", condition="m", metric="x",
                    expect={"range": [edge, 1e9], "tolerance": {"absolute": 0}, "reason": "r"})
     ev = verdict.evaluate_block(block, {"m": x}).evidence
-    assert ev["ci_resamples"] > verdict.BOOTSTRAP_RESAMPLES
-    assert ev["ci_mc_error"] < first["ci_mc_error"]
+    assert ev.ci_resamples > verdict.BOOTSTRAP_RESAMPLES
+    assert ev.ci_mc_error < first.ci_mc_error
 
 
 def test_the_mean_of_skewed_runs_gets_the_studentised_bootstrap() -> None:
     x = _sample("m", [np.random.default_rng(4).lognormal(0, 1, 10)])
     out = verdict.evaluate_block(_block("value", condition="m", metric="x", expect=EXPECT),
                                  {"m": x})
-    assert out.evidence["ci_method"] == "studentised bootstrap (bootstrap-t)"
-    lo, hi = out.evidence["ci"]
-    assert hi - out.evidence["aggregate"] > out.evidence["aggregate"] - lo
+    assert out.evidence.ci_method == "studentised bootstrap (bootstrap-t)"
+    lo, hi = out.evidence.ci
+    assert hi - out.evidence.aggregate > out.evidence.aggregate - lo

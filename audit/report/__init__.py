@@ -1,15 +1,16 @@
-"""The reproducibility report: HTML, Markdown, JSON, CSV and JUnit from one results dict.
+"""The reproducibility report: HTML, Markdown, JSON, CSV and JUnit from the typed results.
 
-Data flows one way: results dict + runs table + the figure stage's rendered figures ->
-view-models (viewmodels.py) -> one renderer per format -> files written atomically by
-output.py. The report reads nothing else and draws nothing: no matplotlib, no domain.
+Data flows one way: results (`audit.results.Results`) + runs table + the figure stage's
+rendered figures -> view-models (viewmodels.py) -> one renderer per format -> files written
+atomically by output.py. The report reads nothing else and draws nothing: no matplotlib, no
+domain.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from audit.report.csvreport import render_csv
 from audit.report.html import render_html
@@ -23,6 +24,7 @@ if TYPE_CHECKING:
     import pandas as pd
 
     from audit.figures import RenderedFigure
+    from audit.results import Results
 
 __all__ = [
     "FORMAT_VERSION",
@@ -36,7 +38,7 @@ __all__ = [
 REPORT_FILES = ("results.json", "runs.csv", "junit.xml", "report.md", "index.html")
 
 
-def write_report(results: dict[str, Any], runs: pd.DataFrame, out_dir: Path, *,
+def write_report(results: Results, runs: pd.DataFrame, out_dir: Path, *,
                  figures: Mapping[str, Sequence[RenderedFigure]] | None = None) -> list[Path]:
     """Render every report format and write them into out_dir; return the paths written.
 

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import re
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from audit.report.viewmodels import ReportVM
+
+if TYPE_CHECKING:
+    from audit.results import Results
 
 __all__ = ["render_junit"]
 
@@ -33,17 +35,17 @@ def _details(claim: Any) -> str:
     return "\n".join(lines) + "\n"
 
 
-def render_junit(vm: ReportVM, results: Mapping[str, Any] | None = None) -> str:
+def render_junit(vm: ReportVM, results: Results | None = None) -> str:
     """Render the claims as a JUnit XML test suite.
 
     Passing: reproduced as expected. Skipped (xfail-like): an expected non-reproduction,
     with its reason. Failure: any other unexpected verdict. Error: the claim could not be
     evaluated.
     """
-    wall = float((results or {}).get("wall_time_s") or 0.0)
+    wall = float(results.wall_time_s or 0.0) if results is not None else 0.0
+    created = results.created if results is not None else None
     suites = ET.Element("testsuites", name="audit")
-    suite = ET.SubElement(suites, "testsuite", name="audit verify",
-                          timestamp=_x((results or {}).get("created") or ""))
+    suite = ET.SubElement(suites, "testsuite", name="audit verify", timestamp=_x(created or ""))
     counts = {"tests": 0, "failures": 0, "errors": 0, "skipped": 0}
     for claim in vm.claims:
         row = claim.row

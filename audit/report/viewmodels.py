@@ -1,4 +1,4 @@
-"""View-models: the results dict and runs table turned into what the templates display.
+"""View-models: the typed results and the runs table turned into what the templates display.
 
 Templates receive only these dataclasses, with every number already formatted, so the
 formats (HTML, Markdown, JUnit) agree on what a value looks like and templates hold no logic
@@ -21,6 +21,18 @@ from datetime import datetime
 from typing import TYPE_CHECKING, Any
 
 from audit.cache import damaged_text
+from audit.results import (
+    RESULTS_FORMAT,
+    ClaimChange,
+    ClaimResult,
+    Evidence,
+    PAdjusted,
+    Part,
+    Results,
+    Seeds,
+    Tolerance,
+    VariantResult,
+)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -193,17 +205,17 @@ def fmt_duration(seconds: Any) -> str:
     return f"{hours} h {minutes} min"
 
 
-def _fmt_tolerance(tol: Any, unit: str | None) -> str:
+def _fmt_tolerance(tol: Tolerance | None, unit: str | None) -> str:
     """Format a claim's tolerance spec (absolute, relative or range)."""
-    if not isinstance(tol, Mapping):
+    if tol is None:
         return "—"
-    if "absolute" in tol:
-        return _with_unit(f"± {fmt_num(tol['absolute'])}", unit)
-    if "relative" in tol:
+    if tol.absolute is not None:
+        return _with_unit(f"± {fmt_num(tol.absolute)}", unit)
+    if tol.relative is not None:
         # Relative tolerances are fractions of the published value.
-        return f"± {fmt_num(float(tol['relative']) * 100, 3)} % (relative)"
-    if "range" in tol:
-        return "range " + fmt_value(tol["range"], unit)
+        return f"± {fmt_num(float(tol.relative) * 100, 3)} % (relative)"
+    if tol.range is not None:
+        return "range " + fmt_value(tol.range, unit)
     return "—"
 
 
@@ -469,140 +481,134 @@ class _Anchors:
         return anchor
 
 
-def _default_text(default: Any) -> str:
+def _default_text(default: Mapping[str, int]) -> str:
     """Return the default seeds: one number, or each domain's ('a: 15, b: 10')."""
-    if isinstance(default, Mapping):
-        values = sorted(set(default.values()), key=str)
-        if len(values) == 1:
-            return fmt_num(values[0])
-        return ", ".join(f"{k}: {fmt_num(v)}" for k, v in sorted(default.items()))
-    return fmt_num(default)
+    if not default:
+        return "—"
+    values = sorted(set(default.values()), key=str)
+    if len(values) == 1:
+        return fmt_num(values[0])
+    return ", ".join(f"{k}: {fmt_num(v)}" for k, v in sorted(default.items()))
 
 
-def _seed_text(seeds: Mapping[str, Any]) -> str:
+def _seed_text(seeds: Seeds) -> str:
     """Describe the seeds per instance that were run, not only the default."""
-    if not _is_missing(seeds.get("override")):
-        return f"{fmt_num(seeds['override'])} per instance (overridden on the command line)"
-    used = [n for n in seeds.get("used") or () if not _is_missing(n)]
+    if seeds.override is not None:
+        return f"{fmt_num(seeds.override)} per instance (overridden on the command line)"
+    used = list(seeds.used)
     if not used:  # results written before seed counts were recorded
-        return f"{_default_text(seeds.get('default'))} per stochastic claim"
+        return f"{_default_text(seeds.default)} per stochastic claim"
     if len(used) == 1:
         return f"{fmt_num(used[0])} per instance"
     return (f"{fmt_num(min(used))}–{fmt_num(max(used))} per instance, by claim "
-            f"(default {_default_text(seeds.get('default'))})")
+            f"(default {_default_text(seeds.default)})")
 
 
-def _header(results: Mapping[str, Any], damaged: int = 0) -> HeaderVM:
-    env = results.get("environment") or {}
-    seeds = results.get("seeds") or {}
-    seed_text = _seed_text(seeds)
-    commit = str(env.get("git_commit") or "—")
+def _header(results: Results, damaged: int = 0) -> HeaderVM:
+    env = results.environment
+    seed_text = _seed_text(results.seeds)
+    commit = str(env.git_commit or "—")
     machine = " · ".join(
-        str(v) for v in (env.get("platform"), env.get("machine"),
-                         f"{env['cpu_count']} CPUs" if env.get("cpu_count") else None) if v
+        str(v) for v in (env.platform, env.machine,
+                         f"{env.cpu_count} CPUs" if env.cpu_count else None) if v
     ) or "—"
-    cache = results.get("cache") or {}
+    cache = results.cache
     meta = (
-        MetaItem("Date", _fmt_date(results.get("created"))),
-        MetaItem("audit", str(results.get("audit_version") or "—")),
+        MetaItem("Date", _fmt_date(results.created)),
+        MetaItem("audit", str(results.audit_version or "—")),
         MetaItem("Commit", commit[:12], title=commit),
-        MetaItem("Python", str(env.get("python") or "—")),
+        MetaItem("Python", str(env.python or "—")),
         MetaItem("Machine", machine),
-        MetaItem("Wall time", fmt_duration(results.get("wall_time_s"))),
+        MetaItem("Wall time", fmt_duration(results.wall_time_s)),
         MetaItem("Seeds", seed_text),
-        MetaItem("Cache", f"{fmt_num(cache.get('hits', 0))} hits · "
-                          f"{fmt_num(cache.get('misses', 0))} misses"
+        MetaItem("Cache", f"{fmt_num(cache.hits)} hits · {fmt_num(cache.misses)} misses"
                           + (f" · {damaged_text(damaged)}" if damaged else "")),
     )
-    calib = results.get("calibration")
-    if isinstance(calib, Mapping) and not _is_missing(calib.get("false_positives")):
+    calib = results.calibration
+    if calib is not None and calib.false_positives is not None:
         meta += (MetaItem(
             "Statistics",
-            f"calibrated: false positives {fmt_num(100 * calib['false_positives'], 2)} %, "
-            f"coverage {fmt_num(100 * calib['coverage'], 3)} %",
-            title=f"{calib.get('cells_met')} of {calib.get('cells')} cells meet their target "
-                  f"over {calib.get('reps')} replicates ({calib.get('command')})",
-            href=f"../{calib.get('doc', 'docs/statistics.md')}"),)
-    packages = tuple(sorted((str(k), str(v)) for k, v in (env.get("packages") or {}).items()))
+            f"calibrated: false positives {fmt_num(100 * calib.false_positives, 2)} %, "
+            f"coverage {fmt_num(100 * calib.coverage, 3)} %",
+            title=f"{calib.cells_met} of {calib.cells} cells meet their target "
+                  f"over {calib.reps} replicates ({calib.command})",
+            href=f"../{calib.doc or 'docs/statistics.md'}"),)
+    packages = tuple(sorted((str(k), str(v)) for k, v in env.packages.items()))
     return HeaderVM(
-        papers=tuple(str(p) for p in results.get("papers") or ()),
-        date=_fmt_date(results.get("created")),
+        papers=tuple(str(p) for p in results.papers),
+        date=_fmt_date(results.created),
         meta=meta,
         packages=packages,
-        audit_version=str(results.get("audit_version") or "—"),
-        format_version=str(results.get("format", "—")),
+        audit_version=str(results.audit_version or "—"),
+        # The format of the results.json written with this report (the codec's).
+        format_version=str(RESULTS_FORMAT),
     )
 
 
-_P_NAMES = {"holm": "Holm", "bh": "BH"}
-
-
-def _adjusted(adjusted: Any) -> list[str]:
+def _adjusted(adjusted: PAdjusted | None) -> list[str]:
     """Return 'Holm 0.00035', 'BH 8.7e-05' for a claim's adjusted p-values."""
-    if not isinstance(adjusted, Mapping):
+    if adjusted is None:
         return []
-    return [f"{_P_NAMES.get(k, k)} {fmt_num(v, 3)}" for k, v in adjusted.items()
-            if k in _P_NAMES and not _is_missing(v)]
+    return [f"{name} {fmt_num(p, 3)}" for p, name in ((adjusted.holm, "Holm"), (adjusted.bh, "BH"))
+            if not _is_missing(p)]
 
 
-def _significance_why(ev: Mapping[str, Any], unit: Any) -> str:
+def _significance_why(ev: Evidence, unit: Any) -> str:
     """Return 'difference 0.483, 95 % CI [...], d = 1.98; p = 5e-05 (mid-p), Holm ...'."""
     bits = []
-    if not _is_missing(ev.get("statistic")):
-        effect = f"difference {fmt_value(ev['statistic'], unit)}"
-        ci = ev.get("ci")
-        if _is_pair(ci) and not any(map(_is_missing, ci)):
+    if ev.statistic is not None:
+        effect = f"difference {fmt_value(ev.statistic, unit)}"
+        ci = ev.ci
+        if ci is not None and not any(map(_is_missing, ci)):
             effect += f", {_level_text(ev)} {fmt_interval(*ci)}"
-        std = ev.get("observed_effect")
-        if isinstance(std, Mapping) and not _is_missing(std.get("value")):
-            effect += f", standardised {fmt_num(std['value'], 3)}"
+        std = ev.observed_effect
+        if std is not None and std.value is not None:
+            effect += f", standardised {fmt_num(std.value, 3)}"
         bits.append(effect)
-    if not _is_missing(ev.get("p_value")):
-        p = f"p = {fmt_num(ev['p_value'], 3)}{' (mid-p)' if ev.get('p_kind') == 'mid-p' else ''}"
-        adjusted = _adjusted(ev.get("p_adjusted"))
+    if ev.p_value is not None:
+        p = f"p = {fmt_num(ev.p_value, 3)}{' (mid-p)' if ev.p_kind == 'mid-p' else ''}"
+        adjusted = _adjusted(ev.p_adjusted)
         if adjusted:
             p += ", adjusted " + ", ".join(adjusted)
-        if not _is_missing(ev.get("alpha")):
-            p += f"; α = {fmt_num(ev['alpha'])}"
+        if ev.alpha is not None:
+            p += f"; α = {fmt_num(ev.alpha)}"
         bits.append(p)
-    equivalence = ev.get("equivalence")
-    if isinstance(equivalence, Mapping) and not _is_missing(equivalence.get("p_value")):
-        bits.append(f"equivalence within ±{fmt_num(equivalence.get('margin'))}: "
-                    f"p = {fmt_num(equivalence['p_value'], 3)}")
+    equivalence = ev.equivalence
+    if equivalence is not None and equivalence.p_value is not None:
+        bits.append(f"equivalence within ±{fmt_num(equivalence.margin)}: "
+                    f"p = {fmt_num(equivalence.p_value, 3)}")
     return "; ".join(bits)
 
 
-def _level_text(ev: Mapping[str, Any]) -> str:
+def _level_text(ev: Evidence) -> str:
     """Return '95 % CI' from the evidence's CI level."""
-    level = ev.get("ci_level")
-    return f"{fmt_num(float(level) * 100, 3)} % CI" if not _is_missing(level) else "CI"
+    level = ev.ci_level
+    return f"{fmt_num(float(level) * 100, 3)} % CI" if level is not None else "CI"
 
 
-def _why(claim: Mapping[str, Any]) -> str:
+def _why(claim: ClaimResult) -> str:
     """Return what decided a claim's verdict, in one line, whatever its kind."""
-    ev = claim.get("evidence") or {}
-    kind = claim.get("kind")
-    if claim.get("verdict") == "error":
-        return str(claim.get("error") or claim.get("reason") or "")
-    if kind == "significance":
-        return _significance_why(ev, claim.get("unit")) or str(claim.get("reason") or "")
-    parts = _mappings(ev.get("parts"))
-    if parts:
-        return "; ".join(_part_why(p) for p in parts)
-    if claim.get("reason"):
-        return str(claim["reason"])
+    ev = claim.evidence
+    if claim.verdict == "error":
+        return str(claim.error or claim.reason or "")
+    if claim.kind == "significance":
+        return _significance_why(ev, claim.unit) or str(claim.reason or "")
+    if ev.parts:
+        return "; ".join(_part_why(p) for p in ev.parts)
+    if claim.reason:
+        return str(claim.reason)
     # Results written without a reason: the interval against the band says it.
-    ci, band = ev.get("ci"), fmt_band(claim.get("band"), claim.get("unit"))
-    if _is_pair(ci) and not any(map(_is_missing, ci)) and band != "—":
+    ci, band = ev.ci, fmt_band(claim.band, claim.unit)
+    if ci is not None and not any(map(_is_missing, ci)) and band != "—":
         return f"{_level_text(ev)} {fmt_interval(*ci)} against the band {band}"
     return ""
 
 
-def _part_why(part: Mapping[str, Any]) -> str:
+def _part_why(part: Part) -> str:
     """Return 'mean sweeps: not reproduced (5,475, band [487.8, 596.2])' for an all-of part."""
-    text = f"{part.get('label', '')}: {part.get('verdict', '')}"
-    shown = [fmt_value(part["observed"]) if not _is_missing(part.get("observed")) else "",
-             f"band {fmt_band(part.get('band'))}" if fmt_band(part.get("band")) != "—" else ""]
+    text = f"{part.label}: {part.verdict}"
+    shown = [fmt_value(part.observed) if part.observed is not None else "",
+             f"band {fmt_band(part.band)}" if fmt_band(part.band) != "—" else ""]
     shown = [b for b in shown if b]
     return text + (f" ({', '.join(shown)})" if shown else "")
 
@@ -611,39 +617,38 @@ _CHANGE_TEXT = {"regressed": "regressed", "fixed": "fixed", "changed": "changed"
                 "added": "new"}
 
 
-def _change_text(change: Mapping[str, Any] | None) -> str:
+def _change_text(change: ClaimChange | None) -> str:
     """Return 'regressed: reproduced → not reproduced' or 'changed: 0.41 → 0.45'."""
     if not change:
         return ""
-    status = str(change.get("status") or "changed")
+    status = str(change.status or "changed")
     head = _CHANGE_TEXT.get(status, status)
     if status == "added":
         return head
-    old, new = change.get("old_verdict"), change.get("new_verdict")
+    old, new = change.old_verdict, change.new_verdict
     if old != new:
         return f"{head}: {old} → {new}"
-    return f"{head}: {fmt_num(change.get('old_observed'))} → {fmt_num(change.get('new_observed'))}"
+    return f"{head}: {fmt_num(change.old_observed)} → {fmt_num(change.new_observed)}"
 
 
-def _changes(results: Mapping[str, Any]) -> dict[str, Mapping[str, Any]]:
+def _changes(results: Results) -> dict[str, ClaimChange]:
     """Return the --compare-to changes by claim id (none without a comparison)."""
-    compared = results.get("compared_to")
-    if not isinstance(compared, Mapping):
+    if results.compared_to is None:
         return {}
-    return {str(c.get("id")): c for c in _mappings(compared.get("changes"))}
+    return {c.id: c for c in results.compared_to.changes}
 
 
-def _compared_text(results: Mapping[str, Any]) -> str:
+def _compared_text(results: Results) -> str:
     """Return 'Since reports-old (2026-12-15 16:34 UTC): 3 claims changed, 1 regressed'."""
-    compared = results.get("compared_to")
-    if not isinstance(compared, Mapping):
+    compared = results.compared_to
+    if compared is None:
         return ""
-    changes = _mappings(compared.get("changes"))
-    regressed = sum(c.get("status") == "regressed" for c in changes)
-    removed = [str(c.get("id")) for c in changes if c.get("status") == "removed"]
+    changes = compared.changes
+    regressed = sum(c.status == "regressed" for c in changes)
+    removed = [c.id for c in changes if c.status == "removed"]
     changed = len(changes) - len(removed)
-    when = _fmt_date(compared.get("created"))
-    text = (f"Since {compared.get('source', '')}{f' ({when})' if when != '—' else ''}: "
+    when = _fmt_date(compared.created)
+    text = (f"Since {compared.source}{f' ({when})' if when != '—' else ''}: "
             f"{changed} claim{'' if changed == 1 else 's'} changed, {regressed} regressed")
     if removed:
         shown = ", ".join(removed[:5]) + (f" and {len(removed) - 5} more"
@@ -652,49 +657,48 @@ def _compared_text(results: Mapping[str, Any]) -> str:
     return text
 
 
-def _row(claim: Mapping[str, Any], anchor: str,
-         changes: Mapping[str, Mapping[str, Any]] | None = None) -> ClaimRowVM:
-    source = claim.get("source") or {}
-    unit = claim.get("unit")
-    verdict = str(claim.get("verdict") or "error")
-    as_expected = bool(claim.get("as_expected", verdict == "reproduced"))
+def _row(claim: ClaimResult, anchor: str,
+         changes: Mapping[str, ClaimChange] | None = None) -> ClaimRowVM:
+    unit = claim.unit
+    verdict = str(claim.verdict or "error")
     return ClaimRowVM(
-        id=str(claim.get("id", "")),
+        id=claim.id,
         anchor=anchor,
-        title=str(claim.get("title") or ""),
-        statement=str(claim.get("statement") or ""),
-        paper=str(source.get("paper") or ""),
-        location=str(source.get("location") or ""),
-        badge=badge_for(verdict, claim.get("expected_verdict"), as_expected,
-                        claim.get("expected_reason")),
+        title=str(claim.title or ""),
+        statement=str(claim.statement or ""),
+        paper=str(claim.source.paper or ""),
+        location=str(claim.source.location or ""),
+        badge=badge_for(verdict, claim.expected_verdict, claim.as_expected,
+                        claim.expected_reason),
         observed=_observed_text(claim, unit),
-        published=fmt_value(claim.get("published"), unit),
-        tolerance=_fmt_tolerance(claim.get("tolerance"), unit),
-        band=fmt_band(claim.get("band"), unit),
-        as_expected=as_expected,
+        published=fmt_value(claim.published, unit),
+        tolerance=_fmt_tolerance(claim.tolerance, unit),
+        band=fmt_band(claim.band, unit),
+        as_expected=claim.as_expected,
         why=_why(claim),
-        changed=_row_change(str(claim.get("id", "")), changes),
+        changed=_row_change(claim.id, changes),
     )
 
 
-def _row_change(claim_id: str, changes: Mapping[str, Mapping[str, Any]] | None) -> str:
+def _row_change(claim_id: str, changes: Mapping[str, ClaimChange] | None) -> str:
     """Return the claim's "changed since" cell: "" without a comparison, else its change."""
     if changes is None:
         return ""
     return _change_text(changes[claim_id]) if claim_id in changes else "unchanged"
 
 
-def _observed_text(claim: Mapping[str, Any], unit: Any) -> str:
+def _observed_text(claim: ClaimResult, unit: Any) -> str:
     """Return the observed value, or for an all-of claim how many of its parts reproduced."""
-    parts = _mappings((claim.get("evidence") or {}).get("parts"))
-    if _is_missing(claim.get("observed")) and parts:
-        held = sum(p.get("verdict") == "reproduced" for p in parts)
+    parts = claim.evidence.parts
+    if claim.observed is None and parts:
+        held = sum(p.verdict == "reproduced" for p in parts)
         return f"{held} of {len(parts)} parts reproduced"
-    return fmt_value(claim.get("observed"), unit)
+    return fmt_value(claim.observed, unit)
 
 
-# List-valued evidence shown one row per entry rather than as a JSON dump.
-_EVIDENCE_LISTS = frozenset({"parts", "matched_baseline", "sensitivity"})
+# Evidence shown one row per entry (parts, variants) or in a row of its own; every other field
+# that is set is listed after them by name, in the order the Evidence record declares them.
+_EVIDENCE_LISTS = frozenset({"parts", "matched_baseline", "sensitivity", "extra"})
 _EVIDENCE_KNOWN = frozenset({
     "aggregate", "ci", "ci_level", "ci_method", "statistic", "statistic_name", "p_value", "p_mc_se",
     "p_adjusted", "effect_size", "power", "seeds_run", "seeds_needed", "n", "deterministic",
@@ -702,110 +706,107 @@ _EVIDENCE_KNOWN = frozenset({
 })
 
 
-def _evidence(claim: Mapping[str, Any]) -> tuple[EvidenceRow, ...]:
-    ev = claim.get("evidence") or {}
-    unit = claim.get("unit")
+def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
+    ev = claim.evidence
+    unit = claim.unit
     rows: list[EvidenceRow] = []
-    if not _is_missing(ev.get("aggregate")):
+    if ev.aggregate is not None:
         note = ""
-        ci = ev.get("ci")
-        if isinstance(ci, list | tuple) and len(ci) == 2:
-            note = f"{_level_text(ev)} {fmt_interval(ci[0], ci[1])}"
-            if ev.get("ci_method"):
-                note += f" ({ev['ci_method']})"
-        rows.append(EvidenceRow("Aggregate", fmt_value(ev["aggregate"], unit), note))
-    observed = claim.get("observed")
-    if not _is_missing(observed) and observed != ev.get("aggregate"):
+        if ev.ci is not None:
+            note = f"{_level_text(ev)} {fmt_interval(ev.ci[0], ev.ci[1])}"
+            if ev.ci_method:
+                note += f" ({ev.ci_method})"
+        rows.append(EvidenceRow("Aggregate", fmt_value(ev.aggregate, unit), note))
+    observed = claim.observed
+    if observed is not None and observed != ev.aggregate:
         rows.append(EvidenceRow("Observed", fmt_value(observed, unit)))
-    rows.append(EvidenceRow("Published", fmt_value(claim.get("published"), unit)))
-    rows.append(EvidenceRow("Band", fmt_band(claim.get("band"), unit),
-                            _fmt_tolerance(claim.get("tolerance"), unit)))
-    if not _is_missing(ev.get("statistic")):
-        rows.append(EvidenceRow("Test statistic", fmt_num(ev["statistic"]),
-                                str(ev.get("statistic_name") or "")))
-    if not _is_missing(ev.get("p_value")):
+    rows.append(EvidenceRow("Published", fmt_value(claim.published, unit)))
+    rows.append(EvidenceRow("Band", fmt_band(claim.band, unit),
+                            _fmt_tolerance(claim.tolerance, unit)))
+    if ev.statistic is not None:
+        rows.append(EvidenceRow("Test statistic", fmt_num(ev.statistic),
+                                str(ev.statistic_name or "")))
+    if ev.p_value is not None:
         note = ""
-        if not _is_missing(ev.get("p_mc_se")):
-            note = f"± {fmt_num(ev['p_mc_se'], 2)} Monte-Carlo s.e."
-        interval = ev.get("p_interval")
-        if _is_pair(interval) and not any(map(_is_missing, interval)):
-            level = ev.get("p_level")
+        if ev.p_mc_se is not None:
+            note = f"± {fmt_num(ev.p_mc_se, 2)} Monte-Carlo s.e."
+        interval = ev.p_interval
+        if interval is not None and not any(map(_is_missing, interval)):
+            level = ev.p_level
             note = (note + " · " if note else "") + (
-                f"{fmt_num(float(level) * 100, 3)} % " if not _is_missing(level) else "") + \
+                f"{fmt_num(float(level) * 100, 3)} % " if level is not None else "") + \
                 f"Monte-Carlo interval {fmt_interval(*interval, digits=3)}"
-        if not _is_missing(ev.get("alpha")):
-            note = (note + " · " if note else "") + f"α = {fmt_num(ev['alpha'])}"
-        rows.append(EvidenceRow("p-value", fmt_num(ev["p_value"], 3), note))
-    adjusted = _adjusted(ev.get("p_adjusted"))
-    if adjusted:
-        family = (ev.get("p_adjusted") or {}).get("family_size")
+        if ev.alpha is not None:
+            note = (note + " · " if note else "") + f"α = {fmt_num(ev.alpha)}"
+        rows.append(EvidenceRow("p-value", fmt_num(ev.p_value, 3), note))
+    adjusted = _adjusted(ev.p_adjusted)
+    if adjusted and ev.p_adjusted is not None:
+        family = ev.p_adjusted.family_size
         rows.append(EvidenceRow("Adjusted p", " · ".join(adjusted),
-                                "" if _is_missing(family) else
+                                "" if family is None else
                                 f"over a family of {fmt_num(family)} tests"))
-    observed_effect = ev.get("observed_effect")
-    if isinstance(observed_effect, Mapping) and not _is_missing(observed_effect.get("value")):
-        rows.append(EvidenceRow("Observed effect size", fmt_num(observed_effect["value"], 3),
-                                str(observed_effect.get("name") or "")))
-    effect = ev.get("effect_size")
-    if isinstance(effect, Mapping) and not _is_missing(effect.get("value")):
-        rows.append(EvidenceRow("Effect size", fmt_num(effect["value"], 3),
-                                str(effect.get("name") or "")))
-    if not _is_missing(ev.get("power")):
-        needed = ev.get("seeds_needed")
-        rows.append(EvidenceRow("Power", fmt_num(ev["power"], 2),
-                                "" if _is_missing(needed) else f"seeds needed: {fmt_num(needed)}"))
-    seeds = ev.get("seeds_run")
-    if not _is_missing(seeds) or not _is_missing(ev.get("n")):
+    if ev.observed_effect is not None and ev.observed_effect.value is not None:
+        rows.append(EvidenceRow("Observed effect size", fmt_num(ev.observed_effect.value, 3),
+                                str(ev.observed_effect.name or "")))
+    if ev.effect_size is not None and ev.effect_size.value is not None:
+        rows.append(EvidenceRow("Effect size", fmt_num(ev.effect_size.value, 3),
+                                str(ev.effect_size.name or "")))
+    if ev.power is not None:
+        needed = ev.seeds_needed
+        rows.append(EvidenceRow("Power", fmt_num(ev.power, 2),
+                                "" if needed is None else f"seeds needed: {fmt_num(needed)}"))
+    seeds = ev.seeds_run
+    if seeds is not None or ev.n is not None:
         parts = []
-        if not _is_missing(seeds):
+        if seeds is not None:
             parts.append(f"{fmt_num(seeds)} seed{'' if seeds == 1 else 's'}")
-        if not _is_missing(ev.get("n")):
-            parts.append(f"n = {fmt_num(ev['n'])}")
+        if ev.n is not None:
+            parts.append(f"n = {fmt_num(ev.n)}")
         rows.append(EvidenceRow("Sample", " · ".join(parts),
-                                "deterministic" if ev.get("deterministic") else "stochastic"))
-    for part in _mappings(ev.get("parts")):
-        rows.append(EvidenceRow(f"Part: {part.get('label', '')}", str(part.get("verdict", "")),
-                                _outcome_note(part, part.get("evidence") or {})))
-    for entry in _mappings(ev.get("matched_baseline")):
-        rows.append(EvidenceRow("Matched baseline", str(entry.get("verdict", "")),
-                                _outcome_note(entry, entry)))
-    for entry in _mappings(ev.get("sensitivity")):
-        rows.append(EvidenceRow(f"Under {entry.get('label', '')}", str(entry.get("verdict", "")),
-                                _outcome_note(entry, entry)))
-    for key, value in ev.items():
-        if key not in _EVIDENCE_KNOWN and key not in _EVIDENCE_LISTS and not _is_missing(value):
+                                "deterministic" if ev.deterministic else "stochastic"))
+    for part in ev.parts:
+        rows.append(EvidenceRow(f"Part: {part.label}", str(part.verdict),
+                                _outcome_note(part, part.evidence.ci)))
+    for entry in ev.matched_baseline:
+        rows.append(EvidenceRow("Matched baseline", str(entry.verdict),
+                                _outcome_note(entry, entry.ci)))
+    for entry in ev.sensitivity:
+        rows.append(EvidenceRow(f"Under {entry.label}", str(entry.verdict),
+                                _outcome_note(entry, entry.ci)))
+    # The other fields set (the record's JSON leaves out the unset ones), then whatever
+    # results of an earlier format recorded that this version does not model.
+    others = {k: v for k, v in ev.to_json().items() if k not in _EVIDENCE_LISTS}
+    for key, value in {**others, **ev.extra}.items():
+        if key not in _EVIDENCE_KNOWN and not _is_missing(value):
             rows.append(EvidenceRow(key.replace("_", " "), _fmt_cell(value)))
     return tuple(rows)
 
 
-def _mappings(value: Any) -> list[Mapping[str, Any]]:
-    """Return the mappings of a list-valued evidence entry (none if it is not a list)."""
-    return [v for v in value if isinstance(v, Mapping)] if isinstance(value, list) else []
-
-
-def _outcome_note(outcome: Mapping[str, Any], evidence: Mapping[str, Any]) -> str:
+def _outcome_note(outcome: Part | VariantResult, ci: Any) -> str:
     """Return 'observed x, 95 % CI [a, b], band [lo, hi]' for a part or a variant."""
     bits = []
-    if not _is_missing(outcome.get("observed")):
-        bits.append(f"observed {fmt_num(outcome['observed'])}")
-    ci = evidence.get("ci")
-    if isinstance(ci, list | tuple) and len(ci) == 2 and not any(map(_is_missing, ci)):
+    if outcome.observed is not None:
+        bits.append(f"observed {fmt_num(outcome.observed)}")
+    if ci is not None and not any(map(_is_missing, ci)):
         bits.append(f"CI {fmt_interval(*ci)}")
-    band = outcome.get("band")
-    if isinstance(band, list | tuple) and len(band) == 2:
-        bits.append(f"band {fmt_interval(*band)}")
-    if outcome.get("error") or (outcome.get("verdict") == "error" and outcome.get("reason")):
-        bits.append(str(outcome.get("error") or outcome.get("reason")))
+    if outcome.band is not None:
+        bits.append(f"band {fmt_interval(*outcome.band)}")
+    error = outcome.error if isinstance(outcome, VariantResult) else None
+    if error or (outcome.verdict == "error" and outcome.reason):
+        bits.append(str(error or outcome.reason))
     return ", ".join(bits)
 
 
-def _items_table(claim: Mapping[str, Any]) -> TableVM:
-    items = [i for i in claim.get("items") or [] if isinstance(i, Mapping)]
+def _items_table(claim: ClaimResult) -> TableVM:
+    # Items are sparse records (which fields are set depends on the claim's kind): the table
+    # has a column for each field any item sets, in the order the items first set them.
+    items = [{**{k: v for k, v in item.to_json().items() if k != "extra"}, **item.extra}
+             for item in claim.items]
     keys = list(_ITEM_COLUMNS)
     for item in items:
         keys.extend(k for k in item if k not in keys)
     keys = [k for k in keys if any(not _is_missing(i.get(k)) for i in items)]
-    unit = claim.get("unit")
+    unit = claim.unit
     headers = tuple(f"value ({unit})" if k == "value" and unit else k for k in keys)
     rows = tuple(tuple(_fmt_cell(i.get(k)) for k in keys) for i in items[:MAX_TABLE_ROWS])
     return TableVM(columns=headers, rows=rows, total=len(items))
@@ -843,11 +844,12 @@ class _RunsIndex:
             return text
 
 
-def _runs_table(claim: Mapping[str, Any], runs: pd.DataFrame | _RunsIndex
-                ) -> tuple[TableVM, int]:
+
+
+def _runs_table(claim: ClaimResult, runs: pd.DataFrame | _RunsIndex) -> tuple[TableVM, int]:
     """Return the rows of the runs table the claim used, and how many of its ids are absent."""
     index = runs if isinstance(runs, _RunsIndex) else _RunsIndex(runs)
-    ids = [str(r) for r in claim.get("runs") or []]
+    ids = [str(r) for r in claim.runs]
     if not ids or not index.ok:
         return TableVM((), (), 0), len(ids)
     # Keep the claim's own order of runs, which the engine chose (then the table's order).
@@ -861,20 +863,18 @@ def _runs_table(claim: Mapping[str, Any], runs: pd.DataFrame | _RunsIndex
     return TableVM(columns=tuple(cols), rows=rows, total=len(picked)), len(order) - len(picked)
 
 
-def _findings(claim: Mapping[str, Any], anchor: str) -> tuple[FindingVM, ...]:
-    out = []
-    for f in claim.get("findings") or []:
-        kind = str(f.get("kind", ""))
-        out.append(FindingVM(
-            kind=kind,
-            label=FINDING_LABELS.get(kind, kind.replace("_", " ")),
-            message=str(f.get("message", "")),
-            claim_id=str(claim.get("id", "")),
+def _findings(claim: ClaimResult, anchor: str) -> tuple[FindingVM, ...]:
+    return tuple(
+        FindingVM(
+            kind=f.kind,
+            label=FINDING_LABELS.get(f.kind, f.kind.replace("_", " ")),
+            message=f.message,
+            claim_id=claim.id,
             anchor=anchor,
-            rank=_finding_rank(kind, f.get("severity")),
-            questions_verdict=questions_verdict(kind, f.get("severity")),
-        ))
-    return tuple(out)
+            rank=_finding_rank(f.kind, f.severity),
+            questions_verdict=questions_verdict(f.kind, f.severity),
+        )
+        for f in claim.findings)
 
 
 def questions_verdict(kind: str, severity: Any) -> bool:
@@ -915,20 +915,21 @@ def _claim_figures(drawn: Sequence[RenderedFigure], claim_id: str, anchor: str
 
 
 def _count(value: Any) -> int:
-    """Return a count from the results dict (0 when absent or not a count)."""
+    """Return a count from the results (0 when absent or not a count)."""
     return value if isinstance(value, int) and not isinstance(value, bool) and value > 0 else 0
 
 
-def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM], damaged: int = 0,
+def _summary(results: Results, claims: Sequence[ClaimVM], damaged: int = 0,
              compared: str = "") -> SummaryVM:
-    given = results.get("summary") or {}
+    given = results.summary
+    recorded = bool(given.counts)  # results without a summary: counted from the claims
     computed: dict[str, int] = {}
     for c in claims:
         computed[c.row.badge.verdict] = computed.get(c.row.badge.verdict, 0) + 1
-    counts = given.get("counts") or computed
+    counts = dict(given.counts) if recorded else computed
     verdicts = list(VERDICTS) + [v for v in counts if v not in VERDICTS]
     findings = [f for c in claims for f in c.findings]
-    kinds: dict[str, int] = dict(given.get("findings") or {})
+    kinds: dict[str, int] = dict(given.findings)
     if not kinds:
         for f in findings:
             kinds[f.kind] = kinds.get(f.kind, 0) + 1
@@ -939,29 +940,28 @@ def _summary(results: Mapping[str, Any], claims: Sequence[ClaimVM], damaged: int
     ))
     # Stable sort: within a kind, findings keep the claims' order.
     ranked = tuple(sorted(findings, key=lambda f: f.rank))
-    cache = results.get("cache") or {}
+    cache = results.cache
     return SummaryVM(
         total=len(claims),
         counts=tuple(VerdictCountVM(v, _VERDICT_CSS.get(v, "err"), _VERDICT_ICON.get(v, "⚪"),
                                     int(counts.get(v, 0))) for v in verdicts),
-        as_expected=int(given.get("as_expected", sum(c.row.as_expected for c in claims))),
-        unexpected=int(given.get("unexpected", sum(not c.row.as_expected for c in claims))),
+        as_expected=given.as_expected if recorded else sum(c.row.as_expected for c in claims),
+        unexpected=given.unexpected if recorded else sum(not c.row.as_expected for c in claims),
         finding_counts=finding_counts,
         # Only a finding that questions a verdict "matters most"; none is shown as none.
         top_findings=tuple(f for f in ranked if f.questions_verdict)[:TOP_FINDINGS],
         all_findings=ranked,
         unexpected_rows=tuple(c.row for c in claims if not c.row.as_expected),
-        cache=f"{fmt_num(cache.get('hits', 0))} runs from cache · "
-              f"{fmt_num(cache.get('misses', 0))} computed"
+        cache=f"{fmt_num(cache.hits)} runs from cache · {fmt_num(cache.misses)} computed"
               + (f" · {damaged_text(damaged)}" if damaged else ""),
         damaged=damaged,
         compared=compared,
     )
 
 
-def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *,
+def build_report(results: Results, runs: pd.DataFrame, *,
                  figures: Mapping[str, Sequence[RenderedFigure]] | None = None) -> ReportVM:
-    """Build the report's view-models from the results dict, the runs table and figures.
+    """Build the report's view-models from the typed results, the runs table and figures.
 
     `figures` is the figure stage's claim id -> rendered figures (`audit.figures.draw`);
     a claim it does not name has none. Nothing is drawn here.
@@ -969,42 +969,39 @@ def build_report(results: Mapping[str, Any], runs: pd.DataFrame, *,
     anchors = _Anchors()
     claims: list[ClaimVM] = []
     index = _RunsIndex(runs)
-    changes = _changes(results) if isinstance(results.get("compared_to"), Mapping) else None
-    for claim in results.get("claims") or []:
-        anchor = anchors(str(claim.get("id", "")))
+    changes = _changes(results) if results.compared_to is not None else None
+    for claim in results.claims:
+        anchor = anchors(claim.id)
         row = _row(claim, anchor, changes)
         runs_table, missing = _runs_table(claim, index)
-        plot, claim_figures = _claim_figures((figures or {}).get(str(claim.get("id", ""))) or (),
-                                             str(claim.get("id", "")), anchor)
-        tolerance = claim.get("tolerance") or {}
+        plot, claim_figures = _claim_figures((figures or {}).get(claim.id) or (), claim.id,
+                                             anchor)
         claims.append(ClaimVM(
             row=row,
-            kind=str(claim.get("kind") or ""),
-            file=str(claim.get("file") or ""),
-            yaml=str(claim.get("yaml") or ""),
-            tags=tuple(str(t) for t in claim.get("tags") or ()),
-            metric=str(claim.get("metric") or ""),
-            expected_verdict=str(claim.get("expected_verdict") or ""),
-            expected_reason=str(claim.get("expected_reason") or ""),
-            error=str(claim.get("error") or ""),
-            tolerance_reason=str(tolerance.get("reason") or "") if isinstance(tolerance, Mapping)
-            else "",
+            kind=str(claim.kind or ""),
+            file=str(claim.file or ""),
+            yaml=str(claim.yaml or ""),
+            tags=tuple(str(t) for t in claim.tags),
+            metric=str(claim.metric or ""),
+            expected_verdict=str(claim.expected_verdict or ""),
+            expected_reason=str(claim.expected_reason or ""),
+            error=str(claim.error or ""),
+            tolerance_reason=str(claim.tolerance.reason or "") if claim.tolerance else "",
             evidence=_evidence(claim),
             items=_items_table(claim),
             plot=plot,
             findings=_findings(claim, anchor),
             runs=runs_table,
-            run_ids=tuple(str(r) for r in claim.get("runs") or ()),
+            run_ids=tuple(str(r) for r in claim.runs),
             missing_runs=missing,
             figures=claim_figures,
         ))
     # Damaged entries met while verifying and drawing the figures (all counted there).
-    damaged = _count((results.get("cache") or {}).get("damaged"))
+    damaged = _count(results.cache.damaged)
     choices = tuple(
-        ChoiceVM(name=str(ch.get("name", "")), value=_plain_value(ch.get("value")),
-                 reason=str(ch.get("reason") or ""),
-                 alternatives=_plain_value(ch.get("alternatives") or []))
-        for ch in results.get("choices") or ()
+        ChoiceVM(name=ch.name, value=_plain_value(ch.value), reason=str(ch.reason or ""),
+                 alternatives=_plain_value(list(ch.alternatives)))
+        for ch in results.choices
     )
     return ReportVM(
         header=_header(results, damaged),
