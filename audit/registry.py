@@ -174,15 +174,17 @@ class DomainInfo:
 
 @dataclass(frozen=True)
 class CheckInfo:
-    """Describe a check: `fn(result, ctx) -> list[{"kind", "message"}]` reporting `kind`.
+    """Describe a check: `fn(result, ctx) -> [Finding, ...]` reporting `kind`.
 
+    `result` is a frozen `audit.results.ClaimResult`; the check returns
+    `audit.results.Finding`s (or mappings of their fields) and never changes the result.
     `family=True` marks a check that reads the other claims' results (`ctx.results`); any
     other check must depend on its claim's result, plan and runs alone (its findings are
     cached with the claim's result).
     """
 
     kind: str
-    fn: Callable[..., list[dict[str, str]]]
+    fn: Callable[..., Any]
     family: bool = False
 
 

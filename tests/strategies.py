@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
+import types
+import typing
+from typing import Any, Literal
 
 import yaml
 from hypothesis import strategies as st
 
-__all__ = ["MUTATIONS", "VALUE_CLAIM", "intervals", "mutated_claim_file", "p_value_lists",
-           "yaml_scalars", "yaml_values"]
+__all__ = ["MUTATIONS", "VALUE_CLAIM", "intervals", "json_values", "mutated_claim_file",
+           "p_value_lists", "records", "yaml_scalars", "yaml_values"]
 
 # A minimal valid claim (toy solvers), the base of the bad-spec cases in several modules.
 VALUE_CLAIM = """\
@@ -103,3 +107,63 @@ def mutated_claim_file(draw: st.DrawFn, text: str) -> tuple[str, bytes]:
     else:  # reindent
         lines[i] = " " * draw(st.integers(0, 6)) + lines[i].lstrip(" ")
     return op, "".join(lines).encode("utf-8")
+
+
+# --------------------------------------------------------------------------- typed results
+
+_text = st.text(st.characters(exclude_categories=("Cs",)), max_size=12)  # UTF-8 encodable
+json_values = st.recursive(
+    st.one_of(st.none(), st.booleans(), st.integers(-10**12, 10**12), finite, _text),
+    lambda inner: st.one_of(st.lists(inner, max_size=3),
+                            st.dictionaries(_text, inner, max_size=3)),
+    max_leaves=8,
+)
+
+
+def records(cls: type, _path: frozenset[type] = frozenset()) -> st.SearchStrategy[Any]:
+    """Draw any record of `audit.results` (every field, from its type), nested records too.
+
+    A record met again below itself (an all-of claim's part holds evidence, which holds
+    parts) is drawn at its defaults there, so the drawing ends.
+    """
+    hints = typing.get_type_hints(cls)
+    inner = _path | {cls}
+    return st.builds(cls, **{f.name: _of_type(hints[f.name], inner)
+                             for f in dataclasses.fields(cls)})
+
+
+def _of_type(tp: Any, path: frozenset[type]) -> st.SearchStrategy[Any]:
+    """Draw a value of a results field type (JSON data where it is `Any`)."""
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if tp is Any:
+        return json_values
+    if origin in (typing.Union, types.UnionType):
+        return st.one_of(*(_of_type(a, path) for a in args))
+    if tp is type(None):
+        return st.none()
+    if origin is Literal:
+        return st.sampled_from(args)
+    if tp is bool:
+        return st.booleans()
+    if tp is int:
+        return st.integers(-10**9, 10**9)
+    if tp is float:
+        return finite
+    if tp is str:
+        return _text
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            size = 0 if args[0] in path else 2
+            return st.lists(_of_type(args[0], path), max_size=size).map(tuple)
+        return st.tuples(*(_of_type(a, path) for a in args))
+    if origin is not None and issubclass(origin, typing.Mapping):
+        size = 0 if args[1] in path else 2
+        return st.dictionaries(_text, _of_type(args[1], path), max_size=size)
+    if dataclasses.is_dataclass(tp):
+        if tp not in path:
+            return records(tp, path)
+        try:  # met again below itself: at its defaults, or none where it needs fields
+            return st.just(tp())
+        except TypeError:
+            return st.nothing()
+    raise TypeError(f"no strategy for {tp!r}")
