@@ -9,9 +9,9 @@ summary, claims, cache counts). A record is never modified: a later stage makes 
 (`dataclasses.replace`), so the checks see the results they are given and return findings.
 
 One codec serialises every record (`to_json`, `from_json`): fields in declaration order,
-sparse records (evidence, items, tolerances, variants) without their unset fields, and a
-strict reader that refuses an unknown field, a missing one or a value of the wrong type with
-one line naming it (`'claims[3].evidence.ci' must be ...`). `results.json` carries
+sparse records (evidence, items, tolerances, variants, findings) without their unset fields,
+and a strict reader that refuses an unknown field, a missing one or a value of the wrong
+type with one line naming it (`'claims[3].evidence.ci' must be ...`). `results.json` carries
 `RESULTS_FORMAT`; `Results.from_json` also reads the previous format (1), upgrading it.
 The claim-result cache stores and restores its entries through the same codec.
 
