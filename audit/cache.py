@@ -30,6 +30,7 @@ import contextlib
 import functools
 import hashlib
 import json
+import math
 import os
 import re
 import sys
@@ -54,6 +55,7 @@ __all__ = [
     "default_cache_dir",
     "digest",
     "encode_plain",
+    "finite",
     "module_of",
     "to_jsonable",
 ]
@@ -100,6 +102,20 @@ def to_jsonable(value: Any) -> Any:
     if isinstance(value, Path):
         return str(value)
     return value
+
+
+def finite(x: Any) -> float | None:
+    """Return x as a finite float, or None (None, NaN, infinities and non-numbers).
+
+    What strict JSON and the typed results hold for a number that is undefined.
+    """
+    if x is None:
+        return None
+    try:
+        f = float(x)
+    except (TypeError, ValueError):
+        return None
+    return f if math.isfinite(f) else None
 
 
 def canonical_json(value: Any) -> str:

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 from typing import Literal
 
+from audit.cache import finite
 from audit.results import ChangeStatus, ClaimChange, ClaimResult, Results, load_results
 
 __all__ = ["ClaimChange", "compare", "format_changes", "load_results"]
@@ -48,8 +49,8 @@ def compare(old: Results, new: Results) -> list[ClaimChange]:
             new_verdict=n.verdict if n else None,
             old_as_expected=o.as_expected if o else None,
             new_as_expected=n.as_expected if n else None,
-            old_observed=_finite(o.observed) if o else None,
-            new_observed=_finite(n.observed) if n else None,
+            old_observed=finite(o.observed) if o else None,
+            new_observed=finite(n.observed) if n else None,
         )
         if o is None:
             status: ChangeStatus = "added"
@@ -68,9 +69,6 @@ def compare(old: Results, new: Results) -> list[ClaimChange]:
     return out
 
 
-def _finite(value: float | None) -> float | None:
-    """Return a finite observed value, or None."""
-    return value if value is not None and math.isfinite(value) else None
 
 
 def _verdict(verdict: str | None, as_expected: bool | None) -> str:

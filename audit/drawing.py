@@ -10,12 +10,13 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import io
-import math
 import re
 import sys
 import warnings
 from collections.abc import Iterator, Mapping
 from typing import TYPE_CHECKING, Any
+
+from audit.cache import finite
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -126,15 +127,6 @@ def short(text: Any, width: int = 14) -> str:
     return s if len(s) <= width else s[: width - 1] + "…"
 
 
-def finite(x: Any) -> float | None:
-    """Return x as a finite float, or None (None, NaN, infinities and non-numbers)."""
-    if x is None:
-        return None
-    try:
-        f = float(x)
-    except (TypeError, ValueError):
-        return None
-    return f if math.isfinite(f) else None
 
 
 _ID = re.compile(r'\bid="([^"]+)"')

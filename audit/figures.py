@@ -28,6 +28,7 @@ from types import MappingProxyType
 from typing import Any
 
 from audit.drawing import FigureError, finite
+from audit.messages import described
 from audit.results import ClaimResult, RunRecord, as_json
 
 __all__ = [
@@ -407,9 +408,7 @@ def _check_entry(payload: dict[str, Any]) -> None:
 
 def _failure_text(exc: BaseException) -> str:
     """Return why a figure failed, as the report shows it."""
-    if isinstance(exc, FigureError):
-        return str(exc)
-    return f"{type(exc).__name__}: {exc}"
+    return str(exc) if isinstance(exc, FigureError) else described(exc)
 
 
 class FigureCache:

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from audit import stats
+from audit.cache import finite
 from audit.errors import EvaluationError
 from audit.results import Evidence, Item, Part, Published, Tolerance, sanitize
 
@@ -223,12 +224,6 @@ def expected_of(claim: Any) -> tuple[str, str | None]:
 
 # --------------------------------------------------------------------------- helpers
 
-def _finite(x: float | None) -> float | None:
-    """Return x as a float, or None when it is missing or not finite."""
-    if x is None:
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else None
 
 
 def _broadcast_concat(arrays: Sequence[np.ndarray]) -> np.ndarray:
@@ -615,7 +610,7 @@ def evaluate_comparison(
         with np.errstate(all="ignore"):
             value = float(unit_stat(k)(*cells))
         items.append({"label": label, "map": label.split(" vs ")[0], "condition": cond,
-                      "value": _finite(value)})
+                      "value": finite(value)})
 
     def overall(*cells: np.ndarray, axis: int = -1) -> Any:
         vals = [unit_stat(k)(*cells[s:e], axis=axis) for s, e, k in spans]

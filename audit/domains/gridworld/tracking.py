@@ -29,8 +29,8 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -44,6 +44,7 @@ __all__ = [
     "reference_from_path",
     "simulate",
     "track_path",
+    "track_with_params",
     "tracking_errors",
     "validate_path",
 ]
@@ -508,6 +509,23 @@ def track_path(
         v_ref=ref.v[:n],
         omega_ref=ref.omega[:n],
     )
+
+
+START_OFFSETS = ("start_dx", "start_dy", "start_dtheta")
+
+
+def track_with_params(path: Sequence[Sequence[int]] | np.ndarray, params: Mapping[str, Any]
+                      ) -> TrackingResult:
+    """Track a path under a `tracking` run's parameters, as the solver does.
+
+    The controller's limits are the parameters that are `TrackingConfig` fields; the start
+    pose is offset by `start_dx`, `start_dy`, `start_dtheta` (0 when absent). The solver and
+    the tracking figure both call this, so the figure redraws exactly what the run measured.
+    """
+    names = {f.name for f in fields(TrackingConfig)}
+    config = TrackingConfig(**{k: float(v) for k, v in params.items() if k in names})
+    offset = tuple(float(params.get(k, 0.0)) for k in START_OFFSETS)
+    return track_path(path, config, start_perturbation=offset)
 
 
 def _at_goal(row: np.ndarray, ref: Reference, config: TrackingConfig) -> bool:

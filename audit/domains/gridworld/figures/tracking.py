@@ -43,23 +43,13 @@ if TYPE_CHECKING:
 __all__ = ["simulate", "tracking_figure"]
 
 _MAX_POINTS = 500  # samples per drawn time series; the 100 Hz simulation is decimated
-_OFFSETS = ("start_dx", "start_dy", "start_dtheta")
 
 
 def simulate(path: Sequence[Sequence[int]], params: Mapping[str, Any]) -> TrackingResult:
-    """Track a run's path again under its parameters, as the `tracking` solver did.
+    """Track a run's path again under its parameters, as the `tracking` solver did."""
+    from audit.domains.gridworld.tracking import track_with_params
 
-    The controller's limits are the parameters that are `TrackingConfig` fields, and the
-    start pose is offset by `start_dx`, `start_dy`, `start_dtheta` (0 when absent).
-    """
-    from dataclasses import fields
-
-    from audit.domains.gridworld.tracking import TrackingConfig, track_path
-
-    names = {f.name for f in fields(TrackingConfig)}
-    config = TrackingConfig(**{k: float(v) for k, v in params.items() if k in names})
-    offset = tuple(float(params.get(k, 0.0)) for k in _OFFSETS)
-    return track_path(path, config, start_perturbation=offset)
+    return track_with_params(path, params)
 
 
 def _decimate(n: int) -> np.ndarray:

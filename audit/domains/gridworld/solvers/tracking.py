@@ -61,9 +61,7 @@ _PLANNER_KEYS = ("actions", "gamma", "theta", "tie_break", "turn_definition")
 
 def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Plan with ``planner`` and track its path with the Lyapunov controller."""
-    from dataclasses import fields
-
-    from audit.domains.gridworld.tracking import track_path
+    from audit.domains.gridworld.tracking import track_with_params
 
     planner = params.get("planner", "policy_iteration")
     if planner not in _PLANNERS:
@@ -72,10 +70,7 @@ def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> di
     planned = _PLANNERS[planner](grid, seed=seed, **plan_params)
     if not planned["success"]:
         raise ValueError(f"'planner' {planner} found no path to track")
-    names = {f.name for f in fields(TrackingConfig)}
-    config = TrackingConfig(**{k: float(v) for k, v in params.items() if k in names})
-    offset = tuple(float(params.get(k, 0.0)) for k in ("start_dx", "start_dy", "start_dtheta"))
-    tracked = track_path(planned["path"], config, start_perturbation=offset)
+    tracked = track_with_params(planned["path"], params)
     out = {f"path_{k}": planned[k] for k in ("distance", "turns")}
     return {**tracked.to_metrics(), **out, "path": planned["path"]}
 
