@@ -8,11 +8,12 @@ checks' `Finding`s, and the whole verification (`Results`: environment, seeds, c
 summary, claims, cache counts). A record is never modified: a later stage makes a new one
 (`dataclasses.replace`), so the checks see the results they are given and return findings.
 
-One codec serialises every record (`to_json`, `from_json`): fields in declaration order,
-sparse records (evidence, items, tolerances, variants, findings) without their unset fields,
-and a strict reader that refuses an unknown field, a missing one or a value of the wrong
-type with one line naming it (`'claims[3].evidence.ci' must be ...`). `results.json` carries
-`RESULTS_FORMAT`; `Results.from_json` also reads the previous format (1), upgrading it.
+One codec serialises every record (`audit.records`: `to_json`, `from_json`): fields in
+declaration order, sparse records (evidence, items, tolerances, variants, findings) without
+their unset fields, and a strict reader that refuses an unknown field, a missing one or a
+value of the wrong type with one line naming it (`'claims[3].evidence.ci' must be ...`).
+results.json carries `RESULTS_FORMAT`; `Results.from_json` also reads the previous format
+(1), upgrading it.
 The claim-result cache stores and restores its entries through the same codec.
 
 The module also builds the outputs around the claims: the runs table (`build_runs_table`),
@@ -23,24 +24,23 @@ runs.csv where no report is wanted (`write_results`).
 from __future__ import annotations
 
 import dataclasses
-import functools
 import hashlib
 import json
 import math
 import os
 import platform
 import sys
-import types
 import typing
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, ClassVar, Literal, Self
+from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
 from audit import plugins
 from audit.cache import canonical_json, encode_plain, to_jsonable
 from audit.errors import AuditError, UsageError
-from audit.messages import described
+from audit.messages import described, show
+from audit.records import Record, as_json, decode, record_fields
 
 if TYPE_CHECKING:
     from audit.claims import LoadedClaim
@@ -106,214 +106,10 @@ Pair = tuple[float | None, float | None]
 Published = float | tuple[float, float]
 
 
-# --------------------------------------------------------------------------- the codec
-
-class _Record:
-    """A frozen record that reads and writes itself as JSON data through the one codec."""
-
-    __slots__ = ()
-    #: Sparse records leave out the fields at their default (evidence differs by claim kind).
-    _sparse: ClassVar[bool] = False
-
-    def to_json(self) -> dict[str, Any]:
-        """Return the record as JSON data (dicts, lists, str, numbers, bool, None)."""
-        return _encode(self)
-
-    @classmethod
-    def from_json(cls, data: Any, *, lenient: bool = False) -> Self:
-        """Return the record read from JSON data; raise ValueError naming a wrong field.
-
-        `lenient`: an unknown field is left out (kept in `extra` where the record has one)
-        instead of refused; for data another program wrote (the calibration file).
-        """
-        return _decode_record(cls, data, "", lenient=lenient)
-
-
-_REQUIRED = object()
-
-
-@functools.cache
-def _fields(cls: type) -> tuple[tuple[str, Any, Any], ...]:
-    """Return (name, type, default or _REQUIRED) of each field of a record class, in order."""
-    hints = typing.get_type_hints(cls)
-    out = []
-    for f in dataclasses.fields(cls):
-        if f.default is not dataclasses.MISSING:
-            default = f.default
-        elif f.default_factory is not dataclasses.MISSING:
-            default = f.default_factory()
-        else:
-            default = _REQUIRED
-        out.append((f.name, hints[f.name], default))
-    return tuple(out)
-
-
-def _encode(value: Any) -> Any:
-    """Return a record, or data holding records, as JSON data."""
-    if isinstance(value, _Record):
-        sparse = type(value)._sparse
-        out = {}
-        for name, _tp, default in _fields(type(value)):
-            v = getattr(value, name)
-            if sparse and default is not _REQUIRED and (
-                    v is None if default is None else v == default):
-                continue
-            out[name] = _encode(v)
-        return out
-    if isinstance(value, list | tuple):
-        return [_encode(v) for v in value]
-    if isinstance(value, Mapping):
-        return {str(k): _encode(v) for k, v in value.items()}
-    if type(value) not in _PLAIN and callable(getattr(value, "item", None)):
-        value = value.item()  # a NumPy scalar in a record built by hand
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
-_PLAIN = frozenset({str, int, float, bool, type(None)})
-
-
-def as_json(value: Any) -> Any:
-    """Return a record, or data holding records (tuples, mappings), as plain JSON data."""
-    return _encode(value)
-
-
-def _at(path: str, name: str | int) -> str:
-    """Return the path of a field or an element below `path`."""
-    if isinstance(name, int):
-        return f"{path}[{name}]"
-    return f"{path}.{name}" if path else name
-
-
-def _shown(value: Any) -> str:
-    """Return a value as an error message shows it: its repr, cut short."""
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
-
-
-def _type_text(tp: Any) -> str:
-    """Return what a type asks for, in words."""
-    if tp is type(None):
-        return "null"
-    if tp in (float, int):
-        return "a number" if tp is float else "an integer"
-    if tp is str:
-        return "text"
-    if tp is bool:
-        return "true or false"
-    origin, args = typing.get_origin(tp), typing.get_args(tp)
-    if origin is Literal:
-        return "one of " + ", ".join(repr(a) for a in args)
-    if origin in (typing.Union, types.UnionType):
-        return " or ".join(_type_text(a) for a in args)
-    if origin is tuple:
-        if len(args) == 2 and args[1] is Ellipsis:
-            return f"a list of {_type_text(args[0])}"
-        return f"a list of {len(args)}"
-    if origin in (Mapping, dict):
-        return "an object"
-    if isinstance(tp, type) and issubclass(tp, _Record):
-        return f"a {tp.__name__} object"
-    return "JSON data"
-
-
-def _json_data(data: Any, path: str) -> Any:
-    """Return a copy of plain JSON data; raise ValueError for anything else (NaN included)."""
-    if data is None or isinstance(data, bool | str):
-        return data
-    if isinstance(data, int | float):
-        if isinstance(data, float) and not math.isfinite(data):
-            raise ValueError(f"'{path}' must be JSON data (got {data!r})")
-        return data
-    if isinstance(data, list | tuple):
-        return [_json_data(v, _at(path, i)) for i, v in enumerate(data)]
-    if isinstance(data, Mapping) and all(isinstance(k, str) for k in data):
-        return {k: _json_data(v, _at(path, k)) for k, v in data.items()}
-    raise ValueError(f"'{path}' must be JSON data (got {_shown(data)})")
-
-
-def _decode(tp: Any, data: Any, path: str, lenient: bool) -> Any:
-    """Return `data` read as type `tp`; raise ValueError naming `path` if it is not one."""
-    if tp is Any:
-        return _json_data(data, path)
-    origin, args = typing.get_origin(tp), typing.get_args(tp)
-    if origin in (typing.Union, types.UnionType):
-        for alt in args:
-            try:
-                return _decode(alt, data, path, lenient)
-            except ValueError:
-                continue
-        raise ValueError(f"'{path}' must be {_type_text(tp)} (got {_shown(data)})")
-    ok = True
-    if tp is type(None):
-        ok = data is None
-    elif origin is Literal:
-        ok = isinstance(data, str) and data in args
-    elif tp is bool:
-        ok = isinstance(data, bool)
-    elif tp is int:
-        ok = isinstance(data, int) and not isinstance(data, bool)
-    elif tp is float:
-        ok = (isinstance(data, int | float) and not isinstance(data, bool)
-              and math.isfinite(data))
-        if ok:
-            return float(data)
-    elif tp is str:
-        ok = isinstance(data, str)
-    elif origin is tuple:
-        ok = isinstance(data, list | tuple)
-        if ok and len(args) == 2 and args[1] is Ellipsis:
-            return tuple(_decode(args[0], v, _at(path, i), lenient) for i, v in enumerate(data))
-        if ok and len(data) == len(args):
-            return tuple(_decode(a, v, _at(path, i), lenient)
-                         for i, (a, v) in enumerate(zip(args, data, strict=True)))
-        ok = False
-    elif origin in (Mapping, dict):
-        ok = isinstance(data, Mapping) and all(isinstance(k, str) for k in data)
-        if ok:
-            return {k: _decode(args[1], v, _at(path, k), lenient) for k, v in data.items()}
-    elif isinstance(tp, type) and issubclass(tp, _Record):
-        return _decode_record(tp, data, path, lenient)
-    else:  # a field type the codec does not know: the records are wrong, not the data
-        raise TypeError(f"'{path}' has a type the results codec cannot read: {tp!r}")
-    if not ok:
-        raise ValueError(f"'{path}' must be {_type_text(tp)} (got {_shown(data)})")
-    return data
-
-
-def _decode_record(cls: type, data: Any, path: str, lenient: bool) -> Any:
-    """Return a record of class `cls` read from a JSON object.
-
-    Strict: an unknown field is refused. Lenient (results of an earlier format, the
-    calibration file): an unknown field is kept in `extra` where the record has one, else
-    left out.
-    """
-    if not isinstance(data, Mapping):
-        raise ValueError(f"'{path or cls.__name__}' must be {_type_text(cls)} "
-                         f"(got {_shown(data)})")
-    fields = _fields(cls)
-    names = {name for name, _, _ in fields}
-    kwargs: dict[str, Any] = {}
-    unknown = [k for k in data if k not in names]
-    if unknown and not lenient:
-        raise ValueError(f"'{_at(path, str(unknown[0]))}' must be a field of {cls.__name__} "
-                         f"(got an unknown field)")
-    for name, tp, default in fields:
-        if name in data:
-            kwargs[name] = _decode(tp, data[name], _at(path, name), lenient)
-        elif default is _REQUIRED:
-            raise ValueError(f"'{_at(path, name)}' must be given (got nothing)")
-    if unknown and "extra" in names:
-        kwargs["extra"] = {**kwargs.get("extra", {}),
-                           **{str(k): _json_data(data[k], _at(path, str(k))) for k in unknown}}
-    return cls(**kwargs)
-
-
 # --------------------------------------------------------------------------- findings
 
 @dataclass(frozen=True, kw_only=True)
-class Finding(_Record):
+class Finding(Record):
     """An audit finding about one claim: what a check found, and whether it questions the verdict.
 
     `severity` "high": the finding questions the verdict (a matched baseline or an unstated
@@ -330,7 +126,7 @@ class Finding(_Record):
 # --------------------------------------------------------------------------- one block's outcome
 
 @dataclass(frozen=True, kw_only=True)
-class Rounding(_Record):
+class Rounding(Record):
     """The roundings a consistency claim allows: of its items and of the published value."""
 
     decimals: int
@@ -338,7 +134,7 @@ class Rounding(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Tolerance(_Record):
+class Tolerance(Record):
     """How far from the published value the band reaches, and why (`reason`)."""
 
     absolute: float | None = None
@@ -350,7 +146,7 @@ class Tolerance(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Item(_Record):
+class Item(Record):
     """One per-item value of a claim: a map's aggregate, one comparison unit, a published item."""
 
     label: str
@@ -374,7 +170,7 @@ class Item(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Effect(_Record):
+class Effect(Record):
     """A standardised effect: its value and what it divides by what."""
 
     name: str
@@ -382,7 +178,7 @@ class Effect(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Equivalence(_Record):
+class Equivalence(Record):
     """The equivalence test of an expected 'not significant' (stratified TOST)."""
 
     test: str
@@ -392,7 +188,7 @@ class Equivalence(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class PAdjusted(_Record):
+class PAdjusted(Record):
     """A significance p-value adjusted across the verification's family of tests."""
 
     holm: float | None
@@ -401,7 +197,7 @@ class PAdjusted(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class MatchedBaseline(_Record):
+class MatchedBaseline(Record):
     """A baseline re-run with the parameters that match the method's capabilities."""
 
     solver: str
@@ -409,7 +205,7 @@ class MatchedBaseline(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class VariantPart(_Record):
+class VariantPart(Record):
     """What a variant shows of one part it re-evaluated."""
 
     label: str
@@ -423,7 +219,7 @@ class VariantPart(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class VariantResult(_Record):
+class VariantResult(Record):
     """A claim re-evaluated with a matched baseline, or under another unstated choice.
 
     With one part re-evaluated, its observed value, band, reason, items and interval are
@@ -451,7 +247,7 @@ class VariantResult(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Evidence(_Record):
+class Evidence(Record):
     """Everything that shows why a block got its verdict; which fields are set depends on its kind.
 
     The fields are grouped as the report lists them: the sample, the estimate and its
@@ -533,7 +329,7 @@ class Evidence(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Part(_Record):
+class Part(Record):
     """One block of a claim evaluated: a part of an all-of claim, or a claim's only block."""
 
     label: str
@@ -552,7 +348,7 @@ class Part(_Record):
 # --------------------------------------------------------------------------- a claim's result
 
 @dataclass(frozen=True, kw_only=True)
-class Source(_Record):
+class Source(Record):
     """Where a claim is published."""
 
     paper: str = ""
@@ -560,7 +356,7 @@ class Source(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class ConditionRecord(_Record):
+class ConditionRecord(Record):
     """A claim file's condition as written: solver, label, parameters, instance specs."""
 
     solver: str
@@ -570,7 +366,7 @@ class ConditionRecord(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class FigureRequest(_Record):
+class FigureRequest(Record):
     """A figure a claim asks the report to draw."""
 
     kind: str
@@ -583,7 +379,7 @@ EVALUATED = ("verdict", "observed", "published", "band", "tolerance", "metric", 
 
 
 @dataclass(frozen=True, kw_only=True)
-class ClaimResult(_Record):
+class ClaimResult(Record):
     """One claim's verdict, its expected outcome, the evidence and the findings about it."""
 
     id: str
@@ -617,7 +413,7 @@ class ClaimResult(_Record):
 
     def evaluated_json(self) -> dict[str, Any]:
         """Return the fields evaluation decided (`EVALUATED`) as JSON data."""
-        return {name: _encode(getattr(self, name)) for name in EVALUATED}
+        return {name: as_json(getattr(self, name)) for name in EVALUATED}
 
     def with_evaluated(self, data: Any) -> ClaimResult:
         """Return this result with the evaluated fields read from `evaluated_json()` data.
@@ -625,10 +421,10 @@ class ClaimResult(_Record):
         Exactly those fields must be given; `as_expected` follows from the verdict read.
         """
         if not isinstance(data, Mapping) or set(data) != set(EVALUATED):
-            got = sorted(data) if isinstance(data, Mapping) else _shown(data)
+            got = sorted(data) if isinstance(data, Mapping) else show(data, 40)
             raise ValueError(f"'result' must hold exactly {list(EVALUATED)} (got {got})")
-        hints = {name: tp for name, tp, _ in _fields(ClaimResult)}
-        values = {name: _decode(hints[name], data[name], name, False) for name in EVALUATED}
+        hints = record_fields(ClaimResult)
+        values = {name: decode(hints[name], data[name], name) for name in EVALUATED}
         return dataclasses.replace(self, **values,
                                    as_expected=values["verdict"] == self.expected_verdict)
 
@@ -636,7 +432,7 @@ class ClaimResult(_Record):
 # --------------------------------------------------------------------------- the verification
 
 @dataclass(frozen=True, kw_only=True)
-class Environment(_Record):
+class Environment(Record):
     """The versions and machine facts a verification's numbers depend on."""
 
     python: str | None = None
@@ -648,7 +444,7 @@ class Environment(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Seeds(_Record):
+class Seeds(Record):
     """Seeds per instance: each domain's default, the --seeds override, the counts run."""
 
     default: Mapping[str, int] = field(default_factory=dict)
@@ -657,7 +453,7 @@ class Seeds(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class ChoiceRecord(_Record):
+class ChoiceRecord(Record):
     """An unstated choice in force during the verification, with its reason."""
 
     domain: str | None = None
@@ -668,7 +464,7 @@ class ChoiceRecord(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Summary(_Record):
+class Summary(Record):
     """Verdict counts, how many were as expected, and the findings by kind."""
 
     counts: Mapping[str, int] = field(default_factory=dict)
@@ -678,7 +474,7 @@ class Summary(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class CacheStats(_Record):
+class CacheStats(Record):
     """Runs served from the cache, runs computed, and unusable cache entries recomputed."""
 
     hits: int = 0
@@ -687,7 +483,7 @@ class CacheStats(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Calibration(_Record):
+class Calibration(Record):
     """The statistics' measured calibration (`python -m benchmarks.calibration --write`)."""
 
     false_positives: float | None = None
@@ -703,7 +499,7 @@ class Calibration(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class ClaimChange(_Record):
+class ClaimChange(Record):
     """One claim that differs between two verifications (`audit diff`, `--compare-to`)."""
 
     id: str
@@ -722,7 +518,7 @@ class ClaimChange(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Comparison(_Record):
+class Comparison(Record):
     """What changed since an earlier verification (`audit verify --compare-to OLD`)."""
 
     source: str
@@ -734,7 +530,7 @@ class Comparison(_Record):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Results(_Record):
+class Results(Record):
     """A whole verification: what ran, where, with which seeds and choices, and every claim."""
 
     audit_version: str = ""
@@ -753,21 +549,21 @@ class Results(_Record):
 
     def to_json(self) -> dict[str, Any]:
         """Return results.json's document: the format first, then the fields in order."""
-        return {"format": RESULTS_FORMAT, **_encode(self)}
+        return {"format": RESULTS_FORMAT, **as_json(self)}
 
     @classmethod
     def from_json(cls, data: Any, *, lenient: bool = False) -> Results:
         """Return the results of a results.json document of format 2, or 1 (upgraded)."""
         if not isinstance(data, Mapping):
-            raise ValueError(f"'results' must be an object (got {_shown(data)})")
+            raise ValueError(f"'results' must be an object (got {show(data, 40)})")
         fmt = data.get("format", 1)
         if fmt not in _READABLE_FORMATS:
             raise ValueError(f"'format' must be one of {list(_READABLE_FORMATS)} "
                              f"(got {fmt!r}: written by another version of audit)")
         body = {k: v for k, v in data.items() if k != "format"}
         if fmt == 1:
-            return _decode_record(cls, _upgrade_1(body), "", lenient=True)
-        return _decode_record(cls, body, "", lenient=lenient)
+            return decode(cls, _upgrade_1(body), lenient=True)
+        return decode(cls, body, lenient=lenient)
 
 
 def _upgrade_1(data: Mapping[str, Any]) -> dict[str, Any]:
