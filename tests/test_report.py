@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import importlib
 import json
 import os
@@ -708,3 +709,15 @@ def test_an_observed_change_shows_both_values() -> None:
 
 def test_without_compare_to_there_is_no_changed_column(page: str, markdown: str) -> None:
     assert "Changed since" not in page and "Changed since" not in markdown
+
+
+def test_the_header_says_how_many_calibration_cells_meet_their_target() -> None:
+    from audit.report.viewmodels import _header
+    from audit.results import Calibration
+
+    results = dataclasses.replace(R(load_results()), calibration=Calibration(
+        false_positives=0.051, coverage=0.942, cells=71, cells_met=62, reps=2000,
+        command="python -m benchmarks.calibration --write", doc="docs/statistics.md"))
+    (item,) = [m for m in _header(results).meta if m.label == "Statistics"]
+    # The averages alone would hide the nine cells that miss.
+    assert "false positives 5.1 %" in item.value and "62 of 71 cells on target" in item.value

@@ -529,7 +529,10 @@ def _header(results: Results, damaged: int = 0) -> HeaderVM:
         meta += (MetaItem(
             "Statistics",
             f"calibrated: false positives {fmt_num(100 * calib.false_positives, 2)} %, "
-            f"coverage {fmt_num(100 * calib.coverage, 3)} %",
+            f"coverage {fmt_num(100 * calib.coverage, 3)} %"
+            # The averages hide the misses: say how many cells meet their targets.
+            + (f"; {calib.cells_met} of {calib.cells} cells on target"
+               if calib.cells and calib.cells_met is not None else ""),
             title=f"{calib.cells_met} of {calib.cells} cells meet their target "
                   f"over {calib.reps} replicates ({calib.command})",
             href=f"../{calib.doc or 'docs/statistics.md'}"),)
