@@ -70,8 +70,9 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
             if res.error is not None or res.metrics is None:
                 raise RunFailed(f"run {k[:16]} ({rc.solver} on {label}, seed "
                                 f"{_seed_text(rc, keys, k)}) failed: {res.error}")
-            v = res.metrics.get(metric)
-            seen_metric = seen_metric or metric in res.metrics
+            metrics = _rescored(rc, res.metrics) if rc.rescore else res.metrics
+            v = metrics.get(metric)
+            seen_metric = seen_metric or metric in metrics
             if isinstance(v, bool):
                 v = float(v)
             if isinstance(v, int | float) and math.isfinite(v):
@@ -97,6 +98,14 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
     return CellSample(rc.name, rc.info.deterministic, labels, values, ids,
                       [list(rc.seeds) for _ in labels], dropped,
                       declared.kind if declared is not None else "continuous")
+
+
+def _rescored(rc: ResolvedCondition, metrics: Mapping[str, Any]) -> dict[str, Any]:
+    """Return a run's metrics scored under the condition's parameters (`rc.rescore`)."""
+    out = dict(metrics)
+    for name in rc.rescore:
+        out.update(rc.info.rescore[name](metrics, rc.params))
+    return out
 
 
 def _seed_text(rc: ResolvedCondition, keys: list[str], key: str) -> str:
@@ -337,7 +346,7 @@ def _entry(res: ClaimResult, findings: Mapping[str, Sequence[Finding]]) -> dict[
 def _layout(rc: ResolvedCondition) -> list[Any]:
     """Return what evaluation reads of a resolved condition besides its runs' outcomes."""
     return [rc.name, rc.solver, rc.info.deterministic, rc.labels, rc.seeds, rc.keys,
-            capabilities(rc)]
+            capabilities(rc), *([rc.rescore] if rc.rescore else [])]
 
 
 def claim_result_key(cp: ClaimPlan, records: Mapping[str, RunRecord], *,

@@ -10,7 +10,7 @@ statistics choose an interval by kind (a proportion interval for a 0/1 metric).
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -49,6 +49,16 @@ class Param:
     lists a string's (or number's) allowed values; `nullable` admits `None` (YAML
     `null`); `sequence` makes the value a list of items of `type`. A float is finite
     unless `finite` is False (only declarations derived from bare defaults say so).
+
+    Two declarations say what a run does *not* depend on, so that `--sensitivity` makes no
+    run whose outcome it knows already. `affects` names the metrics the parameter can
+    change (None: every metric): a parameter that only changes how a finished run is
+    scored (how turns are counted, which episodes an average covers) names those metrics,
+    and a claim on other metrics is not re-run under its alternatives. `used_when(params)`
+    says whether a run with these parameters reads the parameter at all (None: always): a
+    setting that only matters in some mode (a decay schedule with decay off) declares it.
+    Both must be exact: with the same seed, a run the declarations call unaffected returns
+    the same metrics whatever the parameter's value.
     """
 
     name: str
@@ -64,8 +74,12 @@ class Param:
     sequence: bool = False
     unit: str | None = None
     finite: bool = True
+    affects: tuple[str, ...] | None = None
+    used_when: Callable[[Mapping[str, Any]], bool] | None = None
 
     def __post_init__(self) -> None:
+        if self.affects is not None and not isinstance(self.affects, tuple):
+            object.__setattr__(self, "affects", tuple(self.affects))
         if self.type not in _TYPES:
             raise TypeError(f"'type' must be one of bool, int, float, str (got {self.type!r})")
         if self.choices is not None and not isinstance(self.choices, tuple):
@@ -173,7 +187,26 @@ class Param:
                 "unit": self.unit, "choices": list(self.choices) if self.choices else None,
                 "low": self.low, "high": self.high, "low_open": self.low_open,
                 "high_open": self.high_open, "nullable": self.nullable,
-                "sequence": self.sequence, "finite": self.finite}
+                "sequence": self.sequence, "finite": self.finite,
+                "affects": list(self.affects) if self.affects is not None else None,
+                "conditional": self.used_when is not None}
+
+    def can_change(self, metric: str, params: Mapping[str, Any],
+                   other: Mapping[str, Any]) -> bool:
+        """Return whether runs under `params` and `other` (this one changed) can differ in `metric`.
+
+        False only when the declarations say so: `metric` is not among `affects`, or
+        neither run reads the parameter (`used_when`). A `used_when` that raises counts
+        as reading it.
+        """
+        if self.affects is not None and metric not in self.affects:
+            return False
+        if self.used_when is None:
+            return True
+        try:
+            return bool(self.used_when(params)) or bool(self.used_when(other))
+        except Exception:  # a broken predicate must not drop runs: assume it is read
+            return True
 
 
 @dataclass(frozen=True)

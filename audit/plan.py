@@ -5,7 +5,9 @@ names every run by its identity (`run_identity`, `run_seed`) and its cache addre
 (`run_key`), sharing identical requests across claims. A claim's comparison whose method
 and baseline differ in a declared capability (actions, model, information) gets a *matched
 baseline* variant; with `--sensitivity` a claim gets one variant per alternative of each
-unstated choice of its domains. Execution runs the requests, evaluation reads the plans,
+unstated choice of its domains that can change what it reads (the solvers' declarations
+say which: `Choice.solvers`, `Param.affects`, `Param.used_when`, `SolverInfo.rescore`).
+Execution runs the requests, evaluation reads the plans,
 the checks turn the variants' verdicts into findings; all of them read this module and
 none of them is read by it.
 """
@@ -78,6 +80,9 @@ class ResolvedCondition:
     seeds: list[int | None]
     keys: list[list[str]] = field(default_factory=list)  # per map, per seed
     source: str = ""  # the claim file's condition this one derives from
+    # Scoring parameters whose values here differ from the runs' (`keys`): the runs'
+    # metrics are read through the solver's `rescore` (a --sensitivity alternative).
+    rescore: dict[str, Any] = field(default_factory=dict)
 
     def all_keys(self) -> list[str]:
         """Return every run key of this condition."""
@@ -169,7 +174,8 @@ def run_key(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],
 
 def solver_fingerprint(info: registry.SolverInfo) -> str:
     """Return the fingerprint of the code a solver's runs execute (`cache.code_fingerprint`)."""
-    return code_fingerprint(*sorted({module_of(f) for f in (info.fn, info.batch)
+    return code_fingerprint(*sorted({module_of(f) for f in (info.fn, info.batch,
+                                                            *info.rescore.values())
                                      if f is not None}))
 
 
@@ -410,7 +416,12 @@ def plan_variants(cp: Any, planner: Any, *, sensitivity: bool = False) -> list[A
 
 
 def _choice_variants(cp: Any, planner: Any) -> list[Any]:
-    """Return one variant per (unstated choice, alternative) the claim's solvers accept."""
+    """Return one variant per (unstated choice, alternative) that can change the claim.
+
+    A block's condition is re-run under an alternative only when the alternative can
+    change the block's metric for that condition's solver (`_takes`); a variant that
+    would re-run nothing is not made: its verdict is the claim's own, known unrun.
+    """
     claim = cp.claim.spec
     claim_blocks = blocks(claim)
     domains = sorted({rc.info.domain for per in cp.samples for rc in per.values()})
@@ -424,7 +435,11 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
                     for sname, rc in conds.items():
                         pinned = choice.name in rc.pinned or (
                             block.kind == "sensitivity" and block.parameter == choice.name)
-                        if choice.name in rc.info.defaults and not pinned:
+                        if pinned or not _takes(rc, choice, alt, block.metric):
+                            continue
+                        if choice.name in rc.info.rescore:
+                            swapped[sname] = _rescored(rc, {choice.name: alt})
+                        else:
                             swapped[sname] = planner.with_params(rc, claim, rc.name,
                                                                  {choice.name: alt})
                     per_block.append(swapped)
@@ -433,3 +448,30 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
                                        {"choice": choice.name, "value": choice.value,
                                         "alternative": alt, "reason": choice.reason}))
     return out
+
+
+def _rescored(rc: Any, override: dict[str, Any]) -> Any:
+    """Return a condition that reads `rc`'s own runs scored under `override` (no new runs).
+
+    For a parameter the solver can re-score a finished run under (`SolverInfo.rescore`):
+    the alternative is read on the same runs, with the same seeds, so the variant differs
+    from the claim in that choice alone and not in a fresh draw of every run.
+    """
+    return type(rc)(**{**rc.__dict__, "params": {**rc.params, **override},
+                       "rescore": {**rc.rescore, **override}})
+
+
+def _takes(rc: Any, choice: Any, alt: Any, metric: str | None) -> bool:
+    """Return whether setting `choice` to `alt` can change `metric` of condition `rc`.
+
+    Not when the choice is another solver's (`Choice.solvers`), the solver has no such
+    parameter, or its declaration says the metric cannot change (`Param.affects`,
+    `Param.used_when`); a run the alternative cannot change would only redraw its seed.
+    """
+    info = rc.info
+    if choice.name not in info.defaults or not choice.applies_to(info.name):
+        return False
+    param = info.param(choice.name)
+    if param is None or metric is None:
+        return True
+    return param.can_change(metric, rc.params, {**rc.params, choice.name: alt})

@@ -95,6 +95,13 @@ class SolverInfo:
     #: the longest runs first and cuts them into small chunks. Scheduling only; it never
     #: changes a result. None: `DEFAULT_RUN_COST`.
     cost: Callable[[Mapping[str, Any]], float] | None = None
+    #: Parameter -> rescore(metrics, params): for a parameter that only changes how a
+    #: finished run is scored (its `Param.affects` names the metrics), the metrics it
+    #: changes, worked out from the run's own metrics and outputs (non-scalars as JSON
+    #: text) as if the run had those `params` and the same seed. `--sensitivity` then
+    #: scores the claim's own runs under an alternative instead of running them again.
+    rescore: Mapping[str, Callable[[Mapping[str, Any], Mapping[str, Any]],
+                                   Mapping[str, Any]]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         # One declaration, two views: derive whichever side the solver did not give.
@@ -103,6 +110,12 @@ class SolverInfo:
             object.__setattr__(self, "defaults", {p.name: p.default for p in self.params})
         else:
             object.__setattr__(self, "params", params_from_defaults(self.defaults))
+        object.__setattr__(self, "rescore", dict(self.rescore))
+        for name in self.rescore:
+            declared = self.param(name)
+            if declared is None or declared.affects is None:
+                raise ValueError(f"'rescore' must name parameters that declare the metrics "
+                                 f"they affect (got {name!r})")
         if self.metric_info:
             object.__setattr__(self, "metric_info", tuple(self.metric_info))
             object.__setattr__(self, "metrics",
@@ -122,12 +135,23 @@ class SolverInfo:
 
 @dataclass(frozen=True)
 class Choice:
-    """Describe one unstated choice a domain had to fix, and its reasonable alternatives."""
+    """Describe one unstated choice a domain had to fix, and its reasonable alternatives.
+
+    `name` is the solver parameter it sets. `solvers` names the solvers whose choice it
+    is (empty: every solver of the domain with a parameter `name`): a value one solver's
+    paper leaves open may be published for another solver that happens to have a
+    parameter of the same name, and `--sensitivity` must not vary that one.
+    """
 
     name: str
     value: Any
     reason: str
     alternatives: tuple[Any, ...] = ()
+    solvers: tuple[str, ...] = ()
+
+    def applies_to(self, solver: str) -> bool:
+        """Return whether this is a choice of solver `solver` (given it has the parameter)."""
+        return not self.solvers or solver in self.solvers
 
 
 def _no_instance_problems(spec: Any) -> list[tuple[str, str]]:

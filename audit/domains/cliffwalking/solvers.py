@@ -8,7 +8,7 @@ every cached run valid. Light at import: NumPy and Numba are imported inside the
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from audit.domains.cliffwalking.config import DECAY_SCHEDULES, DEFAULTS, TIE_BREAKS
@@ -21,6 +21,11 @@ __all__ = ["DOMAIN", "METRICS", "PARAMS", "SOLVERS", "batch_expected_sarsa", "ba
            "batch_sarsa", "run_expected_sarsa", "run_q_learning", "run_sarsa"]
 
 DOMAIN = "cliffwalking"
+
+def _decays(params: Mapping[str, Any]) -> bool:
+    """Return whether epsilon decays over a run (only then is its schedule read)."""
+    return bool(params.get("epsilon_decay", DEFAULTS["epsilon_decay"]))
+
 
 PARAMS: tuple[Param, ...] = (
     Param("episodes", int, DEFAULTS["episodes"], "training episodes", low=1, high=1_000_000),
@@ -35,10 +40,12 @@ PARAMS: tuple[Param, ...] = (
           choices=TIE_BREAKS),
     Param("epsilon_decay", bool, DEFAULTS["epsilon_decay"],
           "decay epsilon to 0 over the episodes (by decay_schedule)"),
+    # Read only when epsilon decays; and the window only averages the finished returns.
     Param("decay_schedule", str, DEFAULTS["decay_schedule"],
-          "how epsilon decays when epsilon_decay is set", choices=DECAY_SCHEDULES),
+          "how epsilon decays when epsilon_decay is set", choices=DECAY_SCHEDULES,
+          used_when=_decays),
     Param("window", int, DEFAULTS["window"], "last episodes late_return averages",
-          low=1, high=1_000_000),
+          low=1, high=1_000_000, affects=("late_return",)),
     Param("max_steps", int, DEFAULTS["max_steps"], "safety cap on an episode's steps",
           low=1, high=1_000_000),
 )

@@ -8,10 +8,12 @@ choices, registering the solver or validating a claim never pays for importing N
 from __future__ import annotations
 
 import numbers
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
-__all__ = ["DEFAULTS", "INITS", "OBSERVATIONS", "OBSERVATION_CHOICE", "QLConfig", "choices"]
+__all__ = ["DEFAULTS", "INITS", "OBSERVATIONS", "OBSERVATION_CHOICE", "SOLVER", "QLConfig",
+           "choices", "epsilon_floor_binds"]
 
 # Q-table initialisations and what the table is indexed by (``qlearning`` re-exports them).
 INITS = ("zero", "heuristic")
@@ -69,6 +71,26 @@ class QLConfig:
 
 DEFAULTS = QLConfig()
 
+
+def epsilon_floor_binds(params: Mapping[str, Any]) -> bool:
+    """Return whether ε reaches its floor ``epsilon_min`` within the run's episodes.
+
+    Training decays ε as ``eps = max(epsilon_min, eps * epsilon_decay)`` after each
+    episode; while the product stays above the floor, ``max`` returns the product, so a
+    run whose ε never falls to the floor is the same run whatever the floor. Computed
+    with the same float operations as training, so the answer is exact.
+    """
+    p = {**asdict(DEFAULTS), **params}
+    eps, decay = float(p["epsilon_start"]), float(p["epsilon_decay"])
+    floor = float(p["epsilon_min"])
+    # The episodes' ε are eps_0 .. eps_(n-1): the update after the last one is never used.
+    for _ in range(int(p["episodes"]) - 1):
+        nxt = eps * decay
+        if not nxt > floor:
+            return True  # from here the floor can decide ε (at equality both are the same)
+        eps = nxt
+    return False
+
 _REASONS = {
     "gamma": "Published for the original study's policy iteration; Q-learning optimises the "
     "same discounted return.",
@@ -110,11 +132,16 @@ OBSERVATION_CHOICE = (
 )
 
 
+# The solver whose choices these are. The DQN has an `episodes` parameter too, but its
+# 1000 episodes are published ([Re] §4): only Q-learning's budget is an unstated choice.
+SOLVER = "q_learning"
+
+
 def choices() -> list[Any]:
     """Return Q-learning's unstated choices as registry ``Choice`` records."""
     from audit.plugins import Choice  # local: the domain does not depend on the plugin API
 
     return [
-        Choice(f"{name}", value, _REASONS[name], _ALTERNATIVES[name])
+        Choice(f"{name}", value, _REASONS[name], _ALTERNATIVES[name], solvers=(SOLVER,))
         for name, value in asdict(DEFAULTS).items()
-    ] + [Choice(*OBSERVATION_CHOICE)]
+    ] + [Choice(*OBSERVATION_CHOICE, solvers=(SOLVER,))]

@@ -17,6 +17,7 @@ from audit.domains.gridworld.solvers.declarations import (
     capabilities,
     declare,
     effort,
+    turns_rescorer,
     with_effort,
 )
 from audit.params import Param
@@ -49,5 +50,6 @@ def run_astar(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
 
 ASTAR = declare("astar", run_astar, ASTAR_PARAMS, ASTAR_METRICS, deterministic=True,
                 capabilities=capabilities("param", "model-based"),
+                rescore={"turn_definition": turns_rescorer("success")},
                 description="A* with 4 (Manhattan) or 8 (octile) actions, unit/√2 costs")
 SOLVERS = (ASTAR,)

@@ -7,11 +7,13 @@ metrics) and the plugin API, so that it adds nothing to any solver's code finger
 from __future__ import annotations
 
 import functools
+import json
+import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
 from audit.domains.gridworld.maps import GridMap
-from audit.domains.gridworld.metrics import TURN_DEFINITIONS
+from audit.domains.gridworld.metrics import TURN_DEFINITIONS, path_turns
 from audit.domains.gridworld.model import COLLISIONS, CORNER_RULES, TURN_PENALTY_MODES, Rules
 from audit.params import Metric, Param, check_params
 from audit.plugins import SolverInfo
@@ -41,6 +43,7 @@ __all__ = [
     "effort",
     "per_episode",
     "rules_from",
+    "turns_rescorer",
     "with_effort",
 ]
 
@@ -72,9 +75,11 @@ RULE_DEFAULTS: dict[str, Any] = {p.name: p.default for p in RULE_PARAMS}
 MAX_EPISODES = 1_000_000
 CELL = "cells"  # path lengths: the [Re] paper's unit, a cell side of 1
 
+# How a finished route's turns are counted: no solver plans or trains by it, so it changes
+# the turns metric only (the planners' and learners' routes are the same either way).
 TURN_DEF = Param("turn_definition", str, "change", "How turns are counted: one per change "
                  "of heading ('change', [Re] §5.2) or weighted by angle in 90° units ('angle')",
-                 choices=TURN_DEFINITIONS)
+                 choices=TURN_DEFINITIONS, affects=("turns",))
 # Published for the original study's policy iteration; Q-learning declares its own default
 # (qlconfig's, equal today) on the same declaration.
 GAMMA = Param("gamma", float, 0.99, "Discount factor (published: 0.99)", low=0.0, high=1.0)
@@ -94,6 +99,24 @@ REACHED = Metric("reached", "binary", None, "The noiseless greedy path reaches t
 EXPANDED = Metric("expanded", "count", "nodes", "A* nodes expanded")
 VISITS = Metric("visits", "count", "steps", "Environment steps during training")
 EPISODES_RUN = Metric("episodes", "count", "episodes", "Training episodes run")
+
+
+def turns_rescorer(reached: str) -> Callable[[Mapping[str, Any], Mapping[str, Any]], dict]:
+    """Return the `rescore` of turn_definition: a finished route's turns counted another way.
+
+    Every solver counts its route's turns the same way at the end (`path_turns` of the
+    route it returns, infinite when the route misses the goal), so the route alone gives
+    the turns under either definition; `reached` names the metric that says it arrived.
+    """
+
+    def rescore(metrics: Mapping[str, Any], params: Mapping[str, Any]) -> dict:
+        path = metrics["path"]
+        cells = json.loads(path) if isinstance(path, str) else path
+        turns = (path_turns(cells, params.get("turn_definition", TURN_DEF.default))
+                 if metrics[reached] else math.inf)
+        return {"turns": turns}
+
+    return rescore
 
 
 def effort(unit: str, kind: str = "count") -> Metric:

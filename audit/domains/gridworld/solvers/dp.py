@@ -16,6 +16,7 @@ from audit.domains.gridworld.solvers.declarations import (
     declare,
     effort,
     rules_from,
+    turns_rescorer,
     with_effort,
 )
 from audit.params import Metric, Param
@@ -64,13 +65,15 @@ def run_value_iteration(grid: GridMap, *, seed: int | None = None, **params: Any
     ).to_metrics()
 
 
+# Both count their route's turns at the end, so either definition is read off the route.
+_RESCORE = {"turn_definition": turns_rescorer("success")}
 POLICY_ITERATION = declare(
     "policy_iteration", run_policy_iteration, PI_PARAMS, PI_METRICS, deterministic=True,
-    capabilities=capabilities(8, "model-based"),
+    capabilities=capabilities(8, "model-based"), rescore=_RESCORE,
     description="Policy iteration over the full transition model (the original study's "
     "method)")
 VALUE_ITERATION = declare(
     "value_iteration", run_value_iteration, VI_PARAMS, DP_METRICS, deterministic=True,
-    capabilities=capabilities(8, "model-based"),
+    capabilities=capabilities(8, "model-based"), rescore=_RESCORE,
     description="Value iteration over the full model (policy iteration's cross-check)")
 SOLVERS = (POLICY_ITERATION, VALUE_ITERATION)

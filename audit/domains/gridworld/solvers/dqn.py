@@ -20,6 +20,7 @@ from audit.domains.gridworld.solvers.declarations import (
     declare,
     effort,
     per_episode,
+    turns_rescorer,
     with_effort,
 )
 from audit.params import Metric, Param
@@ -63,6 +64,7 @@ def run_dqn(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
 
 DQN = declare("dqn", run_dqn, DQN_PARAMS, DQN_METRICS, deterministic=False,
               capabilities=capabilities(8, "model-free"),
+              rescore={"turn_definition": turns_rescorer("reached")},
               cost=per_episode(DQN_SECONDS_PER_EPISODE, 1000),
               description="The original study's deep Q-network (NumPy, two hidden layers of 64)")
 SOLVERS = (DQN,)

@@ -7,7 +7,12 @@ from dataclasses import asdict, replace
 from typing import Any
 
 from audit.domains.gridworld.maps import GridMap
-from audit.domains.gridworld.qlconfig import DEFAULTS, INITS, OBSERVATIONS
+from audit.domains.gridworld.qlconfig import (
+    DEFAULTS,
+    INITS,
+    OBSERVATIONS,
+    epsilon_floor_binds,
+)
 from audit.domains.gridworld.solvers.declarations import (
     DISTANCE,
     EPISODES_RUN,
@@ -24,6 +29,7 @@ from audit.domains.gridworld.solvers.declarations import (
     effort,
     per_episode,
     rules_from,
+    turns_rescorer,
     with_effort,
 )
 from audit.params import Metric, Param
@@ -36,6 +42,11 @@ __all__ = ["QL_DEFAULTS", "QL_HYPER", "QL_METRICS", "QL_PARAMS", "QL_SECONDS_PER
 QL_DEFAULTS: dict[str, Any] = asdict(DEFAULTS)
 QL_HYPER = tuple(k for k in QL_DEFAULTS if k != "episodes")
 
+def _slips(params: Mapping[str, Any]) -> bool:
+    """Return whether a run's moves slip (its evaluation rollouts then differ)."""
+    return float(params.get("slip", 0.0)) > 0.0
+
+
 QL_PARAMS: tuple[Param, ...] = (
     replace(GAMMA, default=QL_DEFAULTS["gamma"]),
     Param("alpha", float, QL_DEFAULTS["alpha"], "Learning rate (constant step size)",
@@ -44,14 +55,18 @@ QL_PARAMS: tuple[Param, ...] = (
           low=0.0, high=1.0),
     Param("epsilon_decay", float, QL_DEFAULTS["epsilon_decay"], "Factor applied to ε after "
           "each episode", low=0.0, high=1.0, low_open=True),
+    # A run whose ε never decays to the floor never reads it (epsilon_floor_binds).
     Param("epsilon_min", float, QL_DEFAULTS["epsilon_min"], "Floor of ε (at most "
-          "epsilon_start)", low=0.0, high=1.0),
+          "epsilon_start)", low=0.0, high=1.0, used_when=epsilon_floor_binds),
     Param("episodes", int, QL_DEFAULTS["episodes"], "Training episodes (at most "
           f"{MAX_EPISODES:,}, a resource limit)", low=1, high=MAX_EPISODES),
     Param("step_cap_factor", int, QL_DEFAULTS["step_cap_factor"], "Episode step cap as a "
           "multiple of the number of cells", low=1),
+    # Scores the trained policy: success only, and without slip every rollout is the
+    # same walk, so the rate is 0 or 1 however many there are.
     Param("eval_rollouts", int, QL_DEFAULTS["eval_rollouts"], "Greedy rollouts under the "
-          "training slip that estimate success", low=1),
+          "training slip that estimate success", low=1, affects=("success",),
+          used_when=_slips),
     Param("init", str, "zero", "Q-table initialisation: zeros, or minus the A*(8) cost-to-go "
           "('heuristic')", choices=INITS),
     Param("observation", str, "state", "What the table is indexed by: policy iteration's "
@@ -105,6 +120,7 @@ def batch_q_learning(grids: list[GridMap], seeds: list[int], **params: Any) -> l
 Q_LEARNING = declare(
     "q_learning", run_q_learning, QL_PARAMS, QL_METRICS, deterministic=False,
     capabilities=capabilities(8, "model-free"), batch=batch_q_learning,
+    rescore={"turn_definition": turns_rescorer("reached")},
     cost=per_episode(QL_SECONDS_PER_EPISODE, QL_DEFAULTS["episodes"]),
     description="Tabular Q-learning on the policy-iteration state and reward (the [Re] §7.2)")
 SOLVERS = (Q_LEARNING,)
