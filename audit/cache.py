@@ -96,6 +96,10 @@ def to_jsonable(value: Any) -> Any:
     if isinstance(value, dict):
         return {str(k): to_jsonable(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
+        # A learning curve is thousands of plain floats: check their types in one C-level
+        # pass instead of one call per item.
+        if _PLAIN.issuperset(map(type, value)):
+            return list(value)
         return [to_jsonable(v) for v in value]
     if hasattr(value, "tolist") and callable(value.tolist):  # NumPy arrays and scalars
         return to_jsonable(value.tolist())

@@ -21,6 +21,7 @@ from audit.cache import (
     damaged_text,
     default_cache_dir,
     digest,
+    to_jsonable,
 )
 
 KEY = digest({"run": 1})
@@ -361,3 +362,34 @@ def test_a_module_s_code_leaves_out_what_it_does_not_import(module: str, not_use
     assert module in modules and "audit.domains.gridworld.maps" in modules
     assert f"audit.domains.gridworld.{not_used}" not in modules
 
+
+
+def _to_jsonable_per_item(value):
+    """Return to_jsonable's result as it was before its list fast path: one call per item."""
+    import numpy as np
+
+    if isinstance(value, dict):
+        return {str(k): _to_jsonable_per_item(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_to_jsonable_per_item(v) for v in value]
+    if isinstance(value, np.ndarray | np.generic):
+        return _to_jsonable_per_item(value.tolist())
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+@pytest.mark.parametrize("value", [
+    [0.5, 1, None, True, "a", float("inf")],
+    (1, 2.5),
+    {"curve": [float(x) for x in range(1000)], "path": [[0, 1], (2, 3)]},
+    [1.0, "x", [2, [3.0]], {"k": (4,)}],
+    [],
+])
+def test_to_jsonable_of_plain_lists_is_unchanged(value) -> None:
+    import numpy as np
+
+    for v in (value, [value, np.float64(2.5), np.arange(3), Path("p")]):
+        out = to_jsonable(v)
+        assert json.dumps(out) == json.dumps(_to_jsonable_per_item(v))
+        assert type(out) is type(_to_jsonable_per_item(v))
