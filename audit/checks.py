@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from audit import plugins
@@ -85,6 +85,19 @@ class CheckContext:
     plan: Any  # audit.plan.Plan
     results: tuple[ClaimResult, ...] = ()  # every result of the verification (family checks)
     alpha: float = 0.05
+    # metric -> (the runs table it was read from, run id -> value): built once per metric,
+    # not once per condition (a --sensitivity runs table has tens of thousands of rows).
+    _by_run: dict[str, tuple[Any, dict[str, Any]]] = field(default_factory=dict, init=False,
+                                                           repr=False, compare=False)
+
+    def values_by_run(self, metric: str) -> dict[str, Any]:
+        """Return run id -> the runs table's value of `metric` (the table must have it)."""
+        held = self._by_run.get(metric)
+        if held is None or held[0] is not self.runs:
+            df = self.runs
+            held = (df, dict(zip(df["run_id"], df[metric], strict=True)))
+            self._by_run[metric] = held
+        return held[1]
 
     def claim_plan(self, claim_id: str) -> Any:
         """Return the ClaimPlan of a claim id, or None."""
@@ -120,7 +133,7 @@ def _values(ctx: CheckContext, rc: Any, metric: str) -> list[list[float]]:
     df = ctx.runs
     if df is None or metric not in getattr(df, "columns", ()):
         return []
-    lookup = dict(zip(df["run_id"], df[metric], strict=True))
+    lookup = ctx.values_by_run(metric)
     out = []
     for keys in rc.keys:
         vals = []

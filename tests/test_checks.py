@@ -355,3 +355,14 @@ def test_the_papers_mismatch_flips_its_verdict_and_the_ablation_carries_none() -
     assert "matched baseline (actions=8) the verdict would be not reproduced" in f.message
     assert "baseline_mismatch" not in _kinds(by_id["re-t1-astar4-longer"])
     assert not by_id["re-t1-astar4-longer"].evidence.matched_baseline
+
+
+def test_the_runs_values_are_read_once_per_metric_and_table() -> None:
+    import pandas as pd
+
+    ctx = checks.CheckContext(runs=pd.DataFrame({"run_id": ["a", "b"], "score": [1.0, 2.0]}),
+                              plan=plan.Plan([], {}, {}))
+    first = ctx.values_by_run("score")
+    assert first == {"a": 1.0, "b": 2.0} and ctx.values_by_run("score") is first
+    other = replace(ctx, runs=pd.DataFrame({"run_id": ["a"], "score": [5.0]}))
+    assert other.values_by_run("score") == {"a": 5.0}  # another table: read again
