@@ -81,7 +81,7 @@ def check(kind: str, *, family: bool = False) -> Callable[[CheckFn], CheckFn]:
 class CheckContext:
     """What checks may consult besides the claim result itself."""
 
-    runs: Any  # pandas.DataFrame, the runs table
+    runs: Any  # audit.table.RunsTable: ctx.runs[column] is a column's values
     plan: Any  # audit.plan.Plan
     results: tuple[ClaimResult, ...] = ()  # every result of the verification (family checks)
     alpha: float = 0.05

@@ -24,6 +24,7 @@ from audit.execution import execute
 from audit.plan import SEED_STREAM, Plan, plan, run_seed
 from audit.progress import ClaimEvaluated, ProgressEvent, ProgressFn, RunsProgress
 from audit.results import CacheStats, Calibration, Results, Seeds
+from audit.table import RunsTable
 
 __all__ = [
     "SEED_STREAM",
@@ -47,8 +48,8 @@ def verify(
     on_progress: ProgressFn | None = None,
     ship_plugins: bool = False,
     on_figures: Callable[[dict[str, Any]], None] | None = None,
-) -> tuple[Results, Any]:
-    """Plan, execute and evaluate claims; return (the typed results, the runs DataFrame).
+) -> tuple[Results, RunsTable]:
+    """Plan, execute and evaluate claims; return (the typed results, the runs table).
 
     With `on_figures`, the figure stage runs after the evaluation and the checks
     (`audit.figures.draw`, its SVG kept in the cache's `figures` folder) and `on_figures`

@@ -16,9 +16,9 @@ results.json carries `RESULTS_FORMAT`; `Results.from_json` also reads the previo
 (1), upgrading it.
 The claim-result cache stores and restores its entries through the same codec.
 
-The module also builds the outputs around the claims: the runs table (`build_runs_table`),
-the environment, the choices, the seed counts and the summary, and writes results.json with
-runs.csv where no report is wanted (`write_results`).
+The module also builds the outputs around the claims: the runs table (`build_runs_table`, an
+`audit.table.RunsTable`), the environment, the choices, the seed counts and the summary, and
+writes results.json with runs.csv where no report is wanted (`write_results`).
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ from audit.cache import canonical_json, encode_plain, to_jsonable
 from audit.errors import AuditError, UsageError
 from audit.messages import described, show
 from audit.records import Record, as_json, decode, record_fields
+from audit.table import RunsTable
 
 if TYPE_CHECKING:
     from audit.claims import LoadedClaim
@@ -671,14 +672,11 @@ class RunRecord:
 
 # --------------------------------------------------------------------------- outputs
 
-def build_runs_table(plan_obj: Plan, records: Mapping[str, RunRecord]) -> Any:
+def build_runs_table(plan_obj: Plan, records: Mapping[str, RunRecord]) -> RunsTable:
     """Return the tidy runs table: one row per run, one column per scalar metric."""
-    import pandas as pd
-
     by_key = plan_obj.claim_ids_by_key()
     n = len(plan_obj.requests)
-    # Built once, column by column (a list per column, never a dict per row): pandas then
-    # converts each list in one go.
+    # Built once, column by column (a list per column, never a dict per row).
     cols: dict[str, list[Any]] = {c: [] for c in _BASE_COLUMNS}
     metric_cols: dict[str, list[Any]] = {}
     scalar_cols: dict[str, None] = {}
@@ -731,16 +729,13 @@ def build_runs_table(plan_obj: Plan, records: Mapping[str, RunRecord]) -> Any:
     # `instance`: the label of the instance the run used (a map, a task, a dataset).
     # Non-scalar outputs (JSON text) last, in the order solvers first returned them.
     columns = [*_BASE_COLUMNS, *sorted(c for c in scalar_cols if c not in cols), *json_cols]
-    df = pd.DataFrame(data, columns=columns)
-    df["seed"] = df["seed"].astype("Int64")
-    df.attrs["json_columns"] = list(json_cols)
-    df.attrs["content_digest"] = None if content is None else content.hexdigest()
-    return df
+    return RunsTable.build(data, columns, integer=("seed",), json_columns=json_cols,
+                           content_digest=None if content is None else content.hexdigest())
 
 
 _BASE_COLUMNS = ("run_id", "claim_ids", "solver", "instance", "params", "seed", "cache_hit",
                  "instance_digest", "seconds", "error")
-_ABSENT = object()  # a run without this metric (NaN in the table, as pandas fills a gap)
+_ABSENT = object()  # a run without this metric (NaN in the table: a gap)
 
 
 def sanitize(value: Any) -> Any:
@@ -850,13 +845,13 @@ def summary(claims: Sequence[ClaimResult]) -> Summary:
 
 
 
-def write_results(results: Results, runs: Any, out_dir: str | Path) -> list[Path]:
+def write_results(results: Results, runs: RunsTable, out_dir: str | Path) -> list[Path]:
     """Write results.json and runs.csv into `out_dir` (the fallback without the report)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / "results.json", out / "runs.csv"]
     paths[0].write_text(results_text(results), encoding="utf-8")
-    runs.to_csv(paths[1], index=False)
+    paths[1].write_text(runs.to_csv(), encoding="utf-8", newline="")  # "\n", as the report's
     return paths
 
 

@@ -12,7 +12,7 @@ import yaml
 from hypothesis import strategies as st
 
 __all__ = ["MUTATIONS", "VALUE_CLAIM", "intervals", "json_values", "mutated_claim_file",
-           "p_value_lists", "records", "yaml_scalars", "yaml_values"]
+           "p_value_lists", "records", "table_columns", "yaml_scalars", "yaml_values"]
 
 # A minimal valid claim (toy solvers), the base of the bad-spec cases in several modules.
 VALUE_CLAIM = """\
@@ -49,6 +49,34 @@ yaml_values = st.recursive(
                             st.dictionaries(st.text(max_size=10), inner, max_size=4)),
     max_leaves=20,
 )
+
+
+# --------------------------------------------------------------------------- runs-table columns
+
+# Cells of a runs-table column, by kind: the JSON scalars a metric takes, gaps (None, NaN),
+# integers at the edges of pandas's int64/uint64 and text that CSV has to quote.
+_edge_ints = st.sampled_from([2**53 + 1, 2**63 - 1, 2**63, 2**64 - 1, 2**64, -(2**63),
+                              -(2**63) - 1]) | st.integers()
+_csv_text = st.text(st.sampled_from(list('ab ,"\n\r\t;[]{}:é\u202e')) | st.characters(
+    exclude_categories=("Cs",)), max_size=12)
+_CELLS = {
+    "none": st.none(),
+    "nan": st.just(float("nan")),
+    "bool": st.booleans(),
+    "int": st.integers(-(10**6), 10**6),
+    "edge_int": _edge_ints,
+    "float": st.floats(allow_nan=False) | st.sampled_from([float("inf"), -0.0, 1e16, 1e-5]),
+    "text": _csv_text,
+}
+
+
+@st.composite
+def table_columns(draw: st.DrawFn, rows: int) -> list[Any]:
+    """Draw a column of `rows` cells mixing one to three kinds (so every dtype turns up)."""
+    kinds = draw(st.lists(st.sampled_from(sorted(_CELLS)), min_size=1, max_size=3,
+                          unique=True))
+    return draw(st.lists(st.one_of(*(_CELLS[k] for k in kinds)), min_size=rows,
+                         max_size=rows))
 
 
 # --------------------------------------------------------------------------- claim-file mutations

@@ -68,10 +68,11 @@ def test_runs_table_follows_the_contract(toy_claims, tmp_path: Path) -> None:
     assert list(runs.columns[:7]) == ["run_id", "claim_ids", "solver", "instance", "params", "seed",
                                       "cache_hit"]
     assert runs.columns[-1] == "path" and "score" in runs.columns
-    assert runs["run_id"].is_unique
-    const = runs[runs["solver"] == "toy_const"]
+    assert len(set(runs["run_id"])) == len(runs)
+    frame = runs.to_pandas()
+    const = frame[frame["solver"] == "toy_const"]
     assert const["seed"].isna().all()  # deterministic: one run per map, no seed
-    shared = runs[runs["claim_ids"].str.contains(";")]
+    shared = frame[frame["claim_ids"].str.contains(";")]
     assert not shared.empty  # the comparison and the 'all' claim share runs
 
 
@@ -152,7 +153,8 @@ def test_an_error_in_one_claim_leaves_the_others(write_claim, header, toy_claims
     assert by_id["toy-error"].verdict == "error"
     assert "toy solver failed on purpose" in by_id["toy-error"].error
     assert all(c.verdict == "reproduced" for k, c in by_id.items() if k != "toy-error")
-    assert runs[runs["solver"] == "toy_fail"]["error"].notna().all()
+    assert all(e is not None for e, s in zip(runs["error"], runs["solver"], strict=True)
+               if s == "toy_fail")
     # Failed runs are not cached: a second verification tries them again.
     again, _ = engine.verify(bad, cache=Cache(tmp_path), jobs=1)
     assert again.cache.misses == 2
@@ -178,7 +180,7 @@ def test_second_run_is_all_cache_hits(toy_claims, tmp_path: Path) -> None:
     first, r1 = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
     second, r2 = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
     assert first.cache.hits == 0 and second.cache.misses == 0
-    assert r2["cache_hit"].all() and not r1["cache_hit"].any()
+    assert all(r2["cache_hit"]) and not any(r1["cache_hit"])
     assert _numbers(first) == _numbers(second)
 
 
@@ -442,7 +444,7 @@ def test_conditions_that_differ_in_a_parameter_draw_independent_streams(
     seeds_b = [p.requests[k].solver_seed for k in rb.keys[0]]
     assert not set(seeds_a) & set(seeds_b)
     _, runs = engine.verify(claims, cache=Cache(enabled=False), jobs=1)
-    by_solver_params = runs.groupby("params")["score"].apply(list)
+    by_solver_params = runs.to_pandas().groupby("params")["score"].apply(list)
     x, y = by_solver_params.iloc[0], by_solver_params.iloc[1]
     assert max(abs(u - v) for u, v in zip(x, y, strict=True)) > 0.1
 
@@ -480,9 +482,10 @@ def test_the_run_namer_names_runs_as_run_key_and_run_seed(params, map_digest, se
 
 
 def test_the_runs_table_is_the_table_of_its_rows() -> None:
-    # The table is built column by column (issue 19); it must be exactly the table of one
-    # dict per run, as pandas builds it, including a metric named like a base column
-    # (given, it wins), one scalar in one run and JSON in another, and runs without it.
+    # The table is built column by column (issue 19), without pandas; it must be exactly
+    # the DataFrame of one dict per run, and its CSV that DataFrame's, including a metric
+    # named like a base column (given, it wins), one scalar in one run and JSON in another,
+    # and runs without it.
     import pandas as pd
 
     reqs = {f"{i:064x}": plan.RunRequest(f"{i:064x}", "s", 1, f"m{i}", "d", {"a": i % 2}, i)
@@ -509,5 +512,6 @@ def test_the_runs_table_is_the_table_of_its_rows() -> None:
                         if not isinstance(v, results_mod.EncodedJSON)}})
     expected = pd.DataFrame(rows, columns=[*results_mod._BASE_COLUMNS, "x", "y", "p", "x"])
     expected["seed"] = expected["seed"].astype("Int64")
-    pd.testing.assert_frame_equal(table, expected)
-    assert table.attrs["json_columns"] == ["p", "x"]
+    pd.testing.assert_frame_equal(table.to_pandas(), expected)
+    assert table.json_columns == ("p", "x")
+    assert table.to_csv() == expected.to_csv(index=False, lineterminator="\n")

@@ -424,7 +424,7 @@ def test_a_runs_numbers_do_not_depend_on_its_neighbours(mixed_claims) -> None:
     second = {c.id: _claim_numbers(c) for c in mixed.claims}
     assert first == {k: second[k] for k in first}
     # The two grid claims share the heuristic runs, and they ran once.
-    shared = runs[runs["claim_ids"] == "grid-heuristic-distance;grid-heuristic-init"]
+    shared = [c for c in runs["claim_ids"] if c == "grid-heuristic-distance;grid-heuristic-init"]
     assert len(shared) == 6
 
 

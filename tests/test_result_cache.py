@@ -17,7 +17,7 @@ from audit.results import CacheStats, PAdjusted, Results, RunRecord
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 VOLATILE = {"created", "wall_time_s", "environment", "cache"}
-HEAVY = ("scipy.stats", "statsmodels", "pingouin", "matplotlib", "numba")
+HEAVY = ("pandas", "scipy", "statsmodels", "pingouin", "matplotlib", "numba")
 
 
 def _numbers(results: Results) -> str:
@@ -48,8 +48,9 @@ def test_warm_results_equal_cold_and_uncached_ones(toy_claims, tmp_path, monkeyp
     warm, runs_warm = engine.verify(toy_claims, cache=Cache(tmp_path), jobs=1)
     assert warm.cache.misses == 0
     assert _numbers(cold) == _numbers(warm) == _numbers(uncached)  # key order included
-    assert runs_cold.drop(columns="cache_hit").equals(runs_warm.drop(columns="cache_hit"))
-    assert runs_cold.attrs["content_digest"] == runs_warm.attrs["content_digest"] is not None
+    assert runs_cold.to_pandas().drop(columns="cache_hit").equals(
+        runs_warm.to_pandas().drop(columns="cache_hit"))
+    assert runs_cold.content_digest == runs_warm.content_digest is not None
 
 
 def test_no_cache_writes_nothing(toy_claims, tmp_path) -> None:
@@ -58,7 +59,7 @@ def test_no_cache_writes_nothing(toy_claims, tmp_path) -> None:
     results, runs = engine.verify(toy_claims[:3], cache=off, jobs=1, on_figures=drawn.update)
     write_report(results, runs, tmp_path / "out", figures=drawn)
     assert drawn and not (tmp_path / "c").exists()
-    assert runs.attrs["content_digest"] is None  # no stored outcomes to name the runs by
+    assert runs.content_digest is None  # no stored outcomes to name the runs by
 
 
 SIG = """\
@@ -172,7 +173,7 @@ def test_figures_come_from_the_cache_when_their_data_is_unchanged(
     assert images.findall(warm) == images.findall(cold) and len(images.findall(cold)) == 2
 
 
-def test_a_warm_verify_imports_no_statistics_or_plotting(audit_env, tmp_path) -> None:
+def test_a_warm_verify_imports_no_pandas_statistics_or_plotting(audit_env, tmp_path) -> None:
     code = ("import sys; from audit.cli import main; "
             f"code = main(['verify', {str(TOY)!r}, '--out', {str(tmp_path / 'r')!r}, '-j', '1', "
             f"'--cache-dir', {str(tmp_path / 'c')!r}, '--plugin', 'toy_solvers']); "

@@ -19,10 +19,9 @@ from audit.report.junit import render_junit
 from audit.report.markdown import render_markdown
 from audit.report.output import write_atomic
 from audit.report.viewmodels import ReportVM, build_report
+from audit.table import RunsTable, as_table
 
 if TYPE_CHECKING:
-    import pandas as pd
-
     from audit.figures import RenderedFigure
     from audit.results import Results
 
@@ -38,16 +37,18 @@ __all__ = [
 REPORT_FILES = ("results.json", "runs.csv", "junit.xml", "report.md", "index.html")
 
 
-def write_report(results: Results, runs: pd.DataFrame, out_dir: Path, *,
+def write_report(results: Results, runs: RunsTable, out_dir: Path, *,
                  figures: Mapping[str, Sequence[RenderedFigure]] | None = None) -> list[Path]:
     """Render every report format and write them into out_dir; return the paths written.
 
     `figures` is the figure stage's claim id -> rendered figures (`engine.verify`'s
-    `on_figures`); without it the report has no figures. Everything is rendered in memory
+    `on_figures`); without it the report has no figures. `runs` may also be a pandas
+    DataFrame of the same columns (read with its dtypes). Everything is rendered in memory
     before the first file is touched, and each file is replaced atomically, so a render
     that fails (or is interrupted) leaves the previous report as it was.
     """
     out_dir = Path(out_dir)
+    runs = as_table(runs)
     vm = build_report(results, runs, figures=figures)
     rendered = {
         "results.json": render_json(results),

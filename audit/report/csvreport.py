@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    import pandas as pd
+from audit.table import RunsTable
 
 __all__ = ["render_csv"]
 
 
-def render_csv(runs: pd.DataFrame) -> str:
+def render_csv(runs: RunsTable) -> str:
     """Serialise the runs table to CSV text without the index."""
     # "\n" line endings whatever the platform, so the file is byte-identical everywhere.
-    return runs.to_csv(index=False, lineterminator="\n")
+    return runs.to_csv()

@@ -33,10 +33,9 @@ from audit.results import (
     Tolerance,
     VariantResult,
 )
+from audit.table import NULLABLE_INT, RunsTable, as_table
 
 if TYPE_CHECKING:
-    import pandas as pd
-
     from audit.figures import RenderedFigure
 
 __all__ = [
@@ -92,7 +91,7 @@ _FLIPS_VERDICT = frozenset({"fragile_spec", "multiple_testing"})
 MAX_TABLE_ROWS = 200
 # Columns of the runs table that are bookkeeping rather than something to read per claim.
 # The claim ids column, and any non-scalar output (a route, a curve: JSON text the engine
-# lists in `runs.attrs["json_columns"]`), are not table cells.
+# lists in `RunsTable.json_columns`), are not table cells.
 _RUN_HIDDEN = frozenset({"claim_ids"})
 _ITEM_COLUMNS = ("label", "map", "seed", "condition", "value")
 
@@ -101,7 +100,7 @@ _ITEM_COLUMNS = ("label", "map", "seed", "condition", "value")
 
 
 def _is_missing(x: Any) -> bool:
-    """Return True for None and NaN (what pandas gives for an empty CSV cell)."""
+    """Return True for None and NaN (an empty CSV cell)."""
     return x is None or (isinstance(x, float) and math.isnan(x))
 
 
@@ -816,20 +815,26 @@ def _items_table(claim: ClaimResult) -> TableVM:
 
 
 class _RunsIndex:
-    """The runs table as plain columns, with its rows by run id, read once per report.
+    """The runs table's columns with its rows by run id, read once per report.
 
-    Per-claim tables then cost a dictionary look-up per run rather than a pandas selection
-    per claim (hundreds of claims times thousands of runs).
+    Per-claim tables then cost a dictionary look-up per run rather than a selection per
+    claim (hundreds of claims times thousands of runs).
     """
 
-    def __init__(self, runs: pd.DataFrame | None) -> None:
+    def __init__(self, runs: RunsTable | None) -> None:
         self.ok = runs is not None and "run_id" in runs.columns
-        self.columns: list[Any] = list(runs.columns) if self.ok else []
-        self.hidden = _RUN_HIDDEN | frozenset(
-            (getattr(runs, "attrs", None) or {}).get("json_columns") or ())
-        # Series.tolist gives the same Python scalars (and pd.NA) as itertuples did.
-        self.values = {c: runs[c].tolist() for c in self.columns} if self.ok else {}
-        self.present = {c: runs[c].notna().tolist() for c in self.columns} if self.ok else {}
+        self.columns: list[str] = list(dict.fromkeys(runs.columns)) if self.ok else []
+        self.hidden = _RUN_HIDDEN | frozenset(runs.json_columns if self.ok else ())
+        self.values: dict[str, Sequence[Any]] = {}
+        self.present: dict[str, list[bool]] = {}
+        for c in self.columns:
+            values = runs[c]
+            self.present[c] = [not _is_missing(v) for v in values]
+            if runs.dtypes[c] == NULLABLE_INT:
+                # A gap in pandas's nullable integers (a deterministic run's seed) printed
+                # as <NA> when the table was a DataFrame: the page shows it as it did.
+                values = [_PANDAS_NA if v is None else v for v in values]
+            self.values[c] = values
         self.rows_of: dict[str, list[int]] = {}
         for i, rid in enumerate(self.values.get("run_id", [])):
             self.rows_of.setdefault(str(rid), []).append(i)
@@ -847,9 +852,18 @@ class _RunsIndex:
             return text
 
 
+class _PandasNA:
+    """A gap in a nullable-integer column, shown as pandas's `pd.NA` was: `<NA>`."""
+
+    def __str__(self) -> str:
+        return "<NA>"
 
 
-def _runs_table(claim: ClaimResult, runs: pd.DataFrame | _RunsIndex) -> tuple[TableVM, int]:
+_PANDAS_NA = _PandasNA()
+
+
+def _runs_table(claim: ClaimResult, runs: RunsTable | _RunsIndex | None
+                ) -> tuple[TableVM, int]:
     """Return the rows of the runs table the claim used, and how many of its ids are absent."""
     index = runs if isinstance(runs, _RunsIndex) else _RunsIndex(runs)
     ids = [str(r) for r in claim.runs]
@@ -962,7 +976,7 @@ def _summary(results: Results, claims: Sequence[ClaimVM], damaged: int = 0,
     )
 
 
-def build_report(results: Results, runs: pd.DataFrame, *,
+def build_report(results: Results, runs: RunsTable | None, *,
                  figures: Mapping[str, Sequence[RenderedFigure]] | None = None) -> ReportVM:
     """Build the report's view-models from the typed results, the runs table and figures.
 
@@ -971,7 +985,7 @@ def build_report(results: Results, runs: pd.DataFrame, *,
     """
     anchors = _Anchors()
     claims: list[ClaimVM] = []
-    index = _RunsIndex(runs)
+    index = _RunsIndex(None if runs is None else as_table(runs))
     changes = _changes(results) if results.compared_to is not None else None
     for claim in results.claims:
         anchor = anchors(claim.id)
