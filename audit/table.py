@@ -18,7 +18,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["NULLABLE_INT", "RunsTable", "as_table", "column_dtype"]
+__all__ = ["BOOL", "FLOAT64", "INT64", "NULLABLE_INT", "OBJECT", "STR", "UINT64", "RunsTable",
+           "as_table", "column_dtype"]
 
 # The dtypes pandas gives a column built from a list of JSON scalars (None, booleans, numbers,
 # text), and the nullable integers a column is cast to (`integer=`).

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import importlib
 import json
 import os
@@ -295,6 +296,26 @@ def test_injection_round_trips_in_json_and_csv(report_dir: Path) -> None:
     written = json.loads((report_dir / "results.json").read_text(encoding="utf-8"))
     assert written["format"] == 2 and R(written) == R(load_results())
     pd.testing.assert_frame_equal(pd.read_csv(report_dir / "runs.csv"), load_runs())
+
+
+# The table body as the template printed it cell by cell before `table_rows` (issue 19).
+_ROWS_LOOP = """{% for row in rows %}
+<tr>{% for cell in row %}<td>{{ cell }}</td>{% endfor %}</tr>
+{% endfor %}
+"""
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.lists(st.text(st.sampled_from(list("a<>&\"' \x1b\u202e\x9b\n")) | st.characters(
+    exclude_categories=("Cs",)), max_size=6) | st.integers(), min_size=1, max_size=4),
+    max_size=5))
+def test_table_rows_print_each_cell_as_the_template_loop_did(rows: list) -> None:
+    assert html_mod.table_rows(rows) == _rows_loop().render(rows=rows)
+
+
+@functools.cache
+def _rows_loop():
+    return html_mod.environment().from_string(_ROWS_LOOP)
 
 
 @settings(max_examples=300, deadline=None)

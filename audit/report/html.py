@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
-from functools import cache
+from collections.abc import Iterable
+from functools import cache, lru_cache
 from typing import Any
 
 from jinja2 import Environment, PackageLoader, StrictUndefined
-from markupsafe import Markup
+from markupsafe import Markup, escape
 
 from audit.report.controls import show_controls
 from audit.report.viewmodels import ReportVM
 
-__all__ = ["TEMPLATE", "environment", "render_html"]
+__all__ = ["TEMPLATE", "environment", "render_html", "table_rows"]
 
 TEMPLATE = "index.html.j2"
 
@@ -23,10 +24,27 @@ def _finalize(value: Any) -> Any:
     return value  # markup the view-models built (escaped already), numbers, None
 
 
+def table_rows(rows: Iterable[Iterable[Any]]) -> Markup:
+    """Return a table's rows as `<tr><td>…</td>…</tr>` lines, each cell printed as `{{ cell }}`.
+
+    The runs tables have tens of thousands of cells, mostly repeats (seeds, solver names,
+    "—", the runs claims share): each distinct cell is made visible and escaped once, as the
+    template would print it, and the rows are joined once.
+    """
+    return Markup("".join(["<tr>" + "".join([_td(c) for c in row]) + "</tr>\n"
+                           for row in rows]))
+
+
+@lru_cache(maxsize=1 << 16, typed=True)
+def _td(cell: Any) -> str:
+    """Return a table cell as the template printed `<td>{{ cell }}</td>` (finalized, escaped)."""
+    return f"<td>{escape(_finalize(cell))}</td>"
+
+
 @cache
 def environment() -> Environment:
     """Return the Jinja2 environment for HTML: package templates, autoescaping always on."""
-    return Environment(
+    env = Environment(
         loader=PackageLoader("audit.report", "templates"),
         # Every template here produces HTML, whatever its .j2 name says: escape everything.
         autoescape=True,
@@ -36,6 +54,8 @@ def environment() -> Environment:
         lstrip_blocks=True,
         keep_trailing_newline=True,
     )
+    env.filters["table_rows"] = table_rows
+    return env
 
 
 def render_html(vm: ReportVM) -> str:

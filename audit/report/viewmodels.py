@@ -33,7 +33,7 @@ from audit.results import (
     Tolerance,
     VariantResult,
 )
-from audit.table import NULLABLE_INT, RunsTable, as_table
+from audit.table import BOOL, FLOAT64, INT64, NULLABLE_INT, UINT64, RunsTable, as_table
 
 if TYPE_CHECKING:
     from audit.figures import RenderedFigure
@@ -826,30 +826,52 @@ class _RunsIndex:
         self.columns: list[str] = list(dict.fromkeys(runs.columns)) if self.ok else []
         self.hidden = _RUN_HIDDEN | frozenset(runs.json_columns if self.ok else ())
         self.values: dict[str, Sequence[Any]] = {}
-        self.present: dict[str, list[bool]] = {}
+        # Per column, whether each row has a value (None: every row has one).
+        self.present: dict[str, list[bool] | None] = {}
+        # Per column, its distinct values formatted once (seeds, labels, "—"); keyed by type
+        # too where a column mixes types (1 and 1.0 and True are one key otherwise).
+        self._formatted: dict[str, dict[Any, str]] = {}
+        self._typed: set[str] = set()
         for c in self.columns:
-            values = runs[c]
-            self.present[c] = [not _is_missing(v) for v in values]
-            if runs.dtypes[c] == NULLABLE_INT:
+            values, dtype = runs[c], runs.dtypes[c]
+            if dtype in (INT64, UINT64, BOOL):
+                self.present[c] = None
+            elif dtype == FLOAT64:
+                self.present[c] = [v == v for v in values]  # NaN is the only gap
+            else:
+                self.present[c] = [not _is_missing(v) for v in values]
+                self._typed.add(c)
+            if dtype == NULLABLE_INT:
                 # A gap in pandas's nullable integers (a deterministic run's seed) printed
                 # as <NA> when the table was a DataFrame: the page shows it as it did.
                 values = [_PANDAS_NA if v is None else v for v in values]
             self.values[c] = values
+            self._formatted[c] = {}
         self.rows_of: dict[str, list[int]] = {}
         for i, rid in enumerate(self.values.get("run_id", [])):
             self.rows_of.setdefault(str(rid), []).append(i)
-        self._formatted: dict[tuple[type, Any], str] = {}
 
-    def cell(self, value: Any) -> str:
-        """Return `_fmt_cell(value)`, formatting each distinct value once (seeds, labels...)."""
-        try:
-            key = (type(value), value)
-            return self._formatted[key]
-        except TypeError:  # unhashable (a list): format it every time
-            return _fmt_cell(value)
-        except KeyError:
-            text = self._formatted[key] = _fmt_cell(value)
-            return text
+    def any_present(self, column: str, rows: Sequence[int]) -> bool:
+        """Return whether any of these rows has a value in `column`."""
+        present = self.present[column]
+        return bool(rows) if present is None else any(map(present.__getitem__, rows))
+
+    def cells(self, column: str, rows: Sequence[int]) -> list[str]:
+        """Return `_fmt_cell` of the column's value in each of these rows."""
+        memo, values = self._formatted[column], self.values[column]
+        typed = column in self._typed
+        out = []
+        for value in map(values.__getitem__, rows):
+            key = (type(value), value) if typed else value
+            try:
+                text = memo.get(key)
+            except TypeError:  # unhashable (a list): formatted every time
+                text = _fmt_cell(value)
+            else:
+                if text is None:
+                    text = memo[key] = _fmt_cell(value)
+            out.append(text)
+        return out
 
 
 class _PandasNA:
@@ -874,9 +896,9 @@ def _runs_table(claim: ClaimResult, runs: RunsTable | _RunsIndex | None
     picked = sorted(i for rid in order for i in index.rows_of.get(rid, ()))
     picked.sort(key=lambda i: order[str(index.values["run_id"][i])])
     cols = [c for c in index.columns if c not in index.hidden
-            and any(index.present[c][i] for i in picked)]
-    rows = tuple(tuple(index.cell(index.values[c][i]) for c in cols)
-                 for i in picked[:MAX_TABLE_ROWS])
+            and index.any_present(c, picked)]
+    shown = picked[:MAX_TABLE_ROWS]
+    rows = tuple(zip(*(index.cells(c, shown) for c in cols), strict=True)) if cols else ()
     return TableVM(columns=tuple(cols), rows=rows, total=len(picked)), len(order) - len(picked)
 
 
