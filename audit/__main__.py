@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from audit.cli import main
+from audit.cli import run
 
 __all__: list[str] = []
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    run()

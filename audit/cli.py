@@ -11,6 +11,7 @@ report intact.
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import os
@@ -22,7 +23,7 @@ import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
 
@@ -32,7 +33,7 @@ from audit.messages import described, did_you_mean
 if TYPE_CHECKING:
     from audit.results import Comparison, Results
 
-__all__ = ["app", "main", "starter_claim"]
+__all__ = ["app", "main", "run", "starter_claim"]
 
 def _argument_name(param: Any) -> str:
     """Return an argument as click spells it: PATH, PATH... or [PATH]."""
@@ -946,6 +947,16 @@ def _add_plugin_commands() -> None:
         # `audit --help` and `--version` still work; a lookup that needs the plugin fails
         # later with the same one line.
         _err(f"audit: warning: {' '.join(str(exc).split())}")
+
+
+def run() -> NoReturn:
+    """Run the command line as the process's program and exit with main()'s code."""
+    code = main()
+    # Nothing runs after this but the interpreter's shutdown, whose garbage collections walk
+    # every object again (0.1-0.2 s after a verification): freezing them skips that walk.
+    # Exit handlers still run and the standard streams are still flushed.
+    gc.freeze()
+    sys.exit(code)
 
 
 def main(argv: list[str] | None = None) -> int:

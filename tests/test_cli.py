@@ -89,6 +89,25 @@ def test_version(capsys: pytest.CaptureFixture[str]) -> None:
     assert capsys.readouterr().out.strip() == f"audit {__version__}"
 
 
+def test_the_program_exits_with_mains_code_its_heap_frozen_for_shutdown() -> None:
+    # `python -m audit` and the console script run `cli.run`: main's exit code, then the
+    # objects frozen so shutdown's collections skip them; exit handlers still run.
+    code = ("import atexit, gc, sys\n"
+            "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 0))\n"
+            "sys.argv = ['audit', 'no-such-command']\n"
+            "from audit.cli import run\n"
+            "run()\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=_env(), cwd=ROOT, check=False)
+    assert out.returncode == ExitCode.USAGE and out.stdout.strip() == "frozen True"
+
+
+def test_main_leaves_the_collector_alone() -> None:
+    import gc
+
+    assert cli.main(["--version"]) == ExitCode.OK and gc.get_freeze_count() == 0
+
+
 def test_verify_exits_0_and_writes_results(tmp_path: Path, capsys) -> None:
     out = tmp_path / "reports"
     code = cli.main(["verify", str(TOY), "--out", str(out), "--jobs", "1",
