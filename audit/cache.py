@@ -94,6 +94,9 @@ def to_jsonable(value: Any) -> Any:
     if type(value) in _PLAIN:  # the common case first: no attribute probing
         return value
     if isinstance(value, dict):
+        # Text keys and plain values (a run's parameters): copied whole, no walk per item.
+        if all(type(k) is str for k in value) and _PLAIN.issuperset(map(type, value.values())):
+            return dict(value)
         return {str(k): to_jsonable(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
         # A learning curve is thousands of plain floats: check their types in one C-level

@@ -141,11 +141,17 @@ def _json_data(data: Any, path: str) -> Any:
     raise ValueError(f"'{path}' must be JSON data (got {show(data, 40)})")
 
 
+@functools.cache
+def _origin_args(tp: Any) -> tuple[Any, tuple[Any, ...]]:
+    """Return `typing.get_origin(tp), typing.get_args(tp)`, worked out once per field type."""
+    return typing.get_origin(tp), typing.get_args(tp)
+
+
 def _decode(tp: Any, data: Any, path: str, lenient: bool) -> Any:
     """Return `data` read as type `tp`; raise ValueError naming `path` if it is not one."""
     if tp is Any:
         return _json_data(data, path)
-    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    origin, args = _origin_args(tp)
     if origin in (typing.Union, types.UnionType):
         for alt in args:
             try:

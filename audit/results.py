@@ -712,7 +712,7 @@ def build_runs_table(plan_obj: Plan, records: Mapping[str, RunRecord]) -> RunsTa
             col = metric_cols.get(name)
             if col is None:
                 col = metric_cols[name] = [_ABSENT] * n
-            if is_scalar(value):
+            if type(value) in _SCALAR_TYPES or is_scalar(value):
                 scalar_cols.setdefault(name, None)
                 col[i] = value
             else:
@@ -736,6 +736,7 @@ def build_runs_table(plan_obj: Plan, records: Mapping[str, RunRecord]) -> RunsTa
 _BASE_COLUMNS = ("run_id", "claim_ids", "solver", "instance", "params", "seed", "cache_hit",
                  "instance_digest", "seconds", "error")
 _ABSENT = object()  # a run without this metric (NaN in the table: a gap)
+_SCALAR_TYPES = frozenset({float, int, bool, type(None)})  # is_scalar's common case, by type
 
 
 def sanitize(value: Any) -> Any:

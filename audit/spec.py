@@ -10,6 +10,7 @@ read from the solvers' and domains' declarations only.
 
 from __future__ import annotations
 
+import contextvars
 import fnmatch
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from audit.cache import canonical_json
 from audit.claims import (
     FIELD_NAMES,
     INSTANCES_ALIASES,
@@ -248,11 +250,15 @@ def load_claims(
     keep = _selector(select) if select else None
     claims: list[LoadedClaim] = []
     files, errors = _collect(paths)
-    for path in files:
-        try:
-            claims.extend(load_file(path, check_registry=check_registry, keep=keep))
-        except SpecErrors as exc:
-            errors.extend(exc.errors)
+    token = _sound_instances.set(set())
+    try:
+        for path in files:
+            try:
+                claims.extend(load_file(path, check_registry=check_registry, keep=keep))
+            except SpecErrors as exc:
+                errors.extend(exc.errors)
+    finally:
+        _sound_instances.reset(token)
     seen: dict[str, LoadedClaim] = {}
     for c in claims:
         if c.id in seen:
@@ -502,8 +508,22 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
     return errors
 
 
+# The instance specs found sound while loading the claims (domain, canonical JSON): a map
+# that 40 claims name is built once to validate it, not 40 times. One set per load, so an
+# instance a domain reads from a file is read again by the next load.
+_sound_instances: contextvars.ContextVar[set[tuple[str, str]] | None] = contextvars.ContextVar(
+    "audit_sound_instances", default=None)
+
+
 def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> None:
     """Check one instance spec: the domain's cheap bounds first, then loading it."""
+    sound = _sound_instances.get()
+    try:
+        seen = (domain.name, canonical_json(spec))
+    except (TypeError, ValueError):  # not JSON data: checked every time
+        seen = None
+    if sound is not None and seen in sound:
+        return
     try:
         problems = domain.check_instance(spec)
     except Exception as exc:  # a plugin's check is plugin code: report, never crash
@@ -517,6 +537,9 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> None:
         domain.load_map(spec)
     except (ValueError, TypeError, KeyError) as exc:
         err(path, f"a {domain.name} instance", one_line(exc))
+        return
+    if sound is not None and seen is not None:
+        sound.add(seen)
 
 
 def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> None:

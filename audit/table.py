@@ -26,6 +26,7 @@ __all__ = ["BOOL", "FLOAT64", "INT64", "NULLABLE_INT", "OBJECT", "STR", "UINT64"
 INT64, UINT64, FLOAT64, BOOL, STR, OBJECT, NULLABLE_INT = (
     "int64", "uint64", "float64", "bool", "str", "object", "Int64")
 _PLAIN = (bool, int, float, str, type(None))
+_PLAIN_TYPES = frozenset(_PLAIN)
 
 
 def _missing(value: Any) -> bool:
@@ -43,30 +44,30 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def column_dtype(values: Sequence[Any]) -> str:
+def column_dtype(values: Sequence[Any], types: set[type] | None = None) -> str:
     """Return the dtype pandas gives a column of these plain scalars (its inference rules).
 
     Integers fit int64, else uint64, else the column is object; with floats or with a gap
     they become float64 (if they fit either); booleans with a gap or with anything else,
-    and mixed kinds, are object; text with gaps is pandas's str.
+    and mixed kinds, are object; text with gaps is pandas's str. `types`: the set of the
+    values' types, if known.
     """
     if not values:
         return OBJECT
-    types = set(map(type, values))
-    has_none = type(None) in types
+    types = set(map(type, values)) if types is None else set(types)
+    gaps = type(None) in types
     types.discard(type(None))
-    has_nan = float in types and any(v != v for v in values if type(v) is float)
-    if has_nan and all(v != v for v in values if type(v) is float):
-        types.discard(float)  # only NaN: gaps, no numbers
-    gaps = has_none or has_nan
+    if float in types and str in types and all(v != v for v in values if type(v) is float):
+        types.discard(float)  # text with NaN gaps (NaN is the only float)
+        gaps = True
     if not types:
-        return FLOAT64 if has_nan else OBJECT
+        return OBJECT
+    if types == {float}:
+        return FLOAT64
     if types == {bool}:
         return OBJECT if gaps else BOOL
     if types == {str}:
         return STR
-    if types == {float}:
-        return FLOAT64
     if int in types and types <= {int, float}:
         ints = [v for v in values if type(v) is int]
         low, high = min(ints), max(ints)
@@ -75,12 +76,16 @@ def column_dtype(values: Sequence[Any]) -> str:
         if float in types or gaps:
             return FLOAT64 if signed or unsigned else OBJECT
         return INT64 if signed else UINT64 if unsigned else OBJECT
-    return OBJECT
+    return OBJECT  # booleans with NaN, text with numbers, ...
 
 
-def _coerced(values: Sequence[Any], dtype: str) -> tuple[Any, ...]:
+def _coerced(values: Sequence[Any], dtype: str, types: set[type]) -> tuple[Any, ...]:
     """Return a column's values as pandas holds them: float64 as floats, NaN for each gap."""
     if dtype == FLOAT64:
+        if types == {float}:
+            return tuple(values)
+        if type(None) not in types:
+            return tuple(map(float, values))
         return tuple(math.nan if v is None else float(v) for v in values)
     if dtype == NULLABLE_INT:
         return tuple(None if _missing(v) else int(v) for v in values)
@@ -156,10 +161,12 @@ class RunsTable:
         cast = set(integer)
         for name in dict.fromkeys(names):
             values = data[name]
-            if not all(type(v) in _PLAIN for v in values):
+            types = set(map(type, values))
+            if not _PLAIN_TYPES.issuperset(types):
                 values = [_plain(v) for v in values]
-            dtype = NULLABLE_INT if name in cast else column_dtype(values)
-            typed[name], dtypes[name] = _coerced(values, dtype), dtype
+                types = set(map(type, values))
+            dtype = NULLABLE_INT if name in cast else column_dtype(values, types)
+            typed[name], dtypes[name] = _coerced(values, dtype, types), dtype
         return cls(names, typed, dtypes, tuple(json_columns), content_digest)
 
     @classmethod

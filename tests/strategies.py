@@ -6,12 +6,15 @@ import dataclasses
 import re
 import types
 import typing
+from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
 import yaml
 from hypothesis import strategies as st
 
-__all__ = ["MUTATIONS", "VALUE_CLAIM", "intervals", "json_values", "mutated_claim_file",
+__all__ = ["MUTATIONS", "VALUE_CLAIM", "intervals", "json_values", "jsonable_values",
+           "mutated_claim_file",
            "p_value_lists", "records", "table_columns", "yaml_scalars", "yaml_values"]
 
 # A minimal valid claim (toy solvers), the base of the bad-spec cases in several modules.
@@ -49,6 +52,21 @@ yaml_values = st.recursive(
                             st.dictionaries(st.text(max_size=10), inner, max_size=4)),
     max_leaves=20,
 )
+
+
+# --------------------------------------------------------------------------- cache keys
+
+# What `audit.cache.canonical_json` is given: JSON data with tuples, integer keys, NumPy
+# scalars and arrays and paths among it (run parameters, claim specs, figure options).
+_jsonable_leaves = (st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=5)
+                    | st.sampled_from([np.float64(1.5), np.int64(3), np.bool_(True),
+                                       Path("a/b"), np.array([1, 2])]))
+jsonable_values = st.recursive(
+    _jsonable_leaves,
+    lambda inner: (st.lists(inner, max_size=4) | st.lists(inner, max_size=4).map(tuple)
+                   | st.dictionaries(st.text(max_size=4) | st.integers(0, 20), inner,
+                                     max_size=4)),
+    max_leaves=25)
 
 
 # --------------------------------------------------------------------------- runs-table columns

@@ -10,6 +10,8 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from strategies import jsonable_values
 
 from audit.cache import (
     CACHE_FORMAT,
@@ -86,6 +88,31 @@ def test_default_dir_honours_the_environment(monkeypatch, tmp_path: Path) -> Non
 def test_keys_must_be_hex(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="'key' must be a hex digest"):
         Cache(tmp_path).path("../../etc/passwd")
+
+
+def _walked(value):
+    """`to_jsonable` as it was before its fast paths (issue 19): a walk of every item."""
+    if type(value) in (str, int, float, bool, type(None)):
+        return value
+    if isinstance(value, dict):
+        return {str(k): _walked(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_walked(v) for v in value]
+    if hasattr(value, "tolist") and callable(value.tolist):
+        return _walked(value.tolist())
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+@settings(max_examples=500, deadline=None)
+@given(jsonable_values)
+def test_canonical_json_is_the_walk_it_always_was(value) -> None:
+    # Run keys and seeds are SHA-256 of this text: one character moved and every cache
+    # entry is stale and every random stream moves.
+    assert canonical_json(value) == json.dumps(_walked(value), sort_keys=True,
+                                               separators=(",", ":"), ensure_ascii=True,
+                                               allow_nan=True)
 
 
 def test_canonical_json_is_order_independent() -> None:

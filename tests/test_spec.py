@@ -260,6 +260,21 @@ def test_a_domain_checks_its_instance_before_it_is_built(write_claim,
     assert plugin_with_large_bounds == [{"rows": 3}]  # the refused spec was never loaded
 
 
+def test_an_instance_many_claims_name_is_built_once_per_load(write_claim,
+                                                            plugin_with_large_bounds) -> None:
+    # Validation builds each instance to check it (issue 19: once per distinct spec per
+    # load, not once per mention); a refused one is reported wherever it is named.
+    twice = BIG.replace("maps: [1]", "maps: [{rows: 3}, {rows: 3}, 2]")
+    first = write_claim(twice)
+    write_claim(twice.replace("id: v", "id: w"))
+    assert len(spec.load_claims([first.parent])) == 2
+    assert plugin_with_large_bounds == [{"rows": 3}, 2]
+    spec.load_claims([first])  # the next load builds them again (an instance may be a file)
+    assert plugin_with_large_bounds == [{"rows": 3}, 2, {"rows": 3}, 2]
+    bad = write_claim(BIG.replace("maps: [1]", "maps: [{rows: 50}, {rows: 50}]"), "bad.yaml")
+    assert [re.search(r"maps\[\d\]", line)[0] for line in _errors(bad)] == ["maps[0]", "maps[1]"]
+
+
 def test_a_failing_instance_check_is_reported_not_raised(write_claim) -> None:
     from audit import registry
 

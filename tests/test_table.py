@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from strategies import table_columns
 
 from audit.table import RunsTable, as_table, column_dtype
-from tests.strategies import table_columns
 
 # Base columns as the engine gives them, a metric with gaps (ints become floats), one that is
 # a boolean in some runs only, text with commas, quotes and a line break, and JSON outputs.
