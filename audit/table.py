@@ -99,6 +99,8 @@ def _cells(values: Sequence[Any], dtype: str) -> list[str]:
         return ["" if v != v else repr(v) for v in values]
     if dtype in (INT64, UINT64, BOOL):
         return [str(v) for v in values]
+    if dtype == STR:  # text, and None or NaN for a gap
+        return [v if type(v) is str else "" for v in values]
     return ["" if _missing(v) else str(v) for v in values]
 
 
