@@ -152,6 +152,24 @@ def default_cache_dir() -> Path:
     return Path(os.environ.get(CACHE_ENV) or DEFAULT_CACHE_DIR)
 
 
+# The header line `Cache.put` writes (sorted keys, json.dumps's separators); any other
+# header is parsed as JSON and judged field by field.
+_HEADER_RE = re.compile(rb'\{"checksum": "([0-9a-f]{64})", "format": %d, "key": "([0-9a-f]+)", '
+                        rb'"size": (0|[1-9][0-9]*)\}' % CACHE_FORMAT)
+
+
+def _read(path: str) -> bytes:
+    """Return a file's bytes: two system calls for an entry, and no file object."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_BINARY", 0))
+    try:
+        chunks = []
+        while chunk := os.read(fd, 1 << 16):
+            chunks.append(chunk)
+    finally:
+        os.close(fd)
+    return b"".join(chunks)
+
+
 class Cache:
     """A folder of JSON payloads keyed by hex digest; `enabled=False` makes every lookup a miss."""
 
@@ -204,18 +222,22 @@ class Cache:
             return None
         path = self._file(key)
         try:
-            with open(path, "rb") as fh:
-                data = fh.read()
+            data = _read(path)
         except FileNotFoundError:
             self.misses += 1
             return None
         except OSError as exc:
             return self._invalid(path, f"unreadable ({exc})")
         head, _, body = data.partition(b"\n")
-        try:
-            header = json.loads(head)
-        except ValueError:
-            return self._invalid(path, "not valid JSON (truncated?)")
+        written = _HEADER_RE.fullmatch(head)
+        if written is not None:  # the header `put` writes, byte for byte: no JSON parse
+            header = {"checksum": written[1].decode(), "format": CACHE_FORMAT,
+                      "key": written[2].decode(), "size": int(written[3])}
+        else:
+            try:
+                header = json.loads(head)
+            except ValueError:
+                return self._invalid(path, "not valid JSON (truncated?)")
         fmt = header.get("format") if isinstance(header, dict) else None
         if fmt == _LEGACY_FORMAT and not body:
             return self._legacy(key, path, header, check)

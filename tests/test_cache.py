@@ -71,6 +71,22 @@ def test_damaged_entries_warn_and_miss(tmp_path: Path, damage, why) -> None:
     assert Cache(tmp_path).get(KEY) == {"metrics": {"x": 1.5}}
 
 
+def test_a_header_written_another_way_is_read_as_json(tmp_path: Path) -> None:
+    # `get` reads the header `put` writes without parsing it (issue 19); any other spelling
+    # of the same fields is parsed, and read as before.
+    cache = Cache(tmp_path)
+    checksum = cache.put(KEY, {"metrics": {"x": 1.5}})
+    path = cache.path(KEY)
+    head, body = path.read_bytes().split(b"\n", 1)
+    fields = json.loads(head)
+    path.write_bytes(json.dumps(dict(reversed(fields.items())), indent=1).replace("\n", " ")
+                     .encode() + b"\n" + body)
+    assert Cache(tmp_path).get_entry(KEY) == ({"metrics": {"x": 1.5}}, checksum)
+    path.write_bytes(head.replace(b'"size": ', b'"size": 1') + b"\n" + body)
+    with pytest.warns(CacheWarning, match="truncated"):
+        assert Cache(tmp_path).get(KEY) is None
+
+
 def test_disabled_cache_neither_reads_nor_writes(tmp_path: Path) -> None:
     Cache(tmp_path).put(KEY, {"metrics": {}})
     off = Cache(tmp_path / "other", enabled=False)
