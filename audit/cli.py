@@ -951,6 +951,11 @@ def _add_plugin_commands() -> None:
 
 def run() -> NoReturn:
     """Run the command line as the process's program and exit with main()'s code."""
+    # A verification allocates its containers in bursts and keeps nearly all of them (3 092
+    # cache entries parsed, the tables built): the collector's default, a pass per 700 new
+    # containers, walked them some 220 times (70 ms of a 1.3 s warm run). A pass per 100 000
+    # still collects what little cyclic garbage there is, long before it costs memory.
+    gc.set_threshold(100_000, 10, 10)
     code = main()
     # Nothing runs after this but the interpreter's shutdown, whose garbage collections walk
     # every object again (0.1-0.2 s after a verification): freezing them skips that walk.

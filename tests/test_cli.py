@@ -90,22 +90,26 @@ def test_version(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_the_program_exits_with_mains_code_its_heap_frozen_for_shutdown() -> None:
-    # `python -m audit` and the console script run `cli.run`: main's exit code, then the
-    # objects frozen so shutdown's collections skip them; exit handlers still run.
+    # `python -m audit` and the console script run `cli.run`: the collector's passes spaced
+    # out, main's exit code, then the objects frozen so shutdown's collections skip them;
+    # exit handlers still run.
     code = ("import atexit, gc, sys\n"
-            "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 0))\n"
+            "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 0,"
+            " gc.get_threshold()[0]))\n"
             "sys.argv = ['audit', 'no-such-command']\n"
             "from audit.cli import run\n"
             "run()\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=_env(), cwd=ROOT, check=False)
-    assert out.returncode == ExitCode.USAGE and out.stdout.strip() == "frozen True"
+    assert out.returncode == ExitCode.USAGE and out.stdout.strip() == "frozen True 100000"
 
 
 def test_main_leaves_the_collector_alone() -> None:
     import gc
 
+    threshold = gc.get_threshold()
     assert cli.main(["--version"]) == ExitCode.OK and gc.get_freeze_count() == 0
+    assert gc.get_threshold() == threshold
 
 
 def test_verify_exits_0_and_writes_results(tmp_path: Path, capsys) -> None:
