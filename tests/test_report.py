@@ -9,6 +9,8 @@ import importlib
 import json
 import os
 import re
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from html.parser import HTMLParser
 from pathlib import Path
@@ -351,6 +353,41 @@ def test_junit_maps_verdicts_to_outcomes(report_dir: Path) -> None:
 
 
 # --------------------------------------------------------------------------- atomic writes
+
+
+_RENDER = ("import sys\n"
+           "sys.path.insert(0, {tests!r})\n"
+           "from test_report import R, load_figures, load_results, load_runs\n"
+           "from audit.report import build_report, html, markdown\n"
+           "vm = build_report(R(load_results()), load_runs(), figures=load_figures())\n"
+           "print(len(html.render_html(vm)), len(markdown.render_markdown(vm)))\n"
+           "sys.stdout.write(html.render_html(vm) + markdown.render_markdown(vm))\n")
+
+
+def _render_in_a_process(tmp: Path) -> str:
+    """Render the fixture's page and Markdown in a fresh process whose temporary dir is `tmp`."""
+    env = {**os.environ, "TMPDIR": str(tmp)}
+    code = _RENDER.format(tests=str(Path(__file__).parent))
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True, cwd=Path(__file__).parents[1])
+    return out.stdout
+
+
+def test_templates_compiled_by_an_earlier_run_render_the_same(tmp_path: Path) -> None:
+    # The compiled templates are kept between runs (issue 19), in Jinja's private folder
+    # under the temporary directory; a run that reads them renders exactly what a compile does.
+    first = _render_in_a_process(tmp_path)
+    (folder,) = tmp_path.glob("_jinja2-cache-*")
+    kept = sorted(folder.glob("__audit_*.cache"))
+    assert len(kept) == 3 and oct(folder.stat().st_mode & 0o777) == "0o700"
+    assert _render_in_a_process(tmp_path) == first
+    for entry in kept:  # damaged entries: compiled again, rendered the same
+        entry.write_bytes(entry.read_bytes()[:40])
+    assert _render_in_a_process(tmp_path) == first
+    elsewhere = tmp_path / "other"
+    elsewhere.mkdir()
+    (elsewhere / folder.name).write_text("not a folder")  # Jinja refuses it: no cache
+    assert _render_in_a_process(elsewhere) == first
 
 
 def test_failed_render_leaves_previous_report_intact(tmp_path: Path,

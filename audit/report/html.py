@@ -6,9 +6,10 @@ from collections.abc import Iterable
 from functools import cache, lru_cache
 from typing import Any
 
-from jinja2 import Environment, PackageLoader, StrictUndefined
+from jinja2 import Environment
 from markupsafe import Markup, escape
 
+from audit.report import templating
 from audit.report.controls import show_controls
 from audit.report.viewmodels import ReportVM
 
@@ -44,16 +45,8 @@ def _td(cell: Any) -> str:
 @cache
 def environment() -> Environment:
     """Return the Jinja2 environment for HTML: package templates, autoescaping always on."""
-    env = Environment(
-        loader=PackageLoader("audit.report", "templates"),
-        # Every template here produces HTML, whatever its .j2 name says: escape everything.
-        autoescape=True,
-        finalize=_finalize,
-        undefined=StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-        keep_trailing_newline=True,
-    )
+    # Every template here produces HTML, whatever its .j2 name says: escape everything.
+    env = templating.environment(__file__, autoescape=True, finalize=_finalize)
     env.filters["table_rows"] = table_rows
     return env
 

@@ -6,8 +6,9 @@ import re
 from functools import cache
 from typing import Any
 
-from jinja2 import Environment, PackageLoader, StrictUndefined
+from jinja2 import Environment
 
+from audit.report import templating
 from audit.report.controls import show_controls
 from audit.report.viewmodels import ReportVM
 
@@ -54,15 +55,7 @@ def environment() -> Environment:
     """Return the Jinja2 environment for Markdown: every printed value Markdown-escaped."""
     # HTML autoescaping is the wrong escaping for Markdown; `finalize` does Markdown's instead,
     # so a template cannot print claim text unescaped by forgetting a filter.
-    return Environment(
-        loader=PackageLoader("audit.report", "templates"),
-        autoescape=False,
-        finalize=_finalize,
-        undefined=StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-        keep_trailing_newline=True,
-    )
+    return templating.environment(__file__, autoescape=False, finalize=_finalize)
 
 
 def render_markdown(vm: ReportVM) -> str:
