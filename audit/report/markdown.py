@@ -22,7 +22,7 @@ TEMPLATE = "report.md.j2"
 # in a PR. Characters that only matter at the start of a line (`-`, `+`, `1.`) are left alone:
 # the template never starts a line with a value.
 _BACKSLASHED = re.compile(r"([\\`*_\[\]|~$#])")
-_ENTITIES = {"&": "&amp;", "<": "&lt;", ">": "&gt;", "@": "&#64;"}
+_ENTITIES = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;", "@": "&#64;"})
 
 
 class MdSafe(str):
@@ -38,7 +38,7 @@ def md_escape(text: Any) -> str:
     # Backslashes first: the entities inserted next contain `#`, which must stay bare.
     # Controls first, shown as escapes (`\x1b`) whose backslash is then escaped like any other.
     s = _BACKSLASHED.sub(r"\\\1", show_controls(str(text)))
-    s = "".join(_ENTITIES.get(ch, ch) for ch in s)
+    s = s.translate(_ENTITIES)
     # Collapse newlines: a line break would end a table row or a list item.
     return re.sub(r"\s+", " ", s).strip()
 
