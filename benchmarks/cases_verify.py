@@ -43,6 +43,7 @@ class VerifyRun:
 
     returncode: int
     wall_s: float
+    cpu_s: float  # user + system of the verify process and the workers it waited for
     maxrss_bytes: int  # largest single process (verify or a waited-for worker)
     tree_peak_bytes: int  # sampled peak of the summed RSS of the whole process tree
     hits: int
@@ -120,7 +121,8 @@ def verify_once(cache_dir: Path, out_dir: Path, select: str | None = None,
         raise RuntimeError(f"audit verify exited {proc.returncode}: "
                            f"{stderr.decode(errors='replace')[-2000:]}")
     report = json.loads((out_dir / "results.json").read_text(encoding="utf-8"))
-    return VerifyRun(proc.returncode, wall, int(usage.ru_maxrss) * 1024, peak[0],
+    return VerifyRun(proc.returncode, wall, usage.ru_utime + usage.ru_stime,
+                     int(usage.ru_maxrss) * 1024, peak[0],
                      int(report["cache"]["hits"]), int(report["cache"]["misses"]),
                      len(report["claims"]), select is not None)
 
@@ -170,7 +172,7 @@ def _warm(ctx: _Ctx) -> VerifyRun:
 
 def _figures(run: VerifyRun) -> dict[str, float]:
     return {"claims": run.claims, "subset": float(run.subset), "hits": run.hits,
-            "misses": run.misses,
+            "misses": run.misses, "cpu_s": round(run.cpu_s, 3),
             "maxrss_MiB": round(run.maxrss_bytes / MIB, 1),
             "tree_peak_MiB": round(run.tree_peak_bytes / MIB, 1)}
 
@@ -202,8 +204,8 @@ def _cold_setup(quick: bool) -> _Ctx:
 @case(name="verify_warm",
       description="audit verify claims/ again, every run a cache hit, --jobs 2 "
                   "(quick: one A* claim)",
-      product=_warm, work=lambda run: run.hits, unit="runs", target="<= 2 s",
-      met=_met(2.0), figures=_figures, warmup=False, repeats=3)
+      product=_warm, work=lambda run: run.hits, unit="runs", target="<= 1 s",
+      met=_met(1.0), figures=_figures, warmup=False, repeats=5)
 def _warm_setup(quick: bool) -> _Ctx:
     return _setup(quick, warm=True)
 

@@ -168,3 +168,34 @@ def test_schedule_replay_puts_a_long_tail_first() -> None:
     new = schedule.makespan(execution._chunks(runs, 2), seconds, 2)
     assert old >= 20.0  # the DQN chunk (20 runs) on one worker, after the cheap ones
     assert new <= (20 + 1.4) / 2 + 1.0  # within one run of the ideal split
+
+
+def _report(folder: Path, ids: list[str], seconds: list[str], *, title: str = "t",
+            created: str = "2026-01-01T00:00:00+00:00") -> Path:
+    """Write a small report folder naming runs `ids` (the files warm.compare_reports reads)."""
+    folder.mkdir()
+    rows = "".join(f"{i},c,astar,map 1,{{}},,True,d{n:015d},{s}\n"
+                   for n, (i, s) in enumerate(zip(ids, seconds, strict=True)))
+    (folder / "runs.csv").write_text("run_id,claim_ids,solver,instance,params,seed,cache_hit,"
+                                     "instance_digest,seconds\n" + rows)
+    (folder / "results.json").write_text(json.dumps(
+        {"created": created, "wall_time_s": 1.0, "environment": {"git_commit": "x"},
+         "claims": [{"id": "c", "title": title, "runs": ids}]}))
+    (folder / "index.html").write_text(f"<td>{' '.join(ids)}</td><dd>{created}</dd>")
+    (folder / "report.md").write_text(f"- Date: {created[:10]} {created[11:16]} UTC\n")
+    (folder / "junit.xml").write_text(f'<testsuites time="{seconds[0]}"/>')
+    return folder
+
+
+def test_warm_comparison_tells_volatile_fields_renamed_runs_and_real_changes(
+        tmp_path: Path) -> None:
+    from benchmarks.warm import compare_reports
+
+    ids, new_ids = ["a" * 16, "b" * 16], ["c" * 16, "d" * 16]
+    before = _report(tmp_path / "before", ids, ["0.5", "0.25"])
+    same = _report(tmp_path / "same", ids, ["0.5", "0.25"], created="2026-02-02T10:11:12+00:00")
+    assert compare_reports(before, same) == ([], {})
+    renamed = _report(tmp_path / "renamed", new_ids, ["0.5", "0.75"])
+    assert compare_reports(before, renamed) == (["runs.csv"], {"run_id": 2, "seconds": 1})
+    changed = _report(tmp_path / "changed", ids, ["0.5", "0.25"], title="another")
+    assert compare_reports(before, changed) == (["results.json"], {})
