@@ -106,27 +106,12 @@ def test_keys_must_be_hex(tmp_path: Path) -> None:
         Cache(tmp_path).path("../../etc/passwd")
 
 
-def _walked(value):
-    """`to_jsonable` as it was before its fast paths (issue 19): a walk of every item."""
-    if type(value) in (str, int, float, bool, type(None)):
-        return value
-    if isinstance(value, dict):
-        return {str(k): _walked(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_walked(v) for v in value]
-    if hasattr(value, "tolist") and callable(value.tolist):
-        return _walked(value.tolist())
-    if isinstance(value, Path):
-        return str(value)
-    return value
-
-
 @settings(max_examples=500, deadline=None)
 @given(jsonable_values)
 def test_canonical_json_is_the_walk_it_always_was(value) -> None:
     # Run keys and seeds are SHA-256 of this text: one character moved and every cache
     # entry is stale and every random stream moves.
-    assert canonical_json(value) == json.dumps(_walked(value), sort_keys=True,
+    assert canonical_json(value) == json.dumps(_to_jsonable_per_item(value), sort_keys=True,
                                                separators=(",", ":"), ensure_ascii=True,
                                                allow_nan=True)
 
