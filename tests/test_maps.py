@@ -220,6 +220,25 @@ def test_reachable_agrees_with_networkx_and_astar(seed: int) -> None:
     assert grid.reachable() == expected == astar(grid, actions=4).success
 
 
+@pytest.mark.parametrize("seed", range(60))
+def test_reachable_agrees_with_networkx_on_any_grid(seed: int) -> None:
+    # Rectangular grids, a start and a goal anywhere (the search runs over a flat list).
+    import networkx as nx
+
+    rng = np.random.default_rng(1000 + seed)
+    rows, cols = (int(n) for n in rng.integers(1, 9, size=2))
+    if rows * cols < 2:
+        cols = 2
+    obstacles = rng.random((rows, cols)) < 0.4
+    cells = rng.choice(rows * cols, size=2, replace=False)
+    start, goal = (tuple(int(v) for v in divmod(int(c), cols)) for c in cells)
+    obstacles[start] = obstacles[goal] = False
+    grid = GridMap(obstacles, start, goal)
+    g = nx.grid_2d_graph(rows, cols)
+    g.remove_nodes_from([tuple(map(int, c)) for c in np.argwhere(obstacles)])
+    assert grid.reachable() == nx.has_path(g, start, goal)
+
+
 def test_a_random_map_is_drawn_once_per_process_per_argument_set() -> None:
     # Validation and planning both resolve a claim's maps: the second asks for the same map.
     a, b = GridMap.random(30, 0.25, 7), GridMap.random(30, 0.25, 7)

@@ -5,7 +5,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-from collections import deque
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -157,7 +156,7 @@ class GridMap:
         if len(widths) != 1:
             raise ValueError(f"'ascii' rows must all have one width (got widths {sorted(widths)})")
         grid = np.array([list(r) for r in rows])
-        unknown = sorted(set(np.unique(grid)) - set("#.SG"))
+        unknown = sorted(set("".join(rows)) - set("#.SG"))
         if unknown:
             raise ValueError(f"'ascii' may only use '#', '.', 'S', 'G' (got {''.join(unknown)!r})")
         starts, goals = np.argwhere(grid == "S"), np.argwhere(grid == "G")
@@ -198,19 +197,29 @@ class GridMap:
 
     def reachable(self) -> bool:
         """Return whether the goal is reachable from the start by cardinal moves (static map)."""
-        blocked = self.obstacles
-        rows, cols = blocked.shape
-        seen = np.zeros_like(blocked, dtype=bool)
-        seen[self.start] = True
-        frontier = deque([self.start])
+        rows, cols = self.obstacles.shape
+        # Breadth first over a flat list of the free cells: Python's list indexing, several
+        # times faster than NumPy's per-cell indexing (a warm verification draws its random
+        # maps, up to 100x100, once per process).
+        free = [not b for b in self.obstacles.ravel().tolist()]
+        start, goal = self.start[0] * cols + self.start[1], self.goal[0] * cols + self.goal[1]
+        free[start] = False  # a cell leaves `free` when it is first reached
+        frontier = [start]
         while frontier:
-            r, c = frontier.popleft()
-            if (r, c) == self.goal:
-                return True
-            for nr, nc in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
-                if 0 <= nr < rows and 0 <= nc < cols and not blocked[nr, nc] and not seen[nr, nc]:
-                    seen[nr, nc] = True
-                    frontier.append((nr, nc))
+            reached = []
+            for i in frontier:
+                if i == goal:
+                    return True
+                c = i % cols
+                for j in (i - cols, i + cols):
+                    if 0 <= j < rows * cols and free[j]:
+                        free[j] = False
+                        reached.append(j)
+                for j in ((i - 1,) if c > 0 else ()) + ((i + 1,) if c < cols - 1 else ()):
+                    if free[j]:
+                        free[j] = False
+                        reached.append(j)
+            frontier = reached
         return False
 
     @property
