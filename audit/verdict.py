@@ -309,7 +309,7 @@ def _ci(
         return estimate, stats.Interval(
             math.nan, math.nan, "none: every run of the stochastic solver agrees, so its "
             "spread cannot be estimated"), False
-    if how in ("mean", "sum") and single and binary and how == "mean":
+    if single and binary and how == "mean":
         pooled = np.concatenate(list(cells))
         return estimate, stats.proportion_interval(round(pooled.sum()), pooled.size,
                                                    level=CI_LEVEL), False
