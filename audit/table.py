@@ -38,9 +38,9 @@ def _plain(value: Any) -> Any:
     """Return a scalar as its plain Python type (NumPy scalars, subclasses of str or int)."""
     if hasattr(value, "item") and not isinstance(value, str):
         value = value.item()
-    for kind in _PLAIN:
+    for kind in (bool, int, float, str):  # bool first: a bool is an int too
         if isinstance(value, kind):
-            return kind(value) if kind is not type(None) else None
+            return kind(value)
     return value
 
 

@@ -90,6 +90,17 @@ def test_any_table_is_typed_and_written_as_pandas_does(columns: list[list], n_js
     pd.testing.assert_frame_equal(table.to_pandas(), frame)
 
 
+def test_numpy_scalars_are_read_as_the_plain_values_they_hold() -> None:
+    import numpy as np
+
+    data = {"i": [np.int64(3), np.int64(-1)], "f": [np.float64(0.1), math.nan],
+            "b": [np.bool_(True), np.bool_(False)], "s": [np.str_("x"), None]}
+    table = RunsTable.build(data)
+    assert table.dtypes == {"i": "int64", "f": "float64", "b": "bool", "s": "str"}
+    assert table.to_csv() == "i,f,b,s\n3,0.1,True,x\n-1,,False,\n"
+    assert type(table["i"][0]) is int and type(table["b"][0]) is bool
+
+
 def test_a_dataframe_is_read_with_its_dtypes() -> None:
     frame = _frame(FIXTURE)
     frame.attrs["json_columns"] = list(JSON)
