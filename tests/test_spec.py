@@ -19,7 +19,10 @@ from audit import documents, spec
 from audit.errors import SpecError, SpecErrors
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
-LINE = re.compile(r"^(?P<file>.+):(?P<line>\d+|\?): (?P<field>\S+): expected .+, got .+$")
+# A field is a dotted path whose odd keys are quoted in brackets (`conditions[' ']`): a
+# key may hold a space, the path is still one token to a reader.
+LINE = re.compile(r"^(?P<file>.+):(?P<line>\d+|\?): (?P<field>(?:\['[^']*'\]|[^\s\[]|\[\d+\])+)"
+                  r": expected .+, got .+$")
 
 
 
@@ -392,6 +395,19 @@ def test_loader_raises_only_spec_errors(tmp_path_factory, value) -> None:
         spec.load_claims([path])
     except SpecErrors as exc:
         assert all(LINE.match(line) for line in exc.lines())
+
+
+def test_a_condition_named_by_a_space_is_reported_in_one_line(tmp_path) -> None:
+    # Hypothesis found this: the field `conditions[' ']` holds a space.
+    base = yaml.safe_load(VALUE_CLAIM)
+    base["conditions"] = {" ": 0}
+    path = tmp_path / "c.yaml"
+    path.write_text(json.dumps(base), encoding="utf-8")
+    with pytest.raises(SpecErrors) as err:
+        spec.load_claims([path])
+    lines = err.value.lines()
+    assert any("conditions[' ']" in line for line in lines), lines
+    assert all(LINE.match(line) for line in lines), lines
 
 
 @settings(max_examples=40, deadline=None,
