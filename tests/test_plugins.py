@@ -322,8 +322,10 @@ def test_a_plugin_the_workers_cannot_import_is_named_in_one_line(tmp_path: Path)
 
 
 def _start(cmd: list[str], env: dict[str, str], log: Path) -> subprocess.Popen:
-    return subprocess.Popen(cmd, env=env, stdout=log.open("w"), stderr=subprocess.STDOUT,
-                            start_new_session=True)
+    # The child keeps its own copy of the log's descriptor: ours is closed at once.
+    with log.open("w") as out:
+        return subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT,
+                                start_new_session=True)
 
 
 @pytest.fixture
