@@ -291,9 +291,9 @@ def _ci(
     Wilson for the success rate of one condition, the studentised bootstrap for the mean
     of one condition (BOOTSTRAP_T_MIN_RUNS or more runs per map), a delta-method Student-t
     interval for comparisons of means and small samples (Agresti–Caffo variances for 0/1
-    metrics), interpolated order statistics for the
-    median of one condition, else the bootstrap. A resampled interval whose endpoint's
-    Monte-Carlo range holds an edge of `band` is redrawn with more resamples.
+    metrics), interpolated order statistics for the median of one condition, else the
+    bootstrap. A resampled interval whose endpoint's Monte-Carlo range holds an edge of
+    `band` is redrawn with more resamples.
     """
     with np.errstate(all="ignore"):
         estimate = float(statistic(*cells, axis=-1))
