@@ -41,6 +41,7 @@ __all__ = [
     "pooled_sd_interval",
     "power",
     "proportion_interval",
+    "stratified_proportion_interval",
     "quantile_mc_range",
     "seeds_for_power",
     "seeds_for_tost",
@@ -696,6 +697,36 @@ def proportion_interval(successes: int, n: int, *, level: float = 0.95,
     lo, hi = proportion_confint(int(successes), int(n), alpha=1 - level, method=method)
     name = {"wilson": "Wilson", "beta": "Clopper-Pearson"}.get(method, method)
     return Interval(float(lo), float(hi), name)
+
+
+def stratified_proportion_interval(cells: Sequence[np.ndarray], *, level: float = 0.95
+                                   ) -> Interval:
+    """Return the Wilson interval of a success rate pooled over strata, at its effective n.
+
+    The pooled count's binomial variance overstates the rate's when the strata (maps)
+    differ, so plain Wilson over-covers (97-98 % over maps whose rates are uniform on
+    [0.05, 0.95]). The design effect, the stratified variance sum w_h^2 p_h(1-p_h)/n_h
+    (w_h = n_h/N) over the binomial p(1-p)/N, both with Agresti–Caffo proportions (one
+    success and one failure added per stratum, so an all-success stratum is not a zero
+    variance), gives the effective sample size N/deff at which Wilson is taken (the
+    design-effect Wilson interval of survey sampling: Korn & Graubard 1998, Dean & Pagano
+    2015). Strata with equal counts give deff = 1: plain Wilson; one stratum is plain Wilson.
+    """
+    counts = np.array([float(np.sum(c)) for c in cells])
+    sizes = np.array([float(np.size(c)) for c in cells])
+    n, x = float(sizes.sum()), float(counts.sum())
+    if len(cells) == 1:
+        return proportion_interval(round(x), round(n), level=level)
+    tilde = (counts + 1.0) / (sizes + 2.0)
+    overall = (x + len(cells)) / (n + 2.0 * len(cells))
+    stratified = float(np.sum((sizes / n) ** 2 * tilde * (1 - tilde) / sizes))
+    deff = stratified / (overall * (1 - overall) / n)
+    n_eff = n / deff
+    from statsmodels.stats.proportion import proportion_confint
+
+    lo, hi = proportion_confint(x / n * n_eff, n_eff, alpha=1 - level, method="wilson")
+    return Interval(float(lo), float(hi), f"Wilson, stratified by map (effective n "
+                    f"{n_eff:.3g} of {n:.0f} runs)")
 
 
 def _cell_variance(cell: np.ndarray, binary: bool) -> float:

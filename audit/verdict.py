@@ -310,9 +310,7 @@ def _ci(
             math.nan, math.nan, "none: every run of the stochastic solver agrees, so its "
             "spread cannot be estimated"), False
     if single and binary and how == "mean":
-        pooled = np.concatenate(list(cells))
-        return estimate, stats.proportion_interval(round(pooled.sum()), pooled.size,
-                                                   level=CI_LEVEL), False
+        return estimate, stats.stratified_proportion_interval(cells, level=CI_LEVEL), False
     if how in ("mean", "sum") and (binary or not single or min(c.size for c in stochastic)
                                    < BOOTSTRAP_T_MIN_RUNS):
         return estimate, stats.delta_t_interval(cells, statistic, level=CI_LEVEL, binary=binary,

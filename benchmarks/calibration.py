@@ -1,6 +1,7 @@
 """Calibrate the statistics: error rates and coverage of the product's own verdicts.
 
-    python -m benchmarks.calibration [--reps 2000] [--quick] [--jobs N] [--write] [--json FILE]
+    python -m benchmarks.calibration [--reps 2000] [--max-reps 8000] [--quick] [--jobs N]
+                                     [--write] [--json FILE]
     python -m benchmarks.calibration --from FILE --write   # the table of a recorded run
 
 Synthetic solvers are registered through the plugin API, as a third party would
@@ -8,7 +9,9 @@ Synthetic solvers are registered through the plugin API, as a third party would
 engine hands it (`audit.engine.run_seed` of its run identity), and every replicate is
 decided by `audit.verdict.evaluate_block`, the function `audit verify` uses. Each figure
 is a rate over `--reps` replicates with its Monte-Carlo standard error
-sqrt(r (1 - r) / reps). `--write` replaces the table in docs/statistics.md and the summary
+sqrt(r (1 - r) / reps); a cell whose 99 % Monte-Carlo range still holds an edge of its
+target gets more replicates (doubling, up to `--max-reps`), so that a verdict of "met" or
+"not met" is not decided by Monte-Carlo noise. `--write` replaces the table in docs/statistics.md and the summary
 the report's header shows (audit/calibration.json).
 """
 
@@ -32,7 +35,7 @@ from audit.params import Metric
 from audit.plan import run_seed
 from audit.registry import DomainInfo, SolverInfo
 
-__all__ = ["Cell", "main", "register", "run"]
+__all__ = ["Cell", "library_skewness", "main", "register", "run"]
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "statistics.md"
@@ -41,6 +44,10 @@ START, END = "<!-- calibration:start -->", "<!-- calibration:end -->"
 PERMUTATIONS = 2000  # per replicate: p's Monte-Carlo se <= 0.005 at alpha 0.05
 MAP_OFFSETS = (0.0, 0.7, -0.4, 1.3)  # fixed map effects (sd about 1 after scaling)
 BERNOULLI_P = (0.24, 0.10, 0.40, 0.30)  # per-map success rates, first = the 1-map case
+# Gamma runs of shape 4 have skewness 2 / sqrt(4) = 1: the 90th percentile of the |sample
+# skewness| of the claim library's non-binary samples that a mean reads (`--skewness`).
+GAMMA_SHAPE = 4.0
+MC_Z = 2.576  # a cell is settled once its 99 % Monte-Carlo range clears its target's edges
 
 
 # --------------------------------------------------------------------------- the plugin
@@ -53,7 +60,7 @@ def _load_map(spec_: Any) -> dict[str, Any]:
 def _calib(map_obj: dict[str, Any], *, seed: int | None, dist: str = "normal",
            shift: float = 0.0, map_effect: float = 0.0, rep: int = 0, arm: str = "a",
            ps: list[float] | None = None) -> dict[str, float]:
-    """Return one synthetic run's value: normal, lognormal, exponential or Bernoulli.
+    """Return one synthetic run's value: normal, lognormal, exponential, gamma or Bernoulli.
 
     Seeded as documented. `rep` and `arm` only name the run (replicate, condition): two
     conditions that are the same run identity would be the same runs, as in `audit verify`.
@@ -68,6 +75,8 @@ def _calib(map_obj: dict[str, Any], *, seed: int | None, dist: str = "normal",
         return {"score": float(rng.lognormal(location, 1.0))}
     if dist == "exponential":
         return {"score": float(rng.exponential(math.exp(location)))}
+    if dist == "gamma":  # mean exp(location), as the exponential's
+        return {"score": float(rng.gamma(GAMMA_SHAPE, math.exp(location) / GAMMA_SHAPE))}
     p = ps[i] if ps is not None else min(1.0, BERNOULLI_P[i if map_effect else 0] + shift)
     return {"score": float(rng.random() < p)}
 
@@ -116,13 +125,33 @@ def _block(kind: str, **fields: Any) -> Any:
 
 @dataclass(frozen=True)
 class Cell:
-    """One line of the table: what is measured, its target and how one replicate goes."""
+    """One line of the table: what is measured, its target and how one replicate goes.
+
+    `bounds` is the target range of the rate (None: unbounded on that side); a cell
+    without bounds is reported, not judged.
+    """
 
     section: str
     label: str
     target: str
-    ok: Callable[[float], bool]
+    bounds: tuple[float | None, float | None] | None
     replicate: Callable[[int], bool]  # rep -> the event counted
+
+    def ok(self, rate: float) -> bool:
+        """Return whether `rate` meets the target (a reported cell always does)."""
+        if self.bounds is None:
+            return True
+        lo, hi = self.bounds
+        return (lo is None or rate >= lo) and (hi is None or rate <= hi)
+
+    def settled(self, rate: float, reps: int) -> bool:
+        """Return whether the rate's 99 % Monte-Carlo range lies clear of the target's edges."""
+        if self.bounds is None:
+            return True
+        # Agresti–Coull's rate, so that 0 or all of the replicates is no certainty.
+        tilde = (rate * reps + 2) / (reps + 4)
+        half = MC_Z * math.sqrt(tilde * (1 - tilde) / reps)
+        return all(e is None or not rate - half <= e <= rate + half for e in self.bounds)
 
 
 def _significance(dist: str, seeds: int, maps: int, effect: float, shift: float = 0.0,
@@ -165,7 +194,7 @@ def _coverage(dist: str, how: str, seeds: int, maps: int, varied_p: bool = False
         truth = float(np.mean([effect * o for o in MAP_OFFSETS[:maps]]))  # mean = median
     elif dist == "lognormal":
         truth = float(np.mean([math.exp(effect * o + 0.5) for o in MAP_OFFSETS[:maps]]))
-    elif dist == "exponential":
+    elif dist in ("exponential", "gamma"):
         truth = float(np.mean([math.exp(effect * o) for o in MAP_OFFSETS[:maps]]))
     else:
         truth = float(np.mean(BERNOULLI_P[:maps]) if maps > 1 else BERNOULLI_P[0])
@@ -213,38 +242,41 @@ def cells(quick: bool = False) -> Iterator[Cell]:
     for dist in ("normal", "lognormal", "bernoulli"):
         discrete = dist == "bernoulli"
         target = "<= 5 %" if discrete else "4-6 %"
-        ok = (lambda r: r <= 0.05) if discrete else (lambda r: 0.04 <= r <= 0.06)
+        bounds = (None, 0.05) if discrete else (0.04, 0.06)
         for seeds in seeds_list:
             for maps, effect in ((1, 0.0), (4, 0.0), (4, 1.0)):
                 if quick and (dist != "normal" or maps == 1):
                     continue
                 yield Cell("false positives (significance, alpha 0.05)",
                            f"{dist}, {seeds} seeds x {maps} map{'s' * (maps > 1)}"
-                           f"{', map effects' if effect else ''}", target, ok,
+                           f"{', map effects' if effect else ''}", target, bounds,
                            _significance(dist, seeds, maps, effect))
     if not quick:
         for pooled in (False, True):
             yield Cell("power at a stated effect (0.4 sd, 10 seeds x 4 maps, map effects)",
                        "pooled (before)" if pooled else "stratified (now)", "stratified > pooled",
-                       lambda r: True, _significance("normal", 10, 4, 1.0, 0.4, pooled))
+                       None, _significance("normal", 10, 4, 1.0, 0.4, pooled))
     for seeds in seeds_list:
         for dist, how, maps, varied in (
                 ("normal", "mean", 1, False), ("normal", "mean", 4, False),
-                ("lognormal", "mean", 1, False), ("exponential", "mean", 1, False),
-                ("normal", "median", 1, False), ("bernoulli", "mean", 1, True),
-                ("bernoulli", "mean", 4, True), ("bernoulli", "mean", 1, False)):
-            if quick and (how != "mean" or dist in ("lognormal", "exponential") or (not varied
-                          and dist == "bernoulli")):
+                ("gamma", "mean", 1, False), ("exponential", "mean", 1, False),
+                ("lognormal", "mean", 1, False), ("normal", "median", 1, False),
+                ("bernoulli", "mean", 1, True), ("bernoulli", "mean", 4, True),
+                ("bernoulli", "mean", 1, False)):
+            if quick and (how != "mean" or dist in ("lognormal", "exponential", "gamma")
+                          or (not varied and dist == "bernoulli")):
                 continue
             what = "success rate" if dist == "bernoulli" else how
             if dist == "bernoulli":
                 what += (", p uniform on [0.05, 0.95] per map" if varied else
                          f", p = {BERNOULLI_P[0]} fixed")
+            if dist == "gamma":
+                what += f" (shape {GAMMA_SHAPE:g}, skewness {2 / math.sqrt(GAMMA_SHAPE):g})"
             fixed_p = dist == "bernoulli" and not varied
             yield Cell("coverage of the 95 % interval", f"{what}, {dist}, {seeds} seeds x "
                        f"{maps} map{'s' * (maps > 1)}",
                        "reported (saw-tooth in p)" if fixed_p else "93-97 %",
-                       (lambda r: True) if fixed_p else (lambda r: 0.93 <= r <= 0.97),
+                       None if fixed_p else (0.93, 0.97),
                        _coverage(dist, how, seeds, maps, varied))
     for kind in ("value",) if quick else ("value", "comparison"):
         for seeds in seeds_list:
@@ -253,33 +285,49 @@ def cells(quick: bool = False) -> Iterator[Cell]:
                                           ("at the edge", 1.0, "reproduced")):
                 yield Cell(f"verdict errors of {kind} claims (band ±1, run sd 2)",
                            f"truth {where}, {seeds} seeds: {counted}", "<= 5 %",
-                           lambda r: r <= 0.05, _band(kind, seeds, truth, counted))
+                           (None, 0.05), _band(kind, seeds, truth, counted))
 
 
-def _replicates(fn: Callable[[int], bool], reps: int, offset: int) -> float:
-    """Return the share of `reps` replicates for which `fn` holds (each its own run ids)."""
-    return sum(bool(fn(offset + r)) for r in range(reps)) / reps
+def _count(fn: Callable[[int], bool], start: int, stop: int, offset: int) -> int:
+    """Return how many replicates start..stop-1 `fn` counts (each its own run ids)."""
+    return sum(bool(fn(offset + r)) for r in range(start, stop))
 
 
-def _run_cell(index: int, reps: int, quick: bool) -> dict[str, Any]:
-    """Return the row of cell `index` (in a worker: registers the plugin first)."""
+def _run_cell(index: int, reps: int, quick: bool, max_reps: int | None = None
+              ) -> dict[str, Any]:
+    """Return the row of cell `index` (in a worker: registers the plugin first).
+
+    While the rate's 99 % Monte-Carlo range holds an edge of the target, the replicates
+    double (up to `max_reps`): the extra replicates continue the same sequence, so a
+    larger run extends a smaller one.
+    """
     register()
     cell = list(cells(quick))[index]
-    rate = _replicates(cell.replicate, reps, offset=index * 1_000_000)
+    offset = index * 1_000_000
+    hits, done = _count(cell.replicate, 0, reps, offset), reps
+    while not cell.settled(hits / done, done) and done < (max_reps or reps):
+        more = min(done, (max_reps or reps) - done)
+        hits += _count(cell.replicate, done, done + more, offset)
+        done += more
+    rate = hits / done
     return {"section": cell.section, "label": cell.label, "rate": rate,
-            "mc_se": math.sqrt(rate * (1 - rate) / reps), "reps": reps,
-            "target": cell.target, "met": bool(cell.ok(rate))}
+            "mc_se": math.sqrt(rate * (1 - rate) / done), "reps": done,
+            "target": cell.target, "met": bool(cell.ok(rate)),
+            "settled": bool(cell.settled(rate, done))}
 
 
-def run(reps: int = 2000, quick: bool = False, jobs: int = 1) -> list[dict[str, Any]]:
-    """Return one row per cell: section, label, rate, Monte-Carlo se, target, met."""
+def run(reps: int = 2000, quick: bool = False, jobs: int = 1, max_reps: int | None = None
+        ) -> list[dict[str, Any]]:
+    """Return one row per cell: section, label, rate, Monte-Carlo se, reps, target, met."""
     register()
     n = len(list(cells(quick)))
     if jobs == 1:
-        return [_run_cell(i, reps, quick) for i in range(n)]
+        return [_run_cell(i, reps, quick, max_reps) for i in range(n)]
     from joblib import Parallel, delayed
 
-    return list(Parallel(n_jobs=jobs)(delayed(_run_cell)(i, reps, quick) for i in range(n)))
+    # Costliest first would be better still; the extended cells are not known in advance.
+    return list(Parallel(n_jobs=jobs)(delayed(_run_cell)(i, reps, quick, max_reps)
+                                      for i in range(n)))
 
 
 def table(rows: list[dict[str, Any]]) -> str:
@@ -288,10 +336,14 @@ def table(rows: list[dict[str, Any]]) -> str:
     for r in rows:
         if r["section"] != section:
             section = r["section"]
-            out += ["", f"**{section}**", "", "| cell | rate | MC s.e. | target | met |",
-                    "|---|---|---|---|---|"]
+            out += ["", f"**{section}**", "",
+                    "| cell | rate | MC s.e. | replicates | target | met |",
+                    "|---|---|---|---|---|---|"]
+        met = "yes" if r["met"] else "**no**"
+        if r["target"].startswith("reported"):
+            met = "–"
         out.append(f"| {r['label']} | {100 * r['rate']:.1f} % | {100 * r['mc_se']:.1f} % | "
-                   f"{r['target']} | {'yes' if r['met'] else '**no**'} |")
+                   f"{r['reps']} | {r['target']} | {met} |")
     return "\n".join(out).strip() + "\n"
 
 
@@ -301,13 +353,58 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
           and not r["label"].startswith("bernoulli")]
     cov = [r["rate"] for r in rows if r["section"].startswith("coverage")
            and r["target"] == "93-97 %"]
+    judged = [r for r in rows if not r["target"].startswith("reported")]
     return {"false_positives": float(np.mean(fp)) if fp else None,
             "false_positives_range": [min(fp), max(fp)] if fp else None,
             "coverage": float(np.mean(cov)) if cov else None,
             "coverage_range": [min(cov), max(cov)] if cov else None,
-            "cells": len(rows), "cells_met": sum(r["met"] for r in rows),
-            "reps": rows[0]["reps"] if rows else 0,
+            "cells": len(judged), "cells_met": sum(r["met"] for r in judged),
+            "reps": min(r["reps"] for r in rows) if rows else 0,
             "command": "python -m benchmarks.calibration --write", "doc": "docs/statistics.md"}
+
+
+def library_skewness(paths: list[str], cache_dir: str) -> dict[str, Any]:
+    """Return the |sample skewness| of the claims' non-binary samples a mean reads, by size.
+
+    One figure per stochastic (condition, map) sample of 5 or more runs with some spread,
+    from the runs `audit verify` cached under `cache_dir` (missing runs are run).
+    """
+    from scipy.stats import skew
+
+    from audit import plugins, spec
+    from audit.cache import Cache
+    from audit.claims import blocks
+    from audit.execution import execute
+    from audit.plan import plan
+
+    plugins.discover()
+    plan_obj = plan(spec.load_claims(paths))
+    records = execute(plan_obj.requests, plan_obj.maps, cache=Cache(cache_dir), jobs=1)
+    found: dict[tuple[str, int], float] = {}
+    for cp in plan_obj.claims:
+        for (_, block), conds in zip(blocks(cp.claim.spec), cp.samples, strict=True):
+            if (getattr(block, "aggregate", None) or "mean") not in ("mean", "sum"):
+                continue
+            for rc in conds.values():
+                declared = rc.info.metric(block.metric)
+                if rc.info.deterministic or (declared and declared.kind == "binary"):
+                    continue
+                for keys in rc.keys:
+                    metrics = [records[k].metrics or {} for k in keys]
+                    v = np.array([float(m.get(block.metric, math.nan)) for m in metrics])
+                    v = v[np.isfinite(v)]
+                    if v.size >= 5 and np.ptp(v) > 0:  # one figure per distinct sample
+                        small = "fewer than 10 runs" if v.size < 10 else "10 or more runs"
+                        found[(small, block.metric, hash(v.tobytes()))] = abs(
+                            float(skew(v, bias=False)))
+    out: dict[str, Any] = {}
+    for group in sorted({k[0] for k in found}):
+        g = np.array([v for k, v in found.items() if k[0] == group])
+        metrics = sorted({k[1] for k in found if k[0] == group})
+        out[group] = {"samples": int(g.size), "median": round(float(np.median(g)), 2),
+                      "p90": round(float(np.quantile(g, 0.9)), 2),
+                      "max": round(float(g.max()), 2), "metrics": metrics}
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -315,6 +412,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.calibration", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--reps", type=int, default=2000, help="replicates per cell")
+    parser.add_argument("--max-reps", type=int, default=8000,
+                        help="replicates a cell may grow to while its target is unsettled")
     parser.add_argument("--quick", action="store_true", help="a few cells only")
     parser.add_argument("--write", action="store_true",
                         help="write docs/statistics.md's table and audit/calibration.json")
@@ -322,17 +421,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=1, help="cells run in parallel")
     parser.add_argument("--from", dest="recorded", type=Path, metavar="FILE",
                         help="use the rows a --json run recorded instead of running")
+    parser.add_argument("--skewness", metavar="CACHE_DIR",
+                        help="print the |sample skewness| of claims/'s samples and exit")
     args = parser.parse_args(argv)
     started = time.perf_counter()
+    if args.skewness:
+        print(json.dumps(library_skewness([str(ROOT / "claims")], args.skewness), indent=2))
+        return 0
     if args.recorded:
         rows = json.loads(args.recorded.read_text(encoding="utf-8"))["rows"]
     else:
-        rows = run(args.reps, args.quick, args.jobs)
+        rows = run(args.reps, args.quick, args.jobs, max(args.max_reps, args.reps))
     text = table(rows)
     print(text)
-    reps = rows[0]["reps"] if rows else 0
-    print(f"{len(rows)} cells, {sum(r['met'] for r in rows)} meet their target, "
-          f"{reps} replicates each, {time.perf_counter() - started:.0f} s")
+    judged = [r for r in rows if not r["target"].startswith("reported")]
+    reps = sorted({r["reps"] for r in rows})
+    print(f"{len(judged)} cells judged, {sum(r['met'] for r in judged)} meet their target "
+          f"({len(rows) - len(judged)} reported), {reps[0] if reps else 0}-"
+          f"{reps[-1] if reps else 0} replicates per cell, "
+          f"{time.perf_counter() - started:.0f} s")
     if args.json:
         args.json.write_text(json.dumps({"rows": rows, "summary": summary(rows)}, indent=2))
     if args.write:

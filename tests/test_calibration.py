@@ -43,3 +43,27 @@ def test_band_decisions_err_rarely(rows) -> None:
 def test_table_has_the_monte_carlo_error(rows) -> None:
     text = calibration.table(list(rows.values()))
     assert "MC s.e." in text and "false positives" in text
+
+
+def test_a_cell_near_its_target_edge_is_unsettled() -> None:
+    cell = calibration.Cell("s", "l", "4-6 %", (0.04, 0.06), lambda rep: False)
+    assert not cell.settled(0.061, 2000)  # 1 replicate in 1000 from the edge: noise
+    assert cell.settled(0.05, 8000) and cell.settled(0.09, 2000)
+    assert not cell.settled(0.05, 2000)  # the 4-6 % band is narrower than its 99 % range
+    assert not cell.settled(0.0, 10)  # no replicate counted is no certainty either
+    assert calibration.Cell("s", "l", "reported", None, lambda rep: False).settled(0.5, 1)
+
+
+def test_unsettled_cells_get_more_replicates_that_extend_the_sequence(monkeypatch) -> None:
+    seen: list[int] = []
+
+    def replicate(rep: int) -> bool:
+        seen.append(rep)
+        return rep % 20 == 0  # exactly 5 %: on the edge of "<= 5 %" however many
+
+    edge = calibration.Cell("s", "edge", "<= 5 %", (None, 0.05), replicate)
+    monkeypatch.setattr(calibration, "cells", lambda quick=False: iter([edge]))
+    monkeypatch.setattr(calibration, "register", lambda: None)
+    row = calibration._run_cell(0, 100, False, max_reps=400)
+    assert row["reps"] == 400 and seen == list(range(400)) and not row["settled"]
+    assert row["rate"] == pytest.approx(0.05) and row["met"]

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
 from strategies import p_value_lists
 
 from audit import stats
@@ -320,6 +321,47 @@ def test_t_interval_and_wilson_are_the_textbook_ones() -> None:
     w = stats.proportion_interval(20, 20)
     assert (w.low, w.high) == pytest.approx(proportion_confint(20, 20, method="wilson"))
     assert w.low < 0.9 and w.method == "Wilson"
+
+
+def test_stratified_wilson_is_wilson_where_the_strata_agree() -> None:
+    from statsmodels.stats.proportion import proportion_confint
+
+    one = stats.stratified_proportion_interval([np.array([1, 1, 0, 1, 0.0])])
+    assert (one.low, one.high) == pytest.approx(proportion_confint(3, 5, method="wilson"))
+    # 20 of 20 over four maps: every stratum alike, the design effect is 1.
+    full = stats.stratified_proportion_interval([np.ones(5)] * 4)
+    assert (full.low, full.high) == pytest.approx(proportion_confint(20, 20, method="wilson"))
+    assert full.low < 0.9
+
+
+def test_stratified_wilson_is_narrower_when_the_maps_differ() -> None:
+    cells = [np.array([1, 1, 1, 1, 0.0]), np.zeros(5), np.array([1, 0, 0, 0, 0.0]),
+             np.ones(5)]
+    strat = stats.stratified_proportion_interval(cells)
+    plain = stats.proportion_interval(10, 20)
+    assert strat.low > plain.low and strat.high < plain.high
+    assert strat.low < 0.5 < strat.high and "stratified" in strat.method
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.integers(1, 30), st.floats(0, 1)), min_size=1, max_size=6))
+def test_stratified_wilson_holds_the_rate_inside_zero_one(strata) -> None:
+    cells = [np.array([1.0] * round(n * f) + [0.0] * (n - round(n * f))) for n, f in strata]
+    ci = stats.stratified_proportion_interval(cells)
+    rate = sum(c.sum() for c in cells) / sum(c.size for c in cells)
+    assert 0.0 <= ci.low <= rate + 1e-12 and rate - 1e-12 <= ci.high <= 1.0
+
+
+def test_stratified_wilson_covers_success_rates_that_differ_by_map() -> None:
+    # Pooled Wilson covered 97-98 % here (docs/statistics.md).
+    rng = np.random.default_rng(11)
+    reps, cover = 3000, 0
+    for _ in range(reps):
+        p = rng.uniform(0.05, 0.95, 4)
+        cells = [(rng.random(5) < pi).astype(float) for pi in p]
+        ci = stats.stratified_proportion_interval(cells)
+        cover += ci.low <= p.mean() <= ci.high
+    assert 0.93 <= cover / reps <= 0.97
 
 
 def test_t_interval_covers_at_five_seeds() -> None:

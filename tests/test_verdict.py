@@ -216,8 +216,20 @@ def test_constant_stochastic_successes_are_not_exact() -> None:
     b = _block("value", condition="m", metric="success",
                expect={"range": [0.9, 1.0], "reason": "r"})
     out = verdict.evaluate_value(b, _sample("m", [[1.0] * 5] * 4), np.random.default_rng(0))
-    assert out.verdict == INCONCLUSIVE and out.evidence.ci_method == "Wilson"
+    assert out.verdict == INCONCLUSIVE and out.evidence.ci_method.startswith("Wilson")
     assert out.evidence.ci[0] == pytest.approx(0.8389, abs=1e-3)
+
+
+def test_success_rate_over_maps_that_differ_is_stratified() -> None:
+    # The pooled count's Wilson interval, [0.30, 0.70], over-covers here: two maps always
+    # succeed and two never do, so the rate over these maps barely varies.
+    b = _block("value", condition="m", metric="success",
+               expect={"range": [0.25, 0.75], "reason": "r"})
+    cells = [[1.0] * 5, [0.0] * 5, [1.0] * 4 + [0.0], [0.0] * 4 + [1.0]]
+    out = verdict.evaluate_value(b, _sample("m", cells), np.random.default_rng(0))
+    lo, hi = out.evidence.ci
+    assert "stratified" in out.evidence.ci_method
+    assert 0.30 < lo < 0.5 < hi < 0.70 and out.verdict == REPRODUCED
 
 
 def test_std_is_the_pooled_within_map_sd() -> None:
