@@ -11,8 +11,8 @@ decided by `audit.verdict.evaluate_block`, the function `audit verify` uses. Eac
 is a rate over `--reps` replicates with its Monte-Carlo standard error
 sqrt(r (1 - r) / reps); a cell whose 99 % Monte-Carlo range still holds an edge of its
 target gets more replicates (doubling, up to `--max-reps`), so that a verdict of "met" or
-"not met" is not decided by Monte-Carlo noise. `--write` replaces the table in docs/statistics.md and the summary
-the report's header shows (audit/calibration.json).
+"not met" is not decided by Monte-Carlo noise. `--write` replaces the table in
+docs/statistics.md and the summary the report's header shows (audit/calibration.json).
 """
 
 from __future__ import annotations
