@@ -725,8 +725,8 @@ def stratified_proportion_interval(cells: Sequence[np.ndarray], *, level: float 
     from statsmodels.stats.proportion import proportion_confint
 
     lo, hi = proportion_confint(x / n * n_eff, n_eff, alpha=1 - level, method="wilson")
-    return Interval(float(lo), float(hi), f"Wilson, stratified by map (effective n "
-                    f"{n_eff:.3g} of {n:.0f} runs)")
+    return Interval(float(lo), float(hi), f"Wilson, stratified by map (effective sample "
+                    f"size {n_eff:.3g} from {n:.0f} runs)")
 
 
 def _cell_variance(cell: np.ndarray, binary: bool) -> float:
