@@ -178,7 +178,9 @@ def _result(claim: ClaimResult) -> FigureResult:
     ci = claim.evidence.ci
     if ci is not None and (ci[0] is None or ci[1] is None):
         ci = None
-    evidence = {k: v for k, v in claim.evidence.to_json().items() if k != "extra"}
+    # Variants (matched baselines, --sensitivity alternatives) are the checks' business,
+    # not figure input: kept out, a sweep leaves every figure's input and key unchanged.
+    evidence = {k: v for k, v in claim.evidence.to_json().items() if k not in _NOT_DRAWN}
     return FigureResult(
         kind=claim.kind, verdict=claim.verdict, metric=claim.metric, unit=claim.unit,
         observed=claim.observed, published=as_json(claim.published), band=band,
@@ -186,6 +188,23 @@ def _result(claim: ClaimResult) -> FigureResult:
         items=tuple(MappingProxyType({**{k: v for k, v in i.to_json().items() if k != "extra"},
                                       **i.extra}) for i in claim.items),
         evidence=MappingProxyType({**evidence, **claim.evidence.extra}))
+
+
+# Evidence fields a figure never receives: `extra` is merged in flat, the variants are not
+# figure input (their results change with --sensitivity while the claim's own do not).
+_NOT_DRAWN = frozenset({"extra", "matched_baseline", "sensitivity"})
+
+
+def _band_result(result: FigureResult) -> FigureResult:
+    """Return what the band plot reads of a claim's result: no verdict, no evidence.
+
+    Its cache key names exactly this, so a change elsewhere in the result (the family's
+    adjusted p, a finding) leaves the band plot served from the cache.
+    """
+    return FigureResult(kind=result.kind, verdict=None, metric=result.metric,
+                        unit=result.unit, observed=result.observed,
+                        published=result.published, band=result.band, ci=result.ci,
+                        items=result.items, evidence=_EMPTY)
 
 
 def _run(key: str, seed: int | None, outcome: RunRecord | None) -> FigureRun:
@@ -454,8 +473,9 @@ def _band(cache: FigureCache, cp: Any, result: FigureResult) -> RenderedFigure |
 
     cid = cp.claim.id
     title = f"per-item values of {cid} against the band"
+    result = _band_result(result)
     figure = FigureInput(cid, "band", _EMPTY, (), result)
-    # The band plot reads the claim's outcome only, never its runs.
+    # The band plot reads the claim's outcome only, never its runs: its input is its key.
     key = figure_key("band", {}, {"claim": cid, "result": _jsonable(result)}, band_figure)
     svg, error = cache.get(key, lambda: render(figure, label=title, fn=band_figure))
     if svg is None and error is None:

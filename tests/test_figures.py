@@ -299,6 +299,50 @@ def test_an_unchanged_figure_comes_from_the_cache_without_matplotlib(
     assert changed["toy-fig"][1].svg != cold["toy-fig"][1].svg
 
 
+SWEPT = """\
+id: swept
+kind: value
+seeds: 6
+conditions:
+  m: {solver: toy_normal, maps: [1, 2], params: {mean: 1.0}}
+  other: {solver: toy_normal, maps: [3], params: {mean: 5.0}}
+condition: m
+metric: score
+expect: {value: 1.5, tolerance: {absolute: 2.0}, reason: r}
+figures: [{kind: bars}, {kind: probe}]
+"""
+
+
+def test_a_sweep_or_a_new_claim_leaves_unchanged_figures_in_the_cache(
+        write_claim, header, tmp_path, monkeypatch, probe):
+    # --sensitivity adds variant results to the claim's evidence and new runs to the
+    # table, another claim adds its runs; none of it is drawn, so the claim's figures
+    # must be served as they are (before: all redrawn under --sensitivity, their key
+    # named the whole evidence, variants included).
+    import audit.figures
+
+    path = write_claim(header + SWEPT, "swept.yaml")
+    claims = spec.load_claims([path])
+    _, cold = _verify(claims, tmp_path)
+    (seen,) = probe
+    assert "sensitivity" not in seen.result.evidence  # variants are not figure input
+    drawn = []
+    real = audit.figures.render
+
+    def counted(figure, **kwargs):
+        drawn.append((figure.claim_id, figure.kind))
+        return real(figure, **kwargs)
+
+    monkeypatch.setattr(audit.figures, "render", counted)
+    results, swept = _verify(claims, tmp_path, sensitivity=True)
+    assert results.claims[0].evidence.sensitivity  # the sweep did vary the claim
+    other = write_claim(header + SWEPT.replace("id: swept", "id: another").replace(
+        "{mean: 1.0}", "{mean: 1.2}"), "another.yaml")
+    _, with_other = _verify(spec.load_claims([path, other]), tmp_path)  # its runs join
+    assert [d for d in drawn if d[0] == "swept"] == []
+    assert swept["swept"] == cold["swept"] and with_other["swept"] == cold["swept"]
+
+
 def test_a_figure_that_cannot_be_drawn_is_cached_as_its_error(
         write_claim, header, tmp_path, monkeypatch):
     calls = []
