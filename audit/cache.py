@@ -29,6 +29,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import hashlib
+import itertools
 import json
 import math
 import os
@@ -170,6 +171,24 @@ def _read(path: str) -> bytes:
     return b"".join(chunks)
 
 
+_TEMPORARY_NAMES = itertools.count()
+
+
+def _temporary(folder: str, key: str) -> tuple[int, str]:
+    """Return (fd, path) of a new private file in `folder` for an entry being written.
+
+    Named by the process and a counter, created exclusively with mkstemp's mode (0600), so
+    concurrent writers never share one; `tempfile.mkstemp`'s random names cost a third of
+    a run entry's write. A name taken (a dead process's leftover) falls back to mkstemp.
+    """
+    tmp = os.path.join(folder, f".{key[:8]}.{os.getpid()}-{next(_TEMPORARY_NAMES)}.tmp")
+    try:
+        return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0),
+                       0o600), tmp
+    except FileExistsError:
+        return tempfile.mkstemp(dir=folder, prefix=f".{key[:8]}.", suffix=".tmp")
+
+
 class Cache:
     """A folder of JSON payloads keyed by hex digest; `enabled=False` makes every lookup a miss."""
 
@@ -181,6 +200,7 @@ class Cache:
         self.invalid = 0
         # Unusable entries of this cache and of its children, so the root reports them all.
         self._damaged = [0]
+        self._folders: set[str] = set()  # fan-out folders this process made or found
 
     @property
     def damaged(self) -> int:
@@ -298,14 +318,26 @@ class Cache:
         body = json.dumps(to_jsonable(payload), separators=(",", ":"), ensure_ascii=True,
                           allow_nan=True).encode("ascii")
         checksum = hashlib.sha256(body).hexdigest()
-        header = json.dumps({"checksum": checksum, "format": CACHE_FORMAT, "key": key,
-                             "size": len(body)}, sort_keys=True).encode("ascii")
-        path = self.path(key)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{key[:8]}.", suffix=".tmp")
+        # The header `get` matches byte for byte (`_HEADER_RE`): json.dumps's own text.
+        header = b'{"checksum": "%s", "format": %d, "key": "%s", "size": %d}' % (
+            checksum.encode("ascii"), CACHE_FORMAT, key.encode("ascii"), len(body))
+        path = self._file(key)
+        folder = os.path.dirname(path)
+        if folder not in self._folders:  # one mkdir per folder and process, not per entry
+            os.makedirs(folder, exist_ok=True)
+            self._folders.add(folder)
         try:
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(header + b"\n" + body)
+            fd, tmp = _temporary(folder, key)
+        except FileNotFoundError:  # the folder was removed since: make it again
+            os.makedirs(folder, exist_ok=True)
+            fd, tmp = _temporary(folder, key)
+        try:
+            try:
+                data = memoryview(header + b"\n" + body)
+                while data:
+                    data = data[os.write(fd, data):]
+            finally:
+                os.close(fd)
             # No fsync: os.replace already makes the entry all-or-nothing for readers, and
             # an fsync per run made the parent process the bottleneck (~10 ms per entry).
             os.replace(tmp, path)

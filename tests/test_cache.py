@@ -51,6 +51,36 @@ def test_no_temporary_files_are_left(tmp_path: Path) -> None:
     assert leftovers == []
 
 
+def test_an_entry_is_written_as_it_always_was(tmp_path: Path) -> None:
+    # `put` formats its header and names its temporary file itself (mkstemp's random
+    # names and a mkdir per entry were a third of the parent's cost of caching a run):
+    # the bytes, the private mode and the read path must not change for it.
+    import os
+    import stat
+    import tempfile
+
+    cache = Cache(tmp_path)
+    payload = {"metrics": {"x": 1.5}, "metrics_json": {"curve": "[1.0,2.0]"}, "seed": 3}
+    checksum = cache.put(KEY, payload)
+    body = json.dumps(payload, separators=(",", ":"), ensure_ascii=True).encode("ascii")
+    header = json.dumps({"checksum": hashlib.sha256(body).hexdigest(), "format": CACHE_FORMAT,
+                         "key": KEY, "size": len(body)}, sort_keys=True).encode("ascii")
+    path = cache.path(KEY)
+    assert path.read_bytes() == header + b"\n" + body and checksum == json.loads(header)[
+        "checksum"]
+    fd, probe = tempfile.mkstemp(dir=tmp_path)
+    os.close(fd)
+    assert stat.S_IMODE(path.stat().st_mode) == stat.S_IMODE(os.stat(probe).st_mode)
+    # A folder removed behind the cache's back is made again, and overwriting is atomic.
+    for child in path.parent.iterdir():
+        child.unlink()
+    path.parent.rmdir()
+    cache.put(KEY, payload)
+    cache.put(KEY, payload)
+    assert Cache(tmp_path).get(KEY) == payload
+    assert [p.name for p in path.parent.iterdir()] == [path.name]
+
+
 @pytest.mark.parametrize(("damage", "why"), [
     (lambda t: t[: len(t) // 2], "not valid JSON"),
     (lambda t: t[:-3], "truncated"),
