@@ -19,7 +19,7 @@ from audit import __version__
 from audit import results as results_doc
 from audit.cache import Cache
 from audit.claims import LoadedClaim
-from audit.evaluation import evaluate_all, quiet_libraries
+from audit.evaluation import EarlyEvaluation, evaluate_all, quiet_libraries
 from audit.execution import execute
 from audit.plan import SEED_STREAM, Plan, plan, run_seed
 from audit.progress import ClaimEvaluated, ProgressEvent, ProgressFn, RunsProgress
@@ -63,15 +63,18 @@ def verify(
     plan_obj = plan(claims, seeds=seeds, sensitivity=sensitivity)
     if on_progress:
         on_progress = _claims_progress(plan_obj, on_progress)
+    memo = cache.child("results")
+    # Each claim is evaluated as soon as its runs are done, while the workers run the rest.
+    early = EarlyEvaluation(plan_obj, timeout, memo, sensitivity=sensitivity)
     records = execute(plan_obj.requests, plan_obj.maps, cache=cache, jobs=jobs,
                       scheduler=scheduler, timeout=timeout, on_progress=on_progress,
-                      ship_plugins=ship_plugins)
+                      ship_plugins=ship_plugins, on_records=early.ready)
     runs = results_doc.build_runs_table(plan_obj, records)
     ctx = checks.CheckContext(runs=runs, plan=plan_obj)
     with quiet_libraries():
-        claim_results, own = evaluate_all(plan_obj, records, timeout, ctx,
-                                          cache.child("results"), sensitivity=sensitivity,
-                                          on_progress=on_progress)
+        claim_results, own = evaluate_all(plan_obj, records, timeout, ctx, memo,
+                                          sensitivity=sensitivity, on_progress=on_progress,
+                                          early=early)
         # The one cross-claim step, on every verification (a cached result holds none of it):
         # adjust p across the family, then attach every check's findings.
         claim_results = checks.adjust_family(claim_results)

@@ -12,8 +12,8 @@ import contextlib
 import math
 import time
 import warnings
-from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import replace
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from audit import __version__
@@ -43,6 +43,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "RESULT_CACHE_FORMAT",
+    "EarlyEvaluation",
     "STATS_STREAM",
     "claim_result_key",
     "evaluate_all",
@@ -383,31 +384,97 @@ def _from_cache(memo: Cache, key: str, skeleton: ClaimResult
     return read[-1] if memo.get(key, check) is not None else None
 
 
+@dataclass(frozen=True)
+class _Worked:
+    """A claim's result worked out before its findings: served by the cache or evaluated."""
+
+    key: str | None  # its claim-result key (None: not cacheable, a run failed or no cache)
+    hit: tuple[ClaimResult, dict[str, tuple[Finding, ...]]] | None  # served from the cache
+    result: ClaimResult | None  # evaluated (None when served)
+    cacheable: bool
+    seconds: float  # the time it took
+
+
+def _work_out(cp: ClaimPlan, records: Mapping[str, RunRecord], timeout: float | None,
+              memo: Cache, *, sensitivity: bool) -> _Worked:
+    """Return a claim's result from `memo`, else evaluated from its runs' records."""
+    started = time.perf_counter()
+    key = None
+    if memo.enabled and cp.error is None and all(
+            k in records and records[k].error is None for k in cp.run_keys()):
+        key = claim_result_key(cp, records, sensitivity=sensitivity, timeout=timeout)
+    hit = _from_cache(memo, key, _skeleton(cp)) if key else None
+    res, cacheable = (None, False) if hit is not None else _evaluate_one(cp, records, timeout)
+    return _Worked(key, hit, res, cacheable, time.perf_counter() - started)
+
+
+class EarlyEvaluation:
+    """Evaluate each claim as soon as its runs are done, while the other runs still run.
+
+    `execution.execute` calls `ready(records, finished)` after the cache look-up and after
+    each chunk it collects; a claim whose runs are all done is served from the claim-result
+    cache or evaluated then, in the parent process, and `evaluate_all` takes that instead
+    of working the claim out after the last run. A claim is evaluated from its own runs'
+    records only, so its result is the same whenever it is worked out; what moves is the
+    time: the evaluation no longer waits, one core idle, for the last run of every claim.
+    """
+
+    def __init__(self, plan_obj: Plan, timeout: float | None, memo: Cache, *,
+                 sensitivity: bool) -> None:
+        self._claims = list(plan_obj.claims)
+        self._timeout, self._memo, self._sensitivity = timeout, memo, sensitivity
+        self._left = [set(cp.run_keys()) for cp in self._claims]
+        self._waiting: dict[str, list[int]] = {}  # run key -> the claims still waiting on it
+        for i, keys in enumerate(self._left):
+            for k in keys:
+                self._waiting.setdefault(k, []).append(i)
+        self._unstarted = [i for i, keys in enumerate(self._left) if not keys]
+        self.worked: dict[int, _Worked] = {}  # claim index -> its result, worked out early
+
+    def ready(self, records: Mapping[str, RunRecord], finished: Iterable[str]) -> None:
+        """Work out every claim whose last run is among `finished` (records: all so far)."""
+        now, self._unstarted = self._unstarted, []
+        for k in finished:
+            for i in self._waiting.pop(k, ()):
+                left = self._left[i]
+                left.discard(k)
+                if not left:
+                    now.append(i)
+        if not now:
+            return
+        with quiet_libraries():
+            for i in sorted(now):
+                self.worked[i] = _work_out(self._claims[i], records, self._timeout,
+                                           self._memo, sensitivity=self._sensitivity)
+
+
 def evaluate_all(plan_obj: Plan, records: Mapping[str, RunRecord], timeout: float | None,
                  ctx: Any, memo: Cache, *, sensitivity: bool,
                  on_progress: ProgressFn | None = None,
+                 early: EarlyEvaluation | None = None,
                  ) -> tuple[list[ClaimResult], list[dict[str, tuple[Finding, ...]]]]:
     """Return every ClaimResult and its per-claim findings by check, from `memo` where it has them.
 
     The results carry no findings yet: `checks.run_checks` adds the family-wide step.
+    A claim `early` worked out during the execution is taken as it was worked out.
     """
     from audit import checks
 
     out, own = [], []
     for index, cp in enumerate(plan_obj.claims, 1):
         started = time.perf_counter()
-        key = None
-        if memo.enabled and cp.error is None and all(
-                k in records and records[k].error is None for k in cp.run_keys()):
-            key = claim_result_key(cp, records, sensitivity=sensitivity, timeout=timeout)
-        hit = _from_cache(memo, key, _skeleton(cp)) if key else None
-        if hit is not None:
-            res, findings = hit
+        worked = early.worked.pop(index - 1, None) if early is not None else None
+        if worked is None:
+            worked = _work_out(cp, records, timeout, memo, sensitivity=sensitivity)
+            started = time.perf_counter()
+        if worked.hit is not None:
+            res, findings = worked.hit
         else:
-            res, cacheable = _evaluate_one(cp, records, timeout)
+            assert worked.result is not None
+            res = worked.result
             findings = checks.claim_findings(res, ctx)
-            if key and cacheable:
-                memo.put(key, _entry(res, findings))
+            if worked.key and worked.cacheable:
+                memo.put(worked.key, _entry(res, findings))
         out.append(res)
         own.append(findings)
         if on_progress:
@@ -415,8 +482,8 @@ def evaluate_all(plan_obj: Plan, records: Mapping[str, RunRecord], timeout: floa
                            if k in records and not records[k].cache_hit)
             on_progress(ClaimEvaluated(
                 cp.claim.id, res.verdict, res.expected_verdict, res.as_expected,
-                time.perf_counter() - started + computed, index, len(plan_obj.claims),
-                cached=hit is not None))
+                worked.seconds + time.perf_counter() - started + computed, index,
+                len(plan_obj.claims), cached=worked.hit is not None))
     return out, own
 
 

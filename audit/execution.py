@@ -18,8 +18,9 @@ import re
 import signal
 import threading
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 from audit import plugins, registry
@@ -232,11 +233,15 @@ def execute(
     timeout: float | None = None,
     on_progress: ProgressFn | None = None,
     ship_plugins: bool = False,
+    on_records: Callable[[Mapping[str, RunRecord], Sequence[str]], None] | None = None,
 ) -> dict[str, RunRecord]:
     """Run every request not in the cache; return run key -> its RunRecord.
 
     On a Dask cluster the workers must import every plugin module the runs need; that is
     checked first (`ship_plugins` uploads the plugins' source to the workers instead).
+    `on_records(records, finished)` is called after the cache look-up and after each
+    chunk collected, with the records so far (read-only) and the keys just finished, in
+    this process while the workers go on (`evaluation.EarlyEvaluation.ready`).
     """
     results: dict[str, RunRecord] = {}
     misses: list[RunRequest] = []
@@ -257,6 +262,9 @@ def execute(
     total, done = len(requests), len(results)
     if on_progress:
         on_progress(RunsProgress(done, total, tuple(results)))
+    view = MappingProxyType(results)
+    if on_records:
+        on_records(view, tuple(results))
     if not misses:
         return results
     n_jobs = resolve_jobs(jobs)
@@ -281,8 +289,11 @@ def execute(
                     "seed": req.seed, "solver_seed": req.solver_seed})
             results[key] = RunRecord(metrics, error, seconds, False, checksum)
         done += len(chunk_result)
+        finished = tuple(k for k, *_ in chunk_result)
         if on_progress:
-            on_progress(RunsProgress(done, total, tuple(k for k, *_ in chunk_result)))
+            on_progress(RunsProgress(done, total, finished))
+        if on_records:
+            on_records(view, finished)
 
     if scheduler:
         _execute_dask(tasks, scheduler, n_jobs, collect,

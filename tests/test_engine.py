@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from audit import engine, execution, plan, plugins, registry, spec
+from audit import engine, evaluation, execution, plan, plugins, registry, spec
 from audit import results as results_mod
 from audit.cache import Cache
 from audit.claims import KINDS
@@ -203,6 +203,44 @@ def test_a_claims_numbers_do_not_depend_on_its_neighbours(toy_claims) -> None:
     b = next(c for c in together.claims if c.id == "toy-significant")
     for key in ("statistic", "p_value", "p_interval"):
         assert getattr(a.evidence, key) == getattr(b.evidence, key)
+
+
+def test_a_claim_is_evaluated_as_soon_as_its_runs_are_done(toy_claims, tmp_path,
+                                                          monkeypatch) -> None:
+    # Each claim is worked out once its last run is in, while the other chunks still run
+    # (before: every claim waited for the last run of all), and its result, findings and
+    # cache entry are those of evaluating it after the last run.
+    timeline: list[str] = []
+    real_chunk, real_one = execution._run_chunk, evaluation._evaluate_one
+
+    def chunk(*args, **kwargs):
+        timeline.append("chunk")
+        return real_chunk(*args, **kwargs)
+
+    def one(cp, *args, **kwargs):
+        timeline.append(cp.claim.id)
+        return real_one(cp, *args, **kwargs)
+
+    monkeypatch.setattr(execution, "_run_chunk", chunk)
+    monkeypatch.setattr(evaluation, "_evaluate_one", one)
+    early, _ = engine.verify(toy_claims, cache=Cache(tmp_path / "a"), jobs=1,
+                             sensitivity=True)
+    assert sorted(c for c in timeline if c != "chunk") == sorted(c.id for c in toy_claims)
+    last_chunk = max(i for i, c in enumerate(timeline) if c == "chunk")
+    assert any(c != "chunk" for c in timeline[:last_chunk])  # one before the last chunk
+    monkeypatch.setattr(engine, "EarlyEvaluation", _NoEarlyEvaluation)
+    after, _ = engine.verify(toy_claims, cache=Cache(tmp_path / "b"), jobs=1, sensitivity=True)
+    assert _numbers(early) == _numbers(after)
+    entries = [sorted(p.read_bytes() for p in (tmp_path / side / "results").rglob("*.json"))
+               for side in ("a", "b")]
+    assert entries[0] == entries[1] and entries[0]
+
+
+class _NoEarlyEvaluation(evaluation.EarlyEvaluation):
+    """An EarlyEvaluation that waits for the last run: every claim worked out afterwards."""
+
+    def ready(self, records, finished) -> None:
+        return None
 
 
 def test_batch_is_used_and_a_failing_batch_falls_back() -> None:
