@@ -122,10 +122,24 @@ def _part(label: str, block: Any, outcome: Outcome) -> Part:
                 reason=outcome.reason, metric=block.metric)
 
 
+def _sample_key(samples: Mapping[str, Any]) -> tuple[Any, ...]:
+    """Return everything of a block's samples its outcome can depend on, as a dict key."""
+    return tuple((name, s.condition, s.deterministic, tuple(s.maps),
+                  tuple(v.tobytes() for v in s.values), repr(s.run_ids), repr(s.seeds),
+                  s.dropped, s.kind) for name, s in sorted(samples.items()))
+
+
 def evaluate_claim(cp: ClaimPlan, records: Mapping[str, RunRecord],
                    replace: list[dict[str, ResolvedCondition]] | None = None,
-                   only: list[int] | None = None) -> list[Part]:
-    """Evaluate a claim's blocks from its runs' records; return one Part per block."""
+                   only: list[int] | None = None,
+                   outcomes: dict[tuple[Any, ...], Outcome] | None = None) -> list[Part]:
+    """Evaluate a claim's blocks from its runs' records; return one Part per block.
+
+    `outcomes` (block index and samples -> Outcome) is shared by a claim's evaluations:
+    a variant whose samples of a block are the claim's own, or another variant's (a
+    re-scored choice that counts the same), takes that Outcome instead of redoing the
+    statistics, which are a function of the block and its samples only.
+    """
     from audit.verdict import evaluate_block
 
     claim = cp.claim.spec
@@ -139,9 +153,14 @@ def evaluate_claim(cp: ClaimPlan, records: Mapping[str, RunRecord],
             missing = getattr(block, "missing", "error")
             samples = {name: _sample(rc, block.metric, records, missing)
                        for name, rc in conds.items()}
-            # The statistics' stream comes from the evidence (the samples and the block's
-            # expectation), never from the claim's id: `verdict.evidence_rng`.
-            outcome = evaluate_block(block, samples)
+            key = (i, _sample_key(samples)) if outcomes is not None else None
+            outcome = outcomes.get(key) if outcomes is not None else None
+            if outcome is None:
+                # The statistics' stream comes from the evidence (the samples and the
+                # block's expectation), never from the claim's id: `verdict.evidence_rng`.
+                outcome = evaluate_block(block, samples)
+                if outcomes is not None:
+                    outcomes[key] = outcome
         except EvaluationError as exc:
             if len(parts) == 1:
                 raise
@@ -228,8 +247,10 @@ def _evaluate_one(cp: ClaimPlan, records: Mapping[str, RunRecord],
         err = _timeout_error(cp, records, timeout)
         if err:
             raise ClaimTimeout(err)
-        res = _filled(skeleton, evaluate_claim(cp, records), cp.claim.spec.kind)
-        res = _with_variants(cp, records, res)
+        outcomes: dict[tuple[Any, ...], Outcome] = {}
+        res = _filled(skeleton, evaluate_claim(cp, records, outcomes=outcomes),
+                      cp.claim.spec.kind)
+        res = _with_variants(cp, records, res, outcomes)
     except Exception as exc:  # isolation: this claim errs, the others go on
         msg = str(exc) if isinstance(exc, AuditError) else described(exc)
         cacheable = isinstance(exc, AuditError)
@@ -237,7 +258,8 @@ def _evaluate_one(cp: ClaimPlan, records: Mapping[str, RunRecord],
     return replace(res, as_expected=res.verdict == res.expected_verdict), cacheable
 
 
-def _variant(cp: ClaimPlan, records: Mapping[str, RunRecord], v: Variant) -> VariantResult:
+def _variant(cp: ClaimPlan, records: Mapping[str, RunRecord], v: Variant,
+             outcomes: dict[tuple[Any, ...], Outcome] | None = None) -> VariantResult:
     """Return one variant of a claim evaluated (its verdict, or why it could not be)."""
     from audit.verdict import combine
 
@@ -250,7 +272,7 @@ def _variant(cp: ClaimPlan, records: Mapping[str, RunRecord], v: Variant) -> Var
                 "alternative": sanitize(v.meta["alternative"]),
                 "choice_reason": v.meta["reason"]}
     try:
-        parts = evaluate_claim(cp, records, v.replace, v.blocks)
+        parts = evaluate_claim(cp, records, v.replace, v.blocks, outcomes)
     except Exception as exc:
         return VariantResult(label=v.label, verdict="error", **meta, error=str(exc)
                              if isinstance(exc, AuditError) else described(exc))
@@ -264,12 +286,12 @@ def _variant(cp: ClaimPlan, records: Mapping[str, RunRecord], v: Variant) -> Var
                          parts=shown, **own, **meta)
 
 
-def _with_variants(cp: ClaimPlan, records: Mapping[str, RunRecord],
-                   res: ClaimResult) -> ClaimResult:
+def _with_variants(cp: ClaimPlan, records: Mapping[str, RunRecord], res: ClaimResult,
+                   outcomes: dict[tuple[Any, ...], Outcome] | None = None) -> ClaimResult:
     """Return a claim's result with its variants evaluated and kept in its evidence."""
     if not cp.variants:
         return res
-    done = [(v.kind, _variant(cp, records, v)) for v in cp.variants]
+    done = [(v.kind, _variant(cp, records, v, outcomes)) for v in cp.variants]
     return replace(res, evidence=replace(
         res.evidence,
         matched_baseline=tuple(r for kind, r in done if kind == "matched_baseline"),

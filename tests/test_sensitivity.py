@@ -146,6 +146,31 @@ def test_a_scoring_parameter_is_rescored_on_the_claims_own_runs(write_claim) -> 
     assert len(runs) == len(plan.requests) + 2 * 4  # the level variant's runs only
 
 
+def test_a_variant_with_the_claims_own_samples_reuses_its_outcome(write_claim,
+                                                                  monkeypatch) -> None:
+    # A re-scored choice that counts every run the same gives the block the claim's own
+    # samples: its outcome is taken, not worked out again (the statistics are a function
+    # of the block and its samples), and every number is what working it out gives.
+    from audit import evaluation, verdict
+
+    monkeypatch.setitem(WALK.rescore, "count_by", lambda metrics, params: {
+        "turns": _count(json.loads(metrics["path"]), "steps")})
+    claims = _claim(write_claim, "turns")
+    calls = []
+    real = verdict.evaluate_block
+    monkeypatch.setattr(verdict, "evaluate_block", lambda *a, **k: calls.append(1) or real(
+        *a, **k))
+    shared, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1, sensitivity=True)
+    assert len(calls) == 2  # the claim and its level=3.0 variant; count_by='end' reused
+    (same,) = [e for e in shared.claims[0].evidence.sensitivity if e.choice == "count_by"]
+    assert (same.verdict, same.observed) == (shared.claims[0].verdict,
+                                             shared.claims[0].observed)
+    monkeypatch.setattr(evaluation, "_sample_key", lambda samples: object())  # never equal
+    alone, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1, sensitivity=True)
+    assert len(calls) == 5
+    assert alone.claims[0].to_json() == shared.claims[0].to_json()
+
+
 def test_rescore_must_name_a_parameter_that_declares_what_it_affects() -> None:
     with pytest.raises(ValueError, match="'rescore' must name parameters"):
         registry.SolverInfo("x", _walk, "sweeptest", deterministic=False, params=_PARAMS,
