@@ -164,9 +164,13 @@ def _run_cost(info: registry.SolverInfo, params: dict[str, Any]) -> float:
 
 
 def _solver_or_none(name: str) -> registry.SolverInfo | None:
-    """Return the registered solver `name`, or None (its runs then fail in `_run_chunk`)."""
+    """Return the registered solver `name`, or None (its runs then fail in `_run_chunk`).
+
+    The plugins are loaded first, as for running (`plugins.get_solver`): a cost estimate
+    must not depend on whether something else looked a solver up before.
+    """
     try:
-        return registry.get_solver(name)
+        return plugins.get_solver(name)
     except AuditError:
         return None
 
