@@ -43,8 +43,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "RESULT_CACHE_FORMAT",
-    "EarlyEvaluation",
     "STATS_STREAM",
+    "EarlyEvaluation",
     "claim_result_key",
     "evaluate_all",
     "evaluate_claim",
