@@ -449,16 +449,75 @@ def baseline_mismatch(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     return out
 
 
+# The two-sided 5 % normal quantile: both estimates' intervals are 95 % intervals.
+_Z95 = 1.959963984540054
+
+
+def _shown(value: float | None) -> str:
+    """Return a value as a finding prints it (4 significant digits)."""
+    return "none" if value is None else f"{value:.4g}"
+
+
+def _beyond_noise(own: float | None, own_ci: Any, alt: float | None, alt_ci: Any
+                  ) -> bool | None:
+    """Return whether two independent estimates differ by more than their seed noise.
+
+    Each standard error is read off its 95 % interval (half its width over z = 1.96), and
+    the two are independent (an alternative's runs have seeds of their own), so the
+    difference is judged against the root of the summed variances at 5 %. None where an
+    estimate has no finite interval.
+    """
+    values = [own, alt, *(own_ci or (None, None)), *(alt_ci or (None, None))]
+    if any(v is None or not math.isfinite(v) for v in values):
+        return None
+    spread = math.hypot((own_ci[1] - own_ci[0]) / (2 * _Z95),
+                        (alt_ci[1] - alt_ci[0]) / (2 * _Z95))
+    return abs(alt - own) > _Z95 * spread if spread > 0 else alt != own
+
+
+def _flip_beyond_noise(result: ClaimResult, v: Any) -> tuple[bool | None, str]:
+    """Return (whether the parts the alternative flips moved beyond noise, what moved)."""
+    if len(v.parts) <= 1:
+        moved = f"{_shown(result.observed)} to {_shown(v.observed)}"
+        return _beyond_noise(result.observed, result.evidence.ci, v.observed, v.ci), moved
+    own = {p.label: p for p in result.evidence.parts}
+    judged, moved = [], []
+    for vp in v.parts:
+        mine = own.get(vp.label)
+        if mine is None or mine.verdict == vp.verdict:
+            continue
+        judged.append(_beyond_noise(mine.observed, mine.evidence.ci, vp.observed, vp.ci))
+        moved.append(f"{vp.label}: {_shown(mine.observed)} to {_shown(vp.observed)}")
+    if any(j is True for j in judged) or not judged or None in judged:
+        return (True if any(j is True for j in judged) else None), "; ".join(moved)
+    return False, "; ".join(moved)
+
+
 @check("fragile_spec")
 def fragile_spec(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
-    """Flag a claim whose verdict changes under an alternative of an unstated choice."""
+    """Flag a claim whose verdict changes under an alternative of an unstated choice.
+
+    An alternative re-runs the claim's stochastic conditions on seeds of their own, so its
+    verdict differs from the claim's by the choice and by a fresh draw of the runs. A flip
+    whose value moved by more than the two estimates' seed noise questions the verdict
+    (high); one within it may be the fresh seeds' rather than the choice's (low). A flip
+    with no fresh seeds (re-scored or deterministic runs), or whose estimates have no
+    interval, stays high.
+    """
     out = []
     for v in result.evidence.sensitivity:
         if v.verdict == "error" or v.verdict == result.verdict:
             continue
-        out.append(Finding(kind="fragile_spec", severity="high", message=(
-            f"the verdict changes from {result.verdict} to {v.verdict} when the unstated "
-            f"choice {v.choice} is {v.alternative!r} instead of {v.value!r}")))
+        msg = (f"the verdict changes from {result.verdict} to {v.verdict} when the unstated "
+               f"choice {v.choice} is {v.alternative!r} instead of {v.value!r}")
+        # Re-scored or deterministic runs: the choice alone moved it.
+        beyond, moved = _flip_beyond_noise(result, v) if v.fresh_seeds else (None, "")
+        if beyond is False:
+            msg += (f"; but the value moves only from {moved}, within the seed noise of the "
+                    f"two samples (less than 1.96 standard errors of the difference): the "
+                    f"alternative's fresh seeds may flip it as well as the choice")
+        out.append(Finding(kind="fragile_spec", severity="low" if beyond is False else "high",
+                           message=msg))
     return out
 
 

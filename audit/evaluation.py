@@ -270,7 +270,8 @@ def _variant(cp: ClaimPlan, records: Mapping[str, RunRecord], v: Variant,
     else:
         meta = {"choice": v.meta["choice"], "value": sanitize(v.meta["value"]),
                 "alternative": sanitize(v.meta["alternative"]),
-                "choice_reason": v.meta["reason"]}
+                "choice_reason": v.meta["reason"],
+                "fresh_seeds": v.meta.get("fresh_seeds")}
     try:
         parts = evaluate_claim(cp, records, v.replace, v.blocks, outcomes)
     except Exception as exc:

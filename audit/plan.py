@@ -430,6 +430,7 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
         for choice in plugins.get_domain(dname).choices():
             for alt in choice.alternatives:
                 per_block: list[dict[str, Any]] = []
+                fresh = False  # some stochastic condition re-run, on seeds of its own
                 for (_, block), conds in zip(claim_blocks, cp.samples, strict=True):
                     swapped = {}
                     for sname, rc in conds.items():
@@ -442,11 +443,13 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
                         else:
                             swapped[sname] = planner.with_params(rc, claim, rc.name,
                                                                  {choice.name: alt})
+                            fresh = fresh or not rc.info.deterministic
                     per_block.append(swapped)
                 if any(per_block):
                     out.append(Variant("fragile_spec", f"{choice.name}={alt!r}", per_block,
                                        {"choice": choice.name, "value": choice.value,
-                                        "alternative": alt, "reason": choice.reason}))
+                                        "alternative": alt, "reason": choice.reason,
+                                        "fresh_seeds": fresh}))
     return out
 
 

@@ -244,6 +244,9 @@ class VariantResult(Record):
     value: Any = None
     alternative: Any = None
     choice_reason: str | None = None
+    # Whether the alternative re-ran a stochastic condition on seeds of its own (else it
+    # re-scored the claim's runs or re-ran deterministic ones); None: not recorded.
+    fresh_seeds: bool | None = None
     _sparse: ClassVar[bool] = True
 
 

@@ -10,7 +10,7 @@ import pytest
 from audit import checks, engine, plan, spec
 from audit.cache import Cache
 from audit.claims import blocks
-from audit.results import ClaimResult, Finding
+from audit.results import ClaimResult, Evidence, Finding, Part, VariantPart, VariantResult
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
 HEAD = "title: t\nsource: {paper: p, location: l}\nstatement: s\n"
@@ -366,3 +366,45 @@ def test_the_runs_values_are_read_once_per_metric_and_table() -> None:
     assert first == {"a": 1.0, "b": 2.0} and ctx.values_by_run("score") is first
     other = replace(ctx, runs=pd.DataFrame({"run_id": ["a"], "score": [5.0]}))
     assert other.values_by_run("score") == {"a": 5.0}  # another table: read again
+
+
+def _flipped(observed: float, ci: tuple[float, float], alt: float, alt_ci: tuple[float, float],
+             *, fresh: bool | None = True) -> ClaimResult:
+    """Return a reproduced claim whose one alternative is inconclusive."""
+    v = VariantResult(label="mode='wild'", verdict="inconclusive", observed=alt, ci=alt_ci,
+                      choice="mode", value="calm", alternative="wild", fresh_seeds=fresh)
+    return ClaimResult(id="c", verdict="reproduced", observed=observed,
+                       evidence=Evidence(ci=ci, sensitivity=(v,)))
+
+
+@pytest.mark.parametrize(("alt", "alt_ci", "fresh", "severity"), [
+    (1.2, (0.6, 1.8), True, "low"),      # moved 0.2, the difference's se about 0.43
+    (3.0, (2.4, 3.6), True, "high"),     # moved 2.0: beyond the seeds' noise
+    (1.2, (0.6, 1.8), False, "high"),    # re-scored on the claim's own runs: the choice's
+    (1.2, (0.6, 1.8), None, "high"),     # not recorded (results of before)
+    (1.2, (float("nan"), float("nan")), True, "high"),  # no interval to judge by
+])
+def test_a_flip_within_the_seeds_noise_is_low(alt, alt_ci, fresh, severity) -> None:
+    res = _flipped(1.0, (0.4, 1.6), alt, alt_ci, fresh=fresh)
+    (f,) = checks.fragile_spec(res, None)
+    assert f.severity == severity
+    assert ("within the seed noise" in f.message) == (severity == "low")
+
+
+def test_a_flipped_part_is_judged_by_its_own_shift() -> None:
+    parts = (Part(label="a", kind="value", verdict="reproduced", observed=1.0,
+                  evidence=Evidence(ci=(0.4, 1.6))),
+             Part(label="b", kind="value", verdict="reproduced", observed=5.0,
+                  evidence=Evidence(ci=(4.9, 5.1))))
+    def claim(b_alt: float) -> ClaimResult:
+        v = VariantResult(label="x", verdict="inconclusive", choice="mode", value="calm",
+                          alternative="wild", fresh_seeds=True, parts=(
+                              VariantPart(label="a", verdict="inconclusive", observed=1.1,
+                                          ci=(0.5, 1.7)),
+                              VariantPart(label="b", verdict="reproduced", observed=b_alt,
+                                          ci=(b_alt - 0.1, b_alt + 0.1))))
+        return ClaimResult(id="c", kind="all", verdict="reproduced",
+                           evidence=Evidence(parts=parts, sensitivity=(v,)))
+    # Part b moved far but kept its verdict; part a flipped within its noise.
+    (f,) = checks.fragile_spec(claim(9.0), None)
+    assert f.severity == "low" and "a: 1 to 1.1" in f.message

@@ -437,6 +437,15 @@ per: map
 require: every
 expect: {value: 0, tolerance: {absolute: 0.001}, reason: r}
 """, sensitivity=True, contains="corner is 'strict' instead of 'free'", severity="high"),
+    Case("fragile_spec", "a score the mode does not touch, near its band's edge: the "
+         "alternative's fresh seeds flip it", SYNTH, True, f"""
+kind: value
+seeds: 8
+conditions: {{m: {_cond("synth_learner", "mean: 0.5")}}}
+condition: m
+metric: score
+expect: {{range: [-1.5, 1.5], reason: r}}
+""", sensitivity=True, contains="within the seed noise", severity="low"),
     Case("fragile_spec", "A*(4) longer than A*(8), under every alternative", GRID, False, """
 kind: comparison
 conditions:

@@ -144,6 +144,9 @@ def test_a_scoring_parameter_is_rescored_on_the_claims_own_runs(write_claim) -> 
                 for r in plan.requests.values()]
     assert entry.observed == pytest.approx(float(np.mean(expected)), abs=1e-12)
     assert len(runs) == len(plan.requests) + 2 * 4  # the level variant's runs only
+    # Re-scored: no fresh seeds, so a flip is the choice's alone; the level is re-run.
+    fresh = {e.choice: e.fresh_seeds for e in results.claims[0].evidence.sensitivity}
+    assert fresh == {"count_by": False, "level": True}
 
 
 def test_a_variant_with_the_claims_own_samples_reuses_its_outcome(write_claim,
