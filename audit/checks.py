@@ -488,9 +488,12 @@ def _flip_beyond_noise(result: ClaimResult, v: Any) -> tuple[bool | None, str]:
             continue
         judged.append(_beyond_noise(mine.observed, mine.evidence.ci, vp.observed, vp.ci))
         moved.append(f"{vp.label}: {_shown(mine.observed)} to {_shown(vp.observed)}")
-    if any(j is True for j in judged) or not judged or None in judged:
-        return (True if any(j is True for j in judged) else None), "; ".join(moved)
-    return False, "; ".join(moved)
+    shown = "; ".join(moved)
+    if any(j is True for j in judged):
+        return True, shown
+    if not judged or None in judged:  # a part without an interval, or no part flipped
+        return None, shown
+    return False, shown
 
 
 @check("fragile_spec")
