@@ -3,6 +3,7 @@
     python -m benchmarks.calibration [--reps 2000] [--max-reps 8000] [--quick] [--jobs N]
                                      [--write] [--json FILE]
     python -m benchmarks.calibration --from FILE --write   # the table of a recorded run
+    python -m benchmarks.calibration --from FILE --only TEXT --json FILE2  # some cells again
 
 Synthetic solvers are registered through the plugin API, as a third party would
 (`audit.registry.register_solver(SolverInfo(...))`); every run draws from the seed the
@@ -47,6 +48,11 @@ BERNOULLI_P = (0.24, 0.10, 0.40, 0.30)  # per-map success rates, first = the 1-m
 # Gamma runs of shape 4 have skewness 2 / sqrt(4) = 1: the 90th percentile of the |sample
 # skewness| of the claim library's non-binary samples that a mean reads (`--skewness`).
 GAMMA_SHAPE = 4.0
+# Success fractions of ROLLOUTS rollouts, as Tables 6-7 average them: each seed's policy
+# reaches the goal always with probability `always`, else with a Beta(a, b) probability.
+# The claims' most skewed samples are of this shape (`--skewness`: 14 runs at 1, one below).
+ROLLOUTS = 100
+FRACTIONS = {"fraction": (0.0, 9.0, 1.0), "fraction at 1": (0.6, 2.0, 2.0)}
 MC_Z = 2.576  # a cell is settled once its 99 % Monte-Carlo range clears its target's edges
 
 
@@ -77,6 +83,10 @@ def _calib(map_obj: dict[str, Any], *, seed: int | None, dist: str = "normal",
         return {"score": float(rng.exponential(math.exp(location)))}
     if dist == "gamma":  # mean exp(location), as the exponential's
         return {"score": float(rng.gamma(GAMMA_SHAPE, math.exp(location) / GAMMA_SHAPE))}
+    if dist in FRACTIONS:  # a success fraction of ROLLOUTS greedy rollouts
+        always, a, b = FRACTIONS[dist]
+        policy = 1.0 if rng.random() < always else rng.beta(a, b)
+        return {"score": float(rng.binomial(ROLLOUTS, policy) / ROLLOUTS)}
     p = ps[i] if ps is not None else min(1.0, BERNOULLI_P[i if map_effect else 0] + shift)
     return {"score": float(rng.random() < p)}
 
@@ -196,6 +206,9 @@ def _coverage(dist: str, how: str, seeds: int, maps: int, varied_p: bool = False
         truth = float(np.mean([math.exp(effect * o + 0.5) for o in MAP_OFFSETS[:maps]]))
     elif dist in ("exponential", "gamma"):
         truth = float(np.mean([math.exp(effect * o) for o in MAP_OFFSETS[:maps]]))
+    elif dist in FRACTIONS:
+        always, a, b = FRACTIONS[dist]
+        truth = always + (1 - always) * a / (a + b)
     else:
         truth = float(np.mean(BERNOULLI_P[:maps]) if maps > 1 else BERNOULLI_P[0])
 
@@ -259,11 +272,13 @@ def cells(quick: bool = False) -> Iterator[Cell]:
     for seeds in seeds_list:
         for dist, how, maps, varied in (
                 ("normal", "mean", 1, False), ("normal", "mean", 4, False),
-                ("gamma", "mean", 1, False), ("exponential", "mean", 1, False),
+                ("gamma", "mean", 1, False), ("fraction", "mean", 1, False),
+                ("fraction at 1", "mean", 1, False), ("exponential", "mean", 1, False),
                 ("lognormal", "mean", 1, False), ("normal", "median", 1, False),
                 ("bernoulli", "mean", 1, True), ("bernoulli", "mean", 4, True),
                 ("bernoulli", "mean", 1, False)):
-            if quick and (how != "mean" or dist in ("lognormal", "exponential", "gamma")
+            if quick and (how != "mean" or dist in ("lognormal", "exponential", "gamma",
+                                                    *FRACTIONS)
                           or (not varied and dist == "bernoulli")):
                 continue
             what = "success rate" if dist == "bernoulli" else how
@@ -272,8 +287,14 @@ def cells(quick: bool = False) -> Iterator[Cell]:
                          f", p = {BERNOULLI_P[0]} fixed")
             if dist == "gamma":
                 what += f" (shape {GAMMA_SHAPE:g}, skewness {2 / math.sqrt(GAMMA_SHAPE):g})"
+            shown = dist
+            if dist in FRACTIONS:
+                always, a, b = FRACTIONS[dist]
+                what += f" of success fractions ({ROLLOUTS} rollouts each)"
+                shown = (f"policy success Beta({a:g}, {b:g})" +
+                         (f", or 1 in {always:.0%} of seeds" if always else ""))
             fixed_p = dist == "bernoulli" and not varied
-            yield Cell("coverage of the 95 % interval", f"{what}, {dist}, {seeds} seeds x "
+            yield Cell("coverage of the 95 % interval", f"{what}, {shown}, {seeds} seeds x "
                        f"{maps} map{'s' * (maps > 1)}",
                        "reported (saw-tooth in p)" if fixed_p else "93-97 %",
                        None if fixed_p else (0.93, 0.97),
@@ -316,18 +337,28 @@ def _run_cell(index: int, reps: int, quick: bool, max_reps: int | None = None
             "settled": bool(cell.settled(rate, done))}
 
 
-def run(reps: int = 2000, quick: bool = False, jobs: int = 1, max_reps: int | None = None
-        ) -> list[dict[str, Any]]:
-    """Return one row per cell: section, label, rate, Monte-Carlo se, reps, target, met."""
+def run(reps: int = 2000, quick: bool = False, jobs: int = 1, max_reps: int | None = None,
+        only: str | None = None) -> list[dict[str, Any]]:
+    """Return one row per cell: section, label, rate, Monte-Carlo se, reps, target, met.
+
+    With `only`, just the cells whose label contains it (each keeps its own replicates).
+    """
     register()
-    n = len(list(cells(quick)))
+    picked = [i for i, c in enumerate(cells(quick)) if only is None or only in c.label]
     if jobs == 1:
-        return [_run_cell(i, reps, quick, max_reps) for i in range(n)]
+        return [_run_cell(i, reps, quick, max_reps) for i in picked]
     from joblib import Parallel, delayed
 
-    # Costliest first would be better still; the extended cells are not known in advance.
     return list(Parallel(n_jobs=jobs)(delayed(_run_cell)(i, reps, quick, max_reps)
-                                      for i in range(n)))
+                                      for i in picked))
+
+
+def merged(recorded: list[dict[str, Any]], fresh: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Return the recorded rows with `fresh` ones replacing or joining them, in table order."""
+    key = lambda r: (r["section"], r["label"])  # noqa: E731
+    rows = {**{key(r): r for r in recorded}, **{key(r): r for r in fresh}}
+    order = [(c.section, c.label) for c in cells()]
+    return [rows[k] for k in order if k in rows]
 
 
 def table(rows: list[dict[str, Any]]) -> str:
@@ -421,6 +452,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=1, help="cells run in parallel")
     parser.add_argument("--from", dest="recorded", type=Path, metavar="FILE",
                         help="use the rows a --json run recorded instead of running")
+    parser.add_argument("--only", metavar="TEXT",
+                        help="run only the cells whose label contains TEXT; with --from, "
+                             "their rows replace or join the recorded ones")
     parser.add_argument("--skewness", metavar="CACHE_DIR",
                         help="print the |sample skewness| of claims/'s samples and exit")
     args = parser.parse_args(argv)
@@ -428,10 +462,12 @@ def main(argv: list[str] | None = None) -> int:
     if args.skewness:
         print(json.dumps(library_skewness([str(ROOT / "claims")], args.skewness), indent=2))
         return 0
+    fresh = [] if args.recorded and not args.only else run(
+        args.reps, args.quick, args.jobs, max(args.max_reps, args.reps), args.only)
     if args.recorded:
-        rows = json.loads(args.recorded.read_text(encoding="utf-8"))["rows"]
+        rows = merged(json.loads(args.recorded.read_text(encoding="utf-8"))["rows"], fresh)
     else:
-        rows = run(args.reps, args.quick, args.jobs, max(args.max_reps, args.reps))
+        rows = fresh
     text = table(rows)
     print(text)
     judged = [r for r in rows if not r["target"].startswith("reported")]
