@@ -67,3 +67,12 @@ def test_unsettled_cells_get_more_replicates_that_extend_the_sequence(monkeypatc
     row = calibration._run_cell(0, 100, False, max_reps=400)
     assert row["reps"] == 400 and seen == list(range(400)) and not row["settled"]
     assert row["rate"] == pytest.approx(0.05) and row["met"]
+
+
+def test_cells_run_again_replace_or_join_the_recorded_rows_in_table_order() -> None:
+    order = [(c.section, c.label) for c in calibration.cells()]
+    row = lambda k, rate: {"section": k[0], "label": k[1], "rate": rate}  # noqa: E731
+    recorded = [row(order[3], 0.1), row(order[0], 0.2)]
+    out = calibration.merged(recorded, [row(order[3], 0.5), row(order[1], 0.3)])
+    assert [(r["section"], r["label"]) for r in out] == [order[0], order[1], order[3]]
+    assert [r["rate"] for r in out] == [0.2, 0.3, 0.5]

@@ -533,7 +533,7 @@ def _header(results: Results, damaged: int = 0) -> HeaderVM:
             + (f"; {calib.cells_met} of {calib.cells} cells on target"
                if calib.cells and calib.cells_met is not None else ""),
             title=f"{calib.cells_met} of {calib.cells} cells meet their target "
-                  f"over {calib.reps} replicates ({calib.command})",
+                  f"over at least {calib.reps} replicates each ({calib.command})",
             href=f"../{calib.doc or 'docs/statistics.md'}"),)
     packages = tuple(sorted((str(k), str(v)) for k, v in env.packages.items()))
     return HeaderVM(
