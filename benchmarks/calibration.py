@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from audit import registry, verdict
+from audit import registry, stats, verdict
 from audit.claims import validate_claim
 from audit.params import Metric
 from audit.plan import run_seed
@@ -160,7 +160,7 @@ class Cell:
             return True
         # Agresti–Coull's rate, so that 0 or all of the replicates is no certainty.
         tilde = (rate * reps + 2) / (reps + 4)
-        half = MC_Z * math.sqrt(tilde * (1 - tilde) / reps)
+        half = MC_Z * stats.mc_standard_error(tilde, reps)
         return all(e is None or not rate - half <= e <= rate + half for e in self.bounds)
 
 
@@ -174,8 +174,6 @@ def _significance(dist: str, seeds: int, maps: int, effect: float, shift: float 
         a = _sample(solver, "a", maps, seeds, dist=dist, map_effect=effect, shift=shift, rep=rep)
         b = _sample(solver, "b", maps, seeds, dist=dist, map_effect=effect, rep=rep, arm="b")
         if pooled:  # the test before issue 14: maps concatenated, no strata
-            from audit import stats
-
             rng = np.random.default_rng(rep)
             res = stats.permutation_test(a.pooled(), b.pooled(), permutations=PERMUTATIONS,
                                          rng=rng)
@@ -325,9 +323,10 @@ def _run_cell(index: int, reps: int, quick: bool, max_reps: int | None = None
     register()
     cell = list(cells(quick))[index]
     offset = index * 1_000_000
+    limit = max(max_reps or reps, reps)
     hits, done = _count(cell.replicate, 0, reps, offset), reps
-    while not cell.settled(hits / done, done) and done < (max_reps or reps):
-        more = min(done, (max_reps or reps) - done)
+    while not cell.settled(hits / done, done) and done < limit:
+        more = min(done, limit - done)
         hits += _count(cell.replicate, done, done + more, offset)
         done += more
     rate = hits / done
