@@ -207,7 +207,7 @@ def _proportion_covered(block: Any, rc: Any, per_map: list[list[float]]) -> bool
     """
     declared = rc.info.metric(block.metric)
     kind = declared.kind if declared is not None else "continuous"
-    binary = kind == "binary" or (kind == "continuous" and all(
+    binary = kind == "binary" or (kind in ("continuous", "fraction") and all(
         x in (0.0, 1.0) for v in per_map for x in v))
     averaged = (block.aggregate or "mean") in ("mean", "sum")
     return binary and (block.kind == "significance" or averaged)

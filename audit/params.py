@@ -24,9 +24,10 @@ __all__ = [
     "params_from_defaults",
 ]
 
-MetricKind = Literal["continuous", "count", "binary"]
-#: continuous: a real number; count: a non-negative integer; binary: 0/1 (a success).
-METRIC_KINDS: tuple[str, ...] = ("continuous", "count", "binary")
+MetricKind = Literal["continuous", "count", "binary", "fraction"]
+#: continuous: a real number; count: a non-negative integer; binary: 0/1 (a success);
+#: fraction: a share in [0, 1] of a run's trials (rollouts reaching the goal).
+METRIC_KINDS: tuple[str, ...] = ("continuous", "count", "binary", "fraction")
 
 _TYPES: dict[type, str] = {bool: "a boolean", int: "an integer", float: "a number",
                            str: "a string"}

@@ -28,6 +28,7 @@ __all__ = [
     "cohens_h",
     "delta_t_interval",
     "effect_size",
+    "fraction_interval",
     "growth_exponent",
     "hedges_g",
     "is_binary",
@@ -727,6 +728,42 @@ def stratified_proportion_interval(cells: Sequence[np.ndarray], *, level: float 
     lo, hi = proportion_confint(x / n * n_eff, n_eff, alpha=1 - level, method="wilson")
     return Interval(float(lo), float(hi), f"Wilson, stratified by map (effective sample "
                     f"size {n_eff:.3g} from {n:.0f} runs)")
+
+
+def fraction_interval(cells: Sequence[np.ndarray], *, level: float = 0.95) -> Interval:
+    """Return the Korn–Graubard interval of a mean of per-run success fractions.
+
+    Each run's value is a fraction in [0, 1] of trials it passed (evaluation rollouts that
+    reach the goal), so the runs are clusters of Bernoulli trials. The pooled mean's
+    stratified variance sum w_h^2 s_h^2 / n_h (w_h = n_h/N, one stratum per map) gives the
+    effective sample size n_eff = p(1-p)/var; scaled by (z / t_df)^2 for the variance's own
+    uncertainty (Welch–Satterthwaite df over the maps), it is the n at which the
+    Clopper–Pearson interval is taken (Korn & Graubard 1998, the NCHS standard for survey
+    proportions). Unlike the t-interval it is skewed towards 1/2 near 0 and 1, where a few
+    seeds' fractions are skewed: at 5 seeds whose policies succeed with Beta(9, 1)
+    probabilities it covers 94 % where t covers 89 % (docs/statistics.md).
+    """
+    from scipy import stats as sps
+
+    cells = [np.asarray(c, dtype=float) for c in cells]
+    sizes = np.array([c.size for c in cells], dtype=float)
+    if sizes.min() < 2:
+        return Interval(math.nan, math.nan, "Korn-Graubard (a map with one run has no spread)")
+    n = float(sizes.sum())
+    p = float(sum(c.sum() for c in cells) / n)
+    terms = np.array([(c.size / n) ** 2 * np.var(c, ddof=1) / c.size for c in cells])
+    var = float(terms.sum())
+    if var == 0 or not 0 < p < 1:
+        return Interval(math.nan, math.nan, "Korn-Graubard (no spread within a map)")
+    df = var ** 2 / float(np.sum(terms ** 2 / (sizes - 1)))
+    tail = (1 - level) / 2
+    ratio = float(sps.norm.ppf(1 - tail) / sps.t.ppf(1 - tail, df))
+    n_kg = p * (1 - p) / var * ratio ** 2
+    k = p * n_kg
+    lo = float(sps.beta.ppf(tail, k, n_kg - k + 1))
+    hi = float(sps.beta.ppf(1 - tail, k + 1, n_kg - k))
+    return Interval(lo, hi, f"Korn-Graubard (Clopper-Pearson at effective sample size "
+                    f"{n_kg:.3g}, df {df:.3g})", df)
 
 
 def _cell_variance(cell: np.ndarray, binary: bool) -> float:

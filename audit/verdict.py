@@ -91,13 +91,19 @@ class CellSample:
     run_ids: list[list[str]] = field(default_factory=list)
     seeds: list[list[int | None]] = field(default_factory=list)
     dropped: int = 0  # runs whose metric was missing or not finite
-    kind: str = "continuous"  # the metric's kind: continuous | count | binary
+    kind: str = "continuous"  # the metric's kind: continuous | count | binary | fraction
 
     @property
     def binary(self) -> bool:
-        """Return whether the metric is a 0/1 indicator (declared, or undeclared and 0/1)."""
-        return self.kind == "binary" or (self.kind == "continuous" and stats.is_binary(
-            *self.values))
+        """Return whether the metric is a 0/1 indicator (declared, or 0/1 in every run)."""
+        return self.kind == "binary" or (self.kind in ("continuous", "fraction")
+                                         and stats.is_binary(*self.values))
+
+    @property
+    def fraction(self) -> bool:
+        """Return whether the runs are shares of trials in [0, 1], not all 0 or 1."""
+        return self.kind == "fraction" and not self.binary and all(
+            bool(np.all((v >= 0) & (v <= 1))) for v in self.values)
 
     @property
     def discrete(self) -> bool:
@@ -282,13 +288,14 @@ def evidence_rng(block: Any, samples: dict[str, CellSample]) -> np.random.Genera
 def _ci(
     cells: Sequence[np.ndarray], statistic: Callable[..., Any], rng: np.random.Generator, *,
     how: str, fixed: Sequence[bool], binary: bool = False, single: bool = False,
-    band: Sequence[float] = (),
+    band: Sequence[float] = (), fraction: bool = False,
 ) -> tuple[float, stats.Interval, bool]:
     """Return (estimate, interval, exact) of a statistic over per-(condition, map) cells.
 
     Exactness comes from the solvers (`fixed`: deterministic cells), never from constant
     data. The interval fits the aggregate and the metric's kind (docs/statistics.md):
-    Wilson for the success rate of one condition, the studentised bootstrap for the mean
+    Wilson for the success rate of one condition, Korn–Graubard for its mean success
+    fraction (`fraction`: runs are shares of trials), the studentised bootstrap for the mean
     of one condition (BOOTSTRAP_T_MIN_RUNS or more runs per map), a delta-method Student-t
     interval for comparisons of means and small samples (Agresti–Caffo variances for 0/1
     metrics), interpolated order statistics for the median of one condition, else the
@@ -311,6 +318,8 @@ def _ci(
             "spread cannot be estimated"), False
     if single and binary and how == "mean":
         return estimate, stats.stratified_proportion_interval(cells, level=CI_LEVEL), False
+    if single and fraction and how == "mean":
+        return estimate, stats.fraction_interval(cells, level=CI_LEVEL), False
     if how in ("mean", "sum") and (binary or not single or min(c.size for c in stochastic)
                                    < BOOTSTRAP_T_MIN_RUNS):
         return estimate, stats.delta_t_interval(cells, statistic, level=CI_LEVEL, binary=binary,
@@ -535,7 +544,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
 
     fixed = [sample.deterministic] * len(sample.values)
     estimate, ci, exact = _ci(sample.values, statistic, rng, how=how, fixed=fixed, band=band,
-                              binary=sample.binary, single=True)
+                              binary=sample.binary, single=True, fraction=sample.fraction)
     verdict, reason = _decide_band(estimate, ci, exact, band)
     ev = _base_evidence([sample])
     ev.update({"aggregate": estimate, "ci": ci.as_list(), "ci_method": ci.method,

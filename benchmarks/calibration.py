@@ -97,10 +97,11 @@ def _calib_batch(maps: list[dict[str, Any]], seeds: list[int], **params: Any) ->
 
 
 def register() -> None:
-    """Register the calibration domain and its three solvers (continuous, binary)."""
+    """Register the calibration domain and its solvers (continuous, binary, fraction)."""
     registry.register_domain(DomainInfo("calibration", _load_map, lambda m: f"calib-{m['id']}",
                                         lambda s: f"map {s}"))
-    for name, kind in (("calib_continuous", "continuous"), ("calib_binary", "binary")):
+    for name, kind in (("calib_continuous", "continuous"), ("calib_binary", "binary"),
+                       ("calib_fraction", "fraction")):
         registry.register_solver(SolverInfo(
             name, _calib, "calibration", False, metric_info=(Metric("score", kind),),
             defaults={"dist": "normal", "shift": 0.0, "map_effect": 0.0, "rep": 0, "arm": "a",
@@ -196,7 +197,8 @@ def _coverage(dist: str, how: str, seeds: int, maps: int, varied_p: bool = False
     and n for every interval (Brown, Cai & DasGupta 2001: Wilson at n = 5 covers 98.7 % at
     p = 0.24 and 86 % at its worst), so the average is the figure that judges the method.
     """
-    solver = "calib_binary" if dist == "bernoulli" else "calib_continuous"
+    solver = {"bernoulli": "calib_binary", **dict.fromkeys(FRACTIONS, "calib_fraction")}.get(
+        dist, "calib_continuous")  # a success fraction is declared one, as the grid world's
     effect = 1.0 if maps > 1 else 0.0
     if dist == "normal":
         truth = float(np.mean([effect * o for o in MAP_OFFSETS[:maps]]))  # mean = median

@@ -364,6 +364,63 @@ def test_stratified_wilson_covers_success_rates_that_differ_by_map() -> None:
     assert 0.93 <= cover / reps <= 0.97
 
 
+def test_fraction_interval_is_clopper_pearson_at_the_df_adjusted_effective_n() -> None:
+    from scipy import stats as sps
+    from statsmodels.stats.proportion import proportion_confint
+
+    x = np.array([0.97, 0.81, 0.93, 0.99, 0.62])
+    ci = stats.fraction_interval([x])
+    p, var = x.mean(), x.var(ddof=1) / x.size
+    n_kg = p * (1 - p) / var * (sps.norm.ppf(0.975) / sps.t.ppf(0.975, 4)) ** 2
+    assert (ci.low, ci.high) == pytest.approx(proportion_confint(p * n_kg, n_kg, method="beta"))
+    assert ci.df == pytest.approx(4) and ci.method.startswith("Korn-Graubard")
+    # Skewed towards 1/2, as the fractions are: the lower side is the longer.
+    assert p - ci.low > ci.high - p
+
+
+def test_fraction_interval_stratifies_by_map() -> None:
+    # Two maps at different rates: the spread between them is not sampling variance.
+    cells = [np.array([0.9, 0.95, 0.85, 0.92]), np.array([0.3, 0.35, 0.25, 0.32])]
+    strat = stats.fraction_interval(cells)
+    pooled = stats.fraction_interval([np.concatenate(cells)])
+    assert strat.high - strat.low < (pooled.high - pooled.low) / 3
+    assert strat.low < np.concatenate(cells).mean() < strat.high
+
+
+@pytest.mark.parametrize("cells", [[np.array([0.5])], [np.full(4, 0.7)],
+                                   [np.array([0.2, 0.4]), np.array([0.9])]])
+def test_fraction_interval_needs_spread_within_every_map(cells) -> None:
+    ci = stats.fraction_interval(cells)
+    assert math.isnan(ci.low) and math.isnan(ci.high)
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.lists(st.integers(0, 100), min_size=2, max_size=12), min_size=1,
+                max_size=4))
+def test_fraction_interval_holds_the_mean_inside_zero_one(maps) -> None:
+    cells = [np.array(m, dtype=float) / 100 for m in maps]
+    ci = stats.fraction_interval(cells)
+    mean = sum(c.sum() for c in cells) / sum(c.size for c in cells)
+    if all(np.ptp(c) > 0 for c in cells):
+        assert math.isfinite(ci.low) and math.isfinite(ci.high)
+    if math.isfinite(ci.low):
+        assert 0.0 <= ci.low <= mean + 1e-12 and mean - 1e-12 <= ci.high <= 1.0
+
+
+def test_fraction_interval_covers_skewed_success_fractions_at_five_seeds() -> None:
+    # Each seed's policy succeeds with a Beta(9, 1) probability, 100 rollouts each: the
+    # t-interval covered 89 % (docs/statistics.md); Korn-Graubard is skewed as they are.
+    rng = np.random.default_rng(21)
+    reps, kg, t = 2000, 0, 0
+    for _ in range(reps):
+        x = rng.binomial(100, rng.beta(9, 1, 5)) / 100
+        ci = stats.fraction_interval([x])
+        tci = stats.delta_t_interval([x], lambda c, axis=-1: np.mean(c, axis=axis))
+        kg += ci.low <= 0.9 <= ci.high
+        t += tci.low <= 0.9 <= tci.high
+    assert 0.93 <= kg / reps <= 0.97 and t / reps < 0.91
+
+
 def test_t_interval_covers_at_five_seeds() -> None:
     # BCa covered 84 % here; the t-interval is exact under normality.
     rng = np.random.default_rng(6)

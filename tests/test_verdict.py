@@ -232,6 +232,25 @@ def test_success_rate_over_maps_that_differ_is_stratified() -> None:
     assert 0.30 < lo < 0.5 < hi < 0.70 and out.verdict == REPRODUCED
 
 
+def test_mean_success_fraction_has_the_korn_graubard_interval() -> None:
+    # Five seeds' shares of 100 rollouts, skewed below 1: the t-interval, [0.76, 1.02],
+    # runs past 1; a fraction's interval stays inside [0, 1] and reaches further down.
+    b = _block("value", condition="m", metric="success",
+               expect={"range": [0.8, 1.0], "reason": "r"})
+    runs = [[0.99, 0.97, 1.0, 0.98, 0.71]]
+    fraction = CellSample("m", False, ["map 1"], [np.array(r) for r in runs], kind="fraction")
+    plain = CellSample("m", False, ["map 1"], [np.array(r) for r in runs])
+    out = verdict.evaluate_value(b, fraction, np.random.default_rng(0))
+    t = verdict.evaluate_value(b, plain, np.random.default_rng(0))
+    assert out.evidence.ci_method.startswith("Korn-Graubard") and t.evidence.ci_method == "t"
+    assert out.evidence.ci[1] <= 1.0 < t.evidence.ci[1]
+    assert out.evidence.ci[0] < t.evidence.ci[0] and out.evidence.metric_kind == "fraction"
+    # Every share 0 or 1 is a success indicator per run: Wilson, as for a binary metric.
+    ones = CellSample("m", False, ["map 1"], [np.array([1.0, 1, 1, 0, 1])], kind="fraction")
+    assert verdict.evaluate_value(b, ones, np.random.default_rng(0)).evidence.ci_method == \
+        "Wilson"
+
+
 def test_std_is_the_pooled_within_map_sd() -> None:
     b = _block("value", condition="m", metric="x", aggregate="std",
                expect={"range": [0.5, 2.0], "reason": "r"})

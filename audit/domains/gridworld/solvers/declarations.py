@@ -93,7 +93,7 @@ DISTANCE = Metric("distance", "continuous", CELL, "Euclidean length of the path 
 TURNS = Metric("turns", "continuous", None, "Turns along the path, by turn_definition (inf if "
                "none)")
 SUCCESS = Metric("success", "binary", None, "The path reaches the goal (1) or not (0)")
-RATE = Metric("success", "continuous", "fraction", "Fraction of evaluation rollouts (or "
+RATE = Metric("success", "fraction", "fraction", "Fraction of evaluation rollouts (or "
               "trials) reaching the goal")
 REACHED = Metric("reached", "binary", None, "The noiseless greedy path reaches the goal")
 EXPANDED = Metric("expanded", "count", "nodes", "A* nodes expanded")

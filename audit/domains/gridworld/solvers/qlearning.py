@@ -75,7 +75,7 @@ QL_PARAMS: tuple[Param, ...] = (
     *RULE_PARAMS,
 )
 QL_METRICS = (RATE, DISTANCE, TURNS, REACHED, VISITS, EPISODES_RUN,
-              Metric("train_success", "continuous", "fraction",
+              Metric("train_success", "fraction", "fraction",
                      "Fraction of training episodes that reached the goal"),
               effort("steps"))
 

@@ -97,12 +97,12 @@ def audit_add_solvers() -> list[SolverInfo]:
                           low=1, high=10_000_000),
                     Param("train_share", float, 0.5, "Share of the points that fit the "
                           "centroids", low=0.0, high=1.0, low_open=True, high_open=True)),
-            metric_info=(Metric("accuracy", unit="share", description="Test accuracy"),
+            metric_info=(Metric("accuracy", "fraction", "share", "Test accuracy"),
                          Metric("test_size", kind="count")),
             description="Nearest-centroid classifier on two Gaussian classes"),
         SolverInfo(
             "bayes_rate", bayes_rate, DOMAIN, deterministic=True,
-            metric_info=(Metric("accuracy", unit="share"),),
+            metric_info=(Metric("accuracy", "fraction", "share"),),
             description="The Bayes-optimal accuracy, Phi(d / 2)"),
     ]
 
