@@ -419,8 +419,9 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
     """Return one variant per (unstated choice, alternative) that can change the claim.
 
     A block's condition is re-run under an alternative only when the alternative can
-    change the block's metric for that condition's solver (`_takes`); a variant that
-    would re-run nothing is not made: its verdict is the claim's own, known unrun.
+    change the block's metric for that condition's solver (`_takes`) and the block's
+    verdict can depend on that condition's runs (`_decidable`); a variant that would re-run
+    nothing is not made: its verdict is the claim's own, known unrun.
     """
     claim = cp.claim.spec
     claim_blocks = blocks(claim)
@@ -436,7 +437,8 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
                     for sname, rc in conds.items():
                         pinned = choice.name in rc.pinned or (
                             block.kind == "sensitivity" and block.parameter == choice.name)
-                        if pinned or not _takes(rc, choice, alt, block.metric):
+                        if (pinned or not _takes(rc, choice, alt, block.metric)
+                                or not _decidable(block, rc)):
                             continue
                         if choice.name in rc.info.rescore:
                             swapped[sname] = _rescored(rc, {choice.name: alt})
@@ -462,6 +464,23 @@ def _rescored(rc: Any, override: dict[str, Any]) -> Any:
     """
     return type(rc)(**{**rc.__dict__, "params": {**rc.params, **override},
                        "rescore": {**rc.rescore, **override}})
+
+
+#: Block kinds decided by an interval against a band: a stochastic condition with a single
+#: run per map gives no interval (`verdict._ci`), so such a block is inconclusive whatever
+#: that run returns.
+_BY_INTERVAL = frozenset({"value", "comparison", "sensitivity"})
+
+
+def _decidable(block: Any, rc: Any) -> bool:
+    """Return whether `block`'s verdict can depend on the values of condition `rc`'s runs.
+
+    Not when the block is decided by an interval and `rc` is one run per map of a
+    stochastic solver: no spread, no interval, inconclusive under every alternative (the
+    50×50 Q-learning run of the scaling study), so re-running it would decide nothing.
+    """
+    return not (block.kind in _BY_INTERVAL and not rc.info.deterministic
+                and len(rc.seeds) < 2)
 
 
 def _takes(rc: Any, choice: Any, alt: Any, metric: str | None) -> bool:

@@ -132,6 +132,34 @@ def test_a_choice_of_another_solver_is_not_varied(write_claim) -> None:
     assert planning.plan(claims, sensitivity=True).requests == planning.plan(claims).requests
 
 
+def test_a_single_run_of_a_stochastic_solver_is_not_rerun(write_claim) -> None:
+    # One seed: no interval, so the claim is inconclusive under every alternative.
+    body = ("id: c\nkind: value\nconditions: {m: {solver: sweep_walk, maps: [1, 2], "
+            "seeds: 1}}\ncondition: m\nmetric: score\nexpect: {range: [-100, 100], "
+            "reason: r}\n")
+    claims = spec.load_claims([write_claim(HEAD + body)])
+    assert _variants(claims) == {}
+    # A significance test needs no interval: one run per map can still be significant.
+    body = ("id: c\nkind: significance\nconditions: {a: {solver: sweep_walk, maps: [1, 2], "
+            "seeds: 1}, b: {solver: sweep_walk, maps: [1, 2], seeds: 1, params: "
+            "{level: 2.0}}}\na: a\nb: b\nmetric: score\nexpect: significant\n")
+    claims = spec.load_claims([write_claim(HEAD + body)])
+    assert _variants(claims) == {"level=3.0": {"sweep_walk"}}
+
+
+def test_a_single_runs_part_is_inconclusive_whatever_it_returns() -> None:
+    from audit import verdict
+
+    block = spec.validate_claim({
+        "id": "c", "title": "t", "source": {"paper": "p", "location": "l"}, "statement": "s",
+        "kind": "value", "condition": "m", "metric": "x",
+        "expect": {"range": [0.0, 1.0], "reason": "r"}})
+    for value in (-5.0, 0.5, 0.0, 1.0, 7.0):
+        sample = verdict.CellSample("m", False, ["map 1", "map 2"],
+                                    [np.array([value]), np.array([value / 2])])
+        assert verdict.evaluate_block(block, {"m": sample}).verdict == verdict.INCONCLUSIVE
+
+
 def test_a_scoring_parameter_is_rescored_on_the_claims_own_runs(write_claim) -> None:
     claims = _claim(write_claim, "turns")
     assert _variants(claims) == {"level=3.0": {"sweep_walk"}, "count_by='end'": set()}
@@ -303,6 +331,8 @@ def claims_plans():
 def test_the_sweep_makes_no_run_an_alternative_cannot_change(claims_plans) -> None:
     base, sens = claims_plans
     new = [r for k, r in sens.requests.items() if k not in base.requests]
+    # The scaling study's 50×50 Q-learning part is one run: inconclusive whatever it gives.
+    assert not [r for r in new if r.solver == "q_learning" and r.params["episodes"] == 125000]
     # The DQN's 1000 episodes are published: only Q-learning's budget is varied.
     assert not [r for r in new if r.solver == "dqn" and r.params["episodes"] != 1000]
     # Turns are counted again on the claims' own routes, never trained or planned again.

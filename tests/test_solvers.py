@@ -59,6 +59,23 @@ def test_tracking_solver_starts_from_the_requested_offset() -> None:
     assert 0.14 <= moved["peak_error"] < 0.15 and moved["reached"] == 1.0
 
 
+
+def test_a_planner_without_a_route_is_a_run_that_never_reaches_the_goal() -> None:
+    # Crashing at once (terminal, penalty 10) beats every route when the goal pays nothing:
+    # before, the run raised, was never cached and hid a flip of --sensitivity as an error.
+    import math
+
+    from audit.domains.gridworld.maps import load_map
+    from audit.plugins import get_solver
+
+    info = get_solver("tracking")
+    params = {**info.defaults, "collision": "terminal", "goal_reward": 0.0}
+    out = info.fn(load_map(1), seed=None, **params)
+    assert out["reached"] == 0.0 and out["time_to_goal"] == math.inf
+    assert math.isinf(out["path_distance"]) and math.isnan(out["mean_error"])
+    tracked = info.fn(load_map(1), seed=None, **info.defaults)
+    assert set(out) == set(tracked)
+
 # ---- declarations ------------------------------------------------------------------------
 
 import math  # noqa: E402

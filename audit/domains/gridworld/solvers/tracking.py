@@ -44,7 +44,7 @@ TRACKING_PARAMS: tuple[Param, ...] = (
 )
 TRACKING_METRICS = (
     Metric("time_to_goal", "continuous", "s", "Time until the robot stops at the goal (or the "
-           "cap)"),
+           "cap; inf when the planner found no route)"),
     Metric("peak_error", "continuous", "m", "Largest distance from the reference"),
     Metric("mean_error", "continuous", "m", "Mean distance from the reference"),
     Metric("heading_change", "continuous", "rad", "Total rotation commanded"),
@@ -59,6 +59,13 @@ _PLANNERS = {"policy_iteration": run_policy_iteration, "astar": run_astar}
 _PLANNER_KEYS = ("actions", "gamma", "theta", "tie_break", "turn_definition")
 
 
+#: The metrics of a run whose planner found no route: never at the goal, nothing tracked.
+UNTRACKED: dict[str, float] = {
+    "time_to_goal": math.inf, "peak_error": math.nan, "mean_error": math.nan,
+    "heading_change": math.nan, "effort": math.nan, "reached": 0.0, "length": math.nan,
+    "turns": math.nan, "reference_time": math.nan}
+
+
 def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
     """Plan with ``planner`` and track its path with the Lyapunov controller."""
     from audit.domains.gridworld.tracking import track_with_params
@@ -68,10 +75,12 @@ def run_tracking(grid: GridMap, *, seed: int | None = None, **params: Any) -> di
         raise ValueError(f"'planner' must be one of {sorted(_PLANNERS)} (got {planner!r})")
     plan_params = {k: v for k, v in params.items() if k in RULE_DEFAULTS or k in _PLANNER_KEYS}
     planned = _PLANNERS[planner](grid, seed=seed, **plan_params)
-    if not planned["success"]:
-        raise ValueError(f"'planner' {planner} found no path to track")
-    tracked = track_with_params(planned["path"], params)
     out = {f"path_{k}": planned[k] for k in ("distance", "turns")}
+    if not planned["success"]:
+        # No route to track (the planner's policy crashes, say): a result, not a failure.
+        # The robot never reaches the goal; what it would measure along a route is undefined.
+        return {**UNTRACKED, **out, "path": planned["path"]}
+    tracked = track_with_params(planned["path"], params)
     return {**tracked.to_metrics(), **out, "path": planned["path"]}
 
 
