@@ -619,7 +619,8 @@ def test_parts_and_variants_are_rows_not_json() -> None:
 
     claim = C({"id": "all", "kind": "all", "verdict": "not reproduced", "evidence": {
         "parts": [{"label": "slip 0.1", "kind": "value", "verdict": "not reproduced",
-                   "observed": 0.24, "band": [0.0, 0.05], "evidence": {"ci": [0.21, 0.26]}}],
+                   "observed": 0.24, "band": [0.0, 0.05],
+                   "evidence": {"ci": [0.21, 0.26], "ci_method": "Korn-Graubard"}}],
         "matched_baseline": [{"label": "matched", "verdict": "not reproduced", "observed": 0.0,
                               "band": [3.2, 36]}],
         "sensitivity": [{"label": "collision = 'terminal'", "verdict": "reproduced"}],
@@ -627,7 +628,8 @@ def test_parts_and_variants_are_rows_not_json() -> None:
     rows = {r.label: r for r in _evidence(claim)}
     part = rows["Part: slip 0.1"]
     assert part.value == "not reproduced"
-    assert "observed 0.24" in part.note and "CI [0.21, 0.26]" in part.note
+    # The interval names its method, as a single claim's does (issue 14).
+    assert "observed 0.24" in part.note and "CI [0.21, 0.26] (Korn-Graubard)" in part.note
     assert rows["Matched baseline"].note.startswith("observed 0")
     assert rows["Under collision = 'terminal'"].value == "reproduced"
     assert not any("{" in r.value for r in rows.values())

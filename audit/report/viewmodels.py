@@ -768,7 +768,7 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
                                 "deterministic" if ev.deterministic else "stochastic"))
     for part in ev.parts:
         rows.append(EvidenceRow(f"Part: {part.label}", str(part.verdict),
-                                _outcome_note(part, part.evidence.ci)))
+                                _outcome_note(part, part.evidence.ci, part.evidence.ci_method)))
     for entry in ev.matched_baseline:
         rows.append(EvidenceRow("Matched baseline", str(entry.verdict),
                                 _outcome_note(entry, entry.ci)))
@@ -784,13 +784,13 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
     return tuple(rows)
 
 
-def _outcome_note(outcome: Part | VariantResult, ci: Any) -> str:
-    """Return 'observed x, 95 % CI [a, b], band [lo, hi]' for a part or a variant."""
+def _outcome_note(outcome: Part | VariantResult, ci: Any, method: str | None = None) -> str:
+    """Return 'observed x, CI [a, b] (method), band [lo, hi]' for a part or a variant."""
     bits = []
     if outcome.observed is not None:
         bits.append(f"observed {fmt_num(outcome.observed)}")
     if ci is not None and not any(map(_is_missing, ci)):
-        bits.append(f"CI {fmt_interval(*ci)}")
+        bits.append(f"CI {fmt_interval(*ci)}" + (f" ({method})" if method else ""))
     if outcome.band is not None:
         bits.append(f"band {fmt_interval(*outcome.band)}")
     error = outcome.error if isinstance(outcome, VariantResult) else None
