@@ -63,6 +63,8 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
 
     from audit.verdict import CellSample
 
+    declared = rc.info.metric(metric)
+    kind = declared.kind if declared is not None else "continuous"
     values, ids, labels, dropped, seen_metric = [], [], [], 0, False
     for label, keys in zip(rc.labels, rc.keys, strict=True):
         vals, map_ids = [], []
@@ -77,8 +79,16 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
             if isinstance(v, bool):
                 v = float(v)
             if isinstance(v, int | float) and math.isfinite(v):
+                if (expected := _kind_violation(kind, float(v))) is not None:
+                    raise EvaluationError(
+                        f"'{metric}' must be {expected}, as {rc.solver} declares it {kind} "
+                        f"(got {v!r} in run {k[:16]} on {label}, seed "
+                        f"{_seed_text(rc, keys, k)})")
                 vals.append(float(v))
                 map_ids.append(k[:16])
+            elif isinstance(v, str):  # a non-scalar is kept as its JSON text
+                raise EvaluationError(f"'{metric}' must be a number (got {str(v):.40} in run "
+                                      f"{k[:16]} of {rc.solver} on {label})")
             else:
                 dropped += 1
         if not vals:
@@ -95,10 +105,19 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
     if not values:
         raise EvaluationError(f"'{metric}' must be finite in some run of {rc.name} "
                               f"(got none on any map)")
-    declared = rc.info.metric(metric)
     return CellSample(rc.name, rc.info.deterministic, labels, values, ids,
-                      [list(rc.seeds) for _ in labels], dropped,
-                      declared.kind if declared is not None else "continuous")
+                      [list(rc.seeds) for _ in labels], dropped, kind)
+
+
+def _kind_violation(kind: str, value: float) -> str | None:
+    """Return what a finite value of a metric of this kind must be, if it is not; else None."""
+    if kind == "binary" and value not in (0.0, 1.0):
+        return "0 or 1"
+    if kind == "fraction" and not 0.0 <= value <= 1.0:
+        return "a share in [0, 1]"
+    if kind == "count" and (value < 0 or not value.is_integer()):
+        return "a non-negative whole number"
+    return None
 
 
 def _rescored(rc: ResolvedCondition, metrics: Mapping[str, Any]) -> dict[str, Any]:
@@ -368,9 +387,14 @@ def _entry(res: ClaimResult, findings: Mapping[str, Sequence[Finding]]) -> dict[
 
 
 def _layout(rc: ResolvedCondition) -> list[Any]:
-    """Return what evaluation reads of a resolved condition besides its runs' outcomes."""
+    """Return what evaluation reads of a resolved condition besides its runs' outcomes.
+
+    The solver's metric declarations count: a metric's kind picks its interval and test
+    (a `fraction` declared `continuous` is another evaluation of the same runs).
+    """
     return [rc.name, rc.solver, rc.info.deterministic, rc.labels, rc.seeds, rc.keys,
-            capabilities(rc), *([rc.rescore] if rc.rescore else [])]
+            capabilities(rc), [m.describe() for m in rc.info.metric_info],
+            *([rc.rescore] if rc.rescore else [])]
 
 
 def claim_result_key(cp: ClaimPlan, records: Mapping[str, RunRecord], *,

@@ -729,11 +729,22 @@ def evaluate_significance(
     margin = getattr(block, "margin", None)
     equivalence = None
     p_text = f"p = {res.p_value:.4g}{' (mid-p)' if mid_p else ''}"
+    # The smallest p any data could give: one arrangement of the runs in all (half of one
+    # for the mid-p value), the observed one.
+    partitions = math.prod(math.comb(x.size + y.size, x.size) for x, y in zip(xs, ys,
+                                                                               strict=True))
+    floor = (0.5 if mid_p else 1.0) / partitions
     if unstable:
         verdict = INCONCLUSIVE
         reason = (f"{p_text}, its {int(P_LEVEL * 100)} % Monte-Carlo interval "
                   f"[{lo:.4g}, {hi:.4g}] straddles alpha = {block.alpha} even at "
                   f"{res.permutations} permutations")
+    elif block.expect == "significant" and not significant and floor >= block.alpha:
+        # No arrangement of these runs could give p < alpha: not finding it is no evidence.
+        verdict = INCONCLUSIVE
+        reason = (f"{p_text} >= alpha = {block.alpha}, but with {nx} and {ny} runs the test "
+                  f"cannot reach alpha: its smallest possible p is {floor:.4g} "
+                  f"({partitions:g} arrangements of the runs)")
     elif block.expect == "significant":
         verdict = REPRODUCED if significant and direction_ok else NOT_REPRODUCED
         reason = f"{p_text} {'<' if significant else '>='} alpha = {block.alpha}"

@@ -118,6 +118,32 @@ def test_key_names_the_spec_runs_and_flags(write_claim, header) -> None:
     assert len(keys) == 4
 
 
+def test_a_changed_metric_declaration_invalidates_the_result(write_claim, header) -> None:
+    # Found from outside: a plugin that redeclared a metric `continuous` instead of
+    # `fraction` kept its cached Korn-Graubard results until --no-cache.
+    import dataclasses
+
+    from audit import registry
+    from audit.params import Metric
+
+    claims = _sig(write_claim, header)
+    p = plan.plan(claims)
+    records = {k: RunRecord({"score": 1.0}, None, 1.0, False) for k in p.requests}
+    before = evaluation.claim_result_key(p.claims[0], records, sensitivity=False, timeout=None)
+    info = registry.get_solver("toy_normal")
+    kinds = tuple(dataclasses.replace(m, kind="count") if m.name == "score" else m
+                  for m in info.metric_info)
+    registry.register_solver(dataclasses.replace(info, metric_info=kinds), replace=True)
+    try:
+        p2 = plan.plan(claims)
+        after = evaluation.claim_result_key(p2.claims[0], records, sensitivity=False,
+                                            timeout=None)
+    finally:
+        registry.register_solver(info, replace=True)
+    assert set(p2.requests) == set(p.requests)  # the same runs ...
+    assert after != before  # ... evaluated anew
+
+
 def test_multiple_testing_is_recomputed_for_the_family_at_hand(
         toy_claims, tmp_path, monkeypatch) -> None:
     both = [c for c in toy_claims if c.id in ("toy-significant", "toy-not-significant")]

@@ -192,6 +192,24 @@ def test_small_effect_over_two_strata_is_found() -> None:
     assert out.evidence.p_value < 0.001 and out.evidence.strata == 2
 
 
+def test_significance_out_of_reach_is_inconclusive_not_a_failure() -> None:
+    # Found from outside: 3 against 3 runs have 20 arrangements, so the exact test's
+    # smallest two-sided p is 0.1, and "not reproduced" was certain whatever the effect.
+    blk = _block("significance", a="a", b="b", metric="x", expect="significant")
+    a = CellSample("a", False, ["m"], [np.array([10.1, 10.4, 10.2])])
+    b = CellSample("b", False, ["m"], [np.array([0.3, 0.1, 0.2])])
+    out = verdict.evaluate_block(blk, {"a": a, "b": b})
+    assert out.evidence.p_value >= 0.05 and out.verdict == INCONCLUSIVE
+    assert "cannot reach alpha" in out.reason and "20 arrangements" in out.reason
+    # One more run each (70 arrangements) and the same effect is found.
+    a4 = CellSample("a", False, ["m"], [np.array([10.1, 10.4, 10.2, 10.3])])
+    b4 = CellSample("b", False, ["m"], [np.array([0.3, 0.1, 0.2, 0.4])])
+    assert verdict.evaluate_block(blk, {"a": a4, "b": b4}).verdict == REPRODUCED
+    # Where alpha is within reach, a p above it is still a failure to reproduce.
+    same = CellSample("b", False, ["m"], [np.array([10.2, 10.1, 10.3, 10.4])])
+    assert verdict.evaluate_block(blk, {"a": a4, "b": same}).verdict == NOT_REPRODUCED
+
+
 def test_not_significant_needs_an_equivalence_margin() -> None:
     rng = np.random.default_rng(13)
     a = CellSample("a", False, ["m"], [rng.normal(0, 1, 60)])

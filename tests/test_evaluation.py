@@ -1,0 +1,66 @@
+"""Tests of evaluation's reading of runs: a metric's values must fit its declared kind."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from audit import engine, registry, spec
+from audit.cache import Cache
+from audit.params import Metric
+
+
+def _kinds(map_obj: dict[str, Any], *, seed: int | None, hit: float = 1.0, share: float = 0.5,
+           n: float = 3.0, word: float = 1.0, text: bool = False) -> dict[str, Any]:
+    """Return the values the claim sets, whatever the seed (a run that obeys no contract)."""
+    return {"hit": hit, "share": share, "n": n, "word": "abc" if text else word}
+
+
+KINDS = registry.SolverInfo(
+    "toy_kinds", _kinds, "toy", True,
+    defaults={"hit": 1.0, "share": 0.5, "n": 3.0, "word": 1.0, "text": False},
+    metric_info=(Metric("hit", "binary"), Metric("share", "fraction"), Metric("n", "count"),
+                 Metric("word")))
+
+
+@pytest.fixture(autouse=True)
+def _toy_kinds():
+    """Register the solver for this module's tests only."""
+    registry.register_solver(KINDS, replace=True)
+    yield
+    registry.unregister(KINDS.name)
+
+
+def _verify(write_claim, header, metric: str, params: str) -> Any:
+    text = (f"{header}id: k\nkind: value\nconditions: {{m: {{solver: toy_kinds, maps: [1], "
+            f"params: {params}}}}}\ncondition: m\nmetric: {metric}\n"
+            "expect: {range: [0, 10], reason: r}\n")
+    results, _ = engine.verify(spec.load_claims([write_claim(text)]),
+                               cache=Cache(enabled=False), jobs=1)
+    return results.claims[0]
+
+
+@pytest.mark.parametrize(("metric", "params", "expected"), [
+    ("hit", "{hit: 2.0}", "'hit' must be 0 or 1, as toy_kinds declares it binary (got 2.0"),
+    ("share", "{share: 1.7}", "'share' must be a share in [0, 1], as toy_kinds declares it "
+                              "fraction (got 1.7"),
+    ("n", "{n: 2.5}", "'n' must be a non-negative whole number, as toy_kinds declares it count"),
+    ("n", "{n: -1.0}", "'n' must be a non-negative whole number"),
+    ("word", "{text: true}", "'word' must be a number (got \"abc\" in run"),
+])
+def test_a_value_outside_its_declared_kind_is_an_error_naming_the_run(
+        write_claim, header, metric, params, expected) -> None:
+    # Before: a binary 2 failed deep in the statistics ("'successes' must be in [0, n]"),
+    # a fraction of 1.7 was accepted and a string read as "not finite in any run".
+    claim = _verify(write_claim, header, metric, params)
+    assert claim.verdict == "error"
+    assert expected in str(claim.reason or claim.error), claim.reason or claim.error
+    assert "on map 1" in str(claim.reason or claim.error)
+
+
+@pytest.mark.parametrize(("metric", "params"), [
+    ("hit", "{hit: 0.0}"), ("share", "{share: 1.0}"), ("share", "{share: 0.0}"),
+    ("n", "{n: 0.0}"), ("n", "{n: 7.0}"), ("word", "{word: -3.5}")])
+def test_a_value_of_its_declared_kind_is_evaluated(write_claim, header, metric, params) -> None:
+    assert _verify(write_claim, header, metric, params).verdict != "error"
