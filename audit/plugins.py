@@ -170,12 +170,29 @@ def discover() -> pluggy.PluginManager:
                 pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP)
             except Exception as exc:
                 _failure = PluginError(
-                    f"'entry point of {ENTRY_POINT_GROUP}' must load cleanly "
+                    f"'entry point {_unloaded_entry_point(pm)}' must load cleanly "
                     f"(got {described(exc)})")
                 raise _failure from exc
             for module in _env_modules():
                 _register_module(module)
     return pm
+
+
+def _unloaded_entry_point(pm: pluggy.PluginManager) -> str:
+    """Return the first entry point of the group not registered: the one that failed.
+
+    pluggy loads them in this order and stops at the first that raises, so the others
+    before it are registered by then.
+    """
+    from importlib.metadata import distributions
+
+    for dist in distributions():
+        for ep in dist.entry_points:
+            if ep.group == ENTRY_POINT_GROUP and not (pm.has_plugin(ep.name)
+                                                      or pm.is_blocked(ep.name)):
+                return (f"{ep.name} = {ep.value} of {dist.metadata['Name']} "
+                        f"{dist.version}")
+    return f"of {ENTRY_POINT_GROUP}"
 
 
 def _load_legacy_entry_points() -> None:

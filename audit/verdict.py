@@ -493,7 +493,7 @@ def _map_items(sample: CellSample, how: str) -> list[dict[str, Any]]:
     return [
         {"label": m, "map": m, "condition": sample.condition,
          "value": float(stats.aggregate(v, how)) if v.size > 1 or how != "std" else 0.0,
-         "n": int(v.size), "sd": float(np.std(v, ddof=1)) if v.size > 1 else 0.0}
+         "n": int(v.size), "sd": float(np.std(v, ddof=1)) if v.size > 1 else None}
         for m, v in zip(sample.maps, sample.values, strict=True)
     ]
 

@@ -249,6 +249,23 @@ def _install_as_distribution(site: Path) -> dict[str, str]:
     return {"PYTHONPATH": os.pathsep.join([str(site), str(EXAMPLE / "src"), str(ROOT)])}
 
 
+def test_a_plugin_that_fails_to_import_is_named_with_its_distribution(tmp_path) -> None:
+    # Found from outside: the message named only the entry-point group.
+    info = tmp_path / "site" / "broken_plugin-1.2.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: broken-plugin\n"
+                                   "Version: 1.2\n")
+    (info / "entry_points.txt").write_text("[audit.plugins]\nbroken = no_such_module_xyz\n")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path / "site"), str(ROOT)])}
+    env.pop("AUDIT_PLUGINS", None)
+    out = subprocess.run([sys.executable, "-m", "audit", "solvers"], capture_output=True,
+                         text=True, env=env, cwd=tmp_path)
+    assert out.returncode == 2, out.stderr
+    assert "'entry point broken = no_such_module_xyz of broken-plugin 1.2' must load cleanly" \
+        in out.stderr and "ModuleNotFoundError" in out.stderr
+    assert "Traceback" not in out.stderr
+
+
 def test_the_worked_example_validates_and_verifies_through_its_entry_point(tmp_path) -> None:
     env = {**os.environ, **_install_as_distribution(tmp_path / "site"),
            "AUDIT_CACHE_DIR": str(tmp_path / "cache")}

@@ -781,3 +781,21 @@ def test_the_header_says_how_many_calibration_cells_meet_their_target() -> None:
     (item,) = [m for m in _header(results).meta if m.label == "Statistics"]
     # The averages alone would hide the nine cells that miss.
     assert "false positives 5.1 %" in item.value and "62 of 71 cells on target" in item.value
+
+
+def test_the_statistics_link_resolves_wherever_the_report_is_written(tmp_path) -> None:
+    # Found from outside: "../docs/statistics.md" was broken for a report outside reports/.
+    from audit.report.viewmodels import _header
+    from audit.results import Calibration
+
+    results = dataclasses.replace(R(load_results()), calibration=Calibration(
+        false_positives=0.051, coverage=0.942, cells=71, cells_met=62, reps=2000,
+        command="python -m benchmarks.calibration --write", doc="docs/statistics.md"))
+    for out in (tmp_path / "a" / "b", Path(__file__).resolve().parent.parent / "reports"):
+        (item,) = [m for m in _header(results, out_dir=out).meta if m.label == "Statistics"]
+        assert (out / item.href).resolve() == \
+            (Path(__file__).resolve().parent.parent / "docs" / "statistics.md")
+    missing = dataclasses.replace(results, calibration=dataclasses.replace(
+        results.calibration, doc="docs/no-such-page.md"))
+    (item,) = [m for m in _header(missing, out_dir=tmp_path).meta if m.label == "Statistics"]
+    assert item.href == ""

@@ -228,6 +228,7 @@ def test_single_stochastic_run_is_inconclusive() -> None:
     b = _block("value", condition="m", metric="x", expect=EXPECT)
     out = verdict.evaluate_value(b, _sample("m", [[10.2]]), np.random.default_rng(0))
     assert out.verdict == INCONCLUSIVE and not out.evidence.exact
+    assert out.items[0].sd is None  # one run has no spread, not a spread of 0
 
 
 def test_constant_stochastic_successes_are_not_exact() -> None:

@@ -49,7 +49,7 @@ def write_report(results: Results, runs: RunsTable, out_dir: Path, *,
     """
     out_dir = Path(out_dir)
     runs = as_table(runs)
-    vm = build_report(results, runs, figures=figures)
+    vm = build_report(results, runs, figures=figures, out_dir=out_dir)
     rendered = {
         "results.json": render_json(results),
         "runs.csv": render_csv(runs),

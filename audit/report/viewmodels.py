@@ -14,10 +14,12 @@ from __future__ import annotations
 import base64
 import json
 import math
+import os
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from audit.cache import damaged_text
@@ -503,7 +505,22 @@ def _seed_text(seeds: Seeds) -> str:
             f"(default {_default_text(seeds.default)})")
 
 
-def _header(results: Results, damaged: int = 0) -> HeaderVM:
+def _doc_href(doc: str, out_dir: Path | None) -> str:
+    """Return the link from a report in `out_dir` to a project document ("" if none).
+
+    The documents live beside the package in a source checkout: the link is relative to
+    wherever the report is written (`reports/` gives ../docs/...). An installed package
+    without them gets no link; the header's title still names the command.
+    """
+    target = Path(__file__).resolve().parents[2] / doc
+    if not target.is_file():
+        return ""
+    if out_dir is None:
+        return f"../{doc}"
+    return Path(os.path.relpath(target, Path(out_dir).resolve())).as_posix()
+
+
+def _header(results: Results, damaged: int = 0, out_dir: Path | None = None) -> HeaderVM:
     env = results.environment
     seed_text = _seed_text(results.seeds)
     commit = str(env.git_commit or "—")
@@ -534,7 +551,7 @@ def _header(results: Results, damaged: int = 0) -> HeaderVM:
                if calib.cells and calib.cells_met is not None else ""),
             title=f"{calib.cells_met} of {calib.cells} cells meet their target "
                   f"over at least {calib.reps} replicates each ({calib.command})",
-            href=f"../{calib.doc or 'docs/statistics.md'}"),)
+            href=_doc_href(calib.doc or "docs/statistics.md", out_dir)),)
     packages = tuple(sorted((str(k), str(v)) for k, v in env.packages.items()))
     return HeaderVM(
         papers=tuple(str(p) for p in results.papers),
@@ -999,11 +1016,13 @@ def _summary(results: Results, claims: Sequence[ClaimVM], damaged: int = 0,
 
 
 def build_report(results: Results, runs: RunsTable | None, *,
-                 figures: Mapping[str, Sequence[RenderedFigure]] | None = None) -> ReportVM:
+                 figures: Mapping[str, Sequence[RenderedFigure]] | None = None,
+                 out_dir: Path | None = None) -> ReportVM:
     """Build the report's view-models from the typed results, the runs table and figures.
 
     `figures` is the figure stage's claim id -> rendered figures (`audit.figures.draw`);
-    a claim it does not name has none. Nothing is drawn here.
+    a claim it does not name has none. Nothing is drawn here. `out_dir`, where the report
+    goes, makes its links to the project's documents relative to it.
     """
     anchors = _Anchors()
     claims: list[ClaimVM] = []
@@ -1043,7 +1062,7 @@ def build_report(results: Results, runs: RunsTable | None, *,
         for ch in results.choices
     )
     return ReportVM(
-        header=_header(results, damaged),
+        header=_header(results, damaged, out_dir),
         summary=_summary(results, claims, damaged, _compared_text(results)),
         claims=tuple(claims),
         choices=choices,
