@@ -503,12 +503,13 @@ class _Starter:
     seeds: int = 10  # its domain's default seeds per instance
 
 
-def _pick_solvers() -> tuple[_Starter, _Starter]:
+def _pick_solvers(domain: str | None = None) -> tuple[_Starter, _Starter]:
     """Return a deterministic and a stochastic registered solver for the starter claim.
 
     Solvers whose domain gives an example instance come first, then by name; the metric is
-    the solver's first declared one. Without any registered solver the names are
-    placeholders (the file then tells what to replace).
+    the solver's first declared one. `domain` keeps that domain's solvers only (one that
+    has no deterministic solver uses its stochastic one for both). Without any registered
+    solver the names are placeholders (the file then tells what to replace).
     """
     from audit import plugins
 
@@ -517,6 +518,11 @@ def _pick_solvers() -> tuple[_Starter, _Starter]:
         domains = plugins.domains()
     except AuditError:
         known, domains = {}, {}
+    if domain is not None:
+        if domain not in domains:
+            raise UsageError(f"'--domain' must be a registered domain, one of "
+                             f"{sorted(domains)} (got {domain!r})")
+        known = {n: i for n, i in known.items() if i.domain == domain}
 
     def example(info: Any) -> Any:
         domain = domains.get(info.domain)
@@ -528,8 +534,10 @@ def _pick_solvers() -> tuple[_Starter, _Starter]:
         return declared or plugins.FALLBACK_SEEDS
 
     def first(deterministic: bool) -> _Starter:
-        infos = [i for n, i in known.items() if i.deterministic == deterministic
-                 and n == i.name and i.metrics]
+        usable = [i for n, i in known.items() if n == i.name and i.metrics]
+        infos = [i for i in usable if i.deterministic == deterministic]
+        if not infos and domain is not None:
+            infos = usable  # a domain of one kind of solver: its own solvers still
         if not infos:
             return _Starter("SOLVER", "METRIC", "INSTANCE", (), plugins.FALLBACK_SEEDS)
         info = sorted(infos, key=lambda i: (example(i) is None, i.name))[0]
@@ -568,9 +576,9 @@ def _other_setting(param: Any) -> Any:
     return param.default
 
 
-def starter_claim(claim_id: str, kind: str) -> str:
+def starter_claim(claim_id: str, kind: str, domain: str | None = None) -> str:
     """Return the text of a commented starter claim file of `kind` that validates."""
-    det_s, sto_s = _pick_solvers()
+    det_s, sto_s = _pick_solvers(domain)
     det, det_metric, sto, sto_metric = det_s.name, det_s.metric, sto_s.name, sto_s.metric
     head = f"""# A claim for `audit verify` (see docs/claims.md for every field).
 # Validate with: audit validate {claim_id}.yaml
@@ -690,6 +698,9 @@ def new(
     parents: Annotated[bool, typer.Option(
         "--parents", metavar="", help="Create a missing --dir outside the working "
         "folder (inside it, missing folders are always created).")] = False,
+    domain: Annotated[str | None, typer.Option(
+        "--domain", metavar="NAME", help="Use this domain's solvers (audit solvers lists "
+        "them); default: the first domain with an example instance.")] = None,
 ) -> int:
     """Write a commented starter claim file ID.yaml."""
     import re
@@ -699,7 +710,7 @@ def new(
     path = directory / f"{claim_id}.yaml"
     if path.exists() and not force:
         raise UsageError(f"'ID' must not name an existing file (got {str(path)!r}; use --force)")
-    text = starter_claim(claim_id, kind)
+    text = starter_claim(claim_id, kind, domain)
     _check_new_dir(directory, parents)
     directory.mkdir(parents=True, exist_ok=True)
     path.write_text(text, encoding="utf-8")

@@ -324,6 +324,22 @@ def test_new_writes_its_starter_from_the_declarations(tmp_path: Path) -> None:
             assert doc["settings"][0] != doc["settings"][1]
 
 
+@pytest.mark.parametrize("kind", ["value", "significance"])
+def test_new_writes_a_starter_for_the_domain_asked_for(tmp_path: Path, kind: str,
+                                                       capsys) -> None:
+    # Found from outside: a plugin's author always got a grid-world starter.
+    from audit import plugins
+
+    assert cli.main(["new", "s", "--kind", kind, "--domain", "toy", "--dir",
+                     str(tmp_path)]) == ExitCode.OK
+    doc = yaml.safe_load((tmp_path / "s.yaml").read_text())
+    assert {plugins.get_solver(c["solver"]).domain for c in doc["conditions"].values()} == \
+        {"toy"}
+    assert cli.main(["new", "t", "--domain", "no-such", "--dir", str(tmp_path)]) == \
+        ExitCode.USAGE
+    assert "'--domain' must be a registered domain" in capsys.readouterr().err
+
+
 def test_the_starter_names_no_solver_metric_or_map_of_its_own() -> None:
     import inspect
 
