@@ -731,8 +731,9 @@ def evaluate_significance(
     p_text = f"p = {res.p_value:.4g}{' (mid-p)' if mid_p else ''}"
     # The smallest p any data could give: one arrangement of the runs in all (half of one
     # for the mid-p value), the observed one.
-    partitions = math.prod(math.comb(x.size + y.size, x.size) for x, y in zip(xs, ys,
-                                                                               strict=True))
+    # (Capped: thousands of runs have more arrangements than a float holds.)
+    partitions = min(math.prod(math.comb(x.size + y.size, x.size)
+                               for x, y in zip(xs, ys, strict=True)), 10 ** 12)
     floor = (0.5 if mid_p else 1.0) / partitions
     if unstable:
         verdict = INCONCLUSIVE
