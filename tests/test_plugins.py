@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import dataclasses
 import importlib.metadata
 import json
 import os
@@ -28,6 +29,27 @@ EXAMPLE = ROOT / "examples" / "audit-toy-benchmark"
 def test_public_names() -> None:
     for name in plugins.__all__:
         assert hasattr(plugins, name), name
+
+
+def _signature(cls: type) -> str:
+    """Return a declaration's call as docs/plugins.md writes it, every default shown."""
+
+    def shown(value: Any) -> str:
+        return json.dumps(value) if isinstance(value, str) else repr(value)
+
+    args = [f.name if f.default is dataclasses.MISSING else f"{f.name}={shown(f.default)}"
+            for f in dataclasses.fields(cls)]
+    return f"{cls.__name__}({', '.join(args)})"
+
+
+def test_the_plugin_docs_give_every_declaration_field_in_order() -> None:
+    # The docs are what an outside author writes a plugin from: every keyword, in the
+    # positional order the dataclasses define.
+    text = " ".join((ROOT / "docs" / "plugins.md").read_text(encoding="utf-8").split())
+    for cls in (plugins.Param, plugins.Metric):
+        assert f"`{_signature(cls)}`" in text, _signature(cls)
+    fields = ", ".join(f.name for f in dataclasses.fields(plugins.SolverInfo))
+    assert f"positional order, are `{fields}`" in text, fields
 
 
 # --------------------------------------------------------------------------- structure

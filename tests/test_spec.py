@@ -425,6 +425,26 @@ def test_mutated_valid_claims_raise_only_spec_errors(tmp_path_factory, data) -> 
         assert all(LINE.match(line) for line in exc.lines())
 
 
+def _table_fields(text: str, heading: str) -> list[str]:
+    """Return the field names of the first table after `heading` in a Markdown text."""
+    rows = text.split(heading, 1)[1].split("\n\n| field |", 1)[1].split("\n\n", 1)[0]
+    return re.findall(r"^\| `([a-z_]+)` \|", rows, re.M)
+
+
+def test_docs_list_every_condition_field_and_the_seed_default() -> None:
+    # docs/claims.md is what a claim author (and a plugin author) writes from: every field
+    # the model accepts, the alias, and the fallback seeds the core really uses.
+    from audit import plugins
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "claims.md").read_text()
+    fields = set(_table_fields(text, "### Conditions"))
+    assert {*claim_model.Condition.model_fields, *claim_model.INSTANCES_ALIASES} <= fields
+    common = set(_table_fields(text, "## Common fields"))
+    assert {"condition", "seeds", "conditions"} <= common
+    assert f"`audit.plugins.FALLBACK_SEEDS` ({plugins.FALLBACK_SEEDS})" in text
+    assert "> claim > 15" not in text and "(default 15)" not in text
+
+
 def test_docs_examples_validate(tmp_path: Path) -> None:
     from audit import plugins
     from audit.errors import AuditError
