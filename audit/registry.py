@@ -332,7 +332,7 @@ def _register_loaded(obj: Any, origin: str, *, provider: bool = False) -> list[S
     if declared is not solver_factory and not (provider and callable(obj)):
         raise PluginError(
             f"'{origin}' must be a declared solver: a SolverInfo, or a function decorated with "
-            f"@solver or @solver_factory from audit.registry (got {_kind_of(obj)})"
+            f"@solver or @solver_factory from audit.plugins (got {_kind_of(obj)})"
         )
     produced = _call_factory(obj, origin)
     if produced is None:  # the factory registered its solvers itself
