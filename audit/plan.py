@@ -428,7 +428,7 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
     domains = sorted({rc.info.domain for per in cp.samples for rc in per.values()})
     out = []
     for dname in domains:
-        for choice in plugins.get_domain(dname).choices():
+        for choice in plugins.choices(dname):
             for alt in choice.alternatives:
                 per_block: list[dict[str, Any]] = []
                 fresh = False  # some stochastic condition re-run, on seeds of its own

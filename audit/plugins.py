@@ -63,6 +63,7 @@ __all__ = [
     "SolverInfo",
     "add_cli_commands",
     "checks",
+    "choices",
     "default_seeds",
     "discover",
     "domains",
@@ -349,6 +350,24 @@ def checks() -> dict[str, CheckInfo]:
     """Return every check the plugins provide, by finding kind."""
     load()
     return registry.checks()
+
+
+def choices(domain: str) -> list[Choice]:
+    """Return the unstated choices of domain `domain`, each checked against its solvers.
+
+    A choice's value is the one the report states as in force, and its alternatives the
+    values `--sensitivity` runs: both are the plugin's word for what its solvers declare,
+    so a value other than the parameter's default, or an alternative the parameter does not
+    accept, is the plugin's mistake, reported in one line before anything runs.
+    """
+    declared = list(get_domain(domain).choices())
+    infos = {i.name: i for i in solvers().values() if i.domain == domain}
+    for choice in declared:
+        for info in infos.values():
+            problem = choice.check(info)
+            if problem is not None:
+                raise PluginError(f"domain {domain!r}: choice {choice.name!r} {problem}")
+    return declared
 
 
 def default_seeds(domain: str | None) -> int:

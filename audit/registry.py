@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from audit.errors import PluginError, UnknownNameError
-from audit.messages import described, did_you_mean, suggestion
+from audit.messages import described, did_you_mean, show, suggestion
 from audit.params import Metric, Param, params_from_defaults
 
 __all__ = [
@@ -152,6 +152,34 @@ class Choice:
     def applies_to(self, solver: str) -> bool:
         """Return whether this is a choice of solver `solver` (given it has the parameter)."""
         return not self.solvers or solver in self.solvers
+
+    def check(self, info: SolverInfo) -> str | None:
+        """Return what is wrong with this choice as solver `info` declares it (None: nothing).
+
+        The value must be the parameter's default, the one the runs use and the report
+        states as in force; each alternative a value the parameter accepts, other than the
+        value. A choice that is not `info`'s, or names no parameter of it, is not judged.
+        """
+        param = info.param(self.name)
+        if param is None or not self.applies_to(info.name):
+            return None
+        if param.check(self.value) is not None or not _same(self.value, param.default):
+            return (f"must have the value of {info.name}'s default {show(param.default)} "
+                    f"(got {show(self.value)})")
+        for alt in self.alternatives:
+            problem = param.check(alt)
+            if problem is not None:
+                return (f"alternatives must each be {problem}, as {info.name} declares it "
+                        f"(got {show(alt)})")
+            if _same(alt, self.value):
+                return f"alternatives must differ from its value (got {show(alt)})"
+        return None
+
+
+def _same(a: Any, b: Any) -> bool:
+    """Return whether two parameter values are equal (a tuple the same as its list)."""
+    return bool((list(a) if isinstance(a, tuple) else a)
+                == (list(b) if isinstance(b, tuple) else b))
 
 
 def _no_instance_problems(spec: Any) -> list[tuple[str, str]]:

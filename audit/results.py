@@ -38,7 +38,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
 from audit import plugins
 from audit.cache import canonical_json, encode_plain, to_jsonable
-from audit.errors import AuditError, UsageError
+from audit.errors import UnknownNameError, UsageError
 from audit.messages import described, show
 from audit.records import Record, as_json, decode, record_fields
 from audit.table import RunsTable
@@ -811,10 +811,10 @@ def choices(plan_obj: Plan) -> tuple[ChoiceRecord, ...]:
     out = []
     for name in sorted(names):
         try:
-            domain = plugins.get_domain(name)
-        except AuditError:
+            declared = plugins.choices(name)
+        except UnknownNameError:
             continue
-        for c in domain.choices():
+        for c in declared:
             # A plugin's values may be NumPy scalars or non-finite: made plain JSON first.
             out.append(ChoiceRecord.from_json(sanitize(
                 {"domain": name, "name": c.name, "value": c.value, "reason": c.reason,

@@ -189,6 +189,9 @@ def load_file(path: str | Path, *, check_registry: bool = True,
               keep: Any = None) -> list[LoadedClaim]:
     """Load and validate one claim file; raise SpecErrors listing every defect.
 
+    A domain its claims use whose unstated choices disagree with the solvers' declarations
+    raises PluginError instead: the plugin's defect, not the file's.
+
     `keep` (a predicate on claim models) limits the registry checks, which may import plugin
     code, to the claims it keeps; the others are still checked as data.
     """
@@ -236,7 +239,24 @@ def load_file(path: str | Path, *, check_registry: bool = True,
         claims.append(LoadedClaim(model, file, starts[i], _claim_text(text, start, end), entry))
     if errors:
         raise SpecErrors(errors)
+    if check_registry:
+        _check_choices([c for c in claims if keep is None or keep(c.spec)])
     return claims
+
+
+def _check_choices(claims: Sequence[LoadedClaim]) -> None:
+    """Check the unstated choices of the domains the claims use; raise a one-line PluginError.
+
+    A choice that disagrees with its solvers' declarations is no claim file's defect but
+    its plugin's (`audit.plugins.choices`), found here so that it stops a verification
+    before anything runs, as it stops `audit validate`.
+    """
+    from audit import plugins
+
+    domains = {plugins.get_solver(cond.solver).domain: None
+               for c in claims for cond in c.spec.conditions.values()}
+    for name in domains:
+        plugins.choices(name)
 
 
 def load_claims(

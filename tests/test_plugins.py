@@ -232,6 +232,123 @@ def test_the_starter_claim_reads_the_domains_declarations(
     assert "solver: first_sto" in text and "metric: y" in text
 
 
+# --------------------------------------------------------------------------- unstated choices
+
+_EPS = registry.SolverInfo(
+    "choice_eps", lambda m, *, seed, epsilon=0.1, pulls=200: {"x": epsilon}, "choicetest",
+    deterministic=False, metrics=("x",),
+    params=(registry.Param("epsilon", float, 0.1, "exploration", low=0.0, high=1.0),
+            registry.Param("pulls", int, 200, "pulls", low=1, high=1000)))
+# Another solver with an `epsilon` of its own default, which a choice may leave alone.
+_OTHER = registry.SolverInfo(
+    "choice_other", lambda m, *, seed, epsilon=0.5: {"x": epsilon}, "choicetest",
+    deterministic=False, metrics=("x",),
+    params=(registry.Param("epsilon", float, 0.5, "exploration", low=0.0, high=1.0),))
+
+
+@pytest.fixture
+def choice_domain():
+    """Return `declare(*choices)`: (re)register the domain 'choicetest' with those choices."""
+    plugins.load()
+    for info in (_EPS, _OTHER):
+        registry.register_solver(info, replace=True)
+
+    def declare(*choices: registry.Choice) -> None:
+        registry.register_domain(registry.DomainInfo(
+            "choicetest", lambda s: {"id": s}, lambda m: f"c-{m['id']}", str,
+            lambda: list(choices), default_seeds=2))
+
+    yield declare
+    for info in (_EPS, _OTHER):
+        registry.unregister(info.name)
+    registry._domains.pop("choicetest", None)
+
+
+_BAD_CHOICES = {
+    "value not the default": (
+        registry.Choice("epsilon", 0.2, "r", (0.05, 0.3), solvers=("choice_eps",)),
+        "domain 'choicetest': choice 'epsilon' must have the value of choice_eps's default "
+        "0.1 (got 0.2)"),
+    "alternative out of range": (
+        registry.Choice("epsilon", 0.1, "r", (0.05, 1.5), solvers=("choice_eps",)),
+        "domain 'choicetest': choice 'epsilon' alternatives must each be a number in [0, 1], "
+        "as choice_eps declares it (got 1.5)"),
+    "alternative of the wrong type": (
+        registry.Choice("pulls", 200, "r", (100, 2.5)),
+        "domain 'choicetest': choice 'pulls' alternatives must each be an integer in "
+        "[1, 1000], as choice_eps declares it (got 2.5)"),
+    "alternative a string": (
+        registry.Choice("epsilon", 0.1, "r", ("0.3",), solvers=("choice_eps",)),
+        "domain 'choicetest': choice 'epsilon' alternatives must each be a number in [0, 1], "
+        "as choice_eps declares it (got '0.3')"),
+    "alternative equal to the value": (
+        registry.Choice("epsilon", 0.1, "r", (0.1, 0.3), solvers=("choice_eps",)),
+        "domain 'choicetest': choice 'epsilon' alternatives must differ from its value "
+        "(got 0.1)"),
+    "value of every solver that has it": (
+        # No `solvers`: the choice is choice_other's too, whose default is 0.5.
+        registry.Choice("epsilon", 0.1, "r", (0.3,)),
+        "domain 'choicetest': choice 'epsilon' must have the value of choice_other's default "
+        "0.5 (got 0.1)"),
+}
+
+
+@pytest.mark.parametrize("case", list(_BAD_CHOICES))
+def test_a_choice_its_solver_does_not_declare_so_is_refused_in_one_line(
+        case: str, choice_domain) -> None:
+    choice, message = _BAD_CHOICES[case]
+    choice_domain(choice)
+    with pytest.raises(PluginError) as exc:
+        plugins.choices("choicetest")
+    assert str(exc.value) == message
+
+
+def test_a_choice_is_judged_only_against_the_solvers_it_sets(choice_domain) -> None:
+    declared = [
+        registry.Choice("epsilon", 0.1, "r", (0.05, 0.3), solvers=("choice_eps",)),
+        registry.Choice("epsilon", 0.5, "r", (0.9,), solvers=("choice_other",)),
+        registry.Choice("pulls", 200, "r", (100, 1000)),
+        registry.Choice("schedule.decay", 0.99, "r"),  # no solver's parameter: listed only
+    ]
+    choice_domain(*declared)
+    assert plugins.choices("choicetest") == declared
+
+
+def test_the_builtin_domains_choices_agree_with_their_solvers() -> None:
+    for name in plugins.domains():
+        assert plugins.choices(name) == list(plugins.get_domain(name).choices()), name
+
+
+_CHOICE_CLAIM = """\
+id: choice-claim
+title: t
+source: {paper: p, location: l}
+statement: s
+kind: value
+conditions: {m: {solver: choice_eps, maps: [1]}}
+condition: m
+metric: x
+expect: {value: 0.1, tolerance: {absolute: 0.5}, reason: r}
+"""
+
+
+@pytest.mark.parametrize("command", ["validate", "verify"])
+def test_validate_and_verify_exit_2_on_a_choice_its_solver_disagrees_with(
+        command: str, choice_domain, write_claim, tmp_path: Path, capsys) -> None:
+    from audit import cli
+
+    choice, message = _BAD_CHOICES["value not the default"]
+    choice_domain(choice)
+    path = write_claim(_CHOICE_CLAIM)
+    out = tmp_path / "report"
+    args = [command, str(path)] + (["--out", str(out), "-j", "1"] if command == "verify"
+                                   else [])
+    assert cli.main(args) == 2
+    err = capsys.readouterr().err
+    assert err == f"audit: error: {message}\n"  # one line, no traceback
+    assert not out.exists()  # nothing ran, nothing was written
+
+
 # --------------------------------------------------------------------------- the example
 
 def _install_as_distribution(site: Path) -> dict[str, str]:

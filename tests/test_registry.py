@@ -217,3 +217,17 @@ def test_an_entry_point_provider_is_no_claim_reference(monkeypatch: pytest.Monke
         assert called == [1]
     finally:
         registry.unregister("ep_provided")
+
+
+def test_a_choice_is_checked_against_its_solvers_declaration_only() -> None:
+    info = SolverInfo("choice_seq", lambda m, *, seed: {}, "toy", True, params=(
+        registry.Param("sizes", int, [1, 2], "sizes", low=1, sequence=True),
+        registry.Param("rate", float, 0.5, "rate", low=0.0, high=1.0)))
+    # A tuple is the list a sequence parameter declares; each alternative a valid list.
+    assert registry.Choice("sizes", (1, 2), "r", ([3], (1, 4))).check(info) is None
+    assert "(got [0])" in registry.Choice("sizes", [1, 2], "r", ([0],)).check(info)
+    # Another solver's choice, and a choice that is no parameter of it, are not its to judge.
+    assert registry.Choice("rate", 0.9, "r", (2.0,), solvers=("other",)).check(info) is None
+    assert registry.Choice("decay", 0.9, "r", (2.0,)).check(info) is None
+    # A value equal to the default but of another type is not the default the runs use.
+    assert "default 0.5 (got '0.5')" in registry.Choice("rate", "0.5", "r").check(info)
