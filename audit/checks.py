@@ -524,6 +524,27 @@ def fragile_spec(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     return out
 
 
+@check("sensitivity_error")
+def sensitivity_error(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
+    """Flag an alternative of an unstated choice that could not be evaluated.
+
+    Its verdict is error (a run under it failed, its statistic could not be computed), so
+    whether the claim's verdict holds under it is unknown: said with the error, in every
+    report, rather than in results.json alone. It qualifies the check, not the verdict (low).
+    """
+    out = []
+    for v in result.evidence.sensitivity:
+        if v.verdict != "error":
+            continue
+        why = v.error or "; ".join(f"{p.label}: {p.reason}" for p in v.parts
+                                   if p.verdict == "error") or v.reason
+        out.append(Finding(kind="sensitivity_error", severity="low", message=(
+            f"the alternative {v.alternative!r} of the unstated choice {v.choice} (instead of "
+            f"{v.value!r}) could not be evaluated, so whether the verdict holds under it is "
+            f"unknown: {why}")))
+    return out
+
+
 def all_checks() -> tuple[dict[str, CheckFn], set[str]]:
     """Return every check (built-in, then the plugins'), and the kinds that are family-wide."""
     fns, family = dict(CHECKS), set(FAMILY_CHECKS)

@@ -408,3 +408,54 @@ def test_a_flipped_part_is_judged_by_its_own_shift() -> None:
     # Part b moved far but kept its verdict; part a flipped within its noise.
     (f,) = checks.fragile_spec(claim(9.0), None)
     assert f.severity == "low" and "a: 1 to 1.1" in f.message
+
+
+def _fussy(map_obj, *, seed, mode: str = "calm") -> dict:
+    """Return a score, or fail in the wild mode (an alternative its runs cannot take)."""
+    if mode == "wild":
+        raise RuntimeError("the wild mode is not implemented")
+    return {"score": float(map_obj["id"])}
+
+
+def test_an_alternative_that_cannot_be_evaluated_is_a_finding_in_every_report(
+        write_claim, tmp_path: Path) -> None:
+    from audit import registry
+    from audit.report import write_report
+
+    registry.register_solver(registry.SolverInfo(
+        "toy_fussy", _fussy, "toy", True, metrics=("score",),
+        params=(registry.Param("mode", str, "calm", "mode", choices=("calm", "wild")),)))
+    try:
+        body = ("id: fussy\nkind: value\nconditions: {m: {solver: toy_fussy, maps: [1]}}\n"
+                "condition: m\nmetric: score\nexpect: {value: 1, tolerance: {absolute: 0.1}, "
+                "reason: r}\n")
+        claims = spec.load_claims([write_claim(HEAD + body)])
+        results, runs = engine.verify(claims, cache=Cache(enabled=False), jobs=1,
+                                      sensitivity=True)
+    finally:
+        registry.unregister("toy_fussy")
+    (c,) = results.claims
+    assert c.verdict == "reproduced" and c.evidence.sensitivity[0].verdict == "error"
+    (f,) = [f for f in c.findings if f.kind == "sensitivity_error"]
+    assert f.severity == "low" and "fragile_spec" not in _kinds(c)
+    assert f.message.startswith("the alternative 'wild' of the unstated choice mode (instead "
+                                "of 'calm') could not be evaluated")
+    assert "the wild mode is not implemented" in f.message
+    write_report(results, runs, tmp_path / "report")
+    md = (tmp_path / "report" / "report.md").read_text(encoding="utf-8")
+    (row,) = [line for line in md.splitlines() if line.startswith("| alternative not evaluated")]
+    assert "fussy" in row and "the wild mode is not implemented" in row
+    html = (tmp_path / "report" / "index.html").read_text(encoding="utf-8")
+    assert "alternative not evaluated</span>" in html
+
+
+def test_an_erring_part_of_an_alternative_gives_its_reason() -> None:
+    v = VariantResult(label="mode='wild'", verdict="error", choice="mode", value="calm",
+                      alternative="wild", parts=(
+                          VariantPart(label="a", verdict="reproduced", observed=1.0),
+                          VariantPart(label="b", verdict="error", reason="no runs")))
+    res = ClaimResult(id="c", kind="all", verdict="reproduced",
+                      evidence=Evidence(sensitivity=(v,)))
+    (f,) = checks.sensitivity_error(res, None)
+    assert f.message.endswith("unknown: b: no runs") and f.severity == "low"
+    assert checks.fragile_spec(res, None) == []

@@ -77,6 +77,7 @@ _VERDICT_ICON = {"reproduced": "🟢", "not reproduced": "🔴", "inconclusive":
 FINDING_LABELS: dict[str, str] = {
     "baseline_mismatch": "baseline mismatch",
     "fragile_spec": "fragile specification",
+    "sensitivity_error": "alternative not evaluated",
     "effect_within_seed_variation": "effect within seed variation",
     "underpowered": "underpowered",
     "unstable_p": "unstable p-value",
