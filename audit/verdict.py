@@ -729,12 +729,15 @@ def evaluate_significance(
     margin = getattr(block, "margin", None)
     equivalence = None
     p_text = f"p = {res.p_value:.4g}{' (mid-p)' if mid_p else ''}"
-    # The smallest p any data could give: one arrangement of the runs in all (half of one
-    # for the mid-p value), the observed one.
-    # (Capped: thousands of runs have more arrangements than a float holds.)
+    # The smallest p any data could give: the observed arrangement of the runs alone (half
+    # of it for the mid-p value), and its mirror too for a two-sided test of equal arms,
+    # whose swapped labels give the same |statistic|. (Capped: thousands of runs have more
+    # arrangements than a float holds.)
     partitions = min(math.prod(math.comb(x.size + y.size, x.size)
                                for x, y in zip(xs, ys, strict=True)), 10 ** 12)
-    floor = (0.5 if mid_p else 1.0) / partitions
+    mirror = block.alternative == "two-sided" and all(
+        x.size == y.size for x, y in zip(xs, ys, strict=True))
+    floor = (2.0 if mirror else 1.0) * (0.5 if mid_p else 1.0) / partitions
     if unstable:
         verdict = INCONCLUSIVE
         reason = (f"{p_text}, its {int(P_LEVEL * 100)} % Monte-Carlo interval "
@@ -744,7 +747,8 @@ def evaluate_significance(
         # No arrangement of these runs could give p < alpha: not finding it is no evidence.
         verdict = INCONCLUSIVE
         reason = (f"{p_text} >= alpha = {block.alpha}, but with {nx} and {ny} runs the test "
-                  f"cannot reach alpha: its smallest possible p is {floor:.4g} "
+                  f"cannot reach alpha: its smallest possible p is {floor:.4g}"
+                  f"{'' if mirror else ' or more'} "
                   f"({partitions:g} arrangements of the runs)")
     elif block.expect == "significant":
         verdict = REPRODUCED if significant and direction_ok else NOT_REPRODUCED

@@ -200,7 +200,8 @@ def test_significance_out_of_reach_is_inconclusive_not_a_failure() -> None:
     b = CellSample("b", False, ["m"], [np.array([0.3, 0.1, 0.2])])
     out = verdict.evaluate_block(blk, {"a": a, "b": b})
     assert out.evidence.p_value >= 0.05 and out.verdict == INCONCLUSIVE
-    assert "cannot reach alpha" in out.reason and "20 arrangements" in out.reason
+    assert "cannot reach alpha: its smallest possible p is 0.1 (20 arrangements" in out.reason
+    assert out.evidence.p_value == pytest.approx(0.1)
     # One more run each (70 arrangements) and the same effect is found.
     a4 = CellSample("a", False, ["m"], [np.array([10.1, 10.4, 10.2, 10.3])])
     b4 = CellSample("b", False, ["m"], [np.array([0.3, 0.1, 0.2, 0.4])])
