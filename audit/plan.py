@@ -374,12 +374,16 @@ def matched_override(method: Any, baseline: Any, contrast: Iterable[str] = ()
     """Return the baseline parameters that match the method's capabilities, or None.
 
     Only the mismatched capabilities are matched: never the claim's contrast, never an
-    ablation's parameters.
+    ablation's parameters, and never with a value the baseline's own declaration refuses
+    (a baseline that cannot take the method's setting has no matched form).
     """
     diffs = mismatched_capabilities(method, baseline, contrast)
     override = {k: m for k, (m, _) in diffs.items()
                 if k in baseline.info.defaults and m is not None}
     if not override:
+        return None
+    declared = {k: baseline.info.param(k) for k in override}
+    if any(d is not None and d.check(override[k]) is not None for k, d in declared.items()):
         return None
     trial = type(baseline)(**{**baseline.__dict__, "params": {**baseline.params, **override}})
     after = capabilities(trial)

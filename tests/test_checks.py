@@ -265,6 +265,27 @@ def test_a_difference_beyond_the_contrast_is_still_a_mismatch(write_claim) -> No
     assert "verdict would be not reproduced (observed 0) instead of reproduced" in f.message
 
 
+def test_a_baseline_is_never_matched_with_a_value_it_refuses(write_claim) -> None:
+    # Found from outside: the matched baseline took the method's setting unchecked, so a
+    # baseline declaring actions in (4,) was run with 8.
+    import dataclasses
+
+    from audit import registry
+    from audit.params import Param
+
+    info = registry.get_solver("toy_planner")
+    only4 = tuple(Param("actions", int, 4, "four only", choices=(4,)) if p.name == "actions"
+                  else p for p in info.params)
+    registry.register_solver(dataclasses.replace(info, params=only4), replace=True)
+    try:
+        (c,) = _verify(write_claim, _ACTIONS.format(cid="refused", base="toy_planner",
+                                                    extra=""))
+    finally:
+        registry.register_solver(info, replace=True)
+    (f,) = [f for f in c.findings if f.kind == "baseline_mismatch"]
+    assert not c.evidence.matched_baseline and "it is not re-run matched" in f.message
+
+
 def test_no_baseline_mismatch_when_capabilities_match(write_claim) -> None:
     body = """\
 id: matched
