@@ -87,7 +87,7 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
                 vals.append(float(v))
                 map_ids.append(k[:16])
             elif isinstance(v, str):  # a non-scalar is kept as its JSON text
-                raise EvaluationError(f"'{metric}' must be a number (got {str(v):.40} in run "
+                raise EvaluationError(f"'{metric}' must be a number (got {v!s:.40} in run "
                                       f"{k[:16]} of {rc.solver} on {label})")
             else:
                 dropped += 1

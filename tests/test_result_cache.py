@@ -124,7 +124,6 @@ def test_a_changed_metric_declaration_invalidates_the_result(write_claim, header
     import dataclasses
 
     from audit import registry
-    from audit.params import Metric
 
     claims = _sig(write_claim, header)
     p = plan.plan(claims)
