@@ -915,11 +915,12 @@ class EquivalenceResult:
 
 
 def stratified_tost(xs: Sequence[Any], ys: Sequence[Any], margin: float, *,
-                    alpha: float = 0.05) -> EquivalenceResult:
+                    alpha: float = 0.05, binary: bool = False) -> EquivalenceResult:
     """Test |weighted shift| < margin by TOST with Welch variances per stratum.
 
     With one stratum this is statsmodels' `ttost_ind(x, y, -margin, margin,
-    usevar="unequal")` (tested).
+    usevar="unequal")` (tested). `binary`: 0/1 values take Agresti–Caffo variances
+    p~(1-p~), so runs that all succeed still have a spread (20 of 20 is not certainty).
     """
     from scipy import stats as sps
 
@@ -933,7 +934,7 @@ def stratified_tost(xs: Sequence[Any], ys: Sequence[Any], margin: float, *,
         for c in (x, y):
             if c.size < 2:
                 raise ValueError("'xs' and 'ys' must hold two or more values per stratum")
-            terms.append(wi * wi * float(np.var(c, ddof=1)) / c.size)
+            terms.append(wi * wi * _cell_variance(c, binary) / c.size)
             dfs.append(c.size - 1)
     var = float(sum(terms))
     if var == 0:

@@ -762,9 +762,24 @@ def evaluate_significance(
         verdict = INCONCLUSIVE
         reason = (f"{p_text} >= alpha = {block.alpha}, but no equivalence 'margin' is stated: "
                   "a test that finds nothing is not evidence of no difference")
+    elif (few := min(c.size for c in (*xs, *ys))) < 2:
+        verdict = INCONCLUSIVE
+        reason = (f"{p_text} >= alpha = {block.alpha}, but an equivalence test needs two or "
+                  f"more runs per map in each condition (got {few})")
+    elif not (a.binary and b.binary) and not (a.deterministic and b.deterministic) and all(
+            np.ptp(c) == 0 for s_, cells in ((a, xs), (b, ys)) if not s_.deterministic
+            for c in cells):
+        # Runs of a stochastic solver that all agree are no evidence that the next ones
+        # would: equivalence cannot rest on a spread of zero (a 0/1 metric has its
+        # Agresti–Caffo spread, below).
+        verdict = INCONCLUSIVE
+        reason = (f"{p_text} >= alpha = {block.alpha}, but every run of the stochastic "
+                  "condition agrees, so the spread behind an equivalence test cannot be "
+                  "estimated")
     else:
         try:
-            equivalence = stats.stratified_tost(xs, ys, float(margin), alpha=block.alpha)
+            equivalence = stats.stratified_tost(xs, ys, float(margin), alpha=block.alpha,
+                                                binary=a.binary and b.binary)
         except ValueError as exc:
             raise EvaluationError(str(exc)) from None
         verdict = REPRODUCED if equivalence.equivalent else INCONCLUSIVE

@@ -211,6 +211,35 @@ def test_significance_out_of_reach_is_inconclusive_not_a_failure() -> None:
     assert verdict.evaluate_block(blk, {"a": a4, "b": same}).verdict == NOT_REPRODUCED
 
 
+def _equivalence(a_values, b_values, kind="continuous", margin=0.05):
+    blk = _block("significance", a="a", b="b", metric="x", expect="not significant",
+                 margin=margin)
+    a = CellSample("a", False, [f"m{i}" for i in range(len(a_values))],
+                   [np.asarray(v, float) for v in a_values], kind=kind)
+    b = CellSample("b", False, [f"m{i}" for i in range(len(b_values))],
+                   [np.asarray(v, float) for v in b_values], kind=kind)
+    return verdict.evaluate_block(blk, {"a": a, "b": b})
+
+
+def test_equivalence_never_rests_on_runs_that_all_agree() -> None:
+    # Found from outside: two seeds per map that all succeed "proved" |difference| < 0.05
+    # (TOST p = 0). A 0/1 metric has its Agresti-Caffo spread: 4 of 4 is not certainty.
+    out = _equivalence([[1.0, 1.0]] * 2, [[1.0, 1.0]] * 2, kind="binary")
+    assert out.verdict == INCONCLUSIVE and out.evidence.equivalence.p_value > 0.05
+    # Continuous runs that all agree have no spread to estimate at all.
+    out = _equivalence([[3.0, 3.0]] * 2, [[3.0, 3.0]] * 2)
+    assert out.verdict == INCONCLUSIVE and "every run of the stochastic" in out.reason
+    # Enough agreeing successes do establish it: 400 of 400 against 400 of 400.
+    assert _equivalence([[1.0] * 200] * 2, [[1.0] * 200] * 2, kind="binary").verdict == \
+        REPRODUCED
+
+
+def test_equivalence_with_one_run_per_map_is_inconclusive_not_an_error() -> None:
+    # Found from outside: `--seeds 1` gave "'xs' and 'ys' must hold two or more values".
+    out = _equivalence([[0.5], [0.6]], [[0.5], [0.7]], margin=1.0)
+    assert out.verdict == INCONCLUSIVE and "two or more runs per map" in out.reason
+
+
 def test_not_significant_needs_an_equivalence_margin() -> None:
     rng = np.random.default_rng(13)
     a = CellSample("a", False, ["m"], [rng.normal(0, 1, 60)])
