@@ -250,7 +250,8 @@ def _summary_table(results: Results, out: Path, damaged: int = 0) -> None:
     for c in results.claims:
         if c.verdict == "error":
             line = _cell("error", "magenta")
-            line.append(_plain(f" {c.id}: {c.error}"))
+            # The space stays outside `_plain`, which trims the text it is given.
+            line.append(" " + _plain(f"{c.id}: {c.error or c.reason}"))
             console.print(line, highlight=False)
 
 

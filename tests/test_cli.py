@@ -136,6 +136,20 @@ def test_verify_exits_1_on_an_unexpected_verdict(write_claim, tmp_path: Path) ->
     assert c["verdict"] == "not reproduced" and not c["as_expected"]
 
 
+def test_a_claims_error_is_its_own_line_cold_and_cached(write_claim, header, tmp_path: Path,
+                                                       capsys) -> None:
+    # Found from outside: "errorou-ql-turns-100: ..." (the space was trimmed away), and no
+    # line at all once the claim's result came from the cache.
+    path = write_claim(header + "id: fails\nkind: value\nconditions: {m: {solver: toy_const, "
+                       "maps: [1], params: {value: .nan}}}\ncondition: m\nmetric: score\n"
+                       "expect: {value: 1, tolerance: {absolute: 1}, reason: r}\n")
+    for _ in range(2):
+        cli.main(["verify", str(path), "--out", str(tmp_path / "r"), "-j", "1",
+                  "--cache-dir", str(tmp_path / "c")])
+        out = capsys.readouterr().out
+        assert "error fails: 'score' must be finite" in " ".join(out.split()), out
+
+
 def test_expected_outcome_counts_as_expected(write_claim, tmp_path: Path) -> None:
     path = write_claim(UNEXPECTED + "expected: {verdict: not reproduced, reason: known}\n")
     assert cli.main(["verify", str(path), "--out", str(tmp_path / "r"), "-j", "1"]) == \
