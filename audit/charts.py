@@ -127,6 +127,10 @@ def band_figure(figure: FigureInput) -> Figure | None:
     else:
         ax.set_xticks([])
     ax.tick_params(axis="x", length=0)
+    for a in dict.fromkeys((ax, dax)):
+        # Values all near 24 must read 24, not ±0.005 beside an offset label "+2.4e1"
+        # that the top margin can cut off.
+        a.ticklabel_format(axis="y", useOffset=False)
     ylabel = result.unit or result.metric or ""
     ax.set_ylabel(short(ylabel, 16))
     handles = [h for a in dict.fromkeys((ax, dax)) for h in a.get_legend_handles_labels()[0]]

@@ -497,6 +497,23 @@ def test_band_plots_items_against_the_band_and_nothing_without_data():
     assert band_figure(_input("band")) is None
 
 
+def test_band_ticks_read_the_values_not_an_offset():
+    # Found from outside: a length of exactly 24 in a band [23.995, 24.005] was drawn with
+    # ticks -0.005..0.005 and an offset "+2.4e1" cut off at the top: it read as about 0.
+    from audit.charts import band_figure
+
+    items = ({"label": "map 1", "condition": "a", "value": 24.0},)
+    fig = band_figure(_input("band", result=_result(items=items, band=(23.995, 24.005),
+                                                    observed=24.0)))
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(fig).draw()  # tick labels are formatted at drawing
+    (ax,) = fig.axes
+    assert ax.yaxis.get_major_formatter().get_offset() == ""
+    assert "24.000" in [t.get_text() for t in ax.get_yticklabels()]
+    assert all(23.9 < t < 24.1 for t in ax.get_yticks())
+
+
 SIGNIFICANCE = _result(
     kind="significance", observed=0.05, ci=(0.0004, 0.0996),
     items=({"label": "map 1", "condition": "a", "value": 0.85},
