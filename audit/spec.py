@@ -57,6 +57,9 @@ def _expected_got(err: dict[str, Any]) -> tuple[str, str]:
         return "a value (required field)", "nothing"
     if kind == "extra_forbidden":
         name = str(err["loc"][-1]) if err["loc"] else "?"
+        if name in FIELD_NAMES:  # "did you mean" the very same name would not help
+            return (f"a field of this kind of claim ({name!r} is another kind's; an 'all' "
+                    "claim takes it in each of its parts)"), f"unknown field {name!r}"
         return f"a known field{did_you_mean(name, FIELD_NAMES)}", f"unknown field {name!r}"
     if kind == "union_tag_invalid":
         return f"one of {ctx.get('expected_tags')}", show(ctx.get("tag"))

@@ -78,6 +78,9 @@ def test_parts_inherit_metric_and_aggregate() -> None:
 
 BAD = [
     ("unknown-key", VALUE_CLAIM + "metrc: score\n", "metrc", "did you mean 'metric'", 11),
+    # Found from outside: "did you mean 'baseline'?" for 'baseline' itself.
+    ("other-kinds-field", VALUE_CLAIM + "baseline: m\n", "baseline",
+     "'baseline' is another kind's; an 'all' claim takes it in each of its parts", 11),
     ("missing-field", VALUE_CLAIM.replace("title: A toy claim\n", ""), "title", "required", None),
     ("string-seeds", VALUE_CLAIM + "seeds: '15'\n", "seeds", "integer", 11),
     ("zero-seeds", VALUE_CLAIM + "seeds: 0\n", "seeds", "greater than or equal to 1", 11),
