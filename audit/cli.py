@@ -372,7 +372,8 @@ def verify(
     out: Annotated[Path, typer.Option(
         "--out", metavar="DIR", help="Report folder.")] = Path("reports"),
     jobs: Annotated[int | None, typer.Option(
-        "--jobs", "-j", metavar="N", help="Local worker processes (default: all cores).")] = None,
+        "--jobs", "-j", metavar="N", help="Local worker processes (default, 0 or -1: all "
+        "cores).")] = None,
     seeds: Annotated[int | None, typer.Option(
         "--seeds", metavar="N", help="Override every stochastic "
         "condition's seeds per map.")] = None,
