@@ -949,12 +949,13 @@ def stratified_tost(xs: Sequence[Any], ys: Sequence[Any], margin: float, *,
 
 
 def tost_power(n: int, margin: float, sd: float, *, alpha: float = 0.025, shift: float = 0.0,
-               strata: int = 1) -> float:
+               strata: int = 1, sides: int = 2) -> float:
     """Return the power of an interval-inside-band decision (TOST) with n runs per stratum.
 
     A mean of `strata * n` runs with sd `sd`, true distance `shift` from the band's centre
     and half-width `margin`; each one-sided test at `alpha` (a 95 % interval: 0.025).
-    Normal approximation with the t quantile on N - 1 degrees of freedom.
+    Normal approximation with the t quantile on N - 1 degrees of freedom. `sides=1`: a band
+    open below, (-inf, margin), so only the upper bound must clear it.
     """
     from scipy import stats as sps
 
@@ -964,25 +965,30 @@ def tost_power(n: int, margin: float, sd: float, *, alpha: float = 0.025, shift:
     se = sd / math.sqrt(big_n)
     t = float(sps.t.ppf(1 - alpha, big_n - 1))
     upper = sps.norm.cdf((margin - shift) / se - t)
+    if sides == 1:
+        return float(upper)
     lower = sps.norm.cdf((margin + shift) / se - t)
     return float(max(0.0, upper + lower - 1.0))
 
 
 def seeds_for_tost(margin: float, sd: float, *, alpha: float = 0.025, target: float = 0.8,
-                   shift: float = 0.0, strata: int = 1, limit: int = 100_000) -> int | None:
+                   shift: float = 0.0, strata: int = 1, limit: int = 100_000,
+                   sides: int = 2) -> int | None:
     """Return the seeds per stratum at which `tost_power` reaches `target`, or None."""
     if not (math.isfinite(margin) and math.isfinite(sd)) or margin <= abs(shift):
         return None
     if sd == 0:
         return 2
     lo, hi = 2, 2
-    while tost_power(hi, margin, sd, alpha=alpha, shift=shift, strata=strata) < target:
+    while tost_power(hi, margin, sd, alpha=alpha, shift=shift, strata=strata,
+                     sides=sides) < target:
         hi *= 2
         if hi > limit:
             return None
     while lo < hi:
         mid = (lo + hi) // 2
-        if tost_power(mid, margin, sd, alpha=alpha, shift=shift, strata=strata) >= target:
+        if tost_power(mid, margin, sd, alpha=alpha, shift=shift, strata=strata,
+                      sides=sides) >= target:
             hi = mid
         else:
             lo = mid + 1

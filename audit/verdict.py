@@ -412,6 +412,33 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     return out
 
 
+def _refute_power(ci: stats.Interval, m: float, n_per_map: int, strata: int,
+                  directional: bool) -> dict[str, Any]:
+    """Return power and seeds-needed of refuting a sensitivity claim when nothing changes.
+
+    "The settings differ by at least m" is reproduced only by a true difference beyond m,
+    and at a true difference of exactly m no number of seeds decides it; what seeds can buy
+    is the other side: if the setting changes nothing, how likely is the interval to fall
+    inside (-m, m) (below m for a direction), now and at how many seeds per map? The spread
+    per run is read off the interval, so no observed effect enters.
+    """
+    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": POWER_TARGET,
+                           "power_effect": None}
+    if not (m > 0 and math.isfinite(ci.low) and math.isfinite(ci.high)):
+        return out
+    sides = 1 if directional else 2
+    total = max(1, n_per_map * strata)
+    sd = (ci.high - ci.low) / (2 * _half_quantile(ci)) * math.sqrt(total)
+    out["power_effect"] = (f"no difference, decided within the stated minimum {m:g} "
+                           f"({'one-sided' if directional else 'TOST'} at {TOST_ALPHA:g})")
+    out["power"] = stats.tost_power(n_per_map, m, sd, alpha=TOST_ALPHA, strata=strata,
+                                    sides=sides)
+    out["seeds_needed"] = stats.seeds_for_tost(m, sd, alpha=TOST_ALPHA, target=POWER_TARGET,
+                                               strata=strata, limit=MAX_SEEDS_TO_DECIDE,
+                                               sides=sides)
+    return out
+
+
 def _decide_band(
     estimate: float, ci: stats.Interval, exact: bool, band: list[float]
 ) -> tuple[str, str]:
@@ -927,12 +954,13 @@ def evaluate_sensitivity(
                "aggregate_x": float(stats.aggregate(x.pooled(), how)),
                "aggregate_y": float(stats.aggregate(y.pooled(), how))})
     if not exact:
-        ev.update(_shift_power(m if m > 0 else None, "the stated minimum difference", [x, y],
-                               x.pooled().size, y.pooled().size, 1 - CI_LEVEL, len(x.maps)))
+        ev.update(_refute_power(interval, m, min(x.n_per_map, y.n_per_map), len(x.maps),
+                                block.direction is not None))
         ev["sd"] = _within_sd([x, y]) or 0.0
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
-        reason += (f"; about {ev['seeds_needed']} seeds per map give "
-                   f"{POWER_TARGET:.0%} power at the stated minimum")
+        reason += (f"; about {ev['seeds_needed']} seeds per map would show a setting that "
+                   f"changes nothing to differ by less than {m:g}, {POWER_TARGET:.0%} of "
+                   "the time")
     items = _map_items(x, how) + _map_items(y, how)
     for it, setting in zip(items, [block.settings[0]] * len(x.maps) + [block.settings[1]]
                            * len(y.maps), strict=True):

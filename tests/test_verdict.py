@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from strategies import intervals
 
-from audit import verdict
+from audit import stats, verdict
 from audit.claims import validate_claim
 from audit.errors import EvaluationError
 from audit.results import Evidence, Part
@@ -155,6 +155,24 @@ def test_sensitivity_directions() -> None:
     y2 = _sample("y", [[2.9, 3.0]])
     assert verdict.evaluate_sensitivity(b, x, y2, np.random.default_rng(0)).verdict == \
         NOT_REPRODUCED
+
+
+def test_sensitivity_advice_is_the_power_to_refute_a_setting_that_changes_nothing() -> None:
+    # Found from outside: 10 seeds, inconclusive, "about 3 seeds per map give 80 % power at
+    # the stated minimum" (the power of a test of no difference, not of this decision: at
+    # a true difference of exactly the minimum no number of seeds reaches "at least").
+    b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2],
+               min_difference=0.5, metric="x", direction="greater")
+    rng = np.random.default_rng(3)
+    x, y = _sample("x", [rng.normal(0.45, 1.0, 10)]), _sample("y", [rng.normal(0.0, 1.0, 10)])
+    out = verdict.evaluate_sensitivity(b, x, y, rng)
+    assert out.verdict == INCONCLUSIVE
+    assert "no difference" in out.evidence.power_effect
+    # A unit-sd difference within 0.5 of none needs far more than 10 seeds (about 56).
+    need = out.evidence.seeds_needed
+    assert need is not None and need > 10 and f"about {need} seeds per map" in out.reason
+    sd = float(np.sqrt((np.var(x.values[0], ddof=1) + np.var(y.values[0], ddof=1)) / 2))
+    assert stats.tost_power(need, 0.5, sd * np.sqrt(2), sides=1) >= 0.79
 
 
 def test_expected_of() -> None:
