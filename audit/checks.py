@@ -263,6 +263,60 @@ def zero_variance(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     return out
 
 
+def _fitted_source(rc: Any, metric: str) -> str | None:
+    """Return where a condition's metric was fitted on every instance it runs, else None.
+
+    A domain's `Fitted` declarations name the (solver, parameters, instances, metric) its
+    instances were built to reproduce: a condition of that solver, with those parameters,
+    on instances among those, reads numbers that hold by construction.
+    """
+    domain = plugins.get_domain(rc.info.domain)
+    for fit in domain.fitted:
+        if fit.solver != rc.solver or fit.metric != metric:
+            continue
+        if any(rc.params.get(k) != v for k, v in fit.params.items()):
+            continue
+        if set(rc.digests) <= _fitted_digests(domain, fit):
+            return fit.source or f"declared by the {domain.name} domain"
+    return None
+
+
+_FITTED: dict[tuple[str, int], frozenset[str]] = {}
+
+
+def _fitted_digests(domain: Any, fit: Any) -> frozenset[str]:
+    """Return the content digests of a `Fitted` declaration's instances (worked out once)."""
+    key = (domain.name, id(fit))
+    if key not in _FITTED:
+        _FITTED[key] = frozenset(domain.map_digest(domain.load_map(spec))
+                                 for spec in fit.instances)
+    return _FITTED[key]
+
+
+@check("fitted_target")
+def fitted_target(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
+    """Flag a block that reads only numbers its instances were fitted to reproduce.
+
+    Reconstructed instances (maps rebuilt from a paper's text) are fitted to some published
+    numbers; a block all of whose conditions read such a number reproduces the fit, not
+    the method. A block with any condition that was not fitted is evidence and not flagged.
+    """
+    out = []
+    for i, outcome, label in _block_evidence(result):
+        block, cp = _block(ctx, result, i)
+        if block is None or block.kind == "consistency" or not cp.samples[i]:
+            continue
+        sources = [_fitted_source(rc, block.metric) for rc in cp.samples[i].values()]
+        if all(sources):
+            names = ", ".join(cp.samples[i])
+            out.append(Finding(kind="fitted_target", severity="low", message=(
+                f"{_prefix(result, label)}every {block.metric} it reads ({names}) is a number "
+                f"the instances were built to give ({'; '.join(dict.fromkeys(sources))}): "
+                "those values hold by construction, so they are no independent evidence for "
+                f"the verdict ({outcome.verdict})")))
+    return out
+
+
 @check("underpowered")
 def underpowered(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     """Flag single-run stochastic claims and claims under 80 % power at their effect of interest.

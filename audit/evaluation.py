@@ -390,11 +390,16 @@ def _layout(rc: ResolvedCondition) -> list[Any]:
     """Return what evaluation reads of a resolved condition besides its runs' outcomes.
 
     The solver's metric declarations count: a metric's kind picks its interval and test
-    (a `fraction` declared `continuous` is another evaluation of the same runs).
+    (a `fraction` declared `continuous` is another evaluation of the same runs); so do its
+    domain's `Fitted` declarations, which the `fitted_target` check reads.
     """
+    from audit import plugins
+
+    fitted = [[f.metric, f.instances, f.params, f.source]
+              for f in plugins.get_domain(rc.info.domain).fitted if f.solver == rc.solver]
     return [rc.name, rc.solver, rc.info.deterministic, rc.labels, rc.seeds, rc.keys,
             capabilities(rc), [m.describe() for m in rc.info.metric_info],
-            *([rc.rescore] if rc.rescore else [])]
+            *([fitted] if fitted else []), *([rc.rescore] if rc.rescore else [])]
 
 
 def claim_result_key(cp: ClaimPlan, records: Mapping[str, RunRecord], *,

@@ -44,7 +44,15 @@ from audit import registry
 from audit.errors import PluginError
 from audit.messages import described
 from audit.params import Metric, Param
-from audit.registry import CheckInfo, Choice, DomainInfo, SolverInfo, solver, solver_factory
+from audit.registry import (
+    CheckInfo,
+    Choice,
+    DomainInfo,
+    Fitted,
+    SolverInfo,
+    solver,
+    solver_factory,
+)
 
 if TYPE_CHECKING:
     import typer
@@ -58,6 +66,7 @@ __all__ = [
     "CheckInfo",
     "Choice",
     "DomainInfo",
+    "Fitted",
     "Metric",
     "Param",
     "SolverInfo",

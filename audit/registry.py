@@ -26,6 +26,7 @@ __all__ = [
     "CheckInfo",
     "Choice",
     "DomainInfo",
+    "Fitted",
     "Metric",
     "Param",
     "SolverInfo",
@@ -188,6 +189,28 @@ def _no_instance_problems(spec: Any) -> list[tuple[str, str]]:
 
 
 @dataclass(frozen=True)
+class Fitted:
+    """Declare published numbers a domain's instances were built to match.
+
+    A domain that reconstructs its instances from a paper (maps rebuilt from a figure)
+    fits them to some of its numbers: `solver`, with `params` set as given (the others
+    free), returns on `instances` (specs) the published `metric` by construction. A claim
+    that reads only such numbers is flagged (`fitted_target`): its verdict follows from how
+    the instances were built. `source` says where the fit is documented.
+    """
+
+    solver: str
+    metric: str
+    instances: tuple[Any, ...]
+    params: Mapping[str, Any] = field(default_factory=dict)
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "instances", tuple(self.instances))
+        object.__setattr__(self, "params", dict(self.params))
+
+
+@dataclass(frozen=True)
 class DomainInfo:
     """Describe a domain: how to load, hash and label the instances claims refer to.
 
@@ -214,8 +237,11 @@ class DomainInfo:
     default_seeds: int | None = None
     packages: tuple[str, ...] = ()
     description: str = ""
+    #: The published numbers the instances were fitted to (`Fitted`), if they were rebuilt.
+    fitted: tuple[Fitted, ...] = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "fitted", tuple(self.fitted))
         if self.default_seeds is not None and (
                 isinstance(self.default_seeds, bool) or not isinstance(self.default_seeds, int)
                 or not 1 <= self.default_seeds <= 1000):

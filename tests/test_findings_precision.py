@@ -467,6 +467,61 @@ condition: m
 metric: success
 expect: {{range: [0.7, 1.0], reason: r}}
 """, sensitivity=True),
+    # ------------------------------------------------------------------ fitted_target
+    Case("fitted_target", "the planner's score on the instance fitted to it", SYNTH, True, f"""
+kind: value
+conditions: {{m: {_cond("synth_planner", instances="[{level: 7}]")}}}
+condition: m
+metric: score
+expect: {{value: 7.0, tolerance: {{absolute: 0.1}}, reason: r}}
+""", contains="the synthetic paper's Table 1"),
+    Case("fitted_target", "A*(8)'s length on map 1, which the map was built to give", GRID,
+         True, """
+kind: value
+conditions: {m: {solver: astar, maps: [1], params: {actions: 8}}}
+condition: m
+metric: distance
+expect: {value: 18.73, tolerance: {absolute: 0.005}, reason: r}
+""", contains="Table 1's A* lengths"),
+    Case("fitted_target", "the same planner on an instance not fitted", SYNTH, False, f"""
+kind: value
+conditions: {{m: {_cond("synth_planner", instances="[{level: 3}]")}}}
+condition: m
+metric: score
+expect: {{value: 3.0, tolerance: {{absolute: 0.1}}, reason: r}}
+"""),
+    Case("fitted_target", "the learner against the fitted planner (one side is evidence)",
+         SYNTH, False, f"""
+kind: comparison
+conditions:
+  a: {_cond("synth_learner", "sd: 0.1", instances="[{level: 7}]")}
+  b: {_cond("synth_planner", instances="[{level: 7}]")}
+method: a
+baseline: b
+metric: score
+difference: absolute
+contrast: [actions, model]
+expect: {{value: 0.0, tolerance: {{absolute: 0.5}}, reason: r}}
+"""),
+    Case("fitted_target", "policy iteration's length against A*(8)'s on map 1", GRID, False, """
+kind: comparison
+conditions:
+  pi: {solver: policy_iteration, maps: [1]}
+  astar8: {solver: astar, maps: [1], params: {actions: 8}}
+method: pi
+baseline: astar8
+metric: distance
+difference: absolute
+expect: {value: 0, tolerance: {absolute: 0.005}, reason: r}
+"""),
+    Case("fitted_target", "A*(8)'s length under the strict corner rule, not the fit's", GRID,
+         False, """
+kind: value
+conditions: {m: {solver: astar, maps: [1], params: {actions: 8, corner: strict}}}
+condition: m
+metric: distance
+expect: {range: [0, 100], reason: r}
+"""),
     Case("fragile_spec", "the planner's score, which no choice touches", SYNTH, False, f"""
 kind: value
 conditions: {{m: {_cond("synth_planner", "mean: 2.0")}}}
@@ -483,7 +538,7 @@ expect: {{value: 2.0, tolerance: {{absolute: 0.1}}, reason: r}}
 # (C(20, 10) = 184 756 arrangements, enumerated) but below Holm's 2 p = 0.0368.
 ALPHAS = {"ALPHA_STRADDLE": "0.0023", "ALPHA_FAMILY": "0.03"}
 KINDS = ("baseline_mismatch", "fragile_spec", "unstable_p", "multiple_testing",
-         "underpowered", "effect_within_seed_variation", "zero_variance")
+         "underpowered", "effect_within_seed_variation", "zero_variance", "fitted_target")
 
 
 @pytest.fixture(scope="module", autouse=True)

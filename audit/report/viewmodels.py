@@ -78,6 +78,7 @@ FINDING_LABELS: dict[str, str] = {
     "baseline_mismatch": "baseline mismatch",
     "fragile_spec": "fragile specification",
     "sensitivity_error": "alternative not evaluated",
+    "fitted_target": "fitted by construction",
     "effect_within_seed_variation": "effect within seed variation",
     "underpowered": "underpowered",
     "unstable_p": "unstable p-value",

@@ -13,7 +13,7 @@ from typing import Any
 
 from audit.domains.gridworld.maps import check_map_spec, map_label, resolve_map
 from audit.domains.gridworld.solvers.declarations import DOMAIN, RULE_DEFAULTS
-from audit.plugins import Choice, DomainInfo
+from audit.plugins import Choice, DomainInfo, Fitted
 
 __all__ = ["CHOICES", "DOMAIN_INFO", "choices", "config_choices"]
 
@@ -141,4 +141,9 @@ DOMAIN_INFO = DomainInfo(
     default_seeds=15,
     packages=("numba", "gymnasium"),
     description="The [Re] paper's 10x10 grid world: maps, planners and learners",
+    # The four maps were rebuilt to give Table 1's A* path lengths under the corner rule in
+    # force (docs/maps.md): those lengths hold by construction.
+    fitted=tuple(Fitted("astar", "distance", (1, 2, 3, 4), {"actions": actions,
+                                                             "corner": "free"},
+                        "Table 1's A* lengths, docs/maps.md") for actions in (4, 8)),
 )

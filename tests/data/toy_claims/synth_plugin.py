@@ -18,7 +18,7 @@ import hashlib
 import json
 from typing import Any
 
-from audit.plugins import Choice, DomainInfo, Metric, Param, SolverInfo, hookimpl
+from audit.plugins import Choice, DomainInfo, Fitted, Metric, Param, SolverInfo, hookimpl
 
 DOMAIN = "synth"
 
@@ -73,7 +73,10 @@ def audit_add_domains() -> list[DomainInfo]:
         DOMAIN, load_instance, instance_digest, instance_label,
         choices=lambda: [Choice("mode", "calm", "the synthetic paper does not say",
                                 ("wild",))],
-        default_seeds=10, example_instance={"level": 0})]
+        default_seeds=10, example_instance={"level": 0},
+        # Level 7 was "reconstructed" to give the planner's published score 7.
+        fitted=(Fitted("synth_planner", "score", ({"level": 7},), {"mean": 0.0},
+                       "the synthetic paper's Table 1"),))]
 
 
 @hookimpl
