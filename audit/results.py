@@ -805,16 +805,32 @@ def _git_commit(folder: Path) -> str | None:
 
 
 def choices(plan_obj: Plan) -> tuple[ChoiceRecord, ...]:
-    """Return the unstated choices of every domain the verification used."""
-    names = {rc.info.domain for cp in plan_obj.claims for per in cp.samples
-             for rc in per.values()}
+    """Return the unstated choices in force for the solvers the verification ran.
+
+    A choice belongs to the solvers that have its parameter and whose choice it is
+    (`Choice.applies_to`), or, for a setting of a solver's own configuration named
+    `solver.setting` (the DQN's optimiser, the robot's gains), to that solver; one that
+    belongs to none (a domain's protocol: runs per curve, smoothing) is always in force.
+    A choice is listed when one of its solvers ran, or it belongs to none.
+    """
+    used: dict[str, dict[str, Any]] = {}  # domain -> solver name -> its SolverInfo
+    for cp in plan_obj.claims:
+        for per in cp.samples:
+            for rc in per.values():
+                used.setdefault(rc.info.domain, {})[rc.info.name] = rc.info
     out = []
-    for name in sorted(names):
+    for name in sorted(used):
         try:
             declared = plugins.choices(name)
         except UnknownNameError:
             continue
+        mine = [i for i in plugins.solvers().values() if i.domain == name]
         for c in declared:
+            owners = {i.name for i in mine
+                      if (i.param(c.name) is not None and c.applies_to(i.name))
+                      or c.name.split(".", 1)[0] == i.name}
+            if owners and not owners & set(used[name]):
+                continue  # the choice of solvers this verification did not run
             # A plugin's values may be NumPy scalars or non-finite: made plain JSON first.
             out.append(ChoiceRecord.from_json(sanitize(
                 {"domain": name, "name": c.name, "value": c.value, "reason": c.reason,

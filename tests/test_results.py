@@ -246,3 +246,19 @@ def test_a_plugins_check_returning_garbage_is_a_check_error(
     (per_claim,) = checks.run_checks([found[0]], ctx)
     (error,) = [f for f in per_claim if f.kind == "check_error"]
     assert error.message.startswith("note failed: ")
+
+
+def test_the_choices_in_force_are_those_of_the_solvers_that_ran() -> None:
+    # Found from outside: a verification of A* claims listed the DQN's optimiser and the
+    # robot's gains among its "unstated choices in force" (54 rows).
+    from audit.results import choices
+
+    root = Path(__file__).resolve().parent.parent / "claims"
+    astar = {c.name for c in choices(plan.plan(spec.load_claims(
+        [root / "replication" / "re-t1-astar4-longer.yaml"])))}
+    assert {"corner", "tie_break"} <= astar
+    assert not {n for n in astar if n.startswith(("dqn.", "tracking."))}
+    assert "alpha" not in astar  # Q-learning's, and no Q-learning ran
+    every = {(c.domain, c.name) for c in choices(plan.plan(spec.load_claims([root])))}
+    assert {("gridworld", "dqn.learning_rate"), ("gridworld", "alpha"),
+            ("cliffwalking", "runs")} <= every  # a protocol choice belongs to no solver
