@@ -635,6 +635,24 @@ def test_parts_and_variants_are_rows_not_json() -> None:
     assert not any("{" in r.value for r in rows.values())
 
 
+def test_the_sample_row_counts_runs_once_and_none_for_published_numbers() -> None:
+    # Found from outside: an all-of claim of 4 runs read "1 seed · n = 12" (three parts'
+    # n added up) and a consistency claim "n = 14 · deterministic" with nothing run.
+    from audit.report.viewmodels import _evidence
+
+    parts = [{"label": f"p{i}", "kind": "value", "verdict": "reproduced",
+              "evidence": {"n": 4}} for i in range(3)]
+    claim = C({"id": "all", "kind": "all", "verdict": "reproduced",
+               "runs": ["r1", "r2", "r3", "r4"],
+               "evidence": {"seeds_run": 1, "n": 12, "deterministic": True, "parts": parts}})
+    (row,) = [r for r in _evidence(claim) if r.label == "Sample"]
+    assert row.value == "1 seed · 4 runs"
+    table = C({"id": "t", "kind": "consistency", "verdict": "reproduced",
+               "evidence": {"n": 14, "deterministic": True}})
+    (row,) = [r for r in _evidence(table) if r.label == "Sample"]
+    assert row.value == "14 published numbers" and row.note == "no runs"
+
+
 def test_all_claims_show_how_many_parts_reproduced() -> None:
     from audit.report.viewmodels import _observed_text
 

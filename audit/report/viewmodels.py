@@ -777,11 +777,18 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
         rows.append(EvidenceRow("Power", fmt_num(ev.power, 2),
                                 "" if needed is None else f"seeds needed: {fmt_num(needed)}"))
     seeds = ev.seeds_run
-    if seeds is not None or ev.n is not None:
+    if claim.kind == "consistency":
+        # Interval arithmetic over published numbers: nothing ran.
+        if ev.n is not None:
+            rows.append(EvidenceRow("Sample", f"{fmt_num(ev.n)} published numbers", "no runs"))
+    elif seeds is not None or ev.n is not None:
         parts = []
         if seeds is not None:
             parts.append(f"{fmt_num(seeds)} seed{'' if seeds == 1 else 's'}")
-        if ev.n is not None:
+        if claim.kind == "all" and claim.runs:
+            # The parts' n add up runs that several parts read: count each run once.
+            parts.append(f"{fmt_num(len(claim.runs))} runs")
+        elif ev.n is not None:
             parts.append(f"n = {fmt_num(ev.n)}")
         rows.append(EvidenceRow("Sample", " · ".join(parts),
                                 "deterministic" if ev.deterministic else "stochastic"))
