@@ -281,12 +281,12 @@ def _fitted_source(rc: Any, metric: str) -> str | None:
     return None
 
 
-_FITTED: dict[tuple[str, int], frozenset[str]] = {}
+_FITTED: dict[tuple[str, str], frozenset[str]] = {}
 
 
 def _fitted_digests(domain: Any, fit: Any) -> frozenset[str]:
     """Return the content digests of a `Fitted` declaration's instances (worked out once)."""
-    key = (domain.name, id(fit))
+    key = (domain.name, repr(fit))  # by content: a domain registered anew may change them
     if key not in _FITTED:
         _FITTED[key] = frozenset(domain.map_digest(domain.load_map(spec))
                                  for spec in fit.instances)
