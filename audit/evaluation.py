@@ -198,11 +198,14 @@ def evaluate_claim(cp: ClaimPlan, records: Mapping[str, RunRecord],
 
 def _skeleton(cp: ClaimPlan) -> ClaimResult:
     """Return a claim's result as its claim file gives it, before evaluation (an error)."""
-    from audit.verdict import expected_of
+    from audit.verdict import expected_of, stated
 
     lc, claim = cp.claim, cp.claim.spec
     expected, reason = expected_of(claim)
+    shown = stated(claim)  # an error still shows what the claim expects
     return ClaimResult(
+        published=shown and shown.published, band=shown and shown.band,
+        tolerance=shown and shown.tolerance,
         id=claim.id, title=claim.title, kind=claim.kind, file=lc.file, line=lc.line,
         yaml=lc.yaml, source=Source(paper=claim.source.paper, location=claim.source.location),
         statement=claim.statement, tags=tuple(claim.tags), verdict="error",

@@ -52,6 +52,7 @@ __all__ = [
     "expected_of",
     "p_outside",
     "rounding_interval",
+    "stated",
 ]
 
 REPRODUCED = "reproduced"
@@ -170,6 +171,19 @@ def band_of(expect: Any) -> tuple[list[float], dict[str, Any], float | list[floa
             lo, hi = lo - tol.relative * abs(lo), hi + tol.relative * abs(hi)
             tdict["relative"] = tol.relative
     return [lo, hi], {**tdict, "reason": expect.reason}, [float(x) for x in expect.range]
+
+
+def stated(claim: Any) -> Outcome | None:
+    """Return an error Outcome carrying the published value, band and tolerance a claim states.
+
+    For a result that was never evaluated (its runs failed): the report still shows what
+    the claim file expects. None for a claim without a numeric expectation of its own.
+    """
+    expect = getattr(claim, "expect", None)
+    if expect is None or isinstance(expect, str) or claim.kind == "all":
+        return None
+    band, tol, published = band_of(expect)
+    return _outcome(ERROR, None, published, band, tol, {}, [], "")
 
 
 def decide_point(value: float, band: Sequence[float]) -> str:

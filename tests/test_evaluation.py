@@ -64,3 +64,16 @@ def test_a_value_outside_its_declared_kind_is_an_error_naming_the_run(
     ("n", "{n: 0.0}"), ("n", "{n: 7.0}"), ("word", "{word: -3.5}")])
 def test_a_value_of_its_declared_kind_is_evaluated(write_claim, header, metric, params) -> None:
     assert _verify(write_claim, header, metric, params).verdict != "error"
+
+
+def test_an_error_still_shows_what_the_claim_expects(write_claim, header) -> None:
+    # Found from outside: an error's row showed Published "—" and Tolerance "—" though the
+    # file states 6.7 ± 1.8.
+    text = (f"{header}id: e\nkind: value\nconditions: {{m: {{solver: toy_const, maps: [1], "
+            "params: {value: .nan}}}\ncondition: m\nmetric: score\n"
+            "expect: {value: 6.7, tolerance: {absolute: 1.8}, reason: r}\n")
+    results, _ = engine.verify(spec.load_claims([write_claim(text)]),
+                               cache=Cache(enabled=False), jobs=1)
+    (claim,) = results.claims
+    assert claim.verdict == "error" and claim.published == 6.7
+    assert claim.band == pytest.approx((4.9, 8.5)) and claim.tolerance.absolute == 1.8
