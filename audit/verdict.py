@@ -856,7 +856,12 @@ def evaluate_significance(
     ev.update(_shift_power(None if margin is None else float(margin), "the margin",
                            [a, b], nx, ny, block.alpha, len(maps), block.alternative))
     items = _map_items(a, "mean") + _map_items(b, "mean")
-    return _outcome(verdict, res.statistic, None, None, None, ev, items, reason)
+    # "No difference" with a margin is an equivalence band around 0: shown as the band.
+    band, tolerance = None, None
+    if block.expect == "not significant" and margin is not None:
+        band = [-float(margin), float(margin)]
+        tolerance = {"absolute": float(margin), "reason": "the claim's equivalence margin"}
+    return _outcome(verdict, res.statistic, None, band, tolerance, ev, items, reason)
 
 
 def _difference_interval(xs: Sequence[np.ndarray], ys: Sequence[np.ndarray], a: CellSample,

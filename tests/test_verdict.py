@@ -270,6 +270,8 @@ def test_not_significant_needs_an_equivalence_margin() -> None:
                   margin=1.0)
     out = verdict.evaluate_block(wide, {"a": a, "b": b})
     assert out.verdict == REPRODUCED and out.evidence.equivalence.p_value < 0.05
+    # The margin is the band the report draws (found from outside: "— —").
+    assert out.band == (-1.0, 1.0) and out.tolerance.absolute == 1.0
 
 
 def test_single_stochastic_run_is_inconclusive() -> None:
