@@ -96,8 +96,12 @@ def format_changes(changes: Sequence[ClaimChange], *, fmt: Literal["text", "md"]
     rows = [(c.id, c.status, _verdict(c.old_verdict, c.old_as_expected),
              _verdict(c.new_verdict, c.new_as_expected), _observed(c.old_observed),
              _observed(c.new_observed)) for c in changes]
-    tail = (f"{len(changes)} claim{'s' if len(changes) != 1 else ''} changed, "
-            f"{regressions} regressed")
+    # Claims that left or joined the verification are named apart: a removed claim is no
+    # longer checked at all, which a gate's reader must not miss in "changed".
+    kinds = [f"{n} {what}" for what in ("removed", "added")
+             if (n := sum(c.status == what for c in changes))]
+    tail = (f"{len(changes)} claim{'s' if len(changes) != 1 else ''} changed"
+            f"{' (' + ', '.join(kinds) + ')' if kinds else ''}, {regressions} regressed")
     if fmt == "md":
         esc = [[cell.replace("|", "\\|") for cell in row] for row in rows]
         lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]

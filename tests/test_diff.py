@@ -62,6 +62,8 @@ def test_added_and_removed_claims_are_listed_but_not_regressions() -> None:
     changes = compare(_results(_claim("gone")), _results(_claim("new")))
     assert [(c.id, c.status) for c in changes] == [("new", "added"), ("gone", "removed")]
     assert not any(c.regressed for c in changes)
+    # Found from outside: seven claims removed read "8 claims changed, 0 regressed".
+    assert "2 claims changed (1 removed, 1 added), 0 regressed" in format_changes(changes)
 
 
 def test_a_rounding_difference_is_not_a_change() -> None:
