@@ -22,7 +22,7 @@ from typing import Any
 from audit import __version__, plugins, registry
 from audit.cache import canonical_json, code_fingerprint, digest, encode_plain, module_of
 from audit.claims import LoadedClaim, blocks
-from audit.errors import UsageError
+from audit.errors import PluginError, UsageError
 from audit.messages import described
 
 __all__ = [
@@ -222,7 +222,12 @@ class _Planner:
         ck = (domain.name, canonical_json(spec))
         if ck not in self._map_cache:
             obj = domain.load_map(spec)
-            d = str(domain.map_digest(obj))
+            d = domain.map_digest(obj)
+            # Cache keys, shared runs and the report's maps all go by the digest: one that is
+            # not a text (a constant 42, say) would merge different instances unnoticed.
+            if not isinstance(d, str) or not d:
+                raise PluginError(f"'map_digest' of domain {domain.name} must return a "
+                                  f"non-empty string, a hash of the instance (got {d!r:.40})")
             self._map_cache[ck] = (obj, d, str(domain.map_label(spec)))
             self.maps.setdefault(d, obj)
         return self._map_cache[ck]
@@ -334,11 +339,17 @@ class Variant:
 
 
 def capabilities(rc: Any) -> dict[str, Any]:
-    """Return the declared capabilities of a resolved condition's solver with its params."""
+    """Return the declared capabilities of a resolved condition's solver with its params.
+
+    A capabilities function that raises is a defect of its plugin, refused in one line:
+    read as "declares nothing" it made up a baseline mismatch against every baseline that
+    declares something.
+    """
     try:
         return dict(rc.info.capabilities(dict(rc.params)) or {})
-    except Exception:  # a capabilities function that cannot answer declares nothing
-        return {}
+    except Exception as exc:
+        raise PluginError(f"'capabilities' of solver {rc.solver} must answer for its "
+                          f"parameters (got {described(exc)})") from exc
 
 
 def capability_differences(method: Any, baseline: Any) -> dict[str, tuple[Any, Any]]:

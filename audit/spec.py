@@ -32,7 +32,7 @@ from audit.claims import (
 )
 from audit.documents import LineDict, LineList, file_kind, locate, parse_yaml, read_text
 from audit.errors import AuditError, SpecError, SpecErrors
-from audit.messages import did_you_mean, format_path, one_line, show
+from audit.messages import described, did_you_mean, format_path, one_line, show
 
 __all__ = [
     "MAX_RUNS_PER_CLAIM",
@@ -550,7 +550,9 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> None:
     try:
         problems = domain.check_instance(spec)
     except Exception as exc:  # a plugin's check is plugin code: report, never crash
-        err(path, f"an instance spec {domain.name} can check", one_line(exc))
+        err(path, f"an instance spec {domain.name} can check",
+            f"{described(exc)} (raised by the domain's check_instance, which must return its "
+            "problems: a defect of the plugin)")
         return
     for expected, got in problems:
         err(path, expected, got)
@@ -558,8 +560,12 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> None:
         return  # never build an out-of-bounds instance, not even to validate it
     try:
         domain.load_map(spec)
-    except (ValueError, TypeError, KeyError) as exc:
+    except ValueError as exc:  # the documented answer to a bad spec
         err(path, f"a {domain.name} instance", one_line(exc))
+        return
+    except (TypeError, KeyError) as exc:  # a spec of the wrong shape, or the plugin's bug
+        err(path, f"a {domain.name} instance", f"{described(exc)} (raised by the domain's "
+            "load_map, which should raise ValueError naming what is wrong)")
         return
     if sound is not None and seen is not None:
         sound.add(seen)

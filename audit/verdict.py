@@ -519,7 +519,10 @@ def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
     dropped = int(sum(s.dropped for s in samples))
     return {
         "deterministic": all(s.deterministic for s in samples),
-        "seeds_run": min(s.n_per_map for s in samples),
+        # A deterministic condition runs once per map whatever the seeds: the seeds are the
+        # stochastic conditions'.
+        "seeds_run": min(s.n_per_map for s in ([s for s in samples if not s.deterministic]
+                                               or samples)),
         "n": n,
         "dropped_runs": dropped,
         "dropped_share": dropped / (n + dropped) if n + dropped else 0.0,

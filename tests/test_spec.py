@@ -297,6 +297,26 @@ def test_a_failing_instance_check_is_reported_not_raised(write_claim) -> None:
     finally:
         registry.unregister("broken_check")
     assert "conditions.m.maps[0]" in line and "plugin bug" in line
+    # Found from outside: the line blamed the claim file; it says whose code raised.
+    assert "raised by the domain's check_instance" in line and "defect of the plugin" in line
+
+
+def test_a_load_map_that_breaks_its_contract_is_named(write_claim) -> None:
+    from audit import registry
+
+    def load(spec_: object) -> object:
+        return {"rows": 3}["cols"]  # a KeyError of the plugin's own making
+
+    registry.register_domain(registry.DomainInfo("keydom", load, lambda m: "d", str))
+    registry.register_solver(registry.SolverInfo(
+        "key_solver", lambda m, *, seed=None: {"score": 1.0}, "keydom", True,
+        metrics=("score",)), replace=True)
+    try:
+        (line,) = _errors(write_claim(VALUE_CLAIM.replace("toy_const", "key_solver")))
+    finally:
+        registry.unregister("key_solver")
+    assert "expected a keydom instance" in line and "'cols'" in line
+    assert "raised by the domain's load_map, which should raise ValueError" in line
 
 
 def test_duplicate_ids_across_files(write_claim) -> None:

@@ -320,6 +320,16 @@ def test_mean_success_fraction_has_the_korn_graubard_interval() -> None:
         "Wilson"
 
 
+def test_the_seeds_of_a_comparison_are_its_stochastic_conditions() -> None:
+    # Found from outside: 20 seeds of a learner against a planner read "1 seed".
+    b = _block("comparison", method="m", baseline="p", metric="x", difference="absolute",
+               expect={"range": [-100, 100], "reason": "r"})
+    learner = _sample("m", [np.linspace(0, 1, 20)])
+    planner = _sample("p", [[0.5]], deterministic=True)
+    out = verdict.evaluate_block(b, {"m": learner, "p": planner})
+    assert out.evidence.seeds_run == 20
+
+
 def test_std_is_the_pooled_within_map_sd() -> None:
     b = _block("value", condition="m", metric="x", aggregate="std",
                expect={"range": [0.5, 2.0], "reason": "r"})

@@ -1,0 +1,82 @@
+"""Tests of planning: a plugin's instance digests and capabilities are held to their contract.
+
+A plugin that breaks it makes the claims that use it an error naming the plugin's function,
+not numbers from merged instances or a made-up baseline mismatch.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from audit import cli, registry
+from audit.cli import ExitCode
+
+CLAIM = """\
+id: c
+kind: comparison
+conditions:
+  a: {solver: plan_a, maps: [1, 2]}
+  b: {solver: plan_b, maps: [1, 2]}
+method: a
+baseline: b
+metric: score
+difference: absolute
+expect: {value: 0, tolerance: {absolute: 1}, reason: r}
+"""
+
+
+def _score(m: Any, *, seed: int | None = None) -> dict[str, float]:
+    return {"score": float(m)}
+
+
+def _register(digest: Any, capabilities: Any = None) -> None:
+    registry.register_domain(registry.DomainInfo("plandom", int, digest, str))
+    for name in ("plan_a", "plan_b"):
+        registry.register_solver(registry.SolverInfo(
+            name, _score, "plandom", True, metrics=("score",),
+            **({"capabilities": capabilities} if capabilities and name == "plan_a" else {})),
+            replace=True)
+
+
+@pytest.fixture(autouse=True)
+def _cleanup():
+    yield
+    for name in ("plan_a", "plan_b"):
+        registry.unregister(name)
+    registry._domains.pop("plandom", None)
+
+
+@pytest.mark.parametrize("digest", [lambda m: 42, lambda m: "", lambda m: None])
+def test_a_digest_that_is_not_a_text_is_refused(write_claim, header, tmp_path, digest) -> None:
+    # Found from outside: a digest of 42 for every instance merged three mazes' runs into
+    # one, silently (map C's length came out as B's).
+    _register(digest)
+    code = cli.main(["verify", str(write_claim(header + CLAIM)), "--out", str(tmp_path / "r"),
+                     "-j", "1", "--no-cache"])
+    assert code == ExitCode.UNEXPECTED
+    assert "'map_digest' of domain plandom must return a non-empty string" in _error(tmp_path)
+
+
+def test_a_capabilities_function_that_raises_is_refused(write_claim, header, tmp_path,
+                                                        capsys) -> None:
+    # Found from outside: read as "declares nothing", it made up a baseline mismatch.
+    def broken(params: dict[str, Any]) -> dict[str, Any]:
+        return {"model": params["model"]}
+
+    _register(lambda m: f"digest-{m}", broken)
+    code = cli.main(["verify", str(write_claim(header + CLAIM)), "--out", str(tmp_path / "r"),
+                     "-j", "1", "--no-cache"])
+    assert code == ExitCode.UNEXPECTED
+    error = _error(tmp_path)
+    assert "'capabilities' of solver plan_a must answer for its parameters" in error
+    assert "KeyError" in error and "baseline_mismatch" not in capsys.readouterr().out
+
+
+def _error(tmp_path: Path) -> str:
+    (claim,) = json.loads((tmp_path / "r" / "results.json").read_text())["claims"]
+    assert claim["verdict"] == "error"
+    return str(claim["error"] or claim["reason"])
