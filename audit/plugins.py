@@ -42,7 +42,7 @@ import pluggy
 
 from audit import registry
 from audit.errors import PluginError
-from audit.messages import described
+from audit.messages import described, did_you_mean, show
 from audit.params import Metric, Param
 from audit.registry import (
     CheckInfo,
@@ -77,6 +77,7 @@ __all__ = [
     "discover",
     "domains",
     "figures",
+    "fitted",
     "get_domain",
     "get_figure",
     "get_solver",
@@ -370,13 +371,97 @@ def choices(domain: str) -> list[Choice]:
     accept, is the plugin's mistake, reported in one line before anything runs.
     """
     declared = list(get_domain(domain).choices())
-    infos = {i.name: i for i in solvers().values() if i.domain == domain}
+    infos = _solvers_of(domain)
     for choice in declared:
-        for info in infos.values():
-            problem = choice.check(info)
-            if problem is not None:
-                raise PluginError(f"domain {domain!r}: choice {choice.name!r} {problem}")
+        problem = _choice_problem(choice, domain, infos)
+        if problem is not None:
+            raise PluginError(f"domain {domain!r}: choice {choice.name!r} {problem}")
     return declared
+
+
+def _solvers_of(domain: str) -> dict[str, SolverInfo]:
+    """Return the registered solvers of domain `domain` by name."""
+    return {i.name: i for i in solvers().values() if i.domain == domain}
+
+
+def _choice_problem(choice: Choice, domain: str, infos: Mapping[str, SolverInfo]) -> str | None:
+    """Return what is wrong with a choice of `domain`, whose solvers are `infos` (None: nothing).
+
+    A choice that names no parameter of any solver is allowed (a protocol choice, listed as
+    in force); one that names its solvers must name solvers that have its parameter, or
+    `--sensitivity` would vary nothing of them.
+    """
+    for name in choice.solvers:
+        info = infos.get(name)
+        if info is None or info.param(choice.name) is None:
+            return (f"solvers must name solvers of domain {domain!r} with a parameter "
+                    f"{choice.name!r} (got {name!r})")
+    alternatives = list(choice.alternatives)
+    for i, alt in enumerate(alternatives):
+        # Each alternative is a variant run and a finding: a repeated one is reported twice.
+        if any(registry._same(alt, earlier) for earlier in alternatives[:i]):
+            return f"alternatives must differ from each other (got {show(alt)} twice)"
+    for info in infos.values():
+        problem = choice.check(info)
+        if problem is not None:
+            return problem
+    return None
+
+
+def fitted(domain: str) -> tuple[Fitted, ...]:
+    """Return the `Fitted` declarations of domain `domain`, each checked against the domain.
+
+    The `fitted_target` check matches a condition to a declaration by solver, metric,
+    parameters and instance content: a declaration no run can match (a solver, metric or
+    parameter its solver does not declare) would flag nothing, silently, and instances the
+    domain cannot load would fail the check on every claim of the solver, after the runs.
+    Either is the plugin's mistake, reported in one line before anything runs.
+    """
+    info = get_domain(domain)
+    infos = _solvers_of(domain)
+    for fit in info.fitted:
+        problem = _fitted_problem(fit, info, infos)
+        if problem is not None:
+            raise PluginError(f"domain {domain!r}: fitted ({fit.solver!r}, {fit.metric!r}) "
+                              f"{problem}")
+    return info.fitted
+
+
+def _fitted_problem(fit: Fitted, domain: DomainInfo,
+                    infos: Mapping[str, SolverInfo]) -> str | None:
+    """Return what is wrong with a `Fitted` declaration of `domain` (None: nothing)."""
+    info = infos.get(fit.solver)
+    if info is None:
+        return (f"solver must be one of the domain's solvers {sorted(infos)} "
+                f"(got {fit.solver!r}){did_you_mean(fit.solver, infos)}")
+    names = [m.name for m in info.metric_info]
+    if names and fit.metric not in names:  # a solver that declares none may return any
+        return (f"metric must be one of {info.name}'s metrics {names} "
+                f"(got {fit.metric!r}){did_you_mean(fit.metric, names)}")
+    for key, value in fit.params.items():
+        param = info.param(key)
+        if param is None:
+            known = sorted(p.name for p in info.params)
+            return (f"params must name parameters of {info.name}, one of {known} "
+                    f"(got {key!r}){did_you_mean(key, known)}")
+        problem = param.check(value)
+        if problem is not None:
+            return (f"params must give {key!r} {problem}, as {info.name} declares it "
+                    f"(got {show(value)})")
+    for spec in fit.instances:
+        # As a claim's instance is validated: the cheap bounds first, never building an
+        # instance out of them, then loading it.
+        try:
+            defects = domain.check_instance(spec)
+            if not defects:
+                domain.load_map(spec)
+        except Exception as exc:  # plugin code: any failure is the declaration's problem
+            return (f"instances must each be an instance the domain loads "
+                    f"(got {show(spec)}: {described(exc)})")
+        if defects:
+            expected, got = defects[0]
+            return f"instances must each be {expected} (got {got})"
+    return None
 
 
 def default_seeds(domain: str | None) -> int:

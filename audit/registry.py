@@ -194,9 +194,10 @@ class Fitted:
 
     A domain that reconstructs its instances from a paper (maps rebuilt from a figure)
     fits them to some of its numbers: `solver`, with `params` set as given (the others
-    free), returns on `instances` (specs) the published `metric` by construction. A claim
-    that reads only such numbers is flagged (`fitted_target`): its verdict follows from how
-    the instances were built. `source` says where the fit is documented.
+    free), returns on `instances` (instance specs, as a claim writes them) the published
+    `metric` by construction. A claim that reads only such numbers is flagged
+    (`fitted_target`): its verdict follows from how the instances were built. `source` says
+    where the fit is documented. `audit.plugins.fitted` checks it against its domain.
     """
 
     solver: str

@@ -192,8 +192,8 @@ def load_file(path: str | Path, *, check_registry: bool = True,
               keep: Any = None) -> list[LoadedClaim]:
     """Load and validate one claim file; raise SpecErrors listing every defect.
 
-    A domain its claims use whose unstated choices disagree with the solvers' declarations
-    raises PluginError instead: the plugin's defect, not the file's.
+    A domain its claims use whose unstated choices or `Fitted` declarations disagree with
+    its solvers' declarations raises PluginError instead: the plugin's defect, not the file's.
 
     `keep` (a predicate on claim models) limits the registry checks, which may import plugin
     code, to the claims it keeps; the others are still checked as data.
@@ -243,16 +243,17 @@ def load_file(path: str | Path, *, check_registry: bool = True,
     if errors:
         raise SpecErrors(errors)
     if check_registry:
-        _check_choices([c for c in claims if keep is None or keep(c.spec)])
+        _check_declarations([c for c in claims if keep is None or keep(c.spec)])
     return claims
 
 
-def _check_choices(claims: Sequence[LoadedClaim]) -> None:
-    """Check the unstated choices of the domains the claims use; raise a one-line PluginError.
+def _check_declarations(claims: Sequence[LoadedClaim]) -> None:
+    """Check the choices and fits of the domains the claims use; raise a one-line PluginError.
 
-    A choice that disagrees with its solvers' declarations is no claim file's defect but
-    its plugin's (`audit.plugins.choices`), found here so that it stops a verification
-    before anything runs, as it stops `audit validate`.
+    A choice that disagrees with its solvers' declarations, or a `Fitted` its domain cannot
+    honour, is no claim file's defect but its plugin's (`audit.plugins.choices`,
+    `audit.plugins.fitted`), found here so that it stops a verification before anything
+    runs, as it stops `audit validate`.
     """
     from audit import plugins
 
@@ -260,6 +261,7 @@ def _check_choices(claims: Sequence[LoadedClaim]) -> None:
                for c in claims for cond in c.spec.conditions.values()}
     for name in domains:
         plugins.choices(name)
+        plugins.fitted(name)
 
 
 def load_claims(

@@ -268,17 +268,31 @@ _OTHER = registry.SolverInfo(
     params=(registry.Param("epsilon", float, 0.5, "exploration", low=0.0, high=1.0),))
 
 
+def _load_instance(spec: Any) -> dict[str, Any]:
+    """Load a 'choicetest' instance: any spec but 'lost' (the domain has no such instance)."""
+    if spec == "lost":
+        raise ValueError(f"no instance {spec!r}")
+    return {"id": spec}
+
+
+def _check_instance(spec: Any) -> list[tuple[str, str]]:
+    """Return the defects of a 'choicetest' spec: a number of 1000 or more is too large."""
+    return ([("an instance below 1000", repr(spec))]
+            if isinstance(spec, int) and spec >= 1000 else [])
+
+
 @pytest.fixture
 def choice_domain():
-    """Return `declare(*choices)`: (re)register the domain 'choicetest' with those choices."""
+    """Return `declare(*choices, fitted=())`: (re)register the domain 'choicetest' so."""
     plugins.load()
     for info in (_EPS, _OTHER):
         registry.register_solver(info, replace=True)
 
-    def declare(*choices: registry.Choice) -> None:
+    def declare(*choices: registry.Choice, fitted: tuple[registry.Fitted, ...] = ()) -> None:
         registry.register_domain(registry.DomainInfo(
-            "choicetest", lambda s: {"id": s}, lambda m: f"c-{m['id']}", str,
-            lambda: list(choices), default_seeds=2))
+            "choicetest", _load_instance, lambda m: f"c-{m['id']}", str,
+            lambda: list(choices), check_instance=_check_instance, default_seeds=2,
+            fitted=fitted))
 
     yield declare
     for info in (_EPS, _OTHER):
@@ -312,6 +326,24 @@ _BAD_CHOICES = {
         registry.Choice("epsilon", 0.1, "r", (0.3,)),
         "domain 'choicetest': choice 'epsilon' must have the value of choice_other's default "
         "0.5 (got 0.1)"),
+    "solvers naming no solver of the domain": (
+        registry.Choice("pulls", 200, "r", (100,), solvers=("bfs",)),
+        "domain 'choicetest': choice 'pulls' solvers must name solvers of domain 'choicetest' "
+        "with a parameter 'pulls' (got 'bfs')"),
+    "solvers naming a solver without the parameter": (
+        # choice_other has no `pulls`: --sensitivity would vary nothing of it.
+        registry.Choice("pulls", 200, "r", (100,), solvers=("choice_eps", "choice_other")),
+        "domain 'choicetest': choice 'pulls' solvers must name solvers of domain 'choicetest' "
+        "with a parameter 'pulls' (got 'choice_other')"),
+    "alternatives repeated": (
+        registry.Choice("pulls", 200, "r", (400, 100, 400)),
+        "domain 'choicetest': choice 'pulls' alternatives must differ from each other "
+        "(got 400 twice)"),
+    "alternatives repeated, a tuple as its list": (
+        # No solver has the parameter: a protocol choice's alternatives are checked too.
+        registry.Choice("curve.window", [1, 2], "r", ((1, 3), [1, 3])),
+        "domain 'choicetest': choice 'curve.window' alternatives must differ from each other "
+        "(got [1, 3] twice)"),
 }
 
 
@@ -336,9 +368,72 @@ def test_a_choice_is_judged_only_against_the_solvers_it_sets(choice_domain) -> N
     assert plugins.choices("choicetest") == declared
 
 
-def test_the_builtin_domains_choices_agree_with_their_solvers() -> None:
+_FIT = {"solver": "choice_eps", "metric": "x", "instances": (1, 2), "params": {"pulls": 300}}
+_BAD_FITTED = {
+    "solver not of the domain": (
+        {"solver": "bfs"},
+        "domain 'choicetest': fitted ('bfs', 'x') solver must be one of the domain's solvers "
+        "['choice_eps', 'choice_other'] (got 'bfs')"),
+    "metric the solver does not declare": (
+        {"metric": "y"},
+        "domain 'choicetest': fitted ('choice_eps', 'y') metric must be one of choice_eps's "
+        "metrics ['x'] (got 'y')"),
+    "params naming no parameter of the solver": (
+        {"params": {"pulls": 300, "budget": 4}},
+        "domain 'choicetest': fitted ('choice_eps', 'x') params must name parameters of "
+        "choice_eps, one of ['epsilon', 'pulls'] (got 'budget')"),
+    "params value the parameter refuses": (
+        {"params": {"epsilon": 1.5}},
+        "domain 'choicetest': fitted ('choice_eps', 'x') params must give 'epsilon' a number "
+        "in [0, 1], as choice_eps declares it (got 1.5)"),
+    "instances the domain cannot load": (
+        {"instances": (1, "lost")},
+        "domain 'choicetest': fitted ('choice_eps', 'x') instances must each be an instance "
+        "the domain loads (got 'lost': ValueError: no instance 'lost')"),
+    "instances out of the domain's bounds": (
+        {"instances": (1, 5000)},
+        "domain 'choicetest': fitted ('choice_eps', 'x') instances must each be an instance "
+        "below 1000 (got 5000)"),
+}
+
+
+@pytest.mark.parametrize("case", list(_BAD_FITTED))
+def test_a_fitted_declaration_its_domain_cannot_honour_is_refused_in_one_line(
+        case: str, choice_domain) -> None:
+    change, message = _BAD_FITTED[case]
+    choice_domain(fitted=(registry.Fitted(**{**_FIT, **change}),))
+    with pytest.raises(PluginError) as exc:
+        plugins.fitted("choicetest")
+    assert str(exc.value) == message
+
+
+def test_a_fitted_declaration_is_checked_only_as_far_as_its_solver_declares() -> None:
+    # A solver that declares no metrics (nor parameters beyond its defaults) leaves the
+    # metric unjudged; its parameters are still those its defaults derive.
+    bare = registry.SolverInfo("fit_bare", lambda m, *, seed, k=2: {"x": k}, "fittest",
+                               deterministic=True, defaults={"k": 2})
+    fits = (registry.Fitted("fit_bare", "anything", (1,), {"k": 3}),)
+    plugins.load()
+    registry.register_solver(bare, replace=True)
+    registry.register_domain(registry.DomainInfo(
+        "fittest", _load_instance, lambda m: f"f-{m['id']}", str, fitted=fits))
+    try:
+        assert plugins.fitted("fittest") == fits
+        registry.register_domain(registry.DomainInfo(
+            "fittest", _load_instance, lambda m: f"f-{m['id']}", str,
+            fitted=(registry.Fitted("fit_bare", "anything", (1,), {"k": "3"}),)))
+        with pytest.raises(PluginError, match=r"params must give 'k' an integer"):
+            plugins.fitted("fittest")
+    finally:
+        registry.unregister("fit_bare")
+        registry._domains.pop("fittest", None)
+
+
+def test_the_builtin_domains_declarations_agree_with_their_solvers() -> None:
     for name in plugins.domains():
-        assert plugins.choices(name) == list(plugins.get_domain(name).choices()), name
+        domain = plugins.get_domain(name)
+        assert plugins.choices(name) == list(domain.choices()), name
+        assert plugins.fitted(name) == domain.fitted, name
 
 
 _CHOICE_CLAIM = """\
@@ -354,13 +449,19 @@ expect: {value: 0.1, tolerance: {absolute: 0.5}, reason: r}
 """
 
 
+@pytest.mark.parametrize("declaration", ["choice", "fitted"])
 @pytest.mark.parametrize("command", ["validate", "verify"])
-def test_validate_and_verify_exit_2_on_a_choice_its_solver_disagrees_with(
-        command: str, choice_domain, write_claim, tmp_path: Path, capsys) -> None:
+def test_validate_and_verify_exit_2_on_a_declaration_its_domain_disagrees_with(
+        command: str, declaration: str, choice_domain, write_claim, tmp_path: Path,
+        capsys) -> None:
     from audit import cli
 
-    choice, message = _BAD_CHOICES["value not the default"]
-    choice_domain(choice)
+    if declaration == "choice":
+        choice, message = _BAD_CHOICES["value not the default"]
+        choice_domain(choice)
+    else:  # it was a check_error on every claim of the solver, after the runs
+        change, message = _BAD_FITTED["instances the domain cannot load"]
+        choice_domain(fitted=(registry.Fitted(**{**_FIT, **change}),))
     path = write_claim(_CHOICE_CLAIM)
     out = tmp_path / "report"
     args = [command, str(path)] + (["--out", str(out), "-j", "1"] if command == "verify"
