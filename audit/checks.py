@@ -230,7 +230,9 @@ def zero_variance(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     A 0/1 metric that is averaged is not flagged: its proportion interval (Wilson) already
     says how little n agreeing runs prove. Any other metric that never varies has no spread
     to build an interval from: either the solver ignores its seed (every metric it reports
-    agrees across seeds) or the seeds are too few to show the spread.
+    agrees across seeds) or the seeds are too few to show the spread. Where it never varies
+    on some instances only, the finding names them: a comparison decided on every instance
+    has no interval there, and any other block's interval counts no spread there.
     """
     out = []
     for i, _outcome, label in _block_evidence(result):
@@ -241,12 +243,26 @@ def zero_variance(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
             if rc.info.deterministic or len(rc.seeds) < 2:
                 continue
             per_map = _values(ctx, rc, block.metric)
-            if not per_map or not all(len(v) > 1 and max(v) == min(v) for v in per_map):
+            flat = [j for j, v in enumerate(per_map) if len(v) > 1 and max(v) == min(v)]
+            if not flat or _proportion_covered(block, rc, per_map):
                 continue
-            if _proportion_covered(block, rc, per_map):
+            n = min(len(per_map[j]) for j in flat)
+            shown = ", ".join(sorted({f"{per_map[j][0]:.6g}" for j in flat}))
+            bound = 1.0 - 0.05 ** (1.0 / n)  # Clopper–Pearson upper bound at 0 of n
+            if len(flat) < len(per_map):
+                where = ", ".join(rc.labels[j] for j in flat)
+                decided_each = (block.kind == "comparison"
+                                and getattr(block, "require", "") == "every")
+                then = ("so the comparison on each of them has no interval and is undecided"
+                        if decided_each else "so the interval counts no spread there and "
+                        "rests on the other instances' runs")
+                out.append(Finding(kind="zero_variance", severity="low", message=(
+                    f"{_prefix(result, label)}'{block.metric}' of {rc.name} takes one value "
+                    f"({shown}) in all {n} runs on {len(flat)} of its {len(per_map)} "
+                    f"instances ({where}), though it varies on the others: {n} seeds bound "
+                    f"the chance of another value there only to below {bound:.0%} (95 %); "
+                    f"the spread on those instances cannot be estimated, {then}")))
                 continue
-            n = min(len(v) for v in per_map)
-            shown = ", ".join(sorted({f"{v[0]:.6g}" for v in per_map}))
             head = (f"{_prefix(result, label)}'{block.metric}' of {rc.name} takes one value "
                     f"({shown}) in all {n} runs on each map")
             if _ignores_seed(ctx, rc):
@@ -254,7 +270,6 @@ def zero_variance(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
                        "solver appears to ignore its seed (declare it deterministic, or draw "
                        "its random numbers from the seed it is given)")
             else:
-                bound = 1.0 - 0.05 ** (1.0 / n)  # Clopper–Pearson upper bound at 0 of n
                 why = (f" although its other metrics vary, so the seed is used: {n} seeds per "
                        f"map are too few to show this metric's spread (they bound the chance "
                        f"of another value only to below {bound:.0%}, 95 %)")

@@ -5,7 +5,11 @@ from __future__ import annotations
 import importlib
 import json
 import math
+import os
+import platform
 import re
+import subprocess
+import sys
 from dataclasses import asdict
 
 import numpy as np
@@ -154,6 +158,66 @@ def test_compiled_update_equals_numpy_reference(dtype: str, tolerance: float) ->
     assert ker.dtype == np.dtype(dtype)
     assert np.abs(ref - theta).max() > 1e-3  # the steps did move the weights
     assert np.abs(ker - ref).max() <= tolerance * np.abs(ref).max()
+
+
+def _fixed_order_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Return a @ b summed in the kernels' stated order, one float32 operation at a time."""
+    n_k = a.shape[1]
+    out = np.zeros((a.shape[0], b.shape[1]), a.dtype)
+    for i in range(a.shape[0]):
+        for j in range(b.shape[1]):
+            acc = a.dtype.type(0.0)
+            for k in range(0, n_k - n_k % 8, 8):
+                t = [a[i, k + q] * b[k + q, j] for q in range(8)]
+                acc += ((t[0] + t[1]) + (t[2] + t[3])) + ((t[4] + t[5]) + (t[6] + t[7]))
+            for k in range(n_k - n_k % 8, n_k):
+                acc += a[i, k] * b[k, j]
+            out[i, j] = acc
+    return out
+
+
+@pytest.mark.parametrize("shape", [(5, 16, 8), (3, 19, 7), (2, 4, 3), (1, 64, 64)])
+def test_products_sum_in_the_stated_order(shape: tuple[int, int, int]) -> None:
+    n, k, m = shape
+    rng = np.random.default_rng(sum(shape))
+    a = rng.standard_normal((n, k)).astype(np.float32)
+    b = rng.standard_normal((k, m)).astype(np.float32)
+    want = _fixed_order_product(a, b)
+    out = np.empty((n, m), np.float32)
+    dqn_module._matmul_k(a, b, out)
+    assert np.array_equal(out, want)
+    assert np.allclose(out, a.astype(np.float64) @ b, rtol=0, atol=1e-5)
+    at = np.ascontiguousarray(a.T)  # (k, n): at.T @ (n, m) is a @ (n-row) product
+    c = rng.standard_normal((k, m)).astype(np.float32)
+    tn = np.empty((n, m), np.float32)
+    dqn_module._matmul_tn_k(at, c, tn)
+    assert np.array_equal(tn, _fixed_order_product(a, c))
+    assert all(dqn_module._entry_k(a, i, b, j) == want[i, j]
+               for i in range(n) for j in range(m))
+
+
+# OpenBLAS picks its kernels by CPU, and OPENBLAS_CORETYPE forces another one: a run that
+# went through BLAS would train a different network under it (it did: map 2, seed 1 took
+# 24 076 steps with the Haswell kernel and 24 279 with the Sandy Bridge one).
+_RUN = """
+import hashlib
+from audit.domains.gridworld.dqn import dqn
+from audit.domains.gridworld.maps import GridMap
+r = dqn(GridMap.from_ascii("S...\\n.#..\\n.#..\\n...G"), seed=11, episodes=40, slip=0.2)
+print(hashlib.sha256(r.params.tobytes() + r.curve.tobytes()).hexdigest(), r.visits)
+"""
+
+
+@pytest.mark.skipif(platform.machine() not in ("x86_64", "AMD64"),
+                    reason="OpenBLAS core types named here are x86-64's")
+def test_a_run_is_the_same_whatever_cpu_kernel_blas_picks() -> None:
+    out = {}
+    for core in ("Sandybridge", "Haswell", "Prescott"):
+        env = {**os.environ, "OPENBLAS_CORETYPE": core, "OPENBLAS_NUM_THREADS": "1"}
+        proc = subprocess.run([sys.executable, "-c", _RUN], env=env, capture_output=True,
+                              text=True, check=True)
+        out[core] = proc.stdout.split()
+    assert len({tuple(v) for v in out.values()}) == 1, out
 
 
 def test_target_values_are_reused_within_a_target_period() -> None:

@@ -74,6 +74,29 @@ condition: m
 metric: steps
 expect: {{value: 14, tolerance: {{absolute: 10}}, reason: r}}
 """, contains="ignore its seed"),
+    Case("zero_variance", "score with sd 0 on one of two instances: the pooled interval "
+         "rests on the other", SYNTH, True, f"""
+kind: value
+seeds: 6
+conditions: {{m: {_cond("synth_patchy", instances="[{level: 0}, {level: 1}]")}}}
+condition: m
+metric: score
+expect: {{value: 0.5, tolerance: {{absolute: 3}}, reason: r}}
+""", contains="1 of its 2 instances (level 1)"),
+    Case("zero_variance", "score with sd 0 on one of two instances, decided on each: "
+         "undecided there", SYNTH, True, f"""
+kind: comparison
+seeds: 6
+conditions:
+  a: {_cond("synth_patchy", "mean: 5", instances="[{level: 0}, {level: 1}]")}
+  b: {_cond("synth_learner", "mean: 0", instances="[{level: 0}, {level: 1}]")}
+method: a
+baseline: b
+metric: score
+difference: absolute
+require: every
+expect: {{range: [0, 10], reason: r}}
+""", contains="has no interval and is undecided"),
     Case("zero_variance", "success 1 in 15 of 15 runs (a Wilson interval, not exact)", SYNTH,
          False, f"""
 kind: value

@@ -21,14 +21,18 @@ expect:
   range: [3.2, 36]
   reason: The published range, read as the span of the mean reduction; no widening.
 expected:
-  verdict: inconclusive
+  verdict: not reproduced
   reason: >-
     A*(8) returns a shortest eight-action path, so no eight-action method can be shorter
     on the same grid (the [Re] paper's §6 argument); the DQN measured here is at best
-    equal. Moved from not reproduced by issue 14 (statistics): its route is exactly as
-    long as A*(8)'s in all 20 runs (a reduction of 0), and a stochastic solver whose runs
-    all agree has no estimable spread, so no interval can exclude the band: inconclusive,
-    flagged zero_variance.
+    equal: 19 of its 20 routes are exactly as long as A*(8)'s and one (map 2, seed 1) is
+    longer, a mean reduction of -0.19 % whose interval [-0.73, 0.35] lies below the band.
+    Moved twice. By issue 14 (statistics), from not reproduced to inconclusive: on the
+    machine that expectation was written on every route equalled A*(8)'s, and runs that
+    all agree give no interval. Back to not reproduced on 22 Dec 2026, when the DQN's
+    matrix products left BLAS, whose CPU-specific kernels had made each run depend on
+    the machine (on a CPU without AVX-512 the same seeds gave -0.73 %): the runs are now
+    the same on every machine, and they are these (docs/dqn.md).
 # The claim's subject is a model-free learner against a model-based planner: the
 # difference in 'model' is what it compares, not a mismatch (docs/findings.md).
 contrast: [model]

@@ -38,11 +38,15 @@ parts:
 expected:
   verdict: inconclusive
   reason: >-
-    Moved from reproduced by issue 14 (statistics). With each run's own seed stream every
-    float32 DQN route is exactly as long as A*(8)'s and makes 45 % fewer turns, in every
-    seed on every map. A stochastic solver whose runs all agree has no estimable spread,
-    so neither part can be decided: inconclusive, flagged zero_variance. (With raw seeds
-    0-4: distance reduction 0 everywhere and turns 43 %, bootstrap CI [40, 45].)
+    Moved from reproduced by issue 14 (statistics). Since 22 Dec 2026 the DQN's runs are
+    the same on every machine (its matrix products left BLAS, docs/dqn.md): the turns part
+    is reproduced (42 % fewer on average, inside [1, 100]); "no longer on any map" is not
+    decided: on maps 1, 3 and 4 every route is exactly as long as A*(8)'s (runs that all
+    agree give no interval), and on map 2 one route of five is longer, an interval of
+    [-2.9, 1.4] % that straddles the band's edge -1. Before, on the machine this was
+    written on, every route was as long as A*(8)'s with 45 % fewer turns in every seed,
+    and neither part could be decided. (With raw seeds 0-4: distance reduction 0
+    everywhere and turns 43 %, bootstrap CI [40, 45].)
 # The claim's subject is a model-free learner against a model-based planner: the
 # difference in 'model' is what it compares, not a mismatch (docs/findings.md).
 contrast: [model]

@@ -26,12 +26,13 @@ expect:
 expected:
   verdict: inconclusive
   reason: >-
-    Moved from reproduced by issue 14 (statistics). With each run's own seed stream
-    (engine.run_seed) the float32 DQN makes the same number of turns in every seed on
-    every map (a 45 % reduction each time). A stochastic solver whose runs all agree has
-    no estimable spread, so no interval can be built: inconclusive, flagged zero_variance.
-    With raw seeds 0-4 it was 43 %, bootstrap CI [40, 45] at 5 seeds (CI [41.875, 45] at
-    8), the lower edge on the band's.
+    Moved from reproduced by issue 14 (statistics), and inconclusive for another reason
+    since 22 Dec 2026, when the DQN's matrix products left BLAS so that a run is the same
+    on every machine (docs/dqn.md). Before, on the machine this was written on, the DQN
+    made the same number of turns in every seed on every map: no spread, no interval.
+    Now the turns vary (map 1: 4 in four seeds, 5 in one; map 2: 2 in four, 4 in one) and
+    the mean reduction is 42 %, 95 % CI [36.5, 47.5] (delta-method t), which straddles
+    the band's lower edge 40. With raw seeds 0-4 it was 43 %, bootstrap CI [40, 45].
 figures:
   - kind: routes
     options:

@@ -314,10 +314,10 @@ def sparse_rows(feats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 # float32 by default). Measured on map 1 (docs/dqn.md, benchmarks/README.md): the same loop
 # over the NumPy functions above took ~360 µs per environment step, almost all of it call
 # overhead; the float64 kernels before issue 19 took ~90 µs, most of it the four (64, 64) x
-# (64, 64) BLAS products of each update. In float32 those products are ~2.5x faster (BLAS
-# sgemm, twice the SIMD lanes; hand-written loops that skip the ReLU zeros were measured
-# 3x slower than sgemm, so BLAS stays), and a bootstrap value max_a Q_target(s', a) is
-# computed once per state per target period instead of once per sampled transition. The
+# (64, 64) BLAS products of each update. In float32 those products are ~2.5x faster (twice
+# the SIMD lanes; now the kernels' own loops, below, not BLAS), and a bootstrap value
+# max_a Q_target(s', a) is computed once per state per target period instead of once per
+# sampled transition. The
 # NumPy functions above stay as the float64 reference the kernels must match
 # (tests/test_dqn.py).
 
@@ -341,8 +341,8 @@ def _views(theta, sizes):  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
-def _forward_k(theta, sizes, fidx, fval, states):  # pragma: no cover - compiled
-    w1, b1, w2, b2, w3, b3 = _views(theta, sizes)
+def _hidden_k(theta, sizes, fidx, fval, states):  # pragma: no cover - compiled
+    w1, b1, w2, b2, _, _ = _views(theta, sizes)
     n, n1 = states.shape[0], sizes[1]
     h1 = np.empty((n, n1), theta.dtype)
     # explicit loops: a row slice expression here would allocate a temporary per row
@@ -359,14 +359,23 @@ def _forward_k(theta, sizes, fidx, fval, states):  # pragma: no cover - compiled
         for c in range(n1):
             if h1[i, c] < 0.0:  # (a comparison, not max(., 0.0): no float64 promotion)
                 h1[i, c] = 0.0
-    h2 = h1 @ w2
+    h2 = np.empty((n, sizes[2]), theta.dtype)
+    _matmul_k(h1, w2, h2)
     for i in range(n):
         for c in range(h2.shape[1]):
             h2[i, c] += b2[c]
             if h2[i, c] < 0.0:
                 h2[i, c] = 0.0
-    q = h2 @ w3
-    for i in range(n):
+    return h1, h2
+
+
+@njit(cache=True, error_model="numpy")
+def _forward_k(theta, sizes, fidx, fval, states):  # pragma: no cover - compiled
+    h1, h2 = _hidden_k(theta, sizes, fidx, fval, states)
+    _, _, _, _, w3, b3 = _views(theta, sizes)
+    q = np.empty((states.shape[0], sizes[3]), theta.dtype)
+    _matmul_k(h2, w3, q)
+    for i in range(q.shape[0]):
         for c in range(q.shape[1]):
             q[i, c] += b3[c]
     return q, h1, h2
@@ -391,11 +400,80 @@ def _transpose_k(a):  # pragma: no cover - compiled
     return out
 
 
+# The products are loops, not `@`: numba's `@` calls BLAS, whose kernel (chosen for the
+# CPU it runs on) fixes the order of each sum, so the same seed trained a different
+# network on another machine (measured: map 2, seed 1 took 24 076 steps with OpenBLAS's
+# Haswell kernel and 24 279 with its Sandy Bridge one, and the library's DQN routes moved).
+# Here the order is the code's: the terms of each entry in blocks of 8 consecutive k, each
+# block a balanced tree of sums, the blocks (then any remainder) added in order. Without
+# fastmath LLVM neither reorders nor fuses the operations, so a run is the same on every
+# machine. The blocks keep the (64, 64) products at BLAS's speed (10.5 µs against sgemm's
+# 11.0 µs measured; one term at a time, 22-25 µs: each add waited on the previous store).
 @njit(cache=True, error_model="numpy")
-def _copy_k(src, dst):  # pragma: no cover - compiled
-    for i in range(src.shape[0]):
-        for c in range(src.shape[1]):
-            dst[i, c] = src[i, c]
+def _block8(x0, x1, x2, x3, x4, x5, x6, x7, y0, y1, y2, y3, y4, y5, y6, y7
+            ):  # pragma: no cover - compiled
+    return (((x0 * y0 + x1 * y1) + (x2 * y2 + x3 * y3))
+            + ((x4 * y4 + x5 * y5) + (x6 * y6 + x7 * y7)))
+
+
+@njit(cache=True, error_model="numpy")
+def _matmul_k(a, b, out):  # pragma: no cover - compiled
+    # out = a @ b: out[i, j] sums a[i, k] * b[k, j] over k in the order above
+    n_k, n_j = a.shape[1], b.shape[1]
+    k8 = n_k - n_k % 8
+    for i in range(a.shape[0]):
+        for j in range(n_j):
+            out[i, j] = 0.0
+        for k in range(0, k8, 8):
+            x0, x1, x2, x3 = a[i, k], a[i, k + 1], a[i, k + 2], a[i, k + 3]
+            x4, x5, x6, x7 = a[i, k + 4], a[i, k + 5], a[i, k + 6], a[i, k + 7]
+            for j in range(n_j):
+                out[i, j] += _block8(x0, x1, x2, x3, x4, x5, x6, x7, b[k, j], b[k + 1, j],
+                                     b[k + 2, j], b[k + 3, j], b[k + 4, j], b[k + 5, j],
+                                     b[k + 6, j], b[k + 7, j])
+        for k in range(k8, n_k):
+            x = a[i, k]
+            for j in range(n_j):
+                out[i, j] += x * b[k, j]
+
+
+@njit(cache=True, error_model="numpy")
+def _entry_k(a, i, b, j):  # pragma: no cover - compiled
+    # (a @ b)[i, j] alone, summed exactly as `_matmul_k` sums it
+    n_k = a.shape[1]
+    k8 = n_k - n_k % 8
+    acc = a[i, 0] - a[i, 0]  # zero in the arrays' dtype
+    for k in range(0, k8, 8):
+        acc += _block8(a[i, k], a[i, k + 1], a[i, k + 2], a[i, k + 3], a[i, k + 4],
+                       a[i, k + 5], a[i, k + 6], a[i, k + 7], b[k, j], b[k + 1, j],
+                       b[k + 2, j], b[k + 3, j], b[k + 4, j], b[k + 5, j], b[k + 6, j],
+                       b[k + 7, j])
+    for k in range(k8, n_k):
+        acc += a[i, k] * b[k, j]
+    return acc
+
+
+@njit(cache=True, error_model="numpy")
+def _matmul_tn_k(a, b, out):  # pragma: no cover - compiled
+    # out = a.T @ b: out[c, j] sums a[i, c] * b[i, j] over i in the order above
+    n_i, n_j = a.shape[0], b.shape[1]
+    i8 = n_i - n_i % 8
+    for c in range(a.shape[1]):
+        for j in range(n_j):
+            out[c, j] = 0.0
+    for i in range(0, i8, 8):
+        for c in range(a.shape[1]):
+            x0, x1, x2, x3 = a[i, c], a[i + 1, c], a[i + 2, c], a[i + 3, c]
+            x4, x5, x6, x7 = a[i + 4, c], a[i + 5, c], a[i + 6, c], a[i + 7, c]
+            for j in range(n_j):
+                out[c, j] += _block8(x0, x1, x2, x3, x4, x5, x6, x7, b[i, j], b[i + 1, j],
+                                     b[i + 2, j], b[i + 3, j], b[i + 4, j], b[i + 5, j],
+                                     b[i + 6, j], b[i + 7, j])
+    for i in range(i8, n_i):
+        for c in range(a.shape[1]):
+            x = a[i, c]
+            for j in range(n_j):
+                out[c, j] += x * b[i, j]
 
 
 @njit(cache=True, error_model="numpy")
@@ -434,7 +512,13 @@ def _update_k(theta, target, grad, m, v, t, sizes, fidx, fval, s_b, a_b, r_b, s2
             for k in range(1, q_next.shape[1]):
                 best = max(best, q_next[i, k])
             tmax[miss[i]] = best
-    q, h1, h2 = _forward_k(theta, sizes, fidx, fval, s_b)
+    h1, h2 = _hidden_k(theta, sizes, fidx, fval, s_b)
+    _, _, w2, _, w3, b3 = _views(theta, sizes)
+    # The loss reads Q(s, a) of the taken action only: that one output of each row, summed
+    # exactly as `_forward_k` sums it (an eighth of the output layer's work).
+    qa = np.empty(n, theta.dtype)
+    for i in range(n):
+        qa[i] = _entry_k(h2, i, w3, a_b[i]) + b3[a_b[i]]
     delta, inv = sc[0], sc[1]
     # dL/dQ has one non-zero per row (the taken action): keep it as a vector
     dq = np.empty(n, theta.dtype)
@@ -442,11 +526,10 @@ def _update_k(theta, target, grad, m, v, t, sizes, fidx, fval, s_b, a_b, r_b, s2
         y = r_b[i]
         if c_b[i] != 0.0:
             y = y + c_b[i] * tmax[s2_b[i]]
-        td = q[i, a_b[i]] - y
+        td = qa[i] - y
         if huber:
             td = min(max(td, -delta), delta)
         dq[i] = td / inv
-    _, _, w2, _, w3, _ = _views(theta, sizes)
     g1, gb1, g2, gb2, g3, gb3 = _views(grad, sizes)
     g3.fill(0.0)
     gb3.fill(0.0)
@@ -459,11 +542,10 @@ def _update_k(theta, target, grad, m, v, t, sizes, fidx, fval, s_b, a_b, r_b, s2
             d2[i, c] = g * w3[c, a]
             if not h2[i, c] > 0.0:
                 d2[i, c] = 0.0
-    # Only C-contiguous (n, k) @ (k, m) products, the one specialisation forward compiles
-    # too: every other layout combination of `@` costs seconds of cold compile.
-    _copy_k(_transpose_k(h1) @ d2, g2)
+    _matmul_tn_k(h1, d2, g2)
     _colsum_k(d2, gb2)
-    d1 = d2 @ _transpose_k(w2)
+    d1 = np.empty_like(h1)
+    _matmul_k(d2, _transpose_k(w2), d1)
     _relu_back_k(d1, h1)
     _colsum_k(d1, gb1)
     g1.fill(0.0)

@@ -1,12 +1,14 @@
 """A synthetic plugin for the findings' precision tests (tests/test_findings_precision.py).
 
 Registered through the plugin API (`audit.plugins`), as a third party's package would be.
-Its instances are `{level: x}` (a shift of every score); its two solvers make each finding
+Its instances are `{level: x}` (a shift of every score); its three solvers make each finding
 kind easy to provoke or to avoid on purpose:
 
 * `synth_learner`, stochastic: `score` ~ Normal(mean + level, sd), `success` ~ Bernoulli(p),
   `noise` ~ Normal(0, 1); with `seeded: false` it ignores its seed (every run the same);
   the unstated choice `mode` ('calm', or 'wild': success with 1 - p) is a parameter.
+* `synth_patchy`, stochastic: `score` ~ Normal(mean + level, 1) on level-0 instances and
+  exactly mean + level on the others (a metric that varies on some instances only);
 * `synth_planner`, deterministic: `score` = mean + level.
 
 Both declare capabilities from their parameters: `actions` (4 or 8) and `model`.
@@ -53,6 +55,16 @@ def synth_learner(inst: dict[str, float], *, seed: int | None, mean: float = 0.0
             "success": bool(rng.random() < q), "noise": float(rng.normal())}
 
 
+def synth_patchy(inst: dict[str, float], *, seed: int | None, mean: float = 0.0
+                 ) -> dict[str, Any]:
+    """Return synth_learner's score with sd 1 on level-0 instances and sd 0 on the others."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    sd = 1.0 if inst["level"] < 1 else 0.0
+    return {"score": float(rng.normal(mean + inst["level"], sd)), "noise": float(rng.normal())}
+
+
 def synth_planner(inst: dict[str, float], *, seed: int | None, mean: float = 0.0,
                   actions: int = 4, model: str = "model-based") -> dict[str, Any]:
     """Return the score without noise."""
@@ -95,6 +107,11 @@ def audit_add_solvers() -> list[SolverInfo]:
                     Param("mode", str, "calm", "The unstated choice", choices=("calm", "wild"))),
             metric_info=(Metric("score"), Metric("success", kind="binary"), Metric("noise")),
             description="Synthetic stochastic solver (precision tests)"),
+        SolverInfo(
+            "synth_patchy", synth_patchy, DOMAIN, deterministic=False,
+            params=(Param("mean", float, 0.0, "Mean score"),),
+            metric_info=(Metric("score"), Metric("noise")),
+            description="Synthetic stochastic solver whose score varies on level 0 only"),
         SolverInfo(
             "synth_planner", synth_planner, DOMAIN, deterministic=True,
             capabilities=_capabilities,
