@@ -176,7 +176,8 @@ def _fixed_order_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-@pytest.mark.parametrize("shape", [(5, 16, 8), (3, 19, 7), (2, 4, 3), (1, 64, 64)])
+@pytest.mark.parametrize("shape", [(5, 16, 8), (3, 19, 7), (2, 4, 3), (1, 64, 64),
+                                   (40, 64, 8), (17, 13, 5)])
 def test_products_sum_in_the_stated_order(shape: tuple[int, int, int]) -> None:
     n, k, m = shape
     rng = np.random.default_rng(sum(shape))

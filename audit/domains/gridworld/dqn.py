@@ -417,8 +417,9 @@ def _block8(x0, x1, x2, x3, x4, x5, x6, x7, y0, y1, y2, y3, y4, y5, y6, y7
 
 
 @njit(cache=True, error_model="numpy")
-def _matmul_k(a, b, out):  # pragma: no cover - compiled
-    # out = a @ b: out[i, j] sums a[i, k] * b[k, j] over k in the order above
+def _matmul_rows_k(a, b, out):  # pragma: no cover - compiled
+    # out = a @ b: out[i, j] sums a[i, k] * b[k, j] over k in the order above; the loop
+    # over j vectorises, so it is fast when b is wide
     n_k, n_j = a.shape[1], b.shape[1]
     k8 = n_k - n_k % 8
     for i in range(a.shape[0]):
@@ -435,6 +436,22 @@ def _matmul_k(a, b, out):  # pragma: no cover - compiled
             x = a[i, k]
             for j in range(n_j):
                 out[i, j] += x * b[k, j]
+
+
+@njit(cache=True, error_model="numpy")
+def _matmul_k(a, b, out):  # pragma: no cover - compiled
+    # out = a @ b. A narrow b (the output layer's 8 actions) leaves the j loop too short to
+    # vectorise (15.7 µs for (64, 64) x (64, 8), sgemm 3.8 µs), so many rows against a
+    # narrow b go through the transposes, (b.T @ a.T).T: each entry is the same sum of the
+    # same products in the same order (x * y == y * x exactly), so the result is identical.
+    if b.shape[1] < 16 and a.shape[0] >= 16:
+        out_t = np.empty((b.shape[1], a.shape[0]), a.dtype)
+        _matmul_rows_k(_transpose_k(b), _transpose_k(a), out_t)
+        for i in range(a.shape[0]):
+            for j in range(b.shape[1]):
+                out[i, j] = out_t[j, i]
+    else:
+        _matmul_rows_k(a, b, out)
 
 
 @njit(cache=True, error_model="numpy")
