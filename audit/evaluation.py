@@ -294,6 +294,9 @@ def _variant(cp: ClaimPlan, records: Mapping[str, RunRecord], v: Variant,
                 "alternative": sanitize(v.meta["alternative"]),
                 "choice_reason": v.meta["reason"],
                 "fresh_seeds": v.meta.get("fresh_seeds")}
+    if v.meta.get("unmatched"):
+        return VariantResult(label=v.label, verdict="error", **meta,
+                             error=f"not comparable: {v.meta['unmatched']}")
     try:
         parts = evaluate_claim(cp, records, v.replace, v.blocks, outcomes)
     except Exception as exc:

@@ -462,12 +462,56 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
                                                                  {choice.name: alt})
                             fresh = fresh or not rc.info.deterministic
                     per_block.append(swapped)
-                if any(per_block):
-                    out.append(Variant("fragile_spec", f"{choice.name}={alt!r}", per_block,
-                                       {"choice": choice.name, "value": choice.value,
-                                        "alternative": alt, "reason": choice.reason,
-                                        "fresh_seeds": fresh}))
+                if not any(per_block):
+                    continue
+                meta = {"choice": choice.name, "value": choice.value, "alternative": alt,
+                        "reason": choice.reason, "fresh_seeds": fresh}
+                unmatched = next((why for (_, block), conds, swapped in zip(
+                    claim_blocks, cp.samples, per_block, strict=True)
+                    if (why := _unmatched(block, conds, swapped, claim)) is not None), None)
+                if unmatched is not None:  # nothing to run: it would compare two worlds
+                    per_block = [{} for _ in claim_blocks]
+                    meta["unmatched"] = unmatched
+                out.append(Variant("fragile_spec", f"{choice.name}={alt!r}", per_block, meta))
     return out
+
+
+def _compared(block: Any) -> list[tuple[str, str]]:
+    """Return the (method, baseline) or (a, b) sample names a block compares."""
+    if block.kind == "comparison":
+        names = [block.baseline] if isinstance(block.baseline, str) else list(block.baseline)
+        return [(block.method, b) for b in names]
+    if block.kind == "significance":
+        return [(block.a, block.b)]
+    return []
+
+
+def _unmatched(block: Any, conds: dict[str, Any], swapped: dict[str, Any], claim: Any
+               ) -> str | None:
+    """Return why an alternative would make `block` compare unlike conditions, else None.
+
+    An alternative applies only to the solvers that have its parameter. Where it changes a
+    capability of one side of a comparison that the other side, unable to take it, keeps
+    (the grid world's corner rule: A* takes 'strict', the DQN's world stays 'free'), the
+    two sides would no longer live in one world, and a flip would measure that, not the
+    choice: such a variant is not run, and says why.
+    """
+    contrast = contrast_of(claim)
+    for x, y in _compared(block):
+        if x not in swapped and y not in swapped:
+            continue
+        before = mismatched_capabilities(conds[x], conds[y], contrast)
+        after = mismatched_capabilities(swapped.get(x, conds[x]), swapped.get(y, conds[y]),
+                                        contrast)
+        for cap, (vx, vy) in after.items():
+            if cap in before:
+                continue
+            stuck = y if x in swapped else x
+            return (f"under it {x} ({conds[x].solver}) has {cap} {vx!r} and {y} "
+                    f"({conds[y].solver}) {vy!r}: {conds[stuck].solver} cannot take the "
+                    f"alternative, so the comparison would measure the difference in {cap}, "
+                    f"not the choice (not run)")
+    return None
 
 
 def _rescored(rc: Any, override: dict[str, Any]) -> Any:

@@ -342,3 +342,72 @@ def test_the_sweep_makes_no_run_an_alternative_cannot_change(claims_plans) -> No
         labels = {v.label for v in cp.variants}
         if "turns" not in metrics:
             assert "turn_definition='angle'" not in labels, cp.claim.id
+
+
+# ------------------------------------------- an alternative one side of a comparison lacks
+
+
+def _world(instance: dict[str, Any], *, seed: int | None, rule: str = "a",
+           gain: float = 0.0) -> dict[str, Any]:
+    rng = np.random.default_rng([instance["id"], int(seed or 0)])
+    return {"score": float(rng.normal(gain + (1.0 if rule == "b" else 0.0), 1.0))}
+
+
+def _ruled(params: dict[str, Any]) -> dict[str, Any]:
+    return {"rule": params.get("rule", "a")}  # a solver without the parameter lives under 'a'
+
+
+RULED = registry.SolverInfo("sweep_ruled", _world, "sweeptest", deterministic=False,
+                            params=(Param("rule", str, "a", "the world's rule",
+                                          choices=("a", "b")),),
+                            metric_info=(Metric("score"),), capabilities=_ruled)
+FIXED = registry.SolverInfo("sweep_fixed", _world, "sweeptest", deterministic=False,
+                            params=(Param("gain", float, 0.0, "a shift"),),
+                            metric_info=(Metric("score"),), capabilities=_ruled)
+
+
+@pytest.fixture
+def _ruled_world():
+    CHOICES.append(registry.Choice("rule", "a", "r", ("b",)))
+    for info in (RULED, FIXED):
+        registry.register_solver(info, replace=True)
+    yield
+    CHOICES.pop()
+    for info in (RULED, FIXED):
+        registry.unregister(info.name)
+
+
+def _comparison(write_claim, method: str, baseline: str) -> Any:
+    body = (f"id: c\nkind: comparison\nseeds: 4\nconditions:\n"
+            f"  m: {{solver: {method}, maps: [1, 2]}}\n"
+            f"  b: {{solver: {baseline}, maps: [1, 2]}}\n"
+            "method: m\nbaseline: b\nmetric: score\ndifference: absolute\n"
+            "expect: {range: [-0.5, 0.5], reason: r}\n")
+    return spec.load_claims([write_claim(HEAD + body)])
+
+
+@pytest.mark.usefixtures("_ruled_world")
+def test_an_alternative_one_side_cannot_take_is_not_run(write_claim) -> None:
+    # The rule is the world's: the fixed solver lives under 'a' whatever the choice says, so
+    # varying it on the ruled side alone would compare two worlds (a made-up flip: the
+    # ruled solver scores 1 higher under 'b').
+    claims = _comparison(write_claim, "sweep_ruled", "sweep_fixed")
+    (v,) = [v for v in planning.plan(claims, sensitivity=True).claims[0].variants
+            if v.label == "rule='b'"]
+    assert not any(v.replace) and "rule 'b'" in v.meta["unmatched"]
+    assert "sweep_fixed cannot take the alternative" in v.meta["unmatched"]
+    results, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1, sensitivity=True)
+    (res,) = results.claims
+    (sv,) = [s for s in res.evidence.sensitivity if s.alternative == "b"]
+    assert sv.verdict == "error" and sv.error.startswith("not comparable: ")
+    (f,) = [f for f in res.findings if f.kind == "sensitivity_error"]
+    assert "not the choice" in f.message
+    assert not any(f.kind == "fragile_spec" for f in res.findings)
+
+
+@pytest.mark.usefixtures("_ruled_world")
+def test_an_alternative_both_sides_take_is_run(write_claim) -> None:
+    claims = _comparison(write_claim, "sweep_ruled", "sweep_ruled")
+    (v,) = [v for v in planning.plan(claims, sensitivity=True).claims[0].variants
+            if v.label == "rule='b'"]
+    assert "unmatched" not in v.meta and set(v.replace[0]) == {"m", "b"}

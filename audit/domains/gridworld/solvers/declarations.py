@@ -140,7 +140,10 @@ def capabilities(actions: int | str, model: str,
 
     def of(params: Mapping[str, Any]) -> dict[str, Any]:
         acts = params.get("actions", 8) if actions == "param" else actions
-        return {"actions": int(acts), "model": model, "information": information}
+        # The corner rule is the world's: a solver without the parameter (the DQN) lives
+        # under the default, so a comparison with one that takes another is unmatched.
+        return {"actions": int(acts), "model": model, "information": information,
+                "corner": params.get("corner", RULE_DEFAULTS["corner"])}
 
     return of
 
