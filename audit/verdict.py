@@ -426,6 +426,19 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     return out
 
 
+def _decide_advice(needed: int, n_per_map: int) -> str:
+    """Return the reason's advice on seeds, from the band decision's power at the band's centre.
+
+    Where the seeds run already give that power, more seeds are not the advice: the truth
+    may sit nearer an edge than the centre, or the runs show less spread than they have.
+    """
+    if needed > n_per_map:
+        return f"; about {needed} seeds per map give {POWER_TARGET:.0%} power to decide"
+    return (f"; the {n_per_map} seeds per map run already give {POWER_TARGET:.0%} power to "
+            f"decide if the truth is at the band's centre (about {needed} would), so it is "
+            f"this sample, not the design, that leaves it undecided")
+
+
 def _refute_power(ci: stats.Interval, m: float, n_per_map: int, strata: int,
                   directional: bool) -> dict[str, Any]:
     """Return power and seeds-needed of refuting a sensitivity claim when nothing changes.
@@ -602,8 +615,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
     else:
         ev["seeds_needed"] = None
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
-        reason += (f"; about {ev['seeds_needed']} seeds per map give "
-                   f"{POWER_TARGET:.0%} power to decide")
+        reason += _decide_advice(ev["seeds_needed"], sample.n_per_map)
     return _outcome(verdict, estimate, published, band, tol, ev, _map_items(sample, how), reason)
 
 
@@ -706,8 +718,7 @@ def evaluate_comparison(
         ev.update(_band_power(ci, band, method.n_per_map, n_maps))
         ev["sd"] = _within_sd(samples) or 0.0
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
-        reason += (f"; about {ev['seeds_needed']} seeds per map give "
-                   f"{POWER_TARGET:.0%} power to decide")
+        reason += _decide_advice(ev["seeds_needed"], method.n_per_map)
     ev["mean_method"] = float(np.mean(method.pooled()))
     ev["mean_baseline"] = float(np.mean(np.concatenate([b.pooled() for b in baselines])))
     return _outcome(verdict, estimate, published, band, tol, ev, items, reason)

@@ -91,6 +91,18 @@ def test_value_deterministic_exact_and_stochastic_inconclusive() -> None:
     assert "power to decide" in out.reason
 
 
+def test_seeds_advice_never_asks_for_fewer_seeds_than_were_run() -> None:
+    # Found from outside: 5 seeds, inconclusive, "about 4 seeds per map give 80 % power to
+    # decide" (the power is at the band's centre; this sample sits at its edge).
+    b = _block("value", condition="m", metric="x",
+               expect={"range": [0.0, 1.0], "reason": "r"})
+    runs = np.random.default_rng(2).normal(0.97, 0.05, 10)
+    out = verdict.evaluate_value(b, _sample("m", [runs]), np.random.default_rng(0))
+    assert out.verdict == INCONCLUSIVE and out.evidence.seeds_needed <= 10
+    assert "the 10 seeds per map run already give 80% power" in out.reason
+    assert f"about {out.evidence.seeds_needed} seeds per map give" not in out.reason
+
+
 def test_comparison_relative_reduction_per_map_every() -> None:
     b = _block("comparison", method="m", baseline="b", metric="x", require="every",
                expect={"range": [10, 30], "reason": "r"})
