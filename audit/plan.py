@@ -486,6 +486,12 @@ def _compared(block: Any) -> list[tuple[str, str]]:
     return []
 
 
+def _named(name: str, conds: dict[str, Any]) -> str:
+    """Return a sample's name, with its solver's where the two differ."""
+    solver = conds[name].solver
+    return name if name == solver else f"{name} ({solver})"
+
+
 def _unmatched(block: Any, conds: dict[str, Any], swapped: dict[str, Any], claim: Any
                ) -> str | None:
     """Return why an alternative would make `block` compare unlike conditions, else None.
@@ -507,10 +513,10 @@ def _unmatched(block: Any, conds: dict[str, Any], swapped: dict[str, Any], claim
             if cap in before:
                 continue
             stuck = y if x in swapped else x
-            return (f"under it {x} ({conds[x].solver}) has {cap} {vx!r} and {y} "
-                    f"({conds[y].solver}) {vy!r}: {conds[stuck].solver} cannot take the "
-                    f"alternative, so the comparison would measure the difference in {cap}, "
-                    f"not the choice (not run)")
+            return (f"under it {_named(x, conds)} has {cap} {vx!r} and {_named(y, conds)} "
+                    f"{vy!r}: {conds[stuck].solver} cannot take the alternative, so the "
+                    f"comparison would measure the difference in {cap}, not the choice "
+                    f"(not run)")
     return None
 
 
