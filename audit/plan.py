@@ -14,6 +14,7 @@ none of them is read by it.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -26,6 +27,7 @@ from audit.errors import PluginError, UsageError
 from audit.messages import described
 
 __all__ = [
+    "RUN_PACKAGES",
     "SEED_STREAM",
     "ClaimPlan",
     "Plan",
@@ -169,7 +171,38 @@ def run_key(info: registry.SolverInfo, map_digest: str, params: dict[str, Any],
     """Return the cache address of a run: its identity and the code that computes it."""
     return digest({"run": run_identity(info, map_digest, params, seed),
                    "solver_version": info.version, "code": solver_fingerprint(info),
-                   "audit_version": __version__, "seed_stream": SEED_STREAM})
+                   "packages": package_versions(info), "audit_version": __version__,
+                   "seed_stream": SEED_STREAM})
+
+
+#: The distributions every solver's numbers rest on; a domain adds its own (`packages`).
+RUN_PACKAGES = ("numpy",)
+
+
+def package_versions(info: registry.SolverInfo) -> dict[str, str | None]:
+    """Return the installed versions of the distributions a solver's runs depend on.
+
+    The code that computes a run is more than the solver's modules: NumPy's generators
+    and ufuncs, and what its domain declares (`DomainInfo.packages`, a compiler or an
+    environment library, say). A run cached under other versions of them is not served
+    as this environment's (an upgrade recomputes the runs it can change).
+    """
+    try:
+        declared = plugins.get_domain(info.domain).packages
+    except Exception:  # a solver of an unregistered domain: the core's packages only
+        declared = ()
+    return {name: _version(name) for name in sorted({*RUN_PACKAGES, *declared})}
+
+
+@functools.cache
+def _version(distribution: str) -> str | None:
+    """Return an installed distribution's version (None if it is not installed)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(distribution)
+    except PackageNotFoundError:
+        return None
 
 
 def solver_fingerprint(info: registry.SolverInfo) -> str:
@@ -191,7 +224,8 @@ class _RunNamer:
         self.solver = encode_plain(info.name)
         self.params = canonical_json(params)
         self.key_head = (f'{{"audit_version":{encode_plain(__version__)},'
-                         f'"code":{encode_plain(code)},"run":')
+                         f'"code":{encode_plain(code)},'
+                         f'"packages":{canonical_json(package_versions(info))},"run":')
         self.key_tail = (f',"seed_stream":{encode_plain(SEED_STREAM)},'
                          f'"solver_version":{encode_plain(info.version)}}}')
 
@@ -498,8 +532,8 @@ def _unmatched(block: Any, conds: dict[str, Any], swapped: dict[str, Any], claim
 
     An alternative applies only to the solvers that have its parameter. Where it changes a
     capability of one side of a comparison that the other side, unable to take it, keeps
-    (the grid world's corner rule: A* takes 'strict', the DQN's world stays 'free'), the
-    two sides would no longer live in one world, and a flip would measure that, not the
+    (a rule of the environment one solver has a parameter for and the other lives under
+    fixed), the two sides would no longer be alike, and a flip would measure that, not the
     choice: such a variant is not run, and says why.
     """
     contrast = contrast_of(claim)

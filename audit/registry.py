@@ -223,8 +223,8 @@ class DomainInfo:
     `load_map`, and never loads a spec that has one, so a huge instance is refused without
     being built. `default_seeds` is the seeds per instance of a stochastic condition that
     sets none (the domain's protocol; None: the core's neutral
-    `audit.plugins.FALLBACK_SEEDS`); `packages` are the distributions whose versions the
-    report records.
+    `audit.plugins.FALLBACK_SEEDS`); `packages` are the distributions its runs' numbers
+    rest on: their versions are part of every run's cache key and recorded in the report.
     """
 
     name: str

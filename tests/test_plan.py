@@ -12,7 +12,7 @@ from typing import Any
 
 import pytest
 
-from audit import cli, registry
+from audit import cli, plan, plugins, registry
 from audit.cli import ExitCode
 
 CLAIM = """\
@@ -80,3 +80,21 @@ def _error(tmp_path: Path) -> str:
     (claim,) = json.loads((tmp_path / "r" / "results.json").read_text())["claims"]
     assert claim["verdict"] == "error"
     return str(claim["error"] or claim["reason"])
+
+
+def test_a_run_key_names_the_versions_of_the_packages_its_numbers_rest_on(monkeypatch) -> None:
+    # Found from outside: the DQN's numbers moved with the BLAS kernel under it; a run
+    # cached under other versions of NumPy or of its domain's packages (Numba) was served
+    # as this environment's. The run itself (identity, seed) stays what it is.
+    plugins.load()
+    info = plugins.get_solver("q_learning")
+    assert set(plan.package_versions(info)) == {"numpy", "numba", "gymnasium"}
+    key, seed = plan.run_key(info, "d", {"a": 1}, 0), plan.run_seed("q_learning", "d", {"a": 1}, 0)
+    identity = plan.run_identity(info, "d", {"a": 1}, 0)
+    real = plan._version
+    monkeypatch.setattr(plan, "_version", lambda n: "0.0" if n == "numba" else real(n))
+    assert plan.run_key(info, "d", {"a": 1}, 0) != key
+    assert plan.run_seed("q_learning", "d", {"a": 1}, 0) == seed
+    assert plan.run_identity(info, "d", {"a": 1}, 0) == identity
+    namer = plan._RunNamer(info, {"a": 1}, plan.solver_fingerprint(info))
+    assert namer.name("d", 0) == (plan.run_key(info, "d", {"a": 1}, 0), seed)
