@@ -317,9 +317,8 @@ def sparse_rows(feats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 # (64, 64) BLAS products of each update. In float32 those products are ~2.5x faster (twice
 # the SIMD lanes; now the kernels' own loops, below, not BLAS), and a bootstrap value
 # max_a Q_target(s', a) is computed once per state per target period instead of once per
-# sampled transition. The
-# NumPy functions above stay as the float64 reference the kernels must match
-# (tests/test_dqn.py).
+# sampled transition. The NumPy functions above stay as the float64 reference the kernels
+# must match (tests/test_dqn.py).
 
 
 @njit(cache=True, error_model="numpy")
