@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 from audit import __version__
 from audit.cache import Cache, code_fingerprint, digest, module_of, to_jsonable
 from audit.claims import blocks
-from audit.errors import AuditError, ClaimTimeout, EvaluationError, RunFailed
+from audit.errors import AuditError, ClaimTimeout, EvaluationError, PluginError, RunFailed
 from audit.messages import described
 from audit.plan import ClaimPlan, Plan, ResolvedCondition, Variant, capabilities
 from audit.progress import ClaimEvaluated, ProgressFn
@@ -294,9 +294,9 @@ def _variant(cp: ClaimPlan, records: Mapping[str, RunRecord], v: Variant,
                 "alternative": sanitize(v.meta["alternative"]),
                 "choice_reason": v.meta["reason"],
                 "fresh_seeds": v.meta.get("fresh_seeds")}
-    if v.meta.get("unmatched"):
+    if v.meta.get("unrunnable"):  # refused at planning (not comparable, a plugin fault)
         return VariantResult(label=v.label, verdict="error", **meta,
-                             error=f"not comparable: {v.meta['unmatched']}")
+                             error=v.meta["unrunnable"])
     try:
         parts = evaluate_claim(cp, records, v.replace, v.blocks, outcomes)
     except Exception as exc:
@@ -403,8 +403,12 @@ def _layout(rc: ResolvedCondition) -> list[Any]:
 
     fitted = [[f.metric, f.instances, f.params, f.source]
               for f in plugins.get_domain(rc.info.domain).fitted if f.solver == rc.solver]
+    try:
+        caps: Any = capabilities(rc)
+    except PluginError as exc:  # a claim that reads capabilities failed at planning already
+        caps = str(exc)
     return [rc.name, rc.solver, rc.info.deterministic, rc.labels, rc.seeds, rc.keys,
-            capabilities(rc), [m.describe() for m in rc.info.metric_info],
+            caps, [m.describe() for m in rc.info.metric_info],
             *([fitted] if fitted else []), *([rc.rescore] if rc.rescore else [])]
 
 

@@ -500,12 +500,16 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
                     continue
                 meta = {"choice": choice.name, "value": choice.value, "alternative": alt,
                         "reason": choice.reason, "fresh_seeds": fresh}
-                unmatched = next((why for (_, block), conds, swapped in zip(
-                    claim_blocks, cp.samples, per_block, strict=True)
-                    if (why := _unmatched(block, conds, swapped, claim)) is not None), None)
-                if unmatched is not None:  # nothing to run: it would compare two worlds
+                try:
+                    unmatched = next((f"not comparable: {why}" for (_, block), conds, swapped
+                                      in zip(claim_blocks, cp.samples, per_block, strict=True)
+                                      if (why := _unmatched(block, conds, swapped, claim))
+                                      is not None), None)
+                except PluginError as exc:  # the alternative's fault, not the claim's
+                    unmatched = str(exc)
+                if unmatched is not None:  # nothing to run: it cannot be evaluated
                     per_block = [{} for _ in claim_blocks]
-                    meta["unmatched"] = unmatched
+                    meta["unrunnable"] = unmatched
                 out.append(Variant("fragile_spec", f"{choice.name}={alt!r}", per_block, meta))
     return out
 

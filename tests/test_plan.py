@@ -76,6 +76,24 @@ def test_a_capabilities_function_that_raises_is_refused(write_claim, header, tmp
     assert "KeyError" in error and "baseline_mismatch" not in capsys.readouterr().out
 
 
+def test_capabilities_that_raise_fail_only_the_claims_that_read_them(write_claim, header,
+                                                                     tmp_path) -> None:
+    # Found from outside: a value claim, which reads no capability, aborted the whole
+    # verification (exit 2, no report) after its runs had run: the claim-result key read
+    # the capabilities of every condition.
+    _register(lambda m: f"digest-{m}", lambda params: 1 / 0)
+    value = ("id: v\nkind: value\nconditions: {a: {solver: plan_a, maps: [1, 2]}}\n"
+             "condition: a\nmetric: score\nexpect: {range: [0, 5], reason: r}\n")
+    code = cli.main(["verify", str(write_claim(header + CLAIM, "c.yaml")),
+                     str(write_claim(header + value, "v.yaml")), "--out", str(tmp_path / "r"),
+                     "-j", "1", "--cache-dir", str(tmp_path / "cache")])
+    assert code == ExitCode.UNEXPECTED  # the comparison is an error, the value claim is not
+    claims = {c["id"]: c for c in json.loads((tmp_path / "r" / "results.json").read_text())
+              ["claims"]}
+    assert claims["v"]["verdict"] == "reproduced"
+    assert claims["c"]["verdict"] == "error" and "must answer" in claims["c"]["error"]
+
+
 def _error(tmp_path: Path) -> str:
     (claim,) = json.loads((tmp_path / "r" / "results.json").read_text())["claims"]
     assert claim["verdict"] == "error"

@@ -394,8 +394,8 @@ def test_an_alternative_one_side_cannot_take_is_not_run(write_claim) -> None:
     claims = _comparison(write_claim, "sweep_ruled", "sweep_fixed")
     (v,) = [v for v in planning.plan(claims, sensitivity=True).claims[0].variants
             if v.label == "rule='b'"]
-    assert not any(v.replace) and "rule 'b'" in v.meta["unmatched"]
-    assert "sweep_fixed cannot take the alternative" in v.meta["unmatched"]
+    assert not any(v.replace) and "rule 'b'" in v.meta["unrunnable"]
+    assert "sweep_fixed cannot take the alternative" in v.meta["unrunnable"]
     results, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1, sensitivity=True)
     (res,) = results.claims
     (sv,) = [s for s in res.evidence.sensitivity if s.alternative == "b"]
@@ -410,4 +410,4 @@ def test_an_alternative_both_sides_take_is_run(write_claim) -> None:
     claims = _comparison(write_claim, "sweep_ruled", "sweep_ruled")
     (v,) = [v for v in planning.plan(claims, sensitivity=True).claims[0].variants
             if v.label == "rule='b'"]
-    assert "unmatched" not in v.meta and set(v.replace[0]) == {"m", "b"}
+    assert "unrunnable" not in v.meta and set(v.replace[0]) == {"m", "b"}
