@@ -505,7 +505,11 @@ def baseline_mismatch(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
                 shown = f"{obs:.4g}" if isinstance(obs, int | float) else "n/a"
                 how = ", ".join(f"{k}={v!r}" for k, v in override.items())
                 verdict = outcome.verdict
-                if entry.verdict != verdict:
+                if entry.verdict == "error":  # unknown, not evidence against the verdict
+                    why = entry.error or entry.reason or "its runs failed"
+                    msg += (f"; the matched baseline ({how}) could not be evaluated, so "
+                            f"whether the verdict holds against it is unknown: {why}")
+                elif entry.verdict != verdict:
                     severity = "high"
                     msg += (f"; against the matched baseline ({how}) the verdict would be "
                             f"{entry.verdict} (observed {shown}) instead of {verdict}")

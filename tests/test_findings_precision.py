@@ -386,6 +386,20 @@ difference: absolute
 expect: {{value: 0, tolerance: {{absolute: 3}}, reason: r}}
 contrast: [model]
 """, contains="actions 8 vs 4"),
+    Case("baseline_mismatch", "learner (8 actions) against a planner (4) whose matched "
+         "runs fail: unknown, not a flip", SYNTH, True, f"""
+kind: comparison
+seeds: 4
+conditions:
+  a: {_cond("synth_learner", "mean: 1.0")}
+  b: {_cond("synth_brittle", "mean: 1.0")}
+method: a
+baseline: b
+metric: score
+difference: absolute
+contrast: [model]
+expect: {{range: [-5, 5], reason: r}}
+""", contains="could not be evaluated, so whether the verdict holds against it is unknown"),
     Case("baseline_mismatch", "A*(4) against A*(8): an ablation of the action set", GRID,
          False, """
 kind: comparison

@@ -1,7 +1,7 @@
 """A synthetic plugin for the findings' precision tests (tests/test_findings_precision.py).
 
 Registered through the plugin API (`audit.plugins`), as a third party's package would be.
-Its instances are `{level: x}` (a shift of every score); its three solvers make each finding
+Its instances are `{level: x}` (a shift of every score); its four solvers make each finding
 kind easy to provoke or to avoid on purpose:
 
 * `synth_learner`, stochastic: `score` ~ Normal(mean + level, sd), `success` ~ Bernoulli(p),
@@ -9,6 +9,8 @@ kind easy to provoke or to avoid on purpose:
   the unstated choice `mode` ('calm', or 'wild': success with 1 - p) is a parameter.
 * `synth_patchy`, stochastic: `score` ~ Normal(mean + level, 1) on level-0 instances and
   exactly mean + level on the others (a metric that varies on some instances only);
+* `synth_brittle`, deterministic: synth_planner's score with 4 actions; with 8 its runs
+  raise (a matched baseline that cannot be evaluated);
 * `synth_planner`, deterministic: `score` = mean + level.
 
 Both declare capabilities from their parameters: `actions` (4 or 8) and `model`.
@@ -65,6 +67,14 @@ def synth_patchy(inst: dict[str, float], *, seed: int | None, mean: float = 0.0
     return {"score": float(rng.normal(mean + inst["level"], sd)), "noise": float(rng.normal())}
 
 
+def synth_brittle(inst: dict[str, float], *, seed: int | None, mean: float = 0.0,
+                  actions: int = 4, model: str = "model-based") -> dict[str, Any]:
+    """Return synth_planner's score with 4 actions; fail with 8 (a run that raises)."""
+    if actions == 8:
+        raise ValueError("synth_brittle plans with 4 actions only")
+    return {"score": mean + inst["level"]}
+
+
 def synth_planner(inst: dict[str, float], *, seed: int | None, mean: float = 0.0,
                   actions: int = 4, model: str = "model-based") -> dict[str, Any]:
     """Return the score without noise."""
@@ -112,6 +122,14 @@ def audit_add_solvers() -> list[SolverInfo]:
             params=(Param("mean", float, 0.0, "Mean score"),),
             metric_info=(Metric("score"), Metric("noise")),
             description="Synthetic stochastic solver whose score varies on level 0 only"),
+        SolverInfo(
+            "synth_brittle", synth_brittle, DOMAIN, deterministic=True,
+            capabilities=_capabilities,
+            params=(Param("mean", float, 0.0, "Score"),
+                    Param("actions", int, 4, "Declared action set", choices=(4, 8)),
+                    Param("model", str, "model-based", "Declared model use", choices=_MODELS)),
+            metric_info=(Metric("score"),),
+            description="Synthetic deterministic solver whose 8-action runs fail"),
         SolverInfo(
             "synth_planner", synth_planner, DOMAIN, deterministic=True,
             capabilities=_capabilities,
