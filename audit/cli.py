@@ -950,6 +950,28 @@ def _internal_error(exc: BaseException) -> int:
         where = f"no traceback saved: {io.strerror or io}"
     _err(f"audit: internal error: {what[:300]} ({where}; this is a bug in audit or a plugin)")
     return ExitCode.INTERNAL
+def _pipe_closed(exc: BaseException) -> bool:
+    """Return whether `exc` is the reader of standard output having gone (`audit ... | head`).
+
+    Click turns the broken pipe into `sys.exit(1)` with the `BrokenPipeError` as context.
+    """
+    return any(isinstance(e, BrokenPipeError) for e in (exc, exc.__context__, exc.__cause__))
+
+
+def _quiet_pipe_exit() -> int:
+    """Return the closed-pipe exit code, with standard output pointed at /dev/null.
+
+    Python flushes standard output at exit and would report the broken pipe again; the
+    output nobody reads is dropped instead (the recipe of Python's signal documentation).
+    """
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    return ExitCode.PIPE_CLOSED
+
+
 def _add_plugin_commands() -> None:
     """Add the plugins' subcommands; a plugin that fails to load is named, not fatal here."""
     from audit import plugins
@@ -978,7 +1000,7 @@ def run() -> NoReturn:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line and return its exit code (0, 1, 2, 3, 130 or 143, like pytest)."""
+    """Run the command line and return its exit code (0, 1, 2, 3, 130, 141 or 143)."""
     from typer import Abort, Exit
 
     try:
@@ -1018,6 +1040,8 @@ def main(argv: list[str] | None = None) -> int:
         _err("audit: terminated")
         return ExitCode.INTERRUPTED_TERM
     except (Exception, SystemExit) as exc:
+        if _pipe_closed(exc):
+            return _quiet_pipe_exit()
         # Not a user mistake: a bug. Exit 3, never 1 (an unexpected verdict), so CI can tell
         # a broken tool from a failing claim; SystemExit here came from plugin code.
         return _internal_error(exc)

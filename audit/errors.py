@@ -35,6 +35,7 @@ class ExitCode(IntEnum):
     INTERNAL = 3  # an internal error: a bug in audit or a plugin (traceback saved to a file)
     INTERRUPTED_INT = 130  # 128 + SIGINT, the shell convention
     INTERRUPTED_TERM = 143  # 128 + SIGTERM
+    PIPE_CLOSED = 141  # 128 + SIGPIPE: the reader of the output went away (`| head`)
 
 
 class AuditError(Exception):

@@ -695,3 +695,16 @@ def test_verify_compare_to_a_missing_file_exits_2_before_running(tmp_path: Path,
                      str(tmp_path / "nothing")]) == ExitCode.USAGE
     assert "'--compare-to'" in _one_line(capsys)
     assert not (tmp_path / "r").exists()
+
+
+def test_a_reader_that_closes_the_pipe_ends_the_command_quietly() -> None:
+    # Found from outside: `audit solvers --json | head -c 100` was an internal error (exit
+    # 3, a crash file): click turns the broken pipe into sys.exit(1).
+    proc = subprocess.Popen([sys.executable, "-m", "audit", "solvers", "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.read(10)  # more than a pipe's buffer follows
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait() == ExitCode.PIPE_CLOSED == 141
+    assert err == ""
