@@ -817,3 +817,45 @@ def test_the_statistics_link_resolves_wherever_the_report_is_written(tmp_path) -
         results.calibration, doc="docs/no-such-page.md"))
     (item,) = [m for m in _header(missing, out_dir=tmp_path).meta if m.label == "Statistics"]
     assert item.href == ""
+
+
+def test_an_undecided_significance_test_says_why_in_every_report(write_claim, header,
+                                                                  tmp_path: Path) -> None:
+    # Found from outside: "cannot reach alpha" reached results.json only; the pages showed
+    # "p = 0.05 (mid-p); α = 0.05" beside "inconclusive", with "± 0 Monte-Carlo s.e." and
+    # "permutations tried [5000]" for a test that enumerated its 20 arrangements.
+    from audit import cli
+
+    body = """\
+id: few
+kind: significance
+seeds: 3
+conditions:
+  a: {solver: toy_normal, maps: [1], params: {mean: 5.0}}
+  b: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
+a: a
+b: b
+metric: score
+expect: significant
+"""
+    value = """\
+id: near
+kind: value
+seeds: 4
+conditions: {m: {solver: toy_normal, maps: [1]}}
+condition: m
+metric: score
+expect: {range: [0.5, 10], reason: r}
+"""
+    out = tmp_path / "r"
+    cli.main(["verify", str(write_claim(header + body)), str(write_claim(header + value)),
+              "--out", str(out), "-j", "1", "--no-cache"])
+    for name in ("index.html", "report.md", "junit.xml"):
+        text = (out / name).read_text(encoding="utf-8")
+        assert "cannot reach alpha" in text, name
+    html = (out / "index.html").read_text(encoding="utf-8")
+    assert "exact: all 20 arrangements of the runs" in html
+    assert "Monte-Carlo s.e." not in html and "permutations tried" not in html
+    junit = (out / "junit.xml").read_text(encoding="utf-8")
+    # ("Power: 1 seeds needed: 6" ran the value into its note)
+    assert re.search(r"Power: [\d.]+ \(seeds needed: \d+\)", junit), junit

@@ -30,7 +30,10 @@ def _details(claim: Any) -> str:
              f"source: {claim.row.paper} {claim.row.location}".rstrip(),
              f"observed {claim.row.observed} vs published {claim.row.published}; "
              f"band {claim.row.band} ({claim.row.tolerance})"]
-    lines += [f"{e.label}: {e.value} {e.note}".rstrip() for e in claim.evidence]
+    if claim.row.why:
+        lines.append(f"why: {claim.row.why}")
+    lines += [f"{e.label}: {e.value}" + (f" ({e.note})" if e.note else "")
+              for e in claim.evidence]
     lines += [f"finding [{f.kind}]: {f.message}" for f in claim.findings]
     return "\n".join(lines) + "\n"
 

@@ -601,6 +601,21 @@ def _significance_why(ev: Evidence, unit: Any) -> str:
     return "; ".join(bits)
 
 
+def _caveat(reason: str | None) -> str:
+    """Return what a significance reason adds to its p-value: why it did not decide.
+
+    The reasons read 'p = ... >= alpha = ..., but <why>' (a test that cannot reach alpha,
+    no margin, too few runs) or 'p = ..., its 99 % Monte-Carlo interval ... straddles
+    alpha'; the numbers are shown already, the why is not.
+    """
+    text = str(reason or "")
+    if ", but " in text:
+        return "but " + text.split(", but ", 1)[1]
+    if "Monte-Carlo interval" in text and ", its " in text:
+        return text.split(", ", 1)[1]
+    return ""
+
+
 def _level_text(ev: Evidence) -> str:
     """Return '95 % CI' from the evidence's CI level."""
     level = ev.ci_level
@@ -613,7 +628,9 @@ def _why(claim: ClaimResult) -> str:
     if claim.verdict == "error":
         return str(claim.error or claim.reason or "")
     if claim.kind == "significance":
-        return _significance_why(ev, claim.unit) or str(claim.reason or "")
+        why = _significance_why(ev, claim.unit)
+        return f"{why}; {caveat}" if why and (caveat := _caveat(claim.reason)) else (
+            why or str(claim.reason or ""))
     if ev.parts:
         return "; ".join(_part_why(p) for p in ev.parts)
     if claim.reason:
@@ -749,9 +766,13 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
                                 str(ev.statistic_name or "")))
     if ev.p_value is not None:
         note = ""
-        if ev.p_mc_se is not None:
-            note = f"± {fmt_num(ev.p_mc_se, 2)} Monte-Carlo s.e."
         interval = ev.p_interval
+        if ev.exact_test:  # every arrangement enumerated: no Monte-Carlo error to state
+            note = (f"exact: all {fmt_num(ev.permutations)} arrangements of the runs"
+                    if ev.permutations is not None else "exact")
+            interval = None
+        elif ev.p_mc_se is not None:
+            note = f"± {fmt_num(ev.p_mc_se, 2)} Monte-Carlo s.e."
         if interval is not None and not any(map(_is_missing, interval)):
             level = ev.p_level
             note = (note + " · " if note else "") + (
@@ -804,6 +825,8 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
     # The other fields set (the record's JSON leaves out the unset ones), then whatever
     # results of an earlier format recorded that this version does not model.
     others = {k: v for k, v in ev.to_json().items() if k not in _EVIDENCE_LISTS}
+    if ev.exact_test:  # the resampling schedule was never used: the test enumerated
+        others.pop("permutations_tried", None)
     for key, value in {**others, **ev.extra}.items():
         if key not in _EVIDENCE_KNOWN and not _is_missing(value):
             rows.append(EvidenceRow(key.replace("_", " "), _fmt_cell(value)))
