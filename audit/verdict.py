@@ -978,7 +978,7 @@ def evaluate_sensitivity(
             verdict = INCONCLUSIVE
     reason = (f"{block.parameter}={block.settings[0]!r} minus {block.parameter}="
               f"{block.settings[1]!r}: {estimate:.6g}, {int(CI_LEVEL * 100)} % CI "
-              f"[{lo:.6g}, {hi:.6g}] ({interval.method}), required |difference| >= {m:g}")
+              f"[{lo:.6g}, {hi:.6g}] ({interval.method}), required {_required(block, m)}")
     ev = _base_evidence([x, y])
     ev.update({"aggregate": estimate, "ci": interval.as_list(), "ci_method": interval.method,
                **_resampling(interval),
@@ -999,8 +999,20 @@ def evaluate_sensitivity(
                            * len(y.maps), strict=True):
         it["setting"] = setting
     shown_band = [b if math.isfinite(b) else None for b in band]
-    return _outcome(verdict, estimate, m, shown_band, {"absolute": m, "reason":
-                   "the claim states the least difference"}, ev, items, reason)
+    # A directed claim's band is one-sided (>= m, <= -m): no ± tolerance around m.
+    tol = ({"absolute": m, "reason": "the claim states the least difference, either sign"}
+           if block.direction is None else
+           {"reason": f"the claim states the least difference: {_required(block, m)}"})
+    return _outcome(verdict, estimate, m, shown_band, tol, ev, items, reason)
+
+
+def _required(block: Any, m: float) -> str:
+    """Return what a sensitivity block requires of the difference, in its direction."""
+    if block.direction == "greater":
+        return f"difference >= {m:g}"
+    if block.direction == "less":
+        return f"difference <= {-m:g}"
+    return f"|difference| >= {m:g}"
 
 
 def _too_many_dropped(outcome: Outcome) -> Outcome:

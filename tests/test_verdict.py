@@ -169,6 +169,22 @@ def test_sensitivity_directions() -> None:
         NOT_REPRODUCED
 
 
+def test_a_directed_sensitivity_claim_reads_one_sided() -> None:
+    # Found from outside: 'direction: greater' showed "required |difference| >= 150" and a
+    # tolerance "± 150" (a band around 150), though it was decided one-sided.
+    b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2], min_difference=0.5,
+               metric="x", direction="greater")
+    out = verdict.evaluate_sensitivity(b, _sample("x", [[3.0, 3.1]]), _sample("y", [[2.0, 2.1]]),
+                                       np.random.default_rng(0))
+    assert "required difference >= 0.5" in out.reason and "|difference|" not in out.reason
+    assert out.tolerance.absolute is None and out.band == (0.5, None)
+    two = _block("sensitivity", condition="m", parameter="p", settings=[1, 2],
+                 min_difference=0.5, metric="x")
+    out = verdict.evaluate_sensitivity(two, _sample("x", [[3.0, 3.1]]),
+                                       _sample("y", [[2.0, 2.1]]), np.random.default_rng(0))
+    assert "required |difference| >= 0.5" in out.reason and out.tolerance.absolute == 0.5
+
+
 def test_sensitivity_advice_is_the_power_to_refute_a_setting_that_changes_nothing() -> None:
     # Found from outside: 10 seeds, inconclusive, "about 3 seeds per map give 80 % power at
     # the stated minimum" (the power of a test of no difference, not of this decision: at
