@@ -698,9 +698,13 @@ def evaluate_comparison(
                        "alpha_outside": 1 - CI_LEVEL})
         _holm_downgrade(items, "items")
         verdict = combine([it["verdict"] for it in items])
-        outside = [it["label"] for it in items if it["verdict"] != REPRODUCED]
-        reason = ("every item inside the band" if verdict == REPRODUCED else
-                  f"items not inside the band [{band[0]:.6g}, {band[1]:.6g}]: {outside}")
+        shown = f"[{band[0]:.6g}, {band[1]:.6g}]"
+        by = {v: [it["label"] for it in items if it["verdict"] == v]
+              for v in (NOT_REPRODUCED, INCONCLUSIVE, ERROR)}
+        said = [f"{what} {shown}: {', '.join(by[v])}" for v, what in (
+            (NOT_REPRODUCED, "outside the band"), (INCONCLUSIVE, "not decided against the band"),
+            (ERROR, "not evaluated against the band")) if by[v]]
+        reason = "every item inside the band" if verdict == REPRODUCED else "; ".join(said)
         notes = [f"{it['label']}: {it['holm_note']}" for it in items if "holm_note" in it]
         if notes:
             reason += "; " + "; ".join(notes)

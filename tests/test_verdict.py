@@ -114,6 +114,13 @@ def test_comparison_relative_reduction_per_map_every() -> None:
     base2 = _sample("b", [[10.0], [9.0]], True)
     out = verdict.evaluate_comparison(b, m, [base2], np.random.default_rng(0))
     assert out.verdict == NOT_REPRODUCED  # map 2's 0 % is outside
+    # Found from outside: "items not inside the band [10, 30]: ['map 2 vs b']", a Python
+    # list, whatever the items' verdicts: each is now named with what it is.
+    assert out.reason == "outside the band [10, 30]: map 2 vs b"
+    noisy = _sample("m", [[8.0, 8.1], [9.0, 6.0]])
+    out = verdict.evaluate_comparison(b, noisy, [base], np.random.default_rng(0))
+    assert out.verdict == INCONCLUSIVE
+    assert out.reason.startswith("not decided against the band [10, 30]: map 2 vs b")
 
 
 def test_comparison_zero_baseline_is_an_evaluation_error() -> None:
