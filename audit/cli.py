@@ -781,7 +781,8 @@ def solve(
     param: Annotated[list[str] | None, typer.Option("--param", "-p", metavar="NAME=VALUE",
                      help="KEY=VALUE solver parameter (repeatable).")] = None,
     seed: Annotated[int | None, typer.Option(
-        "--seed", metavar="N", help="Seed index of a stochastic solver, as in a claim.")] = 0,
+        "--seed", metavar="N", help="Seed index of a stochastic solver, as in a claim: "
+        "0 to 999 (default 0).")] = None,
     as_json: Annotated[bool, typer.Option(
         "--json", metavar="", help="Print the metrics as JSON.")] = False,
     plugin: PluginOpt = None,
@@ -793,6 +794,13 @@ def solve(
     _load_plugins(plugin)
     info = plugins.get_solver(solver)
     domain = plugins.get_domain(info.domain)
+    if seed is not None and info.deterministic:
+        raise UsageError(f"'--seed' must be left out for a deterministic solver: {solver} "
+                         f"runs once, without a seed (got {seed})")
+    if seed is not None and not 0 <= seed < 1000:
+        # A claim runs seed indices 0 .. seeds-1, seeds at most 1000.
+        raise UsageError(f"'--seed' must be a seed index between 0 and 999 (got {seed})")
+    seed = 0 if seed is None else seed
     params = _solve_params(info, param or [])
     spec = _parse_value(map_spec, "--map")
     problems = domain.check_instance(spec)

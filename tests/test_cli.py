@@ -232,6 +232,21 @@ def test_solve_prints_metrics(capsys) -> None:
     assert "did you mean 'toy_const'" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(("args", "needle"), [
+    (["toy_normal", "--map", "1", "--seed", "-1"],
+     "'--seed' must be a seed index between 0 and 999 (got -1)"),
+    (["toy_normal", "--map", "1", "--seed", "1000"], "between 0 and 999 (got 1000)"),
+    (["toy_const", "--map", "1", "--seed", "5"],
+     "'--seed' must be left out for a deterministic solver"),
+])
+def test_solve_refuses_a_seed_it_cannot_use(args: list[str], needle: str, capsys) -> None:
+    # Found from outside: --seed -1 gave metrics, and a deterministic solver took --seed 5
+    # silently (it runs once, without a seed).
+    assert cli.main(["solve", *args]) == ExitCode.USAGE
+    err = capsys.readouterr().err
+    assert needle in err and "Traceback" not in err
+
+
 @pytest.mark.parametrize(("solver", "param", "needle"), [
     ("astar", "corner=strcit", "'--param corner' must be one of 'strict', 'loose', 'free'"),
     ("astar", "actions=6", "'--param actions' must be one of 4, 8 (got '6')"),
