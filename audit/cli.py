@@ -871,7 +871,10 @@ def _solver_text(info: Any) -> list[str]:
                          for p in info.params])
     lines.append("  metrics:")
     lines += _table([["name", "kind", "unit", "description"]]
-                    + [[m.name, m.kind, m.unit or "-", m.description] for m in info.metric_info])
+                    + [[m.name, m.kind if m.scalar else "output", m.unit or "-",
+                        m.description + ("" if m.scalar else " (not scalar: shown in the "
+                                         "runs table, never a claim's metric)")]
+                       for m in info.metric_info])
     return lines
 
 

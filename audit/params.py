@@ -231,7 +231,7 @@ class Metric:
     def describe(self) -> dict[str, Any]:
         """Return the declaration as plain data (for `audit solvers --json`)."""
         return {"name": self.name, "kind": self.kind, "unit": self.unit,
-                "description": self.description}
+                "description": self.description, "scalar": self.scalar}
 
 
 def params_from_defaults(defaults: Mapping[str, Any]) -> tuple[Param, ...]:

@@ -723,3 +723,25 @@ def test_a_reader_that_closes_the_pipe_ends_the_command_quietly() -> None:
     err = proc.stderr.read().decode()
     assert proc.wait() == ExitCode.PIPE_CLOSED == 141
     assert err == ""
+
+
+def test_solvers_says_which_outputs_are_not_scalar(capsys) -> None:
+    # Found from outside: a Metric("trace", scalar=False) was listed as kind 'continuous',
+    # and the JSON had no 'scalar' field, though validation refuses it as a claim's metric.
+    from audit import registry
+    from audit.params import Metric
+
+    info = registry.SolverInfo("cli_traced", lambda m, *, seed=None: {"score": 1.0},
+                               "toy", True, metric_info=(Metric("score"),
+                                                         Metric("trace", scalar=False)))
+    registry.register_solver(info, replace=True)
+    try:
+        assert cli.main(["solvers", "cli_traced"]) == ExitCode.OK
+        (line,) = [ln for ln in capsys.readouterr().out.splitlines() if "trace" in ln]
+        assert "output" in line and "never a claim's metric" in line
+        assert cli.main(["solvers", "cli_traced", "--json"]) == ExitCode.OK
+        (solver,) = json.loads(capsys.readouterr().out)["solvers"]
+        assert {m["name"]: m["scalar"] for m in solver["metrics"]} == {"score": True,
+                                                                      "trace": False}
+    finally:
+        registry.unregister("cli_traced")
