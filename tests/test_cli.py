@@ -737,7 +737,8 @@ def test_solvers_says_which_outputs_are_not_scalar(capsys) -> None:
     registry.register_solver(info, replace=True)
     try:
         assert cli.main(["solvers", "cli_traced"]) == ExitCode.OK
-        (line,) = [ln for ln in capsys.readouterr().out.splitlines() if "trace" in ln]
+        (line,) = [ln for ln in capsys.readouterr().out.splitlines()
+                   if ln.split()[:1] == ["trace"]]
         assert "output" in line and "never a claim's metric" in line
         assert cli.main(["solvers", "cli_traced", "--json"]) == ExitCode.OK
         (solver,) = json.loads(capsys.readouterr().out)["solvers"]
