@@ -809,10 +809,15 @@ def test_the_statistics_link_resolves_wherever_the_report_is_written(tmp_path) -
     results = dataclasses.replace(R(load_results()), calibration=Calibration(
         false_positives=0.051, coverage=0.942, cells=71, cells_met=62, reps=2000,
         command="python -m benchmarks.calibration --write", doc="docs/statistics.md"))
-    for out in (tmp_path / "a" / "b", Path(__file__).resolve().parent.parent / "reports"):
-        (item,) = [m for m in _header(results, out_dir=out).meta if m.label == "Statistics"]
-        assert (out / item.href).resolve() == \
-            (Path(__file__).resolve().parent.parent / "docs" / "statistics.md")
+    doc = Path(__file__).resolve().parent.parent / "docs" / "statistics.md"
+    inside = Path(__file__).resolve().parent.parent / "reports"
+    (item,) = [m for m in _header(results, out_dir=inside).meta if m.label == "Statistics"]
+    assert item.href == "../docs/statistics.md" and (inside / item.href).resolve() == doc
+    # Found from outside again: outside the checkout a relative path back into it
+    # (../../../work/main/docs/...) broke when the report moved; the file URI does not.
+    (item,) = [m for m in _header(results, out_dir=tmp_path / "a" / "b").meta
+               if m.label == "Statistics"]
+    assert item.href == doc.as_uri()
     missing = dataclasses.replace(results, calibration=dataclasses.replace(
         results.calibration, doc="docs/no-such-page.md"))
     (item,) = [m for m in _header(missing, out_dir=tmp_path).meta if m.label == "Statistics"]

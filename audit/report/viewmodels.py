@@ -510,16 +510,23 @@ def _seed_text(seeds: Seeds) -> str:
 def _doc_href(doc: str, out_dir: Path | None) -> str:
     """Return the link from a report in `out_dir` to a project document ("" if none).
 
-    The documents live beside the package in a source checkout: the link is relative to
-    wherever the report is written (`reports/` gives ../docs/...). An installed package
-    without them gets no link; the header's title still names the command.
+    The documents live beside the package in a source checkout: a report written inside
+    that checkout (`reports/` gives ../docs/...) links relatively, so the link holds
+    wherever the checkout goes. A report written elsewhere links to the document's
+    absolute file URI (a relative path back into the checkout, ../../../work/..., broke
+    as soon as the report moved). An installed package without the documents gets no
+    link; the header's title still names the document and the command.
     """
-    target = Path(__file__).resolve().parents[2] / doc
+    root = Path(__file__).resolve().parents[2]
+    target = root / doc
     if not target.is_file():
         return ""
     if out_dir is None:
         return f"../{doc}"
-    return Path(os.path.relpath(target, Path(out_dir).resolve())).as_posix()
+    out = Path(out_dir).resolve()
+    if not out.is_relative_to(root):
+        return target.as_uri()
+    return Path(os.path.relpath(target, out)).as_posix()
 
 
 def _header(results: Results, damaged: int = 0, out_dir: Path | None = None) -> HeaderVM:
@@ -552,7 +559,8 @@ def _header(results: Results, damaged: int = 0, out_dir: Path | None = None) -> 
             + (f"; {calib.cells_met} of {calib.cells} cells on target"
                if calib.cells and calib.cells_met is not None else ""),
             title=f"{calib.cells_met} of {calib.cells} cells meet their target "
-                  f"over at least {calib.reps} replicates each ({calib.command})",
+                  f"over at least {calib.reps} replicates each ({calib.command}; the table: "
+                  f"{calib.doc or 'docs/statistics.md'} of audit's source)",
             href=_doc_href(calib.doc or "docs/statistics.md", out_dir)),)
     packages = tuple(sorted((str(k), str(v)) for k, v in env.packages.items()))
     return HeaderVM(
