@@ -575,7 +575,26 @@ def _other_setting(param: Any) -> Any:
         mid = round(mid) if param.type is int else mid
         if param.check(mid) is None and mid != param.default:
             return mid
+    if param.type in (int, float) and isinstance(param.default, int | float) and not \
+            isinstance(param.default, bool):
+        for step in (1, -1):  # unbounded on a side: one unit further
+            other = param.type(param.default + step)
+            if param.check(other) is None:
+                return other
     return param.default
+
+
+def _ablation(starter: _Starter) -> str:
+    """Return the second condition's params line: the first parameter at another setting.
+
+    Two conditions of one solver with the same parameters would be the same runs, compared
+    with themselves; another setting of one parameter makes the starter an ablation.
+    """
+    param = next((p for p in starter.params if _other_setting(p) != p.default), None)
+    if param is None:
+        return "    params: {}                # set what differs from the first condition\n"
+    return (f"    params: {{{param.name}: {json.dumps(_other_setting(param))}}}"
+            f"    # what differs from the first condition\n")
 
 
 def starter_claim(claim_id: str, kind: str, domain: str | None = None) -> str:
@@ -604,7 +623,7 @@ tags: [starter]
 {_params_comment(det_s, "    ")}  baseline:
     solver: {det}
     instances: [{det_s.instance}]
-"""
+{_ablation(det_s)}"""
     sto_cond = f"""seeds: {sto_s.seeds}                 # seeds per instance (stochastic solvers)
 conditions:
   a:
@@ -613,7 +632,7 @@ conditions:
 {_params_comment(sto_s, "    ")}  b:
     solver: {sto}
     instances: [{sto_s.instance}]
-"""
+{_ablation(sto_s)}"""
     bodies = {
         "value": det_cond + f"""kind: value
 condition: method
@@ -703,9 +722,12 @@ def new(
     domain: Annotated[str | None, typer.Option(
         "--domain", metavar="NAME", help="Use this domain's solvers (audit solvers lists "
         "them); default: the first domain with an example instance.")] = None,
+    plugin: PluginOpt = None,
 ) -> int:
     """Write a commented starter claim file ID.yaml."""
     import re
+
+    _load_plugins(plugin)
 
     if not re.fullmatch(r"[a-z0-9][a-z0-9._-]*", claim_id):
         raise UsageError(f"'ID' must be a lower-case slug such as 'orig-turns' (got {claim_id!r})")

@@ -746,3 +746,18 @@ def test_solvers_says_which_outputs_are_not_scalar(capsys) -> None:
                                                                       "trace": False}
     finally:
         registry.unregister("cli_traced")
+
+
+@pytest.mark.parametrize(("kind", "first", "second"), [("comparison", "method", "baseline"),
+                                                       ("significance", "a", "b")])
+def test_a_starter_never_compares_a_condition_with_itself(kind: str, first: str, second: str,
+                                                          tmp_path: Path) -> None:
+    # Found from outside: both conditions were the same solver with the same parameters,
+    # the same runs compared with themselves (the significance starter verified as an
+    # unexpected inconclusive). The second now sets one parameter to another value.
+    assert cli.main(["new", "s", "--kind", kind, "--dir", str(tmp_path),
+                     "--plugin", "toy_solvers", "--domain", "toy"]) == ExitCode.OK
+    doc = yaml.safe_load((tmp_path / "s.yaml").read_text())
+    a, b = doc["conditions"][first], doc["conditions"][second]
+    assert a["solver"] == b["solver"] and (a.get("params") or {}) != (b.get("params") or {})
+    assert cli.main(["validate", str(tmp_path / "s.yaml")]) == ExitCode.OK
