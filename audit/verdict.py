@@ -724,7 +724,9 @@ def evaluate_comparison(
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
         reason += _decide_advice(ev["seeds_needed"], method.n_per_map)
     ev["mean_method"] = float(np.mean(method.pooled()))
-    ev["mean_baseline"] = float(np.mean(np.concatenate([b.pooled() for b in baselines])))
+    # Each baseline counts once, as in the statistic (the aggregate over (instance, baseline)
+    # units): pooling their runs weighted a baseline of 20 runs ten times one of 2.
+    ev["mean_baseline"] = float(np.mean([np.mean(b.pooled()) for b in baselines]))
     return _outcome(verdict, estimate, published, band, tol, ev, items, reason)
 
 

@@ -123,6 +123,18 @@ def test_comparison_relative_reduction_per_map_every() -> None:
     assert out.reason.startswith("not decided against the band [10, 30]: map 2 vs b")
 
 
+def test_a_list_of_baselines_counts_each_baseline_once() -> None:
+    # Found from outside: observed 9.625 (the mean of the differences against a 20-run and
+    # a 2-run baseline) beside mean_baseline 19.05 (their runs pooled), which did not add up.
+    b = _block("comparison", method="m", baseline=["u", "o"], metric="x", per="pooled",
+               difference="absolute", expect={"range": [0, 20], "reason": "r"})
+    m = _sample("m", [[10.0, 10.5, 9.5, 10.0]])
+    u, o = _sample("u", [[11.0, 10.0] * 10]), _sample("o", [[0.0, 0.0]], True)
+    out = verdict.evaluate_comparison(b, m, [u, o], np.random.default_rng(0))
+    assert out.evidence.mean_baseline == pytest.approx((10.5 + 0.0) / 2)
+    assert out.observed == pytest.approx(out.evidence.mean_method - out.evidence.mean_baseline)
+
+
 def test_comparison_zero_baseline_is_an_evaluation_error() -> None:
     b = _block("comparison", method="m", baseline="b", metric="x",
                expect={"range": [10, 30], "reason": "r"})
