@@ -996,10 +996,15 @@ def evaluate_sensitivity(
         ev.update(_refute_power(interval, m, min(x.n_per_map, y.n_per_map), len(x.maps),
                                 block.direction is not None))
         ev["sd"] = _within_sd([x, y]) or 0.0
-    if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
+    n_run = min(x.n_per_map, y.n_per_map)
+    if verdict == INCONCLUSIVE and ev.get("seeds_needed") and ev["seeds_needed"] > n_run:
         reason += (f"; about {ev['seeds_needed']} seeds per map would show a setting that "
                    f"changes nothing to differ by less than {m:g}, {POWER_TARGET:.0%} of "
                    "the time")
+    elif verdict == INCONCLUSIVE and ev.get("seeds_needed"):
+        reason += (f"; the {n_run} seeds per map run already show a setting that changes "
+                   f"nothing to differ by less than {m:g}, {POWER_TARGET:.0%} of the time, "
+                   "so it is this sample, not the design, that leaves it undecided")
     items = _map_items(x, how) + _map_items(y, how)
     for it, setting in zip(items, [block.settings[0]] * len(x.maps) + [block.settings[1]]
                            * len(y.maps), strict=True):

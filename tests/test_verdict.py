@@ -222,6 +222,17 @@ def test_sensitivity_advice_is_the_power_to_refute_a_setting_that_changes_nothin
     assert stats.tost_power(need, 0.5, sd * np.sqrt(2), sides=1) >= 0.79
 
 
+def test_sensitivity_advice_never_asks_for_fewer_seeds_than_were_run() -> None:
+    b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2],
+               min_difference=0.5, metric="x", direction="greater")
+    rng = np.random.default_rng(5)
+    x, y = _sample("x", [rng.normal(0.5, 0.05, 10)]), _sample("y", [rng.normal(0.0, 0.05, 10)])
+    out = verdict.evaluate_sensitivity(b, x, y, rng)
+    assert out.verdict == INCONCLUSIVE and out.evidence.seeds_needed <= 10
+    assert "the 10 seeds per map run already show" in out.reason
+    assert f"about {out.evidence.seeds_needed} seeds per map" not in out.reason
+
+
 def test_expected_of() -> None:
     b = _block("value", condition="m", metric="x", expect=EXPECT,
                expected={"verdict": "not reproduced", "reason": "known"})
