@@ -20,6 +20,8 @@ from pydantic import (
     Field,
     StringConstraints,
     TypeAdapter,
+    ValidationInfo,
+    field_validator,
     model_validator,
 )
 from pydantic_core import PydanticCustomError
@@ -228,6 +230,27 @@ class SignificanceBlock(_BlockBase):
     margin: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = Field(
         None, description="Equivalence margin (metric units) that 'not significant' must be "
         "shown within by TOST; without it 'not significant' is inconclusive.")
+
+    # A margin with `expect: significant` was ignored silently: the test of a difference
+    # has no margin, only "no difference" is shown within one; a direction is what a found
+    # difference must have. Each is refused where it stands (`expect` is validated first).
+    @field_validator("margin")
+    @classmethod
+    def _margin_for_no_difference(cls, value: Any, info: ValidationInfo) -> Any:
+        expect = info.data.get("expect")
+        if value is not None and expect == "significant":
+            raise _spec_error("no 'margin' with expect: significant (an equivalence margin "
+                              "is for expect: not significant)", value)
+        return value
+
+    @field_validator("direction")
+    @classmethod
+    def _direction_for_a_difference(cls, value: Any, info: ValidationInfo) -> Any:
+        expect = info.data.get("expect")
+        if value is not None and expect == "not significant":
+            raise _spec_error("no 'direction' with expect: not significant (a direction is "
+                              "what a found difference must have)", value)
+        return value
 
 
 class ConsistencyBlock(_BlockBase):

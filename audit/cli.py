@@ -379,7 +379,7 @@ def verify(
         "condition's seeds per map.")] = None,
     select: Annotated[list[str] | None, typer.Option("--select", "-k", metavar="PATTERN",
                       help="Only claims whose id or a tag contains this word or matches this "
-                      "glob; '!PATTERN' leaves them out. Repeatable.")] = None,
+                      "glob (case-insensitive); '!PATTERN' leaves them out. Repeatable.")] = None,
     no_cache: Annotated[bool, typer.Option(
         "--no-cache", metavar="", help="Ignore and do not fill the "
         "caches (runs, claim results, figures).")] = False,

@@ -315,7 +315,11 @@ def _selector(patterns: Sequence[str]) -> Any:
 
 
 def _matches(name: str, pattern: str) -> bool:
-    """Return whether a glob matches `name`; a bare word (no * ? [) matches as a substring."""
+    """Return whether a glob matches `name`; a bare word (no * ? [) matches as a substring.
+
+    Case-insensitive, as `pytest -k` is (`--select DQN` finds the claims tagged `dqn`).
+    """
+    name, pattern = name.casefold(), pattern.casefold()
     if any(ch in pattern for ch in "*?["):
         return fnmatch.fnmatchcase(name, pattern)
     return pattern in name

@@ -392,6 +392,9 @@ def test_select_claims_by_id_or_tag() -> None:
         # A glob still matches whole names only.
         ("value*", set()),
         ("*stochastic", {"toy-value-stochastic"}),
+        # Case-insensitive, as pytest -k is (it was not: 'STOCH' matched nothing).
+        ("STOCH", {"toy-value-stochastic"}),
+        ("Toy-Value-Determ*", {"toy-value-deterministic"}),
     ],
 )
 def test_select_bare_word_matches_substrings(pattern: str, ids: set[str]) -> None:

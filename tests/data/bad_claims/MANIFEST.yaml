@@ -417,6 +417,18 @@
   expect: greater than 0
   category: bounds
   defect: alpha 0
+- file: margin-with-significant.yaml
+  line: 15
+  field: margin
+  expect: "no 'margin' with expect: significant"
+  category: model
+  defect: an equivalence margin on a claim of a difference (was ignored silently)
+- file: direction-with-not-significant.yaml
+  line: 15
+  field: direction
+  expect: "no 'direction' with expect: not significant"
+  category: model
+  defect: a direction on a claim of no difference (was ignored silently)
 - file: alpha-one.yaml
   line: 15
   field: alpha
