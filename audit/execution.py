@@ -11,6 +11,8 @@ workers are first checked to import every plugin the runs need (`check_workers`)
 from __future__ import annotations
 
 import contextlib
+import functools
+import importlib
 import json
 import math
 import os
@@ -24,7 +26,7 @@ from types import MappingProxyType
 from typing import Any
 
 from audit import plugins, registry
-from audit.cache import Cache, canonical_json, to_jsonable
+from audit.cache import Cache, canonical_json, code_modules, module_of, to_jsonable
 from audit.errors import AuditError, ClaimTimeout, UsageError
 from audit.messages import described
 from audit.plan import RunRequest
@@ -113,11 +115,31 @@ def _from_record(payload: dict[str, Any]) -> dict[str, Any]:
     return {**payload["metrics"], **{k: EncodedJSON(v) for k, v in encoded.items()}}
 
 
+@functools.cache
+def _import_code_of(module: str) -> None:
+    """Import, once per process, every module a solver's code imports (lazily too).
+
+    Outside any run's time limit: an alarm that fires inside an import (a solver that
+    imports Numba on its first call) leaves the modules half-initialised, and every later
+    run in the worker failed with "partially initialized module 'numba.core.types'". A
+    module that does not import is left for the run to fail on, with its own error.
+    """
+    for name in code_modules(module):
+        try:
+            importlib.import_module(name)
+        except Exception:  # reported by the run that needs it
+            continue
+
+
 def _run_chunk(fn: Callable[..., dict], batch: Callable[..., list[dict]] | None,
                params: dict[str, Any], items: list[tuple[str, Any, int | None]],
                timeout: float | None) -> list[tuple[str, dict | None, str | None, float]]:
     """Run many runs of one (solver, params) in a worker; return (key, metrics, error, s)."""
     out: list[tuple[str, dict | None, str | None, float]] = []
+    if timeout is not None:
+        for f in (fn, batch):
+            if f is not None:
+                _import_code_of(module_of(f))
     if batch is not None and len(items) > 1:
         start = time.perf_counter()
         try:

@@ -864,3 +864,24 @@ def test_a_lone_surrogate_is_refused_at_validate(tmp_path: Path, capsys, text: s
     assert code == ExitCode.USAGE
     assert err.splitlines()[0].startswith(
         f"{path}:2: yaml: expected text without lone surrogates, got the lone surrogate")
+
+
+def test_a_time_limit_never_cuts_through_a_solvers_imports(tmp_path, monkeypatch) -> None:
+    # Found from outside: with --timeout 0.05 the alarm fired inside Numba's first import,
+    # which a solver does lazily on its first call, and every later run in that worker
+    # failed with "partially initialized module 'numba.core.types'". The modules a
+    # solver's code imports are imported before the clock starts.
+    pkg = tmp_path / "slowpkg"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "heavy.py").write_text("import time\ntime.sleep(0.4)\nVALUE = 3.0\n")
+    (pkg / "solver.py").write_text(
+        "def run(instance, *, seed=None):\n"
+        "    from slowpkg import heavy  # lazy, as the grid world's learners import Numba\n"
+        "    return {'score': heavy.VALUE}\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    from slowpkg.solver import run
+
+    out = execution._run_chunk(run, None, {}, [("k1", 1, None), ("k2", 2, None)], 0.2)
+    assert [(k, m, e) for k, m, e, _ in out] == [("k1", {"score": 3.0}, None),
+                                                  ("k2", {"score": 3.0}, None)]
