@@ -864,3 +864,30 @@ expect: {range: [0.5, 10], reason: r}
     junit = (out / "junit.xml").read_text(encoding="utf-8")
     # ("Power: 1 seeds needed: 6" ran the value into its note)
     assert re.search(r"Power: [\d.]+ \(seeds needed: \d+\)", junit), junit
+
+
+def test_a_claims_numbers_are_printed_with_the_digits_that_tell_them_apart(
+        write_claim, header, tmp_path: Path) -> None:
+    # Found from outside: "observed 18.73 vs published 18.73; band [18.728, 18.73] -> not
+    # reproduced": at four digits the observed value seemed to sit inside its band.
+    from audit import cli
+    from audit.report.viewmodels import resolving_digits
+
+    assert resolving_digits(18.7279, 18.729, [18.728, 18.730]) == 6
+    assert resolving_digits(0.5, [0.4, 0.6]) == 4 and resolving_digits(None, [1, None]) == 4
+    body = """\
+id: close
+kind: value
+conditions: {m: {solver: toy_const, maps: [2], params: {actions: 8}}}
+condition: m
+metric: score
+expect: {value: 11.0004, tolerance: {absolute: 0.0003}, reason: r}
+"""
+    out = tmp_path / "r"
+    cli.main(["verify", str(write_claim(header + body)), "--out", str(out), "-j", "1",
+              "--no-cache"])
+    md = (out / "report.md").read_text(encoding="utf-8")
+    assert "| 11 | 11.0004 | ± 0.0003 |" in md  # observed, published, tolerance
+    html = (out / "index.html").read_text(encoding="utf-8")
+    assert "<dt>Published</dt><dd>11.0004" in html
+    assert "<dt>Band</dt><dd>[11.0001, 11.0007]" in html

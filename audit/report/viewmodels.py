@@ -16,7 +16,7 @@ import json
 import math
 import os
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
@@ -169,16 +169,16 @@ def _with_unit(text: str, unit: str | None) -> str:
     return text if not unit or text == "—" else f"{text} {unit}"
 
 
-def fmt_value(x: Any, unit: str | None = None) -> str:
+def fmt_value(x: Any, unit: str | None = None, digits: int = 4) -> str:
     """Format a published or observed value: a number, or a [lo, hi] range, with its unit."""
     if isinstance(x, list | tuple):
         if len(x) == 2:
-            return _with_unit(f"{fmt_num(x[0])}–{fmt_num(x[1])}", unit)
-        return ", ".join(fmt_num(v) for v in x)
-    return _with_unit(fmt_num(x), unit)
+            return _with_unit(f"{fmt_num(x[0], digits)}–{fmt_num(x[1], digits)}", unit)
+        return ", ".join(fmt_num(v, digits) for v in x)
+    return _with_unit(fmt_num(x, digits), unit)
 
 
-def fmt_band(band: Any, unit: str | None = None) -> str:
+def fmt_band(band: Any, unit: str | None = None, digits: int = 4) -> str:
     """Format a tolerance band, showing an open end as ≥ or ≤."""
     if not isinstance(band, list | tuple) or len(band) != 2:
         return "—"
@@ -186,12 +186,36 @@ def fmt_band(band: Any, unit: str | None = None) -> str:
     if _is_missing(lo) and _is_missing(hi):
         return "—"
     if _is_missing(hi):
-        return _with_unit(f"≥ {fmt_num(lo)}", unit)
+        return _with_unit(f"≥ {fmt_num(lo, digits)}", unit)
     if _is_missing(lo):
-        return _with_unit(f"≤ {fmt_num(hi)}", unit)
+        return _with_unit(f"≤ {fmt_num(hi, digits)}", unit)
     if lo == hi:
-        return _with_unit(f"= {fmt_num(lo)}", unit)
-    return _with_unit(fmt_interval(lo, hi), unit)
+        return _with_unit(f"= {fmt_num(lo, digits)}", unit)
+    return _with_unit(fmt_interval(lo, hi, digits), unit)
+
+
+def resolving_digits(*values: Any, digits: int = 4, limit: int = 12) -> int:
+    """Return the fewest significant digits (at least `digits`) that print distinct values apart.
+
+    A claim's observed value, published value and band ends are shown with these: at four
+    digits an observed 18.7279 and a band [18.728, 18.730] around a published 18.729 all
+    printed as 18.73, and a 'not reproduced' seemed to sit inside its band.
+    """
+    numbers = sorted({float(v) for v in _flat_numbers(values)})
+    d = digits
+    while d < limit and len({fmt_num(v, d) for v in numbers}) < len(numbers):
+        d += 1
+    return d
+
+
+def _flat_numbers(values: Any) -> Iterator[Any]:
+    """Yield the finite numbers in values, lists and pairs (None, NaN and inf left out)."""
+    for v in values:
+        if isinstance(v, list | tuple):
+            yield from _flat_numbers(v)
+        elif (isinstance(v, int | float) and not isinstance(v, bool) and not _is_missing(v)
+              and math.isfinite(v)):
+            yield v
 
 
 def fmt_duration(seconds: Any) -> str:
@@ -716,10 +740,10 @@ def _row(claim: ClaimResult, anchor: str,
         location=str(claim.source.location or ""),
         badge=badge_for(verdict, claim.expected_verdict, claim.as_expected,
                         claim.expected_reason),
-        observed=_observed_text(claim, unit),
-        published=fmt_value(claim.published, unit),
+        observed=_observed_text(claim, unit, digits := _claim_digits(claim)),
+        published=fmt_value(claim.published, unit, digits),
         tolerance=_fmt_tolerance(claim.tolerance, unit),
-        band=fmt_band(claim.band, unit),
+        band=fmt_band(claim.band, unit, digits),
         as_expected=claim.as_expected,
         why=_why(claim),
         changed=_row_change(claim.id, changes),
@@ -733,13 +757,18 @@ def _row_change(claim_id: str, changes: Mapping[str, ClaimChange] | None) -> str
     return _change_text(changes[claim_id]) if claim_id in changes else "unchanged"
 
 
-def _observed_text(claim: ClaimResult, unit: Any) -> str:
+def _claim_digits(claim: ClaimResult) -> int:
+    """Return the significant digits that tell a claim's observed, published and band apart."""
+    return resolving_digits(claim.observed, claim.published, claim.band)
+
+
+def _observed_text(claim: ClaimResult, unit: Any, digits: int = 4) -> str:
     """Return the observed value, or for an all-of claim how many of its parts reproduced."""
     parts = claim.evidence.parts
     if claim.observed is None and parts:
         held = sum(p.verdict == "reproduced" for p in parts)
         return f"{held} of {len(parts)} parts reproduced"
-    return fmt_value(claim.observed, unit)
+    return fmt_value(claim.observed, unit, digits)
 
 
 # Evidence shown one row per entry (parts, variants) or in a row of its own; every other field
@@ -756,18 +785,19 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
     ev = claim.evidence
     unit = claim.unit
     rows: list[EvidenceRow] = []
+    digits = resolving_digits(claim.observed, claim.published, claim.band, ev.aggregate)
     if ev.aggregate is not None:
         note = ""
         if ev.ci is not None:
             note = f"{_level_text(ev)} {fmt_interval(ev.ci[0], ev.ci[1])}"
             if ev.ci_method:
                 note += f" ({ev.ci_method})"
-        rows.append(EvidenceRow("Aggregate", fmt_value(ev.aggregate, unit), note))
+        rows.append(EvidenceRow("Aggregate", fmt_value(ev.aggregate, unit, digits), note))
     observed = claim.observed
     if observed is not None and observed != ev.aggregate:
-        rows.append(EvidenceRow("Observed", fmt_value(observed, unit)))
-    rows.append(EvidenceRow("Published", fmt_value(claim.published, unit)))
-    rows.append(EvidenceRow("Band", fmt_band(claim.band, unit),
+        rows.append(EvidenceRow("Observed", fmt_value(observed, unit, digits)))
+    rows.append(EvidenceRow("Published", fmt_value(claim.published, unit, digits)))
+    rows.append(EvidenceRow("Band", fmt_band(claim.band, unit, digits),
                             _fmt_tolerance(claim.tolerance, unit)))
     if ev.statistic is not None:
         rows.append(EvidenceRow("Test statistic", fmt_num(ev.statistic),
