@@ -185,6 +185,9 @@ def _load(paths: list[Path], plugins: list[str] | None,
     claims = load_claims(paths, select=select or ())
     if not claims:
         if select and collect_paths(paths):
+            if all(p.startswith("!") for p in select):  # the exclusions left nothing
+                raise UsageError(f"'--select' must leave some claim (got {select!r}: every "
+                                 f"claim matches an exclusion)")
             raise UsageError(f"'--select' must match a claim id or tag (got {select!r})")
         raise UsageError(f"'PATH' must contain claim files (got none under "
                          f"{', '.join(map(str, paths))})")

@@ -170,7 +170,16 @@ def _collect(paths: Iterable[str | Path]) -> tuple[list[Path], list[SpecError]]:
         else:
             errors.append(SpecError(str(p), None, "path", "an existing file or directory",
                                     "nothing there"))
-    return out, errors
+    # A file named twice (`claims claims/x.yaml`, `x.yaml ./x.yaml`) is one file: read twice,
+    # its claims were duplicates of themselves. The first spelling is kept.
+    seen: set[Path] = set()
+    unique = []
+    for path in out:
+        real = path.resolve()
+        if real not in seen:
+            seen.add(real)
+            unique.append(path)
+    return unique, errors
 
 
 # --------------------------------------------------------------------------- loading

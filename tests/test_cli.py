@@ -761,3 +761,19 @@ def test_a_starter_never_compares_a_condition_with_itself(kind: str, first: str,
     a, b = doc["conditions"][first], doc["conditions"][second]
     assert a["solver"] == b["solver"] and (a.get("params") or {}) != (b.get("params") or {})
     assert cli.main(["validate", str(tmp_path / "s.yaml")]) == ExitCode.OK
+
+
+@pytest.mark.parametrize(("select", "needle"), [
+    (["!toy*"], "'--select' must leave some claim (got ['!toy*']: every claim matches an"),
+    (["nothing-like-it"], "'--select' must match a claim id or tag (got ['nothing-like-it'])"),
+])
+def test_a_selection_that_leaves_nothing_says_why(select: list[str], needle: str, capsys,
+                                                  tmp_path: Path) -> None:
+    # Found from outside: '!mine' (a tag every claim carries) was told it "must match a
+    # claim id or tag", which it did.
+    toy = Path(__file__).parent / "data" / "toy_claims"
+    args = ["verify", str(toy), "--out", str(tmp_path / "r"), "--no-cache", "-j", "1"]
+    for pattern in select:
+        args += ["--select", pattern]
+    assert cli.main(args) == ExitCode.USAGE
+    assert needle in capsys.readouterr().err

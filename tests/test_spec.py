@@ -487,3 +487,14 @@ def test_docs_examples_validate(tmp_path: Path) -> None:
         path = tmp_path / f"example{i}.yaml"
         path.write_text(body)
         spec.load_file(path)
+
+
+def test_a_file_named_twice_is_loaded_once(tmp_path) -> None:
+    # Found from outside: `audit validate claims claims/my-all.yaml` said the file's claim
+    # was a duplicate of itself ("already used at claims/my-all.yaml:1"), exit 2.
+    folder = tmp_path / "c"
+    folder.mkdir()
+    (folder / "v.yaml").write_text(VALUE_CLAIM)
+    claims = spec.load_claims([folder, folder / "v.yaml", folder / "." / "v.yaml"],
+                              check_registry=False)
+    assert len(claims) == 1
