@@ -1051,6 +1051,10 @@ def main(argv: list[str] | None = None) -> int:
     _add_plugin_commands()
     try:
         code = app(args=argv, prog_name="audit", standalone_mode=False)
+        if code == ExitCode.INTERRUPTED_INT:
+            # Typer turns Ctrl-C into a returned 130 (no command returns it): say so, as
+            # SIGTERM's 'terminated' is said.
+            _err("audit: interrupted")
         return int(code) if isinstance(code, int) else ExitCode.OK
     except SpecErrors as exc:
         for line in exc.lines():

@@ -418,6 +418,8 @@ def test_interrupt_leaves_the_previous_report(tmp_path: Path, signum: int, code:
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == code, (proc.returncode, err)
     assert "Traceback" not in err
+    # Found from outside: SIGINT ended silently (Typer returns 130 for Ctrl-C).
+    assert err.rstrip().endswith("audit: interrupted" if code == 130 else "audit: terminated")
     assert json.loads((out / "results.json").read_text()) == {"previous": True}
     assert not list(tmp_path.glob(".reports.partial-*"))
     # The next run resumes from the cache: the finished run is not recomputed.
