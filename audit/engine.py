@@ -98,7 +98,7 @@ def verify(
         cache=CacheStats(hits=sum(1 for r in records.values() if r.cache_hit),
                          misses=sum(1 for r in records.values() if not r.cache_hit),
                          # Unusable run and claim-result entries met, recomputed and replaced.
-                         damaged=cache.damaged - damaged),
+                         damaged=cache.damaged - damaged, disabled=not cache.enabled),
         sensitivity=sensitivity,
         calibration=_calibration(),
     )

@@ -484,6 +484,7 @@ class CacheStats(Record):
     hits: int = 0
     misses: int = 0
     damaged: int = 0
+    disabled: bool = False  # `--no-cache`: nothing was read or written
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -891,3 +891,21 @@ expect: {value: 11.0004, tolerance: {absolute: 0.0003}, reason: r}
     html = (out / "index.html").read_text(encoding="utf-8")
     assert "<dt>Published</dt><dd>11.0004" in html
     assert "<dt>Band</dt><dd>[11.0001, 11.0007]" in html
+
+
+def test_a_verification_without_the_cache_says_so(write_claim, header, tmp_path: Path) -> None:
+    # Found from outside: with --no-cache the header read "0 hits · 44 misses", like a cold
+    # cache; and "1 misses".
+    from audit import cli
+
+    body = ("id: v\nkind: value\nconditions: {m: {solver: toy_const, maps: [1]}}\n"
+            "condition: m\nmetric: score\nexpect: {range: [0, 100], reason: r}\n")
+    path = write_claim(header + body)
+    cli.main(["verify", str(path), "--out", str(tmp_path / "a"), "-j", "1", "--no-cache"])
+    assert "disabled (--no-cache)" in (tmp_path / "a" / "report.md").read_text("utf-8")
+    assert json.loads((tmp_path / "a" / "results.json").read_text())["cache"]["disabled"]
+    cli.main(["verify", str(path), "--out", str(tmp_path / "b"), "-j", "1",
+              "--cache-dir", str(tmp_path / "c")])
+    md = (tmp_path / "b" / "report.md").read_text("utf-8")
+    assert "0 hits · 1 miss" in md and "disabled" not in md
+    assert json.loads((tmp_path / "b" / "results.json").read_text())["cache"]["disabled"] is False

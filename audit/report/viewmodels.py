@@ -553,6 +553,12 @@ def _doc_href(doc: str, out_dir: Path | None) -> str:
     return Path(os.path.relpath(target, out)).as_posix()
 
 
+def _plural_count(n: int, noun: str) -> str:
+    """Return '1 hit', '2 hits', '1 miss', '3 misses'."""
+    plural = noun + ("es" if noun.endswith("s") else "s")
+    return f"{fmt_num(n)} {noun if n == 1 else plural}"
+
+
 def _header(results: Results, damaged: int = 0, out_dir: Path | None = None) -> HeaderVM:
     env = results.environment
     seed_text = _seed_text(results.seeds)
@@ -570,8 +576,9 @@ def _header(results: Results, damaged: int = 0, out_dir: Path | None = None) -> 
         MetaItem("Machine", machine),
         MetaItem("Wall time", fmt_duration(results.wall_time_s)),
         MetaItem("Seeds", seed_text),
-        MetaItem("Cache", f"{fmt_num(cache.hits)} hits · {fmt_num(cache.misses)} misses"
-                          + (f" · {damaged_text(damaged)}" if damaged else "")),
+        MetaItem("Cache", "disabled (--no-cache): every run computed" if cache.disabled
+                 else f"{_plural_count(cache.hits, 'hit')} · {_plural_count(cache.misses, 'miss')}"
+                 + (f" · {damaged_text(damaged)}" if damaged else "")),
     )
     calib = results.calibration
     if calib is not None and calib.false_positives is not None:
