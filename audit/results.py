@@ -266,7 +266,8 @@ class Evidence(Record):
     n: int | None = None
     dropped_runs: int | None = None  # runs without a finite value (`missing: drop`)
     dropped_share: float | None = None
-    metric_kind: str | None = None  # continuous | count | binary
+    # continuous | count | binary | fraction, or "<declared>, every run 0 or 1: as binary"
+    metric_kind: str | None = None
     # the estimate and its interval
     aggregate: float | None = None
     ci: Pair | None = None

@@ -540,9 +540,21 @@ def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
         "dropped_runs": dropped,
         "dropped_share": dropped / (n + dropped) if n + dropped else 0.0,
         "ci_level": CI_LEVEL,
-        "metric_kind": "binary" if all(s.binary for s in samples) else (
-            "count" if all(s.discrete for s in samples) else samples[0].kind),
+        "metric_kind": _kind_text(samples),
     }
+
+
+def _kind_text(samples: Sequence[CellSample]) -> str:
+    """Return the metric's kind as evaluated, saying where it was read as another.
+
+    A fraction or continuous metric whose runs are all 0 or 1 is evaluated as binary
+    (docs/statistics.md): 'fraction, every run 0 or 1: as binary', not a bare 'binary' that
+    contradicts the solver's declaration.
+    """
+    declared = samples[0].kind
+    if all(s.binary for s in samples):
+        return "binary" if declared == "binary" else f"{declared}, every run 0 or 1: as binary"
+    return "count" if all(s.discrete for s in samples) else declared
 
 
 def _map_items(sample: CellSample, how: str) -> list[dict[str, Any]]:

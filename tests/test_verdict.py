@@ -374,8 +374,10 @@ def test_mean_success_fraction_has_the_korn_graubard_interval() -> None:
     assert out.evidence.ci[0] < t.evidence.ci[0] and out.evidence.metric_kind == "fraction"
     # Every share 0 or 1 is a success indicator per run: Wilson, as for a binary metric.
     ones = CellSample("m", False, ["map 1"], [np.array([1.0, 1, 1, 0, 1])], kind="fraction")
-    assert verdict.evaluate_value(b, ones, np.random.default_rng(0)).evidence.ci_method == \
-        "Wilson"
+    ev = verdict.evaluate_value(b, ones, np.random.default_rng(0)).evidence
+    assert ev.ci_method == "Wilson"
+    # Found from outside: the evidence said a bare 'binary' for a declared fraction.
+    assert ev.metric_kind == "fraction, every run 0 or 1: as binary"
 
 
 def test_the_seeds_of_a_comparison_are_its_stochastic_conditions() -> None:
