@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
@@ -695,6 +696,13 @@ def test_verify_compare_to_reports_what_changed(tmp_path: Path, capsys) -> None:
     md = (tmp_path / "new" / "report.md").read_text(encoding="utf-8")
     assert "Changed since" in md and "unchanged" in md
     assert "changed: " in md
+    # Found from outside: junit.xml said nothing of the comparison the README promises.
+    junit = ET.parse(tmp_path / "new" / "junit.xml").getroot()
+    (prop,) = junit.iter("property")
+    assert prop.get("name") == "compared_to" and "1 claim changed" in prop.get("value")
+    outs = [e.text or "" for e in junit.iter("system-out")]
+    assert any("since the comparison: changed" in t for t in outs)
+    assert any("since the comparison: unchanged" in t for t in outs)
 
 
 def test_verify_compare_to_may_name_the_report_it_replaces(tmp_path: Path) -> None:

@@ -32,6 +32,8 @@ def _details(claim: Any) -> str:
              f"band {claim.row.band} ({claim.row.tolerance})"]
     if claim.row.why:
         lines.append(f"why: {claim.row.why}")
+    if claim.row.changed:  # with --compare-to
+        lines.append(f"since the comparison: {claim.row.changed}")
     lines += [f"{e.label}: {e.value}" + (f" ({e.note})" if e.note else "")
               for e in claim.evidence]
     lines += [f"finding [{f.kind}]: {f.message}" for f in claim.findings]
@@ -49,6 +51,9 @@ def render_junit(vm: ReportVM, results: Results | None = None) -> str:
     created = results.created if results is not None else None
     suites = ET.Element("testsuites", name="audit")
     suite = ET.SubElement(suites, "testsuite", name="audit verify", timestamp=_x(created or ""))
+    if vm.summary.compared:  # --compare-to: what changed since the baseline, for CI to show
+        props = ET.SubElement(suite, "properties")
+        ET.SubElement(props, "property", name="compared_to", value=_x(vm.summary.compared))
     counts = {"tests": 0, "failures": 0, "errors": 0, "skipped": 0}
     for claim in vm.claims:
         row = claim.row
