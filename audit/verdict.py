@@ -407,7 +407,7 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     TOST_ALPHA per side), now and at how many seeds per map (POWER_TARGET)? The spread per
     run is read off the interval, so no observed effect enters.
     """
-    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": POWER_TARGET,
+    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": None,
                            "power_effect": None}
     lo, hi = band
     if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
@@ -420,6 +420,7 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     out["power_effect"] = (f"truth at the band's centre {(lo + hi) / 2:.6g}, half-width "
                            f"{margin:.6g} (TOST at {TOST_ALPHA:g} per side)")
     out["power"] = stats.tost_power(n_per_map, margin, sd, alpha=TOST_ALPHA, strata=strata)
+    out["power_target"] = POWER_TARGET  # said only beside a power (no power, no target)
     out["seeds_needed"] = stats.seeds_for_tost(margin, sd, alpha=TOST_ALPHA,
                                                target=POWER_TARGET, strata=strata,
                                                limit=MAX_SEEDS_TO_DECIDE)
@@ -449,7 +450,7 @@ def _refute_power(ci: stats.Interval, m: float, n_per_map: int, strata: int,
     inside (-m, m) (below m for a direction), now and at how many seeds per map? The spread
     per run is read off the interval, so no observed effect enters.
     """
-    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": POWER_TARGET,
+    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": None,
                            "power_effect": None}
     if not (m > 0 and math.isfinite(ci.low) and math.isfinite(ci.high)):
         return out
@@ -460,6 +461,7 @@ def _refute_power(ci: stats.Interval, m: float, n_per_map: int, strata: int,
                            f"({'one-sided' if directional else 'TOST'} at {TOST_ALPHA:g})")
     out["power"] = stats.tost_power(n_per_map, m, sd, alpha=TOST_ALPHA, strata=strata,
                                     sides=sides)
+    out["power_target"] = POWER_TARGET
     out["seeds_needed"] = stats.seeds_for_tost(m, sd, alpha=TOST_ALPHA, target=POWER_TARGET,
                                                strata=strata, limit=MAX_SEEDS_TO_DECIDE,
                                                sides=sides)
@@ -544,6 +546,19 @@ def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
     }
 
 
+def _seeds_to_reach(alpha: float, factor: float, strata: int, limit: int = 1000) -> int | None:
+    """Return the fewest seeds per map and condition at which a permutation p can be < alpha.
+
+    With n runs a side on each of `strata` maps the smallest p is factor / C(2n, n)^strata
+    (`factor` 2 for a two-sided test of equal arms, halved for the mid-p value): the seeds
+    below which not finding a difference is no evidence, whatever the effect.
+    """
+    for n in range(1, limit + 1):
+        if factor / math.comb(2 * n, n) ** max(strata, 1) < alpha:
+            return n
+    return None
+
+
 def _kind_text(samples: Sequence[CellSample]) -> str:
     """Return the metric's kind as evaluated, saying where it was read as another.
 
@@ -584,7 +599,7 @@ def _shift_power(effect: float | None, what: str, samples: Sequence[CellSample],
     `effect` is the effect of interest (published, stated, or a margin), standardised by
     the pooled within-map sd; never the observed difference.
     """
-    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": POWER_TARGET,
+    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": None,
                            "power_effect": None}
     sd = _within_sd(samples)
     if effect is None or not math.isfinite(effect) or not sd or n1 < 2 or n2 < 2:
@@ -593,6 +608,7 @@ def _shift_power(effect: float | None, what: str, samples: Sequence[CellSample],
     out["effect_size"] = {"name": "effect of interest / pooled within-map sd", "value": d}
     out["power_effect"] = f"{what} {abs(effect):.6g} (standardised {d:.3g})"
     out["power"] = stats.power(d, n1, n2, alpha=alpha, alternative=alternative)
+    out["power_target"] = POWER_TARGET
     need = stats.seeds_for_power(d, alpha=alpha, target=POWER_TARGET, alternative=alternative)
     out["seeds_needed"] = None if need is None else math.ceil(need / max(n_maps, 1))
     return out
@@ -819,10 +835,14 @@ def evaluate_significance(
     elif block.expect == "significant" and not significant and floor >= block.alpha:
         # No arrangement of these runs could give p < alpha: not finding it is no evidence.
         verdict = INCONCLUSIVE
+        reachable = _seeds_to_reach(block.alpha, (2.0 if block.alternative == "two-sided"
+                                                  else 1.0) * (0.5 if mid_p else 1.0), len(xs))
         reason = (f"{p_text} >= alpha = {block.alpha}, but with {nx} and {ny} runs the test "
                   f"cannot reach alpha: its smallest possible p is {floor:.4g}"
                   f"{'' if mirror else ' or more'} "
-                  f"({partitions:g} arrangements of the runs)")
+                  f"({partitions:g} arrangements of the runs)"
+                  + (f"; with {reachable} seeds per map in each condition it could"
+                     if reachable is not None else ""))
     elif block.expect == "significant":
         verdict = REPRODUCED if significant and direction_ok else NOT_REPRODUCED
         reason = f"{p_text} {'<' if significant else '>='} alpha = {block.alpha}"

@@ -201,7 +201,8 @@ def test_interrupt_keeps_report_and_cache_and_the_next_run_resumes(
     assert cli.main(["verify", str(claims), "--out", str(out), "--jobs", "1",
                      "--cache-dir", str(cache)]) == ExitCode.OK
     results = _json(out / "results.json")
-    assert results["cache"] == {"hits": stored, "misses": 6 - stored, "damaged": 0}
+    assert results["cache"] == {"hits": stored, "misses": 6 - stored, "damaged": 0,
+                                "disabled": False}
     assert _entries_are_valid(cache) == 6
 
 

@@ -278,6 +278,10 @@ def test_significance_out_of_reach_is_inconclusive_not_a_failure() -> None:
     assert out.evidence.p_value >= 0.05 and out.verdict == INCONCLUSIVE
     assert "cannot reach alpha: its smallest possible p is 0.1 (20 arrangements" in out.reason
     assert out.evidence.p_value == pytest.approx(0.1)
+    # Found from outside: it did not say how many seeds would do, and the evidence listed
+    # a power target beside no power.
+    assert out.reason.endswith("; with 4 seeds per map in each condition it could")
+    assert out.evidence.power is None and out.evidence.power_target is None
     # One more run each (70 arrangements) and the same effect is found.
     a4 = CellSample("a", False, ["m"], [np.array([10.1, 10.4, 10.2, 10.3])])
     b4 = CellSample("b", False, ["m"], [np.array([0.3, 0.1, 0.2, 0.4])])
