@@ -536,14 +536,22 @@ def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
         "deterministic": all(s.deterministic for s in samples),
         # A deterministic condition runs once per map whatever the seeds: the seeds are the
         # stochastic conditions'.
-        "seeds_run": min(s.n_per_map for s in ([s for s in samples if not s.deterministic]
-                                               or samples)),
+        # The seeds run, before `missing: drop` (n counts what was kept): 4 seeds of which 7
+        # of 8 runs were dropped read "1 seed" (found from outside).
+        "seeds_run": min(_seeds_run(s) for s in ([s for s in samples if not s.deterministic]
+                                                 or samples)),
         "n": n,
         "dropped_runs": dropped,
         "dropped_share": dropped / (n + dropped) if n + dropped else 0.0,
         "ci_level": CI_LEVEL,
         "metric_kind": _kind_text(samples),
     }
+
+
+def _seeds_run(sample: CellSample) -> int:
+    """Return the seeds a sample's condition ran per map, whatever `missing: drop` kept."""
+    planned = [len(seeds) for seeds in sample.seeds if seeds]
+    return min(planned) if planned else sample.n_per_map
 
 
 def _seeds_to_reach(alpha: float, factor: float, strata: int, limit: int = 1000) -> int | None:
@@ -589,6 +597,18 @@ def _within_sd(samples: Sequence[CellSample]) -> float | None:
         return None
     sd, _ = stats.pooled_sd(cells)
     return sd if math.isfinite(sd) else None
+
+
+def _spread(samples: Sequence[CellSample]) -> float | None:
+    """Return the evidence's run-to-run sd: 0 for deterministic runs, None if not estimable.
+
+    A stochastic condition with one run per map left (after `missing: drop`) has no sd;
+    it read 0, as if its runs agreed.
+    """
+    sd = _within_sd(samples)
+    if sd is None and all(s.deterministic for s in samples):
+        return 0.0
+    return sd
 
 
 def _shift_power(effect: float | None, what: str, samples: Sequence[CellSample],
@@ -637,7 +657,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
                "exact": exact, "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
                "p_outside": None if exact else p_outside(estimate, ci, band),
                "alpha_outside": 1 - CI_LEVEL,
-               "sd": _within_sd([sample]) or 0.0})
+               "sd": _spread([sample])})
     if not exact:
         ev.update(_band_power(ci, band, sample.n_per_map, len(sample.values)))
     else:
@@ -748,7 +768,7 @@ def evaluate_comparison(
         ev["p_outside"] = min(tested) if tested else None
     if not exact:
         ev.update(_band_power(ci, band, method.n_per_map, n_maps))
-        ev["sd"] = _within_sd(samples) or 0.0
+        ev["sd"] = _spread(samples)
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
         reason += _decide_advice(ev["seeds_needed"], method.n_per_map)
     ev["mean_method"] = float(np.mean(method.pooled()))
@@ -891,7 +911,7 @@ def evaluate_significance(
         "unstable_p": unstable, "significant": significant,
         "aggregate": res.statistic, "mean_a": float(np.mean(np.concatenate(xs))),
         "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": None,
-        "sd": _within_sd([a, b]) or 0.0,
+        "sd": _spread([a, b]),
         # Only a 'not significant' claim is sunk by a (false) significant result.
         "p_outside": res.p_value if block.expect == "not significant" else None,
         "alpha_outside": block.alpha,
@@ -899,7 +919,7 @@ def evaluate_significance(
     ci = _difference_interval(xs, ys, a, b)
     ev.update({"ci": None if ci is None else ci.as_list(),
                "ci_method": None if ci is None else ci.method})
-    if ev["sd"] > 0:  # the difference in units of the seed-to-seed spread
+    if (ev["sd"] or 0.0) > 0:  # the difference in units of the seed-to-seed spread
         ev["observed_effect"] = {"name": "difference / pooled within-map sd",
                                  "value": res.statistic / ev["sd"]}
     if equivalence is not None:
@@ -1027,7 +1047,7 @@ def evaluate_sensitivity(
     if not exact:
         ev.update(_refute_power(interval, m, min(x.n_per_map, y.n_per_map), len(x.maps),
                                 block.direction is not None))
-        ev["sd"] = _within_sd([x, y]) or 0.0
+        ev["sd"] = _spread([x, y])
     n_run = min(x.n_per_map, y.n_per_map)
     if verdict == INCONCLUSIVE and ev.get("seeds_needed") and ev["seeds_needed"] > n_run:
         reason += (f"; about {ev['seeds_needed']} seeds per map would show a setting that "

@@ -243,7 +243,8 @@ def test_damaged_cache_entries_are_recomputed_with_a_warning(tmp_path: Path, cap
         assert sum(str(path) in ln for ln in warned) == 1, (path, warned)
     assert "Traceback" not in err
     second = _json(out / "results.json")
-    assert second["cache"] == {"hits": len(entries) - 5, "misses": 5, "damaged": 5}
+    assert second["cache"] == {"hits": len(entries) - 5, "misses": 5, "damaged": 5,
+                               "disabled": False}
     assert "5 damaged cache entries recomputed" in (out / "index.html").read_text()
     assert _stable(second) == _stable(first)
     assert _stable_runs(out / "runs.csv") == first_runs

@@ -514,3 +514,16 @@ def test_the_mean_of_skewed_runs_gets_the_studentised_bootstrap() -> None:
     assert out.evidence.ci_method == "studentised bootstrap (bootstrap-t)"
     lo, hi = out.evidence.ci
     assert hi - out.evidence.aggregate > out.evidence.aggregate - lo
+
+
+def test_a_sample_that_dropped_runs_still_says_the_seeds_it_ran() -> None:
+    # Found from outside: 4 seeds x 2 maps with 7 of 8 runs dropped read "1 seed, n = 1,
+    # sd 0": the seeds run are 4, the one kept run has no sd.
+    blk = _block("value", condition="m", metric="x", missing="drop",
+                 expect={"range": [0, 10], "reason": "r"})
+    kept = CellSample("m", False, ["map 1"], [np.array([3.0])], seeds=[[0, 1, 2, 3]],
+                      dropped=7)
+    out = verdict.evaluate_block(blk, {"m": kept})
+    assert out.verdict == INCONCLUSIVE and "7 of 8 runs" in out.reason
+    ev = out.evidence
+    assert (ev.seeds_run, ev.n, ev.dropped_runs, ev.sd) == (4, 1, 7, None)

@@ -856,6 +856,9 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
             parts.append(f"{fmt_num(len(claim.runs))} runs")
         elif ev.n is not None:
             parts.append(f"n = {fmt_num(ev.n)}")
+        if ev.dropped_runs:  # `missing: drop`: what n left out
+            share = ev.dropped_share or 0.0
+            parts.append(f"{fmt_num(ev.dropped_runs)} dropped ({fmt_num(100 * share, 3)} %)")
         rows.append(EvidenceRow("Sample", " · ".join(parts),
                                 "deterministic" if ev.deterministic else "stochastic"))
     for part in ev.parts:
