@@ -986,6 +986,36 @@ def _internal_error(exc: BaseException) -> int:
         where = f"no traceback saved: {io.strerror or io}"
     _err(f"audit: internal error: {what[:300]} ({where}; this is a bug in audit or a plugin)")
     return ExitCode.INTERNAL
+# What click (through Typer's conversion) says a value should be -> the project's words.
+_TYPE_WORDS = {"valid integer": "an integer", "valid number": "a number",
+               "valid boolean": "true or false"}
+
+
+def _bad_option_value(exc: Exception, argv: list[str]) -> str | None:
+    """Return "'--seeds' must be an integer (got 'abc')" for an option value of the wrong type.
+
+    Click says "Invalid value for '--seeds': Input should be a valid integer, ..." with
+    neither the value given nor the project's form; None for any other usage error.
+    """
+    param = getattr(exc, "param", None)
+    opts = list(getattr(param, "opts", None) or ())
+    if not opts or type(exc).__name__ != "BadParameter":
+        return None
+    said = str(getattr(exc, "message", exc))
+    kind = next((words for key, words in _TYPE_WORDS.items() if key in said), None)
+    if kind is None:
+        return None
+    got = None
+    for i, arg in enumerate(argv):
+        for opt in opts:
+            if arg == opt and i + 1 < len(argv):
+                got = argv[i + 1]
+            elif arg.startswith(opt + "="):
+                got = arg[len(opt) + 1:]
+    shown = "" if got is None else f" (got {got!r})"
+    return f"'{opts[0]}' must be {kind}{shown}"
+
+
 def _pipe_closed(exc: BaseException) -> bool:
     """Return whether `exc` is the reader of standard output having gone (`audit ... | head`).
 
@@ -1071,6 +1101,10 @@ def main(argv: list[str] | None = None) -> int:
         _err("audit: interrupted")
         return ExitCode.INTERRUPTED_INT
     except ClickException as exc:
+        bad = _bad_option_value(exc, sys.argv[1:] if argv is None else argv)
+        if bad is not None:  # a value of the wrong type: the project's one-line form
+            _err(f"audit: error: {bad}")
+            return ExitCode.USAGE
         exc.show()  # click's usage line and message, no traceback
         return ExitCode.USAGE
     except KeyboardInterrupt:

@@ -787,3 +787,19 @@ def test_a_selection_that_leaves_nothing_says_why(select: list[str], needle: str
         args += ["--select", pattern]
     assert cli.main(args) == ExitCode.USAGE
     assert needle in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("args", "needle"), [
+    (["--seeds", "abc"], "audit: error: '--seeds' must be an integer (got 'abc')"),
+    (["--timeout", "soon"], "audit: error: '--timeout' must be a number (got 'soon')"),
+    (["-j", "x"], "audit: error: '--jobs' must be an integer (got 'x')"),
+    (["--jobs=y"], "audit: error: '--jobs' must be an integer (got 'y')"),
+])
+def test_an_option_value_of_the_wrong_type_is_one_project_line(args: list[str], needle: str,
+                                                                capsys) -> None:
+    # Found from outside: "Error: Invalid value for '--seeds': Input should be a valid
+    # integer, ..." (click's form, without the value), where '--seeds 0' gave the
+    # project's "audit: error: '--seeds' must be ... (got ...)".
+    assert cli.main(["verify", str(TOY), *args]) == ExitCode.USAGE
+    err = capsys.readouterr().err
+    assert needle in err and "Invalid value" not in err
