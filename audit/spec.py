@@ -609,6 +609,21 @@ def _check_consistency(block: Any, path: list[Any], err: Any) -> None:
         err([*path, "items"], "unique item labels", "a repeated label")
 
 
+def _check_against_all(block: _Refs, path: list[Any], infos: list[Any], err: Any) -> None:
+    """Check a block's metric and parameter against every solver of the claim's conditions."""
+    if not infos:
+        return
+    metrics = sorted({m for info in infos for m in info.metrics})
+    if block.metric is not None and block.metric not in metrics:
+        err([*path, "metric"], f"a metric of the claim's solvers: {metrics}"
+            f"{did_you_mean(block.metric, metrics)}", repr(block.metric))
+    if block.kind == "sensitivity" and block.parameter is not None:
+        names = sorted({p.name for info in infos for p in info.params})
+        if block.parameter not in names:
+            err([*path, "parameter"], f"a parameter of the claim's solvers"
+                f"{did_you_mean(block.parameter, names)}", repr(block.parameter))
+
+
 def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
                  infos: dict[str, Any], err: Any) -> None:
     """Check a block's condition references, metric and parameter against the registry.
@@ -620,6 +635,12 @@ def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
     wrong_metric = False
     if block.metric is None and block.metric_checked:
         err([*path, "metric"], "a metric name (on the block or the claim)", "nothing")
+    unknown = [name for _, name in refs if conds is not None and name not in conds]
+    if unknown and refs and len(unknown) == len(refs):
+        # No condition to read the solver from: a misspelt parameter (or metric) must still
+        # not hide behind the misspelt condition (docs/claims.md, Limits). Judge them against
+        # every solver of the claim.
+        _check_against_all(block, path, list(infos.values()), err)
     for field, name in refs:
         if conds is not None and name not in conds:
             err([*path, field], f"a condition of this claim: {sorted(conds)}"

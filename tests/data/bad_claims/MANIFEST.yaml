@@ -621,6 +621,12 @@
   expect: a parameter of toy_bernoulli
   category: references
   defect: a sensitivity claim of a parameter the solver lacks
+- file: sensitivity-condition-hides-parameter.yaml
+  errors:
+    - {line: 10, field: condition, expect: "a condition of this claim"}
+    - {line: 12, field: parameter, expect: "a parameter of the claim's solvers (did you mean 'p'?)"}
+  category: references
+  defect: a misspelt condition and a misspelt parameter; both are reported at once (the condition hid the parameter)
 - file: sensitivity-setting-wrong-type.yaml
   line: 13
   field: settings[1]
