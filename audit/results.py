@@ -466,6 +466,8 @@ class ChoiceRecord(Record):
     value: Any = None
     reason: str = ""
     alternatives: tuple[Any, ...] = ()
+    # The claims whose own conditions set the parameter otherwise (the value is not theirs).
+    set_by: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -833,10 +835,14 @@ def choices(plan_obj: Plan) -> tuple[ChoiceRecord, ...]:
                       or c.name.split(".", 1)[0] == i.name}
             if owners and not owners & set(used[name]):
                 continue  # the choice of solvers this verification did not run
+            set_by = sorted({cp.claim.id for cp in plan_obj.claims for per in cp.samples
+                             for rc in per.values()
+                             if rc.info.name in owners and c.name in rc.pinned
+                             and rc.params.get(c.name) != c.value})
             # A plugin's values may be NumPy scalars or non-finite: made plain JSON first.
             out.append(ChoiceRecord.from_json(sanitize(
                 {"domain": name, "name": c.name, "value": c.value, "reason": c.reason,
-                 "alternatives": list(c.alternatives)})))
+                 "alternatives": list(c.alternatives), "set_by": set_by})))
     return tuple(out)
 
 

@@ -262,3 +262,26 @@ def test_the_choices_in_force_are_those_of_the_solvers_that_ran() -> None:
     every = {(c.domain, c.name) for c in choices(plan.plan(spec.load_claims([root])))}
     assert {("gridworld", "dqn.learning_rate"), ("gridworld", "alpha"),
             ("cliffwalking", "runs")} <= every  # a protocol choice belongs to no solver
+
+
+def test_the_choices_in_force_name_the_claims_that_set_their_own_value(write_claim, header
+                                                                       ) -> None:
+    # Found from outside: the table listed 'mode calm' (a default) as in force beside a
+    # claim that ran 'wild', with nothing saying so, and no domain to tell two 'alpha's apart.
+    from audit import engine, spec
+    from audit.cache import Cache
+
+    body = """\
+id: wild-one
+kind: value
+seeds: 3
+conditions: {m: {solver: toy_normal, maps: [1], params: {mode: wild}}}
+condition: m
+metric: score
+expect: {range: [-100, 100], reason: r}
+"""
+    calm = body.replace("wild-one", "calm-one").replace("{mode: wild}", "{}")
+    claims = spec.load_claims([write_claim(header + body), write_claim(header + calm)])
+    results, _ = engine.verify(claims, cache=Cache(enabled=False), jobs=1)
+    (mode,) = [c for c in results.choices if c.name == "mode"]
+    assert mode.domain == "toy" and mode.value == "calm" and mode.set_by == ("wild-one",)

@@ -436,6 +436,8 @@ class ChoiceVM:
     value: str
     reason: str
     alternatives: str
+    domain: str = ""
+    set_by: str = ""  # "" or "set otherwise by 2 claims: a, b" (their own conditions' values)
 
 
 @dataclass(frozen=True)
@@ -551,6 +553,14 @@ def _doc_href(doc: str, out_dir: Path | None) -> str:
     if not out.is_relative_to(root):
         return target.as_uri()
     return Path(os.path.relpath(target, out)).as_posix()
+
+
+def _set_by_text(ids: Sequence[str]) -> str:
+    """Return "set otherwise by 2 claims: a, b" (at most five named), or ""."""
+    if not ids:
+        return ""
+    shown = ", ".join(ids[:5]) + (f" and {len(ids) - 5} more" if len(ids) > 5 else "")
+    return f"set otherwise by {_plural_count(len(ids), 'claim')}: {shown}"
 
 
 def _plural_count(n: int, noun: str) -> str:
@@ -1138,7 +1148,8 @@ def build_report(results: Results, runs: RunsTable | None, *,
     damaged = _count(results.cache.damaged)
     choices = tuple(
         ChoiceVM(name=ch.name, value=_plain_value(ch.value), reason=str(ch.reason or ""),
-                 alternatives=_plain_value(list(ch.alternatives)))
+                 alternatives=_plain_value(list(ch.alternatives)), domain=str(ch.domain or ""),
+                 set_by=_set_by_text(ch.set_by))
         for ch in results.choices
     )
     return ReportVM(
