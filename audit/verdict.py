@@ -75,6 +75,9 @@ BOOTSTRAP_T_MIN_RUNS = 10
 # A band decision is an equivalence test: "the 95 % interval lies inside the band" is TOST
 # with each one-sided test at (1 - CI_LEVEL) / 2 = 2.5 % (docs/statistics.md).
 TOST_ALPHA = (1 - CI_LEVEL) / 2
+# The level at which an interval disjoint from the band decides (5 %), as a decimal: the
+# float 1 - 0.95 is 0.050000000000000044, which results.json printed (found from outside).
+ALPHA_OUTSIDE = round(1 - CI_LEVEL, 12)
 POWER_TARGET = 0.8  # the power at which seeds-needed is quoted
 # A claim whose `missing: drop` left out more than this share of its runs is inconclusive:
 # what remains is no longer the sample the claim describes.
@@ -514,7 +517,7 @@ def adjust_parts(parts: Sequence[Part]) -> list[Part]:
     for part in parts:
         ev = part.evidence
         entries.append({"verdict": part.verdict, "p_outside": ev.p_outside,
-                        "alpha_outside": 1 - CI_LEVEL if ev.alpha_outside is None
+                        "alpha_outside": ALPHA_OUTSIDE if ev.alpha_outside is None
                         else ev.alpha_outside})
     _holm_downgrade(entries, "parts")
     out = []
@@ -656,7 +659,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
                **_resampling(ci),
                "exact": exact, "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
                "p_outside": None if exact else p_outside(estimate, ci, band),
-               "alpha_outside": 1 - CI_LEVEL,
+               "alpha_outside": ALPHA_OUTSIDE,
                "sd": _spread([sample])})
     if not exact:
         ev.update(_band_power(ci, band, sample.n_per_map, len(sample.values)))
@@ -743,7 +746,7 @@ def evaluate_comparison(
             v, _ = _decide_band(est, ici, iexact, band)
             it.update({"ci": ici.as_list(), "ci_method": ici.method, "verdict": v,
                        "p_outside": None if iexact else p_outside(est, ici, band),
-                       "alpha_outside": 1 - CI_LEVEL})
+                       "alpha_outside": ALPHA_OUTSIDE})
         _holm_downgrade(items, "items")
         verdict = combine([it["verdict"] for it in items])
         shown = f"[{band[0]:.6g}, {band[1]:.6g}]"
@@ -761,7 +764,7 @@ def evaluate_comparison(
                "exact": exact, "difference": diff, "per": block.per, "require": block.require,
                "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
                "p_outside": None if exact or block.require != "aggregate"
-               else p_outside(estimate, ci, band), "alpha_outside": 1 - CI_LEVEL,
+               else p_outside(estimate, ci, band), "alpha_outside": ALPHA_OUTSIDE,
                "seeds_needed": None})
     if block.require == "every" and not exact:
         tested = [it["p_outside"] for it in items if it.get("p_outside") is not None]
