@@ -986,6 +986,8 @@ def _internal_error(exc: BaseException) -> int:
         where = f"no traceback saved: {io.strerror or io}"
     _err(f"audit: internal error: {what[:300]} ({where}; this is a bug in audit or a plugin)")
     return ExitCode.INTERNAL
+
+
 # What click (through Typer's conversion) says a value should be -> the project's words.
 _TYPE_WORDS = {"valid integer": "an integer", "valid number": "a number",
                "valid boolean": "true or false"}
