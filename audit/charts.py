@@ -65,6 +65,9 @@ def band_figure(figure: FigureInput) -> Figure | None:
     difference: the difference, its CI and any band get an axis of their own on the right.
     """
     result, options = figure.result, figure.options
+    parts = result.evidence.get("parts") if result.kind == "all" else None
+    if parts:
+        return _parts_figure(parts, options)
     items = _items(result)
     band = result.band
     observed = result.observed
@@ -138,6 +141,66 @@ def band_figure(figure: FigureInput) -> Figure | None:
     if handles:  # an unlabelled plot gets no (empty) legend, and no matplotlib warning
         dax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 1.0),
                    handlelength=1.2, borderaxespad=0.2)
+    return fig
+
+
+def _parts_figure(parts: Any, options: Mapping[str, Any]) -> Figure | None:
+    """Plot an all-of claim one panel per part: its items, observed value ± CI and band.
+
+    One axis for every part put a distance, a difference of turns and published items on
+    one scale with no band (found from outside): each part has its own metric and band.
+    """
+    shown = [p for p in parts if p.get("observed") is not None or p.get("items")]
+    if not shown:
+        return None
+    size = options.get("size", (BAND_SIZE[0], 0.35 + 1.05 * len(shown)))
+    fig = new_figure(size, {"left": 0.13, "right": 0.72, "bottom": 0.06, "top": 0.97})
+    axes = fig.subplots(len(shown), 1, squeeze=False, gridspec_kw={"hspace": 0.9})[:, 0]
+    for ax, part in zip(axes, shown, strict=True):
+        # A significance part's items are each condition's values, its observed value their
+        # difference: the difference alone is drawn, against its band.
+        items = [] if part.get("kind") == "significance" else [
+            i for i in part.get("items") or () if finite(i.get("value")) is not None]
+        values = [float(i["value"]) for i in items]
+        ax.plot(range(len(items)), values, "o", ms=3, color=SERIES[0], zorder=3,
+                label="items" if items else None)
+        obs, ci, band = part.get("observed"), part.get("ci"), part.get("band")
+        x_obs = len(items) + 0.2
+        if obs is not None:
+            if ci:
+                ax.errorbar([x_obs], [obs], yerr=[[obs - ci[0]], [ci[1] - obs]], fmt="D",
+                            ms=3.5, color=INK, capsize=2, lw=1, zorder=4, label="observed ± CI")
+                values += list(ci)
+            else:
+                ax.plot([x_obs], [obs], "D", ms=3.5, color=INK, zorder=4, label="observed")
+            values.append(obs)
+        if band:
+            lo, hi = band
+            ymin, ymax = (min(values), max(values)) if values else (0.0, 1.0)
+            lo = lo if lo is not None else min(ymin, hi)
+            hi = hi if hi is not None else max(ymax, lo)
+            if hi == lo:
+                ax.axhline(lo, color=BAND, lw=1.5, alpha=0.7, zorder=1, label="band")
+            else:
+                ax.axhspan(lo, hi, color=BAND, alpha=0.14, lw=0, zorder=1, label="band")
+            values += [lo, hi]
+        if values:
+            span = (max(values) - min(values)) or max(abs(max(values)), 1.0)
+            ax.set_ylim(min(values) - 0.15 * span, max(values) + 0.15 * span)
+        ax.set_xlim(-0.6, x_obs + 0.6)
+        ax.set_xticks([])
+        ax.ticklabel_format(axis="y", useOffset=False)
+        ax.set_title(short(str(part.get("label") or ""), 60), fontsize=7, loc="left")
+        ax.set_ylabel(short(str(part.get("metric") or ""), 12))
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    if handles:
+        axes[0].legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 1.0),
+                       handlelength=1.2, borderaxespad=0.2)
     return fig
 
 

@@ -201,10 +201,25 @@ def _band_result(result: FigureResult) -> FigureResult:
     Its cache key names exactly this, so a change elsewhere in the result (the family's
     adjusted p, a finding) leaves the band plot served from the cache.
     """
+    parts = result.evidence.get("parts") if result.kind == "all" else None
+    # An all-of claim's parts read different metrics against different bands: each gets a
+    # panel of its own, so its data (and nothing else of the evidence) is the plot's input.
+    evidence = MappingProxyType({"parts": [_part_drawn(p) for p in parts]}) if parts else _EMPTY
     return FigureResult(kind=result.kind, verdict=None, metric=result.metric,
                         unit=result.unit, observed=result.observed,
                         published=result.published, band=result.band, ci=result.ci,
-                        items=result.items, evidence=_EMPTY)
+                        items=result.items, evidence=evidence)
+
+
+def _part_drawn(part: Mapping[str, Any]) -> dict[str, Any]:
+    """Return what an all-of claim's band panel draws of one part (its JSON form)."""
+    ci = (part.get("evidence") or {}).get("ci")
+    return {"label": part.get("label"), "kind": part.get("kind"),
+            "metric": part.get("metric"), "observed": part.get("observed"),
+            "published": part.get("published"), "band": part.get("band"),
+            "ci": ci if ci and None not in ci else None,
+            "items": [{"label": i.get("label"), "condition": i.get("condition"),
+                       "value": i.get("value")} for i in part.get("items") or ()]}
 
 
 def _run(key: str, seed: int | None, outcome: RunRecord | None) -> FigureRun:

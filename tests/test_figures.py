@@ -497,6 +497,31 @@ def test_band_plots_items_against_the_band_and_nothing_without_data():
     assert band_figure(_input("band")) is None
 
 
+def test_an_all_of_claims_band_plot_gives_each_part_its_own_panel_and_band():
+    # Found from outside: one axis held a distance (18.73), a difference of turns (-1) and
+    # published items, with no band drawn.
+    from audit.charts import band_figure
+    from audit.figures import _band_result
+
+    parts = [
+        {"label": "distance", "kind": "value", "metric": "distance", "observed": 18.73,
+         "band": [18.0, 19.0], "evidence": {"ci": [18.73, 18.73]},
+         "items": [{"label": "map 1", "condition": "pi", "value": 18.73}]},
+        {"label": "turns", "kind": "comparison", "metric": "turns", "observed": -1.0,
+         "band": [None, 0.0], "evidence": {"ci": [-1.5, -0.5]},
+         "items": [{"label": "map 1 vs a", "condition": "a", "value": -1.0}]},
+    ]
+    result = _band_result(_result(kind="all", items=ITEMS, evidence={"parts": parts}))
+    assert [p["metric"] for p in result.evidence["parts"]] == ["distance", "turns"]
+    fig = band_figure(_input("band", result=result))
+    assert len(fig.axes) == 2
+    for ax, want in zip(fig.axes, ((18.0, 19.0), (None, 0.0)), strict=True):
+        (span,) = list(ax.patches)  # the band, shaded in every panel
+        low, high = span.get_y(), span.get_y() + span.get_height()
+        assert want[1] == high and (want[0] is None or want[0] == low)
+    assert [ax.get_ylabel() for ax in fig.axes] == ["distance", "turns"]
+
+
 def test_band_ticks_read_the_values_not_an_offset():
     # Found from outside: a length of exactly 24 in a band [23.995, 24.005] was drawn with
     # ticks -0.005..0.005 and an offset "+2.4e1" cut off at the top: it read as about 0.
