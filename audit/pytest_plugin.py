@@ -45,6 +45,23 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                          "claims over processes).")
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    """Refuse an unusable `--audit-seeds` once, at start-up (pytest exits 4)."""
+    if not config.getoption("audit", default=False):
+        return
+    seeds = config.getoption("audit_seeds")
+    if seeds is not None and not 1 <= seeds <= 1000:
+        # Found from outside: 0 errored every claim, deterministic ones too, with 3 442
+        # lines of traceback naming '--seeds'.
+        raise pytest.UsageError(f"'--audit-seeds' must be between 1 and 1000 (got {seeds})")
+    config.stash[_SEEN_IDS] = {}
+
+
+# Claim id -> where it was first collected: ids are unique across files, as `audit verify`
+# requires (the plugin ran two files of one id as two passing items).
+_SEEN_IDS = pytest.StashKey[dict[str, str]]()
+
+
 def pytest_collect_file(file_path: Path, parent: pytest.Collector) -> AuditFile | None:
     """Collect a claim file when `--audit` is on."""
     if not parent.config.getoption("audit"):
@@ -81,6 +98,16 @@ class AuditFile(pytest.File):
             raise _SpecFailure("\n".join(exc.lines())) from None
         except AuditError as exc:
             raise _SpecFailure(one_line(exc)) from None
+        seen = self.config.stash.get(_SEEN_IDS, None)
+        if seen is not None:
+            here = self.path.resolve()
+            dupes = [f"{c.file}:{c.line}: id: expected an id unique across claim files, got "
+                     f"{c.id!r}, already used at {seen[c.id]}" for c in claims
+                     if c.id in seen and not seen[c.id].startswith(f"{here}:")]
+            if dupes:
+                raise _SpecFailure("\n".join(dupes))
+            for c in claims:
+                seen.setdefault(c.id, f"{here}:{c.line}")
         return [ClaimItem.from_parent(self, name=c.id, claim=c) for c in claims]
 
     def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException]) -> str:  # type: ignore[override]
@@ -132,6 +159,14 @@ class ClaimItem(pytest.Item):
         if isinstance(excinfo.value, ClaimFailed | ClaimError):
             return f"{self.claim.file}:{self.claim.line}: {self.name}: {excinfo.value}"
         return super().repr_failure(excinfo, style=style)
+
+    def _repr_failure_py(self, excinfo: pytest.ExceptionInfo[BaseException],
+                         style: Any = None) -> Any:
+        # A setup error is reported through this, not `repr_failure`: a claim that could
+        # not be evaluated printed ~530 lines of pytest's own frames (found from outside).
+        if isinstance(excinfo.value, ClaimFailed | ClaimError):
+            return self.repr_failure(excinfo)
+        return super()._repr_failure_py(excinfo, style=style)
 
     def reportinfo(self) -> tuple[Path, int, str]:
         """Name the claim's file and line in reports."""

@@ -7,6 +7,11 @@ from pathlib import Path
 
 import pytest
 
+# Imported here, in the outer session: pytester's in-process runs drop the modules an inner
+# run imported, so each inner run would import PyYAML afresh, while libyaml's C parser (an
+# extension module, never re-initialised) keeps emitting the first import's event classes,
+# which the new composer does not recognise (this file alone failed 3 tests that way).
+import audit.documents  # noqa: F401
 from audit import pytest_plugin
 from audit.results import ClaimResult
 
@@ -70,6 +75,30 @@ def test_error_verdict_is_an_error(pytester: pytest.Pytester, claims_dir: Path) 
     (claims_dir / "err.yaml").write_text(text, encoding="utf-8")
     result = pytester.runpytest("--audit", "claims/err.yaml")
     result.assert_outcomes(errors=1)
+    # Found from outside: the error printed ~530 lines of pytest's own frames.
+    out = result.stdout.str()
+    assert "err.yaml:1: toy-err: " in out and "_pytest" not in out
+    assert len(out.splitlines()) < 20
+
+
+def test_one_id_in_two_files_is_a_collection_error(pytester: pytest.Pytester,
+                                                   claims_dir: Path) -> None:
+    # Found from outside: two files of one id ran as two passing items, where `audit
+    # verify` refuses them.
+    (claims_dir / "again.yaml").write_text(_claim("toy-good", 12.5), encoding="utf-8")
+    result = pytester.runpytest("--audit", "claims/good.yaml", "claims/again.yaml")
+    result.assert_outcomes(errors=1)
+    result.stdout.fnmatch_lines(["*again.yaml:1: id: expected an id unique across claim "
+                                 "files, got 'toy-good', already used at *good.yaml:1*"])
+
+
+@pytest.mark.parametrize("seeds", ["0", "-3", "1001"])
+def test_unusable_audit_seeds_are_one_usage_error(pytester: pytest.Pytester, claims_dir: Path,
+                                                  seeds: str) -> None:
+    # Found from outside: --audit-seeds 0 errored every claim with 3 442 lines of traceback.
+    result = pytester.runpytest("--audit", "claims", f"--audit-seeds={seeds}")
+    assert result.ret == pytest.ExitCode.USAGE_ERROR
+    result.stderr.fnmatch_lines([f"*'--audit-seeds' must be between 1 and 1000 (got {seeds})*"])
 
 
 def test_invalid_file_is_a_collection_error(pytester: pytest.Pytester,
