@@ -493,7 +493,11 @@ def schema(
     if out is None:
         sys.stdout.write(text)
     else:
-        out.write_text(text, encoding="utf-8")
+        try:
+            out.write_text(text, encoding="utf-8")
+        except OSError as exc:  # a missing folder, a folder, no permission: the user's path
+            raise UsageError(f"'--out' must be a file path that can be written (got "
+                             f"{str(out)!r}: {exc.strerror or exc})") from None
     return ExitCode.OK
 
 

@@ -435,6 +435,9 @@ def _execute_dask(tasks: list[tuple], scheduler: str, n_jobs: int,
             except OSError as exc:
                 raise UsageError(f"'--scheduler' must be a reachable Dask scheduler "
                                  f"(got {scheduler!r}: {exc})") from exc
+            except (ValueError, TypeError) as exc:  # not an address at all ('bogus')
+                raise UsageError(f"'--scheduler' must be 'local' or a scheduler address "
+                                 f"such as tcp://host:8786 (got {scheduler!r}: {exc})") from exc
         check_workers(client, list(modules), ship=ship)
         futures = {client.submit(_run_chunk, *t, pure=False): t for t in tasks}
         for fut in as_completed(futures):

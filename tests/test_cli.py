@@ -803,3 +803,21 @@ def test_an_option_value_of_the_wrong_type_is_one_project_line(args: list[str], 
     assert cli.main(["verify", str(TOY), *args]) == ExitCode.USAGE
     err = capsys.readouterr().err
     assert needle in err and "Invalid value" not in err
+
+
+@pytest.mark.parametrize("where", ["missing/x.json", "."])
+def test_schema_into_an_unwritable_path_is_a_usage_error(where: str, tmp_path: Path,
+                                                        capsys) -> None:
+    # Found from outside: an internal error (exit 3, a crash file) for a mistyped path.
+    assert cli.main(["schema", "--out", str(tmp_path / where)]) == ExitCode.USAGE
+    assert "'--out' must be a file path that can be written" in capsys.readouterr().err
+
+
+def test_a_scheduler_that_is_no_address_is_a_usage_error(tmp_path: Path, capsys) -> None:
+    # Found from outside: '--scheduler bogus' was "internal error: ValueError: missing port".
+    code = cli.main(["verify", str(TOY), "--out", str(tmp_path / "r"), "--no-cache",
+                     "--scheduler", "bogus"])
+    assert code == ExitCode.USAGE
+    err = capsys.readouterr().err
+    assert "'--scheduler' must be 'local' or a scheduler address" in err
+    assert "internal error" not in err
