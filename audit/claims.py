@@ -173,6 +173,18 @@ class Condition(_Model):
     seeds: Seeds | None = Field(None, description="Seeds per instance (stochastic solvers only).")
     label: Short | None = Field(None, description="Human label, e.g. 'A* (8 actions)'.")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _one_list_of_instances(cls, data: Any) -> Any:
+        # Both spellings at once read as "unknown field 'maps'" (found from outside); they
+        # are one field, given once.
+        if isinstance(data, dict) and sum(k in data for k in INSTANCES_ALIASES) > 1:
+            given = [k for k in INSTANCES_ALIASES if k in data]
+            raise _spec_error("exactly one of " + " or ".join(f"'{k}'" for k in
+                              INSTANCES_ALIASES) + " (one field, two spellings)",
+                              f"both {given[0]!r} and {given[1]!r}")
+        return data
+
 
 class Item(_Model):
     """One published per-item number (consistency claims)."""

@@ -429,6 +429,12 @@
   expect: "no 'direction' with expect: not significant"
   category: model
   defect: a direction on a claim of no difference (was ignored silently)
+- file: maps-and-instances.yaml
+  line: 9
+  field: conditions.m
+  expect: "exactly one of 'instances' or 'maps'"
+  category: model
+  defect: both spellings of the instances field (read as "unknown field 'maps'")
 - file: alpha-one.yaml
   line: 15
   field: alpha
