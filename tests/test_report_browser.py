@@ -190,6 +190,10 @@ def test_phone_width_has_no_horizontal_overflow(browser: webdriver.Chrome, repor
     wrap = browser.find_element(By.CSS_SELECTOR, "#claims .table-wrap")
     assert browser.execute_script("return arguments[0].scrollWidth <= arguments[0].clientWidth",
                                   wrap)
+    # So does the choices table (found from outside: its reasons were scrolled off-screen).
+    choices = browser.find_element(By.CSS_SELECTOR, "#choices .table-wrap")
+    assert browser.execute_script("return arguments[0].scrollWidth <= arguments[0].clientWidth",
+                                  choices)
     # Every cell of it is inside the viewport, its label shown above its value.
     right = browser.execute_script(
         "return Math.max(...[...document.querySelectorAll('#claims td')]"
