@@ -192,4 +192,6 @@ def summary(result: ClaimResult) -> str:
         parts.append(f"interval {_num(ev.ci)}")
     if ev.p_value is not None:
         parts.append(f"p = {_num(ev.p_value)}")
+    if result.reason:  # why: what did not decide it, the seeds that would (found from outside)
+        parts.append(f"because {result.reason}")
     return "; ".join(parts)

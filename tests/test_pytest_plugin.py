@@ -132,3 +132,15 @@ def test_summary_formats_intervals_and_p() -> None:
          "evidence": {"ci": [0.0123456, 0.0456789], "p_value": 0.0312}}))
     assert text == ("inconclusive (expected reproduced); observed 0.02974; band [0, 0.05]; "
                     "interval [0.01235, 0.04568]; p = 0.0312")
+
+
+def test_summary_says_why_an_inconclusive_claim_is_undecided() -> None:
+    # Found from outside: an inconclusive failure was one line of numbers, without the
+    # reason or the seeds that would decide that the report gives.
+    text = pytest_plugin.summary(ClaimResult.from_json(
+        {"id": "c", "verdict": "inconclusive", "expected_verdict": "reproduced",
+         "observed": 0.5, "band": [0.0, 1.0], "evidence": {"ci": [0.2, 1.2]},
+         "reason": "95 % CI [0.2, 1.2] straddles the band [0, 1]; about 9 seeds per map "
+                   "give 80% power to decide"}))
+    assert text.endswith("; because 95 % CI [0.2, 1.2] straddles the band [0, 1]; about 9 "
+                         "seeds per map give 80% power to decide")
