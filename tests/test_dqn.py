@@ -188,10 +188,11 @@ def test_products_sum_in_the_stated_order(shape: tuple[int, int, int]) -> None:
     dqn_module._matmul_k(a, b, out)
     assert np.array_equal(out, want)
     assert np.allclose(out, a.astype(np.float64) @ b, rtol=0, atol=1e-5)
-    at = np.ascontiguousarray(a.T)  # (k, n): at.T @ (n, m) is a @ (n-row) product
+    # The update's h1.T @ d2: the rows kernel on the transpose, the same stated order.
+    at = np.ascontiguousarray(a.T)  # (k, n): at.T @ (k, m) is a @ (k, m)
     c = rng.standard_normal((k, m)).astype(np.float32)
     tn = np.empty((n, m), np.float32)
-    dqn_module._matmul_tn_k(at, c, tn)
+    dqn_module._matmul_rows_k(dqn_module._transpose_k(at), c, tn)
     assert np.array_equal(tn, _fixed_order_product(a, c))
     assert all(dqn_module._entry_k(a, i, b, j) == want[i, j]
                for i in range(n) for j in range(m))

@@ -470,29 +470,6 @@ def _entry_k(a, i, b, j):  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
-def _matmul_tn_k(a, b, out):  # pragma: no cover - compiled
-    # out = a.T @ b: out[c, j] sums a[i, c] * b[i, j] over i in the order above
-    n_i, n_j = a.shape[0], b.shape[1]
-    i8 = n_i - n_i % 8
-    for c in range(a.shape[1]):
-        for j in range(n_j):
-            out[c, j] = 0.0
-    for i in range(0, i8, 8):
-        for c in range(a.shape[1]):
-            x0, x1, x2, x3 = a[i, c], a[i + 1, c], a[i + 2, c], a[i + 3, c]
-            x4, x5, x6, x7 = a[i + 4, c], a[i + 5, c], a[i + 6, c], a[i + 7, c]
-            for j in range(n_j):
-                out[c, j] += _block8(x0, x1, x2, x3, x4, x5, x6, x7, b[i, j], b[i + 1, j],
-                                     b[i + 2, j], b[i + 3, j], b[i + 4, j], b[i + 5, j],
-                                     b[i + 6, j], b[i + 7, j])
-    for i in range(i8, n_i):
-        for c in range(a.shape[1]):
-            x = a[i, c]
-            for j in range(n_j):
-                out[c, j] += x * b[i, j]
-
-
-@njit(cache=True, error_model="numpy")
 def _relu_back_k(delta, h):  # pragma: no cover - compiled
     for i in range(delta.shape[0]):
         for c in range(delta.shape[1]):
@@ -558,7 +535,7 @@ def _update_k(theta, target, grad, m, v, t, sizes, fidx, fval, s_b, a_b, r_b, s2
             d2[i, c] = g * w3[c, a]
             if not h2[i, c] > 0.0:
                 d2[i, c] = 0.0
-    _matmul_tn_k(h1, d2, g2)
+    _matmul_rows_k(_transpose_k(h1), d2, g2)  # h1.T @ d2, summed over the batch in order
     _colsum_k(d2, gb2)
     d1 = np.empty_like(h1)
     _matmul_k(d2, _transpose_k(w2), d1)
