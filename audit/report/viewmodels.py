@@ -14,6 +14,7 @@ from __future__ import annotations
 import base64
 import json
 import math
+import numbers
 import os
 import re
 from collections.abc import Iterator, Mapping, Sequence
@@ -139,10 +140,7 @@ def fmt_interval(lo: Any, hi: Any, digits: int = 4) -> str:
     def end(x: Any, d: int) -> str:
         return "—" if _is_missing(x) else fmt_num(x, d)
 
-    d = digits
-    while d < 12 and not _is_missing(lo) and not _is_missing(hi) and lo != hi \
-            and end(lo, d) == end(hi, d):
-        d += 1
+    d = resolving_digits(lo, hi, digits=digits)
     return f"[{end(lo, d)}, {end(hi, d)}]"
 
 
@@ -213,8 +211,8 @@ def _flat_numbers(values: Any) -> Iterator[Any]:
     for v in values:
         if isinstance(v, list | tuple):
             yield from _flat_numbers(v)
-        elif (isinstance(v, int | float) and not isinstance(v, bool) and not _is_missing(v)
-              and math.isfinite(v)):
+        elif (isinstance(v, numbers.Real) and not isinstance(v, bool) and not _is_missing(v)
+              and math.isfinite(v)):  # NumPy scalars too, as fmt_interval gets them
             yield v
 
 
