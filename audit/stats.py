@@ -51,6 +51,7 @@ __all__ = [
     "stratum_weights",
     "studentized_interval",
     "tost_power",
+    "variance_df",
 ]
 
 AGGREGATES: dict[str, Callable[..., Any]] = {
@@ -730,6 +731,26 @@ def stratified_proportion_interval(cells: Sequence[np.ndarray], *, level: float 
                     f"size {n_eff:.3g} from {n:.0f} runs)")
 
 
+def variance_df(x: np.ndarray) -> float:
+    """Return the degrees of freedom of x's sample variance, allowing for its kurtosis.
+
+    Var(s^2) = sigma^4 (2/(n-1) + kappa/n) for excess kurtosis kappa, so a variance is worth
+    2 / (2/(n-1) + kappa/n) degrees of freedom: n - 1 for normal data, far fewer for runs
+    that mostly agree with a few far off (29 seeds at 1 and one at 0.9: about 2). The sample
+    kurtosis (moment estimator) stands in for kappa; the result lies in [1, n - 1], n - 1
+    where the sample has no spread or lighter tails than the normal.
+    """
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    centred = x - x.mean()
+    m2 = float(np.mean(centred ** 2))
+    if n < 2 or m2 == 0:
+        return float(max(n - 1, 1))
+    kappa = float(np.mean(centred ** 4)) / m2 ** 2 - 3.0
+    v = 2.0 / (n - 1) + kappa / n
+    return float(min(max(2.0 / v, 1.0), n - 1)) if v > 0 else float(n - 1)
+
+
 def fraction_interval(cells: Sequence[np.ndarray], *, level: float = 0.95) -> Interval:
     """Return the Korn–Graubard interval of a mean of per-run success fractions.
 
@@ -741,7 +762,9 @@ def fraction_interval(cells: Sequence[np.ndarray], *, level: float = 0.95) -> In
     Clopper–Pearson interval is taken (Korn & Graubard 1998, the NCHS standard for survey
     proportions). Unlike the t-interval it is skewed towards 1/2 near 0 and 1, where a few
     seeds' fractions are skewed: at 5 seeds whose policies succeed with Beta(9, 1)
-    probabilities it covers 94 % where t covers 89 % (docs/statistics.md).
+    probabilities it covers 94 % where t covers 89 % (docs/statistics.md). Each map's df is
+    that of its variance under the seeds' own kurtosis (`variance_df`), not n - 1: where
+    most seeds succeed always and a few fall short, s^2 rests on those few.
     """
     from scipy import stats as sps
 
@@ -755,7 +778,8 @@ def fraction_interval(cells: Sequence[np.ndarray], *, level: float = 0.95) -> In
     var = float(terms.sum())
     if var == 0 or not 0 < p < 1:
         return Interval(math.nan, math.nan, "Korn-Graubard (no spread within a map)")
-    df = var ** 2 / float(np.sum(terms ** 2 / (sizes - 1)))
+    dfs = np.array([variance_df(c) for c in cells])
+    df = var ** 2 / float(np.sum(terms ** 2 / dfs))
     tail = (1 - level) / 2
     ratio = float(sps.norm.ppf(1 - tail) / sps.t.ppf(1 - tail, df))
     n_kg = p * (1 - p) / var * ratio ** 2

@@ -52,7 +52,10 @@ GAMMA_SHAPE = 4.0
 # reaches the goal always with probability `always`, else with a Beta(a, b) probability.
 # The claims' most skewed samples are of this shape (`--skewness`: 14 runs at 1, one below).
 ROLLOUTS = 100
-FRACTIONS = {"fraction": (0.0, 9.0, 1.0), "fraction at 1": (0.6, 2.0, 2.0)}
+# "fraction mostly 1" is the library's 13-14 of 15 seeds at 1 (its cells come last in the
+# table's order of running, so adding them moved no other cell's replicates).
+FRACTIONS = {"fraction": (0.0, 9.0, 1.0), "fraction at 1": (0.6, 2.0, 2.0),
+             "fraction mostly 1": (0.9, 9.0, 1.0)}
 MC_Z = 2.576  # a cell is settled once its 99 % Monte-Carlo range clears its target's edges
 
 
@@ -281,24 +284,7 @@ def cells(quick: bool = False) -> Iterator[Cell]:
                                                     *FRACTIONS)
                           or (not varied and dist == "bernoulli")):
                 continue
-            what = "success rate" if dist == "bernoulli" else how
-            if dist == "bernoulli":
-                what += (", p uniform on [0.05, 0.95] per map" if varied else
-                         f", p = {BERNOULLI_P[0]} fixed")
-            if dist == "gamma":
-                what += f" (shape {GAMMA_SHAPE:g}, skewness {2 / math.sqrt(GAMMA_SHAPE):g})"
-            shown = dist
-            if dist in FRACTIONS:
-                always, a, b = FRACTIONS[dist]
-                what += f" of success fractions ({ROLLOUTS} rollouts each)"
-                shown = (f"policy success Beta({a:g}, {b:g})" +
-                         (f", or 1 in {always:.0%} of seeds" if always else ""))
-            fixed_p = dist == "bernoulli" and not varied
-            yield Cell("coverage of the 95 % interval", f"{what}, {shown}, {seeds} seeds x "
-                       f"{maps} map{'s' * (maps > 1)}",
-                       "reported (saw-tooth in p)" if fixed_p else "93-97 %",
-                       None if fixed_p else (0.93, 0.97),
-                       _coverage(dist, how, seeds, maps, varied))
+            yield _coverage_cell(dist, how, seeds, maps, varied)
     for kind in ("value",) if quick else ("value", "comparison"):
         for seeds in seeds_list:
             for where, truth, counted in (("inside (at the centre)", 0.0, "not reproduced"),
@@ -307,6 +293,30 @@ def cells(quick: bool = False) -> Iterator[Cell]:
                 yield Cell(f"verdict errors of {kind} claims (band ±1, run sd 2)",
                            f"truth {where}, {seeds} seeds: {counted}", "<= 5 %",
                            (None, 0.05), _band(kind, seeds, truth, counted))
+    if not quick:
+        for seeds in seeds_list:
+            yield _coverage_cell("fraction mostly 1", "mean", seeds, 1, False)
+
+
+def _coverage_cell(dist: str, how: str, seeds: int, maps: int, varied: bool) -> Cell:
+    """Return the coverage cell of an aggregate `how` of `dist` runs."""
+    what = "success rate" if dist == "bernoulli" else how
+    if dist == "bernoulli":
+        what += (", p uniform on [0.05, 0.95] per map" if varied else
+                 f", p = {BERNOULLI_P[0]} fixed")
+    if dist == "gamma":
+        what += f" (shape {GAMMA_SHAPE:g}, skewness {2 / math.sqrt(GAMMA_SHAPE):g})"
+    shown = dist
+    if dist in FRACTIONS:
+        always, a, b = FRACTIONS[dist]
+        what += f" of success fractions ({ROLLOUTS} rollouts each)"
+        shown = (f"policy success Beta({a:g}, {b:g})" +
+                 (f", or 1 in {always:.0%} of seeds" if always else ""))
+    fixed_p = dist == "bernoulli" and not varied
+    return Cell("coverage of the 95 % interval", f"{what}, {shown}, {seeds} seeds x "
+                f"{maps} map{'s' * (maps > 1)}",
+                "reported (saw-tooth in p)" if fixed_p else "93-97 %",
+                None if fixed_p else (0.93, 0.97), _coverage(dist, how, seeds, maps, varied))
 
 
 def _count(fn: Callable[[int], bool], start: int, stop: int, offset: int) -> int:
@@ -359,6 +369,9 @@ def merged(recorded: list[dict[str, Any]], fresh: list[dict[str, Any]]) -> list[
     key = lambda r: (r["section"], r["label"])  # noqa: E731
     rows = {**{key(r): r for r in recorded}, **{key(r): r for r in fresh}}
     order = [(c.section, c.label) for c in cells()]
+    # Shown by section (in the order sections first appear), each in the order of running.
+    sections = list(dict.fromkeys(s for s, _ in order))
+    order.sort(key=lambda k: sections.index(k[0]))
     return [rows[k] for k in order if k in rows]
 
 
@@ -468,7 +481,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.recorded:
         rows = merged(json.loads(args.recorded.read_text(encoding="utf-8"))["rows"], fresh)
     else:
-        rows = fresh
+        rows = merged([], fresh)
     text = table(rows)
     print(text)
     judged = [r for r in rows if not r["target"].startswith("reported")]

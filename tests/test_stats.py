@@ -371,9 +371,10 @@ def test_fraction_interval_is_clopper_pearson_at_the_df_adjusted_effective_n() -
     x = np.array([0.97, 0.81, 0.93, 0.99, 0.62])
     ci = stats.fraction_interval([x])
     p, var = x.mean(), x.var(ddof=1) / x.size
-    n_kg = p * (1 - p) / var * (sps.norm.ppf(0.975) / sps.t.ppf(0.975, 4)) ** 2
+    df = stats.variance_df(x)
+    n_kg = p * (1 - p) / var * (sps.norm.ppf(0.975) / sps.t.ppf(0.975, df)) ** 2
     assert (ci.low, ci.high) == pytest.approx(proportion_confint(p * n_kg, n_kg, method="beta"))
-    assert ci.df == pytest.approx(4) and ci.method.startswith("Korn-Graubard")
+    assert ci.df == pytest.approx(df) and ci.method.startswith("Korn-Graubard")
     # Skewed towards 1/2, as the fractions are: the lower side is the longer.
     assert p - ci.low > ci.high - p
 
@@ -419,6 +420,39 @@ def test_fraction_interval_covers_skewed_success_fractions_at_five_seeds() -> No
         kg += ci.low <= 0.9 <= ci.high
         t += tci.low <= 0.9 <= tci.high
     assert 0.93 <= kg / reps <= 0.97 and t / reps < 0.91
+
+
+def test_variance_df_is_n_minus_1_for_normal_runs_and_few_where_few_runs_differ() -> None:
+    rng = np.random.default_rng(5)
+    assert stats.variance_df(rng.normal(size=4000)) == pytest.approx(3999, rel=0.1)
+    # 29 runs at 1 and one at 0.9: m4 / m2^2 = (n^2 - 3n + 3) / (n - 1), so an excess
+    # kurtosis of 25.0 and 2 / (2/29 + 25.0/30) = 2.2 degrees of freedom.
+    kappa = (30 ** 2 - 3 * 30 + 3) / 29 - 3
+    assert stats.variance_df(np.r_[np.ones(29), 0.9]) == pytest.approx(2 / (2 / 29 + kappa / 30))
+    assert stats.variance_df(np.full(6, 0.5)) == 5
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.floats(-1e6, 1e6), min_size=2, max_size=40))
+def test_variance_df_lies_between_one_and_n_minus_one(values) -> None:
+    assert 1.0 <= stats.variance_df(np.array(values)) <= len(values) - 1
+
+
+def test_fraction_interval_covers_where_most_seeds_always_succeed() -> None:
+    # 90 % of seeds' policies always succeed, the rest with a Beta(9, 1) probability (the
+    # claims' own most skewed samples: 13-14 of 15 seeds at 1). With n - 1 degrees of
+    # freedom for the variance of so few deficits, 30 seeds covered 89-91 %.
+    rng = np.random.default_rng(8)
+    covered = spread = 0
+    while spread < 800:
+        q = np.where(rng.random(30) < 0.9, 1.0, rng.beta(9, 1, 30))
+        x = rng.binomial(100, q) / 100
+        if stats.is_binary(x):
+            continue  # every run 0 or 1: the 0/1 interval's case
+        ci = stats.fraction_interval([x])
+        spread += 1
+        covered += ci.low <= 0.99 <= ci.high
+    assert covered / spread >= 0.94
 
 
 def test_t_interval_covers_at_five_seeds() -> None:
