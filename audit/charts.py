@@ -48,6 +48,12 @@ BAND_SIZE = (4.0, 1.6)
 BAND_MARGINS = {"left": 0.13, "right": 0.72, "bottom": 0.3, "top": 0.95}
 
 
+
+def _yerr(observed: float, lo: float, hi: float) -> list[list[float]]:
+    """Return matplotlib's error bars of an interval, none negative."""
+    # A bootstrap interval need not hold its estimate, and matplotlib refuses a negative bar.
+    return [[max(observed - lo, 0.0)], [max(hi - observed, 0.0)]]
+
 def _items(result: FigureResult) -> list[dict[str, Any]]:
     """Return the outcome's items that carry a finite numeric value."""
     out = []
@@ -96,7 +102,7 @@ def band_figure(figure: FigureInput) -> Figure | None:
         label = "a − b" if own_axis else "observed"
         if ci is not None:
             lo, hi = ci
-            dax.errorbar([x_obs], [observed], yerr=[[observed - lo], [hi - observed]], fmt="D",
+            dax.errorbar([x_obs], [observed], yerr=_yerr(observed, lo, hi), fmt="D",
                          ms=4, color=INK, capsize=2.5, lw=1, zorder=4, label=f"{label} ± CI")
             values += [lo, hi]
         else:
@@ -168,7 +174,7 @@ def _parts_figure(parts: Any, options: Mapping[str, Any]) -> Figure | None:
         x_obs = len(items) + 0.2
         if obs is not None:
             if ci:
-                ax.errorbar([x_obs], [obs], yerr=[[obs - ci[0]], [ci[1] - obs]], fmt="D",
+                ax.errorbar([x_obs], [obs], yerr=_yerr(obs, *ci), fmt="D",
                             ms=3.5, color=INK, capsize=2, lw=1, zorder=4, label="observed ± CI")
                 values += list(ci)
             else:

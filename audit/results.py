@@ -264,8 +264,11 @@ class Evidence(Record):
     deterministic: bool | None = None
     seeds_run: int | None = None  # the fewest runs on any instance
     n: int | None = None
-    dropped_runs: int | None = None  # runs without a finite value (`missing: drop`)
+    dropped_runs: int | None = None  # runs without a finite value, every condition's
+    # The largest share of one condition's runs dropped, and that condition: a share pooled
+    # over the conditions would hide one that lost a third of its runs.
     dropped_share: float | None = None
+    dropped_condition: str | None = None
     # continuous | count | binary | fraction, or "<declared>, every run 0 or 1: as binary"
     metric_kind: str | None = None
     # the estimate and its interval

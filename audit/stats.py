@@ -43,6 +43,8 @@ __all__ = [
     "power",
     "proportion_interval",
     "quantile_mc_range",
+    "sd_band_power",
+    "seeds_for",
     "seeds_for_power",
     "seeds_for_tost",
     "stratified_permutation_test",
@@ -698,7 +700,15 @@ def proportion_interval(successes: int, n: int, *, level: float = 0.95,
 
     lo, hi = proportion_confint(int(successes), int(n), alpha=1 - level, method=method)
     name = {"wilson": "Wilson", "beta": "Clopper-Pearson"}.get(method, method)
-    return Interval(float(lo), float(hi), name)
+    return Interval(*_holding(lo, hi, successes / n), name)
+
+
+def _holding(lo: float, hi: float, p: float) -> tuple[float, float]:
+    """Return a rate's interval inside [0, 1] and holding the rate itself.
+
+    statsmodels' Wilson gives 20/20 an upper end of 0.9999999999999999, below the rate.
+    """
+    return max(0.0, min(float(lo), p)), min(1.0, max(float(hi), p))
 
 
 def stratified_proportion_interval(cells: Sequence[np.ndarray], *, level: float = 0.95
@@ -727,7 +737,7 @@ def stratified_proportion_interval(cells: Sequence[np.ndarray], *, level: float 
     from statsmodels.stats.proportion import proportion_confint
 
     lo, hi = proportion_confint(x / n * n_eff, n_eff, alpha=1 - level, method="wilson")
-    return Interval(float(lo), float(hi), f"Wilson, stratified by map (effective sample "
+    return Interval(*_holding(lo, hi, x / n), f"Wilson, stratified by map (effective sample "
                     f"size {n_eff:.3g} from {n:.0f} runs)")
 
 
@@ -786,8 +796,8 @@ def fraction_interval(cells: Sequence[np.ndarray], *, level: float = 0.95) -> In
     k = p * n_kg
     lo = float(sps.beta.ppf(tail, k, n_kg - k + 1))
     hi = float(sps.beta.ppf(1 - tail, k + 1, n_kg - k))
-    return Interval(lo, hi, f"Korn-Graubard (Clopper-Pearson at effective sample size "
-                    f"{n_kg:.3g}, df {df:.3g})", df)
+    return Interval(*_holding(lo, hi, p), f"Korn-Graubard (Clopper-Pearson at effective "
+                    f"sample size {n_kg:.3g}, df {df:.3g})", df)
 
 
 def _cell_variance(cell: np.ndarray, binary: bool) -> float:
@@ -995,6 +1005,25 @@ def tost_power(n: int, margin: float, sd: float, *, alpha: float = 0.025, shift:
     return float(max(0.0, upper + lower - 1.0))
 
 
+def sd_band_power(n: int, low: float, high: float, sd: float, *, alpha: float = 0.025,
+                  strata: int = 1) -> float:
+    """Return the power of "the chi-square interval of the pooled sd lies in [low, high]".
+
+    With n runs in each of `strata` strata the pooled variance has df = strata (n - 1) and
+    s^2 = sd^2 X / df, X ~ chi-square(df): the interval [s sqrt(df/q_hi), s sqrt(df/q_lo)]
+    is inside the band exactly when q_hi (low/sd)^2 <= X <= q_lo (high/sd)^2 (normal runs).
+    """
+    from scipy import stats as sps
+
+    df = strata * (n - 1)
+    if df < 1 or sd <= 0:
+        return 0.0
+    q_lo, q_hi = sps.chi2.ppf(alpha, df), sps.chi2.ppf(1 - alpha, df)
+    inside = (sps.chi2.cdf(q_lo * (high / sd) ** 2, df)
+              - sps.chi2.cdf(q_hi * (max(low, 0.0) / sd) ** 2, df))
+    return float(max(0.0, inside))
+
+
 def seeds_for_tost(margin: float, sd: float, *, alpha: float = 0.025, target: float = 0.8,
                    shift: float = 0.0, strata: int = 1, limit: int = 100_000,
                    sides: int = 2) -> int | None:
@@ -1003,16 +1032,21 @@ def seeds_for_tost(margin: float, sd: float, *, alpha: float = 0.025, target: fl
         return None
     if sd == 0:
         return 2
+    return seeds_for(lambda n: tost_power(n, margin, sd, alpha=alpha, shift=shift,
+                                          strata=strata, sides=sides), target, limit)
+
+
+def seeds_for(power: Callable[[int], float], target: float = 0.8,
+              limit: int = 100_000) -> int | None:
+    """Return the smallest n >= 2 with power(n) >= target (power rising in n), or None."""
     lo, hi = 2, 2
-    while tost_power(hi, margin, sd, alpha=alpha, shift=shift, strata=strata,
-                     sides=sides) < target:
+    while power(hi) < target:
         hi *= 2
         if hi > limit:
             return None
     while lo < hi:
         mid = (lo + hi) // 2
-        if tost_power(mid, margin, sd, alpha=alpha, shift=shift, strata=strata,
-                      sides=sides) >= target:
+        if power(mid) >= target:
             hi = mid
         else:
             lo = mid + 1

@@ -199,7 +199,7 @@ def decide_point(value: float, band: Sequence[float]) -> str:
 def decide_interval(ci: Sequence[float], band: Sequence[float]) -> str:
     """Return the verdict of an interval against a band: inside, disjoint or straddling."""
     lo, hi = ci
-    if not (math.isfinite(lo) and math.isfinite(hi)):
+    if math.isnan(lo) or math.isnan(hi) or lo == hi == math.inf or lo == hi == -math.inf:
         return INCONCLUSIVE
     if lo == hi:
         return decide_point(lo, band)
@@ -346,6 +346,21 @@ def _ci(
     if how == "std" and single:
         sd, _ = stats.pooled_sd(cells)
         return sd, stats.pooled_sd_interval(cells, level=CI_LEVEL), False
+    if how in ("min", "max"):
+        # The bootstrap of an extreme is inconsistent (Bickel & Freedman 1981): its interval
+        # ended at the sample's max in every replicate and covered E[max of 20] 28 % of the
+        # time (found from outside). What the runs show is one-sided: the population's max
+        # is at least the largest run, with no upper bound from the runs.
+        if not single:
+            return estimate, stats.Interval(
+                math.nan, math.nan, f"none: the runs bound a difference of {how}ima of a "
+                "stochastic solver on neither side"), False
+        floor, ceiling = (0.0, 1.0) if binary or fraction else (-math.inf, math.inf)
+        if how == "max":
+            return estimate, stats.Interval(estimate, ceiling, "one-sided: the population's "
+                                            "max is at least the largest run"), False
+        return estimate, stats.Interval(floor, estimate, "one-sided: the population's min "
+                                        "is at most the smallest run"), False
 
     def draw(resamples: int) -> stats.Interval:
         if how in ("mean", "sum"):
@@ -401,8 +416,8 @@ def p_outside(estimate: float, ci: stats.Interval, band: Sequence[float]) -> flo
     return float(min(1.0, 2 * tail))
 
 
-def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strata: int
-                ) -> dict[str, Any]:
+def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strata: int,
+                how: str = "mean") -> dict[str, Any]:
     """Return power and seeds-needed of the band decision at the band's centre.
 
     The effect of interest is the band itself: if the truth is the published value (the
@@ -415,7 +430,19 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     lo, hi = band
     if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
         return out
-    if not (math.isfinite(ci.low) and math.isfinite(ci.high)):
+    # A sum grows with the runs and an extreme has no interval that seeds narrow: no power.
+    if how in ("sum", "min", "max") or not (math.isfinite(ci.low) and math.isfinite(ci.high)):
+        return out
+    if how == "std":  # the chi-square interval's own power, not a mean's (found from outside)
+        centre = (lo + hi) / 2
+
+        def power(n: int) -> float:
+            return stats.sd_band_power(n, lo, hi, centre, alpha=TOST_ALPHA, strata=strata)
+
+        out.update(power_effect=f"truth at the band's centre {centre:.6g} (the chi-square "
+                   f"interval of the pooled sd, normal runs)", power=power(n_per_map),
+                   power_target=POWER_TARGET,
+                   seeds_needed=stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE))
         return out
     margin = (hi - lo) / 2
     total = max(1, n_per_map * strata)
@@ -482,7 +509,9 @@ def _decide_band(
         v = decide_point(estimate, band)
         where = "inside" if v == REPRODUCED else "outside"
         return v, f"exact value {estimate:.6g} (deterministic solver) {where} the band {shown}"
-    if not (math.isfinite(ci.low) and math.isfinite(ci.high)):
+    one_sided = ci.method.startswith("one-sided") and not (math.isnan(ci.low)
+                                                            or math.isnan(ci.high))
+    if not (one_sided or (math.isfinite(ci.low) and math.isfinite(ci.high))):
         return INCONCLUSIVE, f"no interval ({ci.method}); estimate {estimate:.6g}"
     v = decide_interval(ci.as_list(), band)
     text = {REPRODUCED: "inside", NOT_REPRODUCED: "disjoint from", INCONCLUSIVE: "straddles"}[v]
@@ -535,6 +564,9 @@ def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
     """Return the evidence fields every run-based block shares."""
     n = int(sum(v.size for s in samples for v in s.values))
     dropped = int(sum(s.dropped for s in samples))
+    share, worst = max(((s.dropped / (s.dropped + sum(v.size for v in s.values))
+                         if s.dropped else 0.0, s.condition) for s in samples),
+                       default=(0.0, None))
     return {
         "deterministic": all(s.deterministic for s in samples),
         # A deterministic condition runs once per map whatever the seeds: the seeds are the
@@ -545,7 +577,8 @@ def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
                                                  or samples)),
         "n": n,
         "dropped_runs": dropped,
-        "dropped_share": dropped / (n + dropped) if n + dropped else 0.0,
+        "dropped_share": share,
+        "dropped_condition": worst if dropped else None,
         "ci_level": CI_LEVEL,
         "metric_kind": _kind_text(samples),
     }
@@ -662,7 +695,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
                "alpha_outside": ALPHA_OUTSIDE,
                "sd": _spread([sample])})
     if not exact:
-        ev.update(_band_power(ci, band, sample.n_per_map, len(sample.values)))
+        ev.update(_band_power(ci, band, sample.n_per_map, len(sample.values), how))
     else:
         ev["seeds_needed"] = None
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
@@ -736,6 +769,8 @@ def evaluate_comparison(
                               "a baseline of 0?)")
     estimate, ci, exact = _ci(flat, overall, rng, how=how, fixed=flat_fixed, binary=binary,
                               band=band)
+    space = _difference_space(samples, how, diff)
+    ci = _clipped(ci, space)
     n_maps = len(method.maps)
     if block.require == "aggregate":
         verdict, reason = _decide_band(estimate, ci, exact, band)
@@ -743,6 +778,7 @@ def evaluate_comparison(
         for it, (_label, _cond, cells, fixed, k) in zip(items, units, strict=True):
             est, ici, iexact = _ci(cells, unit_stat(k), rng, how=how, fixed=fixed,
                                    binary=binary, band=band)
+            ici = _clipped(ici, space)
             v, _ = _decide_band(est, ici, iexact, band)
             it.update({"ci": ici.as_list(), "ci_method": ici.method, "verdict": v,
                        "p_outside": None if iexact else p_outside(est, ici, band),
@@ -770,7 +806,9 @@ def evaluate_comparison(
         tested = [it["p_outside"] for it in items if it.get("p_outside") is not None]
         ev["p_outside"] = min(tested) if tested else None
     if not exact:
-        ev.update(_band_power(ci, band, method.n_per_map, n_maps))
+        # A difference of sds is not one sd's chi-square interval: the means' model for it.
+        ev.update(_band_power(ci, band, method.n_per_map, n_maps,
+                              how if how in ("sum", "min", "max") else "mean"))
         ev["sd"] = _spread(samples)
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
         reason += _decide_advice(ev["seeds_needed"], method.n_per_map)
@@ -779,6 +817,35 @@ def evaluate_comparison(
     # units): pooling their runs weighted a baseline of 20 runs ten times one of 2.
     ev["mean_baseline"] = float(np.mean([np.mean(b.pooled()) for b in baselines]))
     return _outcome(verdict, estimate, published, band, tol, ev, items, reason)
+
+
+def _difference_space(samples: Sequence[CellSample], how: str, diff: str
+                      ) -> tuple[float, float]:
+    """Return the values a difference of aggregates can take, given the metrics' kinds.
+
+    Rates (0/1 runs, fractions) lie in [0, 1], so their absolute difference in [-1, 1]; any
+    non-negative metric (those and counts) has a ratio >= 0, a relative reduction <= 100 %
+    and a relative increase >= -100 %. A sum grows with the runs: no bound for it.
+    """
+    if how == "sum" or not all(s.binary or s.fraction or s.kind == "count" for s in samples):
+        return -math.inf, math.inf
+    rates = all(s.binary or s.fraction for s in samples)
+    return {"absolute": (-1.0, 1.0) if rates else (-math.inf, math.inf),
+            "ratio": (0.0, math.inf), "relative_reduction": (-math.inf, 100.0),
+            "relative_increase": (-100.0, math.inf)}.get(diff, (-math.inf, math.inf))
+
+
+def _clipped(ci: stats.Interval, space: tuple[float, float]) -> stats.Interval:
+    """Return an interval cut to the values its statistic can take (coverage is kept).
+
+    A symmetric interval of 10/10 against 0/10 ran to [0.74, 1.26]: past 1, it could never
+    lie inside a band that ends at 1 (found from outside).
+    """
+    if not math.isfinite(ci.low) or (ci.low >= space[0] and ci.high <= space[1]):
+        return ci
+    lo, hi = max(ci.low, space[0]), min(ci.high, space[1])
+    return replace(ci, low=lo, high=hi, method=f"{ci.method}, cut to [{space[0]:g}, "
+                   f"{space[1]:g}]")
 
 
 def _strata_of(a: CellSample, b: CellSample) -> tuple[list[str], list[np.ndarray],
@@ -1082,14 +1149,14 @@ def _required(block: Any, m: float) -> str:
 
 
 def _too_many_dropped(outcome: Outcome) -> Outcome:
-    """Make an outcome inconclusive when more than MAX_DROPPED_SHARE of its runs were dropped."""
+    """Make an outcome inconclusive where a condition lost over MAX_DROPPED_SHARE of its runs."""
     ev = outcome.evidence
     share = ev.dropped_share or 0.0
     if share > MAX_DROPPED_SHARE and outcome.verdict != ERROR:
-        total = ev.n + ev.dropped_runs
         return replace(outcome, verdict=INCONCLUSIVE, reason=(
-            f"inconclusive: {ev.dropped_runs} of {total} runs had no finite value and were "
-            f"dropped (more than the {MAX_DROPPED_SHARE:.0%} a claim may drop); on the rest, "
+            f"inconclusive: {share:.0%} of {ev.dropped_condition}'s runs had no finite value "
+            f"and were dropped ({ev.dropped_runs} of {ev.n + ev.dropped_runs} runs in all; "
+            f"more than the {MAX_DROPPED_SHARE:.0%} a condition may lose); on the rest, "
             f"{outcome.verdict}: {outcome.reason}"))
     return outcome
 

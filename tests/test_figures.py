@@ -497,6 +497,18 @@ def test_band_plots_items_against_the_band_and_nothing_without_data():
     assert band_figure(_input("band")) is None
 
 
+@pytest.mark.parametrize("ci", [(0.72, 0.9999999999999999), (1.2, 1.5)])
+def test_band_plot_draws_an_interval_that_does_not_hold_its_estimate(ci):
+    # Found from outside: 30 of 30 successes had a Wilson upper end just below 1, and the
+    # plot failed ("'yerr' must not contain negative values"); a bootstrap interval can
+    # miss its estimate outright.
+    from audit.charts import band_figure
+
+    fig = band_figure(_input("band", result=_result(items=ITEMS, band=(0.5, 1.0),
+                                                    observed=1.0, ci=ci)))
+    assert fig is not None and fig.axes
+
+
 def test_an_all_of_claims_band_plot_gives_each_part_its_own_panel_and_band():
     # Found from outside: one axis held a distance (18.73), a difference of turns (-1) and
     # published items, with no band drawn.

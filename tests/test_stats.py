@@ -364,6 +364,17 @@ def test_stratified_wilson_covers_success_rates_that_differ_by_map() -> None:
     assert 0.93 <= cover / reps <= 0.97
 
 
+@pytest.mark.parametrize("cells", [[np.ones(20)], [np.ones(30), np.ones(30)],
+                                   [np.zeros(20)], [np.zeros(10), np.zeros(12)]])
+def test_a_rate_interval_holds_the_rate_inside_zero_one(cells) -> None:
+    # statsmodels' Wilson gives 20/20 an upper end of 0.9999999999999999, below the rate.
+    rate = float(np.concatenate(cells).mean())
+    ci = stats.stratified_proportion_interval(cells)
+    assert 0.0 <= ci.low <= rate <= ci.high <= 1.0
+    one = stats.proportion_interval(int(cells[0].sum()), cells[0].size)
+    assert 0.0 <= one.low <= cells[0].mean() <= one.high <= 1.0
+
+
 def test_fraction_interval_is_clopper_pearson_at_the_df_adjusted_effective_n() -> None:
     from scipy import stats as sps
     from statsmodels.stats.proportion import proportion_confint

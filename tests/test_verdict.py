@@ -143,6 +143,68 @@ def test_comparison_zero_baseline_is_an_evaluation_error() -> None:
                                     np.random.default_rng(0))
 
 
+def test_a_difference_of_rates_has_its_interval_inside_minus_one_one() -> None:
+    # Found from outside: 10/10 against 0/10 had the interval [0.74, 1.26], so a band
+    # [0.5, 1] could never hold it (inconclusive, "28 seeds give 80 % power").
+    b = _block("comparison", method="m", baseline="b", metric="x", difference="absolute",
+               expect={"range": [0.5, 1.0], "reason": "r"})
+    m = CellSample("m", False, ["map 1"], [np.ones(10)], kind="binary")
+    base = CellSample("b", False, ["map 1"], [np.zeros(10)], kind="binary")
+    out = verdict.evaluate_comparison(b, m, [base], np.random.default_rng(0))
+    lo, hi = out.evidence.ci
+    assert 0.5 < lo < hi == 1.0 and out.verdict == REPRODUCED
+    assert "cut to [-1, 1]" in out.evidence.ci_method
+
+
+def test_the_max_of_stochastic_runs_is_bounded_on_one_side_only() -> None:
+    # Found from outside: the bootstrap interval of a max ended at the sample's max, covered
+    # E[max of 20 N(0, 1)] = 1.87 28 % of the time and was "not reproduced" 23 % inside the band.
+    rng = np.random.default_rng(2)
+    blk = _block("value", condition="m", metric="x", aggregate="max",
+                 expect={"range": [1.4, 2.4], "reason": "r"})
+    x = rng.normal(0, 1, 20)
+    out = verdict.evaluate_block(blk, {"m": _sample("m", [x])})
+    assert out.evidence.ci == (pytest.approx(x.max()), None)  # JSON's None: no bound
+    assert out.verdict == INCONCLUSIVE and out.evidence.seeds_needed is None
+    above = _block("value", condition="m", metric="x", aggregate="max",
+                   expect={"range": [0.0, 1.0], "reason": "r"})
+    assert verdict.evaluate_block(above, {"m": _sample("m", [np.r_[x, 1.5]])}).verdict == (
+        NOT_REPRODUCED)  # a run above the band refutes "the max is at most 1"
+    low = _block("value", condition="m", metric="x", aggregate="min",
+                 expect={"range": [-10.0, 10.0], "reason": "r"})
+    assert verdict.evaluate_block(low, {"m": _sample("m", [x])}).evidence.ci == (
+        None, pytest.approx(x.min()))
+
+
+def test_the_power_of_a_spread_claim_is_its_chi_square_intervals() -> None:
+    # Found from outside: 2 seeds, band [0.5, 1.5] for the sd: "235 seeds needed" where the
+    # exact chi-square power reaches 80 % at about 29.
+    from scipy import stats as sps
+
+    blk = _block("value", condition="m", metric="x", aggregate="std",
+                 expect={"range": [0.5, 1.5], "reason": "r"})
+    out = verdict.evaluate_block(blk, {"m": _sample("m", [np.array([0.3, 1.6])])})
+
+    def exact(n: int) -> float:
+        df = n - 1
+        x_hi, x_lo = sps.chi2.ppf(0.025, df) * 1.5 ** 2, sps.chi2.ppf(0.975, df) * 0.5 ** 2
+        return max(0.0, sps.chi2.cdf(x_hi, df) - sps.chi2.cdf(x_lo, df))
+
+    needed = next(n for n in range(2, 500) if exact(n) >= 0.8)
+    assert out.evidence.seeds_needed == needed and 25 <= needed <= 35
+    assert out.evidence.power == pytest.approx(exact(2))
+
+
+def test_a_sum_gets_no_seeds_needed() -> None:
+    # Found from outside: a sum over 66 runs was told "about 2796 seeds per map" for a band
+    # [4, 8] it would leave far behind: a sum grows with the seeds.
+    blk = _block("value", condition="m", metric="x", aggregate="sum",
+                 expect={"range": [4, 8], "reason": "r"})
+    x = np.random.default_rng(1).normal(0.1, 1, 66)
+    ev = verdict.evaluate_block(blk, {"m": _sample("m", [x])}).evidence
+    assert ev.seeds_needed is None and ev.power is None
+
+
 def test_consistency_rounding_interval_arithmetic() -> None:
     # [Re] Table 3, distance vs A*(8): rows 0.0, 4.2, 3.2, 0.0 give 1.85; published 1.8.
     b = _block("consistency", items=[{"label": f"map {i}", "value": v} for i, v in
@@ -505,6 +567,22 @@ def test_a_band_edge_inside_the_bootstrap_noise_raises_the_resamples() -> None:
     ev = verdict.evaluate_block(block, {"m": x}).evidence
     assert ev.ci_resamples > verdict.BOOTSTRAP_RESAMPLES
     assert ev.ci_mc_error < first.ci_mc_error
+
+
+def test_a_condition_that_lost_a_third_of_its_runs_is_inconclusive_whatever_the_other_kept(
+) -> None:
+    # Found from outside: 10 of arm a's 30 runs were +inf, 10 of 60 pooled, under 25 %: the
+    # claim was reproduced "equivalent within 1" on a's 20 finite runs.
+    rng = np.random.default_rng(3)
+    a = CellSample("a", False, ["map 1"], [rng.normal(0, 1, 20)], seeds=[list(range(30))],
+                   dropped=10)
+    b = CellSample("b", False, ["map 1"], [rng.normal(0, 1, 30)], seeds=[list(range(30))])
+    blk = _block("significance", a="a", b="b", metric="x", margin=1.0,
+                 expect="not significant")
+    out = verdict.evaluate_block(blk, {"a": a, "b": b})
+    assert out.verdict == INCONCLUSIVE and "33% of a's runs" in out.reason
+    assert (out.evidence.dropped_share, out.evidence.dropped_condition) == (
+        pytest.approx(1 / 3), "a")
 
 
 def test_the_mean_of_skewed_runs_gets_the_studentised_bootstrap() -> None:

@@ -864,9 +864,11 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
             parts.append(f"{fmt_num(len(claim.runs))} runs")
         elif ev.n is not None:
             parts.append(f"n = {fmt_num(ev.n)}")
-        if ev.dropped_runs:  # `missing: drop`: what n left out
+        if ev.dropped_runs:  # runs with no finite value: what n left out
             share = ev.dropped_share or 0.0
-            parts.append(f"{fmt_num(ev.dropped_runs)} dropped ({fmt_num(100 * share, 3)} %)")
+            of = f" of {ev.dropped_condition}'s runs" if ev.dropped_condition else ""
+            parts.append(f"{fmt_num(ev.dropped_runs)} dropped (at most "
+                         f"{fmt_num(100 * share, 3)} %{of})")
         rows.append(EvidenceRow("Sample", " · ".join(parts),
                                 "deterministic" if ev.deterministic else "stochastic"))
     for part in ev.parts:

@@ -63,6 +63,15 @@
   metric: greedy_steps
   aggregate: min
   expect: {range: [14, 48], reason: "Longer than the 13-step optimal route in every run (48 steps: the greedy walk loops)."}
+  expected:
+    verdict: inconclusive
+    reason: >-
+      Moved from reproduced by issue 14 (statistics, 22 Dec 2026): the interval of a min of
+      stochastic runs was a bootstrap, which cannot bound an extreme (Bickel & Freedman);
+      it is now one-sided, the population's min at most the smallest run. Measured: the
+      shortest of the 50 greedy walks is 17 steps, so the runs never refute the claim, and
+      no sample can confirm that no seed would give the 13-step route (50 of 50 bound that
+      rate below 6 %, not at 0).
   tags: [sutton-barto, example-6-6]
 
 - id: sb-ex66-sarsa-safe-route
