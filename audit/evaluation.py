@@ -66,6 +66,7 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
     declared = rc.info.metric(metric)
     kind = declared.kind if declared is not None else "continuous"
     values, ids, labels, dropped, seen_metric = [], [], [], 0, False
+    bools = True  # every value a bool: an indicator whatever the declaration left unsaid
     for label, keys in zip(rc.labels, rc.keys, strict=True):
         vals, map_ids = [], []
         for k in keys:
@@ -76,6 +77,7 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
             metrics = _rescored(rc, res.metrics) if rc.rescore else res.metrics
             v = metrics.get(metric)
             seen_metric = seen_metric or metric in metrics
+            bools = bools and (isinstance(v, bool) or v is None)
             if isinstance(v, bool):
                 v = float(v)
             if isinstance(v, int | float) and math.isfinite(v):
@@ -105,6 +107,8 @@ def _sample(rc: ResolvedCondition, metric: str, records: Mapping[str, RunRecord]
     if not values:
         raise EvaluationError(f"'{metric}' must be finite in some run of {rc.name} "
                               f"(got none on any map)")
+    if kind == "continuous" and bools:  # undeclared, but True/False say what it is
+        kind = "binary"
     return CellSample(rc.name, rc.info.deterministic, labels, values, ids,
                       [list(rc.seeds) for _ in labels], dropped, kind)
 

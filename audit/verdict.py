@@ -99,9 +99,18 @@ class CellSample:
 
     @property
     def binary(self) -> bool:
-        """Return whether the metric is a 0/1 indicator (declared, or 0/1 in every run)."""
-        return self.kind == "binary" or (self.kind in ("continuous", "fraction")
-                                         and stats.is_binary(*self.values))
+        """Return whether the metric is a 0/1 indicator (declared, or seen to be one).
+
+        A fraction whose runs are all 0 or 1 is one (shares of trials all passed or failed);
+        an undeclared (continuous) metric only where its runs hold both 0 and 1: one at 1.0
+        in every run is as constant as one at 2.0, with no interval (found from outside).
+        """
+        if self.kind == "binary":
+            return True
+        if self.kind == "fraction":
+            return stats.is_binary(*self.values)
+        return self.kind == "continuous" and stats.is_binary(*self.values) and len(
+            np.unique(self.pooled())) == 2
 
     @property
     def fraction(self) -> bool:
@@ -504,20 +513,32 @@ def _decide_band(
     """Return (verdict, reason) of an estimate with its interval against a band."""
     if not math.isfinite(estimate):
         raise EvaluationError(f"'statistic' must be finite (got {estimate!r}); a zero baseline?")
-    shown = f"[{band[0]:.6g}, {band[1]:.6g}]"
+    # Enough digits that the numbers the reason compares print apart: 0.2 + 0.1 against a
+    # band [0.3, 0.3] read "exact value 0.3 outside the band [0.3, 0.3]" (found from outside).
+    d = _digits(estimate, *band, *([] if exact else [ci.low, ci.high]))
+    shown = f"[{band[0]:.{d}g}, {band[1]:.{d}g}]"
     if exact:
         v = decide_point(estimate, band)
         where = "inside" if v == REPRODUCED else "outside"
-        return v, f"exact value {estimate:.6g} (deterministic solver) {where} the band {shown}"
+        return v, f"exact value {estimate:.{d}g} (deterministic solver) {where} the band {shown}"
     one_sided = ci.method.startswith("one-sided") and not (math.isnan(ci.low)
                                                             or math.isnan(ci.high))
     if not (one_sided or (math.isfinite(ci.low) and math.isfinite(ci.high))):
         return INCONCLUSIVE, f"no interval ({ci.method}); estimate {estimate:.6g}"
     v = decide_interval(ci.as_list(), band)
     text = {REPRODUCED: "inside", NOT_REPRODUCED: "disjoint from", INCONCLUSIVE: "straddles"}[v]
-    reason = (f"{int(CI_LEVEL * 100)} % CI [{ci.low:.6g}, {ci.high:.6g}] ({ci.method}) {text} "
-              f"the band {shown}")
+    reason = (f"{int(CI_LEVEL * 100)} % CI [{ci.low:.{d}g}, {ci.high:.{d}g}] ({ci.method}) "
+              f"{text} the band {shown}")
     return v, reason
+
+
+def _digits(*values: float, least: int = 6) -> int:
+    """Return the fewest significant digits (at least `least`) that print distinct values apart."""
+    distinct = {float(v) for v in values if math.isfinite(v)}
+    d = least
+    while d < 17 and len({f"{v:.{d}g}" for v in distinct}) < len(distinct):
+        d += 1
+    return d
 
 
 def _holm_downgrade(entries: list[dict[str, Any]], what: str) -> None:

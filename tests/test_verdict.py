@@ -205,6 +205,30 @@ def test_a_sum_gets_no_seeds_needed() -> None:
     assert ev.seeds_needed is None and ev.power is None
 
 
+def test_a_reason_prints_the_numbers_it_compares_apart() -> None:
+    # Found from outside: 0.2 + 0.1 against [0.3, 0.3] read "exact value 0.3 ... outside
+    # the band [0.3, 0.3]".
+    verdict_, reason = verdict._decide_band(0.2 + 0.1, stats.Interval(0.3, 0.3, "exact"),
+                                            True, [0.3, 0.3])
+    assert verdict_ == NOT_REPRODUCED and "0.30000000000000004" in reason
+    _, plain = verdict._decide_band(18.7279, stats.Interval(18.7, 18.76, "t"), False,
+                                    [18.0, 19.0])
+    assert "CI [18.7, 18.76]" in plain and "band [18, 19]" in plain  # six digits suffice
+
+
+def test_an_undeclared_metric_at_one_in_every_run_is_constant_not_a_rate() -> None:
+    # Found from outside: a continuous metric at 1.0 in all runs got Wilson [0.72, 1] and
+    # was reproduced, one at 2.0 got no interval.
+    blk = _block("value", condition="m", metric="x", expect={"range": [0.1, 1.0], "reason": "r"})
+    for value in (1.0, 2.0):
+        out = verdict.evaluate_block(blk, {"m": _sample("m", [np.full(10, value)])})
+        assert out.verdict == INCONCLUSIVE and out.evidence.ci == (None, None)
+    rate = CellSample("m", False, ["map 1"], [np.ones(10)], kind="binary")
+    assert verdict.evaluate_block(blk, {"m": rate}).evidence.ci[1] == 1.0
+    mixed = _sample("m", [np.r_[np.ones(9), 0.0]])
+    assert mixed.binary  # 0s and 1s alone: an indicator
+
+
 def test_consistency_rounding_interval_arithmetic() -> None:
     # [Re] Table 3, distance vs A*(8): rows 0.0, 4.2, 3.2, 0.0 give 1.85; published 1.8.
     b = _block("consistency", items=[{"label": f"map {i}", "value": v} for i, v in
@@ -408,7 +432,9 @@ def test_single_stochastic_run_is_inconclusive() -> None:
 def test_constant_stochastic_successes_are_not_exact() -> None:
     b = _block("value", condition="m", metric="success",
                expect={"range": [0.9, 1.0], "reason": "r"})
-    out = verdict.evaluate_value(b, _sample("m", [[1.0] * 5] * 4), np.random.default_rng(0))
+    ones = CellSample("m", False, [f"map {i}" for i in range(4)], [np.ones(5)] * 4,
+                      kind="binary")  # declared: an undeclared metric at 1 is a constant
+    out = verdict.evaluate_value(b, ones, np.random.default_rng(0))
     assert out.verdict == INCONCLUSIVE and out.evidence.ci_method.startswith("Wilson")
     assert out.evidence.ci[0] == pytest.approx(0.8389, abs=1e-3)
 
