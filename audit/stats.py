@@ -756,7 +756,8 @@ def variance_df(x: np.ndarray) -> float:
     m2 = float(np.mean(centred ** 2))
     if n < 2 or m2 == 0:
         return float(max(n - 1, 1))
-    kappa = float(np.mean(centred ** 4)) / m2 ** 2 - 3.0
+    # Standardised first: m2 ** 2 underflows to 0 for runs of size 1e-71.
+    kappa = float(np.mean((centred / math.sqrt(m2)) ** 4)) - 3.0
     v = 2.0 / (n - 1) + kappa / n
     return float(min(max(2.0 / v, 1.0), n - 1)) if v > 0 else float(n - 1)
 
@@ -983,26 +984,35 @@ def stratified_tost(xs: Sequence[Any], ys: Sequence[Any], margin: float, *,
 
 
 def tost_power(n: int, margin: float, sd: float, *, alpha: float = 0.025, shift: float = 0.0,
-               strata: int = 1, sides: int = 2) -> float:
+               strata: int = 1, sides: int = 2, df_ratio: float = 1.0) -> float:
     """Return the power of an interval-inside-band decision (TOST) with n runs per stratum.
 
-    A mean of `strata * n` runs with sd `sd`, true distance `shift` from the band's centre
-    and half-width `margin`; each one-sided test at `alpha` (a 95 % interval: 0.025).
-    Normal approximation with the t quantile on N - 1 degrees of freedom. `sides=1`: a band
-    open below, (-inf, margin), so only the upper bound must clear it.
+    A mean of N = `strata * n` runs with sd `sd`, true distance `shift` from the band's
+    centre and half-width `margin`; each one-sided test at `alpha` (a 95 % interval: 0.025)
+    with df = `df_ratio` (N - 1) degrees of freedom (1 for one condition's mean, about 2 for
+    a difference of two like arms, Welch). The interval's half-width t·s/sqrt(N) is random
+    with s: the power is averaged over s's chi distribution (Owen's Q by quadrature), so it
+    is exact for normal runs; a fixed s said 0.06 where the decision's rate is 0.23 (found
+    from outside). `sides=1`: a band open below, (-inf, margin).
     """
     from scipy import stats as sps
 
     big_n = n * strata
     if big_n < 2 or sd <= 0:
         return 0.0 if big_n < 2 else 1.0
+    df = max(1.0, df_ratio * (big_n - 1))
     se = sd / math.sqrt(big_n)
-    t = float(sps.t.ppf(1 - alpha, big_n - 1))
-    upper = sps.norm.cdf((margin - shift) / se - t)
+    t = float(sps.t.ppf(1 - alpha, df))
+    u = np.sqrt(sps.chi2.ppf((np.arange(_POWER_NODES) + 0.5) / _POWER_NODES, df) / df)
+    upper = sps.norm.cdf((margin - shift) / se - t * u)
     if sides == 1:
-        return float(upper)
-    lower = sps.norm.cdf((margin + shift) / se - t)
-    return float(max(0.0, upper + lower - 1.0))
+        return float(np.mean(upper))
+    lower = sps.norm.cdf((margin + shift) / se - t * u)
+    return float(np.mean(np.maximum(0.0, upper + lower - 1.0)))
+
+
+# Equiprobable nodes of s/sigma's distribution: the power's quadrature error is below 1e-3.
+_POWER_NODES = 256
 
 
 def sd_band_power(n: int, low: float, high: float, sd: float, *, alpha: float = 0.025,
@@ -1026,14 +1036,15 @@ def sd_band_power(n: int, low: float, high: float, sd: float, *, alpha: float = 
 
 def seeds_for_tost(margin: float, sd: float, *, alpha: float = 0.025, target: float = 0.8,
                    shift: float = 0.0, strata: int = 1, limit: int = 100_000,
-                   sides: int = 2) -> int | None:
+                   sides: int = 2, df_ratio: float = 1.0) -> int | None:
     """Return the seeds per stratum at which `tost_power` reaches `target`, or None."""
     if not (math.isfinite(margin) and math.isfinite(sd)) or margin <= abs(shift):
         return None
     if sd == 0:
         return 2
     return seeds_for(lambda n: tost_power(n, margin, sd, alpha=alpha, shift=shift,
-                                          strata=strata, sides=sides), target, limit)
+                                          strata=strata, sides=sides, df_ratio=df_ratio),
+                     target, limit)
 
 
 def seeds_for(power: Callable[[int], float], target: float = 0.8,

@@ -458,12 +458,25 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     sd = (ci.high - ci.low) / (2 * _half_quantile(ci)) * math.sqrt(total)
     out["power_effect"] = (f"truth at the band's centre {(lo + hi) / 2:.6g}, half-width "
                            f"{margin:.6g} (TOST at {TOST_ALPHA:g} per side)")
-    out["power"] = stats.tost_power(n_per_map, margin, sd, alpha=TOST_ALPHA, strata=strata)
+    ratio = _df_ratio(ci, total)
+    out["power"] = stats.tost_power(n_per_map, margin, sd, alpha=TOST_ALPHA, strata=strata,
+                                    df_ratio=ratio)
     out["power_target"] = POWER_TARGET  # said only beside a power (no power, no target)
     out["seeds_needed"] = stats.seeds_for_tost(margin, sd, alpha=TOST_ALPHA,
                                                target=POWER_TARGET, strata=strata,
-                                               limit=MAX_SEEDS_TO_DECIDE)
+                                               limit=MAX_SEEDS_TO_DECIDE, df_ratio=ratio)
     return out
+
+
+def _df_ratio(ci: stats.Interval, total: int) -> float:
+    """Return the interval's degrees of freedom per run beyond the first (1 without a df).
+
+    A difference of two arms of N runs each has about 2 (N - 1) (Welch), where the power
+    took N - 1 (found from outside).
+    """
+    if not ci.df or total < 2 or not math.isfinite(ci.df):
+        return 1.0
+    return max(ci.df / (total - 1), 1.0 / (total - 1))
 
 
 def _decide_advice(needed: int, n_per_map: int) -> str:
@@ -498,12 +511,13 @@ def _refute_power(ci: stats.Interval, m: float, n_per_map: int, strata: int,
     sd = (ci.high - ci.low) / (2 * _half_quantile(ci)) * math.sqrt(total)
     out["power_effect"] = (f"no difference, decided within the stated minimum {m:g} "
                            f"({'one-sided' if directional else 'TOST'} at {TOST_ALPHA:g})")
+    ratio = _df_ratio(ci, total)
     out["power"] = stats.tost_power(n_per_map, m, sd, alpha=TOST_ALPHA, strata=strata,
-                                    sides=sides)
+                                    sides=sides, df_ratio=ratio)
     out["power_target"] = POWER_TARGET
     out["seeds_needed"] = stats.seeds_for_tost(m, sd, alpha=TOST_ALPHA, target=POWER_TARGET,
                                                strata=strata, limit=MAX_SEEDS_TO_DECIDE,
-                                               sides=sides)
+                                               sides=sides, df_ratio=ratio)
     return out
 
 

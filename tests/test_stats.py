@@ -503,6 +503,28 @@ def test_seeds_for_tost_gives_the_stated_power() -> None:
     assert 0.77 <= inside <= 0.86
 
 
+def test_tost_power_is_the_decisions_rate_at_low_power_and_for_two_arms() -> None:
+    # Found from outside: with the interval's half-width taken as fixed, 10 vs 10 seeds had
+    # power 0.064 where the decision is taken 0.23 of the time; the arms' Welch df is about
+    # 2 (N - 1), not N - 1.
+    from scipy import stats as sps
+
+    rng = np.random.default_rng(12)
+    n, reps = 10, 20000
+    x = rng.normal(0, 1, (reps, n))
+    m, se = x.mean(1), x.std(1, ddof=1) / math.sqrt(n)
+    half = sps.t.ppf(0.975, n - 1) * se
+    one = np.mean((m - half >= -0.8) & (m + half <= 0.8))
+    assert stats.tost_power(n, 0.8, 1.0) == pytest.approx(one, abs=0.015)
+    a, b = rng.normal(0, 1, (reps, n)), rng.normal(0, 1, (reps, n))
+    va, vb = a.var(1, ddof=1) / n, b.var(1, ddof=1) / n
+    df = (va + vb) ** 2 / ((va ** 2 + vb ** 2) / (n - 1))
+    half = sps.t.ppf(0.975, df) * np.sqrt(va + vb)
+    d = a.mean(1) - b.mean(1)
+    two = np.mean((d - half >= -1.1) & (d + half <= 1.1))
+    assert stats.tost_power(n, 1.1, math.sqrt(2), df_ratio=2.0) == pytest.approx(two, abs=0.015)
+
+
 def test_pooled_sd_is_within_maps() -> None:
     cells = [np.array([1.0, 2.0, 3.0]), np.array([101.0, 102.0, 103.0])]
     sd, df = stats.pooled_sd(cells)
