@@ -11,6 +11,7 @@ so every error reads the same. Every defect is a `SpecError` naming file and lin
 from __future__ import annotations
 
 import re
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -181,6 +182,16 @@ def _construct_seq(loader: _Loader, node: yaml.SequenceNode) -> Any:
     data.extend(loader.construct_object(n, deep=True) for n in node.value)
 
 
+def _construct_int(loader: _Loader, node: yaml.ScalarNode) -> Any:
+    try:
+        return yaml.constructor.SafeConstructor.construct_yaml_int(loader, node)
+    except ValueError:  # more digits than Python converts (sys.get_int_max_str_digits)
+        digits = sum(ch.isdigit() for ch in str(node.value))
+        raise _Fail(node.start_mark.line + 1, "yaml",
+                    f"an integer of at most {sys.get_int_max_str_digits()} digits",
+                    f"{digits} digits") from None
+
+
 def _reject_undefined(loader: _Loader, node: yaml.Node) -> Any:
     raise _Fail(node.start_mark.line + 1, "yaml", "plain YAML without tags",
                 f"the tag {node.tag!r}")
@@ -188,6 +199,7 @@ def _reject_undefined(loader: _Loader, node: yaml.Node) -> Any:
 
 _Loader.add_constructor("tag:yaml.org,2002:map", _construct_map)
 _Loader.add_constructor("tag:yaml.org,2002:seq", _construct_seq)
+_Loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 _Loader.add_constructor(None, _reject_undefined)
 for _tag in ("binary", "timestamp", "set", "omap", "pairs"):
     _Loader.add_constructor(f"tag:yaml.org,2002:{_tag}", _reject_undefined)

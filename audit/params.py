@@ -42,6 +42,15 @@ def _number(value: float) -> str:
     return f"{value:g}"
 
 
+def _is_float(value: int | float) -> bool:
+    """Return whether a number converts to a float (an int such as 10**400 does not)."""
+    try:
+        float(value)
+    except OverflowError:
+        return False
+    return True
+
+
 @dataclass(frozen=True)
 class Param:
     """Declare one solver parameter: type, default, allowed values or range, meaning.
@@ -132,7 +141,7 @@ class Param:
             ok = isinstance(value, int) and not isinstance(value, bool)
         elif self.type is float:
             ok = (isinstance(value, int | float) and not isinstance(value, bool)
-                  and (math.isfinite(value) or not self.finite))
+                  and _is_float(value) and (math.isfinite(value) or not self.finite))
         else:
             ok = isinstance(value, str)
         if not ok:
@@ -140,7 +149,9 @@ class Param:
         if self.choices is not None:
             return value not in self.choices
         if self.type in (int, float):
-            if math.isnan(value) and (self.low is not None or self.high is not None):
+            # Only a float can be NaN; math.isnan(10**400) would overflow.
+            if (isinstance(value, float) and math.isnan(value)
+                    and (self.low is not None or self.high is not None)):
                 return True  # NaN is in no range
             if self.low is not None and (value < self.low or (self.low_open and value == self.low)):
                 return True

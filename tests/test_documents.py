@@ -81,6 +81,7 @@ def test_the_c_parser_gives_the_same_data_and_lines(data: object, flow: bool) ->
     'a: "\\ud800"\n',  # a lone surrogate
     "a: b: c\n",
     "{[1]: 2}\n",  # a mapping key that is a list
+    "a: 1" + "0" * 5000 + "\n",  # an int beyond Python's digit limit (it crashed the load)
 ])
 def test_the_c_parser_refuses_what_the_python_one_does_in_its_words(text: str) -> None:
     with pytest.raises(SpecError) as slow:

@@ -36,6 +36,18 @@ def test_check_accepts_exactly_the_declared_values(param: Param, value, ok: bool
     assert (param.check(value) is None) is ok
 
 
+def test_an_int_beyond_a_float_is_refused_not_raised() -> None:
+    # math.isfinite(10**400) and math.isnan(10**400) raise OverflowError (found from outside).
+    huge = 10**400
+    assert UNIT.check(huge) == "a number in [0, 1]"
+    assert Param("deadline", float, 1.0, low=0, low_open=True).check(huge) is not None
+    assert params_from_defaults({"x": 1.0})[0].check(huge) is not None  # not even as inf
+    assert Param("n", int, 5, low=1, high=10).check(huge) == "an integer in [1, 10]"
+    assert COUNT.check(huge) is None  # an int has no float to fit in
+    with pytest.raises(ValueError, match="'trials' must be an integer in"):
+        Param("trials", int, 20, low=1, high=100).parse(str(huge))
+
+
 def test_expected_says_what_a_valid_value_is() -> None:
     assert UNIT.expected() == "a number in [0, 1]"
     assert OPEN.expected() == "a number in (0, 1]"

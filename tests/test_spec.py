@@ -251,6 +251,9 @@ def test_a_plugin_declares_its_own_bounds(write_claim, plugin_with_large_bounds)
     ("{rate: .nan}", "rate", "a number in (0, 1]"),
     ("{rate: high}", "rate", "a number in (0, 1]"),
     ("{sise: 3}", "sise", "did you mean 'size'"),
+    # Found from outside: 10**400 crashed the float check with an OverflowError.
+    (f"{{rate: {10**400}}}", "rate", "a number in (0, 1], got 1000"),
+    (f"{{size: {10**400}}}", "size", "an integer in [1, 1000000], got 1000"),
 ])
 def test_a_plugin_parameter_is_checked_by_its_declaration(write_claim, plugin_with_large_bounds,
                                                           params, field, needle) -> None:
