@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 import typer
 
 from audit.errors import AuditError, ExitCode, Interrupted, SpecErrors, UsageError
-from audit.messages import described, did_you_mean
+from audit.messages import described, did_you_mean, show
 
 if TYPE_CHECKING:
     from audit.results import Comparison, Results
@@ -186,9 +186,9 @@ def _load(paths: list[Path], plugins: list[str] | None,
     if not claims:
         if select and collect_paths(paths):
             if all(p.startswith("!") for p in select):  # the exclusions left nothing
-                raise UsageError(f"'--select' must leave some claim (got {select!r}: every "
+                raise UsageError(f"'--select' must leave some claim (got {show(select)}: every "
                                  f"claim matches an exclusion)")
-            raise UsageError(f"'--select' must match a claim id or tag (got {select!r})")
+            raise UsageError(f"'--select' must match a claim id or tag (got {show(select)})")
         raise UsageError(f"'PATH' must contain claim files (got none under "
                          f"{', '.join(map(str, paths))})")
     return claims
@@ -410,10 +410,10 @@ def verify(
     from audit.cache import Cache, CacheWarning
     from audit.engine import verify as run_verify
     if jobs is not None and jobs < -1:
-        raise UsageError(f"'--jobs' must be a positive number, 0 or -1 for all (got {jobs})")
+        raise UsageError(f"'--jobs' must be a positive number, 0 or -1 for all (got {show(jobs)})")
     if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
         raise UsageError(f"'--timeout' must be a finite number of seconds above 0 "
-                         f"(got {timeout})")
+                         f"(got {show(timeout)})")
     from audit.cache import CACHE_ENV, default_cache_dir
 
     cache_root = cache_dir if cache_dir is not None else default_cache_dir()
@@ -779,7 +779,7 @@ def _parse_value(text: str, what: str) -> Any:
     try:
         return parse_yaml(text, what)
     except AuditError as exc:
-        raise UsageError(f"'{what}' must be a YAML value (got {text!r}: {exc})") from None
+        raise UsageError(f"'{what}' must be a YAML value (got {show(text)}: {exc})") from None
 
 
 def _solve_params(info: Any, items: list[str]) -> dict[str, Any]:
@@ -789,16 +789,16 @@ def _solve_params(info: Any, items: list[str]) -> dict[str, Any]:
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key:
-            raise UsageError(f"'--param' must be KEY=VALUE (got {item!r})")
+            raise UsageError(f"'--param' must be KEY=VALUE (got {show(item)})")
         declared = info.param(key)
         if declared is None:
             raise UsageError(f"'--param' must name a parameter of {info.name}: "
-                             f"{sorted(names)}{did_you_mean(key, names)} (got {key!r})")
+                             f"{sorted(names)}{did_you_mean(key, names)} (got {show(key)})")
         try:
             params[key] = declared.parse(value)
         except ValueError:
             raise UsageError(f"'--param {key}' must be {declared.expected()} "
-                             f"(got {value!r})") from None
+                             f"(got {show(value)})") from None
     return params
 
 
@@ -825,10 +825,10 @@ def solve(
     domain = plugins.get_domain(info.domain)
     if seed is not None and info.deterministic:
         raise UsageError(f"'--seed' must be left out for a deterministic solver: {solver} "
-                         f"runs once, without a seed (got {seed})")
+                         f"runs once, without a seed (got {show(seed)})")
     if seed is not None and not 0 <= seed < 1000:
         # A claim runs seed indices 0 .. seeds-1, seeds at most 1000.
-        raise UsageError(f"'--seed' must be a seed index between 0 and 999 (got {seed})")
+        raise UsageError(f"'--seed' must be a seed index between 0 and 999 (got {show(seed)})")
     seed = 0 if seed is None else seed
     params = _solve_params(info, param or [])
     spec = _parse_value(map_spec, "--map")
@@ -839,7 +839,8 @@ def solve(
     try:
         map_obj = domain.load_map(spec)
     except (ValueError, TypeError, KeyError) as exc:
-        raise UsageError(f"'--map' must be a {info.domain} map (got {map_spec!r}: {exc})") from None
+        raise UsageError(f"'--map' must be a {info.domain} map "
+                         f"(got {show(map_spec)}: {exc})") from None
     from audit.plan import run_seed
 
     merged = {**dict(info.defaults), **params}

@@ -24,7 +24,7 @@ from audit import __version__, plugins, registry
 from audit.cache import canonical_json, code_fingerprint, digest, encode_plain, module_of
 from audit.claims import LoadedClaim, blocks
 from audit.errors import PluginError, UsageError
-from audit.messages import described
+from audit.messages import described, show
 
 __all__ = [
     "RUN_PACKAGES",
@@ -344,7 +344,7 @@ def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
          sensitivity: bool = False) -> Plan:
     """Turn claims into deduplicated run requests and per-claim evaluation plans."""
     if seeds is not None and not 1 <= seeds <= 1000:
-        raise UsageError(f"'--seeds' must be between 1 and 1000 (got {seeds!r})")
+        raise UsageError(f"'--seeds' must be between 1 and 1000 (got {show(seeds)})")
     planner = _Planner(seeds)
     out: list[ClaimPlan] = []
     for lc in claims:

@@ -51,9 +51,11 @@ def pytest_configure(config: pytest.Config) -> None:
         return
     seeds = config.getoption("audit_seeds")
     if seeds is not None and not 1 <= seeds <= 1000:
+        from audit.messages import show
+
         # Found from outside: 0 errored every claim, deterministic ones too, with 3 442
         # lines of traceback naming '--seeds'.
-        raise pytest.UsageError(f"'--audit-seeds' must be between 1 and 1000 (got {seeds})")
+        raise pytest.UsageError(f"'--audit-seeds' must be between 1 and 1000 (got {show(seeds)})")
     config.stash[_SEEN_IDS] = {}
 
 

@@ -24,6 +24,7 @@ from audit.claims import (
     FIELD_NAMES,
     INSTANCES_ALIASES,
     KINDS,
+    MAX_SEEDS,
     Condition,
     LoadedClaim,
     blocks,
@@ -440,7 +441,10 @@ def _salvaged_refs(entry: dict) -> _ClaimRefs:
         except ValidationError:
             continue  # pydantic has reported it
     seeds = entry.get("seeds")
-    seeds = seeds if isinstance(seeds, int) and not isinstance(seeds, bool) else None
+    # Only a count pydantic accepts: runs counted from a refused 10**400 seeds would add a
+    # second error, about 'conditions', to the one on 'seeds'.
+    seeds = (seeds if isinstance(seeds, int) and not isinstance(seeds, bool)
+             and 1 <= seeds <= MAX_SEEDS else None)
     metric = entry.get("metric")
     if entry.get("kind") == "all" and isinstance(entry.get("parts"), list):
         found = [_raw_block_refs(part, ("parts", i), metric)
@@ -482,7 +486,7 @@ def _check_contrast(model: Any, err: Any) -> None:
     for i, name in enumerate(model.contrast):
         if name not in declared:
             err(["contrast", i], f"a capability the claim's solvers declare: "
-                f"{sorted(declared)}{did_you_mean(name, sorted(declared))}", repr(name))
+                f"{sorted(declared)}{did_you_mean(name, sorted(declared))}", show(name))
 
 
 def _check_salvaged(entry: dict, exc_errors: list[SpecError], file: str,
@@ -533,7 +537,8 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
                                               or plugins.default_seeds(info.domain))
         total_runs += len(cond.instances) * seeds
     if total_runs > MAX_RUNS_PER_CLAIM:
-        err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim", f"{total_runs} runs")
+        err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim",
+            f"{show(total_runs)} runs")
     for block in refs.blocks:
         _check_block(block, list(block.path), refs.names, infos, err)
     for i, kind in refs.figures:
@@ -542,7 +547,7 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         known = {**CHARTS, **plugins.figures()}
         if known and kind not in known:
             err(["figures", i, "kind"], f"a registered figure{did_you_mean(kind, known)}",
-                repr(kind))
+                show(kind))
     return errors
 
 
@@ -592,7 +597,7 @@ def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> 
     if param is None:
         names = [p.name for p in info.params]
         err(path, f"a parameter of {info.name}: {sorted(names)}{did_you_mean(key, names)}",
-            repr(key))
+            show(key))
         return
     problem = param.check(value)
     if problem is not None:
@@ -604,7 +609,7 @@ def _check_consistency(block: Any, path: list[Any], err: Any) -> None:
     labels = [it.label for it in block.item_list()]
     if block.check == "item" and block.item not in labels:
         err([*path, "item"], f"one of the item labels{did_you_mean(block.item or '', labels)}",
-            repr(block.item))
+            show(block.item))
     if len(set(labels)) != len(labels):
         err([*path, "items"], "unique item labels", "a repeated label")
 
@@ -616,12 +621,12 @@ def _check_against_all(block: _Refs, path: list[Any], infos: list[Any], err: Any
     metrics = sorted({m for info in infos for m in info.metrics})
     if block.metric is not None and block.metric not in metrics:
         err([*path, "metric"], f"a metric of the claim's solvers: {metrics}"
-            f"{did_you_mean(block.metric, metrics)}", repr(block.metric))
+            f"{did_you_mean(block.metric, metrics)}", show(block.metric))
     if block.kind == "sensitivity" and block.parameter is not None:
         names = sorted({p.name for info in infos for p in info.params})
         if block.parameter not in names:
             err([*path, "parameter"], f"a parameter of the claim's solvers"
-                f"{did_you_mean(block.parameter, names)}", repr(block.parameter))
+                f"{did_you_mean(block.parameter, names)}", show(block.parameter))
 
 
 def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
@@ -644,7 +649,7 @@ def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
     for field, name in refs:
         if conds is not None and name not in conds:
             err([*path, field], f"a condition of this claim: {sorted(conds)}"
-                f"{did_you_mean(name, conds)}", repr(name))
+                f"{did_you_mean(name, conds)}", show(name))
             continue
         info = infos.get(name)
         if info is None:
@@ -652,16 +657,16 @@ def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
         if block.metric is not None and block.metric not in info.metrics and not wrong_metric:
             wrong_metric = True  # one line per field, however many conditions share it
             err([*path, "metric"], f"a metric of {info.name}: {list(info.metrics)}"
-                f"{did_you_mean(block.metric, info.metrics)}", repr(block.metric))
+                f"{did_you_mean(block.metric, info.metrics)}", show(block.metric))
         if block.kind == "sensitivity" and block.parameter is not None:
             # (None only in salvage: pydantic has reported the missing or mistyped field.)
             if info.param(block.parameter) is None:
                 names = [p.name for p in info.params]
                 err([*path, "parameter"],
                     f"a parameter of {info.name}{did_you_mean(block.parameter, names)}",
-                    repr(block.parameter))
+                    show(block.parameter))
             else:
                 for i, setting in enumerate(block.settings):
                     _check_param(info, block.parameter, setting, [*path, "settings", i], err)
     if block.kind == "significance" and len(refs) == 2 and refs[0][1] == refs[1][1]:
-        err([*path, "b"], "a condition other than 'a'", repr(refs[1][1]))
+        err([*path, "b"], "a condition other than 'a'", show(refs[1][1]))

@@ -237,6 +237,7 @@ def test_solve_prints_metrics(capsys) -> None:
     (["toy_normal", "--map", "1", "--seed", "-1"],
      "'--seed' must be a seed index between 0 and 999 (got -1)"),
     (["toy_normal", "--map", "1", "--seed", "1000"], "between 0 and 999 (got 1000)"),
+    (["toy_normal", "--map", "1", "--seed", str(10**400)], "between 0 and 999 (got 1000"),
     (["toy_const", "--map", "1", "--seed", "5"],
      "'--seed' must be left out for a deterministic solver"),
 ])
@@ -245,7 +246,7 @@ def test_solve_refuses_a_seed_it_cannot_use(args: list[str], needle: str, capsys
     # silently (it runs once, without a seed).
     assert cli.main(["solve", *args]) == ExitCode.USAGE
     err = capsys.readouterr().err
-    assert needle in err and "Traceback" not in err
+    assert needle in err and "Traceback" not in err and len(err) < 200
 
 
 @pytest.mark.parametrize(("solver", "param", "needle"), [
@@ -260,6 +261,11 @@ def test_solve_refuses_a_seed_it_cannot_use(args: list[str], needle: str, capsys
     ("tracking", "v_max=-1", "'--param v_max' must be a number in (0, inf)"),
     ("astar", "actoins=4", "did you mean 'actions'"),
     ("astar", "actions", "'--param' must be KEY=VALUE"),
+    # Found from outside: 10**400 crashed (OverflowError), and its 401 digits were printed.
+    ("cliff_sarsa", f"episodes={10**400}",
+     "'--param episodes' must be an integer in [1, 1000000] (got '1000"),
+    ("policy_iteration", f"theta={10**400}",
+     "'--param theta' must be a number in (0, inf) (got '1000"),
 ])
 def test_solve_refuses_a_bad_parameter_in_one_line(solver, param, needle, capsys) -> None:
     # Today a traceback (actions=6) or a silent fallback (corner=strcit ran the loose rule).
@@ -267,6 +273,7 @@ def test_solve_refuses_a_bad_parameter_in_one_line(solver, param, needle, capsys
     captured = capsys.readouterr()
     (line,) = captured.err.splitlines()
     assert needle in line and "Traceback" not in captured.err and captured.out == ""
+    assert len(line) < 200  # a user's long value is shortened (audit.messages.show)
 
 
 def test_solve_refuses_values_valid_alone_but_not_together(capsys) -> None:

@@ -146,6 +146,18 @@ def test_bad_specs_give_one_line_errors(write_claim, name, text, field, needle, 
         assert int(hits[0]["line"]) == line, lines
 
 
+@pytest.mark.parametrize(("text", "field"), [
+    (VALUE_CLAIM.replace("toy_const", "toy_normal") + f"seeds: {10**400}\n", "seeds"),
+    (VALUE_CLAIM.replace("metric: score", "metric: " + "s" * 150), "metric"),
+    (VALUE_CLAIM.replace("condition: m", "condition: " + "c" * 150), "condition"),
+])
+def test_a_long_value_is_shortened_and_reported_once(write_claim, text, field) -> None:
+    # Found from outside: seeds 10**400 printed its 401 digits, and again as a count of
+    # runs on 'conditions'.
+    (line,) = _errors(write_claim(text))
+    assert LINE.match(line)["field"] == field and line.endswith("...") and len(line) < 300
+
+
 def test_every_error_of_a_file_is_reported_at_once(write_claim) -> None:
     text = VALUE_CLAIM.replace("title: A toy claim\n", "").replace("metric: score",
                                                                    "metric: score\nmetrc: x")
