@@ -1045,16 +1045,17 @@ def _quiet_pipe_exit() -> int:
     return ExitCode.PIPE_CLOSED
 
 
-def _add_plugin_commands() -> None:
-    """Add the plugins' subcommands; a plugin that fails to load is named, not fatal here."""
+def _add_plugin_commands() -> str | None:
+    """Add the plugins' subcommands; return the one line of a plugin that fails to load."""
     from audit import plugins
 
     try:
         plugins.add_cli_commands(app)
     except AuditError as exc:
-        # `audit --help` and `--version` still work; a lookup that needs the plugin fails
-        # later with the same one line.
-        _err(f"audit: warning: {' '.join(str(exc).split())}")
+        # Not fatal here: `audit --help` and `--version` still work (and warn of it), and a
+        # command that needs the plugin fails later with the same line as its error.
+        return " ".join(str(exc).split())
+    return None
 
 
 def run() -> NoReturn:
@@ -1085,7 +1086,7 @@ def main(argv: list[str] | None = None) -> int:
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
     except ValueError:  # not the main thread (embedded use): keep the default
         previous = None
-    _add_plugin_commands()
+    unloaded = _add_plugin_commands()
     try:
         code = app(args=argv, prog_name="audit", standalone_mode=False)
         if code == ExitCode.INTERRUPTED_INT:
@@ -1100,6 +1101,8 @@ def main(argv: list[str] | None = None) -> int:
         _err(f"audit: {n} error{'s' if n != 1 else ''} in claim files; nothing was run")
         return ExitCode.USAGE
     except AuditError as exc:
+        if " ".join(str(exc).split()) == unloaded:
+            unloaded = None  # said once, as the error (docs/plugins.md): not as a warning too
         _err(f"audit: error: {exc}")
         return int(exc.exit_code)
     except Exit as exc:
@@ -1127,5 +1130,7 @@ def main(argv: list[str] | None = None) -> int:
         # a broken tool from a failing claim; SystemExit here came from plugin code.
         return _internal_error(exc)
     finally:
+        if unloaded is not None:
+            _err(f"audit: warning: {unloaded}")
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

@@ -506,6 +506,33 @@ def test_a_plugin_that_fails_to_import_is_named_with_its_distribution(tmp_path) 
     assert "Traceback" not in out.stderr
 
 
+@pytest.mark.parametrize("how", ["entry point", "AUDIT_PLUGINS"])
+def test_a_plugin_that_raises_at_import_is_one_line(tmp_path, how: str) -> None:
+    # Found from outside: a warning, then the very same text again as the error.
+    site = tmp_path / "site"
+    (site / "boomplug").mkdir(parents=True)
+    (site / "boomplug" / "__init__.py").write_text("raise RuntimeError('boom')\n")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(ROOT)])}
+    env.pop("AUDIT_PLUGINS", None)
+    if how == "entry point":
+        info = site / "boomplug-0.1.dist-info"
+        info.mkdir()
+        (info / "METADATA").write_text("Metadata-Version: 2.1\nName: boomplug\nVersion: 0.1\n")
+        (info / "entry_points.txt").write_text("[audit.plugins]\nboom = boomplug\n")
+    else:
+        env["AUDIT_PLUGINS"] = "boomplug"
+    run = [sys.executable, "-m", "audit"]
+    out = subprocess.run([*run, "solvers"], capture_output=True, text=True, env=env,
+                         cwd=tmp_path)
+    (line,) = out.stderr.splitlines()
+    assert out.returncode == 2 and line.startswith("audit: error: ")
+    assert "RuntimeError: boom" in line
+    helped = subprocess.run([*run, "--help"], capture_output=True, text=True, env=env,
+                            cwd=tmp_path)
+    assert helped.returncode == 0 and "Usage" in helped.stdout  # still works, and says why not
+    assert helped.stderr.splitlines() == [line.replace("audit: error: ", "audit: warning: ")]
+
+
 def test_the_worked_example_validates_and_verifies_through_its_entry_point(tmp_path) -> None:
     env = {**os.environ, **_install_as_distribution(tmp_path / "site"),
            "AUDIT_CACHE_DIR": str(tmp_path / "cache")}
