@@ -76,9 +76,14 @@ def _expected_got(err: dict[str, Any]) -> tuple[str, str]:
     return msg[0].lower() + msg[1:] if msg else "a valid value", show(value)
 
 
+def _within(field: str, outer: str) -> bool:
+    """Return whether `field` is `outer` or a field inside it (`outer.x`, `outer[0]`)."""
+    return field == outer or field.startswith((outer + ".", outer + "["))
+
+
 def _pydantic_errors(exc: ValidationError, raw: Any, file: str, prefix: str) -> list[SpecError]:
     """Convert a ValidationError into one SpecError per field (union branches merged)."""
-    merged: dict[str, tuple[int | None, list[str], str]] = {}
+    found = []
     for err in exc.errors(include_url=False):
         loc = list(err["loc"])
         if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
@@ -86,6 +91,14 @@ def _pydantic_errors(exc: ValidationError, raw: Any, file: str, prefix: str) -> 
         missing = err["type"] in ("missing", "union_tag_not_found", "union_tag_invalid")
         path, line = locate(raw, loc, missing=missing, aliases=INSTANCES_ALIASES)
         field = prefix + format_path(path) if path else (prefix.rstrip(".") or "(claim)")
+        found.append((field, line, err))
+    merged: dict[str, tuple[int | None, list[str], str]] = {}
+    for field, line, err in found:
+        if err["type"].endswith("_type") and any(
+                f != field and _within(f, field) for f, _, _ in found):
+            # A union branch of another type ('items' as a list) is noise when a branch of
+            # this value's type ('items' as a mapping) got inside it and says what is wrong.
+            continue
         expected, got = _expected_got(err)
         if field in merged:
             _, exps, _ = merged[field]
@@ -240,9 +253,9 @@ def load_file(path: str | Path, *, check_registry: bool = True,
             model = validate_claim(entry)
         except ValidationError as exc:
             found = _pydantic_errors(exc, entry, file, prefix)
-            errors.extend(found)
-            if check_registry:  # every defect at once: a typo never hides a wrong name
-                errors.extend(_check_salvaged(entry, found, file, prefix))
+            # Every defect at once: a typo never hides a wrong name.
+            errors.extend(_check_salvaged(entry, found, file, prefix) if check_registry
+                          else found)
             continue
         model = inherit(model)
         if check_registry and (keep is None or keep(model)):
@@ -430,16 +443,36 @@ def _model_refs(model: Any) -> _ClaimRefs:
                       tuple((i, f.kind) for i, f in enumerate(model.figures)))
 
 
+def _salvaged_condition(raw: Any) -> Condition | None:
+    """Return a condition, its parameters as given when only they are refused, or None.
+
+    A parameter's value is then checked by its solver's declaration, which says what it
+    takes ("an integer in [10, 200000]"), not every type the model admits.
+    """
+    try:
+        return Condition.model_validate(raw)
+    except ValidationError:
+        pass
+    params = raw.get("params") if isinstance(raw, dict) else None
+    if not isinstance(params, dict):
+        return None
+    try:
+        cond = Condition.model_validate({**raw, "params": {}})
+    except ValidationError:
+        return None
+    return cond.model_copy(update={"params": {k: v for k, v in params.items()
+                                              if isinstance(k, str)}})
+
+
 def _salvaged_refs(entry: dict) -> _ClaimRefs:
     """Return the references of a claim pydantic refused: what of it is valid on its own."""
     conditions: dict[str, Condition] = {}
     raw_conds = entry.get("conditions", {})
     names = tuple(map(str, raw_conds)) if isinstance(raw_conds, dict) else None
     for name, cond in (raw_conds.items() if isinstance(raw_conds, dict) else ()):
-        try:
-            conditions[str(name)] = Condition.model_validate(cond)
-        except ValidationError:
-            continue  # pydantic has reported it
+        salvaged = _salvaged_condition(cond)
+        if salvaged is not None:  # else pydantic has reported it
+            conditions[str(name)] = salvaged
     seeds = entry.get("seeds")
     # Only a count pydantic accepts: runs counted from a refused 10**400 seeds would add a
     # second error, about 'conditions', to the one on 'seeds'.
@@ -491,15 +524,23 @@ def _check_contrast(model: Any, err: Any) -> None:
 
 def _check_salvaged(entry: dict, exc_errors: list[SpecError], file: str,
                     prefix: str) -> list[SpecError]:
-    """Return the registry errors of a claim pydantic refused, less what it reported."""
-    reported = {e.field for e in exc_errors}
+    """Return the errors of a claim pydantic refused: its own and the registry's, once each.
 
-    def fresh(error: SpecError) -> bool:
-        # A field pydantic already refused (or one inside it) is not reported twice.
-        return not any(error.field == f or error.field.startswith((f + ".", f + "["))
-                       for f in reported)
-
-    return [e for e in _check_refs(_salvaged_refs(entry), entry, file, prefix) if fresh(e)]
+    Where a solver's declaration refuses a field pydantic refused too, its line replaces
+    pydantic's (for a parameter's value, those inside it too: the declaration says what the
+    value takes, pydantic every type its model admits); any other field pydantic refused
+    (or one inside it) is not reported twice.
+    """
+    refs = _salvaged_refs(entry)
+    values = {prefix + format_path(["conditions", name, "params", key])
+              for name, cond in refs.conditions.items() for key in cond.params}
+    values |= {prefix + format_path([*b.path, "settings", i])
+               for b in refs.blocks for i in range(len(b.settings))}
+    declared = _check_refs(refs, entry, file, prefix)
+    kept = [e for e in exc_errors if not any(
+        e.field == d.field or (d.field in values and _within(e.field, d.field))
+        for d in declared)]
+    return kept + [d for d in declared if not any(_within(d.field, e.field) for e in kept)]
 
 
 def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[SpecError]:

@@ -186,6 +186,43 @@ def test_salvaged_checks_never_repeat_a_field_pydantic_refused(write_claim) -> N
     assert sorted(fields) == ["expect.tolerence", "metric"]
 
 
+CONSISTENCY = VALUE_CLAIM.split("kind: value")[0] + """\
+kind: consistency
+items: ITEMS
+published: 12.5
+decimals: 1
+"""
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # Found from outside: a mapping for a scalar parameter read "expected a valid boolean or
+    # a valid integer or a valid number or a valid string or a valid list", where a list
+    # gave the declared values.
+    (VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actions: {a: 1}}"),
+     ["conditions.m.params.actions: expected an integer, got {'a': 1}"]),
+    (VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actions: [{a: 1}]}"),
+     ["conditions.m.params.actions: expected an integer, got [{'a': 1}]"]),
+    # ... and it hid the misspelt solver of the same condition.
+    (VALUE_CLAIM.replace("toy_const, maps: [1]", "toy_cnst, maps: [1], params: {a: {b: 1}}"),
+     ["conditions.m.params.a: expected a valid boolean or a valid integer or a valid number "
+      "or a valid string or a valid list, got {'b': 1}", "conditions.m.solver: expected a "
+      "registered solver"]),
+    # Items as a mapping were also "items: expected a valid list", items as a list "a valid
+    # dictionary": the branch of the other type.
+    (CONSISTENCY.replace("ITEMS", "{a: x}"), ["items.a: expected a valid number, got 'x'"]),
+    (CONSISTENCY.replace("ITEMS", "[{label: a, value: x}]"),
+     ["items[0].value: expected a valid number, got 'x'"]),
+    (CONSISTENCY.replace("ITEMS", "7"),
+     ["items: expected a valid list or a valid dictionary, got 7"]),
+])
+def test_a_value_of_the_wrong_shape_gets_the_useful_line_only(write_claim, text,
+                                                              expected) -> None:
+    lines = _errors(write_claim(text))
+    assert len(lines) == len(expected), lines
+    for line, want in zip(lines, expected, strict=True):
+        assert want in line, lines
+
+
 def test_salvage_survives_a_part_missing_its_parameter(write_claim) -> None:
     # Found by the fuzzer: a sensitivity part without `parameter` in an otherwise invalid
     # claim crashed the salvaged registry checks (TypeError) instead of one line each.
