@@ -151,13 +151,15 @@ def _sample_key(samples: Mapping[str, Any]) -> tuple[Any, ...]:
 def evaluate_claim(cp: ClaimPlan, records: Mapping[str, RunRecord],
                    replace: list[dict[str, ResolvedCondition]] | None = None,
                    only: list[int] | None = None,
-                   outcomes: dict[tuple[Any, ...], Outcome] | None = None) -> list[Part]:
+                   outcomes: dict[tuple[Any, ...], Outcome] | None = None,
+                   read: set[str] | None = None) -> list[Part]:
     """Evaluate a claim's blocks from its runs' records; return one Part per block.
 
     `outcomes` (block index and samples -> Outcome) is shared by a claim's evaluations:
     a variant whose samples of a block are the claim's own, or another variant's (a
     re-scored choice that counts the same), takes that Outcome instead of redoing the
-    statistics, which are a function of the block and its samples only.
+    statistics, which are a function of the block and its samples only. `read` collects
+    the ids of the runs whose values the blocks read (one run read by two parts is one).
     """
     from audit.verdict import evaluate_block
 
@@ -172,6 +174,8 @@ def evaluate_claim(cp: ClaimPlan, records: Mapping[str, RunRecord],
             missing = getattr(block, "missing", "error")
             samples = {name: _sample(rc, block.metric, records, missing)
                        for name, rc in conds.items()}
+            if read is not None:
+                read.update(r for s in samples.values() for ids in s.run_ids for r in ids)
             key = (i, _sample_key(samples)) if outcomes is not None else None
             outcome = outcomes.get(key) if outcomes is not None else None
             if outcome is None:
@@ -218,8 +222,11 @@ def _skeleton(cp: ClaimPlan) -> ClaimResult:
             for name, c in claim.conditions.items()})
 
 
-def _filled(skeleton: ClaimResult, parts: list[Part], kind: str) -> ClaimResult:
-    """Return a claim's result from its parts (one for simple claims, many for `all`)."""
+def _filled(skeleton: ClaimResult, parts: list[Part], kind: str, runs: int) -> ClaimResult:
+    """Return a claim's result from its parts (one for simple claims, many for `all`).
+
+    `runs` is how many distinct runs the parts read, the `n` of an all-of claim.
+    """
     from audit.verdict import combine
 
     if kind != "all":
@@ -228,12 +235,15 @@ def _filled(skeleton: ClaimResult, parts: list[Part], kind: str) -> ClaimResult:
                        band=p.band, tolerance=p.tolerance, evidence=p.evidence, items=p.items,
                        reason=p.reason, metric=p.metric or skeleton.metric)
     verdict = combine([p.verdict for p in parts])
+    # The seeds are the stochastic parts' (a deterministic one runs once whatever the
+    # seeds), as a part's own are its stochastic conditions' (verdict._base_evidence).
+    seeded = [p for p in parts if p.evidence.seeds_run is not None]
+    seeded = [p for p in seeded if p.evidence.deterministic is False] or seeded
     evidence = Evidence(
         parts=tuple(parts),
         deterministic=all(p.evidence.deterministic is not False for p in parts),
-        seeds_run=min((p.evidence.seeds_run for p in parts
-                       if p.evidence.seeds_run is not None), default=None),
-        n=sum(p.evidence.n or 0 for p in parts))
+        seeds_run=min((p.evidence.seeds_run for p in seeded), default=None),
+        n=runs)
     error = None
     if verdict == "error":
         error = "; ".join(f"{p.label}: {p.reason}" for p in parts if p.verdict == "error")
@@ -270,8 +280,9 @@ def _evaluate_one(cp: ClaimPlan, records: Mapping[str, RunRecord],
         if err:
             raise ClaimTimeout(err)
         outcomes: dict[tuple[Any, ...], Outcome] = {}
-        res = _filled(skeleton, evaluate_claim(cp, records, outcomes=outcomes),
-                      cp.claim.spec.kind)
+        read: set[str] = set()
+        res = _filled(skeleton, evaluate_claim(cp, records, outcomes=outcomes, read=read),
+                      cp.claim.spec.kind, len(read))
         res = _with_variants(cp, records, res, outcomes)
     except Exception as exc:  # isolation: this claim errs, the others go on
         msg = str(exc) if isinstance(exc, AuditError) else described(exc)

@@ -77,3 +77,32 @@ def test_an_error_still_shows_what_the_claim_expects(write_claim, header) -> Non
     (claim,) = results.claims
     assert claim.verdict == "error" and claim.published == 6.7
     assert claim.band == pytest.approx((4.9, 8.5)) and claim.tolerance.absolute == 1.8
+
+
+def test_an_all_claim_counts_the_stochastic_seeds_and_each_run_once(write_claim,
+                                                                    header) -> None:
+    # Found from outside: a stochastic part (12 seeds) and two parts reading one
+    # deterministic run gave seeds_run 1 ("Sample 1 seed") and n 14, the run counted twice.
+    text = (f"{header}id: a\nkind: all\nseeds: 12\nmetric: score\nconditions:\n"
+            "  sim: {solver: toy_normal, maps: [1]}\n  an: {solver: toy_const, maps: [1]}\n"
+            "parts:\n"
+            "  - {kind: value, condition: sim, expect: {range: [-9, 9], reason: r}}\n"
+            "  - {kind: value, condition: an, expect: {range: [0, 20], reason: r}}\n"
+            "  - {kind: value, condition: an, metric: turns, expect: {range: [0, 99], "
+            "reason: r}}\n")
+    results, _ = engine.verify(spec.load_claims([write_claim(text)]),
+                               cache=Cache(enabled=False), jobs=1)
+    (claim,) = results.claims
+    assert [p.evidence.seeds_run for p in claim.evidence.parts] == [12, 1, 1]
+    assert claim.evidence.seeds_run == 12 and claim.evidence.n == 13
+    assert len(claim.runs) == 13
+
+
+def test_an_all_claim_of_deterministic_parts_reports_one_seed(write_claim, header) -> None:
+    (claim,) = engine.verify(spec.load_claims([write_claim(
+        f"{header}id: d\nkind: all\nmetric: score\nconditions:\n"
+        "  an: {solver: toy_const, maps: [1, 2]}\nparts:\n"
+        "  - {kind: value, condition: an, expect: {range: [0, 20], reason: r}}\n"
+        "  - {kind: value, condition: an, metric: turns, expect: {range: [0, 99], "
+        "reason: r}}\n")]), cache=Cache(enabled=False), jobs=1)[0].claims
+    assert claim.evidence.seeds_run == 1 and claim.evidence.n == 2
