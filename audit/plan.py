@@ -102,11 +102,13 @@ class ClaimPlan:
     # Every condition of the claim file, resolved, in its order (figures draw those no
     # block reads too, e.g. a condition shown for contrast).
     conditions: dict[str, ResolvedCondition] = field(default_factory=dict)
+    # Whether figures may draw `conditions`: only then are those no block reads run.
+    drawn: bool = False
 
     def run_keys(self, *, variants: bool = True) -> list[str]:
-        """Return the run keys of the claim's blocks (and of its variants)."""
+        """Return the run keys of the claim's blocks, drawn conditions (and variants)."""
         out: list[str] = []
-        for per_block in self.samples:
+        for per_block in [*self.samples, self.conditions if self.drawn else {}]:
             for cond in per_block.values():
                 out.extend(cond.all_keys())
         if variants:
@@ -267,8 +269,9 @@ class _Planner:
         return self._map_cache[ck]
 
     def resolve(self, name: str, cond: Any, claim: Any,
-                override: dict[str, Any] | None = None) -> ResolvedCondition:
-        """Resolve one condition (with parameter overrides) and register its requests."""
+                override: dict[str, Any] | None = None,
+                request: bool = True) -> ResolvedCondition:
+        """Resolve one condition (with parameter overrides); register its requests if asked."""
         info = plugins.get_solver(cond.solver)
         domain = plugins.get_domain(info.domain)
         params = {**dict(info.defaults), **cond.params, **(override or {})}
@@ -290,7 +293,7 @@ class _Planner:
             for s in seeds:
                 key, solver_seed = namer.name(d, s)
                 per_map.append(key)
-                if key not in self.requests:
+                if request and key not in self.requests:
                     self.requests[key] = RunRequest(key, cond.solver, spec, label, d, params, s,
                                                     solver_seed)
             rc.keys.append(per_map)
@@ -321,8 +324,6 @@ def _overrides(rc: ResolvedCondition, cond: Any) -> dict[str, Any]:
 def _block_samples(planner: _Planner, claim: Any, block: Any,
                    base: dict[str, ResolvedCondition]) -> dict[str, ResolvedCondition]:
     """Return the conditions a block reads, by the sample name `evaluate_block` expects."""
-    if block.kind == "consistency":
-        return {}
     if block.kind == "sensitivity":
         rc = base[block.condition]
         p, (sx, sy) = block.parameter, block.settings
@@ -330,14 +331,22 @@ def _block_samples(planner: _Planner, claim: Any, block: Any,
             "x": planner.with_params(rc, claim, f"{rc.name} ({p}={sx!r})", {p: sx}),
             "y": planner.with_params(rc, claim, f"{rc.name} ({p}={sy!r})", {p: sy}),
         }
+    return {n: base[n] for n in _names_read(block)}
+
+
+def _names_read(block: Any) -> list[str]:
+    """Return the claim file's conditions a block reads as they are written.
+
+    A sensitivity block reads its condition under its two settings only, never as written.
+    """
     if block.kind == "value":
-        names = [block.condition]
-    elif block.kind == "comparison":
-        names = [block.method, *([block.baseline] if isinstance(block.baseline, str)
-                                 else block.baseline)]
-    else:
-        names = [block.a, block.b]
-    return {n: base[n] for n in names}
+        return [block.condition]
+    if block.kind == "comparison":
+        return [block.method, *([block.baseline] if isinstance(block.baseline, str)
+                                else block.baseline)]
+    if block.kind == "significance":
+        return [block.a, block.b]
+    return []
 
 
 def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
@@ -346,14 +355,20 @@ def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
     if seeds is not None and not 1 <= seeds <= 1000:
         raise UsageError(f"'--seeds' must be between 1 and 1000 (got {show(seeds)})")
     planner = _Planner(seeds)
+    # A figure of `scope: all` or `claims:` draws other claims' conditions: then every
+    # claim's are drawn. Otherwise a condition no block reads is only its own figures'.
+    across = any(f.options.get("scope") == "all" or "claims" in f.options
+                 for lc in claims for f in lc.spec.figures)
     out: list[ClaimPlan] = []
     for lc in claims:
         claim = lc.spec
+        drawn = across or bool(claim.figures)
+        read = {n for _, block in blocks(claim) for n in _names_read(block)}
         try:
-            base = {name: planner.resolve(name, cond, claim)
+            base = {name: planner.resolve(name, cond, claim, request=drawn or name in read)
                     for name, cond in claim.conditions.items()}
             samples = [_block_samples(planner, claim, block, base) for _, block in blocks(claim)]
-            cp = ClaimPlan(lc, samples, conditions=base)
+            cp = ClaimPlan(lc, samples, conditions=base, drawn=drawn)
             cp.variants = plan_variants(cp, planner, sensitivity=sensitivity)
         except Exception as exc:  # a map or solver that fails at planning: this claim only
             cp = ClaimPlan(lc, [], error=described(exc))

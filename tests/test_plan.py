@@ -116,3 +116,35 @@ def test_a_run_key_names_the_versions_of_the_packages_its_numbers_rest_on(monkey
     assert plan.run_identity(info, "d", {"a": 1}, 0) == identity
     namer = plan._RunNamer(info, {"a": 1}, plan.solver_fingerprint(info))
     assert namer.name("d", 0) == (plan.run_key(info, "d", {"a": 1}, 0), seed)
+
+
+SENSITIVITY = """\
+id: s
+kind: sensitivity
+seeds: 3
+conditions:
+  m: {solver: toy_normal, maps: [1]}
+  shown: {solver: toy_const, maps: [2]}
+condition: m
+metric: score
+parameter: mean
+settings: [1.0, 2.0]
+min_difference: 0.1
+"""
+
+
+@pytest.mark.parametrize(("figures", "drawn"), [("", False), ("figures: [{kind: bars}]\n", True)])
+def test_a_condition_no_block_reads_is_run_only_for_a_figure(write_claim, header, figures,
+                                                             drawn) -> None:
+    # Found from outside: a sensitivity claim's condition at its default setting (and a
+    # condition shown for contrast) ran 12 runs no claim listed (runs.csv: claim_ids '').
+    from audit import spec
+
+    (lc,) = spec.load_claims([write_claim(header + SENSITIVITY + figures)])
+    planned = plan.plan([lc])
+    (cp,) = planned.claims
+    unread = {k for name in ("m", "shown") for k in cp.conditions[name].all_keys()}
+    assert set(planned.claim_ids_by_key()) == set(planned.requests)  # each run has a claim
+    assert (unread <= set(planned.requests)) is drawn
+    assert (unread <= set(cp.run_keys())) is drawn
+    assert len(planned.requests) == 6 + (4 if drawn else 0)  # two settings × 3 seeds
