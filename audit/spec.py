@@ -24,6 +24,7 @@ from audit.claims import (
     FIELD_NAMES,
     INSTANCES_ALIASES,
     KINDS,
+    MAX_SEEDS,
     Condition,
     LoadedClaim,
     blocks,
@@ -75,9 +76,14 @@ def _expected_got(err: dict[str, Any]) -> tuple[str, str]:
     return msg[0].lower() + msg[1:] if msg else "a valid value", show(value)
 
 
+def _within(field: str, outer: str) -> bool:
+    """Return whether `field` is `outer` or a field inside it (`outer.x`, `outer[0]`)."""
+    return field == outer or field.startswith((outer + ".", outer + "["))
+
+
 def _pydantic_errors(exc: ValidationError, raw: Any, file: str, prefix: str) -> list[SpecError]:
     """Convert a ValidationError into one SpecError per field (union branches merged)."""
-    merged: dict[str, tuple[int | None, list[str], str]] = {}
+    found = []
     for err in exc.errors(include_url=False):
         loc = list(err["loc"])
         if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
@@ -85,6 +91,14 @@ def _pydantic_errors(exc: ValidationError, raw: Any, file: str, prefix: str) -> 
         missing = err["type"] in ("missing", "union_tag_not_found", "union_tag_invalid")
         path, line = locate(raw, loc, missing=missing, aliases=INSTANCES_ALIASES)
         field = prefix + format_path(path) if path else (prefix.rstrip(".") or "(claim)")
+        found.append((field, line, err))
+    merged: dict[str, tuple[int | None, list[str], str]] = {}
+    for field, line, err in found:
+        if err["type"].endswith("_type") and any(
+                f != field and _within(f, field) for f, _, _ in found):
+            # A union branch of another type ('items' as a list) is noise when a branch of
+            # this value's type ('items' as a mapping) got inside it and says what is wrong.
+            continue
         expected, got = _expected_got(err)
         if field in merged:
             _, exps, _ = merged[field]
@@ -239,9 +253,9 @@ def load_file(path: str | Path, *, check_registry: bool = True,
             model = validate_claim(entry)
         except ValidationError as exc:
             found = _pydantic_errors(exc, entry, file, prefix)
-            errors.extend(found)
-            if check_registry:  # every defect at once: a typo never hides a wrong name
-                errors.extend(_check_salvaged(entry, found, file, prefix))
+            # Every defect at once: a typo never hides a wrong name.
+            errors.extend(_check_salvaged(entry, found, file, prefix) if check_registry
+                          else found)
             continue
         model = inherit(model)
         if check_registry and (keep is None or keep(model)):
@@ -429,18 +443,41 @@ def _model_refs(model: Any) -> _ClaimRefs:
                       tuple((i, f.kind) for i, f in enumerate(model.figures)))
 
 
+def _salvaged_condition(raw: Any) -> Condition | None:
+    """Return a condition, its parameters as given when only they are refused, or None.
+
+    A parameter's value is then checked by its solver's declaration, which says what it
+    takes ("an integer in [10, 200000]"), not every type the model admits.
+    """
+    try:
+        return Condition.model_validate(raw)
+    except ValidationError:
+        pass
+    params = raw.get("params") if isinstance(raw, dict) else None
+    if not isinstance(params, dict):
+        return None
+    try:
+        cond = Condition.model_validate({**raw, "params": {}})
+    except ValidationError:
+        return None
+    return cond.model_copy(update={"params": {k: v for k, v in params.items()
+                                              if isinstance(k, str)}})
+
+
 def _salvaged_refs(entry: dict) -> _ClaimRefs:
     """Return the references of a claim pydantic refused: what of it is valid on its own."""
     conditions: dict[str, Condition] = {}
     raw_conds = entry.get("conditions", {})
     names = tuple(map(str, raw_conds)) if isinstance(raw_conds, dict) else None
     for name, cond in (raw_conds.items() if isinstance(raw_conds, dict) else ()):
-        try:
-            conditions[str(name)] = Condition.model_validate(cond)
-        except ValidationError:
-            continue  # pydantic has reported it
+        salvaged = _salvaged_condition(cond)
+        if salvaged is not None:  # else pydantic has reported it
+            conditions[str(name)] = salvaged
     seeds = entry.get("seeds")
-    seeds = seeds if isinstance(seeds, int) and not isinstance(seeds, bool) else None
+    # Only a count pydantic accepts: runs counted from a refused 10**400 seeds would add a
+    # second error, about 'conditions', to the one on 'seeds'.
+    seeds = (seeds if isinstance(seeds, int) and not isinstance(seeds, bool)
+             and 1 <= seeds <= MAX_SEEDS else None)
     metric = entry.get("metric")
     if entry.get("kind") == "all" and isinstance(entry.get("parts"), list):
         found = [_raw_block_refs(part, ("parts", i), metric)
@@ -482,20 +519,28 @@ def _check_contrast(model: Any, err: Any) -> None:
     for i, name in enumerate(model.contrast):
         if name not in declared:
             err(["contrast", i], f"a capability the claim's solvers declare: "
-                f"{sorted(declared)}{did_you_mean(name, sorted(declared))}", repr(name))
+                f"{sorted(declared)}{did_you_mean(name, sorted(declared))}", show(name))
 
 
 def _check_salvaged(entry: dict, exc_errors: list[SpecError], file: str,
                     prefix: str) -> list[SpecError]:
-    """Return the registry errors of a claim pydantic refused, less what it reported."""
-    reported = {e.field for e in exc_errors}
+    """Return the errors of a claim pydantic refused: its own and the registry's, once each.
 
-    def fresh(error: SpecError) -> bool:
-        # A field pydantic already refused (or one inside it) is not reported twice.
-        return not any(error.field == f or error.field.startswith((f + ".", f + "["))
-                       for f in reported)
-
-    return [e for e in _check_refs(_salvaged_refs(entry), entry, file, prefix) if fresh(e)]
+    Where a solver's declaration refuses a field pydantic refused too, its line replaces
+    pydantic's (for a parameter's value, those inside it too: the declaration says what the
+    value takes, pydantic every type its model admits); any other field pydantic refused
+    (or one inside it) is not reported twice.
+    """
+    refs = _salvaged_refs(entry)
+    values = {prefix + format_path(["conditions", name, "params", key])
+              for name, cond in refs.conditions.items() for key in cond.params}
+    values |= {prefix + format_path([*b.path, "settings", i])
+               for b in refs.blocks for i in range(len(b.settings))}
+    declared = _check_refs(refs, entry, file, prefix)
+    kept = [e for e in exc_errors if not any(
+        e.field == d.field or (d.field in values and _within(e.field, d.field))
+        for d in declared)]
+    return kept + [d for d in declared if not any(_within(d.field, e.field) for e in kept)]
 
 
 def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[SpecError]:
@@ -533,7 +578,8 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
                                               or plugins.default_seeds(info.domain))
         total_runs += len(cond.instances) * seeds
     if total_runs > MAX_RUNS_PER_CLAIM:
-        err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim", f"{total_runs} runs")
+        err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim",
+            f"{show(total_runs)} runs")
     for block in refs.blocks:
         _check_block(block, list(block.path), refs.names, infos, err)
     for i, kind in refs.figures:
@@ -542,7 +588,7 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         known = {**CHARTS, **plugins.figures()}
         if known and kind not in known:
             err(["figures", i, "kind"], f"a registered figure{did_you_mean(kind, known)}",
-                repr(kind))
+                show(kind))
     return errors
 
 
@@ -592,7 +638,7 @@ def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> 
     if param is None:
         names = [p.name for p in info.params]
         err(path, f"a parameter of {info.name}: {sorted(names)}{did_you_mean(key, names)}",
-            repr(key))
+            show(key))
         return
     problem = param.check(value)
     if problem is not None:
@@ -604,7 +650,7 @@ def _check_consistency(block: Any, path: list[Any], err: Any) -> None:
     labels = [it.label for it in block.item_list()]
     if block.check == "item" and block.item not in labels:
         err([*path, "item"], f"one of the item labels{did_you_mean(block.item or '', labels)}",
-            repr(block.item))
+            show(block.item))
     if len(set(labels)) != len(labels):
         err([*path, "items"], "unique item labels", "a repeated label")
 
@@ -616,12 +662,12 @@ def _check_against_all(block: _Refs, path: list[Any], infos: list[Any], err: Any
     metrics = sorted({m for info in infos for m in info.metrics})
     if block.metric is not None and block.metric not in metrics:
         err([*path, "metric"], f"a metric of the claim's solvers: {metrics}"
-            f"{did_you_mean(block.metric, metrics)}", repr(block.metric))
+            f"{did_you_mean(block.metric, metrics)}", show(block.metric))
     if block.kind == "sensitivity" and block.parameter is not None:
         names = sorted({p.name for info in infos for p in info.params})
         if block.parameter not in names:
             err([*path, "parameter"], f"a parameter of the claim's solvers"
-                f"{did_you_mean(block.parameter, names)}", repr(block.parameter))
+                f"{did_you_mean(block.parameter, names)}", show(block.parameter))
 
 
 def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
@@ -644,7 +690,7 @@ def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
     for field, name in refs:
         if conds is not None and name not in conds:
             err([*path, field], f"a condition of this claim: {sorted(conds)}"
-                f"{did_you_mean(name, conds)}", repr(name))
+                f"{did_you_mean(name, conds)}", show(name))
             continue
         info = infos.get(name)
         if info is None:
@@ -652,16 +698,16 @@ def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
         if block.metric is not None and block.metric not in info.metrics and not wrong_metric:
             wrong_metric = True  # one line per field, however many conditions share it
             err([*path, "metric"], f"a metric of {info.name}: {list(info.metrics)}"
-                f"{did_you_mean(block.metric, info.metrics)}", repr(block.metric))
+                f"{did_you_mean(block.metric, info.metrics)}", show(block.metric))
         if block.kind == "sensitivity" and block.parameter is not None:
             # (None only in salvage: pydantic has reported the missing or mistyped field.)
             if info.param(block.parameter) is None:
                 names = [p.name for p in info.params]
                 err([*path, "parameter"],
                     f"a parameter of {info.name}{did_you_mean(block.parameter, names)}",
-                    repr(block.parameter))
+                    show(block.parameter))
             else:
                 for i, setting in enumerate(block.settings):
                     _check_param(info, block.parameter, setting, [*path, "settings", i], err)
     if block.kind == "significance" and len(refs) == 2 and refs[0][1] == refs[1][1]:
-        err([*path, "b"], "a condition other than 'a'", repr(refs[1][1]))
+        err([*path, "b"], "a condition other than 'a'", show(refs[1][1]))

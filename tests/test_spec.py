@@ -146,6 +146,18 @@ def test_bad_specs_give_one_line_errors(write_claim, name, text, field, needle, 
         assert int(hits[0]["line"]) == line, lines
 
 
+@pytest.mark.parametrize(("text", "field"), [
+    (VALUE_CLAIM.replace("toy_const", "toy_normal") + f"seeds: {10**400}\n", "seeds"),
+    (VALUE_CLAIM.replace("metric: score", "metric: " + "s" * 150), "metric"),
+    (VALUE_CLAIM.replace("condition: m", "condition: " + "c" * 150), "condition"),
+])
+def test_a_long_value_is_shortened_and_reported_once(write_claim, text, field) -> None:
+    # Found from outside: seeds 10**400 printed its 401 digits, and again as a count of
+    # runs on 'conditions'.
+    (line,) = _errors(write_claim(text))
+    assert LINE.match(line)["field"] == field and line.endswith("...") and len(line) < 300
+
+
 def test_every_error_of_a_file_is_reported_at_once(write_claim) -> None:
     text = VALUE_CLAIM.replace("title: A toy claim\n", "").replace("metric: score",
                                                                    "metric: score\nmetrc: x")
@@ -172,6 +184,43 @@ def test_salvaged_checks_never_repeat_a_field_pydantic_refused(write_claim) -> N
     text = VALUE_CLAIM.replace("metric: score", "metric: 5").replace("tolerance:", "tolerence:")
     fields = [LINE.match(line)["field"] for line in _errors(write_claim(text))]
     assert sorted(fields) == ["expect.tolerence", "metric"]
+
+
+CONSISTENCY = VALUE_CLAIM.split("kind: value")[0] + """\
+kind: consistency
+items: ITEMS
+published: 12.5
+decimals: 1
+"""
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # Found from outside: a mapping for a scalar parameter read "expected a valid boolean or
+    # a valid integer or a valid number or a valid string or a valid list", where a list
+    # gave the declared values.
+    (VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actions: {a: 1}}"),
+     ["conditions.m.params.actions: expected an integer, got {'a': 1}"]),
+    (VALUE_CLAIM.replace("maps: [1]", "maps: [1], params: {actions: [{a: 1}]}"),
+     ["conditions.m.params.actions: expected an integer, got [{'a': 1}]"]),
+    # ... and it hid the misspelt solver of the same condition.
+    (VALUE_CLAIM.replace("toy_const, maps: [1]", "toy_cnst, maps: [1], params: {a: {b: 1}}"),
+     ["conditions.m.params.a: expected a valid boolean or a valid integer or a valid number "
+      "or a valid string or a valid list, got {'b': 1}", "conditions.m.solver: expected a "
+      "registered solver"]),
+    # Items as a mapping were also "items: expected a valid list", items as a list "a valid
+    # dictionary": the branch of the other type.
+    (CONSISTENCY.replace("ITEMS", "{a: x}"), ["items.a: expected a valid number, got 'x'"]),
+    (CONSISTENCY.replace("ITEMS", "[{label: a, value: x}]"),
+     ["items[0].value: expected a valid number, got 'x'"]),
+    (CONSISTENCY.replace("ITEMS", "7"),
+     ["items: expected a valid list or a valid dictionary, got 7"]),
+])
+def test_a_value_of_the_wrong_shape_gets_the_useful_line_only(write_claim, text,
+                                                              expected) -> None:
+    lines = _errors(write_claim(text))
+    assert len(lines) == len(expected), lines
+    for line, want in zip(lines, expected, strict=True):
+        assert want in line, lines
 
 
 def test_salvage_survives_a_part_missing_its_parameter(write_claim) -> None:
@@ -251,6 +300,9 @@ def test_a_plugin_declares_its_own_bounds(write_claim, plugin_with_large_bounds)
     ("{rate: .nan}", "rate", "a number in (0, 1]"),
     ("{rate: high}", "rate", "a number in (0, 1]"),
     ("{sise: 3}", "sise", "did you mean 'size'"),
+    # Found from outside: 10**400 crashed the float check with an OverflowError.
+    (f"{{rate: {10**400}}}", "rate", "a number in (0, 1], got 1000"),
+    (f"{{size: {10**400}}}", "size", "an integer in [1, 1000000], got 1000"),
 ])
 def test_a_plugin_parameter_is_checked_by_its_declaration(write_claim, plugin_with_large_bounds,
                                                           params, field, needle) -> None:
