@@ -358,11 +358,20 @@ def underpowered(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
         pw, what, need = ev.power, ev.power_effect, ev.seeds_needed
         if pw is None or not math.isfinite(pw) or pw >= POWER_TARGET:
             continue
-        tail = (f"about {need} seeds per map are needed for {POWER_TARGET:.0%}"
+        seeds = len(stochastic[0].seeds)
+        if ev.dropped_runs:
+            # The power is that of the runs kept, not of the seeds run: "power 0.10 at 15
+            # seeds per map; about 7 are needed" read as a contradiction (2 per map kept).
+            at = (f"on the {ev.n} runs with a value ({ev.dropped_runs} dropped of "
+                  f"{seeds} seeds per map run)")
+            unit = "runs per map with a value"
+        else:
+            at, unit = f"at {seeds} seeds per map", "seeds per map"
+        tail = (f"about {need} {unit} are needed for {POWER_TARGET:.0%}"
                 if need else f"no feasible number of seeds reaches {POWER_TARGET:.0%}")
         out.append(Finding(kind="underpowered", severity="low", message=(
-            f"{_prefix(result, label)}power {pw:.2f} at {len(stochastic[0].seeds)} seeds per "
-            f"map at the effect of interest ({what}); {tail}")))
+            f"{_prefix(result, label)}power {pw:.2f} {at} at the effect of interest ({what}); "
+            f"{tail}")))
     return out
 
 

@@ -137,6 +137,31 @@ expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
     assert c.evidence.power < 0.8
 
 
+def test_underpowered_on_dropped_runs_counts_the_runs_kept(write_claim) -> None:
+    # Found from outside: "power 0.10 at 15 seeds per map ...; about 7 seeds per map are
+    # needed": the power was that of the 2 runs per map with a value, not of the 15 seeds.
+    body = """\
+id: weak
+kind: comparison
+seeds: 4
+conditions:
+  a: {solver: toy_normal, maps: [1], params: {mean: 0.3}}
+  b: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
+method: a
+baseline: b
+metric: score
+difference: absolute
+expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
+"""
+    claims = spec.load_claims([write_claim(HEAD + body)])
+    (c,) = engine.verify(claims, cache=Cache(enabled=False), jobs=1)[0].claims
+    dropped = replace(c, evidence=replace(c.evidence, n=5, dropped_runs=3))
+    ctx = checks.CheckContext(runs=None, plan=plan.plan(claims))
+    (found,) = checks.underpowered(dropped, ctx)
+    assert "on the 5 runs with a value (3 dropped of 4 seeds per map run)" in found.message
+    assert "runs per map with a value are needed" in found.message
+
+
 _NOT_SIGNIFICANT = """\
 id: nodiff
 kind: significance
