@@ -49,10 +49,36 @@ BAND_MARGINS = {"left": 0.13, "right": 0.72, "bottom": 0.3, "top": 0.95}
 
 
 
-def _yerr(observed: float, lo: float, hi: float) -> list[list[float]]:
-    """Return matplotlib's error bars of an interval, none negative."""
+def _interval(ax: Any, x: float, observed: float, ci: Any, *, capsize: float) -> None:
+    """Draw an interval's bar at x, its y limits set: an open end runs to the axis' edge."""
+    ymin, ymax = ax.get_ylim()
+    lo = ci[0] if ci[0] is not None else ymin
+    hi = ci[1] if ci[1] is not None else ymax
     # A bootstrap interval need not hold its estimate, and matplotlib refuses a negative bar.
-    return [[max(observed - lo, 0.0)], [max(hi - observed, 0.0)]]
+    ax.errorbar([x], [observed], yerr=[[max(observed - lo, 0.0)], [max(hi - observed, 0.0)]],
+                fmt="none", ecolor=INK, capsize=capsize, lw=1, zorder=4)
+    ax.set_ylim(ymin, ymax)
+
+def _shade(ax: Any, band: Any, kind: str | None) -> None:
+    """Shade the region a claim's value must reach: its band, or outside it for a sensitivity.
+
+    Open ends run to the axis' edge (its limits set first). A two-sided sensitivity claim's
+    band [-m, m] is what the difference must leave: shaded as a band it read as the target
+    (found from outside), so the two regions beyond it are shaded instead.
+    """
+    ymin, ymax = ax.get_ylim()
+    lo = band[0] if band[0] is not None else min(ymin, band[1])
+    hi = band[1] if band[1] is not None else max(ymax, band[0])
+    if kind == "sensitivity" and band[0] is not None and band[1] is not None and lo == -hi < 0:
+        ax.axhspan(min(ymin, lo), lo, color=BAND, alpha=0.14, lw=0, zorder=1,
+                   label="|difference| ≥ m")
+        ax.axhspan(hi, max(ymax, hi), color=BAND, alpha=0.14, lw=0, zorder=1)
+        ax.set_ylim(ymin, ymax)
+    elif hi == lo:  # a zero-width band is still drawn, as a line
+        ax.axhline(lo, color=BAND, lw=1.5, alpha=0.7, zorder=1, label="band")
+    else:
+        ax.axhspan(lo, hi, color=BAND, alpha=0.14, lw=0, zorder=1, label="band")
+
 
 def _items(result: FigureResult) -> list[dict[str, Any]]:
     """Return the outcome's items that carry a finite numeric value."""
@@ -100,14 +126,9 @@ def band_figure(figure: FigureInput) -> Figure | None:
     if observed is not None:
         x_obs = 0.0 if own_axis else n + 0.2
         label = "a − b" if own_axis else "observed"
-        if ci is not None:
-            lo, hi = ci
-            dax.errorbar([x_obs], [observed], yerr=_yerr(observed, lo, hi), fmt="D",
-                         ms=4, color=INK, capsize=2.5, lw=1, zorder=4, label=f"{label} ± CI")
-            values += [lo, hi]
-        else:
-            dax.plot([x_obs], [observed], "D", ms=4, color=INK, zorder=4, label=label)
-        values.append(observed)
+        dax.plot([x_obs], [observed], "D", ms=4, color=INK, zorder=4,
+                 label=f"{label} ± CI" if ci is not None else label)
+        values += [observed, *(e for e in ci or () if e is not None)]
     if own_axis:
         dax.set_xlim(-0.8, 0.8)
         dax.set_xticks([])
@@ -119,17 +140,14 @@ def band_figure(figure: FigureInput) -> Figure | None:
         dax.axhline(published, color=MUTED, lw=0.9, ls="--", zorder=2, label="published")
         values.append(published)
     if band is not None:
-        # Open-ended bands are shaded to the edge of the data range.
-        ymin, ymax = dax.get_ylim()
-        lo = band[0] if band[0] is not None else min(ymin, band[1])
-        hi = band[1] if band[1] is not None else max(ymax, band[0])
-        if hi == lo:  # a zero-width band is still drawn, as a line
-            dax.axhline(lo, color=BAND, lw=1.5, alpha=0.7, zorder=1, label="band")
-        else:
-            dax.axhspan(lo, hi, color=BAND, alpha=0.14, lw=0, zorder=1, label="band")
         values += [v for v in band if v is not None]
+    if band is not None or ci is not None:  # the interval's ends in view, not only the data
         span = (max(values) - min(values)) or max(abs(max(values)), 1.0)
         dax.set_ylim(min(values) - 0.12 * span, max(values) + 0.12 * span)
+    if band is not None:
+        _shade(dax, band, result.kind)
+    if observed is not None and ci is not None:
+        _interval(dax, x_obs, observed, ci, capsize=2.5)
     if 0 < len(items) <= 12:
         ax.set_xticks(list(xs), [short(i.get("label", "")) for i in items], rotation=30,
                       ha="right")
@@ -156,13 +174,22 @@ def _parts_figure(parts: Any, options: Mapping[str, Any]) -> Figure | None:
     One axis for every part put a distance, a difference of turns and published items on
     one scale with no band (found from outside): each part has its own metric and band.
     """
-    shown = [p for p in parts if p.get("observed") is not None or p.get("items")]
-    if not shown:
+    # A part that erred keeps its panel, saying so: left out, 4 parts drew 2 panels.
+    shown = [p for p in parts if p.get("observed") is not None or p.get("items")
+             or p.get("error")]
+    if all(p.get("error") for p in shown):
         return None
     size = options.get("size", (BAND_SIZE[0], 0.35 + 1.05 * len(shown)))
     fig = new_figure(size, {"left": 0.13, "right": 0.72, "bottom": 0.06, "top": 0.97})
     axes = fig.subplots(len(shown), 1, squeeze=False, gridspec_kw={"hspace": 0.9})[:, 0]
     for ax, part in zip(axes, shown, strict=True):
+        if part.get("error") and part.get("observed") is None:
+            ax.text(0.5, 0.5, "error: not evaluated", transform=ax.transAxes, ha="center",
+                    va="center", color=MUTED, fontsize=7)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            ax.set_title(short(str(part.get("label") or ""), 60), fontsize=7, loc="left")
+            continue
         # A significance part's items are each condition's values, its observed value their
         # difference: the difference alone is drawn, against its band.
         items = [] if part.get("kind") == "significance" else [
@@ -173,26 +200,18 @@ def _parts_figure(parts: Any, options: Mapping[str, Any]) -> Figure | None:
         obs, ci, band = part.get("observed"), part.get("ci"), part.get("band")
         x_obs = len(items) + 0.2
         if obs is not None:
-            if ci:
-                ax.errorbar([x_obs], [obs], yerr=_yerr(obs, *ci), fmt="D",
-                            ms=3.5, color=INK, capsize=2, lw=1, zorder=4, label="observed ± CI")
-                values += list(ci)
-            else:
-                ax.plot([x_obs], [obs], "D", ms=3.5, color=INK, zorder=4, label="observed")
-            values.append(obs)
+            ax.plot([x_obs], [obs], "D", ms=3.5, color=INK, zorder=4,
+                    label="observed ± CI" if ci else "observed")
+            values += [obs, *(e for e in ci or () if e is not None)]
         if band:
-            lo, hi = band
-            ymin, ymax = (min(values), max(values)) if values else (0.0, 1.0)
-            lo = lo if lo is not None else min(ymin, hi)
-            hi = hi if hi is not None else max(ymax, lo)
-            if hi == lo:
-                ax.axhline(lo, color=BAND, lw=1.5, alpha=0.7, zorder=1, label="band")
-            else:
-                ax.axhspan(lo, hi, color=BAND, alpha=0.14, lw=0, zorder=1, label="band")
-            values += [lo, hi]
+            values += [v for v in band if v is not None]
         if values:
             span = (max(values) - min(values)) or max(abs(max(values)), 1.0)
             ax.set_ylim(min(values) - 0.15 * span, max(values) + 0.15 * span)
+        if band:
+            _shade(ax, band, part.get("kind"))
+        if obs is not None and ci:
+            _interval(ax, x_obs, obs, ci, capsize=2)
         ax.set_xlim(-0.6, x_obs + 0.6)
         ax.set_xticks([])
         ax.ticklabel_format(axis="y", useOffset=False)

@@ -143,7 +143,11 @@ def to_svg(fig: Figure, *, label: str = "") -> str:
     mpl = matplotlib()
     buf = io.StringIO()
     with mpl.rc_context(STYLE):
-        fig.savefig(buf, format="svg", metadata=_SVG_METADATA)
+        # The drawn extent, not the figure's: fixed margins cut a first panel's title, long
+        # y labels and a right-hand legend off in 16 of the library's 47 plots (found from
+        # outside). The SVG scales to its box, so the size it ends up is not a layout input.
+        fig.savefig(buf, format="svg", metadata=_SVG_METADATA, bbox_inches="tight",
+                    pad_inches=0.04)
     svg = buf.getvalue()
     svg = svg[svg.index("<svg"):]
     svg = re.sub(r"<metadata>.*?</metadata>\s*", "", svg, flags=re.S)

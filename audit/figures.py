@@ -129,7 +129,7 @@ class FigureResult:
     observed: float | None
     published: Any  # a number, [lo, hi] or None
     band: tuple[float | None, float | None] | None  # None for an open end
-    ci: tuple[float, float] | None
+    ci: tuple[float | None, float | None] | None  # an open end (one-sided): None
     items: tuple[Mapping[str, Any], ...]  # per-item values: label, condition, value, ...
     evidence: Mapping[str, Any]
 
@@ -175,16 +175,14 @@ def _result(claim: ClaimResult) -> FigureResult:
     (the fields set: a figure option names an item field or an evidence field by key).
     """
     band = claim.band if claim.band != (None, None) else None
-    ci = claim.evidence.ci
-    if ci is not None and (ci[0] is None or ci[1] is None):
-        ci = None
+    ci = _drawn_ci(claim.evidence.ci, claim.evidence.ci_method)
     # Variants (matched baselines, --sensitivity alternatives) are the checks' business,
     # not figure input: kept out, a sweep leaves every figure's input and key unchanged.
     evidence = {k: v for k, v in claim.evidence.to_json().items() if k not in _NOT_DRAWN}
     return FigureResult(
         kind=claim.kind, verdict=claim.verdict, metric=claim.metric, unit=claim.unit,
         observed=claim.observed, published=as_json(claim.published), band=band,
-        ci=None if ci is None else (float(ci[0]), float(ci[1])),
+        ci=ci,
         items=tuple(MappingProxyType({**{k: v for k, v in i.to_json().items() if k != "extra"},
                                       **i.extra}) for i in claim.items),
         evidence=MappingProxyType({**evidence, **claim.evidence.extra}))
@@ -211,13 +209,28 @@ def _band_result(result: FigureResult) -> FigureResult:
                         items=result.items, evidence=evidence)
 
 
+def _drawn_ci(ci: Any, method: str | None) -> tuple[float | None, float | None] | None:
+    """Return the interval a plot draws: both ends, or a one-sided one's with its open end None.
+
+    The open end (no bound from the runs) is drawn to the axis' edge; a two-sided interval
+    with an end missing is not drawn.
+    """
+    if ci is None or (ci[0] is None and ci[1] is None):
+        return None
+    if None in ci and not (method or "").startswith("one-sided"):
+        return None
+    return tuple(None if e is None else float(e) for e in ci)
+
+
 def _part_drawn(part: Mapping[str, Any]) -> dict[str, Any]:
     """Return what an all-of claim's band panel draws of one part (its JSON form)."""
-    ci = (part.get("evidence") or {}).get("ci")
+    ev = part.get("evidence") or {}
+    ci = _drawn_ci(ev.get("ci"), ev.get("ci_method"))
     return {"label": part.get("label"), "kind": part.get("kind"),
             "metric": part.get("metric"), "observed": part.get("observed"),
             "published": part.get("published"), "band": part.get("band"),
-            "ci": ci if ci and None not in ci else None,
+            "ci": None if ci is None else list(ci),
+            "error": part.get("verdict") == "error",
             "items": [{"label": i.get("label"), "condition": i.get("condition"),
                        "value": i.get("value")} for i in part.get("items") or ()]}
 

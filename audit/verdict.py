@@ -541,8 +541,11 @@ def _decide_band(
         return INCONCLUSIVE, f"no interval ({ci.method}); estimate {estimate:.6g}"
     v = decide_interval(ci.as_list(), band)
     text = {REPRODUCED: "inside", NOT_REPRODUCED: "disjoint from", INCONCLUSIVE: "straddles"}[v]
-    reason = (f"{int(CI_LEVEL * 100)} % CI [{ci.low:.{d}g}, {ci.high:.{d}g}] ({ci.method}) "
-              f"{text} the band {shown}")
+    # A one-sided interval's open end reads as one: "(−∞, 17]", not "[-inf, 17]".
+    left = "(−∞" if ci.low == -math.inf else f"[{ci.low:.{d}g}"
+    right = "∞)" if ci.high == math.inf else f"{ci.high:.{d}g}]"
+    reason = (f"{int(CI_LEVEL * 100)} % CI {left}, {right} ({ci.method}) {text} the band "
+              f"{shown}")
     return v, reason
 
 
@@ -1167,10 +1170,9 @@ def evaluate_sensitivity(
                            * len(y.maps), strict=True):
         it["setting"] = setting
     shown_band = [b if math.isfinite(b) else None for b in band]
-    # A directed claim's band is one-sided (>= m, <= -m): no ± tolerance around m.
-    tol = ({"absolute": m, "reason": "the claim states the least difference, either sign"}
-           if block.direction is None else
-           {"reason": f"the claim states the least difference: {_required(block, m)}"})
+    # The band is a least difference, in either sign or one: no ± tolerance around m (an
+    # undirected "± 1" beside the band [-1, 1] read as the region to be inside).
+    tol = {"reason": f"the claim states the least difference: {_required(block, m)}"}
     return _outcome(verdict, estimate, m, shown_band, tol, ev, items, reason)
 
 

@@ -534,6 +534,56 @@ def test_an_all_of_claims_band_plot_gives_each_part_its_own_panel_and_band():
     assert [ax.get_ylabel() for ax in fig.axes] == ["distance", "turns"]
 
 
+def test_a_parts_plot_keeps_its_titles_and_labels_inside_the_picture():
+    # Found from outside: 16 of the library's 47 plots cut their first panel's title off at
+    # the top (its baseline at y = -0.7) and about 20 their y labels at the left.
+    from audit.charts import band_figure
+    from audit.drawing import to_svg
+    from audit.figures import _band_result
+
+    parts = [{"label": "the learned greedy route reaches the goal on every map", "kind": "value",
+              "metric": "late_return", "observed": 1.0, "band": [0.9, 1.0],
+              "evidence": {"ci": [0.95, 1.0]},
+              "items": [{"label": "map 1", "condition": "a", "value": 1.0}]},
+             {"label": "visits", "kind": "value", "metric": "visits", "observed": 101103.0,
+              "band": [0, 1e9], "evidence": {"ci": [100000.0, 102000.0]},
+              "items": [{"label": "map 1", "condition": "a", "value": 101103.0}]}]
+    result = _band_result(_result(kind="all", evidence={"parts": parts}))
+    svg = to_svg(band_figure(_input("band", result=result)))
+    texts = re.findall(r'<text style="font-size: ([\d.]+)px[^"]*" x="([-\d.]+)" y="([-\d.]+)"'
+                       r'[^>]*>([^<]*)<', svg)
+    (title,) = [(float(f), float(y)) for f, _, y, t in texts if t.startswith("the learned")]
+    assert title[1] - title[0] >= 0  # its top inside the picture
+    (ylabel,) = [(float(f), float(x)) for f, x, _, t in texts if t == "late_return"]
+    assert ylabel[1] - ylabel[0] >= 0  # drawn turned, its glyphs left of x
+
+
+def test_a_two_sided_sensitivity_plot_shades_the_region_beyond_its_band():
+    # Found from outside: [-1, 1] was shaded as the band an observed 3 had to be inside.
+    from audit.charts import band_figure
+
+    items = ({"label": "map 1", "condition": "x", "value": 3.0},)
+    fig = band_figure(_input("band", result=_result(kind="sensitivity", items=items,
+                                                    band=(-1.0, 1.0), observed=3.0)))
+    (ax,) = fig.axes
+    spans = sorted((p.get_y(), p.get_y() + p.get_height()) for p in ax.patches)
+    assert len(spans) == 2 and spans[0][1] == -1.0 and spans[1][0] == 1.0
+
+
+def test_a_one_sided_interval_is_drawn_to_the_axis_edge():
+    # Found from outside: a min's interval (−∞, 17] was left out of its plot, the observed
+    # 17 drawn alone inside its band [14, 48] beside a verdict of inconclusive.
+    from audit.charts import band_figure
+
+    items = ({"label": "map 1", "condition": "a", "value": 17.0},)
+    fig = band_figure(_input("band", result=_result(items=items, band=(14.0, 48.0),
+                                                    observed=17.0, ci=(None, 17.0))))
+    (ax,) = fig.axes
+    (bar,) = [c for c in ax.collections if len(c.get_segments())]
+    ys = [y for seg in bar.get_segments() for _, y in seg]
+    assert min(ys) == ax.get_ylim()[0] and max(ys) == 17.0
+
+
 def test_band_ticks_read_the_values_not_an_offset():
     # Found from outside: a length of exactly 24 in a band [23.995, 24.005] was drawn with
     # ticks -0.005..0.005 and an offset "+2.4e1" cut off at the top: it read as about 0.

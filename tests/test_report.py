@@ -25,7 +25,7 @@ from audit.figures import RenderedFigure
 from audit.report import REPORT_FILES, build_report, write_atomic, write_report
 from audit.report import html as html_mod
 from audit.report.markdown import md_escape
-from audit.results import ClaimResult, Results, Seeds
+from audit.results import ClaimResult, Part, Results, Seeds
 
 DATA = Path(__file__).parent / "data"
 GOLD = DATA / "report_gold"
@@ -735,6 +735,33 @@ def test_intervals_are_printed_at_the_precision_of_the_data(lo, hi, text) -> Non
     from audit.report.viewmodels import fmt_interval
 
     assert fmt_interval(lo, hi) == text
+
+
+@pytest.mark.parametrize(("ci", "method", "text"), [
+    ((None, 17.0), "one-sided: the population's min is at most the smallest run", "(−∞, 17]"),
+    ((1.8, None), "one-sided: the population's max is at least the largest run", "[1.8, ∞)"),
+    ((0.2, 0.4), "t", "[0.2, 0.4]"),
+    ((None, 0.4), "t", None),  # a missing end of a two-sided interval: nothing to show
+])
+def test_a_one_sided_interval_reads_as_one(ci, method, text) -> None:
+    # Found from outside: "95 % CI [—, 17]" in the evidence, and the part's line dropped the
+    # interval, leaving a point inside its band with a verdict of inconclusive unexplained.
+    from audit.report.viewmodels import _outcome_note, fmt_ci
+
+    assert fmt_ci(ci, method) == text
+    part = Part(label="p", kind="value", verdict="inconclusive", observed=17.0,
+                band=(14.0, 48.0))
+    note = _outcome_note(part, ci, method)
+    assert (f"CI {text}" in note) if text else "CI" not in note
+
+
+def test_a_two_sided_sensitivity_claims_band_is_the_region_to_leave() -> None:
+    # Found from outside: "band [-1, 1]" beside an observed 3 that was reproduced.
+    from audit.report.viewmodels import fmt_claim_band
+
+    assert fmt_claim_band("sensitivity", (-1.0, 1.0)) == "|difference| ≥ 1"
+    assert fmt_claim_band("sensitivity", (0.2, None)) == "≥ 0.2"
+    assert fmt_claim_band("value", (-1.0, 1.0)) == "[-1, 1]"
 
 
 def test_the_p_interval_is_a_readable_note_not_a_json_dump() -> None:

@@ -205,6 +205,38 @@ def test_phone_width_has_no_horizontal_overflow(browser: webdriver.Chrome, repor
     assert label == '"Verdict"', label
 
 
+@pytest.mark.parametrize("width", [1366, 390])
+def test_an_all_of_claims_evidence_stays_readable(browser: webdriver.Chrome, tmp_path: Path,
+                                                  width: int) -> None:
+    # Found from outside: the label column was as wide as its longest "Part: <label>", so
+    # the values were squeezed into 0-45 px, one letter per line, and the phone page scrolled.
+    from dataclasses import replace
+
+    from audit.results import Evidence, Part
+
+    results = load_results(DATA / "report_fixture_results.json")
+    long = "Q-learning reaches the goal in every run at 20×20 and at every slip tried so far"
+    parts = tuple(Part(label=f"{long} ({i})", kind="value", verdict="reproduced", observed=1.0,
+                       band=(0.9, 1.0), reason="95 % CI [0.95, 1] inside the band [0.9, 1]",
+                       evidence=Evidence(ci=(0.95, 1.0), ci_method="Wilson"))
+                  for i in range(6))
+    claims = [replace(c, evidence=replace(c.evidence, parts=parts)) if c.kind == "all" else c
+              for c in results.claims]
+    out = tmp_path / "rep"
+    write_report(replace(results, claims=tuple(claims)),
+                 pd.read_csv(DATA / "report_fixture_runs.csv"), out)
+    _emulate(browser, width, 900)
+    browser.get((out / "index.html").as_uri())
+    inner, scroll = browser.execute_script(
+        "return [window.innerWidth, document.documentElement.scrollWidth]")
+    assert scroll <= inner, (inner, scroll)
+    widths = browser.execute_script(
+        "return [...document.querySelectorAll('dl.evidence dt')]"
+        ".filter(dt => dt.textContent.includes('every slip tried'))"
+        ".map(dt => dt.nextElementSibling.getBoundingClientRect().width)")
+    assert widths and min(widths) >= 200, widths
+
+
 # Cached SVG is untrusted: anyone who can write the cache folder writes these. Each passes
 # the figure entry's shape check (it starts with <svg and ends with </svg>).
 MALICIOUS_SVG = (

@@ -287,7 +287,9 @@ def test_a_directed_sensitivity_claim_reads_one_sided() -> None:
                  min_difference=0.5, metric="x")
     out = verdict.evaluate_sensitivity(two, _sample("x", [[3.0, 3.1]]),
                                        _sample("y", [[2.0, 2.1]]), np.random.default_rng(0))
-    assert "required |difference| >= 0.5" in out.reason and out.tolerance.absolute == 0.5
+    # Nor "± 0.5" beside the band [-0.5, 0.5], which read as the region to be inside.
+    assert "required |difference| >= 0.5" in out.reason and out.tolerance.absolute is None
+    assert "|difference| >= 0.5" in out.tolerance.reason
 
 
 def test_sensitivity_advice_is_the_power_to_refute_a_setting_that_changes_nothing() -> None:

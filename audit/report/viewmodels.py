@@ -61,6 +61,8 @@ __all__ = [
     "badge_for",
     "build_report",
     "fmt_band",
+    "fmt_ci",
+    "fmt_claim_band",
     "fmt_duration",
     "fmt_interval",
     "fmt_num",
@@ -144,6 +146,26 @@ def fmt_interval(lo: Any, hi: Any, digits: int = 4) -> str:
     return f"[{end(lo, d)}, {end(hi, d)}]"
 
 
+def fmt_ci(ci: Any, method: str | None = None, digits: int = 4) -> str | None:
+    """Format a confidence interval, or None where it has no two ends to show.
+
+    A one-sided interval (a min or max of stochastic runs) has no bound on one side, which
+    the results hold as a missing end: it reads "[17, ∞)" or "(−∞, 17]", never "[—, 17]",
+    where "—" means no value.
+    """
+    if ci is None:
+        return None
+    lo, hi = ci
+    if not (method or "").startswith("one-sided"):
+        return None if _is_missing(lo) or _is_missing(hi) else fmt_interval(lo, hi, digits)
+    if _is_missing(lo) and _is_missing(hi):
+        return None
+    d = resolving_digits(lo, hi, digits=digits)
+    left = "(−∞" if _is_missing(lo) else f"[{fmt_num(lo, d)}"
+    right = "∞)" if _is_missing(hi) else f"{fmt_num(hi, d)}]"
+    return f"{left}, {right}"
+
+
 def _is_pair(x: Any) -> bool:
     """Return whether x is a two-number list: an interval or a band."""
     return (isinstance(x, list | tuple) and len(x) == 2
@@ -190,6 +212,19 @@ def fmt_band(band: Any, unit: str | None = None, digits: int = 4) -> str:
     if lo == hi:
         return _with_unit(f"= {fmt_num(lo, digits)}", unit)
     return _with_unit(fmt_interval(lo, hi, digits), unit)
+
+
+def fmt_claim_band(kind: str | None, band: Any, unit: str | None = None,
+                   digits: int = 4) -> str:
+    """Format a claim's band; a two-sided sensitivity claim's is the region it must leave.
+
+    Its band [-m, m] is what the difference must lie outside of: shown as a band it read
+    "band [-1, 1]" beside an observed 3 called reproduced (found from outside).
+    """
+    if (kind == "sensitivity" and isinstance(band, list | tuple) and len(band) == 2
+            and not any(map(_is_missing, band)) and band[1] > 0 and band[0] == -band[1]):
+        return _with_unit(f"|difference| ≥ {fmt_num(band[1], digits)}", unit)
+    return fmt_band(band, unit, digits)
 
 
 def resolving_digits(*values: Any, digits: int = 4, limit: int = 12) -> int:
@@ -626,9 +661,9 @@ def _significance_why(ev: Evidence, unit: Any) -> str:
     bits = []
     if ev.statistic is not None:
         effect = f"difference {fmt_value(ev.statistic, unit)}"
-        ci = ev.ci
-        if ci is not None and not any(map(_is_missing, ci)):
-            effect += f", {_level_text(ev)} {fmt_interval(*ci)}"
+        shown = fmt_ci(ev.ci, ev.ci_method)
+        if shown is not None:
+            effect += f", {_level_text(ev)} {shown}"
         std = ev.observed_effect
         if std is not None and std.value is not None:
             effect += f", standardised {fmt_num(std.value, 3)}"
@@ -683,17 +718,18 @@ def _why(claim: ClaimResult) -> str:
     if claim.reason:
         return str(claim.reason)
     # Results written without a reason: the interval against the band says it.
-    ci, band = ev.ci, fmt_band(claim.band, claim.unit)
-    if ci is not None and not any(map(_is_missing, ci)) and band != "—":
-        return f"{_level_text(ev)} {fmt_interval(*ci)} against the band {band}"
+    ci, band = fmt_ci(ev.ci, ev.ci_method), fmt_claim_band(claim.kind, claim.band, claim.unit)
+    if ci is not None and band != "—":
+        return f"{_level_text(ev)} {ci} against the band {band}"
     return ""
 
 
 def _part_why(part: Part) -> str:
     """Return 'mean sweeps: not reproduced (5,475, band [487.8, 596.2])' for an all-of part."""
     text = f"{part.label}: {part.verdict}"
+    band = fmt_claim_band(part.kind, part.band)
     shown = [fmt_value(part.observed) if part.observed is not None else "",
-             f"band {fmt_band(part.band)}" if fmt_band(part.band) != "—" else ""]
+             f"band {band}" if band != "—" else ""]
     shown = [b for b in shown if b]
     return text + (f" ({', '.join(shown)})" if shown else "")
 
@@ -758,7 +794,7 @@ def _row(claim: ClaimResult, anchor: str,
         observed=_observed_text(claim, unit, digits := _claim_digits(claim)),
         published=fmt_value(claim.published, unit, digits),
         tolerance=_fmt_tolerance(claim.tolerance, unit),
-        band=fmt_band(claim.band, unit, digits),
+        band=fmt_claim_band(claim.kind, claim.band, unit, digits),
         as_expected=claim.as_expected,
         why=_why(claim),
         changed=_row_change(claim.id, changes),
@@ -804,7 +840,8 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
     if ev.aggregate is not None:
         note = ""
         if ev.ci is not None:
-            note = f"{_level_text(ev)} {fmt_interval(ev.ci[0], ev.ci[1])}"
+            shown = fmt_ci(ev.ci, ev.ci_method) or fmt_interval(*ev.ci)
+            note = f"{_level_text(ev)} {shown}"
             if ev.ci_method:
                 note += f" ({ev.ci_method})"
         rows.append(EvidenceRow("Aggregate", fmt_value(ev.aggregate, unit, digits), note))
@@ -812,7 +849,7 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
     if observed is not None and observed != ev.aggregate:
         rows.append(EvidenceRow("Observed", fmt_value(observed, unit, digits)))
     rows.append(EvidenceRow("Published", fmt_value(claim.published, unit, digits)))
-    rows.append(EvidenceRow("Band", fmt_band(claim.band, unit, digits),
+    rows.append(EvidenceRow("Band", fmt_claim_band(claim.kind, claim.band, unit, digits),
                             _fmt_tolerance(claim.tolerance, unit)))
     if ev.statistic is not None:
         rows.append(EvidenceRow("Test statistic", fmt_num(ev.statistic),
@@ -896,10 +933,12 @@ def _outcome_note(outcome: Part | VariantResult, ci: Any, method: str | None = N
     bits = []
     if outcome.observed is not None:
         bits.append(f"observed {fmt_num(outcome.observed)}")
-    if ci is not None and not any(map(_is_missing, ci)):
-        bits.append(f"CI {fmt_interval(*ci)}" + (f" ({method})" if method else ""))
+    shown = fmt_ci(ci, method)
+    if shown is not None:
+        bits.append(f"CI {shown}" + (f" ({method})" if method else ""))
     if outcome.band is not None:
-        bits.append(f"band {fmt_interval(*outcome.band)}")
+        # As the claims table shows it: "≥ 0.7", not "[0.7, —]".
+        bits.append(f"band {fmt_claim_band(getattr(outcome, 'kind', None), outcome.band)}")
     error = outcome.error if isinstance(outcome, VariantResult) else None
     if error or (outcome.verdict == "error" and outcome.reason):
         bits.append(str(error or outcome.reason))
