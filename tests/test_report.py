@@ -764,6 +764,18 @@ def test_a_two_sided_sensitivity_claims_band_is_the_region_to_leave() -> None:
     assert fmt_claim_band("value", (-1.0, 1.0)) == "[-1, 1]"
 
 
+def test_an_all_of_claim_without_its_own_band_shows_none() -> None:
+    # Found from outside: "Published —" and "Band — —" above the parts that have them.
+    from audit.report.viewmodels import _evidence
+    from audit.results import Evidence
+
+    part = Part(label="p", kind="value", verdict="reproduced", observed=1.0, band=(0.9, 1.0))
+    claim = ClaimResult(id="c", kind="all", verdict="reproduced",
+                        evidence=Evidence(parts=(part,)))
+    labels = [row.label for row in _evidence(claim)]
+    assert "Band" not in labels and "Published" not in labels and "Part: p" in labels
+
+
 def test_the_p_interval_is_a_readable_note_not_a_json_dump() -> None:
     from audit.report.viewmodels import _evidence
 
