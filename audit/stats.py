@@ -54,6 +54,7 @@ __all__ = [
     "studentized_interval",
     "tost_power",
     "variance_df",
+    "wilson_band_power",
 ]
 
 AGGREGATES: dict[str, Callable[..., Any]] = {
@@ -1013,6 +1014,26 @@ def tost_power(n: int, margin: float, sd: float, *, alpha: float = 0.025, shift:
 
 # Equiprobable nodes of s/sigma's distribution: the power's quadrature error is below 1e-3.
 _POWER_NODES = 256
+
+
+def wilson_band_power(n: int, low: float, high: float, p: float, *,
+                      level: float = 0.95) -> float:
+    """Return the exact power of "the Wilson interval of x/n lies in [low, high]", x ~ Bin(n, p).
+
+    The sum over every count x of its binomial probability where the decision is taken: a
+    rate's run sd read off an observed 60 of 60 (Wilson [0.94, 1]) said 0.24 where a rate of
+    0.995 has 0.07, and its normal model had no edge at 1.
+    """
+    from scipy import stats as sps
+    from statsmodels.stats.proportion import proportion_confint
+
+    if n < 1:
+        return 0.0
+    x = np.arange(n + 1)
+    lo, hi = proportion_confint(x, n, alpha=1 - level, method="wilson")
+    lo, hi = np.minimum(lo, x / n), np.maximum(hi, x / n)  # as `proportion_interval` holds
+    inside = (lo >= low) & (np.minimum(hi, 1.0) <= high)
+    return float(np.sum(sps.binom.pmf(x[inside], n, p)))
 
 
 def sd_band_power(n: int, low: float, high: float, sd: float, *, alpha: float = 0.025,

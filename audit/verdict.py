@@ -315,6 +315,7 @@ def _ci(
     cells: Sequence[np.ndarray], statistic: Callable[..., Any], rng: np.random.Generator, *,
     how: str, fixed: Sequence[bool], binary: bool = False, single: bool = False,
     band: Sequence[float] = (), fraction: bool = False,
+    space: tuple[float, float] = (-math.inf, math.inf),
 ) -> tuple[float, stats.Interval, bool]:
     """Return (estimate, interval, exact) of a statistic over per-(condition, map) cells.
 
@@ -364,7 +365,7 @@ def _ci(
             return estimate, stats.Interval(
                 math.nan, math.nan, f"none: the runs bound a difference of {how}ima of a "
                 "stochastic solver on neither side"), False
-        floor, ceiling = (0.0, 1.0) if binary or fraction else (-math.inf, math.inf)
+        floor, ceiling = space  # the values the metric can take (a count's min is >= 0)
         if how == "max":
             return estimate, stats.Interval(estimate, ceiling, "one-sided: the population's "
                                             "max is at least the largest run"), False
@@ -426,13 +427,19 @@ def p_outside(estimate: float, ci: stats.Interval, band: Sequence[float]) -> flo
 
 
 def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strata: int,
-                how: str = "mean") -> dict[str, Any]:
+                how: str = "mean", *, estimate: float | None = None,
+                space: tuple[float, float] = (-math.inf, math.inf),
+                every: Sequence[tuple[stats.Interval, float, int]] = ()) -> dict[str, Any]:
     """Return power and seeds-needed of the band decision at the band's centre.
 
     The effect of interest is the band itself: if the truth is the published value (the
     band's centre), how likely is the interval to land inside the band (TOST at
     TOST_ALPHA per side), now and at how many seeds per map (POWER_TARGET)? The spread per
-    run is read off the interval, so no observed effect enters.
+    run is read off the interval, so no observed effect enters. `every` holds each item's
+    (interval, estimate, maps) where every item must be inside (`require: every`): the
+    power is then the product of theirs, each on its own runs. An edge of the band at the end of
+    `space` (the values the statistic can take: a difference of rates ends at 1) cannot be
+    crossed, so only the other side is tested.
     """
     out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": None,
                            "power_effect": None}
@@ -453,19 +460,65 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
                    power_target=POWER_TARGET,
                    seeds_needed=stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE))
         return out
-    margin = (hi - lo) / 2
-    total = max(1, n_per_map * strata)
-    sd = (ci.high - ci.low) / (2 * _half_quantile(ci)) * math.sqrt(total)
+    if how == "rate":  # a 0/1 metric's Wilson decision: its exact binomial power
+        centre = (lo + hi) / 2
+
+        def power(n: int) -> float:
+            return stats.wilson_band_power(n * strata, lo, hi, centre, level=CI_LEVEL)
+
+        out.update(power_effect=f"truth at the band's centre {centre:.6g} (exact binomial "
+                   f"power of the Wilson interval)", power=power(n_per_map),
+                   power_target=POWER_TARGET,
+                   seeds_needed=stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE))
+        return out
+    upper_open, lower_open = hi >= space[1], lo <= space[0]
+    if upper_open and lower_open:
+        return out  # the band holds every value the statistic can take
+    sides = 1 if upper_open or lower_open else 2
+    parts = list(every) or [(ci, estimate, strata)]
+    fns = [_power_of(c, e, band, n_per_map, k, upper_open, lower_open) for c, e, k in parts]
+    if any(f is None for f in fns):
+        return out
+
+    def power(n: int) -> float:
+        return math.prod(f(n) for f in fns)
+
+    what = "every map's interval" if every else "the interval"
     out["power_effect"] = (f"truth at the band's centre {(lo + hi) / 2:.6g}, half-width "
-                           f"{margin:.6g} (TOST at {TOST_ALPHA:g} per side)")
-    ratio = _df_ratio(ci, total)
-    out["power"] = stats.tost_power(n_per_map, margin, sd, alpha=TOST_ALPHA, strata=strata,
-                                    df_ratio=ratio)
+                           f"{(hi - lo) / 2:.6g} ({what} inside; "
+                           + (f"TOST at {TOST_ALPHA:g} per side)" if sides == 2 else
+                              f"one-sided at {TOST_ALPHA:g}: the band's other edge is the "
+                              f"end of the values it can take)"))
+    out["power"] = power(n_per_map)
     out["power_target"] = POWER_TARGET  # said only beside a power (no power, no target)
-    out["seeds_needed"] = stats.seeds_for_tost(margin, sd, alpha=TOST_ALPHA,
-                                               target=POWER_TARGET, strata=strata,
-                                               limit=MAX_SEEDS_TO_DECIDE, df_ratio=ratio)
+    out["seeds_needed"] = stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE)
     return out
+
+
+def _power_of(ci: stats.Interval, estimate: float | None, band: Sequence[float],
+              n_per_map: int, strata: int, upper_open: bool, lower_open: bool
+              ) -> Callable[[int], float] | None:
+    """Return the power at n seeds per map of one interval's band decision, or None.
+
+    The spread is read off the interval's half-width on the side the band can fail: a side
+    cut at the end of the statistic's values is narrower than the spread says.
+    """
+    if not (math.isfinite(ci.low) and math.isfinite(ci.high)):
+        return None
+    total = max(1, n_per_map * strata)
+    if upper_open and estimate is not None:
+        half = estimate - ci.low
+    elif lower_open and estimate is not None:
+        half = ci.high - estimate
+    else:
+        half = (ci.high - ci.low) / 2
+    sd = half / _half_quantile(ci) * math.sqrt(total)
+    margin, ratio = (band[1] - band[0]) / 2, _df_ratio(ci, total)
+    sides = 1 if upper_open or lower_open else 2
+    if not (math.isfinite(sd) and sd >= 0):
+        return None
+    return lambda n: stats.tost_power(n, margin, sd, alpha=TOST_ALPHA, strata=strata,
+                                      sides=sides, df_ratio=ratio)
 
 
 def _df_ratio(ci: stats.Interval, total: int) -> float:
@@ -723,7 +776,8 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
 
     fixed = [sample.deterministic] * len(sample.values)
     estimate, ci, exact = _ci(sample.values, statistic, rng, how=how, fixed=fixed, band=band,
-                              binary=sample.binary, single=True, fraction=sample.fraction)
+                              binary=sample.binary, single=True, fraction=sample.fraction,
+                              space=_value_space(sample))
     verdict, reason = _decide_band(estimate, ci, exact, band)
     ev = _base_evidence([sample])
     ev.update({"aggregate": estimate, "ci": ci.as_list(), "ci_method": ci.method,
@@ -733,7 +787,11 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
                "alpha_outside": ALPHA_OUTSIDE,
                "sd": _spread([sample])})
     if not exact:
-        ev.update(_band_power(ci, band, sample.n_per_map, len(sample.values), how))
+        # A success rate is decided by its Wilson interval: the binomial's power, exactly.
+        rate = sample.binary and how == "mean" and ci.method.startswith("Wilson")
+        ev.update(_band_power(ci, band, sample.n_per_map, len(sample.values),
+                              "rate" if rate else how, estimate=estimate,
+                              space=_value_space(sample)))
     else:
         ev["seeds_needed"] = None
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
@@ -810,6 +868,8 @@ def evaluate_comparison(
     space = _difference_space(samples, how, diff)
     ci = _clipped(ci, space)
     n_maps = len(method.maps)
+    # Each item's (interval, estimate, maps), where every item must be inside the band.
+    every: list[tuple[stats.Interval, float, int]] = []
     if block.require == "aggregate":
         verdict, reason = _decide_band(estimate, ci, exact, band)
     else:
@@ -817,6 +877,7 @@ def evaluate_comparison(
             est, ici, iexact = _ci(cells, unit_stat(k), rng, how=how, fixed=fixed,
                                    binary=binary, band=band)
             ici = _clipped(ici, space)
+            every.append((ici, est, 1 if block.per in ("map", "instance") else n_maps))
             v, _ = _decide_band(est, ici, iexact, band)
             it.update({"ci": ici.as_list(), "ci_method": ici.method, "verdict": v,
                        "p_outside": None if iexact else p_outside(est, ici, band),
@@ -846,7 +907,8 @@ def evaluate_comparison(
     if not exact:
         # A difference of sds is not one sd's chi-square interval: the means' model for it.
         ev.update(_band_power(ci, band, method.n_per_map, n_maps,
-                              how if how in ("sum", "min", "max") else "mean"))
+                              how if how in ("sum", "min", "max") else "mean",
+                              estimate=estimate, space=space, every=every))
         ev["sd"] = _spread(samples)
     if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
         reason += _decide_advice(ev["seeds_needed"], method.n_per_map)
@@ -855,6 +917,13 @@ def evaluate_comparison(
     # units): pooling their runs weighted a baseline of 20 runs ten times one of 2.
     ev["mean_baseline"] = float(np.mean([np.mean(b.pooled()) for b in baselines]))
     return _outcome(verdict, estimate, published, band, tol, ev, items, reason)
+
+
+def _value_space(sample: CellSample) -> tuple[float, float]:
+    """Return the values a metric of the sample's kind can take: [0, 1] for rates, >= 0 counts."""
+    if sample.binary or sample.fraction:
+        return 0.0, 1.0
+    return (0.0, math.inf) if sample.kind == "count" else (-math.inf, math.inf)
 
 
 def _difference_space(samples: Sequence[CellSample], how: str, diff: str
@@ -1142,9 +1211,10 @@ def evaluate_sensitivity(
             verdict = NOT_REPRODUCED
         else:
             verdict = INCONCLUSIVE
+    shown = (f"{int(CI_LEVEL * 100)} % CI [{lo:.6g}, {hi:.6g}] ({interval.method})"
+             if math.isfinite(lo) and math.isfinite(hi) else f"no interval ({interval.method})")
     reason = (f"{block.parameter}={block.settings[0]!r} minus {block.parameter}="
-              f"{block.settings[1]!r}: {estimate:.6g}, {int(CI_LEVEL * 100)} % CI "
-              f"[{lo:.6g}, {hi:.6g}] ({interval.method}), required {_required(block, m)}")
+              f"{block.settings[1]!r}: {estimate:.6g}, {shown}, required {_required(block, m)}")
     ev = _base_evidence([x, y])
     ev.update({"aggregate": estimate, "ci": interval.as_list(), "ci_method": interval.method,
                **_resampling(interval),
@@ -1198,6 +1268,24 @@ def _too_many_dropped(outcome: Outcome) -> Outcome:
     return outcome
 
 
+def _jointly_binary(samples: dict[str, CellSample]) -> dict[str, CellSample]:
+    """Return the samples with undeclared 0/1 metrics read as 0/1 when their runs together are.
+
+    Each sample alone judged an arm at 1.0 in every run a constant continuous sample, so a
+    comparison against an arm of 0s and 1s lost its variance (Agresti–Caffo dropped for a
+    zero): 87.8 % coverage at 20 seeds, 99.6 % declared (found from outside). The claim's
+    runs hold both 0 and 1 and nothing else: every sample is then 0/1.
+    """
+    values = [v for s in samples.values() for v in s.values]
+    undeclared = [s for s in samples.values() if s.kind == "continuous" and not s.binary]
+    if not undeclared or not all(s.kind in ("continuous", "binary") for s in samples.values()):
+        return samples
+    if not stats.is_binary(*values) or len(np.unique(np.concatenate(values))) != 2:
+        return samples
+    return {name: replace(s, kind="binary") if s.kind == "continuous" else s
+            for name, s in samples.items()}
+
+
 def evaluate_block(
     block: Any, samples: dict[str, CellSample], rng: np.random.Generator | None = None
 ) -> Outcome:
@@ -1207,6 +1295,7 @@ def evaluate_block(
     """
     if rng is None:
         rng = evidence_rng(block, samples)
+    samples = _jointly_binary(samples)
     if block.kind == "value":
         return _too_many_dropped(evaluate_value(block, samples[block.condition], rng))
     if block.kind == "comparison":

@@ -229,6 +229,80 @@ def test_an_undeclared_metric_at_one_in_every_run_is_constant_not_a_rate() -> No
     assert mixed.binary  # 0s and 1s alone: an indicator
 
 
+def test_the_power_of_require_every_is_every_maps_own() -> None:
+    # Found from outside: 4 maps x 10 seeds, sd 1.2, band ±1 with every map inside: power
+    # 0.89 and "the 10 seeds already give 80 %", where each map's interval alone is wider
+    # than the band (simulated: decided 0.1 % of the time at 10 seeds, 70 % at 39).
+    rng = np.random.default_rng(4)
+    b = _block("comparison", method="m", baseline="b", metric="x", difference="absolute",
+               require="every", expect={"range": [-1.0, 1.0], "reason": "r"})
+    m = _sample("m", [rng.normal(0, 1.2, 10) for _ in range(4)])
+    base = _sample("b", [rng.normal(0, 1.2, 10) for _ in range(4)])
+    ev = verdict.evaluate_comparison(b, m, [base], rng).evidence
+    assert ev.power < 0.05 and 30 <= ev.seeds_needed <= 60
+    assert "every map's interval" in ev.power_effect
+
+
+def test_a_band_at_the_end_of_a_rates_range_is_tested_on_one_side() -> None:
+    # Found from outside: 0.95 vs 0.15 at 20 seeds, band [0.6, 1] for the difference (which
+    # cannot pass 1): power 0.05 and "about 57 seeds", where the decision was taken 40 % of
+    # the time at 20 seeds and 82 % at 45.
+    b = _block("comparison", method="m", baseline="b", metric="x", difference="absolute",
+               expect={"range": [0.6, 1.0], "reason": "r"})
+    m = CellSample("m", False, ["map 1"], [np.r_[np.ones(19), 0.0]], kind="binary")
+    base = CellSample("b", False, ["map 1"], [np.r_[np.ones(3), np.zeros(17)]], kind="binary")
+    ev = verdict.evaluate_comparison(b, m, [base], np.random.default_rng(0)).evidence
+    assert 0.2 < ev.power < 0.7 and 25 <= ev.seeds_needed <= 60
+    assert "one-sided" in ev.power_effect
+
+
+def test_undeclared_0_1_arms_are_read_together() -> None:
+    # Found from outside: an arm at 1.0 in every run (undeclared) was a constant beside an
+    # arm of 0s and 1s, so the comparison lost its variance (87.8 % coverage).
+    b = _block("comparison", method="m", baseline="b", metric="x", difference="absolute",
+               expect={"range": [0.0, 0.5], "reason": "r"})
+    out = verdict.evaluate_block(b, {"m": _sample("m", [np.ones(20)]),
+                                     "b": _sample("b", [np.r_[np.ones(18), 0.0, 0.0]])})
+    assert out.evidence.metric_kind == "binary"
+    assert "Agresti-Caffo" in out.evidence.ci_method
+
+
+def test_the_min_of_a_count_is_bounded_below_by_zero() -> None:
+    # Found from outside: counts whose smallest is 0 gave (−∞, 0], never inside [0, 2].
+    b = _block("value", condition="m", metric="x", aggregate="min",
+               expect={"range": [0, 2], "reason": "r"})
+    counts = CellSample("m", False, ["map 1"], [np.array([0.0, 3.0, 5.0, 2.0])], kind="count")
+    out = verdict.evaluate_block(b, {"m": counts})
+    assert out.verdict == REPRODUCED and out.evidence.ci == (0.0, 0.0)
+
+
+def test_a_sensitivity_of_extremes_says_it_has_no_interval() -> None:
+    # Found from outside: "95 % CI [nan, nan]".
+    b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2],
+               min_difference=0.5, metric="x", aggregate="max")
+    rng = np.random.default_rng(3)
+    out = verdict.evaluate_sensitivity(b, _sample("x", [rng.normal(0, 1, 10)]),
+                                       _sample("y", [rng.normal(3, 1, 10)]), rng)
+    assert "nan" not in out.reason and "no interval" in out.reason
+
+
+def test_a_success_rates_power_is_the_binomials_exactly() -> None:
+    # Found from outside: p = 0.95, band [0.9, 1], 80 runs: power 0.029 from a normal model
+    # with the run sd read off the interval, where the Wilson decision is taken 23 % of the
+    # time (the binomial sum over every count).
+    from scipy import stats as sps
+    from statsmodels.stats.proportion import proportion_confint
+
+    b = _block("value", condition="m", metric="x", expect={"range": [0.9, 1.0], "reason": "r"})
+    m = CellSample("m", False, ["map 1"], [np.r_[np.ones(76), np.zeros(4)]], kind="binary")
+    ev = verdict.evaluate_block(b, {"m": m}).evidence
+    x = np.arange(81)
+    lo, hi = proportion_confint(x, 80, alpha=0.05, method="wilson")
+    exact = sps.binom.pmf(x, 80, 0.95)[(lo >= 0.9) & (hi <= 1.0 + 1e-12)].sum()
+    assert ev.power == pytest.approx(exact, abs=1e-9) and 0.2 < ev.power < 0.26
+    assert "exact binomial" in ev.power_effect
+
+
 def test_consistency_rounding_interval_arithmetic() -> None:
     # [Re] Table 3, distance vs A*(8): rows 0.0, 4.2, 3.2, 0.0 give 1.85; published 1.8.
     b = _block("consistency", items=[{"label": f"map {i}", "value": v} for i, v in
