@@ -483,7 +483,7 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     def power(n: int) -> float:
         return math.prod(f(n) for f in fns)
 
-    what = "every map's interval" if every else "the interval"
+    what = "every item's interval" if every else "the interval"
     out["power_effect"] = (f"truth at the band's centre {(lo + hi) / 2:.6g}, half-width "
                            f"{(hi - lo) / 2:.6g} ({what} inside; "
                            + (f"TOST at {TOST_ALPHA:g} per side)" if sides == 2 else

@@ -240,7 +240,7 @@ def test_the_power_of_require_every_is_every_maps_own() -> None:
     base = _sample("b", [rng.normal(0, 1.2, 10) for _ in range(4)])
     ev = verdict.evaluate_comparison(b, m, [base], rng).evidence
     assert ev.power < 0.05 and 30 <= ev.seeds_needed <= 60
-    assert "every map's interval" in ev.power_effect
+    assert "every item's interval" in ev.power_effect
 
 
 def test_a_band_at_the_end_of_a_rates_range_is_tested_on_one_side() -> None:
