@@ -48,7 +48,6 @@ BAND_SIZE = (4.0, 1.6)
 BAND_MARGINS = {"left": 0.13, "right": 0.72, "bottom": 0.3, "top": 0.95}
 
 
-
 def _interval(ax: Any, x: float, observed: float, ci: Any, *, capsize: float) -> None:
     """Draw an interval's bar at x, its y limits set: an open end runs to the axis' edge."""
     ymin, ymax = ax.get_ylim()
@@ -58,6 +57,7 @@ def _interval(ax: Any, x: float, observed: float, ci: Any, *, capsize: float) ->
     ax.errorbar([x], [observed], yerr=[[max(observed - lo, 0.0)], [max(hi - observed, 0.0)]],
                 fmt="none", ecolor=INK, capsize=capsize, lw=1, zorder=4)
     ax.set_ylim(ymin, ymax)
+
 
 def _shade(ax: Any, band: Any, kind: str | None) -> None:
     """Shade the region a claim's value must reach: its band, or outside it for a sensitivity.
