@@ -51,7 +51,7 @@ GAMMA_SHAPE = 4.0
 # Success fractions of ROLLOUTS rollouts, as Tables 6-7 average them: each seed's policy
 # reaches the goal always with probability `always`, else with a Beta(a, b) probability.
 # The claims' most skewed samples are of this shape (`--skewness`: 14 runs at 1, one below).
-ROLLOUTS = 100
+ROLLOUTS = 20  # the library's own: Q-learning's eval_rollouts, A* under slip's trials
 # "fraction mostly 1" is the library's 13-14 of 15 seeds at 1 (its cells come last in the
 # table's order of running, so adding them moved no other cell's replicates).
 FRACTIONS = {"fraction": (0.0, 9.0, 1.0), "fraction at 1": (0.6, 2.0, 2.0),
