@@ -132,13 +132,25 @@ class PermutationResult:
     @property
     def mc_se(self) -> float:
         """Return the Monte-Carlo standard error of the p-value (0 for an exact test)."""
-        return 0.0 if self.exact else mc_standard_error(self.p_value, self.permutations)
+        if self.exact:
+            return 0.0
+        if self.alternative == "two-sided":
+            # p = 2 min(p_less, p_greater): twice a one-sided proportion, so twice its error;
+            # sqrt(p(1-p)/n) on p itself understated it (a 99 % interval held 61-94 %, found
+            # from outside).
+            return 2.0 * mc_standard_error(self.p_value / 2, self.permutations)
+        return mc_standard_error(self.p_value, self.permutations)
 
     def mc_interval(self, level: float = 0.99) -> tuple[float, float]:
         """Return the Monte-Carlo interval of the p-value at `level`."""
         if self.exact:
             return (self.p_value, self.p_value)
-        return mc_interval(self.p_value, self.permutations, level)
+        if not 0 < level < 1:
+            raise ValueError(f"'level' must be in (0, 1) (got {level!r})")
+        from statistics import NormalDist
+
+        z = NormalDist().inv_cdf(0.5 + level / 2)
+        return (max(0.0, self.p_value - z * self.mc_se), min(1.0, self.p_value + z * self.mc_se))
 
 
 def permutation_test(

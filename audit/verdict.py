@@ -902,7 +902,12 @@ def evaluate_comparison(
                else p_outside(estimate, ci, band), "alpha_outside": ALPHA_OUTSIDE,
                "seeds_needed": None})
     if block.require == "every" and not exact:
-        tested = [it["p_outside"] for it in items if it.get("p_outside") is not None]
+        # The items' Holm-adjusted p, where adjusted: the raw smallest item p of a part that
+        # survived Holm within it is below alpha / k, so Holm across the parts could never
+        # reach it (an all-of claim at its band's edge was not reproduced 9 % of the time
+        # where Holm over every item gives 1.8 %; found from outside).
+        tested = [it.get("p_outside_holm", it["p_outside"]) for it in items
+                  if it.get("p_outside") is not None]
         ev["p_outside"] = min(tested) if tested else None
     if not exact:
         # A difference of sds is not one sd's chi-square interval: the means' model for it.
@@ -1016,14 +1021,14 @@ def evaluate_significance(
     equivalence = None
     p_text = f"p = {res.p_value:.4g}{' (mid-p)' if mid_p else ''}"
     # The smallest p any data could give: the observed arrangement of the runs alone (half
-    # of it for the mid-p value), and its mirror too for a two-sided test of equal arms,
-    # whose swapped labels give the same |statistic|. (Capped: thousands of runs have more
-    # arrangements than a float holds.)
+    # of it for the mid-p value), doubled for a two-sided test, whose p is twice the
+    # smaller one-sided p whatever the arms' sizes (3 against 4 runs: 2/35 = 0.057, where
+    # 1/35 let a p that could not be smaller read "not reproduced", found from outside).
+    # (Capped: thousands of runs have more arrangements than a float holds.)
     partitions = min(math.prod(math.comb(x.size + y.size, x.size)
                                for x, y in zip(xs, ys, strict=True)), 10 ** 12)
-    mirror = block.alternative == "two-sided" and all(
-        x.size == y.size for x, y in zip(xs, ys, strict=True))
-    floor = (2.0 if mirror else 1.0) * (0.5 if mid_p else 1.0) / partitions
+    two_sided = block.alternative == "two-sided"
+    floor = (2.0 if two_sided else 1.0) * (0.5 if mid_p else 1.0) / partitions
     if unstable:
         verdict = INCONCLUSIVE
         reason = (f"{p_text}, its {int(P_LEVEL * 100)} % Monte-Carlo interval "
@@ -1035,8 +1040,7 @@ def evaluate_significance(
         reachable = _seeds_to_reach(block.alpha, (2.0 if block.alternative == "two-sided"
                                                   else 1.0) * (0.5 if mid_p else 1.0), len(xs))
         reason = (f"{p_text} >= alpha = {block.alpha}, but with {nx} and {ny} runs the test "
-                  f"cannot reach alpha: its smallest possible p is {floor:.4g}"
-                  f"{'' if mirror else ' or more'} "
+                  f"cannot reach alpha: its smallest possible p is {floor:.4g} "
                   f"({partitions:g} arrangements of the runs)"
                   + (f"; with {reachable} seeds per map in each condition it could"
                      if reachable is not None else ""))

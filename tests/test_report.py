@@ -776,6 +776,16 @@ def test_an_all_of_claim_without_its_own_band_shows_none() -> None:
     assert "Band" not in labels and "Published" not in labels and "Part: p" in labels
 
 
+def test_a_part_downgraded_by_holm_says_so() -> None:
+    # Found from outside: "a vs b: inconclusive (0.53, band [-2, 2])", no word of Holm.
+    from audit.report.viewmodels import _outcome_note, _part_why
+
+    note = "not reproduced unadjusted, but not after Holm across the 2 parts (p = 0.0848)"
+    part = Part(label="a vs b", kind="comparison", verdict="inconclusive", observed=0.53,
+                band=(-2.0, 2.0), reason=f"p = 0.0424 < alpha = 0.05; {note}")
+    assert note in _part_why(part) and note in _outcome_note(part, None)
+
+
 def test_the_p_interval_is_a_readable_note_not_a_json_dump() -> None:
     from audit.report.viewmodels import _evidence
 

@@ -36,7 +36,9 @@ def test_fast_permutation_equals_scipy(kind: str, alternative: str) -> None:
                                   rng=np.random.default_rng(11))
     assert fast.p_value == _scipy_p(x, y, alternative, 5000, 11)
     assert not fast.exact and fast.permutations == 5000
-    assert fast.mc_se == pytest.approx(math.sqrt(fast.p_value * (1 - fast.p_value) / 5000))
+    side = fast.p_value / 2 if alternative == "two-sided" else fast.p_value
+    scale = 2 if alternative == "two-sided" else 1  # twice a one-sided proportion's error
+    assert fast.mc_se == pytest.approx(scale * math.sqrt(side * (1 - side) / 5000))
 
 
 def test_fast_path_batches_give_the_same_p(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -523,6 +525,17 @@ def test_tost_power_is_the_decisions_rate_at_low_power_and_for_two_arms() -> Non
     d = a.mean(1) - b.mean(1)
     two = np.mean((d - half >= -1.1) & (d + half <= 1.1))
     assert stats.tost_power(n, 1.1, math.sqrt(2), df_ratio=2.0) == pytest.approx(two, abs=0.015)
+
+
+def test_a_two_sided_p_values_monte_carlo_error_is_its_spread_over_reruns() -> None:
+    # Found from outside: sqrt(p(1-p)/n) on the two-sided p understated its error (a 99 %
+    # interval held 61-94 % of re-runs): p is twice a one-sided proportion.
+    rng = np.random.default_rng(6)
+    x, y = rng.normal(0.45, 1, 12), rng.normal(0, 1, 12)
+    runs = [stats.permutation_test(x, y, permutations=2000, rng=np.random.default_rng(k))
+            for k in range(300)]
+    spread = float(np.std([r.p_value for r in runs], ddof=1))
+    assert runs[0].mc_se == pytest.approx(spread, rel=0.2)
 
 
 def test_pooled_sd_is_within_maps() -> None:

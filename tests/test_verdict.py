@@ -303,6 +303,32 @@ def test_a_success_rates_power_is_the_binomials_exactly() -> None:
     assert "exact binomial" in ev.power_effect
 
 
+def test_a_two_sided_test_of_unequal_arms_that_cannot_reach_alpha_is_inconclusive() -> None:
+    # Found from outside: 3 against 4 runs, two-sided: p = 2/35 = 0.057 is the smallest any
+    # data give, yet the floor was taken as 1/35 and the claim was "not reproduced".
+    b = _block("significance", a="a", b="b", metric="x", expect="significant")
+    out = verdict.evaluate_block(b, {"a": _sample("a", [[50.0, 51.0, 52.0]]),
+                                     "b": _sample("b", [[0.0, 1.0, 2.0, 3.0]])})
+    assert out.evidence.p_value == pytest.approx(2 / 35)
+    assert out.verdict == INCONCLUSIVE and "cannot reach alpha" in out.reason
+
+
+def test_a_require_every_part_passes_its_holm_adjusted_p_to_the_parts() -> None:
+    # Found from outside: the part passed its raw smallest item p, which after Holm within
+    # it is below alpha / k, so Holm across the parts never reached it (an all-of claim at
+    # its band's edge: not reproduced 9 % of the time, Holm over every item 1.8 %).
+    rng = np.random.default_rng(1)
+    b = _block("comparison", method="m", baseline="b", metric="x", difference="absolute",
+               require="every", expect={"range": [-1.0, 1.0], "reason": "r"})
+    m = _sample("m", [rng.normal(mu, 1, 10) for mu in (0.0, 0.2, 2.6, 0.1)])
+    base = _sample("b", [rng.normal(0, 1, 10) for _ in range(4)])
+    out = verdict.evaluate_comparison(b, m, [base], rng)
+    items = [i.to_json() for i in out.items]
+    raw = min(i["p_outside"] for i in items)
+    held = min(i.get("p_outside_holm", i["p_outside"]) for i in items)
+    assert out.evidence.p_outside == pytest.approx(held) and held > raw
+
+
 def test_consistency_rounding_interval_arithmetic() -> None:
     # [Re] Table 3, distance vs A*(8): rows 0.0, 4.2, 3.2, 0.0 give 1.85; published 1.8.
     b = _block("consistency", items=[{"label": f"map {i}", "value": v} for i, v in

@@ -729,9 +729,20 @@ def _part_why(part: Part) -> str:
     text = f"{part.label}: {part.verdict}"
     band = fmt_claim_band(part.kind, part.band)
     shown = [fmt_value(part.observed) if part.observed is not None else "",
-             f"band {band}" if band != "—" else ""]
+             f"band {band}" if band != "—" else "", _holm_note(part.reason)]
     shown = [b for b in shown if b]
     return text + (f" ({', '.join(shown)})" if shown else "")
+
+
+def _holm_note(reason: Any) -> str:
+    """Return the Holm note of a part's reason, or "".
+
+    The note reads 'not reproduced unadjusted, but not after Holm across the 4 parts
+    (p = 0.08)'; without it a part inside its band read "inconclusive" with nothing to say
+    why (found from outside).
+    """
+    notes = [bit for bit in str(reason or "").split("; ") if "after Holm across" in bit]
+    return notes[-1] if notes else ""
 
 
 _CHANGE_TEXT = {"regressed": "regressed", "fixed": "fixed", "changed": "changed",
@@ -941,6 +952,8 @@ def _outcome_note(outcome: Part | VariantResult, ci: Any, method: str | None = N
     if outcome.band is not None:
         # As the claims table shows it: "≥ 0.7", not "[0.7, —]".
         bits.append(f"band {fmt_claim_band(getattr(outcome, 'kind', None), outcome.band)}")
+    if isinstance(outcome, Part) and (note := _holm_note(outcome.reason)):
+        bits.append(note)
     error = outcome.error if isinstance(outcome, VariantResult) else None
     if error or (outcome.verdict == "error" and outcome.reason):
         bits.append(str(error or outcome.reason))
