@@ -761,6 +761,33 @@ def _shift_power(effect: float | None, what: str, samples: Sequence[CellSample],
     return out
 
 
+def _equivalence_power(margin: float | None, samples: Sequence[CellSample], n: int,
+                       alpha: float, n_maps: int) -> dict[str, Any]:
+    """Return power and seeds-needed of "equivalent within ±margin" when nothing differs.
+
+    Stratified TOST with Welch variances at `alpha` per side: two arms of `n` runs (over
+    `n_maps` maps) and the pooled within-map sd, the difference's sd per run sqrt(2) of it,
+    on about 2 (N - 1) degrees of freedom (`stats.tost_power`).
+    """
+    out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": None,
+                           "power_effect": None}
+    sd = _within_sd(samples)
+    per_map = n // max(n_maps, 1)
+    if margin is None or not math.isfinite(margin) or not sd or per_map < 2:
+        return out
+    out["effect_size"] = {"name": "margin / pooled within-map sd", "value": margin / sd}
+    out["power_effect"] = (f"no difference, decided within the margin ±{margin:g} "
+                           f"(stratified TOST at {alpha:g} per side)")
+
+    def power(k: int) -> float:
+        return stats.tost_power(k, margin, sd * math.sqrt(2), alpha=alpha, strata=n_maps,
+                                df_ratio=2.0)
+
+    out.update(power=power(per_map), power_target=POWER_TARGET,
+               seeds_needed=stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE))
+    return out
+
+
 # --------------------------------------------------------------------------- kinds
 
 def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> Outcome:
@@ -1106,8 +1133,14 @@ def evaluate_significance(
     if equivalence is not None:
         ev["equivalence"] = {"test": "stratified TOST (Welch)", "margin": equivalence.margin,
                              "p_value": equivalence.p_value, "df": equivalence.df}
-    ev.update(_shift_power(None if margin is None else float(margin), "the margin",
-                           [a, b], nx, ny, block.alpha, len(maps), block.alternative))
+    if block.expect == "not significant":
+        # Decided by the equivalence test, so its power: the difference test's at the margin
+        # read 0.34 at 20 seeds where TOST is passed 3 % of the time (found from outside).
+        ev.update(_equivalence_power(None if margin is None else float(margin), [a, b],
+                                     min(nx, ny), block.alpha, len(maps)))
+    else:
+        ev.update(_shift_power(None if margin is None else float(margin), "the margin",
+                               [a, b], nx, ny, block.alpha, len(maps), block.alternative))
     items = _map_items(a, "mean") + _map_items(b, "mean")
     # "No difference" with a margin is an equivalence band around 0: shown as the band.
     band, tolerance = None, None

@@ -329,6 +329,23 @@ def test_a_require_every_part_passes_its_holm_adjusted_p_to_the_parts() -> None:
     assert out.evidence.p_outside == pytest.approx(held) and held > raw
 
 
+def test_not_significant_reports_its_equivalence_tests_power() -> None:
+    # Found from outside: the power shown was the difference test's at the margin (0.62 at
+    # 41 seeds) where the equivalence test that decides is passed 44 % of the time.
+    rng = np.random.default_rng(2)
+
+    def unit(n: int) -> np.ndarray:  # runs of sd exactly 1, mean exactly 0
+        x = rng.normal(0, 1, n)
+        return (x - x.mean()) / x.std(ddof=1)
+
+    b = _block("significance", a="a", b="b", metric="x", expect="not significant",
+               margin=0.5)
+    ev = verdict.evaluate_block(b, {"a": _sample("a", [unit(41)]),
+                                    "b": _sample("b", [unit(41)])}).evidence
+    assert ev.power == pytest.approx(0.45, abs=0.02)  # simulated: 0.44-0.46
+    assert "TOST" in ev.power_effect and 60 <= ev.seeds_needed <= 75
+
+
 def test_consistency_rounding_interval_arithmetic() -> None:
     # [Re] Table 3, distance vs A*(8): rows 0.0, 4.2, 3.2, 0.0 give 1.85; published 1.8.
     b = _block("consistency", items=[{"label": f"map {i}", "value": v} for i, v in
