@@ -262,6 +262,13 @@ class SignificanceBlock(_BlockBase):
         if value is not None and expect == "not significant":
             raise _spec_error("no 'direction' with expect: not significant (a direction is "
                               "what a found difference must have)", value)
+        alternative = info.data.get("alternative")
+        if value is not None and alternative in ("greater", "less") and value != alternative:
+            # A one-sided test finds a difference in its own direction only: the claim could
+            # never be reproduced (found from outside).
+            raise _spec_error(f"a 'direction' that agrees with alternative: {alternative} "
+                              "(a one-sided test finds a difference in its direction only)",
+                              value)
         return value
 
 

@@ -429,6 +429,12 @@
   expect: "no 'direction' with expect: not significant"
   category: model
   defect: a direction on a claim of no difference (was ignored silently)
+- file: direction-against-alternative.yaml
+  line: 16
+  field: direction
+  expect: "a 'direction' that agrees with alternative: less"
+  category: model
+  defect: a direction a one-sided test cannot find (the claim could never reproduce)
 - file: maps-and-instances.yaml
   line: 9
   field: conditions.m

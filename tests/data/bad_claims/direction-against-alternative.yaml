@@ -1,0 +1,16 @@
+# bad claim: a direction against a one-sided alternative
+id: bad-direction-against-alternative
+title: A toy claim
+source: {paper: toy-paper, location: Table 1}
+statement: The toy method does the toy thing.
+kind: significance
+seeds: 5
+conditions:
+  a: {solver: toy_normal, maps: [1]}
+  b: {solver: toy_normal, maps: [1], params: {mean: 1.0}}
+a: a
+b: b
+metric: score
+alternative: less
+expect: significant
+direction: greater
