@@ -1263,6 +1263,8 @@ def evaluate_sensitivity(
         ev.update(_refute_power(interval, m, min(x.n_per_map, y.n_per_map), len(x.maps),
                                 block.direction is not None))
         ev["sd"] = _spread([x, y])
+        ev.update(p_outside=_p_refuted(estimate, interval, m, block.direction),
+                  alpha_outside=ALPHA_OUTSIDE)
     n_run = min(x.n_per_map, y.n_per_map)
     if verdict == INCONCLUSIVE and ev.get("seeds_needed") and ev["seeds_needed"] > n_run:
         reason += (f"; about {ev['seeds_needed']} seeds per map would show a setting that "
@@ -1281,6 +1283,33 @@ def evaluate_sensitivity(
     # undirected "± 1" beside the band [-1, 1] read as the region to be inside).
     tol = {"reason": f"the claim states the least difference: {_required(block, m)}"}
     return _outcome(verdict, estimate, m, shown_band, tol, ev, items, reason)
+
+
+def _p_refuted(estimate: float, ci: stats.Interval, m: float, direction: str | None
+               ) -> float | None:
+    """Return the two-sided p of "the settings differ by at least m" (small: refuted).
+
+    Read off the interval as `p_outside` is, so p < 1 - CI_LEVEL exactly where the verdict
+    is "not reproduced" (the interval inside (-m, m), or below m for a direction): Holm
+    across an all-of claim's parts can then adjust it, which it skipped for want of a p
+    (found from outside).
+    """
+    from scipy import stats as sps
+
+    if not (math.isfinite(ci.low) and math.isfinite(ci.high) and math.isfinite(estimate)):
+        return None
+    q = _half_quantile(ci)
+
+    def tail(distance: float, half: float) -> float:
+        if half <= 0:
+            return 0.0 if distance > 0 else 1.0
+        z = distance / (half / q)
+        return float(sps.t.sf(z, ci.df) if ci.df else sps.norm.sf(z))
+
+    below = tail(m - estimate, ci.high - estimate)  # evidence the difference is below m
+    above = tail(estimate + m, estimate - ci.low)  # evidence it is above -m
+    one = {"greater": below, "less": above}.get(direction or "", max(below, above))
+    return min(1.0, 2.0 * one)
 
 
 def _required(block: Any, m: float) -> str:

@@ -346,6 +346,25 @@ def test_not_significant_reports_its_equivalence_tests_power() -> None:
     assert "TOST" in ev.power_effect and 60 <= ev.seeds_needed <= 75
 
 
+@pytest.mark.parametrize("direction", [None, "greater", "less"])
+def test_a_sensitivity_blocks_p_outside_is_small_exactly_where_it_is_refuted(direction):
+    # Found from outside: a sensitivity part had no p_outside, so Holm across an all-of
+    # claim's parts skipped it (4 parts at min_difference: the claim refuted 7.2 %).
+    fields = {"direction": direction} if direction else {}
+    b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2],
+               min_difference=0.5, metric="x", **fields)
+    rng = np.random.default_rng(7)
+    seen = set()
+    for shift in np.linspace(-1.2, 1.2, 25):
+        x = _sample("x", [rng.normal(shift, 1.0, 60)])
+        y = _sample("y", [rng.normal(0.0, 1.0, 60)])
+        out = verdict.evaluate_sensitivity(b, x, y, rng)
+        refuted = out.evidence.p_outside < out.evidence.alpha_outside
+        assert refuted == (out.verdict == NOT_REPRODUCED), (shift, out.reason)
+        seen.add(refuted)
+    assert seen == {True, False}
+
+
 def test_consistency_rounding_interval_arithmetic() -> None:
     # [Re] Table 3, distance vs A*(8): rows 0.0, 4.2, 3.2, 0.0 give 1.85; published 1.8.
     b = _block("consistency", items=[{"label": f"map {i}", "value": v} for i, v in
