@@ -145,12 +145,7 @@ class PermutationResult:
         """Return the Monte-Carlo interval of the p-value at `level`."""
         if self.exact:
             return (self.p_value, self.p_value)
-        if not 0 < level < 1:
-            raise ValueError(f"'level' must be in (0, 1) (got {level!r})")
-        from statistics import NormalDist
-
-        z = NormalDist().inv_cdf(0.5 + level / 2)
-        return (max(0.0, self.p_value - z * self.mc_se), min(1.0, self.p_value + z * self.mc_se))
+        return mc_interval(self.p_value, self.permutations, level, se=self.mc_se)
 
 
 def permutation_test(
@@ -237,14 +232,18 @@ def mc_standard_error(p: float, n: int) -> float:
     return math.sqrt(p * (1.0 - p) / n)
 
 
-def mc_interval(p: float, n: int, level: float = 0.99) -> tuple[float, float]:
-    """Return the normal-approximation interval p ± z·se of a Monte-Carlo p-value, clipped."""
+def mc_interval(p: float, n: int, level: float = 0.99, *,
+                se: float | None = None) -> tuple[float, float]:
+    """Return the normal-approximation interval p ± z·se of a Monte-Carlo p-value, clipped.
+
+    `se` defaults to `mc_standard_error(p, n)`, a proportion's.
+    """
     if not 0 < level < 1:
         raise ValueError(f"'level' must be in (0, 1) (got {level!r})")
     from statistics import NormalDist
 
     z = NormalDist().inv_cdf(0.5 + level / 2)
-    se = mc_standard_error(p, n)
+    se = mc_standard_error(p, n) if se is None else se
     return (max(0.0, p - z * se), min(1.0, p + z * se))
 
 
@@ -716,12 +715,13 @@ def proportion_interval(successes: int, n: int, *, level: float = 0.95,
     return Interval(*_holding(lo, hi, successes / n), name)
 
 
-def _holding(lo: float, hi: float, p: float) -> tuple[float, float]:
-    """Return a rate's interval inside [0, 1] and holding the rate itself.
+def _holding(lo: Any, hi: Any, p: Any) -> tuple[Any, Any]:
+    """Return a rate's interval (or arrays of them) inside [0, 1] and holding the rate itself.
 
     statsmodels' Wilson gives 20/20 an upper end of 0.9999999999999999, below the rate.
     """
-    return max(0.0, min(float(lo), p)), min(1.0, max(float(hi), p))
+    low, high = np.clip(np.minimum(lo, p), 0.0, 1.0), np.clip(np.maximum(hi, p), 0.0, 1.0)
+    return (float(low), float(high)) if np.ndim(low) == 0 else (low, high)
 
 
 def stratified_proportion_interval(cells: Sequence[np.ndarray], *, level: float = 0.95
@@ -1043,8 +1043,8 @@ def wilson_band_power(n: int, low: float, high: float, p: float, *,
         return 0.0
     x = np.arange(n + 1)
     lo, hi = proportion_confint(x, n, alpha=1 - level, method="wilson")
-    lo, hi = np.minimum(lo, x / n), np.maximum(hi, x / n)  # as `proportion_interval` holds
-    inside = (lo >= low) & (np.minimum(hi, 1.0) <= high)
+    lo, hi = _holding(lo, hi, x / n)  # as `proportion_interval` gives them
+    inside = (lo >= low) & (hi <= high)
     return float(np.sum(sps.binom.pmf(x[inside], n, p)))
 
 

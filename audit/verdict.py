@@ -208,7 +208,7 @@ def decide_point(value: float, band: Sequence[float]) -> str:
 def decide_interval(ci: Sequence[float], band: Sequence[float]) -> str:
     """Return the verdict of an interval against a band: inside, disjoint or straddling."""
     lo, hi = ci
-    if math.isnan(lo) or math.isnan(hi) or lo == hi == math.inf or lo == hi == -math.inf:
+    if math.isnan(lo) or math.isnan(hi) or (math.isinf(lo) and lo == hi):
         return INCONCLUSIVE
     if lo == hi:
         return decide_point(lo, band)
@@ -409,8 +409,6 @@ def p_outside(estimate: float, ci: stats.Interval, band: Sequence[float]) -> flo
     p < 1 - CI_LEVEL exactly where the interval is disjoint from the band. None without an
     interval.
     """
-    from scipy import stats as sps
-
     if not (math.isfinite(ci.low) and math.isfinite(ci.high) and math.isfinite(estimate)):
         return None
     if band[0] <= estimate <= band[1]:
@@ -419,11 +417,21 @@ def p_outside(estimate: float, ci: stats.Interval, band: Sequence[float]) -> flo
     # The half-width on the side facing the band: an asymmetric (bootstrap) interval is
     # disjoint from the band exactly when this p is below 1 - CI_LEVEL.
     facing = estimate - ci.low if estimate > band[1] else ci.high - estimate
-    se = facing / _half_quantile(ci)
-    if se <= 0:
-        return 0.0
-    tail = sps.t.sf(dist / se, ci.df) if ci.df else sps.norm.sf(dist / se)
-    return float(min(1.0, 2 * tail))
+    return min(1.0, 2 * _tail(dist, facing, ci))
+
+
+def _tail(distance: float, half: float, ci: stats.Interval) -> float:
+    """Return the one-sided p of an estimate `distance` from an edge, its se read off `half`.
+
+    `half` is the interval's half-width on that side (q·se, q the interval's quantile); a
+    side of no width is certain (0 beyond the edge, 1 short of it).
+    """
+    from scipy import stats as sps
+
+    if half <= 0:
+        return 0.0 if distance > 0 else 1.0
+    z = distance / (half / _half_quantile(ci))
+    return float(sps.t.sf(z, ci.df) if ci.df else sps.norm.sf(z))
 
 
 def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strata: int,
@@ -437,9 +445,9 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     TOST_ALPHA per side), now and at how many seeds per map (POWER_TARGET)? The spread per
     run is read off the interval, so no observed effect enters. `every` holds each item's
     (interval, estimate, maps) where every item must be inside (`require: every`): the
-    power is then the product of theirs, each on its own runs. An edge of the band at the end of
-    `space` (the values the statistic can take: a difference of rates ends at 1) cannot be
-    crossed, so only the other side is tested.
+    power is then the product of theirs, each on its own runs. An edge of the band at the
+    end of `space` (the values the statistic can take: a difference of rates ends at 1)
+    cannot be crossed, so only the other side is tested.
     """
     out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": None,
                            "power_effect": None}
@@ -449,49 +457,42 @@ def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strat
     # A sum grows with the runs and an extreme has no interval that seeds narrow: no power.
     if how in ("sum", "min", "max") or not (math.isfinite(ci.low) and math.isfinite(ci.high)):
         return out
+    centre = (lo + hi) / 2
     if how == "std":  # the chi-square interval's own power, not a mean's (found from outside)
-        centre = (lo + hi) / 2
 
         def power(n: int) -> float:
             return stats.sd_band_power(n, lo, hi, centre, alpha=TOST_ALPHA, strata=strata)
 
-        out.update(power_effect=f"truth at the band's centre {centre:.6g} (the chi-square "
-                   f"interval of the pooled sd, normal runs)", power=power(n_per_map),
-                   power_target=POWER_TARGET,
-                   seeds_needed=stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE))
-        return out
-    if how == "rate":  # a 0/1 metric's Wilson decision: its exact binomial power
-        centre = (lo + hi) / 2
+        effect = (f"truth at the band's centre {centre:.6g} (the chi-square interval of the "
+                  "pooled sd, normal runs)")
+    elif how == "rate":  # a 0/1 metric's Wilson decision: its exact binomial power
 
         def power(n: int) -> float:
             return stats.wilson_band_power(n * strata, lo, hi, centre, level=CI_LEVEL)
 
-        out.update(power_effect=f"truth at the band's centre {centre:.6g} (exact binomial "
-                   f"power of the Wilson interval)", power=power(n_per_map),
-                   power_target=POWER_TARGET,
-                   seeds_needed=stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE))
-        return out
-    upper_open, lower_open = hi >= space[1], lo <= space[0]
-    if upper_open and lower_open:
-        return out  # the band holds every value the statistic can take
-    sides = 1 if upper_open or lower_open else 2
-    parts = list(every) or [(ci, estimate, strata)]
-    fns = [_power_of(c, e, band, n_per_map, k, upper_open, lower_open) for c, e, k in parts]
-    if any(f is None for f in fns):
-        return out
+        effect = (f"truth at the band's centre {centre:.6g} (exact binomial power of the "
+                  "Wilson interval)")
+    else:
+        upper_open, lower_open = hi >= space[1], lo <= space[0]
+        if upper_open and lower_open:
+            return out  # the band holds every value the statistic can take
+        fns = [_power_of(c, e, band, n_per_map, k, upper_open, lower_open)
+               for c, e, k in list(every) or [(ci, estimate, strata)]]
+        if any(f is None for f in fns):
+            return out
 
-    def power(n: int) -> float:
-        return math.prod(f(n) for f in fns)
+        def power(n: int) -> float:
+            return math.prod(f(n) for f in fns)
 
-    what = "every item's interval" if every else "the interval"
-    out["power_effect"] = (f"truth at the band's centre {(lo + hi) / 2:.6g}, half-width "
-                           f"{(hi - lo) / 2:.6g} ({what} inside; "
-                           + (f"TOST at {TOST_ALPHA:g} per side)" if sides == 2 else
-                              f"one-sided at {TOST_ALPHA:g}: the band's other edge is the "
-                              f"end of the values it can take)"))
-    out["power"] = power(n_per_map)
-    out["power_target"] = POWER_TARGET  # said only beside a power (no power, no target)
-    out["seeds_needed"] = stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE)
+        what = "every item's interval" if every else "the interval"
+        effect = (f"truth at the band's centre {centre:.6g}, half-width {(hi - lo) / 2:.6g} "
+                  f"({what} inside; " + (
+                      f"one-sided at {TOST_ALPHA:g}: the band's other edge is the end of the "
+                      "values it can take)" if upper_open or lower_open else
+                      f"TOST at {TOST_ALPHA:g} per side)"))
+    # The target is said only beside a power (no power, no target).
+    out.update(power_effect=effect, power=power(n_per_map), power_target=POWER_TARGET,
+               seeds_needed=stats.seeds_for(power, POWER_TARGET, MAX_SEEDS_TO_DECIDE))
     return out
 
 
@@ -685,7 +686,7 @@ def _seeds_to_reach(alpha: float, factor: float, strata: int, limit: int = 1000)
     """Return the fewest seeds per map and condition at which a permutation p can be < alpha.
 
     With n runs a side on each of `strata` maps the smallest p is factor / C(2n, n)^strata
-    (`factor` 2 for a two-sided test of equal arms, halved for the mid-p value): the seeds
+    (`factor` 2 for a two-sided test, halved for the mid-p value): the seeds
     below which not finding a difference is no evidence, whatever the effect.
     """
     for n in range(1, limit + 1):
@@ -1054,8 +1055,8 @@ def evaluate_significance(
     # (Capped: thousands of runs have more arrangements than a float holds.)
     partitions = min(math.prod(math.comb(x.size + y.size, x.size)
                                for x, y in zip(xs, ys, strict=True)), 10 ** 12)
-    two_sided = block.alternative == "two-sided"
-    floor = (2.0 if two_sided else 1.0) * (0.5 if mid_p else 1.0) / partitions
+    factor = (2.0 if block.alternative == "two-sided" else 1.0) * (0.5 if mid_p else 1.0)
+    floor = factor / partitions
     if unstable:
         verdict = INCONCLUSIVE
         reason = (f"{p_text}, its {int(P_LEVEL * 100)} % Monte-Carlo interval "
@@ -1064,8 +1065,7 @@ def evaluate_significance(
     elif block.expect == "significant" and not significant and floor >= block.alpha:
         # No arrangement of these runs could give p < alpha: not finding it is no evidence.
         verdict = INCONCLUSIVE
-        reachable = _seeds_to_reach(block.alpha, (2.0 if block.alternative == "two-sided"
-                                                  else 1.0) * (0.5 if mid_p else 1.0), len(xs))
+        reachable = _seeds_to_reach(block.alpha, factor, len(xs))
         reason = (f"{p_text} >= alpha = {block.alpha}, but with {nx} and {ny} runs the test "
                   f"cannot reach alpha: its smallest possible p is {floor:.4g} "
                   f"({partitions:g} arrangements of the runs)"
@@ -1294,20 +1294,10 @@ def _p_refuted(estimate: float, ci: stats.Interval, m: float, direction: str | N
     across an all-of claim's parts can then adjust it, which it skipped for want of a p
     (found from outside).
     """
-    from scipy import stats as sps
-
     if not (math.isfinite(ci.low) and math.isfinite(ci.high) and math.isfinite(estimate)):
         return None
-    q = _half_quantile(ci)
-
-    def tail(distance: float, half: float) -> float:
-        if half <= 0:
-            return 0.0 if distance > 0 else 1.0
-        z = distance / (half / q)
-        return float(sps.t.sf(z, ci.df) if ci.df else sps.norm.sf(z))
-
-    below = tail(m - estimate, ci.high - estimate)  # evidence the difference is below m
-    above = tail(estimate + m, estimate - ci.low)  # evidence it is above -m
+    below = _tail(m - estimate, ci.high - estimate, ci)  # evidence the difference is below m
+    above = _tail(estimate + m, estimate - ci.low, ci)  # evidence it is above -m
     one = {"greater": below, "less": above}.get(direction or "", max(below, above))
     return min(1.0, 2.0 * one)
 

@@ -116,8 +116,8 @@ expect: {value: 1.0, tolerance: {absolute: 0.5}, reason: r}
     assert msgs and "single run" in msgs[0]
 
 
-def test_underpowered_small_published_effect(write_claim) -> None:
-    body = """\
+# A small published effect at 4 seeds: underpowered at the effect of interest.
+_WEAK = """\
 id: weak
 kind: comparison
 seeds: 4
@@ -130,7 +130,10 @@ metric: score
 difference: absolute
 expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
 """
-    (c,) = _verify(write_claim, body)
+
+
+def test_underpowered_small_published_effect(write_claim) -> None:
+    (c,) = _verify(write_claim, _WEAK)
     found = [f.message for f in c.findings if f.kind == "underpowered"]
     assert found and "effect of interest" in found[0] and "seeds per map are needed" in found[0]
     assert "effect_within_seed_variation" in _kinds(c)
@@ -140,20 +143,7 @@ expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
 def test_underpowered_on_dropped_runs_counts_the_runs_kept(write_claim) -> None:
     # Found from outside: "power 0.10 at 15 seeds per map ...; about 7 seeds per map are
     # needed": the power was that of the 2 runs per map with a value, not of the 15 seeds.
-    body = """\
-id: weak
-kind: comparison
-seeds: 4
-conditions:
-  a: {solver: toy_normal, maps: [1], params: {mean: 0.3}}
-  b: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
-method: a
-baseline: b
-metric: score
-difference: absolute
-expect: {value: 0.3, tolerance: {absolute: 0.5}, reason: r}
-"""
-    claims = spec.load_claims([write_claim(HEAD + body)])
+    claims = spec.load_claims([write_claim(HEAD + _WEAK)])
     (c,) = engine.verify(claims, cache=Cache(enabled=False), jobs=1)[0].claims
     dropped = replace(c, evidence=replace(c.evidence, n=5, dropped_runs=3))
     ctx = checks.CheckContext(runs=None, plan=plan.plan(claims))

@@ -86,6 +86,10 @@ def _capabilities(params: dict[str, Any]) -> dict[str, Any]:
 
 
 _MODELS = ("model-free", "model-based")
+# The parameters of the two deterministic planners (their capabilities read them).
+_PLANNER_PARAMS = (Param("mean", float, 0.0, "Score"),
+                   Param("actions", int, 4, "Declared action set", choices=(4, 8)),
+                   Param("model", str, "model-based", "Declared model use", choices=_MODELS))
 
 
 @hookimpl
@@ -125,17 +129,13 @@ def audit_add_solvers() -> list[SolverInfo]:
         SolverInfo(
             "synth_brittle", synth_brittle, DOMAIN, deterministic=True,
             capabilities=_capabilities,
-            params=(Param("mean", float, 0.0, "Score"),
-                    Param("actions", int, 4, "Declared action set", choices=(4, 8)),
-                    Param("model", str, "model-based", "Declared model use", choices=_MODELS)),
+            params=_PLANNER_PARAMS,
             metric_info=(Metric("score"),),
             description="Synthetic deterministic solver whose 8-action runs fail"),
         SolverInfo(
             "synth_planner", synth_planner, DOMAIN, deterministic=True,
             capabilities=_capabilities,
-            params=(Param("mean", float, 0.0, "Score"),
-                    Param("actions", int, 4, "Declared action set", choices=(4, 8)),
-                    Param("model", str, "model-based", "Declared model use", choices=_MODELS)),
+            params=_PLANNER_PARAMS,
             metric_info=(Metric("score"),),
             description="Synthetic deterministic solver (precision tests)"),
     ]
