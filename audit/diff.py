@@ -2,7 +2,8 @@
 
 `audit diff OLD NEW` reads two `results.json` files (or report folders holding one) and
 lists each claim whose verdict, as-expected status or observed value changed. A claim that
-was as expected and no longer is a *regression*; the command exits 1 on any, as asv's
+was as expected and no longer is a *regression*, and so is a claim added with an unexpected
+verdict; the command exits 1 on any, as asv's
 `compare` does for benchmarks, so a lab's CI can keep a paper's claims from breaking
 silently as its code evolves. Both files are read by `audit.results.load_results`, so one
 written by an earlier version (results format 1) compares with a current one.
@@ -67,8 +68,6 @@ def compare(old: Results, new: Results) -> list[ClaimChange]:
             status = "changed"
         out.append(replace(change, status=status))
     return out
-
-
 
 
 def _verdict(verdict: str | None, as_expected: bool | None) -> str:

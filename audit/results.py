@@ -524,8 +524,13 @@ class ClaimChange(Record):
 
     @property
     def regressed(self) -> bool:
-        """Return whether the claim was as expected before and is not now."""
-        return self.status == "regressed"
+        """Return whether the claim was as expected before and is not now.
+
+        A claim added with an unexpected verdict counts too: a gate that let it through
+        would pass a verification holding a claim that fails.
+        """
+        return self.status == "regressed" or (self.status == "added"
+                                              and self.new_as_expected is False)
 
 
 @dataclass(frozen=True, kw_only=True)

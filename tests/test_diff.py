@@ -66,6 +66,17 @@ def test_added_and_removed_claims_are_listed_but_not_regressions() -> None:
     assert "2 claims changed (1 removed, 1 added), 0 regressed" in format_changes(changes)
 
 
+def test_a_claim_added_with_an_unexpected_verdict_is_a_regression(tmp_path: Path) -> None:
+    # Found from outside: a gate passed (exit 0) a new claim that fails.
+    old, new = _results(_claim("a")), _results(_claim("a"), _claim("b", "inconclusive", False))
+    (change,) = compare(old, new)
+    assert (change.status, change.regressed) == ("added", True)
+    assert "1 claim changed (1 added), 1 regressed" in format_changes([change])
+    paths = [_write(tmp_path / f"{name}.json", _doc(*claims)) for name, claims in
+             (("old", [_claim("a")]), ("new", [_claim("a"), _claim("b", "inconclusive", False)]))]
+    assert cli.main(["diff", *map(str, paths)]) == ExitCode.UNEXPECTED
+
+
 def test_a_rounding_difference_is_not_a_change() -> None:
     assert compare(_results(_claim("a", observed=0.1 + 0.2)),
                    _results(_claim("a", observed=0.3))) == []
