@@ -305,6 +305,7 @@ class Evidence(Record):
     alternative: str | None = None
     unstable_p: bool | None = None
     significant: bool | None = None
+    caveat: str | None = None  # why the p-value did not decide: "but no margin is stated"
     mean_a: float | None = None
     mean_b: float | None = None
     p_adjusted: PAdjusted | None = None  # set across the verification (checks.adjust_family)
@@ -351,6 +352,7 @@ class Part(Record):
     items: tuple[Item, ...] = ()
     reason: str = ""
     metric: str | None = None
+    holm_note: str | None = None  # set where Holm across the parts moved its verdict
 
 
 # --------------------------------------------------------------------------- a claim's result

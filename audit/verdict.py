@@ -647,7 +647,8 @@ def adjust_parts(parts: Sequence[Part]) -> list[Part]:
             part = replace(part, evidence=replace(part.evidence,
                                                   p_outside_holm=float(e["p_outside_holm"])))
         if e["verdict"] != part.verdict:
-            part = replace(part, verdict=e["verdict"], reason=part.reason + "; " + e["holm_note"])
+            part = replace(part, verdict=e["verdict"], reason=part.reason + "; " + e["holm_note"],
+                           holm_note=e["holm_note"])
         out.append(part)
     return out
 
@@ -1048,6 +1049,8 @@ def evaluate_significance(
     margin = getattr(block, "margin", None)
     equivalence = None
     p_text = f"p = {res.p_value:.4g}{' (mid-p)' if mid_p else ''}"
+    not_below = f"{p_text} >= alpha = {block.alpha}"
+    caveat = ""  # why the p-value did not decide the claim, shown beside it in the report
     # The smallest p any data could give: the observed arrangement of the runs alone (half
     # of it for the mid-p value), doubled for a two-sided test, whose p is twice the
     # smaller one-sided p whatever the arms' sizes (3 against 4 runs: 2/35 = 0.057, where
@@ -1059,34 +1062,37 @@ def evaluate_significance(
     floor = factor / partitions
     if unstable:
         verdict = INCONCLUSIVE
-        reason = (f"{p_text}, its {int(P_LEVEL * 100)} % Monte-Carlo interval "
-                  f"[{lo:.4g}, {hi:.4g}] straddles alpha = {block.alpha} even at "
-                  f"{res.permutations} permutations")
+        caveat = (f"its {int(P_LEVEL * 100)} % Monte-Carlo interval [{lo:.4g}, {hi:.4g}] "
+                  f"straddles alpha = {block.alpha} even at {res.permutations} permutations")
+        reason = f"{p_text}, {caveat}"
     elif block.expect == "significant" and not significant and floor >= block.alpha:
         # No arrangement of these runs could give p < alpha: not finding it is no evidence.
         verdict = INCONCLUSIVE
         reachable = _seeds_to_reach(block.alpha, factor, len(xs))
-        reason = (f"{p_text} >= alpha = {block.alpha}, but with {nx} and {ny} runs the test "
-                  f"cannot reach alpha: its smallest possible p is {floor:.4g} "
-                  f"({partitions:g} arrangements of the runs)"
+        caveat = (f"but with {nx} and {ny} runs the test cannot reach alpha: its smallest "
+                  f"possible p is {floor:.4g} ({partitions:g} arrangements of the runs)"
                   + (f"; with {reachable} seeds per map in each condition it could"
                      if reachable is not None else ""))
+        reason = f"{not_below}, {caveat}"
     elif block.expect == "significant":
         verdict = REPRODUCED if significant and direction_ok else NOT_REPRODUCED
         reason = f"{p_text} {'<' if significant else '>='} alpha = {block.alpha}"
         if significant and not direction_ok:
-            reason += f", but the difference {res.statistic:.4g} is not {block.direction}"
+            caveat = f"but the difference {res.statistic:.4g} is not {block.direction}"
+            reason += f", {caveat}"
     elif significant:
         verdict = NOT_REPRODUCED
         reason = f"{p_text} < alpha = {block.alpha}: a difference was found"
     elif margin is None:
         verdict = INCONCLUSIVE
-        reason = (f"{p_text} >= alpha = {block.alpha}, but no equivalence 'margin' is stated: "
-                  "a test that finds nothing is not evidence of no difference")
+        caveat = ("but no equivalence 'margin' is stated: a test that finds nothing is not "
+                  "evidence of no difference")
+        reason = f"{not_below}, {caveat}"
     elif (few := min(c.size for c in (*xs, *ys))) < 2:
         verdict = INCONCLUSIVE
-        reason = (f"{p_text} >= alpha = {block.alpha}, but an equivalence test needs two or "
-                  f"more runs per map in each condition (got {few})")
+        caveat = (f"but an equivalence test needs two or more runs per map in each condition "
+                  f"(got {few})")
+        reason = f"{not_below}, {caveat}"
     elif not (a.binary and b.binary) and not (a.deterministic and b.deterministic) and all(
             np.ptp(c) == 0 for s_, cells in ((a, xs), (b, ys)) if not s_.deterministic
             for c in cells):
@@ -1094,9 +1100,9 @@ def evaluate_significance(
         # would: equivalence cannot rest on a spread of zero (a 0/1 metric has its
         # Agresti–Caffo spread, below).
         verdict = INCONCLUSIVE
-        reason = (f"{p_text} >= alpha = {block.alpha}, but every run of the stochastic "
-                  "condition agrees, so the spread behind an equivalence test cannot be "
-                  "estimated")
+        caveat = ("but every run of the stochastic condition agrees, so the spread behind an "
+                  "equivalence test cannot be estimated")
+        reason = f"{not_below}, {caveat}"
     else:
         try:
             equivalence = stats.stratified_tost(xs, ys, float(margin), alpha=block.alpha,
@@ -1104,7 +1110,7 @@ def evaluate_significance(
         except ValueError as exc:
             raise EvaluationError(str(exc)) from None
         verdict = REPRODUCED if equivalence.equivalent else INCONCLUSIVE
-        reason = (f"{p_text} >= alpha = {block.alpha}; equivalence within ±{margin:g} "
+        reason = (f"{not_below}; equivalence within ±{margin:g} "
                   f"(stratified TOST) p = {equivalence.p_value:.4g} "
                   f"{'<' if equivalence.equivalent else '>='} {block.alpha}")
     ev = _base_evidence([a, b])
@@ -1116,7 +1122,7 @@ def evaluate_significance(
         "p_mc_se": res.mc_se, "p_interval": [lo, hi],
         "p_level": P_LEVEL, "permutations": res.permutations, "permutations_tried": tried,
         "exact_test": res.exact, "alpha": block.alpha, "alternative": block.alternative,
-        "unstable_p": unstable, "significant": significant,
+        "unstable_p": unstable, "significant": significant, "caveat": caveat or None,
         "aggregate": res.statistic, "mean_a": float(np.mean(np.concatenate(xs))),
         "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": None,
         "sd": _spread([a, b]),

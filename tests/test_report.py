@@ -781,8 +781,9 @@ def test_a_part_downgraded_by_holm_says_so() -> None:
     from audit.report.viewmodels import _outcome_note, _part_why
 
     note = "not reproduced unadjusted, but not after Holm across the 2 parts (p = 0.0848)"
+    # The note is the part's own field, not read back out of its reason's text.
     part = Part(label="a vs b", kind="comparison", verdict="inconclusive", observed=0.53,
-                band=(-2.0, 2.0), reason=f"p = 0.0424 < alpha = 0.05; {note}")
+                band=(-2.0, 2.0), reason="r", holm_note=note)
     assert note in _part_why(part) and note in _outcome_note(part, None)
 
 

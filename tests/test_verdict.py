@@ -398,6 +398,8 @@ def test_significance_direction() -> None:
     out = verdict.evaluate_significance(b, _sample("a", [hi]), _sample("b", [lo]),
                                         np.random.default_rng(0))
     assert out.verdict == NOT_REPRODUCED and "not less" in out.reason
+    # The report shows why beside the p-value from this field, not from the reason's text.
+    assert out.evidence.caveat == "but the difference 10 is not less"
 
 
 def test_sensitivity_directions() -> None:
@@ -505,6 +507,8 @@ def test_significance_out_of_reach_is_inconclusive_not_a_failure() -> None:
     # Found from outside: it did not say how many seeds would do, and the evidence listed
     # a power target beside no power.
     assert out.reason.endswith("; with 4 seeds per map in each condition it could")
+    assert out.evidence.caveat.startswith("but with 3 and 3 runs the test cannot reach")
+    assert out.reason == f"p = 0.1 >= alpha = 0.05, {out.evidence.caveat}"
     assert out.evidence.power is None and out.evidence.power_target is None
     # One more run each (70 arrangements) and the same effect is found.
     a4 = CellSample("a", False, ["m"], [np.array([10.1, 10.4, 10.2, 10.3])])
@@ -654,6 +658,9 @@ def test_holm_across_parts_downgrades_a_weak_not_reproduced() -> None:
     parts = [part(NOT_REPRODUCED, 0.03), part(REPRODUCED, 1.0), part(REPRODUCED, 1.0)]
     adjusted = verdict.adjust_parts(parts)
     assert adjusted[0].verdict == INCONCLUSIVE and "Holm" in adjusted[0].reason
+    assert adjusted[0].holm_note == ("not reproduced unadjusted, but not after Holm across "
+                                     "the 3 parts (p = 0.09)")
+    assert adjusted[1].holm_note is None
     assert adjusted[0].evidence.p_outside_holm == pytest.approx(0.09)
     assert parts[0].verdict == NOT_REPRODUCED  # new parts: the ones given are left as they are
     strong = verdict.adjust_parts([part(NOT_REPRODUCED, 0.001), part(REPRODUCED, 1.0)])

@@ -683,21 +683,6 @@ def _significance_why(ev: Evidence, unit: Any) -> str:
     return "; ".join(bits)
 
 
-def _caveat(reason: str | None) -> str:
-    """Return what a significance reason adds to its p-value: why it did not decide.
-
-    The reasons read 'p = ... >= alpha = ..., but <why>' (a test that cannot reach alpha,
-    no margin, too few runs) or 'p = ..., its 99 % Monte-Carlo interval ... straddles
-    alpha'; the numbers are shown already, the why is not.
-    """
-    text = str(reason or "")
-    if ", but " in text:
-        return "but " + text.split(", but ", 1)[1]
-    if "Monte-Carlo interval" in text and ", its " in text:
-        return text.split(", ", 1)[1]
-    return ""
-
-
 def _level_text(ev: Evidence) -> str:
     """Return '95 % CI' from the evidence's CI level."""
     level = ev.ci_level
@@ -711,7 +696,7 @@ def _why(claim: ClaimResult) -> str:
         return str(claim.error or claim.reason or "")
     if claim.kind == "significance":
         why = _significance_why(ev, claim.unit)
-        return f"{why}; {caveat}" if why and (caveat := _caveat(claim.reason)) else (
+        return f"{why}; {ev.caveat}" if why and ev.caveat else (
             why or str(claim.reason or ""))
     if ev.parts:
         return "; ".join(_part_why(p) for p in ev.parts)
@@ -729,20 +714,9 @@ def _part_why(part: Part) -> str:
     text = f"{part.label}: {part.verdict}"
     band = fmt_claim_band(part.kind, part.band)
     shown = [fmt_value(part.observed) if part.observed is not None else "",
-             f"band {band}" if band != "—" else "", _holm_note(part.reason)]
+             f"band {band}" if band != "—" else "", part.holm_note or ""]
     shown = [b for b in shown if b]
     return text + (f" ({', '.join(shown)})" if shown else "")
-
-
-def _holm_note(reason: Any) -> str:
-    """Return the Holm note of a part's reason, or "".
-
-    The note reads 'not reproduced unadjusted, but not after Holm across the 4 parts
-    (p = 0.08)'; without it a part inside its band read "inconclusive" with nothing to say
-    why (found from outside).
-    """
-    notes = [bit for bit in str(reason or "").split("; ") if "after Holm across" in bit]
-    return notes[-1] if notes else ""
 
 
 _CHANGE_TEXT = {"regressed": "regressed", "fixed": "fixed", "changed": "changed",
@@ -952,8 +926,8 @@ def _outcome_note(outcome: Part | VariantResult, ci: Any, method: str | None = N
     if outcome.band is not None:
         # As the claims table shows it: "≥ 0.7", not "[0.7, —]".
         bits.append(f"band {fmt_claim_band(getattr(outcome, 'kind', None), outcome.band)}")
-    if isinstance(outcome, Part) and (note := _holm_note(outcome.reason)):
-        bits.append(note)
+    if isinstance(outcome, Part) and outcome.holm_note:
+        bits.append(outcome.holm_note)
     error = outcome.error if isinstance(outcome, VariantResult) else None
     if error or (outcome.verdict == "error" and outcome.reason):
         bits.append(str(error or outcome.reason))
