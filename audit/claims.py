@@ -327,6 +327,15 @@ class SensitivityBlock(_BlockBase):
     min_difference: NonNeg
     direction: Literal["greater", "less"] | None = None
 
+    @field_validator("settings")
+    @classmethod
+    def _two_settings(cls, value: list[Any]) -> list[Any]:
+        # The same setting twice is the same runs twice: a difference of exactly 0, which no
+        # claim of a difference could ever pass (found from outside).
+        if len(value) == 2 and value[0] == value[1]:
+            raise _spec_error("two different settings", value)
+        return value
+
 
 Block = Annotated[
     Union[ValueBlock, ComparisonBlock, SignificanceBlock, ConsistencyBlock, SensitivityBlock],  # noqa: UP007

@@ -298,7 +298,7 @@ def load_claims(
     keep = _selector(select) if select else None
     claims: list[LoadedClaim] = []
     files, errors = _collect(paths)
-    token = _sound_instances.set(set())
+    token = _sound_instances.set({})
     try:
         for path in files:
             try:
@@ -572,8 +572,20 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         except AuditError as exc:
             err([*base, "solver"], "a solver whose domain is registered", one_line(exc))
             continue
+        listed: dict[str, int] = {}
+        repeated = False
         for i, spec in enumerate(cond.instances):
-            _check_instance(domain, spec, [*base, "instances", i], err)
+            d = _check_instance(domain, spec, [*base, "instances", i], err)
+            if d is not None and d in listed and not repeated:
+                # The same instance twice would count its runs twice: as two strata of the
+                # permutation test, twice the runs of an interval (found from outside: a
+                # 3-against-3 test at p = 0.05 read p = 0.0025, reproduced). Said once per
+                # condition, at the first repeat.
+                repeated = True
+                err([*base, "instances", i], f"each instance listed once (it is "
+                    f"the same instance as entry {listed[d]})", show(spec))
+            elif d is not None:
+                listed.setdefault(d, i)
         seeds = 1 if info.deterministic else (cond.seeds or refs.seeds
                                               or plugins.default_seeds(info.domain))
         total_runs += len(cond.instances) * seeds
@@ -582,6 +594,14 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
             f"{show(total_runs)} runs")
     for block in refs.blocks:
         _check_block(block, list(block.path), refs.names, infos, err)
+        cond = refs.conditions.get(block.conditions[0][1]) if block.conditions else None
+        if block.kind == "sensitivity" and cond is not None and block.parameter in cond.params:
+            # The settings replace the condition's own value: a pinned value the claim
+            # states and never runs (found from outside).
+            err([*block.path, "parameter"], f"a parameter condition "
+                f"{block.conditions[0][1]!r} does not set (its params give "
+                f"{block.parameter}: {show(cond.params[block.parameter])}, which the settings "
+                "would replace)", show(block.parameter))
     for i, kind in refs.figures:
         from audit.charts import CHARTS  # the core's generic kinds
 
@@ -592,22 +612,26 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
     return errors
 
 
-# The instance specs found sound while loading the claims (domain, canonical JSON): a map
-# that 40 claims name is built once to validate it, not 40 times. One set per load, so an
-# instance a domain reads from a file is read again by the next load.
-_sound_instances: contextvars.ContextVar[set[tuple[str, str]] | None] = contextvars.ContextVar(
-    "audit_sound_instances", default=None)
+# The instance specs found sound while loading the claims (domain, canonical JSON) and
+# their digests: a map that 40 claims name is built once to validate it, not 40 times. One
+# per load, so an instance a domain reads from a file is read again by the next load.
+_sound_instances: contextvars.ContextVar[dict[tuple[str, str], str] | None] = (
+    contextvars.ContextVar("audit_sound_instances", default=None))
 
 
-def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> None:
-    """Check one instance spec: the domain's cheap bounds first, then loading it."""
+def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | None:
+    """Check one instance spec: the domain's cheap bounds first, then loading it.
+
+    Return the instance's digest where it loads (None where it does not, or where the
+    domain's digest fails: the plan reports that).
+    """
     sound = _sound_instances.get()
     try:
         seen = (domain.name, canonical_json(spec))
     except (TypeError, ValueError):  # not JSON data: checked every time
         seen = None
     if sound is not None and seen in sound:
-        return
+        return sound[seen]
     try:
         problems = domain.check_instance(spec)
     except Exception as exc:  # a plugin's check is plugin code: report, never crash
@@ -618,18 +642,25 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> None:
     for expected, got in problems:
         err(path, expected, got)
     if problems:
-        return  # never build an out-of-bounds instance, not even to validate it
+        return None  # never build an out-of-bounds instance, not even to validate it
     try:
-        domain.load_map(spec)
+        instance = domain.load_map(spec)
     except ValueError as exc:  # the documented answer to a bad spec
         err(path, f"a {domain.name} instance", one_line(exc))
-        return
+        return None
     except (TypeError, KeyError) as exc:  # a spec of the wrong shape, or the plugin's bug
         err(path, f"a {domain.name} instance", f"{described(exc)} (raised by the domain's "
             "load_map, which should raise ValueError naming what is wrong)")
-        return
+        return None
+    try:
+        digest_ = domain.map_digest(instance)
+    except Exception:  # a plugin's defect, which the plan reports as one
+        return None
+    if not isinstance(digest_, str) or not digest_:
+        return None  # not a hash of the instance: the plan refuses the domain for it
     if sound is not None and seen is not None:
-        sound.add(seen)
+        sound[seen] = digest_
+    return digest_
 
 
 def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> None:

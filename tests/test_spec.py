@@ -322,7 +322,7 @@ def test_an_instance_many_claims_name_is_built_once_per_load(write_claim,
                                                             plugin_with_large_bounds) -> None:
     # Validation builds each instance to check it (issue 19: once per distinct spec per
     # load, not once per mention); a refused one is reported wherever it is named.
-    twice = BIG.replace("maps: [1]", "maps: [{rows: 3}, {rows: 3}, 2]")
+    twice = BIG.replace("maps: [1]", "maps: [{rows: 3}, 2]")
     first = write_claim(twice)
     write_claim(twice.replace("id: v", "id: w"))
     assert len(spec.load_claims([first.parent])) == 2

@@ -892,6 +892,24 @@
   expect: a number in [0, 1]
   category: bounds
   defect: a sensitivity setting outside the parameter's range
+- file: sensitivity-same-settings.yaml
+  line: 13
+  field: settings
+  expect: two different settings
+  category: bounds
+  defect: the same setting twice (a difference of exactly 0 that no claim can pass)
+- file: sensitivity-parameter-pinned.yaml
+  line: 12
+  field: parameter
+  expect: a parameter condition 'm' does not set
+  category: references
+  defect: a swept parameter that the condition also pins (the settings would replace it silently)
+- file: map-listed-twice.yaml
+  line: 9
+  field: conditions.m.maps[2]
+  expect: each instance listed once
+  category: references
+  defect: the same map twice in a condition (its runs counted twice, as two strata)
 - file: two-defects.yaml
   errors:
     - {line: 10, field: metric, expect: "a metric of astar"}
