@@ -271,7 +271,7 @@ def plugin_with_large_bounds():
             return [("at most 10 rows", repr(spec_["rows"]))]
         return []
 
-    registry.register_domain(registry.DomainInfo("bigdom", load, lambda m: "d", str,
+    registry.register_domain(registry.DomainInfo("bigdom", load, lambda m: repr(m), str,
                                                  check_instance=check))
     registry.register_solver(registry.SolverInfo(
         "big_solver", lambda m, *, seed=None, **p: {"score": 1.0}, "bigdom", True,
