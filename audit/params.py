@@ -99,6 +99,27 @@ class Param:
             raise ValueError(
                 f"'{self.name}' default must be {problem} (got {show(self.default)})"
             )
+        object.__setattr__(self, "default", self.normalize(self.default))
+
+    def normalize(self, value: Any) -> Any:
+        """Return a valid value in the declared type's own form: `2` is `2.0` for a float.
+
+        A run's identity and random stream are derived from its parameters' canonical
+        JSON, where `2` and `2.0` differ: without this, `c: 2` and `c: 2.0` were two runs
+        with different seeds and numbers (found from outside).
+        """
+        if self.type is not float:
+            return value
+        if self.sequence and isinstance(value, list | tuple):
+            return [self.normalize_one(v) for v in value]
+        return self.normalize_one(value)
+
+    def normalize_one(self, value: Any) -> Any:
+        """Return one item as a float where it is an int of a float parameter."""
+        if (self.type is float and isinstance(value, int) and not isinstance(value, bool)
+                and _is_float(value)):
+            return float(value)
+        return value
 
     # ------------------------------------------------------------------ checking
 

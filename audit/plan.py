@@ -274,7 +274,7 @@ class _Planner:
         """Resolve one condition (with parameter overrides); register its requests if asked."""
         info = plugins.get_solver(cond.solver)
         domain = plugins.get_domain(info.domain)
-        params = {**dict(info.defaults), **cond.params, **(override or {})}
+        params = _normalized(info, {**dict(info.defaults), **cond.params, **(override or {})})
         if info.deterministic:
             seeds: list[int | None] = [None]  # seeds are ignored: one run per map
         else:
@@ -315,9 +315,18 @@ class _Planner:
         return out
 
 
+def _normalized(info: registry.SolverInfo, params: dict[str, Any]) -> dict[str, Any]:
+    """Return the parameters each in its declared type's form (`2` as `2.0` for a float)."""
+    out = {}
+    for key, value in params.items():
+        declared = info.param(key)
+        out[key] = value if declared is None else declared.normalize(value)
+    return out
+
+
 def _overrides(rc: ResolvedCondition, cond: Any) -> dict[str, Any]:
     """Return the parameters of a resolved condition that differ from its claim file's."""
-    base = {**dict(rc.info.defaults), **cond.params}
+    base = _normalized(rc.info, {**dict(rc.info.defaults), **cond.params})
     return {k: v for k, v in rc.params.items() if base.get(k) != v}
 
 

@@ -117,3 +117,14 @@ def test_describe_is_plain_data() -> None:
     assert Metric("success", "binary").describe()["kind"] == "binary"
     with pytest.raises(ValueError, match="'kind' must be one of"):
         Metric("x", "ordinal")  # type: ignore[arg-type]
+
+
+def test_normalize_gives_a_float_parameter_its_float_form() -> None:
+    # Found from outside: `c: 2` and `c: 2.0` were two runs with different seeds and numbers.
+    rate = Param("c", float, 8, "a float declared with an int default", low=0)
+    assert rate.default == 8.0 and isinstance(rate.default, float)
+    assert isinstance(rate.normalize(2), float) and rate.normalize(2.5) == 2.5
+    assert rate.normalize(10 ** 400) == 10 ** 400  # refused by check, never raised here
+    assert Param("k", int, 2).normalize(3) == 3 and Param("b", bool, True).normalize(True)
+    listed = Param("w", float, [1.0], sequence=True)
+    assert [type(v) for v in listed.normalize([1, 2.5])] == [float, float]

@@ -148,3 +148,30 @@ def test_a_condition_no_block_reads_is_run_only_for_a_figure(write_claim, header
     assert (unread <= set(planned.requests)) is drawn
     assert (unread <= set(cp.run_keys())) is drawn
     assert len(planned.requests) == 6 + (4 if drawn else 0)  # two settings × 3 seeds
+
+
+def test_an_int_for_a_float_parameter_is_the_same_run_as_its_float(write_claim, header) -> None:
+    # Found from outside: `c: 2` and `c: 2.0` of a float parameter were two runs, with
+    # different seeds (so different numbers), and the solver was handed the int.
+    from audit import spec
+    from audit.params import Metric, Param
+
+    def solve(m: Any, *, seed: int | None = None, c: float = 2.0) -> dict[str, float]:
+        return {"score": float(seed or 0)}
+
+    registry.register_domain(registry.DomainInfo("plandom", int, lambda m: f"m{m}", str))
+    registry.register_solver(registry.SolverInfo(
+        "plan_a", solve, "plandom", False, params=(Param("c", float, 2.0, "c", low=0),),
+        metric_info=(Metric("score", "continuous"),)), replace=True)
+    files = [write_claim(header + f"""\
+id: c{i}
+kind: value
+conditions:
+  a: {{solver: plan_a, maps: [1], params: {{c: {value}}}}}
+condition: a
+metric: score
+expect: {{range: [0, 1000000], reason: r}}
+""") for i, value in enumerate(("2", "2.0"))]
+    keys = plan.plan(spec.load_claims(files)).requests
+    assert len(keys) == plugins.default_seeds("plandom")  # one set of runs, not two
+    assert all(isinstance(r.params["c"], float) for r in keys.values())
