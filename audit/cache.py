@@ -371,7 +371,8 @@ def code_fingerprint(*modules: str) -> str:
     """Return the SHA-256 of the code `modules` run, with audit's version.
 
     The code is each module's source file and, transitively, those of the modules of its
-    own top-level package that it imports anywhere (lazy imports inside functions too) and
+    own top-level package that it imports anywhere (lazy imports inside functions, and
+    `importlib.import_module` of a literal name, too) and
     the `__init__` of every package on the way (`code_modules`); other packages are named by
     their versions elsewhere. Imports are read from the source (nothing is imported), once
     per process: a process runs the code it imported at its start, so a later edit is for
@@ -440,6 +441,17 @@ def _module_code(name: str) -> tuple[str, frozenset[str]]:
             found.add(base)
             # `from pkg import name`: name may be a submodule (it is, if it has a file).
             found.update(f"{base}.{n}" for n in _names(names) if n != "*")
+        for match in _DYNAMIC_RE.finditer(data):
+            # importlib.import_module("pkg.helper") names its module as a literal too (a
+            # helper loaded so kept old numbers cached after an edit; found from outside).
+            # A name computed at run time cannot be read here (docs/plugins.md).
+            source = match.group(1).decode("utf-8", "replace")
+            base = source.lstrip(".")
+            level = len(source) - len(base)
+            if level:
+                parts = package.split(".")
+                base = ".".join([*parts[: len(parts) - level + 1], *([base] if base else [])])
+            found.add(base)
     return hashlib.sha256(data).hexdigest(), frozenset(found)
 
 
@@ -449,6 +461,10 @@ def _module_code(name: str) -> tuple[str, frozenset[str]]:
 _IMPORT_RE = re.compile(
     rb"(?:^|;)[ \t]*(?:from[ \t]+([.\w]+)[ \t]+import[ \t]+(\([^)]*\)|[^\n#;]*(?:\\\n[^\n#;]*)*)"
     rb"|import[ \t]+([^\n#;]*(?:\\\n[^\n#;]*)*))", re.M)
+
+
+# `importlib.import_module("a.b")`, `import_module(".b", __package__)`, `__import__("a.b")`.
+_DYNAMIC_RE = re.compile(rb"(?:import_module|__import__)\(\s*[rbu]?['\"]([.\w]+)['\"]")
 
 
 def _names(text: str) -> list[str]:

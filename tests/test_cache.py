@@ -257,13 +257,19 @@ FP_PACKAGE = {
         "from . import near\n"
         "from ..far import thing  # noqa\n"
         "from fppkg import (\n    absolute,  # a comment\n)\n"
-        "def run():\n    import fppkg.lazy as lz\n    return lz\n"),
+        "def run():\n    import fppkg.lazy as lz\n    return lz\n"
+        # Found from outside: a helper loaded by name kept old numbers cached.
+        "def helpers():\n    import importlib\n"
+        "    return importlib.import_module('fppkg.dynamic'), importlib.import_module(\n"
+        "        '.relative', __package__)\n"),
     "fppkg/sub/near.py": "A = 1\n",
     "fppkg/far.py": "thing = 1\n",
     "fppkg/absolute.py": "B = 1\n",
     "fppkg/lazy.py": "from fppkg.deeper import C\n",
     "fppkg/deeper.py": "C = 1\n",
     "fppkg/unused.py": "D = 1\n",
+    "fppkg/dynamic.py": "E = 1\n",
+    "fppkg/sub/relative.py": "F = 1\n",
 }
 
 
@@ -284,6 +290,7 @@ def fppkg(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
 @pytest.mark.parametrize("used", [
     "fppkg/sub/solver.py", "fppkg/sub/near.py", "fppkg/far.py", "fppkg/absolute.py",
     "fppkg/lazy.py", "fppkg/deeper.py", "fppkg/__init__.py", "fppkg/sub/__init__.py",
+    "fppkg/dynamic.py", "fppkg/sub/relative.py",
 ])
 def test_the_fingerprint_names_every_module_of_the_package_the_code_uses(
         fppkg: Path, used: str) -> None:
