@@ -828,7 +828,7 @@ def delta_t_interval(
     statistic: Callable[..., Any],
     *,
     level: float = 0.95,
-    binary: bool = False,
+    binary: bool | Sequence[bool] = False,
     fixed: Sequence[bool] | None = None,
 ) -> Interval:
     """Return a delta-method Student-t interval of a smooth function of cell means.
@@ -837,7 +837,8 @@ def delta_t_interval(
     aggregate "mean" or "sum" of concatenated cells, and differences or ratios of those).
     Its gradient with respect to each distinct cell's mean is taken numerically; the
     variance is sum g_c^2 var_c / n_c and the degrees of freedom Welch–Satterthwaite's.
-    `fixed[c]` marks a deterministic cell (no sampling variance). Cells that are the same
+    `fixed[c]` marks a deterministic cell (no sampling variance); `binary` (one flag, or one
+    per cell) a 0/1 cell, which takes its Agresti–Caffo variance. Cells that are the same
     array object are one cell (a method shared by several baselines). With one cell this is
     the textbook t-interval of a mean, exact under normality at any n.
     """
@@ -858,14 +859,14 @@ def delta_t_interval(
     df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
     half = float(sps.t.ppf(0.5 + level / 2, df)) * math.sqrt(var)
     name = "t" if len(cells) == 1 else "delta-method t (Welch-Satterthwaite df)"
-    if binary:
+    if np.any(binary):
         name += ", Agresti-Caffo variances"
     return Interval(estimate - half, estimate + half, name, float(df))
 
 
 def _gradient_terms(
     cells: Sequence[np.ndarray], statistic: Callable[..., Any], fixed: Sequence[bool] | None,
-    *, binary: bool,
+    *, binary: bool | Sequence[bool],
 ) -> list[tuple[np.ndarray, float, float]] | None:
     """Return (cell, gradient, variance) per distinct stochastic cell the statistic moves with.
 
@@ -875,6 +876,7 @@ def _gradient_terms(
     """
     cells = list(cells)
     fixed = [False] * len(cells) if fixed is None else list(fixed)
+    flags = [bool(binary)] * len(cells) if isinstance(binary, bool) else list(binary)
     groups: dict[int, list[int]] = {}
     for i, c in enumerate(cells):
         groups.setdefault(id(c), []).append(i)
@@ -892,7 +894,7 @@ def _gradient_terms(
             continue
         if c.size < 2:
             return None
-        terms.append((c, g, _cell_variance(c, binary)))
+        terms.append((c, g, _cell_variance(c, flags[idx[0]])))
     return terms
 
 

@@ -315,7 +315,7 @@ def _ci(
     cells: Sequence[np.ndarray], statistic: Callable[..., Any], rng: np.random.Generator, *,
     how: str, fixed: Sequence[bool], binary: bool = False, single: bool = False,
     band: Sequence[float] = (), fraction: bool = False,
-    space: tuple[float, float] = (-math.inf, math.inf),
+    space: tuple[float, float] = (-math.inf, math.inf), samples: Sequence[CellSample] = (),
 ) -> tuple[float, stats.Interval, bool]:
     """Return (estimate, interval, exact) of a statistic over per-(condition, map) cells.
 
@@ -327,7 +327,8 @@ def _ci(
     interval for comparisons of means and small samples (Agresti–Caffo variances for 0/1
     metrics), interpolated order statistics for the median of one condition, else the
     bootstrap. A resampled interval whose endpoint's Monte-Carlo range holds an edge of
-    `band` is redrawn with more resamples.
+    `band` is redrawn with more resamples. `samples`, the conditions the cells are of, lets
+    a condition whose runs all agree be told apart from one whose runs vary.
     """
     with np.errstate(all="ignore"):
         estimate = float(statistic(*cells, axis=-1))
@@ -336,27 +337,9 @@ def _ci(
     if any(c.size < 2 for c, f in zip(cells, fixed, strict=True) if not f):
         return estimate, stats.Interval(
             math.nan, math.nan, "none: a single run of a stochastic solver has no spread"), False
-    stochastic = [c for c, f in zip(cells, fixed, strict=True) if not f]
-    if all(np.ptp(c) == 0 for c in stochastic) and not (binary and how in ("mean", "sum")):
-        # Every run of every stochastic cell agrees: that is no evidence that the next run
-        # would (a zero-width interval would treat the sample as exact).
-        return estimate, stats.Interval(
-            math.nan, math.nan, "none: every run of the stochastic solver agrees, so its "
-            "spread cannot be estimated"), False
-    if single and binary and how == "mean":
-        return estimate, stats.stratified_proportion_interval(cells, level=CI_LEVEL), False
-    if single and fraction and how == "mean":
-        return estimate, stats.fraction_interval(cells, level=CI_LEVEL), False
-    if how in ("mean", "sum") and (binary or not single or min(c.size for c in stochastic)
-                                   < BOOTSTRAP_T_MIN_RUNS):
-        return estimate, stats.delta_t_interval(cells, statistic, level=CI_LEVEL, binary=binary,
-                                                fixed=fixed), False
-    if how == "median" and single:
-        return estimate, stats.median_interval(np.concatenate(list(cells)), level=CI_LEVEL), False
-    if how == "std" and single:
-        sd, _ = stats.pooled_sd(cells)
-        return sd, stats.pooled_sd_interval(cells, level=CI_LEVEL), False
     if how in ("min", "max"):
+        # (Before the spread is asked for: a one-sided bound needs none; runs that all agreed
+        # were inconclusive where runs that varied were not, found from outside.)
         # The bootstrap of an extreme is inconsistent (Bickel & Freedman 1981): its interval
         # ended at the sample's max in every replicate and covered E[max of 20] 28 % of the
         # time (found from outside). What the runs show is one-sided: the population's max
@@ -371,6 +354,38 @@ def _ci(
                                             "max is at least the largest run"), False
         return estimate, stats.Interval(floor, estimate, "one-sided: the population's min "
                                         "is at most the smallest run"), False
+    stochastic = [c for c, f in zip(cells, fixed, strict=True) if not f]
+    if all(np.ptp(c) == 0 for c in stochastic) and not (binary and how in ("mean", "sum")):
+        # Every run of every stochastic cell agrees: that is no evidence that the next run
+        # would (a zero-width interval would treat the sample as exact).
+        return estimate, stats.Interval(
+            math.nan, math.nan, "none: every run of the stochastic solver agrees, so its "
+            "spread cannot be estimated"), False
+    still = _constant_condition(cells, samples, how)
+    if still is not None:
+        # One condition's runs all agree and the other's vary: the interval would treat the
+        # first as exact, with no variance (found from outside: a sensitivity claim was
+        # reproduced on ten runs at -13 against ten that varied).
+        return estimate, stats.Interval(
+            math.nan, math.nan, f"none: every run of the stochastic condition {still} "
+            "agrees, so its spread cannot be estimated"), False
+    if single and binary and how == "mean":
+        return estimate, stats.stratified_proportion_interval(cells, level=CI_LEVEL), False
+    if single and fraction and how == "mean":
+        return estimate, stats.fraction_interval(cells, level=CI_LEVEL), False
+    if how in ("mean", "sum") and (binary or not single or min(c.size for c in stochastic)
+                                   < BOOTSTRAP_T_MIN_RUNS):
+        # Each 0/1 cell takes its Agresti–Caffo variance, also beside a condition that is not
+        # 0/1 (a fraction at 1 in every run against one that varies).
+        flags = [any(c is v for s in samples if s.binary for v in s.values) for c in cells]
+        return estimate, stats.delta_t_interval(cells, statistic, level=CI_LEVEL,
+                                                binary=flags if samples else binary,
+                                                fixed=fixed), False
+    if how == "median" and single:
+        return estimate, stats.median_interval(np.concatenate(list(cells)), level=CI_LEVEL), False
+    if how == "std" and single:
+        sd, _ = stats.pooled_sd(cells)
+        return sd, stats.pooled_sd_interval(cells, level=CI_LEVEL), False
 
     def draw(resamples: int) -> stats.Interval:
         if how in ("mean", "sum"):
@@ -385,6 +400,21 @@ def _ci(
         resamples = min(resamples * 4, MAX_RESAMPLES)
         ci = draw(resamples)
     return estimate, ci, False
+
+
+def _constant_condition(cells: Sequence[np.ndarray], samples: Sequence[CellSample],
+                        how: str) -> str | None:
+    """Return a stochastic condition whose every run the cells read agrees, or None.
+
+    A 0/1 condition's mean or sum has its Agresti–Caffo spread, so it never counts.
+    """
+    for s in samples:
+        if s.deterministic or (s.binary and how in ("mean", "sum")):
+            continue
+        used = [v for v in s.values if any(v is c for c in cells)]
+        if used and all(np.ptp(v) == 0 for v in used):
+            return s.condition
+    return None
 
 
 def _resampling(ci: stats.Interval) -> dict[str, Any]:
@@ -893,7 +923,7 @@ def evaluate_comparison(
         raise EvaluationError(f"'difference' must be finite (got undefined for {bad}; "
                               "a baseline of 0?)")
     estimate, ci, exact = _ci(flat, overall, rng, how=how, fixed=flat_fixed, binary=binary,
-                              band=band)
+                              band=band, samples=samples)
     space = _difference_space(samples, how, diff)
     ci = _clipped(ci, space)
     n_maps = len(method.maps)
@@ -904,7 +934,7 @@ def evaluate_comparison(
     else:
         for it, (_label, _cond, cells, fixed, k) in zip(items, units, strict=True):
             est, ici, iexact = _ci(cells, unit_stat(k), rng, how=how, fixed=fixed,
-                                   binary=binary, band=band)
+                                   binary=binary, band=band, samples=samples)
             ici = _clipped(ici, space)
             every.append((ici, est, 1 if block.per in ("map", "instance") else n_maps))
             v, _ = _decide_band(est, ici, iexact, band)
@@ -1235,7 +1265,8 @@ def evaluate_sensitivity(
 
     fixed = [x.deterministic] * k + [y.deterministic] * len(y.values)
     estimate, interval, exact = _ci([*x.values, *y.values], statistic, rng, how=how,
-                                    fixed=fixed, binary=x.binary and y.binary, band=(-m, m))
+                                    fixed=fixed, binary=x.binary and y.binary, band=(-m, m),
+                                    samples=(x, y))
     lo, hi = interval.low, interval.high
     if not (math.isfinite(lo) and math.isfinite(hi)):
         band = [-m, m]

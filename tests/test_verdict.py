@@ -776,3 +776,56 @@ def test_a_sample_that_dropped_runs_still_says_the_seeds_it_ran() -> None:
     assert out.verdict == INCONCLUSIVE and "7 of 8 runs" in out.reason
     ev = out.evidence
     assert (ev.seeds_run, ev.n, ev.dropped_runs, ev.sd) == (4, 1, 7, None)
+
+
+def test_a_condition_whose_runs_all_agree_is_not_treated_as_exact() -> None:
+    # Found from outside: ten runs at -13 against ten that varied were compared with a
+    # variance of 0 for the first, and the sensitivity claim was reproduced.
+    b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2], min_difference=5,
+               metric="x")
+    still = _sample("x", [np.full(10, -13.0)])
+    varied = _sample("y", [np.linspace(-45.0, -35.0, 10)])
+    out = verdict.evaluate_sensitivity(b, still, varied, np.random.default_rng(0))
+    assert out.verdict == INCONCLUSIVE
+    assert "every run of the stochastic condition x agrees" in out.evidence.ci_method
+    # Both varying: decided as before.
+    moved = _sample("x", [np.linspace(-14.0, -12.0, 10)])
+    assert verdict.evaluate_sensitivity(b, moved, varied, np.random.default_rng(0)).verdict \
+        == REPRODUCED
+    comparison = _block("comparison", method="m", baseline="b", metric="x",
+                        difference="absolute", expect=EXPECT)
+    outs = verdict.evaluate_block(comparison, {"m": _sample("m", [np.full(10, 10.0)]),
+                                               "b": _sample("b", [np.linspace(-1, 1, 10)])})
+    assert outs.verdict == INCONCLUSIVE
+
+
+def test_a_zero_one_condition_beside_a_fraction_keeps_its_agresti_caffo_spread() -> None:
+    # A fraction at 1 in every run is read as 0/1; beside a condition whose fractions vary it
+    # had a variance of 0 (as exact), where alone or against another 0/1 condition it has
+    # its Agresti–Caffo variance.
+    always = CellSample("m", False, ["map 1"], [np.ones(5)], kind="fraction")
+    varied = CellSample("b", False, ["map 1"], [np.array([0.8, 0.85, 0.9, 0.95, 0.9])],
+                        kind="fraction")
+    comparison = _block("comparison", method="m", baseline="b", metric="x",
+                        difference="absolute",
+                        expect={"value": 0.1, "tolerance": {"absolute": 0.5}, "reason": "r"})
+    out = verdict.evaluate_block(comparison, {"m": always, "b": varied})
+    _, hi = out.evidence.ci
+    half_b = hi - out.evidence.aggregate
+    assert "Agresti-Caffo" in out.evidence.ci_method
+    # p~ = 6/7 over 5 runs alone gives a standard error of about 0.16.
+    assert half_b > 0.3
+
+
+@pytest.mark.parametrize(("how", "band", "values", "kind"), [
+    ("min", [0, 14], np.full(8, 13.0), "count"), ("max", [0.5, 1], np.ones(8), "binary"),
+])
+def test_an_extreme_of_runs_that_all_agree_has_its_one_sided_bound(how, band, values,
+                                                                     kind) -> None:
+    # Found from outside: the min of runs that varied was reproduced, of runs that all
+    # agreed inconclusive ("spread cannot be estimated"), though the bound needs no spread.
+    b = _block("value", condition="m", metric="x", aggregate=how,
+               expect={"range": band, "reason": "r"})
+    sample = CellSample("m", False, ["map 1"], [values], kind=kind)
+    out = verdict.evaluate_block(b, {"m": sample})
+    assert out.verdict == REPRODUCED and out.evidence.ci_method.startswith("one-sided")
