@@ -853,7 +853,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
                               space=_value_space(sample)))
     else:
         ev["seeds_needed"] = None
-    if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
+    if verdict == INCONCLUSIVE and ev.get("seeds_needed") and not _drops_decide(ev):
         reason += _decide_advice(ev["seeds_needed"], sample.n_per_map)
     return _outcome(verdict, estimate, published, band, tol, ev, _map_items(sample, how), reason)
 
@@ -974,7 +974,7 @@ def evaluate_comparison(
                               how if how in ("sum", "min", "max") else "mean",
                               estimate=estimate, space=space, every=every))
         ev["sd"] = _spread(samples)
-    if verdict == INCONCLUSIVE and ev.get("seeds_needed"):
+    if verdict == INCONCLUSIVE and ev.get("seeds_needed") and not _drops_decide(ev):
         reason += _decide_advice(ev["seeds_needed"], method.n_per_map)
     ev["mean_method"] = float(np.mean(method.pooled()))
     # Each baseline counts once, as in the statistic (the aggregate over (instance, baseline)
@@ -1348,12 +1348,23 @@ def _required(block: Any, m: float) -> str:
     return f"|difference| >= {m:g}"
 
 
+def _drops_decide(ev: dict[str, Any]) -> bool:
+    """Return whether a condition lost so many runs that the drop rule decides the block.
+
+    More seeds then are no advice: the share dropped, not the number kept, leaves it
+    undecided (found from outside: "about 3 seeds per map" for a claim that ran 4 and
+    kept one).
+    """
+    return (ev.get("dropped_share") or 0.0) > MAX_DROPPED_SHARE
+
+
 def _too_many_dropped(outcome: Outcome) -> Outcome:
     """Make an outcome inconclusive where a condition lost over MAX_DROPPED_SHARE of its runs."""
     ev = outcome.evidence
     share = ev.dropped_share or 0.0
     if share > MAX_DROPPED_SHARE and outcome.verdict != ERROR:
-        return replace(outcome, verdict=INCONCLUSIVE, reason=(
+        return replace(outcome, verdict=INCONCLUSIVE, evidence=replace(
+            ev, seeds_needed=None), reason=(
             f"inconclusive: {share:.0%} of {ev.dropped_condition}'s runs had no finite value "
             f"and were dropped ({ev.dropped_runs} of {ev.n + ev.dropped_runs} runs in all; "
             f"more than the {MAX_DROPPED_SHARE:.0%} a condition may lose); on the rest, "

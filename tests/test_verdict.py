@@ -829,3 +829,16 @@ def test_an_extreme_of_runs_that_all_agree_has_its_one_sided_bound(how, band, va
     sample = CellSample("m", False, ["map 1"], [values], kind=kind)
     out = verdict.evaluate_block(b, {"m": sample})
     assert out.verdict == REPRODUCED and out.evidence.ci_method.startswith("one-sided")
+
+
+def test_a_block_the_drop_rule_decides_gives_no_seeds_advice() -> None:
+    # Found from outside: 4 seeds per map with 3 of each map's 4 runs dropped read "about
+    # 3 seeds per map give 80% power to decide": the share dropped, not the seeds, decides.
+    blk = _block("value", condition="m", metric="x", missing="drop",
+                 expect={"range": [0, 10], "reason": "r"})
+    kept = CellSample("m", False, ["map 1", "map 2"], [np.array([3.0, 9.5]),
+                                                        np.array([4.0, 9.9])],
+                      seeds=[[0, 1, 2, 3]] * 2, dropped=4)
+    out = verdict.evaluate_block(blk, {"m": kept})
+    assert out.verdict == INCONCLUSIVE and "50% of m's runs" in out.reason
+    assert "seeds per map give" not in out.reason and out.evidence.seeds_needed is None
