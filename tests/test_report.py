@@ -959,3 +959,39 @@ def test_a_verification_without_the_cache_says_so(write_claim, header, tmp_path:
     md = (tmp_path / "b" / "report.md").read_text("utf-8")
     assert "0 hits · 1 miss" in md and "disabled" not in md
     assert json.loads((tmp_path / "b" / "results.json").read_text())["cache"]["disabled"] is False
+
+
+def test_a_junit_case_times_its_share_of_the_runs_computed_now(write_claim, header,
+                                                                tmp_path: Path) -> None:
+    # Found from outside: every <testcase> had time="0" while the terminal and the suite
+    # gave durations. A claim's time is its runs' computing time, shared runs shared out.
+    import pandas as pd
+
+    from audit.report.viewmodels import _RunsIndex
+    from audit.table import as_table
+
+    index = _RunsIndex(as_table(pd.DataFrame({
+        "run_id": ["r1", "r2", "r3"], "claim_ids": ["a;b", "a", "a"],
+        "cache_hit": [False, True, False], "seconds": [2.0, 1.0, 0.5]})))
+    assert index.computed_seconds(["r1", "r2", "r3"]) == pytest.approx(1.5)
+    assert index.computed_seconds(["r1"]) == pytest.approx(1.0)
+    from audit import cli
+
+    body = """\
+id: {id}
+kind: value
+seeds: 3
+conditions: {{m: {{solver: toy_normal, maps: [1]}}}}
+condition: m
+metric: score
+expect: {{range: [-10, 10], reason: r}}
+"""
+    out = tmp_path / "r"
+    cli.main(["verify", *(str(write_claim(header + body.format(id=i))) for i in ("a", "b")),
+              "--out", str(out), "-j", "1", "--no-cache"])
+    runs = pd.read_csv(out / "runs.csv")
+    cases = list(ET.parse(out / "junit.xml").getroot().iter("testcase"))
+    times = [float(c.get("time")) for c in cases]
+    # Both claims read the same three runs: each carries half of their time.
+    assert times[0] == pytest.approx(times[1], abs=1e-3)
+    assert sum(times) == pytest.approx(float(runs["seconds"].sum()), abs=2e-3)

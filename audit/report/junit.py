@@ -59,7 +59,7 @@ def render_junit(vm: ReportVM, results: Results | None = None) -> str:
         row = claim.row
         classname = " / ".join(p for p in (row.paper, claim.file) if p) or "audit"
         case = ET.SubElement(suite, "testcase", classname=_x(classname), name=_x(row.id),
-                             time="0")
+                             time=f"{claim.seconds:.3f}")
         counts["tests"] += 1
         verdict = row.badge.verdict
         if verdict == "error":
@@ -82,7 +82,8 @@ def render_junit(vm: ReportVM, results: Results | None = None) -> str:
     for key, value in counts.items():
         suite.set(key, str(value))
         suites.set(key, str(value))
-    # The audit's wall time is per run, not per claim; the suite carries it.
+    # A case's time is its share of the runs computed now (a cached run cost nothing); the
+    # suite's is the verification's wall time, which the parallel runs do not add up to.
     suite.set("time", f"{wall:.3f}")
     suites.set("time", f"{wall:.3f}")
     ET.indent(suites)

@@ -495,6 +495,7 @@ class ClaimVM:
     run_ids: tuple[str, ...]
     missing_runs: int
     figures: tuple[FigureVM, ...] = ()
+    seconds: float = 0.0  # computing its runs in this verification, shared runs shared out
 
 
 @dataclass(frozen=True)
@@ -986,6 +987,26 @@ class _RunsIndex:
         for i, rid in enumerate(self.values.get("run_id", [])):
             self.rows_of.setdefault(str(rid), []).append(i)
 
+    def computed_seconds(self, run_ids: Sequence[str]) -> float:
+        """Return the seconds this verification spent computing these runs, shared out.
+
+        A cached run cost nothing now; a run several claims read counts for each in equal
+        shares, so the claims' times add up to the runs' time (a CI's per-test durations).
+        """
+        if not self.ok or "seconds" not in self.values:
+            return 0.0
+        seconds, hits = self.values["seconds"], self.values.get("cache_hit")
+        readers = self.values.get("claim_ids")
+        total = 0.0
+        for rid in dict.fromkeys(map(str, run_ids)):
+            for i in self.rows_of.get(rid, ()):
+                value = seconds[i]
+                if (hits is not None and bool(hits[i])) or _is_missing(value):
+                    continue
+                shared = len(str(readers[i]).split(";")) if readers is not None else 1
+                total += float(value) / max(shared, 1)
+        return total
+
     def any_present(self, column: str, rows: Sequence[int]) -> bool:
         """Return whether any of these rows has a value in `column`."""
         present = self.present[column]
@@ -1171,6 +1192,7 @@ def build_report(results: Results, runs: RunsTable | None, *,
             run_ids=tuple(str(r) for r in claim.runs),
             missing_runs=missing,
             figures=claim_figures,
+            seconds=index.computed_seconds(claim.runs),
         ))
     # Damaged entries met while verifying and drawing the figures (all counted there).
     damaged = _count(results.cache.damaged)
