@@ -736,6 +736,17 @@ def build_runs_table(plan_obj: Plan, records: Mapping[str, RunRecord]) -> RunsTa
                 json_cols.setdefault(name, None)
                 col[i] = (str(value) if isinstance(value, EncodedJSON)
                           else json.dumps(value, separators=(",", ":")))
+    # One column per metric, whatever its values: a metric that is JSON text in some runs
+    # (a declared number returned as "high") and a number in others is one scalar column,
+    # the JSON text in its cells (the claims reading it say which run is wrong); one that
+    # is JSON text or null is a non-scalar output with gaps. Listed among both, it was
+    # written twice, each copy holding every run's value.
+    for name in [n for n in json_cols if n in scalar_cols]:
+        if any(type(v) is not str and v is not None and v is not _ABSENT
+               for v in metric_cols[name]):
+            del json_cols[name]
+        else:
+            del scalar_cols[name]
     data: dict[str, Any] = dict(cols)
     for name, values in metric_cols.items():
         if name in cols:  # a metric named like a base column overrides it where it is given

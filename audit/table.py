@@ -133,8 +133,8 @@ def _quoted(cell: str) -> str:
 class RunsTable:
     """The tidy runs table: named columns of one value per run, typed as pandas types them.
 
-    `columns` may name a column twice (a metric that is a scalar in one run and JSON text
-    in another is listed among both), as a DataFrame may. `data[name]` is the column's
+    `columns` may name a column twice, as a DataFrame may (the engine's runs table names
+    each metric once: `audit.results.build_runs_table`). `data[name]` is the column's
     values; `dtypes[name]` its pandas dtype. `json_columns` are the non-scalar outputs
     (JSON text); `content_digest` names the table's content apart from `cache_hit` (None
     when some run's stored outcome is unknown).

@@ -522,8 +522,8 @@ def test_the_run_namer_names_runs_as_run_key_and_run_seed(params, map_digest, se
 def test_the_runs_table_is_the_table_of_its_rows() -> None:
     # The table is built column by column (issue 19), without pandas; it must be exactly
     # the DataFrame of one dict per run, and its CSV that DataFrame's, including a metric
-    # named like a base column (given, it wins), one scalar in one run and JSON in another,
-    # and runs without it.
+    # named like a base column (given, it wins), one scalar in one run and JSON in another
+    # (one column holding both: it was listed twice, each copy filled), and runs without it.
     import pandas as pd
 
     reqs = {f"{i:064x}": plan.RunRequest(f"{i:064x}", "s", 1, f"m{i}", "d", {"a": i % 2}, i)
@@ -548,8 +548,27 @@ def test_the_runs_table_is_the_table_of_its_rows() -> None:
                         if isinstance(v, results_mod.EncodedJSON)},
                      **{k: v for k, v in (res.metrics or {}).items()
                         if not isinstance(v, results_mod.EncodedJSON)}})
-    expected = pd.DataFrame(rows, columns=[*results_mod._BASE_COLUMNS, "x", "y", "p", "x"])
+    expected = pd.DataFrame(rows, columns=[*results_mod._BASE_COLUMNS, "x", "y", "p"])
     expected["seed"] = expected["seed"].astype("Int64")
     pd.testing.assert_frame_equal(table.to_pandas(), expected)
-    assert table.json_columns == ("p", "x")
+    assert table.json_columns == ("p",)
     assert table.to_csv() == expected.to_csv(index=False, lineterminator="\n")
+
+
+def test_a_metric_is_one_column_whatever_its_values() -> None:
+    # Found from outside: a declared number returned as "high" in some runs made runs.csv's
+    # header `...,regret,regret`. A number in some run makes it a scalar column holding the
+    # others' JSON text; JSON text and nulls only keep it a (hidden) non-scalar output.
+    reqs = {f"{i:064x}": plan.RunRequest(f"{i:064x}", "s", 1, f"m{i}", "d", {}, i)
+            for i in range(3)}
+    keys = list(reqs)
+    scalarise = execution._scalarise
+    records = {keys[0]: RunRecord(scalarise({"regret": "high", "route": None}), None, 0, False),
+               keys[1]: RunRecord(scalarise({"regret": 4.0, "route": [[0, 1]]}), None, 0, False),
+               keys[2]: RunRecord(scalarise({"regret": 2, "route": None}), None, 0, False)}
+    table = results_mod.build_runs_table(plan.Plan([], reqs, {}), records)
+    assert table.columns[-2:] == ("regret", "route")
+    assert len(set(table.columns)) == len(table.columns)
+    assert table["regret"] == ('"high"', 4.0, 2) and table.json_columns == ("route",)
+    assert table["route"] == (None, "[[0,1]]", None)
+    assert table.to_csv().splitlines()[1].endswith(',"""high""",')
