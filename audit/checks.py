@@ -644,7 +644,10 @@ def _run_one(kind: str, fn: CheckFn, res: ClaimResult, ctx: CheckContext
     try:
         return tuple(_as_finding(f) for f in fn(res, ctx))
     except Exception as exc:  # a broken check must not cost the claim its verdict
-        return (Finding(kind="check_error", message=f"{kind} failed: {type(exc).__name__}: {exc}"),)
+        # Low: what the check would have said is unknown, which questions no verdict (as an
+        # alternative that could not be evaluated is a low sensitivity_error).
+        return (Finding(kind="check_error", message=f"{kind} failed: {type(exc).__name__}: {exc}",
+                        severity="low"),)
 
 
 def _as_finding(found: Any) -> Finding:

@@ -356,7 +356,9 @@ def test_a_broken_check_does_not_cost_the_verdict(toy_results, monkeypatch) -> N
     monkeypatch.setitem(checks.CHECKS, "broken", broken)
     res = [replace(toy_results["toy-value-deterministic"], findings=())]
     (found,) = checks.run_checks(res, checks.CheckContext(runs=None, plan=plan.Plan([], {}, {})))
-    assert Finding(kind="check_error", message="broken failed: RuntimeError: bug") in found
+    # Found from outside: it had no severity while every other finding has one.
+    assert Finding(kind="check_error", message="broken failed: RuntimeError: bug",
+                   severity="low") in found
     assert res[0].findings == ()  # the result is left as it was: the caller attaches them
 
 
