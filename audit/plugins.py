@@ -24,10 +24,12 @@ functions or the hooks), because `audit --help` loads it to collect CLI commands
 
 The hooks are `pluggy` hook specifications (the plugin manager pytest is built on); see
 `AuditHookSpec` and docs/plugins.md for the contract. A plugin author needs the
-declaration types, `hookimpl` and the constants (and, for a figure, `audit.figures`'
-`FigureInput` and `audit.drawing`'s helpers: not imported here, so that no solver's code
-fingerprint names the figure code); the functions (`load`, `get_solver`, ...)
-are the core's side: lookups that load the plugins first.
+declaration types, `hookimpl`, the constants and `check_params` (a solver holding its own
+bounds); for a figure, `audit.figures`' `FigureInput` and `audit.drawing`'s helpers, and for
+a check, `audit.results.Finding`, are not imported here, so that no solver's code
+fingerprint names the figure or results code (and audit.results imports this module). The
+functions (`load`, `get_solver`, ...) are the core's side: lookups that load the plugins
+first.
 """
 
 from __future__ import annotations
@@ -43,7 +45,7 @@ import pluggy
 from audit import registry
 from audit.errors import PluginError
 from audit.messages import described, did_you_mean, show
-from audit.params import Metric, Param
+from audit.params import Metric, Param, check_params
 from audit.registry import (
     CheckInfo,
     Choice,
@@ -71,6 +73,7 @@ __all__ = [
     "Param",
     "SolverInfo",
     "add_cli_commands",
+    "check_params",
     "checks",
     "choices",
     "default_seeds",

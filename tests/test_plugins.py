@@ -31,6 +31,17 @@ def test_public_names() -> None:
         assert hasattr(plugins, name), name
 
 
+def test_a_solver_finds_check_params_in_the_plugin_api_and_no_results_code() -> None:
+    # Found from outside: docs/plugins.md said every name is in audit.plugins.__all__, but a
+    # solver with its own bounds had to import audit.params. A check's Finding stays out (as
+    # the docs now say): every shipped solver's cache key hashes audit.plugins and its imports.
+    from audit import params
+    from audit.cache import code_modules
+
+    assert "check_params" in plugins.__all__ and plugins.check_params is params.check_params
+    assert "audit.results" not in code_modules("audit.plugins")
+
+
 def _signature(cls: type) -> str:
     """Return a declaration's call as docs/plugins.md writes it, every default shown."""
 
