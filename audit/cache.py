@@ -36,12 +36,13 @@ import os
 import re
 import sys
 import tempfile
+import types
 import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from audit.messages import one_line
+from audit.messages import one_line, show
 
 __all__ = [
     "CACHE_ENV",
@@ -382,9 +383,30 @@ def code_fingerprint(*modules: str) -> str:
     return digest({"audit_version": __version__, "modules": _code_digests(modules)})
 
 
-def code_modules(*modules: str) -> tuple[str, ...]:
-    """Return the modules whose source files `code_fingerprint(*modules)` hashes, sorted."""
-    return tuple(_code_digests(modules))
+def code_modules(*modules: str | types.ModuleType) -> tuple[str, ...]:
+    """Return the modules whose source files `code_fingerprint(*modules)` hashes, sorted.
+
+    Each of `modules` is a module or its dotted name. Like the fingerprint, it reads source
+    and imports nothing, so a name must be of an imported module or of a module in an
+    imported package; one that names no source file is a ValueError (the fingerprint would
+    silently cover nothing of it).
+    """
+    names = []
+    for module in modules:
+        if isinstance(module, types.ModuleType):
+            module = module.__name__
+        if not isinstance(module, str):
+            raise ValueError(f"'modules' must be modules or their dotted names (got "
+                             f"{show(module)})")
+        if _module_file(module) is None:
+            top = module.partition(".")[0]
+            why = ("it has no source file" if module in sys.modules
+                   else f"no such module in {top!r}" if top in sys.modules
+                   else f"{top!r} is not imported, and nothing is imported to find it")
+            raise ValueError(f"'modules' must name modules with a source file (got "
+                             f"{module!r}: {why})")
+        names.append(module)
+    return tuple(_code_digests(tuple(names)))
 
 
 def _code_digests(modules: tuple[str, ...]) -> dict[str, str]:

@@ -124,7 +124,11 @@ def _import_code_of(module: str) -> None:
     run in the worker failed with "partially initialized module 'numba.core.types'". A
     module that does not import is left for the run to fail on, with its own error.
     """
-    for name in code_modules(module):
+    try:
+        names = code_modules(module)
+    except ValueError:  # no source file (a solver defined under `python -c`): nothing to read
+        return
+    for name in names:
         try:
             importlib.import_module(name)
         except Exception:  # reported by the run that needs it

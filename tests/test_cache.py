@@ -421,6 +421,24 @@ def test_a_module_s_code_leaves_out_what_it_does_not_import(module: str, not_use
     assert f"audit.domains.gridworld.{not_used}" not in modules
 
 
+def test_code_modules_takes_a_module_and_refuses_a_name_it_cannot_read() -> None:
+    # Found from outside: docs/plugins.md showed `code_modules(module)`, and a module object
+    # raised AttributeError, while a name never imported gave () silently.
+    from audit import execution, plugins
+    from audit.cache import code_modules
+
+    assert code_modules(plugins) == code_modules("audit.plugins") != ()
+    for name, why in [("audit.nope", "no such module in 'audit'"), ("sys", "no source file"),
+                      ("never_imported_pkg", "'never_imported_pkg' is not imported")]:
+        with pytest.raises(ValueError, match=f"^'modules' must name modules with a source "
+                                             f"file \\(got '{name}': .*{why}"):
+            code_modules(name)
+    with pytest.raises(ValueError, match=r"^'modules' must be modules or their dotted names"):
+        code_modules(3)  # type: ignore[arg-type]
+    # The engine imports a solver's code ahead of its runs: a module with no source is fine.
+    assert execution._import_code_of.__wrapped__("sys") is None
+
+
 
 def _to_jsonable_per_item(value):
     """Return to_jsonable's result as it was before its list fast path: one call per item."""
