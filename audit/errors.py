@@ -67,8 +67,14 @@ class SpecError(AuditError, ValueError):
         super().__init__(self.format())
 
     def format(self) -> str:
-        """Return the one-line form `FILE:LINE: FIELD: expected ..., got ...`."""
-        where = f"{self.file}:{self.line}" if self.line is not None else f"{self.file}:?"
+        """Return the one-line form `FILE:LINE: FIELD: expected ..., got ...`.
+
+        A defect of no line (a path that does not exist, a file that cannot be read) is
+        `FILE: FIELD: expected ..., got ...`.
+        """
+        # No line number rather than a made-up one: `:?` read as a line to editors and CI
+        # annotations, and the user looked for line "?" (found from outside).
+        where = f"{self.file}:{self.line}" if self.line is not None else self.file
         # One line, always: a newline in user text would break grep-ability and CI logs.
         text = f"{where}: {self.field}: expected {self.expected}, got {self.got}"
         return " ".join(text.splitlines())

@@ -182,7 +182,7 @@ def _collect(paths: Iterable[str | Path]) -> tuple[list[Path], list[SpecError]]:
         elif p.exists():
             out.append(p)  # named explicitly: read_text still refuses what is not a file
         else:
-            errors.append(SpecError(str(p), None, "path", "an existing file or directory",
+            errors.append(SpecError(str(p), None, "path", "an existing file or folder",
                                     "nothing there"))
     # A file named twice (`claims claims/x.yaml`, `x.yaml ./x.yaml`) is one file: read twice,
     # its claims were duplicates of themselves. The first spelling is kept.

@@ -38,8 +38,9 @@ DATA = Path(__file__).parent / "data"
 BAD = DATA / "bad_claims"
 TOY = DATA / "toy_claims"
 MANIFEST: list[dict[str, Any]] = yaml.safe_load((BAD / "MANIFEST.yaml").read_text("utf-8"))
-# The field may be `conditions['a key']`; the file may not hold ': ' (ours never do).
-LINE = re.compile(r"^(?P<file>.+?):(?P<line>\d+|\?): (?P<field>.+?): expected .+, got .+$")
+# The field may be `conditions['a key']`; the file may not hold ': ' (ours never do). A
+# defect of no line (a path that does not exist) is `FILE: FIELD: ...`, never a made-up line.
+LINE = re.compile(r"^(?P<file>.+?)(?::(?P<line>\d+))?: (?P<field>.+?): expected .+, got .+$")
 SUMMARY = "audit: {n} error{s} in claim files; nothing was run"
 MARKER = "audit-pwned-marker"  # what the !!python tags in the corpus would create
 PREVIOUS = '{"previous": "report"}\n'
@@ -287,7 +288,7 @@ def _check_loader(path: Path, raw: bytes) -> None:
         for text in exc.lines():
             m = LINE.match(text)
             assert m and m["file"] == str(path) and "\n" not in text, text
-            if m["line"] != "?":
+            if m["line"] is not None:
                 assert 1 <= int(m["line"]) <= n_lines, (text, n_lines)
 
 

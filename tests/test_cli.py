@@ -167,6 +167,18 @@ def test_verify_exits_2_on_a_bad_spec_without_writing(write_claim, tmp_path: Pat
     assert "Traceback" not in err and not out.exists()
 
 
+@pytest.mark.parametrize("command", ["validate", "verify"])
+def test_a_path_that_does_not_exist_is_one_line_without_a_line_number(
+        command: str, tmp_path: Path, capsys) -> None:
+    # Found from outside: `missing:?: path: ...`, a line "?" that no editor or reader finds.
+    missing = tmp_path / "missing"
+    out = ["--out", str(tmp_path / "r")] if command == "verify" else []
+    assert cli.main([command, str(missing), *out]) == ExitCode.USAGE
+    assert capsys.readouterr().err.splitlines() == [
+        f"{missing}: path: expected an existing file or folder, got nothing there",
+        "audit: 1 error in claim files; nothing was run"]
+
+
 def test_select_and_no_matches(tmp_path: Path, capsys) -> None:
     out = tmp_path / "r"
     assert cli.main(["verify", str(TOY), "--select", "consistency", "--out", str(out),

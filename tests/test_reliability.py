@@ -723,7 +723,7 @@ def test_a_link_out_of_the_claims_folder_is_refused_unread(tmp_path: Path, capsy
     code, _, err = _validate([claims], capsys)
     assert code == ExitCode.USAGE
     line, _ = err.splitlines()
-    assert line == (f"{claims / 'leak.yaml'}:?: file: expected a file inside {str(claims)!r}, "
+    assert line == (f"{claims / 'leak.yaml'}: file: expected a file inside {str(claims)!r}, "
                     f"got a symbolic link to a file outside it")
     assert "AKIA" not in err and "aws" not in err
     (claims / "leak.yaml").unlink()
@@ -780,7 +780,7 @@ def test_fifos_and_devices_are_refused_with_one_line(tmp_path: Path, audit_env) 
             (["validate", "/dev/zero"], "/dev/zero", "a character device")]:
         res = _limited([*argv, "--plugin", "toy_solvers"], tmp_path, audit_env)
         assert res.returncode == ExitCode.USAGE, res.stderr
-        assert res.stderr.splitlines() == [f"{name}:?: file: expected a regular file, got {kind}",
+        assert res.stderr.splitlines() == [f"{name}: file: expected a regular file, got {kind}",
                                            "audit: 1 error in claim files; nothing was run"]
 
 

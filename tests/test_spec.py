@@ -21,7 +21,8 @@ from audit.errors import SpecError, SpecErrors
 TOY = Path(__file__).parent / "data" / "toy_claims"
 # A field is a dotted path whose odd keys are quoted in brackets (`conditions[' ']`): a
 # key may hold a space, the path is still one token to a reader.
-LINE = re.compile(r"^(?P<file>.+):(?P<line>\d+|\?): (?P<field>(?:\['[^']*'\]|[^\s\[]|\[\d+\])+)"
+# A defect of no line (a path that does not exist) is `FILE: FIELD: ...`.
+LINE = re.compile(r"^(?P<file>.+?)(?::(?P<line>\d+))?: (?P<field>(?:\['[^']*'\]|[^\s\[]|\[\d+\])+)"
                   r": expected .+, got .+$")
 
 
@@ -416,8 +417,9 @@ def test_anchors_and_merge_keys_are_allowed(write_claim) -> None:
 
 
 def test_missing_path_is_a_spec_error(tmp_path: Path) -> None:
-    lines = _errors(tmp_path / "nope")
-    assert "path: expected an existing file or directory" in lines[0]
+    # Found from outside: it was `nope:?: path: ...`, a line "?" that is no line.
+    assert _errors(tmp_path / "nope") == [
+        f"{tmp_path / 'nope'}: path: expected an existing file or folder, got nothing there"]
 
 
 def test_select_claims_by_id_or_tag() -> None:
