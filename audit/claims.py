@@ -34,6 +34,7 @@ __all__ = [
     "KINDS",
     "MAX_PERMUTATIONS",
     "MAX_SEEDS",
+    "PATTERNS",
     "AllClaim",
     "Block",
     "Claim",
@@ -76,10 +77,18 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
 
 
-Slug = Annotated[str, StringConstraints(pattern=r"^[a-z0-9][a-z0-9._-]*$", max_length=100)]
-Name = Annotated[
-    str, StringConstraints(pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.:+@-]*$", max_length=200)
-]
+_SLUG_PATTERN = r"^[a-z0-9][a-z0-9._-]*$"
+_NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.:+@-]*$"
+#: What each string pattern of the model asks for, in words: the loader says this instead of
+#: quoting the regular expression at the user.
+PATTERNS = {
+    _SLUG_PATTERN: "a lower-case slug (letters a-z, digits, '.', '_' or '-', starting with a "
+                   "letter or digit)",
+    _NAME_PATTERN: "a name of letters, digits, '_', '.', ':', '+', '@' or '-' (no spaces or "
+                   "'/'), starting with a letter, digit or '_'",
+}
+Slug = Annotated[str, StringConstraints(pattern=_SLUG_PATTERN, max_length=100)]
+Name = Annotated[str, StringConstraints(pattern=_NAME_PATTERN, max_length=200)]
 Text = Annotated[str, StringConstraints(min_length=1, max_length=20_000)]
 Short = Annotated[str, StringConstraints(min_length=1, max_length=500)]
 Aggregate = Literal["mean", "median", "min", "max", "sum", "std"]
@@ -299,15 +308,22 @@ class ConsistencyBlock(_BlockBase):
                 data["items"] = {str(k): v for k, v in items.items()}
         return data
 
+    # A field validator, not the model's: its error is located at `aggregate:` and names
+    # it, where the model's pointed at the claim's first line (found from outside).
+    @field_validator("aggregate")
+    @classmethod
+    def _monotone_aggregate(cls, value: Any) -> Any:
+        if value == "std":
+            # Interval arithmetic needs an aggregate monotone in every item; sd is not.
+            raise _spec_error("mean, median, min, max or sum for a consistency check", value)
+        return value
+
     @model_validator(mode="after")
     def _item_given(self) -> ConsistencyBlock:
         if self.check == "item" and self.item is None:
             raise _spec_error("an 'item' label with check: item", None)
         if self.tolerance is not None and self.reason is None:
             raise _spec_error("a 'reason' with 'tolerance'", None)
-        if self.aggregate == "std":
-            # Interval arithmetic needs an aggregate monotone in every item; sd is not.
-            raise _spec_error("mean, median, min, max or sum for a consistency check", "std")
         return self
 
     def item_list(self) -> list[Item]:

@@ -25,6 +25,7 @@ from audit.claims import (
     INSTANCES_ALIASES,
     KINDS,
     MAX_SEEDS,
+    PATTERNS,
     Condition,
     LoadedClaim,
     blocks,
@@ -68,12 +69,39 @@ def _expected_got(err: dict[str, Any]) -> tuple[str, str]:
         return "a 'kind': " + ", ".join(repr(k) for k in KINDS), "nothing"
     if kind == "literal_error":
         return f"one of {ctx.get('expected')}", show(value)
+    if kind in ("too_short", "too_long", "string_too_short", "string_too_long"):
+        return _length_expected_got(kind, ctx, value)
+    if kind == "string_pattern_mismatch":
+        pattern = str(ctx.get("pattern", ""))
+        return PATTERNS.get(pattern, f"text matching the pattern {pattern!r}"), show(value)
     msg = err.get("msg", "")
     if msg.startswith("Input should be "):
         return msg.removeprefix("Input should be "), show(value)
     if msg.startswith("Value error, "):
         return msg.removeprefix("Value error, "), show(value)
     return msg[0].lower() + msg[1:] if msg else "a valid value", show(value)
+
+
+def _count(n: int, noun: str) -> str:
+    """Return `1 item`, `3 items`."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
+def _length_expected_got(kind: str, ctx: dict[str, Any], value: Any) -> tuple[str, str]:
+    """Word a list's, mapping's or string's length error in items or characters."""
+    # pydantic's own text ("List should have at most 2 items after validation, not 3") read
+    # as "expected list should have ..." (found from outside).
+    noun = "character" if kind.startswith("string_") else "item"
+    bound = (f"at least {_count(ctx.get('min_length', 1), noun)}" if kind.endswith("short")
+             else f"at most {_count(ctx.get('max_length', 0), noun)}")
+    n = ctx.get("actual_length")
+    if n is None:  # pydantic stops counting a long mapping at its limit ("not more")
+        n = len(value) if hasattr(value, "__len__") else None
+    if n == 0:
+        what = "string" if isinstance(value, str) else "mapping" if isinstance(value, dict) \
+            else "list"
+        return bound, f"an empty {what}"
+    return bound, _count(n, noun) if n is not None else show(value)
 
 
 def _within(field: str, outer: str) -> bool:
@@ -95,9 +123,11 @@ def _pydantic_errors(exc: ValidationError, raw: Any, file: str, prefix: str) -> 
     merged: dict[str, tuple[int | None, list[str], str]] = {}
     for field, line, err in found:
         if err["type"].endswith("_type") and any(
-                f != field and _within(f, field) for f, _, _ in found):
+                _within(f, field) and (f != field or not e["type"].endswith("_type"))
+                for f, _, e in found):
             # A union branch of another type ('items' as a list) is noise when a branch of
-            # this value's type ('items' as a mapping) got inside it and says what is wrong.
+            # this value's type ('items' as a mapping) got inside it, or refused the value
+            # itself ('items: []', too short), and says what is wrong.
             continue
         expected, got = _expected_got(err)
         if field in merged:
@@ -677,7 +707,12 @@ def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> 
 
 
 def _check_consistency(block: Any, path: list[Any], err: Any) -> None:
-    """Check a consistency block's item labels."""
+    """Check a consistency block's aggregate and item labels."""
+    if block.aggregate == "std":
+        # The model refuses `aggregate: std` on the block itself; a part inherits it from its
+        # claim after validation, and sd is not monotone in the items.
+        err([*path, "aggregate"], "mean, median, min, max or sum for a consistency check "
+            "(this part inherits the claim's aggregate)", show(block.aggregate))
     labels = [it.label for it in block.item_list()]
     if block.check == "item" and block.item not in labels:
         err([*path, "item"], f"one of the item labels{did_you_mean(block.item or '', labels)}",

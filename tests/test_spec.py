@@ -94,7 +94,20 @@ BAD = [
      "expect", "exactly one of 'value' or 'range'", 10),
     ("bad-kind", VALUE_CLAIM.replace("kind: value", "kind: vlaue"), "kind", "one of", 5),
     ("bad-aggregate", VALUE_CLAIM + "aggregate: average\n", "aggregate", "'mean'", 11),
-    ("bad-id", VALUE_CLAIM.replace("id: v", "id: Not A Slug"), "id", "pattern", 1),
+    # Found from outside: pydantic's own words read "expected string should match pattern
+    # '^[a-z0-9]...'", "expected list should have at least 1 item after validation, not 0".
+    ("bad-id", VALUE_CLAIM.replace("id: v", "id: Not A Slug"), "id",
+     "expected a lower-case slug (letters a-z, digits, '.', '_' or '-', starting with a "
+     "letter or digit), got 'Not A Slug'", 1),
+    ("bad-solver-name", VALUE_CLAIM.replace("toy_const", "./toy.py:run"), "conditions.m.solver",
+     "expected a name of letters, digits, '_', '.', ':', '+', '@' or '-' (no spaces or '/'), "
+     "starting with a letter, digit or '_', got './toy.py:run'", 7),
+    ("no-maps", VALUE_CLAIM.replace("maps: [1]", "maps: []"), "conditions.m.maps",
+     "expected at least 1 item, got an empty list", 7),
+    ("too-many-maps", VALUE_CLAIM.replace("maps: [1]", f"maps: [{', '.join(['1'] * 101)}]"),
+     "conditions.m.maps", "expected at most 100 items, got 101 items", 7),
+    ("empty-title", VALUE_CLAIM.replace("title: A toy claim", "title: ''"), "title",
+     "expected at least 1 character, got an empty string", 2),
     ("unknown-solver", VALUE_CLAIM.replace("toy_const", "toy_cnst"), "conditions.m.solver",
      "did you mean 'toy_const'", 7),
     ("unknown-metric", VALUE_CLAIM.replace("metric: score", "metric: scor"), "metric",
@@ -215,6 +228,13 @@ decimals: 1
      ["items[0].value: expected a valid number, got 'x'"]),
     (CONSISTENCY.replace("ITEMS", "7"),
      ["items: expected a valid list or a valid dictionary, got 7"]),
+    # Found from outside: "expected list should have at least 1 item after validation, not 0
+    # or a valid dictionary": the list branch says what is wrong with a list.
+    (CONSISTENCY.replace("ITEMS", "[]"), ["items: expected at least 1 item, got an empty list"]),
+    # ... and `aggregate: std` was "FILE:1: (claim): ...", at the claim's first line.
+    (CONSISTENCY.replace("ITEMS", "{a: 1}") + "aggregate: std\n",
+     [":9: aggregate: expected mean, median, min, max or sum for a consistency check, "
+      "got 'std'"]),
 ])
 def test_a_value_of_the_wrong_shape_gets_the_useful_line_only(write_claim, text,
                                                               expected) -> None:

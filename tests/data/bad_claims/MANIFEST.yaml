@@ -312,7 +312,7 @@
 - file: bad-id-slug.yaml
   line: 2
   field: id
-  expect: pattern
+  expect: a lower-case slug (letters a-z, digits, '.', '_' or '-', starting with a letter or digit), got 'Bad Id Slug'
   category: model
   defect: an id that is not a slug
 - file: bad-aggregate.yaml
@@ -360,7 +360,7 @@
 - file: all-empty-parts.yaml
   line: 7
   field: parts
-  expect: at least 1
+  expect: at least 1 item, got an empty list
   category: model
   defect: an 'all' claim with no parts
 - file: all-missing-parts.yaml
@@ -504,7 +504,7 @@
 - file: maps-empty.yaml
   line: 8
   field: conditions.m.maps
-  expect: at least 1
+  expect: at least 1 item, got an empty list
   category: bounds
   defect: a condition with no maps
 - file: consistency-decimals.yaml
@@ -582,13 +582,13 @@
 - file: plugin-relative-path.yaml
   line: 8
   field: conditions.m.solver
-  expect: pattern
+  expect: a name of letters, digits, '_', '.', ':', '+', '@' or '-' (no spaces or '/')
   category: references
   defect: a plugin solver given as a relative file path
 - file: plugin-absolute-path.yaml
   line: 8
   field: conditions.m.solver
-  expect: pattern
+  expect: a name of letters, digits, '_', '.', ':', '+', '@' or '-' (no spaces or '/')
   category: references
   defect: a plugin solver given as an absolute path
 - file: plugin-file-name.yaml
@@ -652,8 +652,8 @@
   category: references
   defect: 'check: item naming no item'
 - file: consistency-std.yaml
-  line: 2
-  field: (claim)
+  line: 10
+  field: aggregate
   expect: mean, median, min, max or sum
   category: references
   defect: a consistency check of a standard deviation
@@ -898,6 +898,18 @@
   expect: two different settings
   category: bounds
   defect: the same setting twice (a difference of exactly 0 that no claim can pass)
+- file: sensitivity-three-settings.yaml
+  line: 13
+  field: settings
+  expect: at most 2 items, got 3 items
+  category: bounds
+  defect: three settings for a sensitivity block, which compares two
+- file: consistency-part-inherits-std.yaml
+  line: 9
+  field: parts[0].aggregate
+  expect: mean, median, min, max or sum for a consistency check (this part inherits the claim's aggregate), got 'std'
+  category: references
+  defect: a consistency part inheriting its claim's aggregate std (sd is not monotone in the items)
 - file: sensitivity-parameter-pinned.yaml
   line: 12
   field: parameter
