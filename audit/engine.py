@@ -20,7 +20,7 @@ from audit import results as results_doc
 from audit.cache import Cache
 from audit.claims import LoadedClaim
 from audit.evaluation import EarlyEvaluation, evaluate_all, quiet_libraries
-from audit.execution import execute
+from audit.execution import execute, resolve_jobs
 from audit.plan import SEED_STREAM, Plan, plan, run_seed
 from audit.progress import ClaimEvaluated, ProgressEvent, ProgressFn, RunsProgress
 from audit.results import CacheStats, Calibration, Results, Seeds
@@ -83,7 +83,10 @@ def verify(
     if on_figures is not None:  # before `out`, whose damaged count includes figure entries
         from audit.figures import draw
 
-        on_figures(draw(plan_obj, records, claim_results, cache=cache.child("figures")))
+        # On the run workers' cores (a Dask cluster's workers draw none: local ones only).
+        workers = 1 if scheduler else resolve_jobs(jobs)
+        on_figures(draw(plan_obj, records, claim_results, cache=cache.child("figures"),
+                        workers=workers))
     out = Results(
         audit_version=__version__,
         created=datetime.now(UTC).isoformat(timespec="seconds"),

@@ -470,33 +470,76 @@ class FigureCache:
         self.hits = 0
         self.misses = 0
 
-    def get(self, key: str | None, draw: Callable[[], str | None]
-            ) -> tuple[str | None, str | None]:
-        """Return (svg, error) of the figure under `key`, drawing and storing it on a miss."""
-        usable = key is not None and self.store is not None and getattr(
+    def _usable(self, key: str | None) -> bool:
+        return key is not None and self.store is not None and getattr(
             self.store, "enabled", True)
-        if usable:
+
+    def peek(self, key: str | None) -> tuple[str | None, str | None] | None:
+        """Return (svg, error) of the figure under `key` if it is cached, else None."""
+        if self._usable(key):
             hit = self.store.get(key, _check_entry)
             if hit is not None:
                 self.hits += 1
                 return (None, hit["error"]) if "error" in hit else (hit["svg"], None)
         self.misses += 1
-        try:
-            svg = draw()
-        except (MemoryError, OSError) as exc:  # may not happen again: shown, not cached
-            return None, _failure_text(exc)
-        except Exception as exc:  # the figure's failure is shown in its place
-            error = _failure_text(exc)
-            if usable:
-                self.store.put(key, {"error": error})
-            return None, error
-        if usable:
-            self.store.put(key, {"svg": svg})
-        return svg, None
+        return None
+
+    def keep(self, key: str | None, drawn: _Drawn) -> tuple[str | None, str | None]:
+        """Store a figure drawn on a miss (its error too, where it would fail again)."""
+        if self._usable(key) and drawn.lasting:
+            self.store.put(key, {"error": drawn.error} if drawn.error is not None
+                           else {"svg": drawn.svg})
+        return drawn.svg, drawn.error
+
+    def get(self, key: str | None, draw: Callable[[], str | None]
+            ) -> tuple[str | None, str | None]:
+        """Return (svg, error) of the figure under `key`, drawing and storing it on a miss."""
+        hit = self.peek(key)
+        return hit if hit is not None else self.keep(key, _attempt(draw))
 
 
-def _band(cache: FigureCache, cp: Any, result: FigureResult) -> RenderedFigure | None:
-    """Return the claim's band plot (drawn for every claim), or None if it has no data."""
+@dataclass(frozen=True)
+class _Drawn:
+    """A figure drawn on a miss: its SVG, or its error and whether it would fail again."""
+
+    svg: str | None
+    error: str | None = None
+    lasting: bool = True  # False: a MemoryError or OSError, which may not happen again
+
+
+def _attempt(draw: Callable[[], str | None]) -> _Drawn:
+    """Return what `draw()` gives: the figure, or its failure as the report shows it."""
+    try:
+        return _Drawn(draw())
+    except (MemoryError, OSError) as exc:  # may not happen again: shown, not cached
+        return _Drawn(None, _failure_text(exc), lasting=False)
+    except Exception as exc:  # the figure's failure is shown in its place
+        return _Drawn(None, _failure_text(exc))
+
+
+@dataclass(frozen=True)
+class _Job:
+    """A figure to draw on a miss: its input, drawn by `fn`; `needed`: None is a failure."""
+
+    figure: FigureInput
+    label: str
+    fn: Callable[..., Any]
+    needed: bool = False
+
+    def __call__(self) -> str | None:
+        svg = render(self.figure, label=self.label, fn=self.fn)
+        if svg is None and self.needed:
+            raise FigureError(f"figure {self.figure.kind!r} returned no figure")
+        return svg
+
+
+def _draw_job(job: _Job) -> _Drawn:
+    """Draw one figure job (in a worker process, or here)."""
+    return _attempt(job)
+
+
+def _band(cp: Any, result: FigureResult) -> tuple[str, str, Callable[[], _Job]]:
+    """Return the claim's band plot (drawn for every claim): its title, key and job."""
     from audit.charts import band_figure
 
     cid = cp.claim.id
@@ -505,10 +548,7 @@ def _band(cache: FigureCache, cp: Any, result: FigureResult) -> RenderedFigure |
     figure = FigureInput(cid, "band", _EMPTY, (), result)
     # The band plot reads the claim's outcome only, never its runs: its input is its key.
     key = figure_key("band", {}, {"claim": cid, "result": _jsonable(result)}, band_figure)
-    svg, error = cache.get(key, lambda: render(figure, label=title, fn=band_figure))
-    if svg is None and error is None:
-        return None
-    return RenderedFigure("band", title, svg, error)
+    return title, key, lambda: _Job(figure, title, band_figure)
 
 
 def _jsonable(result: FigureResult) -> dict[str, Any]:
@@ -519,9 +559,13 @@ def _jsonable(result: FigureResult) -> dict[str, Any]:
             "evidence": dict(result.evidence)}
 
 
-def _requested(inputs: _Inputs, cache: FigureCache, cp: Any, result: FigureResult,
-               index: int, kind: str, options: Mapping[str, Any]) -> RenderedFigure:
-    """Return one figure the claim's `figures:` asks for, drawn or with its error."""
+def _requested(inputs: _Inputs, cp: Any, result: FigureResult, index: int, kind: str,
+               options: Mapping[str, Any]
+               ) -> RenderedFigure | tuple[str | None, Callable[[], _Job]]:
+    """Return one figure the claim's `figures:` asks for: its key and job, or its error.
+
+    The job is made only on a cache miss: its input holds every run it draws.
+    """
     cid = cp.claim.id
     title = str(options.get("title") or f"{kind} — {cid}")
     caption = str(options.get("caption") or "")
@@ -535,43 +579,91 @@ def _requested(inputs: _Inputs, cache: FigureCache, cp: Any, result: FigureResul
     if all(i is not None for i in identities):
         key = figure_key(kind, options, {"claim": cid, "result": _jsonable(result),
                                          "conditions": identities}, fn)
-
-    def draw() -> str | None:
+    def job() -> _Job:
         conditions = tuple(c for src in sources for c in inputs.conditions(src))
         figure = FigureInput(cid, kind, MappingProxyType(_options(options)), conditions,
                              result)
-        svg = render(figure, label=str(options.get("title") or kind), fn=fn)
-        if svg is None:
-            raise FigureError(f"figure {kind!r} returned no figure")
-        return svg
+        return _Job(figure, str(options.get("title") or kind), fn, needed=True)
 
-    svg, error = cache.get(key, draw)
-    return RenderedFigure(kind, title, svg, error, caption, index)
+    return key, job
+
+
+# Below this many figures to draw, worker processes cost more than they save (each imports
+# matplotlib once, about 0.5 s).
+PARALLEL_FIGURES = 8
+
+
+def _draw_all(jobs: Sequence[_Job], workers: int) -> list[_Drawn]:
+    """Draw the figures the cache did not hold: on `workers` local processes, or here.
+
+    A figure's SVG is a pure function of its input, so where it is drawn changes nothing
+    but the wall time: a cold audit drew its 57 figures one after another in the parent
+    after the runs, with every worker idle (about 20 % of its wall time).
+    """
+    if workers < 2 or len(jobs) < PARALLEL_FIGURES:
+        return [_draw_job(job) for job in jobs]
+    from joblib import Parallel, delayed
+
+    return list(Parallel(n_jobs=min(workers, len(jobs)), backend="loky")(
+        delayed(_draw_job)(job) for job in jobs))
+
+
+@dataclass(frozen=True)
+class _Slot:
+    """One figure of a claim still to be looked up in the cache, or drawn."""
+
+    key: str | None
+    job: Callable[[], _Job]  # made on a miss only
+    kind: str
+    title: str
+    caption: str = ""
+    index: int | None = None  # position in the claim's `figures:`; None: the band plot
+
+    def finish(self, svg: str | None, error: str | None) -> RenderedFigure | None:
+        """Return the rendered figure (None: a band plot with nothing to draw)."""
+        if self.index is None and svg is None and error is None:
+            return None
+        return RenderedFigure(self.kind, self.title, svg, error, self.caption, self.index)
 
 
 def draw(plan: Any, runs: Mapping[str, RunRecord],
-         claim_results: Sequence[ClaimResult], *, cache: Any = None
+         claim_results: Sequence[ClaimResult], *, cache: Any = None, workers: int = 1
          ) -> dict[str, tuple[RenderedFigure, ...]]:
     """Draw every claim's band plot and requested figures; return claim id -> figures.
 
     `plan` is the engine's `Plan` (its claim plans in the order of `claim_results`, and its
     instance objects by digest), `runs` what `execution.execute` returned (run key ->
     outcome) and `cache` an `audit.cache.Cache` for the rendered SVG (None: draw all).
-    A figure that fails is a `RenderedFigure` with its error; the others go on.
+    The figures the cache does not hold are drawn on `workers` local processes. A figure
+    that fails is a `RenderedFigure` with its error; the others go on.
     """
     store = cache if isinstance(cache, FigureCache) else FigureCache(cache)
     inputs = _Inputs(plan, runs)
-    out: dict[str, tuple[RenderedFigure, ...]] = {}
+    wanted: list[tuple[str, list[_Slot | RenderedFigure]]] = []
     for cp, claim in zip(plan.claims, claim_results, strict=True):
         result = _result(claim)
-        drawn: list[RenderedFigure] = []
-        band = _band(store, cp, result)
-        if band is not None:
-            drawn.append(band)
-        for i, request in enumerate(_figure_requests(cp)):
-            kind, options = request
-            drawn.append(_requested(inputs, store, cp, result, i, kind, options))
-        out[cp.claim.id] = tuple(drawn)
+        title, key, job = _band(cp, result)
+        figures_: list[_Slot | RenderedFigure] = [_Slot(key, job, "band", title)]
+        for i, (kind, options) in enumerate(_figure_requests(cp)):
+            asked = _requested(inputs, cp, result, i, kind, options)
+            if isinstance(asked, RenderedFigure):
+                figures_.append(asked)
+                continue
+            title = str(options.get("title") or f"{kind} — {cp.claim.id}")
+            figures_.append(_Slot(*asked, kind, title, str(options.get("caption") or ""), i))
+        wanted.append((cp.claim.id, figures_))
+    slots = [f for _, figs in wanted for f in figs if isinstance(f, _Slot)]
+    hits = [store.peek(slot.key) for slot in slots]
+    misses = [slot for slot, hit in zip(slots, hits, strict=True) if hit is None]
+    drawn = dict(zip(map(id, misses), _draw_all([m.job() for m in misses], workers),
+                     strict=True))
+    done = {id(slot): hit if hit is not None else store.keep(slot.key, drawn[id(slot)])
+            for slot, hit in zip(slots, hits, strict=True)}
+    out: dict[str, tuple[RenderedFigure, ...]] = {}
+    for cid, figures_ in wanted:
+        finished = [f if isinstance(f, RenderedFigure) else f.finish(*done[id(f)])
+                    for f in figures_]
+        out[cid] = tuple(f for f in finished if f is not None)
     return out
 
 

@@ -958,3 +958,23 @@ figures: [{kind: routes, options: {title: Routes, caption: Both routes.}}]
     assert "map 1" in _svg_text(fig.svg) and "ascii" in _svg_text(fig.svg)
     assert fig.svg.startswith('<svg role="img" aria-label="Routes"')
     assert isinstance(band, RenderedFigure) and band.index is None
+
+
+def test_figures_drawn_on_worker_processes_are_the_figures_drawn_here(write_claim,
+                                                                       header) -> None:
+    # A cold audit drew its figures one after another with every worker idle; drawn on the
+    # workers (issue 19), each figure and each figure's error must be what the parent draws.
+    from audit import figures as stage
+
+    figs = "[{kind: bars}, {kind: bars, options: {group: part, groups: [q]}}]"
+    claims = spec.load_claims([write_claim(_claim_text(header, f"toy-fig-{i}", figs))
+                               for i in range(4)])
+    assert stage.PARALLEL_FIGURES <= 4 * 3  # enough misses to go to the workers
+    drawn: dict[int, dict] = {}
+    for workers in (1, 2):
+        drawn[workers] = {}
+        engine.verify(claims, cache=Cache(enabled=False), jobs=workers,
+                      on_figures=drawn[workers].update)
+    assert drawn[1] == drawn[2]
+    kinds = [(f.kind, f.error is None) for f in drawn[2]["toy-fig-0"]]
+    assert kinds == [("band", True), ("bars", True), ("bars", False)]
