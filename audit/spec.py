@@ -71,6 +71,14 @@ def _expected_got(err: dict[str, Any]) -> tuple[str, str]:
         return f"one of {ctx.get('expected')}", show(value)
     if kind in ("too_short", "too_long", "string_too_short", "string_too_long"):
         return _length_expected_got(kind, ctx, value)
+    if kind in _BOUNDS:  # "greater than or equal to 1" read as "expected greater than ..."
+        bound = next(ctx[k] for k in ("ge", "gt", "le", "lt") if k in ctx)
+        shown = f"{bound:g}" if isinstance(bound, float) else str(bound)
+        return f"a number {_BOUNDS[kind]} {shown}", show(value)
+    if kind in ("model_type", "model_attributes_type"):
+        return "a mapping of fields (key: value)", show(value)
+    if kind == "dict_type":
+        return "a mapping (key: value)", show(value)
     if kind == "string_pattern_mismatch":
         pattern = str(ctx.get("pattern", ""))
         return PATTERNS.get(pattern, f"text matching the pattern {pattern!r}"), show(value)
@@ -80,6 +88,10 @@ def _expected_got(err: dict[str, Any]) -> tuple[str, str]:
     if msg.startswith("Value error, "):
         return msg.removeprefix("Value error, "), show(value)
     return msg[0].lower() + msg[1:] if msg else "a valid value", show(value)
+
+
+_BOUNDS = {"greater_than_equal": ">=", "greater_than": ">", "less_than_equal": "<=",
+           "less_than": "<"}
 
 
 def _count(n: int, noun: str) -> str:

@@ -17,6 +17,7 @@ import sys
 import time
 import warnings
 import xml.etree.ElementTree as ET
+from collections.abc import Iterator
 from html.parser import HTMLParser
 from pathlib import Path
 from typing import Any
@@ -813,10 +814,15 @@ INFO = SolverInfo("hostile", hostile, "toy", True, metrics=("score",),
 
 
 @pytest.fixture
-def hostile(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+def hostile(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
     (tmp_path / "hostile_solver.py").write_text(HOSTILE_SOLVER)
     monkeypatch.syspath_prepend(str(tmp_path))
-    return tmp_path
+    yield tmp_path
+    # Registered by the claims that name it: left in the registry it became the toy
+    # domain's first solver for every later test in this worker (`audit new --domain toy`).
+    if "hostile" in registry._solvers:
+        registry.unregister("hostile")
+    sys.modules.pop("hostile_solver", None)
 
 
 def _inert_on_terminal(text: str) -> None:

@@ -84,10 +84,10 @@ BAD = [
      "'baseline' is another kind's; an 'all' claim takes it in each of its parts", 11),
     ("missing-field", VALUE_CLAIM.replace("title: A toy claim\n", ""), "title", "required", None),
     ("string-seeds", VALUE_CLAIM + "seeds: '15'\n", "seeds", "integer", 11),
-    ("zero-seeds", VALUE_CLAIM + "seeds: 0\n", "seeds", "greater than or equal to 1", 11),
-    ("many-seeds", VALUE_CLAIM + "seeds: 1001\n", "seeds", "less than or equal to 1000", 11),
+    ("zero-seeds", VALUE_CLAIM + "seeds: 0\n", "seeds", "a number >= 1", 11),
+    ("many-seeds", VALUE_CLAIM + "seeds: 1001\n", "seeds", "a number <= 1000", 11),
     ("negative-tolerance", VALUE_CLAIM.replace("absolute: 0.1", "absolute: -1"),
-     "expect.tolerance.absolute", "greater than or equal to 0", 10),
+     "expect.tolerance.absolute", "a number >= 0", 10),
     ("two-tolerances", VALUE_CLAIM.replace("absolute: 0.1", "absolute: 0.1, relative: 0.1"),
      "expect.tolerance", "exactly one of", 10),
     ("range-and-value", VALUE_CLAIM.replace("value: 12.5,", "value: 12.5, range: [1, 2],"),
@@ -134,11 +134,11 @@ BAD = [
     ("alpha", VALUE_CLAIM.replace("kind: value", "kind: significance").replace(
         "condition: m\n", "a: m\nb: m\nalpha: 1.5\n").replace(
         "expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}",
-        "expect: significant"), "alpha", "less than 1", 10),
+        "expect: significant"), "alpha", "a number < 1", 10),
     ("permutations", VALUE_CLAIM.replace("kind: value", "kind: significance").replace(
         "condition: m\n", "a: m\nb: m\npermutations: 100000000\n").replace(
         "expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}",
-        "expect: significant"), "permutations", "less than or equal to 1000000", 10),
+        "expect: significant"), "permutations", "a number <= 1000000", 10),
     ("list-file", "- " + VALUE_CLAIM.replace("\n", "\n  ").rstrip() + "\n- {id: w}\n",
      "[1].kind", "got nothing", 11),
     ("contrast-unknown-capability", VALUE_CLAIM + "contrast: [modle]\n", "contrast[0]",
@@ -227,7 +227,7 @@ decimals: 1
     (CONSISTENCY.replace("ITEMS", "[{label: a, value: x}]"),
      ["items[0].value: expected a valid number, got 'x'"]),
     (CONSISTENCY.replace("ITEMS", "7"),
-     ["items: expected a valid list or a valid dictionary, got 7"]),
+     ["items: expected a valid list or a mapping (key: value), got 7"]),
     # Found from outside: "expected list should have at least 1 item after validation, not 0
     # or a valid dictionary": the list branch says what is wrong with a list.
     (CONSISTENCY.replace("ITEMS", "[]"), ["items: expected at least 1 item, got an empty list"]),

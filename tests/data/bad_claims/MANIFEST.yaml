@@ -234,7 +234,7 @@
 - file: wrong-type-source-string.yaml
   line: 4
   field: source
-  expect: dictionary
+  expect: a mapping of fields
   category: model
   defect: source given as a string
 - file: wrong-type-expect-value-string.yaml
@@ -246,7 +246,7 @@
 - file: wrong-type-conditions-list.yaml
   line: 7
   field: conditions
-  expect: dictionary
+  expect: 'a mapping (key: value)'
   category: model
   defect: conditions given as a list
 - file: wrong-type-solver-number.yaml
@@ -378,43 +378,43 @@
 - file: seeds-negative.yaml
   line: 12
   field: seeds
-  expect: greater than or equal to 1
+  expect: a number >= 1
   category: bounds
   defect: negative seeds
 - file: seeds-zero.yaml
   line: 12
   field: seeds
-  expect: greater than or equal to 1
+  expect: a number >= 1
   category: bounds
   defect: zero seeds
 - file: seeds-huge.yaml
   line: 12
   field: seeds
-  expect: less than or equal to 1000
+  expect: a number <= 1000
   category: bounds
   defect: 100 000 seeds
 - file: seeds-condition-negative.yaml
   line: 8
   field: conditions.m.seeds
-  expect: greater than or equal to 1
+  expect: a number >= 1
   category: bounds
   defect: negative seeds on a condition
 - file: tolerance-negative.yaml
   line: 11
   field: expect.tolerance.absolute
-  expect: greater than or equal to 0
+  expect: a number >= 0
   category: bounds
   defect: a negative absolute tolerance
 - file: tolerance-relative-negative.yaml
   line: 11
   field: expect.tolerance.relative
-  expect: greater than or equal to 0
+  expect: a number >= 0
   category: bounds
   defect: a negative relative tolerance
 - file: alpha-zero.yaml
   line: 15
   field: alpha
-  expect: greater than 0
+  expect: a number > 0
   category: bounds
   defect: alpha 0
 - file: margin-with-significant.yaml
@@ -444,25 +444,25 @@
 - file: alpha-one.yaml
   line: 15
   field: alpha
-  expect: less than 1
+  expect: a number < 1
   category: bounds
   defect: alpha 1
 - file: alpha-above-one.yaml
   line: 15
   field: alpha
-  expect: less than 1
+  expect: a number < 1
   category: bounds
   defect: alpha 1.5
 - file: permutations-huge.yaml
   line: 15
   field: permutations
-  expect: less than or equal to 1000000
+  expect: a number <= 1000000
   category: bounds
   defect: 10**9 permutations
 - file: permutations-few.yaml
   line: 15
   field: permutations
-  expect: greater than or equal to 100
+  expect: a number >= 100
   category: bounds
   defect: 10 permutations
 - file: episodes-huge.yaml
@@ -510,7 +510,7 @@
 - file: consistency-decimals.yaml
   line: 9
   field: decimals
-  expect: less than or equal to 12
+  expect: a number <= 12
   category: bounds
   defect: 13 decimals (at most 12)
 - file: unknown-solver.yaml
