@@ -202,6 +202,7 @@ class Cache:
         # Unusable entries of this cache and of its children, so the root reports them all.
         self._damaged = [0]
         self._folders: set[str] = set()  # fan-out folders this process made or found
+        self._unstorable: set[str] = set()  # why entries could not be stored (warned once)
 
     @property
     def damaged(self) -> int:
@@ -214,6 +215,7 @@ class Cache:
             raise ValueError(f"'name' must be a lower-case word (got {name!r})")
         out = Cache(self.root / name, enabled=self.enabled)
         out._damaged = self._damaged
+        out._unstorable = self._unstorable
         return out
 
     def path(self, key: str) -> Path:
@@ -323,6 +325,17 @@ class Cache:
         header = b'{"checksum": "%s", "format": %d, "key": "%s", "size": %d}' % (
             checksum.encode("ascii"), CACHE_FORMAT, key.encode("ascii"), len(body))
         path = self._file(key)
+        try:
+            self._write(path, key, header + b"\n" + body)
+        except OSError as exc:
+            # The cache only saves work: a full disk, or a folder where the entry goes,
+            # loses this entry, never the verification (found from outside: exit 3, no
+            # report). The checksum names the payload whether stored or not.
+            self._unstored(path, exc)
+        return checksum
+
+    def _write(self, path: str, key: str, data: bytes) -> None:
+        """Write one entry's bytes to `path` atomically (a temporary file, then a rename)."""
         folder = os.path.dirname(path)
         if folder not in self._folders:  # one mkdir per folder and process, not per entry
             os.makedirs(folder, exist_ok=True)
@@ -334,9 +347,9 @@ class Cache:
             fd, tmp = _temporary(folder, key)
         try:
             try:
-                data = memoryview(header + b"\n" + body)
-                while data:
-                    data = data[os.write(fd, data):]
+                view = memoryview(data)
+                while view:
+                    view = view[os.write(fd, view):]
             finally:
                 os.close(fd)
             # No fsync: os.replace already makes the entry all-or-nothing for readers, and
@@ -347,7 +360,15 @@ class Cache:
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
             raise
-        return checksum
+
+    def _unstored(self, path: str, exc: OSError) -> None:
+        """Warn, once per kind of failure and cache, that an entry could not be stored."""
+        why = exc.strerror or type(exc).__name__
+        if why in self._unstorable:
+            return
+        self._unstorable.add(why)
+        warnings.warn(f"cache entry {path} could not be stored ({why}); this verification "
+                      "goes on without it", CacheWarning, stacklevel=3)
 
     def stats(self) -> dict[str, int]:
         """Return the hit and miss counts of this session."""

@@ -476,3 +476,38 @@ def test_to_jsonable_of_plain_lists_is_unchanged(value) -> None:
         out = to_jsonable(v)
         assert json.dumps(out) == json.dumps(_to_jsonable_per_item(v))
         assert type(out) is type(_to_jsonable_per_item(v))
+
+
+def test_an_entry_that_is_a_folder_is_recomputed_and_not_stored(tmp_path: Path) -> None:
+    # Found from outside: a folder where an entry goes ended the verification (exit 3, no
+    # report) when the recomputed entry was stored over it.
+    cache = Cache(tmp_path)
+    key = "ab" * 32
+    cache.path(key).mkdir(parents=True)
+    with pytest.warns(CacheWarning, match="unreadable"):
+        assert cache.get(key) is None
+    with pytest.warns(CacheWarning, match="could not be stored"):
+        checksum = cache.put(key, {"x": 1})
+    assert checksum == hashlib.sha256(b'{"x":1}').hexdigest()
+    assert cache.path(key).is_dir()  # left as it was: not ours to delete
+
+
+def test_a_full_disk_loses_entries_not_the_verification(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    import errno
+    import os
+    import warnings
+
+    def full(fd: int, data: object) -> int:
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    cache = Cache(tmp_path)
+    monkeypatch.setattr(os, "write", full)
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        for i in range(5):
+            cache.put(f"{i:064x}", {"i": i})
+            cache.child("results").put(f"{i:064x}", {"i": i})
+    said = [w for w in seen if issubclass(w.category, CacheWarning)]
+    assert len(said) == 1 and "No space left on device" in str(said[0].message)
+    assert not list(tmp_path.rglob("*.json")) and not list(tmp_path.rglob("*.tmp*"))

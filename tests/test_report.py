@@ -995,3 +995,23 @@ expect: {{range: [-10, 10], reason: r}}
     # Both claims read the same three runs: each carries half of their time.
     assert times[0] == pytest.approx(times[1], abs=1e-3)
     assert sum(times) == pytest.approx(float(runs["seconds"].sum()), abs=2e-3)
+
+
+def test_a_full_disk_under_the_report_is_one_line_not_a_crash(tmp_path: Path) -> None:
+    # Found from outside: ENOSPC while writing the report was exit 3, "a bug in audit".
+    import errno
+
+    from audit.errors import ExitCode, UsageError
+    from audit.report.output import publish
+
+    out = tmp_path / "reports"
+    publish(out, lambda staging: (staging / "index.html").write_text("old"))
+
+    def full(staging: Path) -> None:
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    with pytest.raises(UsageError, match="No space left on device") as raised:
+        publish(out, full)
+    assert raised.value.exit_code == ExitCode.USAGE
+    assert (out / "index.html").read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".reports.tmp")] == []

@@ -8,6 +8,8 @@ import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
+from audit.errors import UsageError
+
 __all__ = ["clean_stale", "lock_path", "publish", "write_atomic"]
 
 # Report files are meant to be read by others (CI artefact servers, web servers), so they get the
@@ -190,16 +192,29 @@ def publish(out: Path, write: Callable[[Path], object], *, owned: Iterable[str] 
     `owned` names the entries the report consists of; any other entry of an existing `out`
     (a `.gitkeep`, a README) is carried over into the new folder. Concurrent publishers of
     one `out` wait for each other (`lock_timeout` seconds, -1 for ever). If `write` raises or
-    the process is interrupted, `out` is left exactly as it was.
+    the process is interrupted, `out` is left exactly as it was; an OSError (a full disk)
+    is a UsageError naming `out`.
     """
+    # The real path: a link `out -> somewhere/` publishes into `somewhere/`, link kept.
+    out = Path(os.path.realpath(out))
+    try:
+        return _publish(out, write, frozenset(owned), lock_timeout)
+    except OSError as exc:
+        # A full disk or a folder that turned read-only is the machine's, not a bug: one
+        # line and exit 2 (found from outside: exit 3, "a bug in audit").
+        why = exc.strerror or type(exc).__name__
+        raise UsageError(f"the report could not be written to {out} ({why}); the previous "
+                         "report there is as it was") from None
+
+
+def _publish(out: Path, write: Callable[[Path], object], owned_names: frozenset[str],
+             lock_timeout: float) -> Path:
+    """Write and swap in the report folder `out` (the real path); see `publish`."""
     import shutil
 
     from filelock import FileLock
 
-    # The real path: a link `out -> somewhere/` publishes into `somewhere/`, link kept.
-    out = Path(os.path.realpath(out))
     out.parent.mkdir(parents=True, exist_ok=True)
-    owned_names = frozenset(owned)
     with FileLock(lock_path(out), timeout=lock_timeout):
         clean_stale(out)
         staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
