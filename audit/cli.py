@@ -11,6 +11,7 @@ report intact.
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import json
 import math
@@ -29,6 +30,7 @@ import typer
 
 from audit.errors import AuditError, ExitCode, Interrupted, SpecErrors, UsageError
 from audit.messages import described, did_you_mean, show
+from audit.options import cache_folder, check_folder, check_jobs, kind_of_path, probe_writable
 
 if TYPE_CHECKING:
     from audit.results import Comparison, Results
@@ -179,18 +181,26 @@ def _load(paths: list[Path], plugins: list[str] | None,
 
     Selecting while loading means a plugin named only by claims left out is never imported.
     """
-    from audit.spec import collect_paths, load_claims
+    from audit.spec import load_selection
 
     _load_plugins(plugins)
-    claims = load_claims(paths, select=select or ())
-    if not claims:
-        if select and collect_paths(paths):
-            if all(p.startswith("!") for p in select):  # the exclusions left nothing
-                raise UsageError(f"'--select' must leave some claim (got {show(select)}: every "
-                                 f"claim matches an exclusion)")
-            raise UsageError(f"'--select' must match a claim id or tag (got {show(select)})")
+    claims, unmatched, total = load_selection(paths, select or ())
+    if not total:
         raise UsageError(f"'PATH' must contain claim files (got none under "
                          f"{', '.join(map(str, paths))})")
+    # Every pattern must match some claim, as one alone must: a typo beside a good pattern
+    # (`-k astar4 -k nomatch`) or a `!typo` would otherwise pass without a word.
+    missed = [p for p in unmatched if not p.startswith("!")]
+    if missed:
+        raise UsageError(f"'--select' must match a claim id or tag (got {show(missed)})")
+    if unmatched:
+        raise UsageError(f"'--select' must match a claim id or tag to leave it out (got "
+                         f"{show(unmatched)}: no claim matches, so nothing is left out)")
+    if not claims:  # each pattern matched a claim, but the exclusions left none
+        patterns = select or []
+        why = ("every claim matches an exclusion" if all(p.startswith("!") for p in patterns)
+               else "every claim it includes matches an exclusion")
+        raise UsageError(f"'--select' must leave some claim (got {show(patterns)}: {why})")
     return claims
 
 
@@ -258,10 +268,25 @@ def _summary_table(results: Results, out: Path, damaged: int = 0) -> None:
             console.print(line, highlight=False)
 
 
-def _load_old(path: Path) -> Results:
-    """Read the results of `--compare-to` (a results.json or a report folder)."""
+def _same_path(a: Path, b: Path) -> bool:
+    """Return whether two paths, existing or not, name the same place."""
+    return Path(os.path.abspath(a)).resolve() == Path(os.path.abspath(b)).resolve()
+
+
+def _load_old(path: Path, out: Path) -> Results | None:
+    """Read the results of `--compare-to` (a results.json or a report folder).
+
+    Return None, with a note, when `path` is the report `--out` is about to write and there
+    is none yet: a lab's first run of `--out reports --compare-to reports` has nothing to
+    compare with, which is no mistake. Any other missing path is one (a typo): refused.
+    """
     from audit.results import load_results
 
+    first = out / "results.json"
+    if (_same_path(path, out) or _same_path(path, first)) and not first.exists():
+        _err(f"audit: note: '--compare-to' {str(path)!r} holds no report yet (it is the "
+             f"'--out' folder this run writes first): nothing to compare with yet")
+        return None
     try:
         return load_results(path)
     except UsageError as exc:
@@ -281,64 +306,14 @@ def _comparison(old: Results, new: Results, source: Path) -> Comparison:
                       changes=tuple(changes))
 
 
-def _kind_of_path(path: Path) -> str:
-    """Return what a path is, for an error message: 'a file', 'a FIFO', ..."""
-    import stat
-
-    try:
-        mode = path.stat().st_mode
-    except OSError as exc:
-        return exc.strerror or "unreadable"
-    kinds = ((stat.S_ISREG, "a file"), (stat.S_ISCHR, "a character device"),
-             (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a FIFO"),
-             (stat.S_ISSOCK, "a socket"))
-    return next((name for test, name in kinds if test(mode)), "not a folder")
-
-
-def _probe_writable(folder: Path, option: str, shown: Path) -> None:
-    """Fail with a usage error unless a file can be created in `folder` (root included)."""
-    import tempfile
-
-    # A real probe, not os.access: it also sees read-only mounts, ACLs and full disks.
-    try:
-        fd, name = tempfile.mkstemp(prefix=".audit-probe-", dir=folder)
-    except OSError as exc:
-        raise UsageError(f"'{option}' must be a folder audit can write in (got "
-                         f"{str(shown)!r}: {exc.strerror or exc})") from None
-    os.close(fd)
-    os.unlink(name)
-
-
-def _check_folder(path: Path, option: str) -> Path:
-    """Check that `path` is, or can be created as, a writable folder; return it absolute."""
-    absolute = Path(os.path.abspath(path))
-    if absolute.parent == absolute:
-        raise UsageError(f"'{option}' must be a folder below the file-system root "
-                         f"(got {str(path)!r})")
-    if absolute.exists() or absolute.is_symlink():
-        if not absolute.is_dir():
-            raise UsageError(f"'{option}' must be a folder (got {str(path)!r}: "
-                             f"{_kind_of_path(absolute)})")
-        _probe_writable(absolute, option, path)
-        return absolute
-    ancestor = absolute.parent
-    while not ancestor.exists():
-        ancestor = ancestor.parent
-    if not ancestor.is_dir():  # `a_file/reports`
-        raise UsageError(f"'{option}' must be a folder (got {str(path)!r}: {str(ancestor)!r} "
-                         f"is {_kind_of_path(ancestor)})")
-    _probe_writable(ancestor, option, path)
-    return absolute
-
-
 def _check_out(out: Path, paths: list[Path], cache_root: Path | None) -> None:
     """Check `--out` before anything runs: a writable folder that holds nothing else of ours.
 
     The report is published by swapping the whole folder, so `--out` must not contain the
     working folder, the claim files or the cache.
     """
-    absolute = _check_folder(out, "--out").resolve()
-    _probe_writable(_nearest_existing(absolute.parent), "--out", out)
+    absolute = check_folder(out, "--out").resolve()
+    probe_writable(_nearest_existing(absolute.parent), "--out", out)
     inside = [("the working folder", Path.cwd())]
     inside += [("the claim files", Path(p)) for p in paths]
     if cache_root is not None:
@@ -386,7 +361,8 @@ def verify(
     no_cache: Annotated[bool, typer.Option(
         "--no-cache", metavar="", help="Ignore and do not fill the "
         "caches (runs, claim results, figures).")] = False,
-    cache_dir: Annotated[Path | None, typer.Option(
+    # A string, not a Path: Path('') is '.', and an empty value must be told from '.'.
+    cache_dir: Annotated[str | None, typer.Option(
         "--cache-dir", metavar="DIR", help="Cache folder (default: "
         "$AUDIT_CACHE_DIR or .audit-cache).")] = None,
     scheduler: Annotated[str | None, typer.Option(
@@ -407,26 +383,23 @@ def verify(
     plugin: PluginOpt = None,
 ) -> int:
     """Run the claims' runs and statistics and write the report; exit 1 if any is unexpected."""
-    from audit.cache import Cache, CacheWarning
+    from audit.cache import Cache, CacheWarning, default_cache_dir
     from audit.engine import verify as run_verify
-    if jobs is not None and jobs < -1:
-        raise UsageError(f"'--jobs' must be a positive number, 0 or -1 for all (got {show(jobs)})")
+
+    check_jobs(jobs, "--jobs")
     if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
         raise UsageError(f"'--timeout' must be a finite number of seconds above 0 "
                          f"(got {show(timeout)})")
-    from audit.cache import CACHE_ENV, default_cache_dir
-
-    cache_root = cache_dir if cache_dir is not None else default_cache_dir()
-    if not no_cache:
-        cache_option = ("--cache-dir" if cache_dir is not None
-                        else CACHE_ENV if os.environ.get(CACHE_ENV) else "the default cache")
-        _check_folder(cache_root, cache_option)
+    if no_cache and cache_dir != "":  # nothing is read or written there: need not be usable
+        cache_root = default_cache_dir() if cache_dir is None else Path(cache_dir)
+    else:
+        cache_root = cache_folder(cache_dir, "--cache-dir")
     _check_out(out, paths, None if no_cache else cache_root)
     jobs = _cap_jobs(jobs, scheduler)
     chosen = _load(paths, plugin, select)
     # Read before anything runs: a bad path fails fast, and `--compare-to reports` (the
     # folder about to be replaced) still compares with the previous report.
-    old_results = _load_old(compare_to) if compare_to is not None else None
+    old_results = _load_old(compare_to, out) if compare_to is not None else None
     cache = Cache(cache_root, enabled=not no_cache)
     from audit.progress import progress_for
 
@@ -739,14 +712,46 @@ def new(
     if not re.fullmatch(r"[a-z0-9][a-z0-9._-]*", claim_id):
         raise UsageError(f"'ID' must be a lower-case slug such as 'orig-turns' (got {claim_id!r})")
     path = directory / f"{claim_id}.yaml"
-    if path.exists() and not force:
+    if path.is_dir() and not path.is_symlink():  # --force replaces a file, never a folder
+        raise UsageError(f"'ID' must not name a folder (got {str(path)!r}: a folder)")
+    # lexists: a dangling link is still something there, which open() would write through.
+    if os.path.lexists(path) and not force:
         raise UsageError(f"'ID' must not name an existing file (got {str(path)!r}; use --force)")
     text = starter_claim(claim_id, kind, domain)
     _check_new_dir(directory, parents)
-    directory.mkdir(parents=True, exist_ok=True)
-    path.write_text(text, encoding="utf-8")
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:  # a file on the way, a read-only or pseudo file system
+        raise UsageError(f"'--dir' must be a folder audit can create (got {str(directory)!r}: "
+                         f"{exc.strerror or exc})") from None
+    _write_new_file(path, text)
     print(_plain(f"wrote {path}"))
     return ExitCode.OK
+
+
+def _write_new_file(path: Path, text: str) -> None:
+    """Write `text` as `path` in one step, replacing (never following) a link found there.
+
+    Written beside it and renamed over it: `--force` on a symlink replaces the link rather
+    than writing to its target outside `--dir`, and a failed write leaves no half file.
+    """
+    import secrets
+
+    staging = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+    try:
+        # 0o666 under the umask, as open() creates a file (mkstemp's 0o600 would not be).
+        fd = os.open(staging, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+            os.replace(staging, path)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.unlink(staging)
+            raise
+    except OSError as exc:
+        raise UsageError(f"'--dir' must be a folder audit can write in (got "
+                         f"{str(path.parent)!r}: {exc.strerror or exc})") from None
 
 
 def _check_new_dir(directory: Path, parents: bool) -> None:
@@ -759,7 +764,7 @@ def _check_new_dir(directory: Path, parents: bool) -> None:
     if absolute.exists():
         if not absolute.is_dir():
             raise UsageError(f"'--dir' must be a folder (got {str(directory)!r}: "
-                             f"{_kind_of_path(absolute)})")
+                             f"{kind_of_path(absolute)})")
         return
     cwd = Path(os.path.abspath(Path.cwd()))
     if parents or cwd in absolute.parents:

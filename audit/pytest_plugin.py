@@ -46,16 +46,25 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    """Refuse an unusable `--audit-seeds` once, at start-up (pytest exits 4)."""
+    """Refuse unusable `--audit-*` options once, at start-up (pytest exits 4)."""
     if not config.getoption("audit", default=False):
         return
+    from audit.errors import UsageError
+    from audit.messages import show
+    from audit.options import cache_folder, check_jobs
+
     seeds = config.getoption("audit_seeds")
     if seeds is not None and not 1 <= seeds <= 1000:
-        from audit.messages import show
-
         # Found from outside: 0 errored every claim, deterministic ones too, with 3 442
         # lines of traceback naming '--seeds'.
         raise pytest.UsageError(f"'--audit-seeds' must be between 1 and 1000 (got {show(seeds)})")
+    try:
+        # `audit verify`'s own checks, in its words: a cache folder that is a file errored
+        # every claim with ~700 lines of traceback, and `--audit-jobs -5` passed unremarked.
+        cache_folder(config.getoption("audit_cache_dir"), "--audit-cache-dir")
+        check_jobs(config.getoption("audit_jobs"), "--audit-jobs")
+    except UsageError as exc:
+        raise pytest.UsageError(str(exc)) from None
     config.stash[_SEEN_IDS] = {}
 
 
@@ -135,8 +144,8 @@ class ClaimItem(pytest.Item):
         from audit.engine import verify
 
         opt = self.config.getoption
-        cache_dir = opt("audit_cache_dir")
-        cache = Cache(Path(cache_dir) if cache_dir else None)
+        cache_dir = opt("audit_cache_dir")  # checked at start-up: never '' here
+        cache = Cache(Path(cache_dir) if cache_dir is not None else None)
         with warnings.catch_warnings():
             # Library warnings (NumPy's empty-slice notes, statsmodels' power solver) are
             # the engine's business, not the test run's.
@@ -187,7 +196,14 @@ def _num(value: Any) -> str:
 def summary(result: ClaimResult) -> str:
     """Return the one-line evidence summary of a claim result: verdict, observed, band, CI, p."""
     ev = result.evidence
-    parts = [f"{result.verdict} (expected {result.expected_verdict})",
+    head = f"{result.verdict} (expected {result.expected_verdict})"
+    if ev.parts:
+        # An all-of claim has no value of its own: its evidence is its parts', in the
+        # report's words (junit.xml's and report.md's `why`), not "observed -; band -".
+        from audit.report.viewmodels import claim_why
+
+        return f"{head}; {claim_why(result)}"
+    parts = [head,
              f"observed {_num(result.observed)}",
              f"band {_num(result.band)}"]
     if ev.ci is not None:

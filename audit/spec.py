@@ -15,7 +15,7 @@ import fnmatch
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from pydantic import ValidationError
 
@@ -38,9 +38,11 @@ from audit.messages import described, did_you_mean, format_path, one_line, show
 
 __all__ = [
     "MAX_RUNS_PER_CLAIM",
+    "Selection",
     "collect_paths",
     "load_claims",
     "load_file",
+    "load_selection",
     "select_claims",
 ]
 
@@ -337,6 +339,26 @@ def load_claims(
     With `select` (the patterns of `select_claims`), return only the claims it selects, and
     resolve only their solvers: a plugin named by a claim left out is never imported.
     """
+    return load_selection(paths, select, check_registry=check_registry).claims
+
+
+class Selection(NamedTuple):
+    """The claims a selection keeps, and the patterns of it that match no claim at all."""
+
+    claims: list[LoadedClaim]
+    unmatched: list[str]  # a pattern no claim's id or tag matches; a `!pattern` likewise
+    total: int  # the claims under the paths, selected or not
+
+
+def load_selection(
+    paths: Iterable[str | Path], select: Sequence[str] = (), *, check_registry: bool = True
+) -> Selection:
+    """Load the claims under `paths` as `load_claims` does; also say what `select` missed.
+
+    Each pattern is judged against every claim under the paths, not against what the other
+    patterns leave: `--select 're-*' --select '!slow'` is no mistake when no `re-` claim is
+    slow, while `--select '!slwo'` (a typo) matches nothing and is reported.
+    """
     keep = _selector(select) if select else None
     claims: list[LoadedClaim] = []
     files, errors = _collect(paths)
@@ -360,7 +382,11 @@ def load_claims(
             seen[c.id] = c
     if errors:
         raise SpecErrors(errors)
-    return claims if keep is None else [c for c in claims if keep(c.spec)]
+    if keep is None:
+        return Selection(claims, [], len(claims))
+    unmatched = [p for p in select
+                 if not any(_selector([p.removeprefix("!")])(c.spec) for c in claims)]
+    return Selection([c for c in claims if keep(c.spec)], unmatched, len(claims))
 
 
 def _selector(patterns: Sequence[str]) -> Any:

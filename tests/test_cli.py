@@ -795,7 +795,14 @@ def test_a_starter_never_compares_a_condition_with_itself(kind: str, first: str,
 @pytest.mark.parametrize(("select", "needle"), [
     (["!toy*"], "'--select' must leave some claim (got ['!toy*']: every claim matches an"),
     (["nothing-like-it"], "'--select' must match a claim id or tag (got ['nothing-like-it'])"),
-])
+    # Found from outside: a typo beside a good pattern, or after '!', ran without a word.
+    (["toy-value-*", "nomatch"], "'--select' must match a claim id or tag (got ['nomatch'])"),
+    (["!nomatch"], "'--select' must match a claim id or tag to leave it out (got "
+                   "['!nomatch']: no claim matches, so nothing is left out)"),
+    (["toy-value-*", "!toy*"], "'--select' must leave some claim (got ['toy-value-*', "
+                               "'!toy*']: every claim it includes matches an exclusion)"),
+], ids=["all-excluded", "no-match", "one-of-two-no-match", "exclusion-no-match",
+        "included-all-excluded"])
 def test_a_selection_that_leaves_nothing_says_why(select: list[str], needle: str, capsys,
                                                   tmp_path: Path) -> None:
     # Found from outside: '!mine' (a tag every claim carries) was told it "must match a
@@ -840,3 +847,84 @@ def test_a_scheduler_that_is_no_address_is_a_usage_error(tmp_path: Path, capsys)
     err = capsys.readouterr().err
     assert "'--scheduler' must be 'local' or a scheduler address" in err
     assert "internal error" not in err
+
+
+# ----------------------------------------------------------------- found from outside (h4)
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux /proc")
+@pytest.mark.parametrize(("where", "needle"), [
+    ("/proc", "'--dir' must be a folder audit can write in (got '/proc': "),
+    ("{afile}/x", "'--dir' must be a folder audit can create (got '{afile}/x': Not a directory)"),
+    ("/proc/audit-test-x", "'--dir' must be a folder audit can create (got "
+                           "'/proc/audit-test-x': "),
+], ids=["unwritable", "under-a-file", "uncreatable"])
+def test_new_into_an_unusable_folder_is_one_usage_error(where: str, needle: str, afile: Path,
+                                                        capsys) -> None:
+    # Found from outside: OSError, NotADirectoryError and FileNotFoundError, exit 3 each.
+    where = where.format(afile=afile)
+    assert cli.main(["new", "q1", "--dir", where, "--parents"]) == ExitCode.USAGE
+    line = _one_line(capsys)
+    assert f"audit: error: {needle.format(afile=afile)}" in line and "internal" not in line
+
+
+@pytest.mark.parametrize("force", [[], ["--force"]])
+def test_new_never_replaces_a_folder(tmp_path: Path, capsys, force: list[str]) -> None:
+    # Found from outside: `--force` on a folder named ID.yaml was an IsADirectoryError (exit 3).
+    (tmp_path / "n-value.yaml").mkdir()
+    assert cli.main(["new", "n-value", "--dir", str(tmp_path), *force]) == ExitCode.USAGE
+    assert (f"audit: error: 'ID' must not name a folder (got "
+            f"'{tmp_path / 'n-value.yaml'}': a folder)") in _one_line(capsys)
+
+
+def test_new_force_replaces_a_link_and_never_writes_through_it(tmp_path: Path, capsys) -> None:
+    # Found from outside: `--force` wrote the starter into the link's target outside --dir.
+    target = tmp_path / "outside.yaml"
+    target.write_text("theirs\n")
+    d = tmp_path / "d"
+    d.mkdir()
+    (d / "c.yaml").symlink_to(target)
+    (d / "dangling.yaml").symlink_to(tmp_path / "nowhere.yaml")
+    assert cli.main(["new", "dangling", "--dir", str(d)]) == ExitCode.USAGE  # something there
+    assert not (tmp_path / "nowhere.yaml").exists()
+    assert cli.main(["new", "c", "--dir", str(d), "--force"]) == ExitCode.OK
+    assert target.read_text() == "theirs\n"
+    assert not (d / "c.yaml").is_symlink() and (d / "c.yaml").read_text().startswith("# A claim")
+    assert sorted(p.name for p in d.iterdir()) == ["c.yaml", "dangling.yaml"]  # no leftovers
+
+
+def test_an_empty_cache_dir_is_refused_and_an_empty_variable_is_unset(
+        write_claim, tmp_path: Path, capsys, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Found from outside: `--cache-dir ''` filled the working folder with cache entries.
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    attempted = _refuse(monkeypatch)
+    args = ["verify", str(write_claim(GOOD)), "-j", "1", "--out", str(tmp_path / "r")]
+    for extra in ([], ["--no-cache"]):
+        assert cli.main([*args, "--cache-dir", "", *extra]) == ExitCode.USAGE
+        assert "audit: error: '--cache-dir' must be a folder path (got '')" in _one_line(capsys)
+    assert attempted == [] and list(work.iterdir()) == []
+    monkeypatch.undo()
+    monkeypatch.chdir(work)
+    monkeypatch.setenv("AUDIT_CACHE_DIR", "")
+    assert cli.main(args) == ExitCode.OK
+    assert sorted(p.name for p in work.iterdir()) == [".audit-cache"]
+
+
+def test_compare_to_the_first_report_of_out_is_a_note(tmp_path: Path, capsys) -> None:
+    # Found from outside: the README's CI line failed a lab's first run with exit 2.
+    out = tmp_path / "reports"
+    args = ["verify", str(TOY), "-j", "1", "--cache-dir", str(tmp_path / "c"),
+            "--out", str(out)]
+    assert cli.main([*args, "--compare-to", str(out)]) == ExitCode.OK
+    err = capsys.readouterr().err
+    assert (f"audit: note: '--compare-to' '{out}' holds no report yet (it is the '--out' "
+            f"folder this run writes first): nothing to compare with yet") in err
+    results = json.loads((out / "results.json").read_text())
+    assert results.get("compared_to") is None
+    # The second run compares with the first; a results.json path in --out counts the same.
+    assert cli.main([*args, "--compare-to", str(out / "results.json")]) == ExitCode.OK
+    assert "nothing to compare with" not in capsys.readouterr().err
+    assert json.loads((out / "results.json").read_text())["compared_to"]["changed"] == 0
+    # Any other missing path is a typo.
+    assert cli.main([*args, "--compare-to", str(tmp_path / "report")]) == ExitCode.USAGE

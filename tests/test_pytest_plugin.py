@@ -144,3 +144,43 @@ def test_summary_says_why_an_inconclusive_claim_is_undecided() -> None:
                    "give 80% power to decide"}))
     assert text.endswith("; because 95 % CI [0.2, 1.2] straddles the band [0, 1]; about 9 "
                          "seeds per map give 80% power to decide")
+
+
+@pytest.mark.parametrize(("options", "env", "needle"), [
+    (["--audit-cache-dir={afile}"], None, "'--audit-cache-dir' must be a folder (got "
+                                          "'{afile}': a file)"),
+    (["--audit-cache-dir="], None, "'--audit-cache-dir' must be a folder path (got '')"),
+    ([], "{afile}", "'AUDIT_CACHE_DIR' must be a folder (got '{afile}': a file)"),
+    (["--audit-jobs=-5"], None, "'--audit-jobs' must be a positive number, 0 or -1 for all "
+                                "(got -5)"),
+], ids=["cache-file", "cache-empty", "env-file", "jobs-negative"])
+def test_unusable_audit_options_are_one_usage_error(pytester: pytest.Pytester,
+                                                    claims_dir: Path,
+                                                    monkeypatch: pytest.MonkeyPatch,
+                                                    options: list[str], env: str | None,
+                                                    needle: str) -> None:
+    # Found from outside: a cache folder that is a file errored every claim with ~700 lines
+    # of traceback each, and --audit-jobs -5 passed, where `audit verify` refuses both.
+    afile = pytester.path / "afile"
+    afile.write_text("x\n")
+    if env is not None:
+        monkeypatch.setenv("AUDIT_CACHE_DIR", env.format(afile=afile))
+    result = pytester.runpytest("--audit", "claims", *(o.format(afile=afile) for o in options))
+    assert result.ret == pytest.ExitCode.USAGE_ERROR
+    result.stderr.fnmatch_lines([f"*{needle.format(afile=afile)}*"])
+    assert "Traceback" not in result.stderr.str() + result.stdout.str()
+
+
+def test_an_all_claims_failure_shows_each_parts_evidence() -> None:
+    # Found from outside: "observed -; band -; because slip 0.0 succeeds: inconclusive; ..."
+    # without the parts' values and bands that junit.xml and report.md give.
+    part = {"kind": "value", "observed": 0.2625, "band": [0.0, 0.05]}
+    text = pytest_plugin.summary(ClaimResult.from_json(
+        {"id": "c", "kind": "all", "verdict": "not reproduced",
+         "expected_verdict": "reproduced",
+         "reason": "slip 0.0: reproduced; slip 0.1: not reproduced",
+         "evidence": {"parts": [
+             {**part, "label": "slip 0.0", "verdict": "reproduced", "observed": 0.01},
+             {**part, "label": "slip 0.1", "verdict": "not reproduced"}]}}))
+    assert text == ("not reproduced (expected reproduced); slip 0.0: reproduced (0.01, band "
+                    "[0, 0.05]); slip 0.1: not reproduced (0.2625, band [0, 0.05])")

@@ -572,3 +572,16 @@ def test_a_file_named_twice_is_loaded_once(tmp_path) -> None:
     claims = spec.load_claims([folder, folder / "v.yaml", folder / "." / "v.yaml"],
                               check_registry=False)
     assert len(claims) == 1
+
+
+def test_a_selection_names_each_pattern_that_matches_no_claim() -> None:
+    # Found from outside: `-k astar4 -k nomatch` and `-k '!nomatch'` ran without a word.
+    # Each pattern is judged against every claim, not against what the others leave.
+    selection = spec.load_selection([TOY], ["toy-value-*", "nomatch", "!nothing", "!*-mean"])
+    assert selection.unmatched == ["nomatch", "!nothing"]
+    assert selection.total == len(spec.load_claims([TOY]))
+    assert {c.id for c in selection.claims} == {"toy-value-deterministic",
+                                                "toy-value-stochastic"}
+    # An exclusion that leaves out none of the included claims is still no typo.
+    assert spec.load_selection([TOY], ["toy-value-*", "!consistency"]).unmatched == []
+    assert spec.load_selection([TOY]).unmatched == []

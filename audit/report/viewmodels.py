@@ -60,6 +60,7 @@ __all__ = [
     "VerdictCountVM",
     "badge_for",
     "build_report",
+    "claim_why",
     "fmt_band",
     "fmt_ci",
     "fmt_claim_band",
@@ -690,7 +691,7 @@ def _level_text(ev: Evidence) -> str:
     return f"{fmt_num(float(level) * 100, 3)} % CI" if level is not None else "CI"
 
 
-def _why(claim: ClaimResult) -> str:
+def claim_why(claim: ClaimResult) -> str:
     """Return what decided a claim's verdict, in one line, whatever its kind."""
     ev = claim.evidence
     if claim.verdict == "error":
@@ -782,7 +783,7 @@ def _row(claim: ClaimResult, anchor: str,
         tolerance=_fmt_tolerance(claim.tolerance, unit),
         band=fmt_claim_band(claim.kind, claim.band, unit, digits),
         as_expected=claim.as_expected,
-        why=_why(claim),
+        why=claim_why(claim),
         changed=_row_change(claim.id, changes),
     )
 
