@@ -12,6 +12,7 @@ report intact.
 from __future__ import annotations
 
 import contextlib
+import functools
 import gc
 import json
 import math
@@ -344,7 +345,57 @@ def _cap_jobs(jobs: int | None, scheduler: str | None) -> int | None:
     return jobs
 
 
+class _Outliving:
+    """A text stream that goes on, silently, once its reader has gone (`... 2>&1 | head`).
+
+    The report is what a verification is for: a closed pipe on the terminal side ended
+    the process before it was written (found from outside). The first broken pipe points
+    the stream's descriptor at /dev/null; the rest of the output is dropped.
+    """
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+    def _gone(self) -> None:
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._stream.fileno())
+            os.close(devnull)
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            self._gone()
+            return len(text)
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            self._gone()
+
+
+def _readers_may_leave(command: Any) -> Any:
+    """Wrap a command so the terminal's reader may go away without taking it with it."""
+
+    @functools.wraps(command)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        saved = sys.stdout, sys.stderr
+        sys.stdout, sys.stderr = _Outliving(sys.stdout), _Outliving(sys.stderr)
+        try:
+            return command(*args, **kwargs)
+        finally:
+            sys.stdout, sys.stderr = saved
+
+    return wrapper
+
+
 @app.command()
+@_readers_may_leave
 def verify(
     paths: PathsArg,
     out: Annotated[Path, typer.Option(
@@ -375,8 +426,9 @@ def verify(
         "--sensitivity", metavar="", help="Re-evaluate claims under "
         "each alternative of the domain's unstated choices.")] = False,
     timeout: Annotated[float | None, typer.Option(
-        "--timeout", metavar="SECONDS", help="Seconds each run (batched or not) and each "
-        "claim's runs in all may take; over it, the claim's verdict is error.")] = None,
+        "--timeout", metavar="SECONDS", help="Stop each run (batched or not) after this "
+        "many seconds; a claim whose runs took more in all (their recorded seconds, cached "
+        "ones included) is an error.")] = None,
     compare_to: Annotated[Path | None, typer.Option(
         "--compare-to", metavar="OLD", help="A results.json or report folder of an earlier "
         "verification: the report gets a 'changed since' column.")] = None,

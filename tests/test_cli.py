@@ -754,6 +754,22 @@ def test_a_reader_that_closes_the_pipe_ends_the_command_quietly() -> None:
     assert err == ""
 
 
+def test_a_verification_whose_reader_goes_away_still_writes_its_report(
+        tmp_path: Path, audit_env: dict[str, str]) -> None:
+    # Found from outside: `audit verify claims 2>&1 | head -1` ended with the pipe (141) and
+    # never wrote the report: the verification outlives its terminal reader.
+    out = tmp_path / "r"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "audit", "verify", str(TOY), "--plugin", "toy_solvers", "--out",
+         str(out), "-j", "1", "--no-cache"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        env=audit_env)
+    assert proc.stdout is not None
+    proc.stdout.readline()
+    proc.stdout.close()
+    assert proc.wait() in (ExitCode.OK, ExitCode.UNEXPECTED)
+    assert (out / "results.json").is_file() and (out / "index.html").is_file()
+
+
 def test_solvers_says_which_outputs_are_not_scalar(capsys) -> None:
     # Found from outside: a Metric("trace", scalar=False) was listed as kind 'continuous',
     # and the JSON had no 'scalar' field, though validation refuses it as a claim's metric.
