@@ -351,7 +351,7 @@ RESULT_CACHE_FORMAT = 2  # 2: entries are `results` records, written and read by
 # How the statistics draw random numbers (`verdict.evidence_rng`): SHA-256 of the block's
 # expectation and test settings and of its samples' values seeds a SeedSequence for NumPy's
 # default generator. Change it with `evidence_rng`.
-STATS_STREAM = "sha256(block expectation, sample values) -> SeedSequence -> PCG64"
+STATS_STREAM = "sha256(block expectation, sample values by role) -> SeedSequence -> PCG64"
 # The modules whose code decides a claim's result (a result cached by other code is stale);
 # `code_fingerprint` adds the core modules they import. The solvers' code is named by the
 # run keys, the per-claim checks' by their modules.

@@ -388,7 +388,12 @@ def studentized_interval(
     name = "studentised bootstrap (bootstrap-t)"
     if len(terms) > 1:
         name += ", stratified"
-    return Interval(lo, hi, name, resamples=n_resamples, mc=mc)
+    # The degrees of freedom of its standard error (Welch–Satterthwaite, as the t-interval's):
+    # the p of an edge and the power read the spread off the interval with the t quantile of
+    # these, where the normal's overstated the spread at 10 runs (power 0.33 where 50 % of
+    # such claims were reproduced) and understated a far tail's p (found from outside).
+    df = var ** 2 / sum((g * g * v / c.size) ** 2 / (c.size - 1) for c, g, v in terms)
+    return Interval(lo, hi, name, df, resamples=n_resamples, mc=mc)
 
 
 def hedges_g(x: Any, y: Any) -> float:

@@ -288,12 +288,26 @@ _STREAM_FIELDS = ("kind", "metric", "aggregate", "expect", "difference", "per", 
                   "parameter", "settings", "missing", "margin")
 
 
+def _roles(block: Any) -> list[str]:
+    """Return the names of the conditions a block reads, in the order of their roles."""
+    kind = getattr(block, "kind", None)
+    if kind == "value":
+        return [block.condition]
+    if kind == "comparison":
+        base = block.baseline
+        return [block.method, *([base] if isinstance(base, str) else base)]
+    if kind == "significance":
+        return [block.a, block.b]
+    return []  # a sensitivity block's samples are named by role already ("x", "y")
+
+
 def evidence_rng(block: Any, samples: dict[str, CellSample]) -> np.random.Generator:
     """Return the statistics' generator, seeded from the evidence alone.
 
     The entropy is SHA-256 of the block's expectation and test settings (`_STREAM_FIELDS`,
-    never its id, title or label) and of every sample's values, so two claims with the
-    same runs and the same expectation get the same numbers and the same verdict.
+    never its id, title or label) and of every sample's values by role (never the
+    conditions' names), so two claims with the same runs and the same expectation get the
+    same numbers and the same verdict, a part of an all-of claim as a claim of its own.
     """
     import hashlib
     import json
@@ -303,8 +317,12 @@ def evidence_rng(block: Any, samples: dict[str, CellSample]) -> np.random.Genera
     dumped = {k: (v.model_dump(mode="json") if hasattr(v, "model_dump") else v)
               for k, v in fields.items()}
     h.update(json.dumps(dumped, sort_keys=True, default=str).encode("utf-8"))
-    for name in sorted(samples):
-        h.update(name.encode("utf-8") + b"\x1f")
+    # By role (the block's first condition, its second, ...), never by the name a claim
+    # gives its conditions: a part and a claim on the same runs and band drew different
+    # resamples (found from outside: 1000 of 1000 intervals differed).
+    roles = [n for n in _roles(block) if n in samples]
+    for i, name in enumerate([*roles, *sorted(set(samples) - set(roles))]):
+        h.update(str(i if name in roles else name).encode("utf-8") + b"\x1f")
         for label, v in zip(samples[name].maps, samples[name].values, strict=True):
             h.update(str(label).encode("utf-8") + b"\x1e")
             h.update(np.ascontiguousarray(v, dtype="<f8").tobytes())

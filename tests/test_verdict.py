@@ -842,3 +842,32 @@ def test_a_block_the_drop_rule_decides_gives_no_seeds_advice() -> None:
     out = verdict.evaluate_block(blk, {"m": kept})
     assert out.verdict == INCONCLUSIVE and "50% of m's runs" in out.reason
     assert "seeds per map give" not in out.reason and out.evidence.seeds_needed is None
+
+
+def test_the_same_runs_under_other_condition_names_get_the_same_numbers() -> None:
+    # Found from outside: a part (conditions c0..c3) and a claim (condition c) on the same
+    # runs and band drew different resamples: 1000 of 1000 bootstrap intervals differed.
+    runs = np.random.default_rng(5).normal(1.0, 1.0, 10)
+    outs = [verdict.evaluate_block(
+        _block("value", condition=name, metric="x", expect={"range": [-9, 1], "reason": "r"}),
+        {name: _sample(name, [runs])}) for name in ("c", "c0")]
+    assert outs[0].evidence.ci_method.startswith("studentised bootstrap")
+    assert outs[0].evidence.ci == outs[1].evidence.ci
+
+
+def test_a_bootstrap_t_interval_reads_its_spread_on_its_own_degrees_of_freedom() -> None:
+    # Found from outside: read with the normal quantile, the bootstrap-t's spread at 10 runs
+    # was 15 % too wide, so its power was 0.33 where 50 % of such claims were reproduced
+    # (the t-interval's power on the same runs is right), and a far tail's p too small.
+    from audit import stats
+
+    runs = np.random.default_rng(8).normal(0.0, 1.0, 10)
+    boot = stats.studentized_interval([runs], lambda *c, axis=-1: np.mean(c[0], axis=axis),
+                                      rng=np.random.default_rng(0))
+    t = stats.delta_t_interval([runs], lambda *c, axis=-1: np.mean(c[0], axis=axis))
+    assert boot.df == pytest.approx(t.df) == 9
+    band = (-1.0, 1.0)
+    est = float(runs.mean())
+    power_boot = verdict._band_power(boot, band, 10, 1, estimate=est)["power"]
+    power_t = verdict._band_power(t, band, 10, 1, estimate=est)["power"]
+    assert power_boot == pytest.approx(power_t, abs=0.1)
