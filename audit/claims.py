@@ -100,10 +100,14 @@ NonNeg = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 
 
+_NOTHING = object()  # `got` of a field that is absent: said as "nothing", as pydantic's own
+
+
 def _spec_error(expected: str, got: Any) -> PydanticCustomError:
     """Return a validation error that keeps the expected/got pair for the one-line message."""
+    shown = "nothing" if got is _NOTHING else show(got)
     return PydanticCustomError(
-        "audit_spec", "expected {expected}, got {got}", {"expected": expected, "got": show(got)}
+        "audit_spec", "expected {expected}, got {got}", {"expected": expected, "got": shown}
     )
 
 
@@ -293,9 +297,11 @@ class ConsistencyBlock(_BlockBase):
     decimals: Annotated[int, Field(ge=0, le=12)]
     published_decimals: Annotated[int, Field(ge=0, le=12)] | None = None
     check: Literal["aggregate", "item"] = "aggregate"
-    item: Short | None = None
+    # Validated when absent too, so a missing one is named as the field it is (it was
+    # "FILE:1: (claim): ...", found from outside).
+    item: Short | None = Field(None, validate_default=True)
     tolerance: Tolerance | None = None
-    reason: Text | None = None
+    reason: Text | None = Field(None, validate_default=True)
 
     @model_validator(mode="before")
     @classmethod
@@ -318,13 +324,19 @@ class ConsistencyBlock(_BlockBase):
             raise _spec_error("mean, median, min, max or sum for a consistency check", value)
         return value
 
-    @model_validator(mode="after")
-    def _item_given(self) -> ConsistencyBlock:
-        if self.check == "item" and self.item is None:
-            raise _spec_error("an 'item' label with check: item", None)
-        if self.tolerance is not None and self.reason is None:
-            raise _spec_error("a 'reason' with 'tolerance'", None)
-        return self
+    @field_validator("item")
+    @classmethod
+    def _item_given(cls, value: Any, info: ValidationInfo) -> Any:
+        if value is None and info.data.get("check") == "item":
+            raise _spec_error("an 'item' label with check: item", _NOTHING)
+        return value
+
+    @field_validator("reason")
+    @classmethod
+    def _reason_given(cls, value: Any, info: ValidationInfo) -> Any:
+        if value is None and info.data.get("tolerance") is not None:
+            raise _spec_error("a 'reason' with 'tolerance'", _NOTHING)
+        return value
 
     def item_list(self) -> list[Item]:
         """Return the items as a list of `Item`."""

@@ -130,7 +130,9 @@ def _pydantic_errors(exc: ValidationError, raw: Any, file: str, prefix: str) -> 
         loc = list(err["loc"])
         if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
             loc.append("kind")
-        missing = err["type"] in ("missing", "union_tag_not_found", "union_tag_invalid")
+        # A field our own validator requires (an 'item' with check: item) names itself too.
+        missing = (err["type"] in ("missing", "union_tag_not_found", "union_tag_invalid")
+                   or (err["type"] == "audit_spec" and err.get("input") is None))
         path, line = locate(raw, loc, missing=missing, aliases=INSTANCES_ALIASES)
         field = prefix + format_path(path) if path else (prefix.rstrip(".") or "(claim)")
         found.append((field, line, err))

@@ -235,6 +235,11 @@ decimals: 1
     (CONSISTENCY.replace("ITEMS", "{a: 1}") + "aggregate: std\n",
      [":9: aggregate: expected mean, median, min, max or sum for a consistency check, "
       "got 'std'"]),
+    # ... as were a missing `item` and a missing `reason`: each names its field now.
+    (CONSISTENCY.replace("ITEMS", "{a: 1}") + "check: item\n",
+     [": item: expected an 'item' label with check: item, got nothing"]),
+    (CONSISTENCY.replace("ITEMS", "{a: 1}") + "tolerance: {absolute: 0.1}\n",
+     [": reason: expected a 'reason' with 'tolerance', got nothing"]),
 ])
 def test_a_value_of_the_wrong_shape_gets_the_useful_line_only(write_claim, text,
                                                               expected) -> None:
