@@ -844,11 +844,14 @@ def test_the_header_says_how_many_calibration_cells_meet_their_target() -> None:
     from audit.results import Calibration
 
     results = dataclasses.replace(R(load_results()), calibration=Calibration(
-        false_positives=0.051, coverage=0.942, cells=71, cells_met=62, reps=2000,
-        command="python -m benchmarks.calibration --write", doc="docs/statistics.md"))
+        false_positives=0.051, coverage=0.942, coverage_range=(0.817, 1.0), cells=71,
+        cells_met=62, reps=2000, command="python -m benchmarks.calibration --write",
+        doc="docs/statistics.md"))
     (item,) = [m for m in _header(results).meta if m.label == "Statistics"]
     # The averages alone would hide the nine cells that miss.
     assert "false positives 5.1 %" in item.value and "62 of 71 cells on target" in item.value
+    # Found from outside: "coverage 95 %" read as every cell's, where they ran 81.7-100 %.
+    assert "coverage 94.2 % on average (81.7–100 % across cells)" in item.value
 
 
 def test_the_statistics_link_resolves_wherever_the_report_is_written(tmp_path) -> None:
@@ -1015,3 +1018,26 @@ def test_a_full_disk_under_the_report_is_one_line_not_a_crash(tmp_path: Path) ->
     assert raised.value.exit_code == ExitCode.USAGE
     assert (out / "index.html").read_text() == "old"
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".reports.tmp")] == []
+
+
+def test_an_errored_part_says_why_in_its_line() -> None:
+    # Found from outside: report.md read "longer paths on every map: error" with no reason.
+    from audit.report.viewmodels import _part_why
+
+    part = Part(label="longer paths", kind="comparison", verdict="error",
+                reason="'distance' must be finite in some run on map 1 (got none of 15)")
+    assert _part_why(part) == ("longer paths: error ('distance' must be finite in some run "
+                               "on map 1 (got none of 15))")
+
+
+def test_a_consistency_part_reads_as_interval_arithmetic_not_a_ci() -> None:
+    # Found from outside: "observed 1.85, CI [1.8, 1.9], band [1.75, 1.85]" read as an
+    # interval sticking out of its band, yet reproduced: the rule is that the two meet.
+    from audit.report.viewmodels import _outcome_note, _part_why
+
+    part = Part(label="distance vs A*(8)", kind="consistency", verdict="reproduced",
+                observed=1.85, band=(1.75, 1.85))
+    note = _outcome_note(part, (1.8, 1.9))
+    assert "CI" not in note and "recomputed from the rounded items: [1.8, 1.9]" in note
+    assert "consistent where the two meet" in note
+    assert "published value's rounding [1.75, 1.85]" in _part_why(part)

@@ -631,6 +631,10 @@ def _header(results: Results, damaged: int = 0, out_dir: Path | None = None) -> 
             "Statistics",
             f"calibrated: false positives {fmt_num(100 * calib.false_positives, 2)} %, "
             f"coverage {fmt_num(100 * calib.coverage, 3)} %"
+            # A mean of cells from 81.7 % to 100 % read as "95 %" everywhere (found from outside).
+            + (f" on average ({fmt_num(100 * calib.coverage_range[0], 3)}–"
+               f"{fmt_num(100 * calib.coverage_range[1], 3)} % across cells)"
+               if calib.coverage_range else "")
             # The averages hide the misses: say how many cells meet their targets.
             + (f"; {calib.cells_met} of {calib.cells} cells on target"
                if calib.cells and calib.cells_met is not None else ""),
@@ -715,8 +719,11 @@ def _part_why(part: Part) -> str:
     """Return 'mean sweeps: not reproduced (5,475, band [487.8, 596.2])' for an all-of part."""
     text = f"{part.label}: {part.verdict}"
     band = fmt_claim_band(part.kind, part.band)
+    edge = "published value's rounding" if part.kind == "consistency" else "band"
     shown = [fmt_value(part.observed) if part.observed is not None else "",
-             f"band {band}" if band != "—" else "", part.holm_note or ""]
+             f"{edge} {band}" if band != "—" else "", part.holm_note or "",
+             # An errored part says why: "error" alone reached report.md (found from outside).
+             str(part.reason) if part.verdict == "error" and part.reason else ""]
     shown = [b for b in shown if b]
     return text + (f" ({', '.join(shown)})" if shown else "")
 
@@ -923,11 +930,22 @@ def _outcome_note(outcome: Part | VariantResult, ci: Any, method: str | None = N
     if outcome.observed is not None:
         bits.append(f"observed {fmt_num(outcome.observed)}")
     shown = fmt_ci(ci, method)
-    if shown is not None:
-        bits.append(f"CI {shown}" + (f" ({method})" if method else ""))
-    if outcome.band is not None:
-        # As the claims table shows it: "≥ 0.7", not "[0.7, —]".
-        bits.append(f"band {fmt_claim_band(getattr(outcome, 'kind', None), outcome.band)}")
+    kind = getattr(outcome, "kind", None)
+    if kind == "consistency":
+        # Interval arithmetic, not a confidence interval: consistent where the range the
+        # items' rounding allows meets the published value's rounding (an "interval" that
+        # stuck out of its "band" read as reproduced against the rule; found from outside).
+        if shown is not None:
+            bits.append(f"recomputed from the rounded items: {shown}")
+        if outcome.band is not None:
+            bits.append(f"published value's rounding {fmt_band(outcome.band)}; consistent "
+                        "where the two meet")
+    else:
+        if shown is not None:
+            bits.append(f"CI {shown}" + (f" ({method})" if method else ""))
+        if outcome.band is not None:
+            # As the claims table shows it: "≥ 0.7", not "[0.7, —]".
+            bits.append(f"band {fmt_claim_band(kind, outcome.band)}")
     if isinstance(outcome, Part) and outcome.holm_note:
         bits.append(outcome.holm_note)
     error = outcome.error if isinstance(outcome, VariantResult) else None
