@@ -720,8 +720,8 @@ def test_an_all_claim_row_shows_its_parts_verdicts() -> None:
                     "observed": 5475.0, "band": [487.8, 596.2]},
                    {"label": "fewest", "kind": "value", "verdict": "reproduced",
                     "observed": None, "band": None}]}})
-    assert _row(claim, "a").why == ("mean sweeps: not reproduced (5,475, band [487.8, 596.2]); "
-                                    "fewest: reproduced")
+    assert _row(claim, "a").why == ("mean sweeps: not reproduced (5\u202f475, band "
+                                    "[487.8, 596.2]); fewest: reproduced")
 
 
 @pytest.mark.parametrize(("lo", "hi", "text"), [

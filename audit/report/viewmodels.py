@@ -112,8 +112,21 @@ def _is_missing(x: Any) -> bool:
     return x is None or (isinstance(x, float) and math.isnan(x))
 
 
+# Thousands are grouped with a narrow no-break space (SI, ISO 80000-1), never a comma: in
+# "[192,603, 192,858]" or "(5,475, band ...)" a comma separated both digits and numbers
+# (found from outside).
+_GROUP = "\u202f"
+
+
 def fmt_num(x: Any, digits: int = 4) -> str:
     """Format a number for display: integers exactly, floats to `digits` significant digits."""
+    text = _fmt_num(x, digits)
+    return text.replace(",", _GROUP) if isinstance(x, int | float) or hasattr(x, "item") \
+        else text
+
+
+def _fmt_num(x: Any, digits: int) -> str:
+    """Return fmt_num's text with Python's comma grouping."""
     if _is_missing(x):
         return "—"
     if isinstance(x, bool):
