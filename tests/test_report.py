@@ -1041,3 +1041,24 @@ def test_a_consistency_part_reads_as_interval_arithmetic_not_a_ci() -> None:
     assert "CI" not in note and "recomputed from the rounded items: [1.8, 1.9]" in note
     assert "consistent where the two meet" in note
     assert "published value's rounding [1.75, 1.85]" in _part_why(part)
+
+
+def test_evidence_says_what_its_less_obvious_fields_are() -> None:
+    # Found from outside: "p outside 1" read as a p of 1, "mean a" as nothing in particular;
+    # an all-of claim whose parts ran 1 and 2 seeds read "1 seed"; "at most 93.3 %" read as
+    # a bound of a share that is exact.
+    from audit.report.viewmodels import _evidence
+
+    sig = copy.deepcopy(_SIGNIFICANCE)
+    sig["evidence"].update({"p_outside": 1.0, "mean_a": 0.75, "mean_b": 0.7})
+    labels = {r.label for r in _evidence(C(sig))}
+    assert {"p of 'the truth is inside the band' (small: outside)", "mean of condition a",
+            "mean of condition b"} <= labels and "p outside" not in labels
+    parts = [{"label": f"p{s}", "kind": "value", "verdict": "inconclusive",
+              "evidence": {"seeds_run": s, "n": s}} for s in (1, 2)]
+    claim = C({"id": "a", "kind": "all", "verdict": "inconclusive", "runs": ["r1", "r2"],
+               "evidence": {"seeds_run": 1, "parts": parts, "dropped_runs": 56,
+                            "dropped_share": 56 / 60, "dropped_condition": "ql"}})
+    (sample,) = [r for r in _evidence(claim) if r.label == "Sample"]
+    assert sample.value.startswith("1–2 seeds (by part)")
+    assert "56 dropped (93.3 % of ql's runs)" in sample.value and "at most" not in sample.value

@@ -903,7 +903,12 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
             rows.append(EvidenceRow("Sample", f"{fmt_num(ev.n)} published numbers", "no runs"))
     elif seeds is not None or ev.n is not None:
         parts = []
-        if seeds is not None:
+        # An all-of claim's parts may run different seeds: "1 seed" read as all of them.
+        spread = sorted({p.evidence.seeds_run for p in ev.parts
+                         if p.evidence.seeds_run is not None})
+        if len(spread) > 1:
+            parts.append(f"{fmt_num(spread[0])}–{fmt_num(spread[-1])} seeds (by part)")
+        elif seeds is not None:
             parts.append(f"{fmt_num(seeds)} seed{'' if seeds == 1 else 's'}")
         if claim.kind == "all" and claim.runs:
             # The parts' n add up runs that several parts read: count each run once.
@@ -913,8 +918,10 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
         if ev.dropped_runs:  # runs with no finite value: what n left out
             share = ev.dropped_share or 0.0
             of = f" of {ev.dropped_condition}'s runs" if ev.dropped_condition else ""
-            parts.append(f"{fmt_num(ev.dropped_runs)} dropped (at most "
-                         f"{fmt_num(100 * share, 3)} %{of})")
+            # The share is the condition's that lost the most ("at most" read as a bound).
+            most = ", the most of any condition" if len(claim.conditions or {}) > 1 else ""
+            parts.append(f"{fmt_num(ev.dropped_runs)} dropped ({fmt_num(100 * share, 3)} %{of}"
+                         f"{most})")
         rows.append(EvidenceRow("Sample", " · ".join(parts),
                                 "deterministic" if ev.deterministic else "stochastic"))
     for part in ev.parts:
@@ -933,8 +940,22 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
         others.pop("permutations_tried", None)
     for key, value in {**others, **ev.extra}.items():
         if key not in _EVIDENCE_KNOWN and not _is_missing(value):
-            rows.append(EvidenceRow(key.replace("_", " "), _fmt_cell(value)))
+            rows.append(EvidenceRow(_EVIDENCE_LABELS.get(key, key.replace("_", " ")),
+                                    _fmt_cell(value)))
     return tuple(rows)
+
+
+# Evidence fields whose name alone says little ("p outside 1" read as a p of 1; "mean a").
+_EVIDENCE_LABELS = {
+    "p_outside": "p of 'the truth is inside the band' (small: outside)",
+    "p_outside_holm": "the same p, Holm-adjusted across the parts",
+    "alpha_outside": "α of that test",
+    "mean_a": "mean of condition a",
+    "mean_b": "mean of condition b",
+    "sd": "within-map sd of the runs",
+    "unstable_p": "p unstable at α",
+    "permutations_tried": "permutations tried",
+}
 
 
 def _outcome_note(outcome: Part | VariantResult, ci: Any, method: str | None = None) -> str:
