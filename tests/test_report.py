@@ -1062,3 +1062,15 @@ def test_evidence_says_what_its_less_obvious_fields_are() -> None:
     (sample,) = [r for r in _evidence(claim) if r.label == "Sample"]
     assert sample.value.startswith("1–2 seeds (by part)")
     assert "56 dropped (93.3 % of ql's runs)" in sample.value and "at most" not in sample.value
+
+
+def test_a_p_at_the_permutations_resolution_is_not_shown_with_a_larger_error() -> None:
+    # Found from outside: "p-value 5e-5 ± 7.1e-5 Monte-Carlo s.e.", an error above the value.
+    from audit.report.viewmodels import _evidence
+
+    sig = copy.deepcopy(_SIGNIFICANCE)
+    sig["evidence"].update({"p_value": 5e-5, "p_mc_se": 7.1e-5, "permutations": 20000,
+                            "p_interval": [0.0, 0.00023]})
+    (row,) = [r for r in _evidence(C(sig)) if r.label == "p-value"]
+    assert "±" not in row.note and "at the resolution of 20\u202f000 permutations" in row.note
+    assert "Monte-Carlo interval [0, 0.00023]" in row.note

@@ -870,6 +870,10 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
             note = (f"exact: all {fmt_num(ev.permutations)} arrangements of the runs"
                     if ev.permutations is not None else "exact")
             interval = None
+        elif ev.p_mc_se is not None and ev.p_mc_se >= ev.p_value and ev.permutations:
+            # "5e-5 ± 7.1e-5" near the floor 1/(N + 1) read as a p that might be negative:
+            # p is as small as these permutations resolve; the interval says how small.
+            note = f"at the resolution of {fmt_num(ev.permutations)} permutations"
         elif ev.p_mc_se is not None:
             note = f"± {fmt_num(ev.p_mc_se, 2)} Monte-Carlo s.e."
         if interval is not None and not any(map(_is_missing, interval)):
