@@ -324,7 +324,11 @@ def fitted_target(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
         sources = [_fitted_source(rc, block.metric) for rc in cp.samples[i].values()]
         if all(sources):
             names = ", ".join(cp.samples[i])
-            out.append(Finding(kind="fitted_target", severity="low", message=(
+            # A reproduction by construction questions the verdict (it was listed below
+            # the findings that matter, found from outside); a fit that fails is a defect
+            # of the rebuilt instance, shown, but the verdict stands.
+            severity = "high" if outcome.verdict == "reproduced" else "low"
+            out.append(Finding(kind="fitted_target", severity=severity, message=(
                 f"{_prefix(result, label)}every {block.metric} it reads ({names}) is a number "
                 f"the instances were built to give ({'; '.join(dict.fromkeys(sources))}): "
                 "those values hold by construction, so they are no independent evidence for "

@@ -511,6 +511,14 @@ conditions: {{m: {_cond("synth_planner", instances="[{level: 7}]")}}}
 condition: m
 metric: score
 expect: {{value: 7.0, tolerance: {{absolute: 0.1}}, reason: r}}
+""", contains="the synthetic paper's Table 1", severity="high"),
+    # Not reproduced: the fit failing is shown, but it does not question the verdict.
+    Case("fitted_target", "the fitted score against a band it misses", SYNTH, True, f"""
+kind: value
+conditions: {{m: {_cond("synth_planner", instances="[{level: 7}]")}}}
+condition: m
+metric: score
+expect: {{value: 9.0, tolerance: {{absolute: 0.1}}, reason: r}}
 """, contains="the synthetic paper's Table 1"),
     Case("fitted_target", "A*(8)'s length on map 1, which the map was built to give", GRID,
          True, """
@@ -519,7 +527,7 @@ conditions: {m: {solver: astar, maps: [1], params: {actions: 8}}}
 condition: m
 metric: distance
 expect: {value: 18.73, tolerance: {absolute: 0.005}, reason: r}
-""", contains="Table 1's A* lengths"),
+""", contains="Table 1's A* lengths", severity="high"),
     Case("fitted_target", "the same planner on an instance not fitted", SYNTH, False, f"""
 kind: value
 conditions: {{m: {_cond("synth_planner", instances="[{level: 3}]")}}}
