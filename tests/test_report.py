@@ -1074,3 +1074,17 @@ def test_a_p_at_the_permutations_resolution_is_not_shown_with_a_larger_error() -
     (row,) = [r for r in _evidence(C(sig)) if r.label == "p-value"]
     assert "±" not in row.note and "at the resolution of 20\u202f000 permutations" in row.note
     assert "Monte-Carlo interval [0, 0.00023]" in row.note
+
+
+def test_a_part_decided_item_by_item_cites_its_items_not_the_aggregate() -> None:
+    # Found from outside: "no longer on any map: inconclusive (-0.1943, band [-1, 100])",
+    # an aggregate inside its band, where the part is decided map by map.
+    from audit.report.viewmodels import _outcome_note, _part_why
+    from audit.results import Evidence
+
+    reason = "not decided against the band [-1, 100]: map 1 vs astar8, map 2 vs astar8"
+    part = Part(label="no longer on any map", kind="comparison", verdict="inconclusive",
+                observed=-0.1943, band=(-1.0, 100.0), reason=reason,
+                evidence=Evidence(require="every", ci=(-0.73, 0.35)))
+    assert _part_why(part) == f"no longer on any map: inconclusive ({reason})"
+    assert f"decided item by item: {reason}" in _outcome_note(part, part.evidence.ci)

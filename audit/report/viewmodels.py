@@ -732,6 +732,10 @@ def _part_why(part: Part) -> str:
     """Return 'mean sweeps: not reproduced (5,475, band [487.8, 596.2])' for an all-of part."""
     text = f"{part.label}: {part.verdict}"
     band = fmt_claim_band(part.kind, part.band)
+    if _item_by_item(part):
+        # Decided per item: the aggregate's interval, inside the band, did not decide it
+        # (found from outside: "inconclusive (-0.1943, band [-1, 100])" with no word why).
+        return f"{text} ({part.reason})"
     edge = "published value's rounding" if part.kind == "consistency" else "band"
     shown = [fmt_value(part.observed) if part.observed is not None else "",
              f"{edge} {band}" if band != "—" else "", part.holm_note or "",
@@ -739,6 +743,12 @@ def _part_why(part: Part) -> str:
              str(part.reason) if part.verdict == "error" and part.reason else ""]
     shown = [b for b in shown if b]
     return text + (f" ({', '.join(shown)})" if shown else "")
+
+
+def _item_by_item(part: Part) -> bool:
+    """Return whether a part was decided item by item (`require: every`) and not reproduced."""
+    return (part.evidence.require == "every" and part.verdict != "reproduced"
+            and part.verdict != "error" and bool(part.reason))
 
 
 _CHANGE_TEXT = {"regressed": "regressed", "fixed": "fixed", "changed": "changed",
@@ -986,6 +996,8 @@ def _outcome_note(outcome: Part | VariantResult, ci: Any, method: str | None = N
             bits.append(f"band {fmt_claim_band(kind, outcome.band)}")
     if isinstance(outcome, Part) and outcome.holm_note:
         bits.append(outcome.holm_note)
+    if isinstance(outcome, Part) and _item_by_item(outcome):
+        bits.append(f"decided item by item: {outcome.reason}")
     error = outcome.error if isinstance(outcome, VariantResult) else None
     if error or (outcome.verdict == "error" and outcome.reason):
         bits.append(str(error or outcome.reason))
