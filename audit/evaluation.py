@@ -204,6 +204,18 @@ def evaluate_claim(cp: ClaimPlan, records: Mapping[str, RunRecord],
     return out
 
 
+def _unit(claim: Any) -> str | None:
+    """Return the claim's unit: its own, or "%" for a relative difference, which is one.
+
+    Four of the original study's percentage claims read "17.7 vs 3.2-36" with no unit
+    where the one that said `unit: "%"` read "45 %" (found from outside).
+    """
+    if claim.unit is None and getattr(claim, "difference", None) in (
+            "relative_reduction", "relative_increase"):
+        return "%"
+    return claim.unit
+
+
 def _skeleton(cp: ClaimPlan) -> ClaimResult:
     """Return a claim's result as its claim file gives it, before evaluation (an error)."""
     from audit.verdict import expected_of, stated
@@ -218,7 +230,7 @@ def _skeleton(cp: ClaimPlan) -> ClaimResult:
         yaml=lc.yaml, source=Source(paper=claim.source.paper, location=claim.source.location),
         statement=claim.statement, tags=tuple(claim.tags), verdict="error",
         expected_verdict=expected, expected_reason=reason, metric=claim.metric,
-        unit=claim.unit, runs=tuple(k[:16] for k in cp.run_keys()),
+        unit=_unit(claim), runs=tuple(k[:16] for k in cp.run_keys()),
         figures=tuple(FigureRequest.from_json(sanitize(f.model_dump())) for f in claim.figures),
         conditions={name: ConditionRecord.from_json(sanitize(
             {"solver": c.solver, "label": c.label, "params": c.params,

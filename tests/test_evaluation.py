@@ -106,3 +106,17 @@ def test_an_all_claim_of_deterministic_parts_reports_one_seed(write_claim, heade
         "  - {kind: value, condition: an, metric: turns, expect: {range: [0, 99], "
         "reason: r}}\n")]), cache=Cache(enabled=False), jobs=1)[0].claims
     assert claim.evidence.seeds_run == 1 and claim.evidence.n == 2
+
+
+def test_a_relative_difference_is_in_percent_unless_the_claim_says_otherwise() -> None:
+    # Found from outside: four of the original study's percentage claims read "17.7 vs
+    # 3.2-36", no unit, where the one that set `unit: "%"` read "45 %".
+    from types import SimpleNamespace
+
+    from audit.evaluation import _unit
+
+    assert _unit(SimpleNamespace(unit=None, difference="relative_reduction")) == "%"
+    assert _unit(SimpleNamespace(unit=None, difference="relative_increase")) == "%"
+    assert _unit(SimpleNamespace(unit=None, difference="absolute")) is None
+    assert _unit(SimpleNamespace(unit="pp", difference="relative_reduction")) == "pp"
+    assert _unit(SimpleNamespace(unit="m")) == "m"  # a value claim has no difference
