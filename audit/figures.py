@@ -560,9 +560,8 @@ def _jsonable(result: FigureResult) -> dict[str, Any]:
 
 
 def _requested(inputs: _Inputs, cp: Any, result: FigureResult, index: int, kind: str,
-               options: Mapping[str, Any]
-               ) -> RenderedFigure | tuple[str | None, Callable[[], _Job]]:
-    """Return one figure the claim's `figures:` asks for: its key and job, or its error.
+               options: Mapping[str, Any]) -> RenderedFigure | _Slot:
+    """Return one figure the claim's `figures:` asks for: its slot (key and job), or its error.
 
     The job is made only on a cache miss: its input holds every run it draws.
     """
@@ -579,13 +578,14 @@ def _requested(inputs: _Inputs, cp: Any, result: FigureResult, index: int, kind:
     if all(i is not None for i in identities):
         key = figure_key(kind, options, {"claim": cid, "result": _jsonable(result),
                                          "conditions": identities}, fn)
+
     def job() -> _Job:
         conditions = tuple(c for src in sources for c in inputs.conditions(src))
         figure = FigureInput(cid, kind, MappingProxyType(_options(options)), conditions,
                              result)
         return _Job(figure, str(options.get("title") or kind), fn, needed=True)
 
-    return key, job
+    return _Slot(key, job, kind, title, caption, index)
 
 
 # Below this many figures to draw, worker processes cost more than they save (each imports
@@ -644,13 +644,8 @@ def draw(plan: Any, runs: Mapping[str, RunRecord],
         result = _result(claim)
         title, key, job = _band(cp, result)
         figures_: list[_Slot | RenderedFigure] = [_Slot(key, job, "band", title)]
-        for i, (kind, options) in enumerate(_figure_requests(cp)):
-            asked = _requested(inputs, cp, result, i, kind, options)
-            if isinstance(asked, RenderedFigure):
-                figures_.append(asked)
-                continue
-            title = str(options.get("title") or f"{kind} — {cp.claim.id}")
-            figures_.append(_Slot(*asked, kind, title, str(options.get("caption") or ""), i))
+        figures_ += [_requested(inputs, cp, result, i, kind, options)
+                     for i, (kind, options) in enumerate(_figure_requests(cp))]
         wanted.append((cp.claim.id, figures_))
     slots = [f for _, figs in wanted for f in figs if isinstance(f, _Slot)]
     hits = [store.peek(slot.key) for slot in slots]

@@ -356,12 +356,12 @@ def _ci(
         return estimate, stats.Interval(
             math.nan, math.nan, "none: a single run of a stochastic solver has no spread"), False
     if how in ("min", "max"):
-        # (Before the spread is asked for: a one-sided bound needs none; runs that all agreed
-        # were inconclusive where runs that varied were not, found from outside.)
         # The bootstrap of an extreme is inconsistent (Bickel & Freedman 1981): its interval
         # ended at the sample's max in every replicate and covered E[max of 20] 28 % of the
         # time (found from outside). What the runs show is one-sided: the population's max
-        # is at least the largest run, with no upper bound from the runs.
+        # is at least the largest run, with no upper bound from the runs. Decided before the
+        # spread is asked for, as the bound needs none (runs that all agreed were
+        # inconclusive where runs that varied were not, found from outside).
         if not single:
             return estimate, stats.Interval(
                 math.nan, math.nan, f"none: the runs bound a difference of {how}ima of a "
