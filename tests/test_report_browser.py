@@ -203,6 +203,12 @@ def test_phone_width_has_no_horizontal_overflow(browser: webdriver.Chrome, repor
         "return getComputedStyle(document.querySelector('#claims td[data-label]'), '::before')"
         ".content")
     assert label == '"Verdict"', label
+    # A choice's card names its cells (found from outside: a value "0.5" and an alternative
+    # "0.1" with nothing to tell them apart).
+    labels = browser.execute_script(
+        "return [...document.querySelectorAll('#choices tbody tr:first-child td')]"
+        ".map(td => getComputedStyle(td, '::before').content)")
+    assert labels == ['"Domain"', '"Choice"', '"Value"', '"Alternatives"', '"Reason"'], labels
 
 
 @pytest.mark.parametrize("width", [1366, 390])
