@@ -17,6 +17,7 @@ from audit.messages import show
 
 __all__ = ["cache_folder", "check_folder", "check_jobs", "kind_of_path", "probe_writable"]
 
+
 def kind_of_path(path: Path) -> str:
     """Return what a path is, for an error message: 'a file', 'a FIFO', ..."""
     try:

@@ -111,10 +111,10 @@ class Param:
         if self.type is not float:
             return value
         if self.sequence and isinstance(value, list | tuple):
-            return [self.normalize_one(v) for v in value]
-        return self.normalize_one(value)
+            return [self._normalize_one(v) for v in value]
+        return self._normalize_one(value)
 
-    def normalize_one(self, value: Any) -> Any:
+    def _normalize_one(self, value: Any) -> Any:
         """Return one item as a float where it is an int of a float parameter."""
         if (self.type is float and isinstance(value, int) and not isinstance(value, bool)
                 and _is_float(value)):
