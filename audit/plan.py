@@ -317,11 +317,11 @@ class _Planner:
 
 def _normalized(info: registry.SolverInfo, params: dict[str, Any]) -> dict[str, Any]:
     """Return the parameters each in its declared type's form (`2` as `2.0` for a float)."""
-    out = {}
-    for key, value in params.items():
-        declared = info.param(key)
-        out[key] = value if declared is None else declared.normalize(value)
-    return out
+    floats = {p.name: p for p in info.params if p.type is float}  # only a float changes form
+    if not floats:
+        return params
+    return {key: floats[key].normalize(value) if key in floats else value
+            for key, value in params.items()}
 
 
 def _overrides(rc: ResolvedCondition, cond: Any) -> dict[str, Any]:

@@ -1052,6 +1052,7 @@ class _RunsIndex:
                 values = [_PANDAS_NA if v is None else v for v in values]
             self.values[c] = values
             self._formatted[c] = {}
+        self._share: list[float] | None = None  # each row's share of its computing time
         self.rows_of: dict[str, list[int]] = {}
         for i, rid in enumerate(self.values.get("run_id", [])):
             self.rows_of.setdefault(str(rid), []).append(i)
@@ -1062,19 +1063,27 @@ class _RunsIndex:
         A cached run cost nothing now; a run several claims read counts for each in equal
         shares, so the claims' times add up to the runs' time (a CI's per-test durations).
         """
-        if not self.ok or "seconds" not in self.values:
+        shares = self._shares()
+        if not shares:
             return 0.0
-        seconds, hits = self.values["seconds"], self.values.get("cache_hit")
-        readers = self.values.get("claim_ids")
-        total = 0.0
-        for rid in dict.fromkeys(map(str, run_ids)):
-            for i in self.rows_of.get(rid, ()):
-                value = seconds[i]
-                if (hits is not None and bool(hits[i])) or _is_missing(value):
-                    continue
-                shared = len(str(readers[i]).split(";")) if readers is not None else 1
-                total += float(value) / max(shared, 1)
-        return total
+        rows = self.rows_of
+        return float(sum(shares[i] for rid in dict.fromkeys(map(str, run_ids))
+                         for i in rows.get(rid, ())))
+
+    def _shares(self) -> list[float]:
+        """Return each row's share of its computing time (0 for a cache hit), worked out once."""
+        if self._share is None:
+            if not self.ok or "seconds" not in self.values:
+                self._share = []
+            else:
+                seconds, hits = self.values["seconds"], self.values.get("cache_hit")
+                readers = self.values.get("claim_ids")
+                self._share = [
+                    0.0 if (hits is not None and bool(hits[i])) or _is_missing(value)
+                    else float(value) / max(
+                        1, str(readers[i]).count(";") + 1 if readers is not None else 1)
+                    for i, value in enumerate(seconds)]
+        return self._share
 
     def any_present(self, column: str, rows: Sequence[int]) -> bool:
         """Return whether any of these rows has a value in `column`."""
