@@ -344,7 +344,11 @@ def curve_figure(figure: FigureInput) -> Figure:
                     ms=3.5, lw=1.4, capsize=2.5, label=plain(label))
     ax.set_xlabel(plain(options.get("xlabel", x_key)))
     ax.set_ylabel(plain(options.get("ylabel", y_key)))
-    ax.legend(loc="best")
+    # Beside the axes, not on them, with handles long enough to show each line's dashes:
+    # inside, "best" covered a line's last point and its error bar, and the short handles
+    # drew every style solid (found from outside, Figure 4).
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), handlelength=3.2,
+              frameon=False, borderaxespad=0.0)
     return fig
 
 

@@ -669,6 +669,14 @@ def test_curve_draws_mean_and_sem_per_group_counting_a_shared_run_once():
     (ax,) = fig.axes
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert labels == ["init=heuristic", "init=zero"]
+    # Found from outside (Figure 4): the legend covered a line's last point and its error
+    # bar, and its short handles drew a dashed line as solid. It sits beside the axes now.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    renderer = FigureCanvasAgg(fig).get_renderer()
+    legend = ax.get_legend()
+    assert legend.get_window_extent(renderer).x0 >= ax.get_window_extent(renderer).x1
+    assert legend.handlelength >= 3
     heuristic = next(ln for ln in ax.lines if len(ln.get_xdata()) == 2)
     assert list(heuristic.get_xdata()) == [100, 200]
     assert list(heuristic.get_ydata()) == pytest.approx([2 / 3, 1.0])
