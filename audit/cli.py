@@ -360,10 +360,7 @@ class _Outliving:
         return getattr(self._stream, name)
 
     def _gone(self) -> None:
-        with contextlib.suppress(OSError, ValueError, AttributeError):
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, self._stream.fileno())
-            os.close(devnull)
+        _drop_output(self._stream)
 
     def write(self, text: str) -> int:
         try:
@@ -787,20 +784,10 @@ def _write_new_file(path: Path, text: str) -> None:
     Written beside it and renamed over it: `--force` on a symlink replaces the link rather
     than writing to its target outside `--dir`, and a failed write leaves no half file.
     """
-    import secrets
+    from audit.report.output import write_atomic
 
-    staging = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
     try:
-        # 0o666 under the umask, as open() creates a file (mkstemp's 0o600 would not be).
-        fd = os.open(staging, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-            os.replace(staging, path)
-        except BaseException:
-            with contextlib.suppress(OSError):
-                os.unlink(staging)
-            raise
+        write_atomic(path, text)
     except OSError as exc:
         raise UsageError(f"'--dir' must be a folder audit can write in (got "
                          f"{str(path.parent)!r}: {exc.strerror or exc})") from None
@@ -1094,12 +1081,18 @@ def _quiet_pipe_exit() -> int:
     Python flushes standard output at exit and would report the broken pipe again; the
     output nobody reads is dropped instead (the recipe of Python's signal documentation).
     """
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError):
-        pass
+    _drop_output(sys.stdout)
     return ExitCode.PIPE_CLOSED
+
+
+def _drop_output(stream: Any) -> None:
+    """Point a stream's descriptor at /dev/null: what is written to it from now on is dropped."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(devnull, stream.fileno())
+        finally:
+            os.close(devnull)
 
 
 def _add_plugin_commands() -> str | None:
