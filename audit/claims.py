@@ -58,6 +58,7 @@ __all__ = [
     "ValueClaim",
     "blocks",
     "claim_json_schema",
+    "conditions_read",
     "inherit",
     "validate_claim",
 ]
@@ -444,6 +445,23 @@ def blocks(claim: Any) -> list[tuple[str, Any]]:
     if claim.kind == "all":
         return [(p.label or f"part {i + 1}", p) for i, p in enumerate(claim.parts)]
     return [(claim.label or claim.id, claim)]
+
+
+def conditions_read(block: Any) -> list[str]:
+    """Return the claim file's conditions a block reads as written, in the order of their roles.
+
+    A value block's condition; a comparison's method, then its baselines; a significance
+    block's a, then b. A sensitivity block reads its condition under its two settings only,
+    never as written: none.
+    """
+    if block.kind == "value":
+        return [block.condition]
+    if block.kind == "comparison":
+        base = block.baseline
+        return [block.method, *([base] if isinstance(base, str) else base)]
+    if block.kind == "significance":
+        return [block.a, block.b]
+    return []
 
 
 def claim_json_schema() -> dict[str, Any]:

@@ -22,7 +22,7 @@ from typing import Any
 
 from audit import __version__, plugins, registry
 from audit.cache import canonical_json, code_fingerprint, digest, encode_plain, module_of
-from audit.claims import LoadedClaim, blocks
+from audit.claims import LoadedClaim, blocks, conditions_read
 from audit.errors import PluginError, UsageError
 from audit.messages import described, show
 
@@ -340,22 +340,7 @@ def _block_samples(planner: _Planner, claim: Any, block: Any,
             "x": planner.with_params(rc, claim, f"{rc.name} ({p}={sx!r})", {p: sx}),
             "y": planner.with_params(rc, claim, f"{rc.name} ({p}={sy!r})", {p: sy}),
         }
-    return {n: base[n] for n in _names_read(block)}
-
-
-def _names_read(block: Any) -> list[str]:
-    """Return the claim file's conditions a block reads as they are written.
-
-    A sensitivity block reads its condition under its two settings only, never as written.
-    """
-    if block.kind == "value":
-        return [block.condition]
-    if block.kind == "comparison":
-        return [block.method, *([block.baseline] if isinstance(block.baseline, str)
-                                else block.baseline)]
-    if block.kind == "significance":
-        return [block.a, block.b]
-    return []
+    return {n: base[n] for n in conditions_read(block)}
 
 
 def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
@@ -372,7 +357,7 @@ def plan(claims: Sequence[LoadedClaim], *, seeds: int | None = None,
     for lc in claims:
         claim = lc.spec
         drawn = across or bool(claim.figures)
-        read = {n for _, block in blocks(claim) for n in _names_read(block)}
+        read = {n for _, block in blocks(claim) for n in conditions_read(block)}
         try:
             base = {name: planner.resolve(name, cond, claim, request=drawn or name in read)
                     for name, cond in claim.conditions.items()}

@@ -18,6 +18,7 @@ import numpy as np
 
 from audit import stats
 from audit.cache import finite
+from audit.claims import conditions_read
 from audit.errors import EvaluationError
 from audit.results import Evidence, Item, Part, Published, Tolerance, sanitize
 
@@ -288,19 +289,6 @@ _STREAM_FIELDS = ("kind", "metric", "aggregate", "expect", "difference", "per", 
                   "parameter", "settings", "missing", "margin")
 
 
-def _roles(block: Any) -> list[str]:
-    """Return the names of the conditions a block reads, in the order of their roles."""
-    kind = getattr(block, "kind", None)
-    if kind == "value":
-        return [block.condition]
-    if kind == "comparison":
-        base = block.baseline
-        return [block.method, *([base] if isinstance(base, str) else base)]
-    if kind == "significance":
-        return [block.a, block.b]
-    return []  # a sensitivity block's samples are named by role already ("x", "y")
-
-
 def evidence_rng(block: Any, samples: dict[str, CellSample]) -> np.random.Generator:
     """Return the statistics' generator, seeded from the evidence alone.
 
@@ -320,7 +308,7 @@ def evidence_rng(block: Any, samples: dict[str, CellSample]) -> np.random.Genera
     # By role (the block's first condition, its second, ...), never by the name a claim
     # gives its conditions: a part and a claim on the same runs and band drew different
     # resamples (found from outside: 1000 of 1000 intervals differed).
-    roles = [n for n in _roles(block) if n in samples]
+    roles = [n for n in conditions_read(block) if n in samples]
     for i, name in enumerate([*roles, *sorted(set(samples) - set(roles))]):
         h.update(str(i if name in roles else name).encode("utf-8") + b"\x1f")
         for label, v in zip(samples[name].maps, samples[name].values, strict=True):
