@@ -533,11 +533,6 @@ class _Job:
         return svg
 
 
-def _draw_job(job: _Job) -> _Drawn:
-    """Draw one figure job (in a worker process, or here)."""
-    return _attempt(job)
-
-
 def _band(cp: Any, result: FigureResult) -> tuple[str, str, Callable[[], _Job]]:
     """Return the claim's band plot (drawn for every claim): its title, key and job."""
     from audit.charts import band_figure
@@ -601,11 +596,11 @@ def _draw_all(jobs: Sequence[_Job], workers: int) -> list[_Drawn]:
     after the runs, with every worker idle (about 20 % of its wall time).
     """
     if workers < 2 or len(jobs) < PARALLEL_FIGURES:
-        return [_draw_job(job) for job in jobs]
+        return [_attempt(job) for job in jobs]
     from joblib import Parallel, delayed
 
     return list(Parallel(n_jobs=min(workers, len(jobs)), backend="loky")(
-        delayed(_draw_job)(job) for job in jobs))
+        delayed(_attempt)(job) for job in jobs))
 
 
 @dataclass(frozen=True)
