@@ -343,7 +343,9 @@ def underpowered(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
     The power is the one the verdict computed (`evidence.power`) from the effect the claim
     cares about: its band (value, comparison), its margin (significance) or its stated
     minimum (sensitivity); never the observed effect. A claim without one is not flagged,
-    nor one that expects no significant difference (a small effect is its expected outcome).
+    nor one that expects no significant difference (a small effect is its expected outcome),
+    nor one its data decided: power is the chance of deciding, which matters to a verdict
+    still open and to a test that found nothing, not to an interval inside or outside a band.
     """
     out = []
     for i, outcome, label in _block_evidence(result):
@@ -352,6 +354,8 @@ def underpowered(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
         if block is None or block.kind == "consistency" or ev.deterministic is not False:
             continue
         if block.kind == "significance" and block.expect == "not significant":
+            continue
+        if _decided(block, outcome.verdict, ev):
             continue
         stochastic = [rc for rc in cp.samples[i].values() if not rc.info.deterministic]
         if any(len(rc.seeds) == 1 for rc in stochastic):
@@ -377,6 +381,23 @@ def underpowered(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
             f"{_prefix(result, label)}power {pw:.2f} {at} at the effect of interest ({what}); "
             f"{tail}")))
     return out
+
+
+def _decided(block: Any, verdict: str, ev: Any) -> bool:
+    """Return whether the data settled `block`: an interval inside or outside its band, or a
+    significant difference found (in the direction expected or not).
+
+    "Not reproduced" of a test that expects a significant difference is no such decision:
+    not finding one is what too few runs give (a 0.3 sd effect at 4 seeds is missed 80 %
+    of the time), so the power that test had is the caveat its reader needs. An interval
+    disjoint from its band is a refutation at 2.5 % (the mirror TOST) at any power: "power
+    0.12 ... about 160 seeds per map are needed" beside [0.16, 0.27] against [0, 0.05] read
+    as a weak refutation of a clear one.
+    """
+    if verdict == "reproduced":
+        return True
+    return verdict == "not reproduced" and (block.kind != "significance"
+                                            or bool(ev.significant))
 
 
 @check("effect_within_seed_variation")

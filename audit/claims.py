@@ -256,6 +256,10 @@ class SignificanceBlock(_BlockBase):
     margin: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = Field(
         None, description="Equivalence margin (metric units) that 'not significant' must be "
         "shown within by TOST; without it 'not significant' is inconclusive.")
+    min_difference: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = Field(
+        None, description="With 'significant': the smallest difference (metric units) the "
+        "claim cares about, at which the test's power and the seeds it needs are computed; "
+        "without it a difference not found says nothing of the power the test had.")
 
     # A margin with `expect: significant` was ignored silently: the test of a difference
     # has no margin, only "no difference" is shown within one; a direction is what a found
@@ -267,6 +271,14 @@ class SignificanceBlock(_BlockBase):
         if value is not None and expect == "significant":
             raise _spec_error("no 'margin' with expect: significant (an equivalence margin "
                               "is for expect: not significant)", value)
+        return value
+
+    @field_validator("min_difference")
+    @classmethod
+    def _minimum_for_a_difference(cls, value: Any, info: ValidationInfo) -> Any:
+        if value is not None and info.data.get("expect") == "not significant":
+            raise _spec_error("no 'min_difference' with expect: not significant (its "
+                              "'margin' is the difference that matters there)", value)
         return value
 
     @field_validator("direction")

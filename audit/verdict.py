@@ -1181,8 +1181,10 @@ def evaluate_significance(
         ev.update(_equivalence_power(None if margin is None else float(margin), [a, b],
                                      min(nx, ny), block.alpha, len(maps)))
     else:
-        ev.update(_shift_power(None if margin is None else float(margin), "the margin",
-                               [a, b], nx, ny, block.alpha, len(maps), block.alternative))
+        minimum = block.min_difference
+        ev.update(_shift_power(None if minimum is None else float(minimum),
+                               "the stated minimum difference", [a, b], nx, ny, block.alpha,
+                               len(maps), block.alternative))
     items = _map_items(a, "mean") + _map_items(b, "mean")
     # "No difference" with a margin is an equivalence band around 0: shown as the band.
     band, tolerance = None, None

@@ -135,15 +135,36 @@ metric: score
 difference: absolute
 expect: {{value: 0.3, tolerance: {{absolute: 0.5}}, reason: r}}
 """, contains="seeds per map are needed"),
-    Case("underpowered", "open-loop A* at slip 0.1 'fails' (band [0, 0.05]) at 15 seeds",
+    Case("underpowered", "replanning's success in [0.99, 1] at slip 0.1, 15 seeds: open",
          GRID, True, f"""
+kind: value
+seeds: 15
+conditions: {{m: {_SLIP % ("replan", 0.1)}}}
+condition: m
+metric: success
+expect: {{range: [0.99, 1.0], reason: r}}
+""", contains="effect of interest"),
+    Case("underpowered", "a 0.3 effect at 4 seeds 'significant': not found", SYNTH, True, f"""
+kind: significance
+seeds: 4
+conditions:
+  a: {_cond("synth_learner", "mean: 0.3")}
+  b: {_cond("synth_learner")}
+a: a
+b: b
+metric: score
+expect: significant
+min_difference: 0.3
+""", contains="the stated minimum difference 0.3"),
+    Case("underpowered", "open-loop A* at slip 0.1 'fails' (band [0, 0.05]): refuted by its "
+         "interval", GRID, False, f"""
 kind: value
 seeds: 15
 conditions: {{m: {_SLIP % ("plan_once", 0.1)}}}
 condition: m
 metric: success
 expect: {{range: [0.0, 0.05], reason: r}}
-""", contains="effect of interest"),
+"""),
     Case("underpowered", "'not significant' with a margin (a small effect is expected)", SYNTH,
          False, f"""
 kind: significance

@@ -423,6 +423,12 @@
   expect: "no 'margin' with expect: significant"
   category: model
   defect: an equivalence margin on a claim of a difference (was ignored silently)
+- file: min-difference-with-not-significant.yaml
+  line: 15
+  field: min_difference
+  expect: "no 'min_difference' with expect: not significant"
+  category: model
+  defect: a minimum difference of interest on a claim of no difference (its margin is that)
 - file: direction-with-not-significant.yaml
   line: 15
   field: direction
