@@ -847,9 +847,8 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
     ev = _base_evidence([sample])
     ev.update({"aggregate": estimate, "ci": ci.as_list(), "ci_method": ci.method,
                **_resampling(ci),
-               "exact": exact, "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
+               "exact": exact, **_band_test(exact),
                "p_outside": None if exact else p_outside(estimate, ci, band),
-               "alpha_outside": ALPHA_OUTSIDE,
                "sd": _spread([sample])})
     if not exact:
         # A success rate is decided by its Wilson interval: the binomial's power, exactly.
@@ -962,10 +961,9 @@ def evaluate_comparison(
     ev.update({"aggregate": estimate, "ci": ci.as_list(), "ci_method": ci.method,
                **_resampling(ci),
                "exact": exact, "difference": diff, "per": block.per, "require": block.require,
-               "band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
+               **_band_test(exact),
                "p_outside": None if exact or block.require != "aggregate"
-               else p_outside(estimate, ci, band), "alpha_outside": ALPHA_OUTSIDE,
-               "seeds_needed": None})
+               else p_outside(estimate, ci, band), "seeds_needed": None})
     if block.require == "every" and not exact:
         # The items' Holm-adjusted p, where adjusted: the raw smallest item p of a part that
         # survived Holm within it is below alpha / k, so Holm across the parts could never
@@ -987,6 +985,18 @@ def evaluate_comparison(
     # units): pooling their runs weighted a baseline of 20 runs ten times one of 2.
     ev["mean_baseline"] = float(np.mean([np.mean(b.pooled()) for b in baselines]))
     return _outcome(verdict, estimate, published, band, tol, ev, items, reason)
+
+
+def _band_test(exact: bool) -> dict[str, Any]:
+    """Return the evidence naming the band's test: none for an exact value, which is compared.
+
+    An exact value beside "band test: TOST at alpha = 0.025 per side" named a test that was
+    not run (found from outside).
+    """
+    if exact:
+        return {"band_test": None, "alpha_outside": None}
+    return {"band_test": f"TOST at alpha = {TOST_ALPHA:g} per side",
+            "alpha_outside": ALPHA_OUTSIDE}
 
 
 def _value_space(sample: CellSample) -> tuple[float, float]:
@@ -1275,6 +1285,9 @@ def evaluate_sensitivity(
     estimate, interval, exact = _ci([*x.values, *y.values], statistic, rng, how=how,
                                     fixed=fixed, binary=x.binary and y.binary, band=(-m, m),
                                     samples=(x, y))
+    # Cut to the values a difference of the two aggregates can take, as a comparison's is:
+    # [0.77, 1.20] for two success rates (found from outside).
+    interval = _clipped(interval, _difference_space([x, y], how, "absolute"))
     lo, hi = interval.low, interval.high
     if not (math.isfinite(lo) and math.isfinite(hi)):
         band = [-m, m]

@@ -143,6 +143,22 @@ def test_comparison_zero_baseline_is_an_evaluation_error() -> None:
                                     np.random.default_rng(0))
 
 
+def test_an_exact_value_names_no_band_test() -> None:
+    # Found from outside: "exact value (deterministic solver)" beside "band test: TOST at
+    # alpha = 0.025 per side; alpha of that test 0.05", a test that was not run.
+    b = _block("value", condition="m", metric="x", expect=EXPECT)
+    exact = verdict.evaluate_value(b, _sample("m", [[10.4]], True), np.random.default_rng(0))
+    assert exact.evidence.band_test is None and exact.evidence.alpha_outside is None
+    noisy = verdict.evaluate_value(b, _sample("m", [np.linspace(9.8, 10.2, 10)]),
+                                   np.random.default_rng(0))
+    assert noisy.evidence.band_test.startswith("TOST") and noisy.evidence.alpha_outside
+    c = _block("comparison", method="m", baseline="b", metric="x", difference="absolute",
+               expect={"value": 1.0, "tolerance": {"absolute": 0.5}, "reason": "r"})
+    out = verdict.evaluate_comparison(c, _sample("m", [[2.0]], True),
+                                      [_sample("b", [[1.0]], True)], np.random.default_rng(0))
+    assert out.evidence.band_test is None and out.evidence.alpha_outside is None
+
+
 def test_a_difference_of_rates_has_its_interval_inside_minus_one_one() -> None:
     # Found from outside: 10/10 against 0/10 had the interval [0.74, 1.26], so a band
     # [0.5, 1] could never hold it (inconclusive, "28 seeds give 80 % power").
@@ -153,6 +169,20 @@ def test_a_difference_of_rates_has_its_interval_inside_minus_one_one() -> None:
     out = verdict.evaluate_comparison(b, m, [base], np.random.default_rng(0))
     lo, hi = out.evidence.ci
     assert 0.5 < lo < hi == 1.0 and out.verdict == REPRODUCED
+    assert "cut to [-1, 1]" in out.evidence.ci_method
+
+
+def test_a_sensitivity_difference_of_rates_is_cut_to_minus_one_one() -> None:
+    # Found from outside: success 1.0 against 0.0 under two slips read [0.77, 1.20].
+    b = _block("sensitivity", condition="c", parameter="slip", settings=[0.0, 0.3],
+               metric="x", min_difference=0.3, direction="greater")
+    x = CellSample("x", False, ["map 1", "map 2"], [np.ones(6), np.r_[np.ones(5), 0.0]],
+                   kind="binary")
+    y = CellSample("y", False, ["map 1", "map 2"], [np.zeros(6), np.r_[np.zeros(5), 1.0]],
+                   kind="binary")
+    out = verdict.evaluate_sensitivity(b, x, y, np.random.default_rng(0))
+    lo, hi = out.evidence.ci
+    assert 0.3 < lo < hi <= 1.0 and out.verdict == REPRODUCED
     assert "cut to [-1, 1]" in out.evidence.ci_method
 
 
