@@ -139,3 +139,17 @@ def test_astar_under_slip_bad_inputs(kwargs: dict, field: str) -> None:
 def test_optimistic_replanning_bad_inputs(kwargs: dict, field: str) -> None:
     with pytest.raises(ValueError, match=rf"'{field}' must .* \(got "):
         optimistic_replanning(MAPS[0], **kwargs)
+
+
+def test_the_executions_unstated_values_are_listed_choices() -> None:
+    # Found from outside: the 20 trials per run and the 4 x cells step cap of an execution
+    # decided replanning's success at slip 1 (steps 400, success 0) yet the report's
+    # "Unstated choices in force" named neither.
+    from audit import plugins
+
+    listed = {c.name: c for c in plugins.choices("gridworld")}
+    assert listed["trials"].value == 20 and listed["trials"].solvers == ("astar_under_slip",)
+    assert "4 × cells" == listed["astar_under_slip.max_steps"].value
+    grid = load_map(1)
+    capped = astar_under_slip(grid, slip=1.0, strategy="replan", seed=0, trials=2)
+    assert capped.steps == 4 * grid.obstacles.size

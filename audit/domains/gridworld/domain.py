@@ -87,6 +87,21 @@ CHOICES: tuple[Choice, ...] = (
         ("every_step",),
     ),
     Choice(
+        "trials",
+        20,
+        "Unstated (the [Re] paper, §7.4, reports success rates under slip): 20 executions "
+        "per run make a run's success a fraction in steps of 5 %; the seeds of a claim "
+        "average over runs, and the interval is that of a clustered proportion.",
+        solvers=("astar_under_slip",),
+    ),
+    Choice(
+        "astar_under_slip.max_steps",
+        "4 × cells",
+        "Unstated: an execution under slip stops after 4 × rows × cols steps (400 on a "
+        "10×10 map) and counts as a failure, the horizon every grid-world solver shares "
+        "(policy iteration's greedy path, Q-learning's episode cap, the DQN's).",
+    ),
+    Choice(
         "tie_break",
         "low_h",
         "Unpublished A* tie-breaking: among equal f, the node nearer the goal first, then "
