@@ -373,7 +373,17 @@ def choices(domain: str) -> list[Choice]:
     so a value other than the parameter's default, or an alternative the parameter does not
     accept, is the plugin's mistake, reported in one line before anything runs.
     """
-    declared = list(get_domain(domain).choices())
+    hook = get_domain(domain).choices
+    try:
+        given = hook()
+    except Exception as exc:  # plugin code: one line naming the hook (it was exit 3)
+        raise PluginError(f"domain {domain!r}: choices() must return its choices (got "
+                          f"{described(exc)}, raised by it: a defect of the plugin)") from exc
+    declared = list(given) if isinstance(given, list | tuple) else None
+    odd = [c for c in declared or () if not isinstance(c, Choice)]
+    if declared is None or odd:
+        raise PluginError(f"domain {domain!r}: choices() must return a list of Choice (got "
+                          f"{show(odd[0] if odd else given)})")
     infos = _solvers_of(domain)
     for choice in declared:
         problem = _choice_problem(choice, domain, infos)

@@ -689,6 +689,13 @@ _sound_instances: contextvars.ContextVar[dict[tuple[str, str], str] | None] = (
     contextvars.ContextVar("audit_sound_instances", default=None))
 
 
+def _problem_pairs(problems: Any) -> bool:
+    """Return whether a domain's `check_instance` answer is a list of (expected, got) texts."""
+    return isinstance(problems, list | tuple) and all(
+        isinstance(p, list | tuple) and len(p) == 2 and all(isinstance(t, str) for t in p)
+        for p in problems)
+
+
 def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | None:
     """Check one instance spec: the domain's cheap bounds first, then loading it.
 
@@ -708,6 +715,11 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | 
         err(path, f"an instance spec {domain.name} can check",
             f"{described(exc)} (raised by the domain's check_instance, which must return its "
             "problems: a defect of the plugin)")
+        return
+    if not _problem_pairs(problems):  # it was exit 3, "not enough values to unpack"
+        err(path, f"an instance spec {domain.name} can check",
+            f"{show(problems)} from the domain's check_instance, which must return a list of "
+            "(expected, got) text pairs: a defect of the plugin")
         return
     for expected, got in problems:
         err(path, expected, got)

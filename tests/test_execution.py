@@ -149,7 +149,7 @@ def test_the_executions_unstated_values_are_listed_choices() -> None:
 
     listed = {c.name: c for c in plugins.choices("gridworld")}
     assert listed["trials"].value == 20 and listed["trials"].solvers == ("astar_under_slip",)
-    assert "4 × cells" == listed["astar_under_slip.max_steps"].value
+    assert listed["astar_under_slip.max_steps"].value == "4 × cells"
     grid = load_map(1)
     capped = astar_under_slip(grid, slip=1.0, strategy="replan", seed=0, trials=2)
     assert capped.steps == 4 * grid.obstacles.size

@@ -368,6 +368,28 @@ def test_a_choice_its_solver_does_not_declare_so_is_refused_in_one_line(
     assert str(exc.value) == message
 
 
+def _raising() -> list[registry.Choice]:
+    raise RuntimeError("choices bug")
+
+
+@pytest.mark.parametrize("hook, message", [
+    (_raising, "domain 'choicetest': choices() must return its choices (got RuntimeError: "
+               "choices bug, raised by it: a defect of the plugin)"),
+    (lambda: None, "domain 'choicetest': choices() must return a list of Choice (got None)"),
+    (lambda: ["epsilon"], "domain 'choicetest': choices() must return a list of Choice "
+                          "(got 'epsilon')"),
+])
+def test_a_choices_hook_that_breaks_its_contract_is_one_line(hook, message, choice_domain
+                                                             ) -> None:
+    # Found from outside: a choices() that raised was exit 3, "internal error:
+    # RuntimeError: choices bug", naming neither the domain nor the hook.
+    choice_domain()
+    registry.register_domain(dataclasses.replace(registry.get_domain("choicetest"), choices=hook))
+    with pytest.raises(PluginError) as exc:
+        plugins.choices("choicetest")
+    assert str(exc.value) == message
+
+
 def test_a_choice_is_judged_only_against_the_solvers_it_sets(choice_domain) -> None:
     declared = [
         registry.Choice("epsilon", 0.1, "r", (0.05, 0.3), solvers=("choice_eps",)),

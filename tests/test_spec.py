@@ -379,6 +379,26 @@ def test_a_failing_instance_check_is_reported_not_raised(write_claim) -> None:
     assert "raised by the domain's check_instance" in line and "defect of the plugin" in line
 
 
+@pytest.mark.parametrize("answer", ["oops", [("only one",)], [(1, 2)], None])
+def test_an_instance_check_of_the_wrong_shape_is_reported_not_raised(write_claim,
+                                                                     answer) -> None:
+    # Found from outside: a check_instance returning "oops" was exit 3, "not enough values
+    # to unpack (expected 2, got 1)", naming neither the hook nor the plugin.
+    from audit import registry
+
+    registry.register_domain(registry.DomainInfo("oddcheck", lambda s: s, lambda m: "d", str,
+                                                 check_instance=lambda spec_: answer))
+    registry.register_solver(registry.SolverInfo(
+        "odd_check", lambda m, *, seed=None: {"score": 1.0}, "oddcheck", True,
+        metrics=("score",)), replace=True)
+    try:
+        (line,) = _errors(write_claim(VALUE_CLAIM.replace("toy_const", "odd_check")))
+    finally:
+        registry.unregister("odd_check")
+    assert "conditions.m.maps[0]" in line and "check_instance" in line
+    assert "(expected, got) text pairs" in line and "defect of the plugin" in line
+
+
 def test_a_load_map_that_breaks_its_contract_is_named(write_claim) -> None:
     from audit import registry
 
