@@ -375,8 +375,8 @@ def _checked_svg(text: str) -> str:
     """Return SVG text a figure function returned, or raise FigureError if it is not SVG."""
     svg = text.strip()
     if not (svg.startswith("<svg") and svg.endswith("</svg>")):
-        raise FigureError(f"a figure function must return a Figure or an <svg> element "
-                          f"(got {svg[:40]!r})")
+        raise FigureError(f"a figure function must return a matplotlib Figure, an <svg> "
+                          f"element or None (got {svg[:40]!r})")
     return svg
 
 
@@ -394,6 +394,13 @@ def render(figure: FigureInput, *, label: str = "", fn: Callable[..., Any] | Non
         fig = fn(figure)
     if fig is None or isinstance(fig, str):
         return None if fig is None else _checked_svg(fig)
+    from matplotlib.figure import Figure
+
+    if not isinstance(fig, Figure):
+        # An int read "AttributeError: 'int' object has no attribute 'savefig'" (found from
+        # outside): say what the function must return.
+        raise FigureError(f"a figure function must return a matplotlib Figure, an <svg> "
+                          f"element or None (got {type(fig).__name__})")
     try:
         return to_svg(fig, label=label or figure.kind)
     finally:

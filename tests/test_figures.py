@@ -251,8 +251,8 @@ def test_a_failing_figure_is_an_error_in_its_place_and_the_others_go_on(
         ("broken", None, "RuntimeError: cannot draw <this>"),
         ("refuses", None, "nothing to draw here"),
         ("nothing", None, "figure 'nothing' returned no figure"),
-        ("html", None, "a figure function must return a Figure or an <svg> element "
-                       "(got '<html>no</html>')"),
+        ("html", None, "a figure function must return a matplotlib Figure, an <svg> "
+                       "element or None (got '<html>no</html>')"),
     ]
     assert requested[4].svg.startswith("<svg") and requested[4].error is None
 
@@ -376,6 +376,10 @@ def test_render_accepts_svg_text_and_a_figure(routes_input):
                                                                           label="r")
     text = '<svg xmlns="http://www.w3.org/2000/svg"/>'[:-2] + "></svg>"
     assert render(routes_input, fn=lambda f: "  " + text + "\n") == text
+    # Found from outside: an int read "'int' object has no attribute 'savefig'".
+    with pytest.raises(FigureError, match=r"must return a matplotlib Figure, an <svg> "
+                                          r"element or None \(got int\)"):
+        render(routes_input, fn=lambda f: 3)
 
 
 def test_an_unknown_kind_is_an_error_naming_the_known_ones(write_claim, header, probe,

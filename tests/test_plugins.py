@@ -719,3 +719,18 @@ def test_a_real_cluster_gives_the_local_numbers_and_names_a_missing_plugin(
     here = _verify(toy, tmp_path / "here", tmp_path, env)
     assert shipped.returncode == here.returncode, shipped.stderr
     assert _numbers(tmp_path / "shipped") == _numbers(tmp_path / "here")
+
+
+def test_the_builtin_domains_use_only_the_public_api_of_the_core() -> None:
+    # Found from outside: the scaling figure imported audit.cache.canonical_json, which no
+    # document offers a plugin; a built-in domain is a plugin like a third party's.
+    public = {"audit.plugins", "audit.figures", "audit.drawing", "audit.stats"}
+    used: dict[str, set[str]] = {}
+    for path in (Path(__file__).parents[1] / "audit" / "domains").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([node.module] if isinstance(node, ast.ImportFrom) and node.module
+                     else [a.name for a in node.names] if isinstance(node, ast.Import) else [])
+            for name in names:
+                if name.startswith("audit.") and not name.startswith("audit.domains"):
+                    used.setdefault(name, set()).add(path.name)
+    assert {m: files for m, files in used.items() if m not in public} == {}

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
+import json
 import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from audit.cache import canonical_json
 from audit.domains.gridworld.figures.common import (
     GRIDLINE,
     PALETTE,
@@ -44,18 +44,23 @@ METRIC_LABELS = {
 _DEFAULT_METRICS = ("expanded", "sweeps", "visits", "seconds")
 
 
+def _text(value: Any) -> str:
+    """Return a parameter value as canonical JSON text, to compare values of any type."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"))
+
+
 def _by_solver(runs: list[Drawn]) -> list[Series]:
     """Return one series per solver, split by any parameter that varies among its runs."""
     varying: dict[str, set[str]] = {}
     for s in dict.fromkeys(d.condition.solver for d in runs):
         ps = [d.condition.params for d in runs if d.condition.solver == s]
         keys = set().union(*ps)
-        varying[s] = {k for k in keys if len({canonical_json(p.get(k)) for p in ps}) > 1}
+        varying[s] = {k for k in keys if len({_text(p.get(k)) for p in ps}) > 1}
     groups: dict[str, Series] = {}
     for d in runs:
         solver, params = d.condition.solver, d.condition.params
         extra = {k: params.get(k) for k in sorted(varying[solver])}
-        key = solver + canonical_json(extra)
+        key = solver + _text(extra)
         if key not in groups:
             label = solver_label(solver, params)
             rest = {k: v for k, v in extra.items()

@@ -20,7 +20,7 @@ from audit.domains.gridworld.solvers.declarations import (
     turns_rescorer,
     with_effort,
 )
-from audit.params import Param
+from audit.plugins import Param
 
 __all__ = ["ASTAR", "ASTAR_METRICS", "ASTAR_PARAMS", "SOLVERS", "run_astar"]
 

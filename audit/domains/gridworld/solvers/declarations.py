@@ -15,8 +15,7 @@ from typing import Any
 from audit.domains.gridworld.maps import GridMap
 from audit.domains.gridworld.metrics import TURN_DEFINITIONS, path_turns
 from audit.domains.gridworld.model import COLLISIONS, CORNER_RULES, TURN_PENALTY_MODES, Rules
-from audit.params import Metric, Param, check_params
-from audit.plugins import SolverInfo
+from audit.plugins import Metric, Param, SolverInfo, check_params
 
 __all__ = [
     "ACTIONS",

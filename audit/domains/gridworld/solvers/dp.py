@@ -19,7 +19,7 @@ from audit.domains.gridworld.solvers.declarations import (
     turns_rescorer,
     with_effort,
 )
-from audit.params import Metric, Param
+from audit.plugins import Metric, Param
 
 __all__ = ["DEFAULT_THETA", "DP_METRICS", "PI_METRICS", "PI_PARAMS", "POLICY_ITERATION",
            "SOLVERS", "VALUE_ITERATION", "VI_PARAMS", "run_policy_iteration",

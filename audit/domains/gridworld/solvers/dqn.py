@@ -23,7 +23,7 @@ from audit.domains.gridworld.solvers.declarations import (
     turns_rescorer,
     with_effort,
 )
-from audit.params import Metric, Param
+from audit.plugins import Metric, Param
 
 __all__ = ["DQN", "DQN_METRICS", "DQN_PARAMS", "DQN_SECONDS_PER_EPISODE", "SOLVERS", "run_dqn"]
 

@@ -20,7 +20,7 @@ from audit.domains.gridworld.solvers.declarations import (
     effort,
     with_effort,
 )
-from audit.params import Metric, Param
+from audit.plugins import Metric, Param
 
 __all__ = ["ASTAR_UNDER_SLIP", "OPTIMISTIC_REPLANNING", "REPLAN_METRICS", "REPLAN_PARAMS",
            "SLIP_METRICS", "SLIP_PARAMS", "SOLVERS", "run_astar_under_slip",

@@ -32,7 +32,7 @@ from audit.domains.gridworld.solvers.declarations import (
     turns_rescorer,
     with_effort,
 )
-from audit.params import Metric, Param
+from audit.plugins import Metric, Param
 
 __all__ = ["QL_DEFAULTS", "QL_HYPER", "QL_METRICS", "QL_PARAMS", "QL_SECONDS_PER_EPISODE",
            "Q_LEARNING", "SOLVERS", "batch_q_learning", "run_q_learning"]

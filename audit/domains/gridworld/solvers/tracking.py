@@ -16,7 +16,7 @@ from audit.domains.gridworld.solvers.declarations import (
 )
 from audit.domains.gridworld.solvers.dp import run_policy_iteration
 from audit.domains.gridworld.trackingconfig import TrackingConfig
-from audit.params import Metric, Param
+from audit.plugins import Metric, Param
 
 __all__ = ["SOLVERS", "TRACKING", "TRACKING_METRICS", "TRACKING_PARAMS", "run_tracking"]
 
