@@ -245,3 +245,12 @@ def test_a_random_map_is_drawn_once_per_process_per_argument_set() -> None:
     assert a is b and not a.obstacles.flags.writeable
     c = GridMap.random(30, 0.25, 8)
     assert c is not a and not np.array_equal(c.obstacles, a.obstacles)
+
+
+def test_two_inline_maps_have_two_labels() -> None:
+    # Found from outside: both were "ascii", so items ("ascii vs astar8" twice), reasons
+    # and runs.csv's instance column could not tell them apart.
+    a, b = {"ascii": "S..\n..G"}, {"ascii": "S.#\n..G"}
+    assert map_label(a) != map_label(b)
+    assert map_label(a) == f"ascii {resolve_map(a).digest()[:6]}"
+    assert map_label({"ascii": "S..\n..G\n"}) == map_label(a)  # the same map, the same name

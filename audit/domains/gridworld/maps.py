@@ -408,6 +408,13 @@ def map_label(spec: Any) -> str:
             return f"random {body.get('size')} d{body.get('density')} s{body.get('seed')}"
         if kind == "scaled" and isinstance(body, dict):
             return f"map {body.get('map')}@{body.get('size')}"
+        if kind == "ascii":
+            # Two inline maps were both "ascii": items, reasons and runs.csv could not tell
+            # them apart (found from outside). The content's digest names each one.
+            try:
+                return f"ascii {resolve_map(spec).digest()[:6]}"
+            except ValueError:
+                return kind
         return kind
     return str(spec)
 
