@@ -201,6 +201,14 @@ _Loader.add_constructor("tag:yaml.org,2002:map", _construct_map)
 _Loader.add_constructor("tag:yaml.org,2002:seq", _construct_seq)
 _Loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 _Loader.add_constructor(None, _reject_undefined)
+# YAML 1.1 (PyYAML) wants a decimal point and a signed exponent, so `1e-9`, `1E9` and
+# `-2e+3` would be strings; YAML 1.2 reads them as floats, as do `--param theta=1e-9` and
+# the report's choices table that users copy from. Added on `_Loader` only (PyYAML copies
+# the resolver table into the subclass), never on yaml's own classes; quoted stays text.
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
 for _tag in ("binary", "timestamp", "set", "omap", "pairs"):
     _Loader.add_constructor(f"tag:yaml.org,2002:{_tag}", _reject_undefined)
 if _CParser is not None:

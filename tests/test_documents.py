@@ -89,3 +89,26 @@ def test_the_c_parser_refuses_what_the_python_one_does_in_its_words(text: str) -
     with pytest.raises(SpecError) as fast:
         documents.parse_yaml(text, "x.yaml")
     assert str(fast.value) == str(slow.value) and fast.value.line == slow.value.line
+
+
+# --------------------------------------------------------------------------- scalars
+
+@pytest.mark.parametrize(("text", "value"), [
+    ("1e-9", 1e-9), ("1E9", 1e9), ("1e9", 1e9), ("-2e+3", -2e3), ("+2e3", 2e3),
+    (".5e-3", 0.5e-3), ("1.5e-3", 1.5e-3), ("1.e5", 1e5), ("1.0e9", 1e9),
+    ("0.001", 0.001), ("3", 3), ("'1e-9'", "1e-9"), ('"1E9"', "1E9"),
+    ("e9", "e9"), ("1e", "1e"), ("1e-", "1e-"), ("1e9x", "1e9x"), ("1_0e3", "1_0e3"),
+])
+@pytest.mark.parametrize("fast", [True, False], ids=["c-parser", "python"])
+def test_scientific_notation_reads_as_yaml_1_2_does(text: str, value: object,
+                                                   fast: bool) -> None:
+    # PyYAML (YAML 1.1) read `1e-9` as text, refusing `theta: 1e-9` that --param accepts.
+    source = f"a: 1\nb: {text}\n"
+    raw = documents.parse_yaml(source) if fast else documents._parse_slowly(source, "x.yaml")
+    assert raw["b"] == value and type(raw["b"]) is type(value)
+    assert raw.key_lines == {"a": 1, "b": 2}
+
+
+def test_scientific_notation_is_not_added_to_yamls_own_loaders() -> None:
+    assert yaml.safe_load("a: 1e-9") == {"a": "1e-9"}
+    assert yaml.load("a: 1e-9", Loader=yaml.CSafeLoader) == {"a": "1e-9"}

@@ -590,3 +590,41 @@ def test_a_selection_names_each_pattern_that_matches_no_claim() -> None:
     # An exclusion that leaves out none of the included claims is still no typo.
     assert spec.load_selection([TOY], ["toy-value-*", "!consistency"]).unmatched == []
     assert spec.load_selection([TOY]).unmatched == []
+
+
+@pytest.mark.parametrize("theta", ["1e-9", "1E-9", "1.0e-9", ".1e-8"])
+def test_a_threshold_in_scientific_notation_validates(write_claim, theta: str) -> None:
+    # Found from outside: `theta: 1e-9`, as the report's choices table prints it and as
+    # `--param theta=1e-9` takes it, was refused as the text '1e-9' (YAML 1.1).
+    path = write_claim(f"""
+        id: k-theta
+        title: t
+        source: {{paper: p, location: l}}
+        statement: s
+        kind: value
+        conditions:
+          pi: {{solver: policy_iteration, maps: [1], params: {{theta: {theta}}}}}
+        condition: pi
+        metric: sweeps
+        expect: {{range: [0, 10000], reason: r}}
+        """)
+    (claim,) = spec.load_claims([path])
+    assert claim.spec.conditions["pi"].params["theta"] == pytest.approx(1e-9)
+
+
+def test_a_quoted_threshold_in_scientific_notation_stays_text(write_claim) -> None:
+    path = write_claim("""
+        id: k-theta
+        title: t
+        source: {paper: p, location: l}
+        statement: s
+        kind: value
+        conditions:
+          pi: {solver: policy_iteration, maps: [1], params: {theta: '1e-9'}}
+        condition: pi
+        metric: sweeps
+        expect: {range: [0, 10000], reason: r}
+        """)
+    (line,) = _errors(path)
+    assert line.endswith(":7: conditions.pi.params.theta: expected a number in (0, inf), "
+                         "got '1e-9'")
