@@ -830,10 +830,17 @@ def _solve_params(info: Any, items: list[str]) -> dict[str, Any]:
     """Parse `--param KEY=VALUE` items by the solver's declaration; refuse a bad one."""
     names = [p.name for p in info.params]
     params: dict[str, Any] = {}
+    given: dict[str, str] = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key:
             raise UsageError(f"'--param' must be KEY=VALUE (got {show(item)})")
+        if key in given:
+            # The last one silently winning hides a typo or a pasted line; a claim file
+            # refuses a duplicate key the same way.
+            raise UsageError(f"'--param {key}' must be given once "
+                             f"(got {show(given[key])} and {show(item)})")
+        given[key] = item
         declared = info.param(key)
         if declared is None:
             raise UsageError(f"'--param' must name a parameter of {info.name}: "
@@ -852,7 +859,7 @@ def solve(
     map_spec: Annotated[str, typer.Option(
         "--map", metavar="SPEC", help="A map spec: 1, or a YAML mapping.")],
     param: Annotated[list[str] | None, typer.Option("--param", "-p", metavar="NAME=VALUE",
-                     help="KEY=VALUE solver parameter (repeatable).")] = None,
+                     help="KEY=VALUE solver parameter (repeatable, each KEY once).")] = None,
     seed: Annotated[int | None, typer.Option(
         "--seed", metavar="N", help="Seed index of a stochastic solver, as in a claim: "
         "0 to 999 (default 0).")] = None,

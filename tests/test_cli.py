@@ -288,6 +288,17 @@ def test_solve_refuses_a_bad_parameter_in_one_line(solver, param, needle, capsys
     assert len(line) < 200  # a user's long value is shortened (audit.messages.show)
 
 
+@pytest.mark.parametrize("second", ["actions=8", "actions=4"])
+def test_solve_refuses_a_parameter_given_twice(second: str, capsys) -> None:
+    # Found from outside: `--param actions=4 --param actions=8` silently ran with 8.
+    argv = ["solve", "astar", "--map", "1", "--param", "actions=4", "--param", second]
+    assert cli.main(argv) == ExitCode.USAGE
+    captured = capsys.readouterr()
+    (line,) = captured.err.splitlines()
+    assert "'--param actions' must be given once" in line and captured.out == ""
+    assert f"(got 'actions=4' and {second!r})" in line and "Traceback" not in captured.err
+
+
 def test_solve_refuses_values_valid_alone_but_not_together(capsys) -> None:
     argv = ["solve", "q_learning", "--map", "1", "--param", "episodes=2",
             "--param", "epsilon_start=0.5", "--param", "epsilon_min=0.9"]
