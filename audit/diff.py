@@ -89,7 +89,10 @@ def format_changes(changes: Sequence[ClaimChange], *, fmt: Literal["text", "md"]
     """Return the changes as a plain-text or GitHub-flavoured Markdown table."""
     regressions = sum(c.regressed for c in changes)
     if not changes:
-        return f"no claim changed between {old_name} and {new_name}\n"
+        # Name what was compared: a claim's inputs, band or interval may have changed, and
+        # "no claim changed" read as nothing did.
+        return (f"no claim's verdict, as-expected status or observed value changed "
+                f"between {old_name} and {new_name}\n")
     header = ("claim", "change", f"verdict ({old_name})", f"verdict ({new_name})",
               f"observed ({old_name})", f"observed ({new_name})")
     rows = [(c.id, c.status, _verdict(c.old_verdict, c.old_as_expected),

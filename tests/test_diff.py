@@ -39,7 +39,11 @@ def _write(path: Path, data: dict[str, Any]) -> Path:
 def test_identical_results_have_no_change() -> None:
     r = _results(_claim("a"), _claim("b", "not reproduced", True, 3.0))
     assert compare(r, r) == []
-    assert "no claim changed" in format_changes([])
+    # Found from outside: "no claim changed" read as nothing changed, while claims'
+    # inputs and intervals had; the message names the three things diff compares.
+    assert format_changes([], old_name="a", new_name="b") == (
+        "no claim's verdict, as-expected status or observed value changed between a and b\n")
+    assert "no claim changed" not in format_changes([], fmt="md")
 
 
 @pytest.mark.parametrize(
@@ -148,3 +152,15 @@ def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     assert "| b | regressed |" in capsys.readouterr().out
     assert cli.main(["diff", str(old), str(tmp_path / "missing")]) == ExitCode.USAGE
     assert cli.main(["diff", str(old), str(same), "--format", "html"]) == ExitCode.USAGE
+
+
+def test_a_change_outside_verdict_status_and_observed_is_not_called_no_change(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # Found from outside: claims whose bands moved printed "no claim changed"; diff
+    # compares three things only, and its message now says which.
+    old = _write(tmp_path / "old.json", _doc({**_claim("a"), "band": [0.0, 1.0]}))
+    new = _write(tmp_path / "new.json", _doc({**_claim("a"), "band": [0.0, 2.0]}))
+    assert cli.main(["diff", str(old), str(new)]) == ExitCode.OK
+    out = capsys.readouterr().out
+    assert out == (f"no claim's verdict, as-expected status or observed value changed "
+                   f"between {old} and {new}\n")
