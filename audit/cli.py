@@ -213,11 +213,11 @@ def _write_outputs(results: Results, runs: Any, out: Path,
 
     `figures` are the figure stage's rendered figures by claim id.
     """
-    from audit.report import REPORT_FILES, write_report
+    from audit.report import REPORT_FILES, STATISTICS_FILE, write_report
     from audit.report.output import publish
 
     publish(out, lambda staging: write_report(results, runs, staging, figures=figures),
-            owned=(*REPORT_FILES, "figures"))
+            owned=(*REPORT_FILES, STATISTICS_FILE, "figures"))
 
 
 _STYLE = {"reproduced": "green", "not reproduced": "red", "inconclusive": "yellow",

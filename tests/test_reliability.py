@@ -28,6 +28,7 @@ from audit import claims as claim_model
 from audit import cli, documents, engine, execution, registry, spec
 from audit.cache import Cache, CacheWarning
 from audit.errors import ExitCode, PluginError, SpecErrors, UnknownNameError
+from audit.report import REPORT_FILES, STATISTICS_FILE
 from audit.results import CacheStats, ClaimResult
 
 TOY = Path(__file__).parent / "data" / "toy_claims"
@@ -616,10 +617,15 @@ if _output is not None and hasattr(_output, "_exchange"):
 """
 
 
-@pytest.mark.parametrize("k", [2, 5, 6], ids=["mid-files", "last-file", "after-the-swap"])
+# The files a verify writes into its staging folder: the report's and the calibration page.
+_WRITTEN = len(REPORT_FILES) + 1
+
+
+@pytest.mark.parametrize("k", [2, _WRITTEN, _WRITTEN + 1],
+                         ids=["mid-files", "last-file", "after-the-swap"])
 def test_a_sigkill_mid_publish_leaves_one_whole_report_and_the_next_run_cleans_up(
         tmp_path: Path, audit_env, k: int) -> None:
-    # Five files are written, then swapped in; before, each was moved in on its own, so a
+    # The files are written, then swapped in; before, each was moved in on its own, so a
     # kill after the first move left a mixed report and a `.reports.partial-*` folder for ever.
     out, pub = tmp_path / "pub" / "reports", tmp_path / "pub"
     old_claim, new_claim = tmp_path / "race-one.yaml", tmp_path / "race-two.yaml"
@@ -643,7 +649,8 @@ def test_a_sigkill_mid_publish_leaves_one_whole_report_and_the_next_run_cleans_u
     assert mark.exists(), proc.communicate()
     proc.kill()
     proc.communicate(timeout=30)
-    assert _assert_whole(out, {"race-one", "race-two"}) == ("race-two" if k == 6 else "race-one")
+    assert _assert_whole(out, {"race-one", "race-two"}) == (
+        "race-two" if k > _WRITTEN else "race-one")
     assert (out / ".gitkeep").exists()
     # The next writer removes what the killed one left and publishes whole.
     assert cli.main(["verify", str(new_claim), *args]) == ExitCode.OK
@@ -661,8 +668,8 @@ def test_the_default_reports_folder_keeps_its_tracked_gitkeep(
     claim.write_text(_value("race-one", RACE, 12.5))
     for _ in range(2):
         assert cli.main(["verify", "claims", "-j", "1"]) == ExitCode.OK
-    assert sorted(p.name for p in (tmp_path / "reports").iterdir()) == [
-        ".gitkeep", "index.html", "junit.xml", "report.md", "results.json", "runs.csv"]
+    assert sorted(p.name for p in (tmp_path / "reports").iterdir()) == sorted(
+        [".gitkeep", *REPORT_FILES, STATISTICS_FILE])
     assert _leftovers(tmp_path, "reports") == []
 
 

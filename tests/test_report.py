@@ -854,27 +854,44 @@ def test_the_header_says_how_many_calibration_cells_meet_their_target() -> None:
     assert "coverage 94.2 % on average (81.7–100 % across cells)" in item.value
 
 
-def test_the_statistics_link_resolves_wherever_the_report_is_written(tmp_path) -> None:
-    # Found from outside: "../docs/statistics.md" was broken for a report outside reports/.
-    from audit.report.viewmodels import _header
+def _calibrated(doc: str = "docs/statistics.md") -> Results:
     from audit.results import Calibration
 
-    results = dataclasses.replace(R(load_results()), calibration=Calibration(
+    return dataclasses.replace(R(load_results()), calibration=Calibration(
         false_positives=0.051, coverage=0.942, cells=71, cells_met=62, reps=2000,
-        command="python -m benchmarks.calibration --write", doc="docs/statistics.md"))
+        command="python -m benchmarks.calibration --write", doc=doc))
+
+
+def test_the_report_carries_its_statistics_document_and_links_it_beside_itself(
+        tmp_path) -> None:
+    # Found from outside: "../docs/statistics.md" was broken for a report outside reports/,
+    # then file:///work/main/docs/statistics.md for one in a pull-request comment or on
+    # another machine. The report folder now holds the document: it goes where the report goes.
     doc = Path(__file__).resolve().parent.parent / "docs" / "statistics.md"
-    inside = Path(__file__).resolve().parent.parent / "reports"
-    (item,) = [m for m in _header(results, out_dir=inside).meta if m.label == "Statistics"]
-    assert item.href == "../docs/statistics.md" and (inside / item.href).resolve() == doc
-    # Found from outside again: outside the checkout a relative path back into it
-    # (../../../work/main/docs/...) broke when the report moved; the file URI does not.
-    (item,) = [m for m in _header(results, out_dir=tmp_path / "a" / "b").meta
+    (item,) = [m for m in build_report(_calibrated(), load_runs()).header.meta
                if m.label == "Statistics"]
-    assert item.href == doc.as_uri()
-    missing = dataclasses.replace(results, calibration=dataclasses.replace(
-        results.calibration, doc="docs/no-such-page.md"))
-    (item,) = [m for m in _header(missing, out_dir=tmp_path).meta if m.label == "Statistics"]
+    assert item.href == "statistics.md"
+    out = tmp_path / "a" / "b"
+    paths = write_report(_calibrated(), load_runs(), out)
+    assert [p.name for p in paths] == [*REPORT_FILES, "statistics.md"]
+    assert (out / "statistics.md").read_bytes() == doc.read_bytes()
+    page = (out / "index.html").read_text("utf-8")
+    markdown = (out / "report.md").read_text("utf-8")
+    assert '<a href="statistics.md">calibrated:' in page and "](statistics.md)" in markdown
+    assert "file:" not in page and "file:" not in markdown
+
+
+@pytest.mark.parametrize("doc", ["docs/no-such-page.md", "README.md", "../../etc/passwd",
+                                 "/etc/passwd", "docs"])
+def test_a_calibration_document_not_in_the_docs_is_neither_copied_nor_linked(
+        tmp_path, doc: str) -> None:
+    # results.json names the document: a report copies only a page of audit's own docs/.
+    (item,) = [m for m in build_report(_calibrated(doc), load_runs()).header.meta
+               if m.label == "Statistics"]
     assert item.href == ""
+    paths = write_report(_calibrated(doc), load_runs(), tmp_path)
+    assert [p.name for p in paths] == list(REPORT_FILES)
+    assert not (tmp_path / "statistics.md").exists()
 
 
 def test_an_undecided_significance_test_says_why_in_every_report(write_claim, header,

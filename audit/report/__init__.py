@@ -18,7 +18,7 @@ from audit.report.jsonreport import FORMAT_VERSION, render_json
 from audit.report.junit import render_junit
 from audit.report.markdown import render_markdown
 from audit.report.output import write_atomic
-from audit.report.viewmodels import ReportVM, build_report
+from audit.report.viewmodels import STATISTICS_FILE, ReportVM, build_report, calibration_document
 from audit.table import RunsTable, as_table
 
 if TYPE_CHECKING:
@@ -28,6 +28,7 @@ if TYPE_CHECKING:
 __all__ = [
     "FORMAT_VERSION",
     "REPORT_FILES",
+    "STATISTICS_FILE",
     "ReportVM",
     "build_report",
     "write_atomic",
@@ -45,16 +46,21 @@ def write_report(results: Results, runs: RunsTable, out_dir: Path, *,
     `on_figures`); without it the report has no figures. `runs` may also be a pandas
     DataFrame of the same columns (read with its dtypes). Everything is rendered in memory
     before the first file is touched, and each file is replaced atomically, so a render
-    that fails (or is interrupted) leaves the previous report as it was.
+    that fails (or is interrupted) leaves the previous report as it was. The statistics'
+    calibration page, where audit's docs/ has it, is written beside the pages that link it
+    (STATISTICS_FILE), so the folder is whole wherever it goes.
     """
     out_dir = Path(out_dir)
     runs = as_table(runs)
-    vm = build_report(results, runs, figures=figures, out_dir=out_dir)
-    rendered = {
+    vm = build_report(results, runs, figures=figures)
+    rendered: dict[str, str | bytes] = {
         "results.json": render_json(results),
         "runs.csv": render_csv(runs),
         "junit.xml": render_junit(vm, results),
         "report.md": render_markdown(vm),
         "index.html": render_html(vm),
     }
-    return [write_atomic(out_dir / name, rendered[name]) for name in REPORT_FILES]
+    doc = calibration_document(results)
+    if doc is not None:
+        rendered[STATISTICS_FILE] = doc.read_bytes()
+    return [write_atomic(out_dir / name, content) for name, content in rendered.items()]

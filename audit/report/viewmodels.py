@@ -15,7 +15,6 @@ import base64
 import json
 import math
 import numbers
-import os
 import re
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -43,6 +42,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "FINDING_LABELS",
+    "STATISTICS_FILE",
     "VERDICTS",
     "Badge",
     "ChoiceVM",
@@ -60,6 +60,7 @@ __all__ = [
     "VerdictCountVM",
     "badge_for",
     "build_report",
+    "calibration_document",
     "claim_why",
     "fmt_band",
     "fmt_ci",
@@ -581,26 +582,27 @@ def _seed_text(seeds: Seeds) -> str:
             f"(default {_default_text(seeds.default)})")
 
 
-def _doc_href(doc: str, out_dir: Path | None) -> str:
-    """Return the link from a report in `out_dir` to a project document ("" if none).
+STATISTICS_FILE = "statistics.md"
 
-    The documents live beside the package in a source checkout: a report written inside
-    that checkout (`reports/` gives ../docs/...) links relatively, so the link holds
-    wherever the checkout goes. A report written elsewhere links to the document's
-    absolute file URI (a relative path back into the checkout, ../../../work/..., broke
-    as soon as the report moved). An installed package without the documents gets no
-    link; the header's title still names the document and the command.
+
+def calibration_document(results: Results) -> Path | None:
+    """Return the calibration page a report of `results` carries as STATISTICS_FILE, or None.
+
+    The page is copied into the report folder and linked relatively, so the link holds
+    wherever the folder goes (a link into the checkout, relative or a file URI, broke in a
+    pull-request comment and on any other machine). Only a page of audit's own docs/ is
+    taken: results.json names it, and a report must not copy an arbitrary file. An installed
+    package without the documents carries none and links none; the header's title still
+    names the document and the command.
     """
-    root = Path(__file__).resolve().parents[2]
-    target = root / doc
-    if not target.is_file():
-        return ""
-    if out_dir is None:
-        return f"../{doc}"
-    out = Path(out_dir).resolve()
-    if not out.is_relative_to(root):
-        return target.as_uri()
-    return Path(os.path.relpath(target, out)).as_posix()
+    calib = results.calibration
+    if calib is None or calib.false_positives is None:
+        return None
+    docs = Path(__file__).resolve().parents[2] / "docs"
+    target = (docs.parent / (calib.doc or "docs/statistics.md")).resolve()
+    if not target.is_relative_to(docs) or not target.is_file():
+        return None
+    return target
 
 
 def _set_by_text(ids: Sequence[str]) -> str:
@@ -617,7 +619,7 @@ def _plural_count(n: int, noun: str) -> str:
     return f"{fmt_num(n)} {noun if n == 1 else plural}"
 
 
-def _header(results: Results, damaged: int = 0, out_dir: Path | None = None) -> HeaderVM:
+def _header(results: Results, damaged: int = 0) -> HeaderVM:
     env = results.environment
     seed_text = _seed_text(results.seeds)
     commit = str(env.git_commit or "—")
@@ -654,7 +656,7 @@ def _header(results: Results, damaged: int = 0, out_dir: Path | None = None) -> 
             title=f"{calib.cells_met} of {calib.cells} cells meet their target "
                   f"over at least {calib.reps} replicates each ({calib.command}; the table: "
                   f"{calib.doc or 'docs/statistics.md'} of audit's source)",
-            href=_doc_href(calib.doc or "docs/statistics.md", out_dir)),)
+            href=STATISTICS_FILE if calibration_document(results) else ""),)
     packages = tuple(sorted((str(k), str(v)) for k, v in env.packages.items()))
     return HeaderVM(
         papers=tuple(str(p) for p in results.papers),
@@ -1233,13 +1235,11 @@ def _summary(results: Results, claims: Sequence[ClaimVM], damaged: int = 0,
 
 
 def build_report(results: Results, runs: RunsTable | None, *,
-                 figures: Mapping[str, Sequence[RenderedFigure]] | None = None,
-                 out_dir: Path | None = None) -> ReportVM:
+                 figures: Mapping[str, Sequence[RenderedFigure]] | None = None) -> ReportVM:
     """Build the report's view-models from the typed results, the runs table and figures.
 
     `figures` is the figure stage's claim id -> rendered figures (`audit.figures.draw`);
-    a claim it does not name has none. Nothing is drawn here. `out_dir`, where the report
-    goes, makes its links to the project's documents relative to it.
+    a claim it does not name has none. Nothing is drawn here.
     """
     anchors = _Anchors()
     claims: list[ClaimVM] = []
@@ -1281,7 +1281,7 @@ def build_report(results: Results, runs: RunsTable | None, *,
         for ch in results.choices
     )
     return ReportVM(
-        header=_header(results, damaged, out_dir),
+        header=_header(results, damaged),
         summary=_summary(results, claims, damaged, _compared_text(results)),
         claims=tuple(claims),
         choices=choices,
