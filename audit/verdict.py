@@ -1123,6 +1123,12 @@ def evaluate_significance(
     elif block.expect == "significant":
         verdict = REPRODUCED if significant and direction_ok else NOT_REPRODUCED
         reason = f"{p_text} {'<' if significant else '>='} alpha = {block.alpha}"
+        pooled = np.concatenate([*xs, *ys])
+        if not significant and np.ptp(pooled) == 0:
+            # The p of 1 says nothing the runs do not: say what they are (found from outside:
+            # 32 runs at 0 read as a test that looked and found nothing).
+            reason += (f": every run of both conditions is {float(pooled[0]):.6g}, no "
+                       "difference to find")
         if significant and not direction_ok:
             caveat = f"but the difference {res.statistic:.4g} is not {block.direction}"
             reason += f", {caveat}"

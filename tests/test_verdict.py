@@ -432,6 +432,20 @@ def test_significance_direction() -> None:
     assert out.evidence.caveat == "but the difference 10 is not less"
 
 
+def test_a_test_on_runs_that_all_agree_says_so() -> None:
+    # Found from outside: 32 Q-learning runs all at success 0 read "p = 1 >= alpha", as if
+    # the test had looked and found nothing.
+    b = _block("significance", a="a", b="b", metric="x", expect="significant")
+    zeros = CellSample("a", False, ["map 1", "map 2"], [np.zeros(8), np.zeros(8)],
+                       kind="binary")
+    other = CellSample("b", False, ["map 1", "map 2"], [np.zeros(8), np.zeros(8)],
+                       kind="binary")
+    out = verdict.evaluate_significance(b, zeros, other,
+                                        np.random.default_rng(0))
+    assert out.verdict == NOT_REPRODUCED
+    assert out.reason.endswith("every run of both conditions is 0, no difference to find")
+
+
 def test_sensitivity_directions() -> None:
     b = _block("sensitivity", condition="m", parameter="p", settings=[1, 2], min_difference=0.5,
                metric="x")
