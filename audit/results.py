@@ -294,7 +294,10 @@ class Evidence(Record):
     statistic_name: str | None = None
     strata: int | None = None
     p_value: float | None = None
-    p_kind: str | None = None  # permutation | mid-p
+    p_kind: str | None = None  # which test's p: permutation | mid-p | the larger of two | Welch's
+    p_permutation: float | None = None  # the permutation test's p, where one was run
+    p_welch: float | None = None  # Welch's t-test's p, where one was run
+    welch_df: float | None = None  # its Welch-Satterthwaite degrees of freedom
     p_mc_se: float | None = None
     p_interval: Pair | None = None  # p's Monte-Carlo interval at p_level
     p_level: float | None = None

@@ -22,6 +22,7 @@ __all__ = [
     "GrowthFit",
     "Interval",
     "PermutationResult",
+    "WelchResult",
     "adjust_pvalues",
     "aggregate",
     "bootstrap_ci",
@@ -50,6 +51,7 @@ __all__ = [
     "stratified_permutation_test",
     "stratified_proportion_interval",
     "stratified_tost",
+    "stratified_welch_test",
     "stratum_weights",
     "studentized_interval",
     "tost_power",
@@ -128,6 +130,7 @@ class PermutationResult:
     alternative: str
     mid_p: bool = False  # True when ties with the observed statistic counted one half
     strata: int = 1  # strata permuted within
+    studentised: bool = False  # True when the permuted statistic was D over its standard error
 
     @property
     def mc_se(self) -> float:
@@ -597,10 +600,17 @@ def stratified_permutation_test(
     permutations: int = 20_000,
     rng: np.random.Generator,
     mid_p: bool = False,
+    studentise: bool = False,
 ) -> PermutationResult:
     """Test a common shift of x over y, permuting within each stratum; xs[s]: (n1_s,).
 
-    The statistic is the weighted sum of per-stratum mean differences (`stratum_weights`).
+    The statistic is the weighted sum D of per-stratum mean differences (`stratum_weights`);
+    `studentise=True` permutes D over its Welch standard error instead, T = D / sqrt(sum_s
+    w_s^2 (s2_x/n_x + s2_y/n_y)), recomputed on every resample (the studentised permutation
+    test, Janssen 1997; Chung & Romano 2013): exact where the runs are exchangeable, as D's
+    test is, and valid in large samples where only the means are equal, which D's test is
+    not when a stratum's arms differ in size (4 seeds at sd 3 against 30 at sd 1, equal
+    means: D's test rejected 31 % at alpha 0.05; T's 11 %). `statistic` is D either way.
     Each resample permutes every stratum's pooled values independently (one
     `Generator.permuted` over a (batch, n_s) array per stratum). With one stratum this is
     `permutation_test` (the same statistic up to its weight 1, the same p). With
@@ -615,6 +625,9 @@ def stratified_permutation_test(
     _check_test_args(alternative, permutations, rng)
     if sum(x.size for x in xa) < 2 or sum(y.size for y in ya) < 2:
         raise ValueError("'xs' and 'ys' must hold two or more values each")
+    if studentise and all(x.size >= 2 and y.size >= 2 for x, y in zip(xa, ya, strict=True)):
+        # (A stratum's arm with one run has no variance to studentise by: D is permuted.)
+        return _studentised_test(xa, ya, alternative, int(permutations), rng, mid_p)
     if len(xa) == 1 and not mid_p:
         res = permutation_test(xa[0], ya[0], alternative=alternative,
                                permutations=permutations, rng=rng)
@@ -671,6 +684,102 @@ def _enumerate_null(xs: list[np.ndarray], ys: list[np.ndarray], w: np.ndarray) -
     for part in per_stratum[1:]:
         null = (null[:, None] + part[None, :]).ravel()
     return null
+
+
+def _studentised_test(
+    xa: list[np.ndarray], ya: list[np.ndarray], alternative: str, permutations: int,
+    rng: np.random.Generator, mid_p: bool,
+) -> PermutationResult:
+    """Run `stratified_permutation_test(..., studentise=True)`: strata of 2+ runs per arm."""
+    w = stratum_weights(xa, ya)
+    effect = float(sum(wi * (x.mean() - y.mean()) for wi, x, y in zip(w, xa, ya, strict=True)))
+    pieces = [_arm_moments(np.concatenate([x, y])[None, :], x.size) for x, y in zip(xa, ya,
+                                                                                   strict=True)]
+    observed = float(_statistic(pieces, w)[0])
+    n_max = math.prod(math.comb(x.size + y.size, x.size) for x, y in zip(xa, ya, strict=True))
+    if n_max <= permutations:
+        null = _enumerate_studentised(xa, ya, w)
+        total, exact, plus = null.size, True, 0
+    else:
+        null_parts = []
+        rows = max(1, _BATCH_ELEMENTS // sum(x.size + y.size for x, y in zip(xa, ya,
+                                                                               strict=True)))
+        done = 0
+        while done < permutations:
+            b = min(rows, permutations - done)
+            parts = []
+            for x, y in zip(xa, ya, strict=True):
+                d = np.tile(np.concatenate([x, y]), (b, 1))
+                rng.permuted(d, axis=1, out=d)
+                parts.append(_arm_moments(d, x.size))
+            null_parts.append(_statistic(parts, w))
+            done += b
+        null = np.concatenate(null_parts)
+        total, exact, plus = permutations, False, 1  # the observed arrangement counts once
+    # A tolerance for numerically distinct but theoretically equal statistics (scipy's).
+    gamma = (abs(np.finfo(float).eps * 100 * observed) if math.isfinite(observed) else 0.0) \
+        + 1e-12
+    with np.errstate(invalid="ignore"):
+        less = np.count_nonzero(null < observed - gamma)
+        greater = np.count_nonzero(null > observed + gamma)
+    equal = null.size - less - greater
+    tie = 0.5 if mid_p else 1.0
+    p_less = (less + tie * (equal + plus)) / (total + plus)
+    p_greater = (greater + tie * (equal + plus)) / (total + plus)
+    p = {"less": p_less, "greater": p_greater, "two-sided": 2 * min(p_less, p_greater)}[alternative]
+    return PermutationResult(effect, float(min(max(p, 0.0), 1.0)), n_max if exact else total,
+                             exact, alternative, mid_p=mid_p, strata=len(xa),
+                             studentised=True)
+
+
+def _arm_moments(d: np.ndarray, n1: int) -> tuple[np.ndarray, ...]:
+    """Return (mean_x, mean_y, var_x / n_x, var_y / n_y) of each row's split at n1; d: (b, n)."""
+    n2 = d.shape[1] - n1
+    x, y = d[:, :n1], d[:, n1:]
+    mx, my = x.mean(axis=1), y.mean(axis=1)
+    vx = ((x - mx[:, None]) ** 2).sum(axis=1) / (n1 - 1) / n1
+    vy = ((y - my[:, None]) ** 2).sum(axis=1) / (n2 - 1) / n2
+    return mx, my, vx, vy
+
+
+def _statistic(parts: Sequence[tuple[np.ndarray, ...]], w: np.ndarray) -> np.ndarray:
+    """Return D over its Welch standard error from each stratum's arm moments; (b,).
+
+    A resample whose arms are constant in every stratum has no spread: its T is +-inf by
+    the sign of D (0 where D is 0), so a perfectly separated arrangement is the most extreme.
+    """
+    diff = sum(wi * (mx - my) for wi, (mx, my, _, _) in zip(w, parts, strict=True))
+    var = sum(wi * wi * (vx + vy) for wi, (_, _, vx, vy) in zip(w, parts, strict=True))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = diff / np.sqrt(var)
+    return np.where(var > 0, t, np.where(diff != 0, np.copysign(np.inf, diff), 0.0))
+
+
+def _enumerate_studentised(xs: list[np.ndarray], ys: list[np.ndarray], w: np.ndarray
+                           ) -> np.ndarray:
+    """Return the statistic of every within-stratum partition (their product); (prod C,)."""
+    from itertools import combinations
+
+    per_stratum = []
+    for x, y in zip(xs, ys, strict=True):
+        data = np.concatenate([x, y])
+        n, n1 = data.size, x.size
+        chosen = np.array(list(combinations(range(n), n1)), dtype=np.intp)  # (C, n1)
+        rest = np.ones((chosen.shape[0], n), dtype=bool)
+        rest[np.arange(chosen.shape[0])[:, None], chosen] = False
+        order = np.concatenate([chosen, np.nonzero(rest)[1].reshape(-1, n - n1)], axis=1)
+        per_stratum.append(_arm_moments(data[order], n1))
+    # Every combination of the strata's partitions: broadcast each stratum's moments along
+    # its own axis, then flatten.
+    k = len(per_stratum)
+    grids = []
+    for h, moments in enumerate(per_stratum):
+        shape = [1] * k
+        shape[h] = -1
+        grids.append(tuple(m.reshape(shape) for m in moments))
+    full = [tuple(np.broadcast_to(m, [p[0].size for p in per_stratum]).ravel() for m in g)
+            for g in grids]
+    return _statistic(full, w)
 
 
 # --------------------------------------------------------------------------- intervals
@@ -1001,6 +1110,61 @@ def stratified_tost(xs: Sequence[Any], ys: Sequence[Any], margin: float, *,
     p_upp = float(sps.t.cdf((est - margin) / se, df))
     p = max(p_low, p_upp)
     return EquivalenceResult(float(est), p, float(margin), float(df), p < alpha, alpha)
+
+
+@dataclass(frozen=True)
+class WelchResult:
+    """Outcome of a stratified Welch t-test of a common shift."""
+
+    statistic: float  # the weighted shift, as the permutation test's
+    p_value: float
+    df: float  # Welch-Satterthwaite degrees of freedom (inf: no sampling variance)
+    alternative: str
+
+
+def stratified_welch_test(xs: Sequence[Any], ys: Sequence[Any], *,
+                          alternative: str = "two-sided", fixed_x: bool = False,
+                          fixed_y: bool = False) -> WelchResult:
+    """Test a common shift of x over y by Welch's t over strata; xs[s]: (n1_s,).
+
+    The shift is `stratified_permutation_test`'s weighted sum of per-stratum mean
+    differences; its variance sums w^2 s^2/n over the cells, its degrees of freedom are
+    Welch-Satterthwaite's. With one stratum this is `scipy.stats.ttest_ind(x, y,
+    equal_var=False)` (tested). `fixed_x` / `fixed_y`: that side is deterministic, its values
+    known without sampling error (variance 0), so the test is the other side's one-sample t
+    against them. Without any variance, a shift of 0 has p 1 and any other p 0.
+    """
+    from scipy import stats as sps
+
+    if alternative not in ("two-sided", "greater", "less"):
+        raise ValueError(f"'alternative' must be 'two-sided', 'greater' or 'less' (got "
+                         f"{alternative!r})")
+    xa, ya = _strata(xs, "xs"), _strata(ys, "ys")
+    if len(xa) != len(ya):
+        raise ValueError(f"'ys' must have one stratum per stratum of 'xs' (got {len(ya)} "
+                         f"for {len(xa)})")
+    w = stratum_weights(xa, ya)
+    est, terms, dfs = 0.0, [], []
+    for wi, x, y in zip(w, xa, ya, strict=True):
+        est += wi * (x.mean() - y.mean())
+        for c, fixed in ((x, fixed_x), (y, fixed_y)):
+            if fixed:
+                continue
+            if c.size < 2:
+                raise ValueError("'xs' and 'ys' must hold two or more values per stratum "
+                                 "on a side that is not fixed")
+            terms.append(wi * wi * float(np.var(c, ddof=1)) / c.size)
+            dfs.append(c.size - 1)
+    var = float(sum(terms))
+    if var == 0:
+        p = {"two-sided": float(est == 0), "greater": float(est <= 0),
+             "less": float(est >= 0)}[alternative]
+        return WelchResult(float(est), p, math.inf, alternative)
+    df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
+    t = est / math.sqrt(var)
+    p = {"two-sided": 2 * float(sps.t.sf(abs(t), df)), "greater": float(sps.t.sf(t, df)),
+         "less": float(sps.t.cdf(t, df))}[alternative]
+    return WelchResult(float(est), min(p, 1.0), float(df), alternative)
 
 
 def tost_power(n: int, margin: float, sd: float, *, alpha: float = 0.025, shift: float = 0.0,

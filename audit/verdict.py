@@ -1046,15 +1046,49 @@ def _strata_of(a: CellSample, b: CellSample) -> tuple[list[str], list[np.ndarray
     return maps, [a_by_map[m] for m in maps], [b_by_map[m] for m in maps]
 
 
+# Which test decides a significance block (`_difference_test`), as the evidence names it.
+_P_KINDS = {"permutation": "permutation",
+            "both": "the larger of a studentised permutation test's and Welch's t-test's",
+            "welch": "Welch's t-test against the deterministic condition's values"}
+_P_NOTES = {"permutation": "", "both": " (the larger of the studentised permutation test's "
+            "and Welch's)", "welch": " (Welch's t against the deterministic condition)"}
+
+
+def _difference_test(a: CellSample, b: CellSample, xs: Sequence[np.ndarray],
+                     ys: Sequence[np.ndarray]) -> str:
+    """Return the test of a difference that holds its level on these samples.
+
+    "permutation": the stratified permutation test of the weighted difference, exact where
+    the runs of a map are exchangeable, valid where only the means are equal when each map's
+    arms have equal sizes (and a 0/1 metric with equal rates is exchangeable). "both": a map's
+    arms differ in size and the metric is not 0/1, where that test held no level (4 seeds at
+    sd 3 against 30 at sd 1, equal means: 31 % at alpha 0.05, found from outside): p is the
+    larger of the studentised permutation test's (valid in large samples, 10 % there) and
+    Welch's (4 %, but 7 % on 5 lognormal runs against 15), so it holds where either does
+    (3.8 % and 2.6 %; power 0.29 against 0.31 at a 0.4 sd shift, 5 against 15 seeds on 4
+    maps). "welch": one side is deterministic, a known value per map, not a draw to permute
+    (the permutation test found a 1 sd shift 11 % of the time at 10 seeds on 2 maps; Welch's
+    one-sample t 99 %).
+    """
+    if a.deterministic != b.deterministic:
+        return "welch"
+    if a.deterministic or (a.binary and b.binary):
+        return "permutation"
+    if any(x.size != y.size for x, y in zip(xs, ys, strict=True)):
+        return "both"
+    return "permutation"
+
+
 def _settle_p(
     xs: list[np.ndarray], ys: list[np.ndarray], block: Any, rng: np.random.Generator,
-    max_permutations: int, mid_p: bool,
+    max_permutations: int, mid_p: bool, studentise: bool = False,
 ) -> tuple[stats.PermutationResult, list[int]]:
     """Run the stratified test, raising the permutations while p's interval straddles alpha."""
     n = block.permutations
     tried = [n]
     res = stats.stratified_permutation_test(xs, ys, alternative=block.alternative,
-                                            permutations=n, rng=rng, mid_p=mid_p)
+                                            permutations=n, rng=rng, mid_p=mid_p,
+                                            studentise=studentise)
     while not res.exact:
         lo, hi = res.mc_interval(P_LEVEL)
         if not (lo < block.alpha <= hi) or n >= max_permutations:
@@ -1062,7 +1096,8 @@ def _settle_p(
         n = min(n * 5, max_permutations)
         tried.append(n)
         res = stats.stratified_permutation_test(xs, ys, alternative=block.alternative,
-                                                permutations=n, rng=rng, mid_p=mid_p)
+                                                permutations=n, rng=rng, mid_p=mid_p,
+                                                studentise=studentise)
     return res, tried
 
 
@@ -1084,17 +1119,31 @@ def evaluate_significance(
             f"'a' and 'b' must each have two or more runs (got {nx} and {ny})"
         )
     mid_p = a.discrete or b.discrete
-    res, tried = _settle_p(xs, ys, block, rng, max(max_permutations, block.permutations),
-                           mid_p)
+    test = _difference_test(a, b, xs, ys)
+    welch = None
+    if test != "permutation":
+        welch = stats.stratified_welch_test(xs, ys, alternative=block.alternative,
+                                            fixed_x=a.deterministic, fixed_y=b.deterministic)
+    if test == "welch":
+        res = stats.PermutationResult(welch.statistic, welch.p_value, 0, True,
+                                      block.alternative, strata=len(xs))
+        tried: list[int] = []
+        p_value, mid_p = welch.p_value, False
+    else:
+        res, tried = _settle_p(xs, ys, block, rng, max(max_permutations, block.permutations),
+                               mid_p, studentise=test == "both")
+        p_value = res.p_value if welch is None else max(res.p_value, welch.p_value)
     lo, hi = res.mc_interval(P_LEVEL)
-    significant = res.p_value < block.alpha
-    unstable = not res.exact and lo < block.alpha <= hi
+    significant = p_value < block.alpha
+    # The permutations' Monte-Carlo error matters only where Welch's p does not settle it.
+    unstable = (not res.exact and lo < block.alpha <= hi
+                and (welch is None or welch.p_value < block.alpha))
     direction_ok = (block.direction is None
                     or (block.direction == "greater" and res.statistic > 0)
                     or (block.direction == "less" and res.statistic < 0))
     margin = getattr(block, "margin", None)
     equivalence = None
-    p_text = f"p = {res.p_value:.4g}{' (mid-p)' if mid_p else ''}"
+    p_text = f"p = {p_value:.4g}{_P_NOTES[test] if not mid_p else ' (mid-p)'}"
     not_below = f"{p_text} >= alpha = {block.alpha}"
     caveat = ""  # why the p-value did not decide the claim, shown beside it in the report
     # The smallest p any data could give: the observed arrangement of the runs alone (half
@@ -1105,7 +1154,7 @@ def evaluate_significance(
     partitions = min(math.prod(math.comb(x.size + y.size, x.size)
                                for x, y in zip(xs, ys, strict=True)), 10 ** 12)
     factor = (2.0 if block.alternative == "two-sided" else 1.0) * (0.5 if mid_p else 1.0)
-    floor = factor / partitions
+    floor = factor / partitions if test != "welch" else 0.0  # a t-test has no smallest p
     if unstable:
         verdict = INCONCLUSIVE
         caveat = (f"its {int(P_LEVEL * 100)} % Monte-Carlo interval [{lo:.4g}, {hi:.4g}] "
@@ -1170,16 +1219,20 @@ def evaluate_significance(
         "statistic": res.statistic,
         "statistic_name": "weighted sum over maps of mean(a) - mean(b)" if res.strata > 1
         else "mean(a) - mean(b)", "strata": res.strata,
-        "p_value": res.p_value, "p_kind": "mid-p" if mid_p else "permutation",
+        "p_value": p_value, "p_kind": "mid-p" if mid_p else _P_KINDS[test],
+        "p_permutation": None if test == "welch" else res.p_value,
+        "p_welch": None if welch is None else welch.p_value,
+        "welch_df": None if welch is None or not math.isfinite(welch.df) else welch.df,
         "p_mc_se": res.mc_se, "p_interval": [lo, hi],
-        "p_level": P_LEVEL, "permutations": res.permutations, "permutations_tried": tried,
+        "p_level": P_LEVEL, "permutations": None if test == "welch" else res.permutations,
+        "permutations_tried": tried or None,
         "exact_test": res.exact, "alpha": block.alpha, "alternative": block.alternative,
         "unstable_p": unstable, "significant": significant, "caveat": caveat or None,
         "aggregate": res.statistic, "mean_a": float(np.mean(np.concatenate(xs))),
         "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": None,
         "sd": _spread([a, b]),
         # Only a 'not significant' claim is sunk by a (false) significant result.
-        "p_outside": res.p_value if block.expect == "not significant" else None,
+        "p_outside": p_value if block.expect == "not significant" else None,
         "alpha_outside": block.alpha,
     })
     ci = _difference_interval(xs, ys, a, b)

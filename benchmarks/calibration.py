@@ -68,18 +68,19 @@ def _load_map(spec_: Any) -> dict[str, Any]:
 
 def _calib(map_obj: dict[str, Any], *, seed: int | None, dist: str = "normal",
            shift: float = 0.0, map_effect: float = 0.0, rep: int = 0, arm: str = "a",
-           ps: list[float] | None = None) -> dict[str, float]:
+           ps: list[float] | None = None, sd: float = 1.0) -> dict[str, float]:
     """Return one synthetic run's value: normal, lognormal, exponential, gamma or Bernoulli.
 
     Seeded as documented. `rep` and `arm` only name the run (replicate, condition): two
     conditions that are the same run identity would be the same runs, as in `audit verify`.
-    `ps` gives each map's success rate (else BERNOULLI_P).
+    `ps` gives each map's success rate (else BERNOULLI_P). `sd` scales a normal run's spread
+    and is a parameter only where a cell gives it (the other cells' run seeds stay theirs).
     """
     rng = np.random.default_rng(seed)
     i = map_obj["id"] - 1
     location = shift + map_effect * MAP_OFFSETS[i]
     if dist == "normal":
-        return {"score": float(rng.normal(location, 1.0))}
+        return {"score": float(rng.normal(location, sd))}
     if dist == "lognormal":
         return {"score": float(rng.lognormal(location, 1.0))}
     if dist == "exponential":
@@ -186,6 +187,34 @@ def _significance(dist: str, seeds: int, maps: int, effect: float, shift: float 
     return one
 
 
+def _unequal(dist: str, arms: tuple[tuple[int, float], tuple[int, float]], maps: int,
+             shift: float = 0.0) -> Callable[[int], bool]:
+    """A significance claim whose arms differ in seeds (and a normal run's sd): (seeds, sd) each.
+
+    `arms[1]` with 0 seeds is a deterministic condition at the first arm's true mean per map.
+    """
+    block = _block("significance", a="a", b="b", expect="significant",
+                   permutations=PERMUTATIONS)
+    (seeds_a, sd_a), (seeds_b, sd_b) = arms
+
+    def params(sd: float) -> dict[str, Any]:
+        return {"sd": sd} if sd != 1.0 else {}
+
+    def one(rep: int) -> bool:
+        a = _sample("calib_continuous", "a", maps, seeds_a, dist=dist, map_effect=1.0,
+                    shift=shift, rep=rep, **params(sd_a))
+        if seeds_b:
+            b = _sample("calib_continuous", "b", maps, seeds_b, dist=dist, map_effect=1.0,
+                        rep=rep, arm="b", **params(sd_b))
+        else:
+            means = [MAP_OFFSETS[i] if dist == "normal" else math.exp(MAP_OFFSETS[i])
+                     for i in range(maps)]  # normal: the location; gamma: exp(location)
+            b = verdict.CellSample("b", True, [f"map {m}" for m in range(1, maps + 1)],
+                                   [np.array([v]) for v in means])
+        return bool(verdict.evaluate_block(block, {"a": a, "b": b}).evidence.significant)
+    return one
+
+
 def _rates(rep: int, maps: int) -> list[float]:
     """Return a replicate's per-map success rates, uniform on [0.05, 0.95]."""
     return [float(p) for p in np.random.default_rng([rep, 14]).uniform(0.05, 0.95, maps)]
@@ -268,6 +297,23 @@ def cells(quick: bool = False) -> Iterator[Cell]:
                            f"{', map effects' if effect else ''}", target, bounds,
                            _significance(dist, seeds, maps, effect))
     if not quick:
+        # Arms of different sizes, where the permutation test of the difference alone held no
+        # level under unequal spreads (31 % in the first cell, found from outside); exactness
+        # needs exchangeable runs, so the target is the level held (<= 6 %), not 4-6 %.
+        for dist, arms, maps, text in (
+                ("normal", ((4, 3.0), (30, 1.0)), 2, "normal, 4 seeds (sd 3) against 30 (sd 1)"),
+                ("normal", ((5, 2.0), (15, 1.0)), 2, "normal, 5 seeds (sd 2) against 15 (sd 1)"),
+                ("normal", ((4, 1.0), (30, 3.0)), 2, "normal, 4 seeds (sd 1) against 30 (sd 3)"),
+                ("normal", ((5, 1.0), (15, 1.0)), 2, "normal, 5 seeds against 15"),
+                ("lognormal", ((5, 1.0), (15, 1.0)), 1, "lognormal, 5 seeds against 15"),
+                ("normal", ((10, 1.0), (0, 0.0)), 2,
+                 "normal, 10 seeds against a deterministic condition at their mean"),
+                ("gamma", ((10, 1.0), (0, 0.0)), 2,
+                 "gamma (skewness 1), 10 seeds against a deterministic condition at their "
+                 "mean")):
+            yield Cell("false positives, arms of different sizes (significance, alpha 0.05)",
+                       f"{text} x {maps} map{'s' * (maps > 1)}, map effects", "<= 6 %",
+                       (None, 0.06), _unequal(dist, arms, maps))
         for pooled in (False, True):
             yield Cell("power at a stated effect (0.4 sd, 10 seeds x 4 maps, map effects)",
                        "pooled (before)" if pooled else "stratified (now)", "stratified > pooled",

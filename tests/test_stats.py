@@ -622,3 +622,89 @@ def test_median_interval_is_interpolated_to_the_level(n: int) -> None:
 def test_median_interval_at_five_is_the_range_with_its_coverage() -> None:
     ci = stats.median_interval(np.array([3.0, 1.0, 2.0, 5.0, 4.0]))
     assert ci.as_list() == [1.0, 5.0] and "0.938" in ci.method
+
+
+# ------------------------------------------------- unequal arms, unequal spreads (helper-41)
+
+def _welch_t(x, y, axis=-1):
+    from scipy.stats import ttest_ind
+
+    return ttest_ind(x, y, equal_var=False, axis=axis).statistic
+
+
+@pytest.mark.parametrize("alternative", ["two-sided", "greater", "less"])
+def test_the_stratified_welch_test_of_one_stratum_is_scipys(alternative) -> None:
+    from scipy.stats import ttest_1samp, ttest_ind
+
+    rng = np.random.default_rng(21)
+    x, y = rng.normal(0.3, 2.0, 7), rng.normal(0.0, 1.0, 19)
+    ours = stats.stratified_welch_test([x], [y], alternative=alternative)
+    ref = ttest_ind(x, y, equal_var=False, alternative=alternative)
+    assert ours.p_value == pytest.approx(ref.pvalue, rel=1e-12)
+    assert ours.statistic == pytest.approx(x.mean() - y.mean())
+    # A deterministic side is a known value: the other side's one-sample t against it.
+    fixed = stats.stratified_welch_test([x], [np.array([0.1])], alternative=alternative,
+                                        fixed_y=True)
+    assert fixed.p_value == pytest.approx(ttest_1samp(x, 0.1, alternative=alternative).pvalue,
+                                          rel=1e-12)
+
+
+def test_the_stratified_welch_test_without_variance_decides_by_the_shift() -> None:
+    same = stats.stratified_welch_test([np.ones(3)], [np.ones(4)])
+    apart = stats.stratified_welch_test([np.ones(3)], [np.zeros(4)])
+    assert same.p_value == 1.0 and apart.p_value == 0.0 and math.isinf(apart.df)
+
+
+def test_the_studentised_permutation_test_of_one_stratum_is_scipys() -> None:
+    # The oracle: scipy's permutation test of Welch's t, exactly where both enumerate
+    # every partition, within Monte-Carlo error where both sample them.
+    from scipy.stats import permutation_test
+
+    rng = np.random.default_rng(3)
+    x, y = rng.normal(size=6), rng.normal(0.8, 2.0, size=5)
+    ours = stats.stratified_permutation_test([x], [y], permutations=4000, studentise=True,
+                                             rng=np.random.default_rng(9))
+    res = permutation_test((x, y), _welch_t, vectorized=True, n_resamples=4000,
+                           rng=np.random.default_rng(9))
+    assert ours.exact and ours.studentised and ours.p_value == pytest.approx(res.pvalue)
+    assert ours.statistic == pytest.approx(x.mean() - y.mean())
+    x, y = rng.normal(size=12), rng.normal(0.5, size=11)
+    ours = stats.stratified_permutation_test([x], [y], permutations=20_000, studentise=True,
+                                             rng=np.random.default_rng(9))
+    res = permutation_test((x, y), _welch_t, vectorized=True, n_resamples=20_000,
+                           rng=np.random.default_rng(10))
+    assert not ours.exact and abs(ours.p_value - res.pvalue) < 4 * ours.mc_se + 1e-3
+
+
+def test_the_studentised_test_over_strata_matches_a_brute_enumeration() -> None:
+    import itertools
+
+    rng = np.random.default_rng(4)
+    xs = [rng.normal(size=4), rng.normal(3, size=3) + 0.8]
+    ys = [rng.normal(0, 2, size=3), rng.normal(3, size=4)]
+    w = stats.stratum_weights(xs, ys)
+
+    def t(pairs):
+        d = sum(wi * (a.mean() - b.mean()) for wi, (a, b) in zip(w, pairs, strict=True))
+        v = sum(wi ** 2 * (a.var(ddof=1) / a.size + b.var(ddof=1) / b.size)
+                for wi, (a, b) in zip(w, pairs, strict=True))
+        return d / math.sqrt(v)
+
+    per = []
+    for x, y in zip(xs, ys, strict=True):
+        d = np.concatenate([x, y])
+        per.append([(d[list(c)], np.delete(d, list(c)))
+                    for c in itertools.combinations(range(d.size), x.size)])
+    obs = t(list(zip(xs, ys, strict=True)))
+    null = np.array([t(combo) for combo in itertools.product(*per)])
+    brute = min(1.0, 2 * min(np.mean(null <= obs + 1e-9), np.mean(null >= obs - 1e-9)))
+    res = stats.stratified_permutation_test(xs, ys, permutations=10_000, studentise=True,
+                                            rng=np.random.default_rng(0))
+    assert res.exact and res.p_value == pytest.approx(brute)
+
+
+def test_a_stratum_arm_of_one_run_permutes_the_difference_itself() -> None:
+    xs, ys = [np.array([1.0]), np.array([2.0, 2.5])], [np.array([0.0, 0.4]), np.array([1.0])]
+    a = stats.stratified_permutation_test(xs, ys, studentise=True, rng=np.random.default_rng(0))
+    b = stats.stratified_permutation_test(xs, ys, rng=np.random.default_rng(0))
+    assert not a.studentised and a.p_value == b.p_value

@@ -915,3 +915,48 @@ def test_a_bootstrap_t_interval_reads_its_spread_on_its_own_degrees_of_freedom()
     power_boot = verdict._band_power(boot, band, 10, 1, estimate=est)["power"]
     power_t = verdict._band_power(t, band, 10, 1, estimate=est)["power"]
     assert power_boot == pytest.approx(power_t, abs=0.1)
+
+
+def test_unequal_arms_with_unequal_spreads_hold_the_level() -> None:
+    # Found from outside: 4 seeds at sd 3 against 30 at sd 1, equal means, 2 maps, was
+    # called significant 31.5 % of the time at alpha 0.05 (the tool's own Welch interval
+    # excluded 0 3.3 % of the time).
+    b = _block("significance", a="a", b="b", metric="x", expect="significant",
+               permutations=999)
+    rng = np.random.default_rng(7)
+    reps, hits = 150, 0
+    for _ in range(reps):
+        a = CellSample("a", False, ["m1", "m2"], [rng.normal(0, 3, 4), rng.normal(2, 3, 4)])
+        c = CellSample("b", False, ["m1", "m2"], [rng.normal(0, 1, 30), rng.normal(2, 1, 30)])
+        out = verdict.evaluate_significance(b, a, c, rng, max_permutations=999)
+        hits += out.evidence.significant
+    assert hits / reps < 0.12  # about 31 % before; 3.8 +- 0.6 % measured on 1000 (stats)
+    ev = out.evidence
+    assert ev.p_value == max(ev.p_permutation, ev.p_welch) and ev.welch_df is not None
+    assert ev.p_kind.startswith("the larger of a studentised permutation test")
+
+
+def test_equal_arms_keep_the_plain_permutation_test() -> None:
+    b = _block("significance", a="a", b="b", metric="x", expect="significant")
+    rng = np.random.default_rng(8)
+    a = _sample("a", [rng.normal(1, 1, 10), rng.normal(3, 1, 10)])
+    c = _sample("b", [rng.normal(0, 1, 10), rng.normal(2, 1, 10)])
+    ev = verdict.evaluate_significance(b, a, c, np.random.default_rng(0)).evidence
+    assert ev.p_kind == "permutation" and ev.p_welch is None and ev.p_permutation == ev.p_value
+
+
+def test_a_deterministic_side_is_tested_by_welchs_one_sample_t() -> None:
+    # Found from outside: a stochastic condition truly 1 sd above a deterministic one (10
+    # seeds, 2 maps) was significant 11.5 % of the time: the permutation test shuffled the
+    # known values in as if they were one random run each.
+    b = _block("significance", a="a", b="b", metric="x", expect="significant")
+    rng = np.random.default_rng(9)
+    hits = 0
+    for _ in range(40):
+        a = _sample("a", [rng.normal(1, 1, 10), rng.normal(4, 1, 10)])
+        fixed = _sample("b", [[0.0], [3.0]], True)
+        out = verdict.evaluate_significance(b, a, fixed, rng)
+        hits += out.verdict == REPRODUCED
+    assert hits >= 36  # power about 0.99
+    assert out.evidence.p_kind.startswith("Welch's t-test against the deterministic")
+    assert out.evidence.permutations is None and "Welch's t against" in out.reason

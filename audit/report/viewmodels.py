@@ -691,6 +691,12 @@ def _significance_why(ev: Evidence, unit: Any) -> str:
         bits.append(effect)
     if ev.p_value is not None:
         p = f"p = {fmt_num(ev.p_value, 3)}{' (mid-p)' if ev.p_kind == 'mid-p' else ''}"
+        if ev.p_welch is not None and ev.p_permutation is not None:
+            p += (f" (the larger of the studentised permutation test's "
+                  f"{fmt_num(ev.p_permutation, 3)} and Welch's {fmt_num(ev.p_welch, 3)}: the "
+                  "arms' runs differ in number)")
+        elif ev.p_welch is not None:
+            p += " (Welch's t against the deterministic condition's values)"
         adjusted = _adjusted(ev.p_adjusted)
         if adjusted:
             p += ", adjusted " + ", ".join(adjusted)
@@ -971,6 +977,10 @@ _EVIDENCE_LABELS = {
     "sd": "within-map sd of the runs",
     "unstable_p": "p unstable at α",
     "permutations_tried": "permutations tried",
+    "p_kind": "p of",
+    "p_permutation": "p of the permutation test",
+    "p_welch": "p of Welch's t-test",
+    "welch_df": "Welch's degrees of freedom",
 }
 
 
