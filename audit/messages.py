@@ -14,9 +14,14 @@ import re
 from collections.abc import Iterable, Sequence
 from typing import Any
 
-__all__ = ["described", "did_you_mean", "format_path", "one_line", "show", "suggestion"]
+__all__ = ["described", "did_you_mean", "format_path", "must_be", "one_line", "show",
+           "suggestion"]
 
 _PLAIN_KEY = re.compile(r"[\w.:+@-]+")
+# `'field' must be X (got Y)`, then perhaps a " (did you mean 'z'?)": non-greedy `got` so
+# that the hint is not taken for part of the value, yet a value holding ')' is kept whole.
+_MUST_BE = re.compile(r"^'(?P<field>[^']+)' must be (?P<expected>.+?) \(got (?P<got>.*?)\)"
+                      r"(?P<hint> \(did you mean .*\?\))?$")
 
 
 def did_you_mean(name: str, known: Iterable[str]) -> str:
@@ -37,6 +42,19 @@ def one_line(exc: BaseException) -> str:
     """
     text = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
     return " ".join(text.split()) or type(exc).__name__
+
+
+def must_be(text: str) -> tuple[str, str, str] | None:
+    """Split `'field' must be X (got Y) (did you mean 'z'?)` into (field, expected, got).
+
+    The hint follows the expected phrase, as everywhere else. None: not of that form.
+    Without this, an error quoted inside a located line read "expected a registered
+    solver, got 'solver' must be one of [...] (got 'qlearning')" (found from outside).
+    """
+    m = _MUST_BE.match(text)
+    if m is None:
+        return None
+    return m["field"], m["expected"] + (m["hint"] or ""), m["got"]
 
 
 def described(exc: BaseException) -> str:

@@ -34,7 +34,7 @@ from audit.claims import (
 )
 from audit.documents import LineDict, LineList, file_kind, locate, parse_yaml, read_text
 from audit.errors import AuditError, SpecError, SpecErrors
-from audit.messages import described, did_you_mean, format_path, one_line, show
+from audit.messages import described, did_you_mean, format_path, must_be, one_line, show
 
 __all__ = [
     "MAX_RUNS_PER_CLAIM",
@@ -632,7 +632,7 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         try:
             info = plugins.get_solver(cond.solver)
         except AuditError as exc:
-            err([*base, "solver"], "a registered solver", one_line(exc))
+            err([*base, "solver"], *_expected_from(exc, "a registered solver"))
             continue
         infos[name] = info
         for key, value in cond.params.items():
@@ -716,7 +716,7 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | 
     try:
         instance = domain.load_map(spec)
     except ValueError as exc:  # the documented answer to a bad spec
-        err(path, f"a {domain.name} instance", one_line(exc))
+        err(path, *_expected_from(exc, f"a {domain.name} instance", within=True))
         return None
     except (TypeError, KeyError) as exc:  # a spec of the wrong shape, or the plugin's bug
         err(path, f"a {domain.name} instance", f"{described(exc)} (raised by the domain's "
@@ -731,6 +731,20 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | 
     if sound is not None and seen is not None:
         sound[seen] = digest_
     return digest_
+
+
+def _expected_from(exc: BaseException, what: str, *, within: bool = False) -> tuple[str, str]:
+    """Return (expected, got) of a located line from an error `'x' must be X (got Y)`.
+
+    `within`: the error's field is a part of the value (a map spec's 'map'), named in the
+    expected phrase; else it is the value itself. Any other message is quoted as it is.
+    """
+    text = one_line(exc)
+    parts = must_be(text)
+    if parts is None:
+        return what, text
+    field, expected, got = parts
+    return (f"{what} with {field!r} {expected}" if within else expected), got
 
 
 def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> None:

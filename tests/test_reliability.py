@@ -511,7 +511,8 @@ def test_a_plugin_reference_cannot_end_hang_or_serve(tmp_path: Path, audit_env, 
     assert res.returncode == ExitCode.USAGE, (res.returncode, res.stdout, res.stderr)
     lines = res.stderr.splitlines()
     assert len(lines) == 2 and lines[0].startswith(f"{claim}:6: conditions.m.solver:")
-    assert "must be a declared solver" in lines[0] and res.stdout == "" and not out.exists()
+    assert "expected a declared solver: a SolverInfo" in lines[0]
+    assert res.stdout == "" and not out.exists()
 
 
 # --------------------------------------------------------------------------- publishing

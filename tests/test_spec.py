@@ -219,8 +219,8 @@ decimals: 1
     # ... and it hid the misspelt solver of the same condition.
     (VALUE_CLAIM.replace("toy_const, maps: [1]", "toy_cnst, maps: [1], params: {a: {b: 1}}"),
      ["conditions.m.params.a: expected a valid boolean or a valid integer or a valid number "
-      "or a valid string or a valid list, got {'b': 1}", "conditions.m.solver: expected a "
-      "registered solver"]),
+      "or a valid string or a valid list, got {'b': 1}", "conditions.m.solver: expected one "
+      "of ["]),
     # Items as a mapping were also "items: expected a valid list", items as a list "a valid
     # dictionary": the branch of the other type.
     (CONSISTENCY.replace("ITEMS", "{a: x}"), ["items.a: expected a valid number, got 'x'"]),
@@ -247,6 +247,20 @@ def test_a_value_of_the_wrong_shape_gets_the_useful_line_only(write_claim, text,
     assert len(lines) == len(expected), lines
     for line, want in zip(lines, expected, strict=True):
         assert want in line, lines
+
+
+@pytest.mark.parametrize(("old", "new", "want"), [
+    # Found from outside: the lookup's own sentence was pasted in as the value, "expected a
+    # registered solver, got 'solver' must be one of [...] (got 'qlearning')".
+    ("toy_const", "toy_cnst", ":7: conditions.m.solver: expected one of ['astar', "),
+    ("toy_const", "toy_cnst", " (did you mean 'toy_const'?), got 'toy_cnst'"),
+    # ... and "expected a toy instance, got 'map' must be between 1 and 4 (got 0)".
+    ("maps: [1]", "maps: [0]", ":7: conditions.m.maps[0]: expected a toy instance with 'map' "
+     "between 1 and 4, got 0"),
+])
+def test_a_lookup_error_is_split_into_expected_and_got(write_claim, old, new, want) -> None:
+    (line,) = _errors(write_claim(VALUE_CLAIM.replace(old, new)))
+    assert want in line and line.count("got ") == 1, line
 
 
 def test_salvage_survives_a_part_missing_its_parameter(write_claim) -> None:
