@@ -447,6 +447,7 @@ class _Refs:
     parameter: str | None = None
     settings: tuple[Any, ...] = ()
     metric_checked: bool = True  # False in salvage: a missing metric is not reported there
+    listed: bool = False  # a comparison's baselines given as a list (`baseline[i]`)
 
 
 @dataclass(frozen=True)
@@ -467,6 +468,8 @@ def _block_refs(block: Any, path: tuple[Any, ...]) -> _Refs | None:
     elif block.kind == "comparison":
         base = [block.baseline] if isinstance(block.baseline, str) else block.baseline
         conds = (("method", block.method), *(("baseline", b) for b in base))
+        return _Refs(block.kind, path, block.metric, conds,
+                     listed=not isinstance(block.baseline, str))
     elif block.kind == "significance":
         conds = (("a", block.a), ("b", block.b))
     else:
@@ -499,7 +502,7 @@ def _raw_block_refs(raw: Any, path: tuple[Any, ...], metric: Any) -> _Refs | Non
         tuple(settings) if isinstance(settings, list) else (),
         # An absent metric is not reported from salvage: it is most often a misspelt key
         # (`metrc`) that pydantic has reported with a "did you mean".
-        metric_checked=False,
+        metric_checked=False, listed=isinstance(raw.get("baseline"), list),
     )
 
 
@@ -831,3 +834,10 @@ def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
                     _check_param(info, block.parameter, setting, [*path, "settings", i], err)
     if block.kind == "significance" and len(refs) == 2 and refs[0][1] == refs[1][1]:
         err([*path, "b"], "a condition other than 'a'", show(refs[1][1]))
+    if block.kind == "comparison" and refs and refs[0][0] == "method":
+        # A baseline that is the method compares its runs with themselves: a difference of
+        # exactly 0 (relative: 0 %), whatever the runs (found from outside).
+        for i, (_, name) in enumerate(refs[1:]):
+            if name == refs[0][1]:
+                err([*path, "baseline", *([i] if block.listed else [])],
+                    "a condition other than 'method'", show(name))

@@ -934,3 +934,9 @@
     - {line: 11, field: expect.tolerence, expect: "did you mean 'tolerance'"}
   category: model
   defect: a misspelt field and a wrong metric name; both are reported at once
+- file: comparison-baseline-equals-method.yaml
+  line: 11
+  field: baseline[1]
+  expect: a condition other than 'method'
+  category: references
+  defect: a comparison of a condition against itself (a difference of exactly 0)
