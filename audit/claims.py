@@ -337,6 +337,16 @@ class ConsistencyBlock(_BlockBase):
             raise _spec_error("mean, median, min, max or sum for a consistency check", value)
         return value
 
+    @field_validator("metric")
+    @classmethod
+    def _no_metric(cls, value: Any) -> Any:
+        # Nothing runs for it: a metric was read by nothing and validated silently (found
+        # from outside).
+        if value is not None:
+            raise _spec_error("no 'metric' on a consistency check (it recomputes published "
+                              "numbers; nothing runs)", value)
+        return value
+
     @field_validator("item")
     @classmethod
     def _item_given(cls, value: Any, info: ValidationInfo) -> Any:
@@ -420,6 +430,16 @@ class SignificanceClaim(_ClaimBase, SignificanceBlock):
 
 class ConsistencyClaim(_ClaimBase, ConsistencyBlock):
     """A consistency claim."""
+
+    @field_validator("conditions", "seeds")
+    @classmethod
+    def _nothing_runs(cls, value: Any, info: ValidationInfo) -> Any:
+        # Conditions (and their seeds) no block reads validated silently, as if they ran.
+        if value:
+            raise _spec_error(f"no '{info.field_name}' on a consistency claim (it recomputes "
+                              "published numbers; nothing runs)",
+                              list(value) if isinstance(value, dict) else value)
+        return value
 
 
 class SensitivityClaim(_ClaimBase, SensitivityBlock):

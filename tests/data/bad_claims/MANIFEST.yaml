@@ -940,3 +940,15 @@
   expect: a condition other than 'method'
   category: references
   defect: a comparison of a condition against itself (a difference of exactly 0)
+- file: consistency-conditions.yaml
+  line: 11
+  field: conditions
+  expect: no 'conditions' on a consistency claim
+  category: model
+  defect: conditions on a consistency claim, which runs nothing
+- file: consistency-metric.yaml
+  line: 11
+  field: metric
+  expect: no 'metric' on a consistency check
+  category: model
+  defect: a metric on a consistency claim, which reads published numbers only
