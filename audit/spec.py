@@ -448,6 +448,7 @@ class _Refs:
     settings: tuple[Any, ...] = ()
     metric_checked: bool = True  # False in salvage: a missing metric is not reported there
     listed: bool = False  # a comparison's baselines given as a list (`baseline[i]`)
+    per: str | None = None  # a comparison's pairing: "map" or "instance" pair by instance
 
 
 @dataclass(frozen=True)
@@ -469,7 +470,7 @@ def _block_refs(block: Any, path: tuple[Any, ...]) -> _Refs | None:
         base = [block.baseline] if isinstance(block.baseline, str) else block.baseline
         conds = (("method", block.method), *(("baseline", b) for b in base))
         return _Refs(block.kind, path, block.metric, conds,
-                     listed=not isinstance(block.baseline, str))
+                     listed=not isinstance(block.baseline, str), per=block.per)
     elif block.kind == "significance":
         conds = (("a", block.a), ("b", block.b))
     else:
@@ -503,6 +504,7 @@ def _raw_block_refs(raw: Any, path: tuple[Any, ...], metric: Any) -> _Refs | Non
         # An absent metric is not reported from salvage: it is most often a misspelt key
         # (`metrc`) that pydantic has reported with a "did you mean".
         metric_checked=False, listed=isinstance(raw.get("baseline"), list),
+        per=raw.get("per", "map") if kind == "comparison" else None,
     )
 
 
@@ -629,6 +631,8 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         errors.append(SpecError(file, line, prefix + format_path(shown), expected, got))
 
     infos: dict[str, Any] = {}
+    # Per valid condition: the instance labels its samples are paired by, runs per instance.
+    runs: dict[str, tuple[list[str], int]] = {}
     total_runs = 0
     for name, cond in refs.conditions.items():
         base = ["conditions", name]
@@ -647,8 +651,10 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
             continue
         listed: dict[str, int] = {}
         repeated = False
+        sound = True
         for i, spec in enumerate(cond.instances):
             d = _check_instance(domain, spec, [*base, "instances", i], err)
+            sound = sound and d is not None
             if d is not None and d in listed and not repeated:
                 # The same instance twice would count its runs twice: as two strata of the
                 # permutation test, twice the runs of an interval (found from outside: a
@@ -662,11 +668,15 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         seeds = 1 if info.deterministic else (cond.seeds or refs.seeds
                                               or plugins.default_seeds(info.domain))
         total_runs += len(cond.instances) * seeds
+        labels = _labels(domain, cond.instances) if sound else None
+        if labels is not None:
+            runs[name] = (labels, seeds)
     if total_runs > MAX_RUNS_PER_CLAIM:
         err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim",
             f"{show(total_runs)} runs")
     for block in refs.blocks:
         _check_block(block, list(block.path), refs.names, infos, err)
+        _check_pairing(block, list(block.path), runs, infos, err)
         cond = refs.conditions.get(block.conditions[0][1]) if block.conditions else None
         if block.kind == "sensitivity" and cond is not None and block.parameter in cond.params:
             # The settings replace the condition's own value: a pinned value the claim
@@ -734,6 +744,64 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | 
     if sound is not None and seen is not None:
         sound[seen] = digest_
     return digest_
+
+
+def _labels(domain: Any, instances: Sequence[Any]) -> list[str] | None:
+    """Return the labels a condition's samples are paired by (None: the domain fails)."""
+    try:
+        return [str(domain.map_label(spec)) for spec in instances]
+    except Exception:  # a plugin's defect: the plan reports it when it loads the instance
+        return None
+
+
+def _pairing_text(name: str, labels: list[str]) -> str:
+    """Return `'b' on ['map 3', 'map 4']`, a condition and the instances it runs."""
+    return f"{name!r} on {show(labels)}"
+
+
+def _check_pairing(block: _Refs, path: list[Any], runs: dict[str, tuple[list[str], int]],
+                   infos: dict[str, Any], err: Any) -> None:
+    """Check that the conditions a block pairs by instance share one, with runs enough.
+
+    The evaluation pairs a comparison per instance, and a significance test's strata, by
+    the instances both conditions ran: none in common failed after every run ("'baseline'
+    must share maps with the method"), and a test with fewer than two runs a side on them
+    ("'a' and 'b' must each have two or more runs"), with no file or line (found from
+    outside). Exactly what the evaluation refuses is refused here: it pairs by label.
+    """
+    refs = block.conditions
+    if block.kind == "comparison" and block.per in ("map", "instance"):
+        first, role = (refs[0][1] if refs and refs[0][0] == "method" else None), "the method"
+        others = [([i] if block.listed else [], name) for i, (f, name) in
+                  enumerate(r for r in refs if r[0] == "baseline")]
+        field = "baseline"
+    elif block.kind == "significance" and len(refs) == 2:
+        first, role, others, field = refs[0][1], "'a'", [([], refs[1][1])], "b"
+    else:
+        return
+    if first not in runs:
+        return
+    first_labels, first_seeds = runs[first]
+    for index, name in others:
+        if name == first or name not in runs:
+            continue  # itself, or not a valid condition: reported by _check_block
+        labels, seeds = runs[name]
+        shared = [m for m in first_labels if m in set(labels)]
+        if not shared:
+            err([*path, field, *index], f"a condition that shares an instance with {role} "
+                f"({_pairing_text(first, first_labels)}): they are paired by instance",
+                _pairing_text(name, labels))
+            continue
+        if block.kind != "significance":
+            continue
+        for role_field, cond, per in (("a", first, first_seeds), ("b", name, seeds)):
+            n = len(shared) * per
+            if n < 2:
+                why = (f"{infos[cond].name} is deterministic, one run per instance"
+                       if infos[cond].deterministic else f"{per} seed per instance")
+                err([*path, role_field], "two or more runs on the instances 'a' and 'b' both "
+                    f"run, to permute ({why}: give more seeds or instances)",
+                    f"{n} run of {cond!r} on {show(shared)}")
 
 
 def _expected_from(exc: BaseException, what: str, *, within: bool = False) -> tuple[str, str]:

@@ -604,3 +604,30 @@ def test_a_selection_names_each_pattern_that_matches_no_claim() -> None:
     # An exclusion that leaves out none of the included claims is still no typo.
     assert spec.load_selection([TOY], ["toy-value-*", "!consistency"]).unmatched == []
     assert spec.load_selection([TOY]).unmatched == []
+
+
+PAIRED = """\
+id: p
+title: t
+source: {paper: p, location: l}
+statement: s
+seeds: 5
+conditions:
+  a: {solver: toy_normal, maps: A}
+  b: {solver: SOLVER, maps: B}
+"""
+
+
+@pytest.mark.parametrize(("solver", "maps_a", "maps_b", "block"), [
+    # Pooled, a comparison pairs no instance: disjoint instances are what it compares.
+    ("toy_normal", "[1]", "[2]", "kind: comparison\nmethod: a\nbaseline: b\nmetric: score\n"
+     "difference: absolute\nper: pooled\nexpect: {range: [0, 1], reason: r}\n"),
+    # A deterministic solver on two shared maps is two runs: the test can permute them.
+    ("toy_const", "[1, 2]", "[2, 1, 3]", "kind: significance\na: a\nb: b\nmetric: score\n"
+     "expect: significant\n"),
+])
+def test_pairing_refuses_only_what_the_evaluation_would(write_claim, solver, maps_a, maps_b,
+                                                         block) -> None:
+    text = (PAIRED.replace("SOLVER", solver).replace("maps: A", f"maps: {maps_a}")
+            .replace("maps: B", f"maps: {maps_b}") + block)
+    assert len(spec.load_claims([write_claim(text)])) == 1

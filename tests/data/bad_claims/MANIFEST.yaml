@@ -952,3 +952,27 @@
   expect: no 'metric' on a consistency check
   category: model
   defect: a metric on a consistency claim, which reads published numbers only
+- file: comparison-maps-disjoint.yaml
+  line: 11
+  field: baseline
+  expect: a condition that shares an instance with the method
+  category: references
+  defect: a comparison per map whose method and baseline run no map in common
+- file: significance-maps-disjoint.yaml
+  line: 12
+  field: b
+  expect: a condition that shares an instance with 'a'
+  category: references
+  defect: a significance test whose conditions run no map in common (no stratum to permute in)
+- file: significance-one-run.yaml
+  line: 12
+  field: b
+  expect: toy_const is deterministic, one run per instance
+  category: references
+  defect: a significance test against a deterministic solver on one map (a single run)
+- file: significance-one-seed.yaml
+  line: 10
+  field: a
+  expect: two or more runs on the instances 'a' and 'b' both run
+  category: references
+  defect: a significance test of one seed on one map (a single run)
