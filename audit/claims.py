@@ -157,6 +157,19 @@ class Expect(_Model):
                               f"relative: {self.tolerance.relative!r}")
         return self
 
+    def band(self) -> tuple[float, float]:
+        """Return the band [lo, hi] the expectation states, its tolerance applied."""
+        tol = self.tolerance
+        if self.value is not None:
+            half = tol.absolute if tol.absolute is not None else tol.relative * abs(self.value)
+            return float(self.value) - half, float(self.value) + half
+        lo, hi = (float(x) for x in self.range)
+        if tol is not None and tol.absolute is not None:
+            return lo - tol.absolute, hi + tol.absolute
+        if tol is not None:
+            return lo - tol.relative * abs(lo), hi + tol.relative * abs(hi)
+        return lo, hi
+
 
 class Expected(_Model):
     """The outcome a claim is known to have (counted as expected, like pytest's xfail)."""

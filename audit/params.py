@@ -10,7 +10,7 @@ statistics choose an interval by kind (a proportion interval for a 0/1 metric).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -20,7 +20,10 @@ __all__ = [
     "METRIC_KINDS",
     "Metric",
     "Param",
+    "aggregate_space",
     "check_params",
+    "difference_space",
+    "kind_space",
     "params_from_defaults",
 ]
 
@@ -309,3 +312,38 @@ def check_params(declared: Iterable[Param],
         if problem is not None:
             out.append((name, problem, show(value)))
     return out
+
+
+# --------------------------------------------------------------------------- value spaces
+
+Space = tuple[float, float]
+_ANYWHERE: Space = (-math.inf, math.inf)
+
+
+def kind_space(kind: str) -> Space:
+    """Return the values one run's metric of this kind can take: [0, 1] for rates, >= 0 counts."""
+    if kind in ("binary", "fraction"):
+        return 0.0, 1.0
+    return (0.0, math.inf) if kind == "count" else _ANYWHERE
+
+
+def aggregate_space(space: Space, how: str) -> Space:
+    """Return the values an aggregate of runs in `space` can take (a sum or sd: unbounded above)."""
+    if how in ("sum", "std"):
+        return (0.0 if space[0] >= 0 or how == "std" else -math.inf), math.inf
+    return space
+
+
+def difference_space(spaces: Sequence[Space], how: str, diff: str) -> Space:
+    """Return the values a difference of aggregates can take, given each metric's space.
+
+    Rates (0/1 runs, fractions) lie in [0, 1], so their absolute difference in [-1, 1]; any
+    non-negative metric (those and counts) has a ratio >= 0, a relative reduction <= 100 %
+    and a relative increase >= -100 %. A sum grows with the runs: no bound for it.
+    """
+    if how == "sum" or not all(lo >= 0 for lo, _ in spaces):
+        return _ANYWHERE
+    rates = all(hi <= 1 for _, hi in spaces)
+    return {"absolute": (-1.0, 1.0) if rates else _ANYWHERE,
+            "ratio": (0.0, math.inf), "relative_reduction": (-math.inf, 100.0),
+            "relative_increase": (-100.0, math.inf)}.get(diff, _ANYWHERE)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextvars
 import fnmatch
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,12 +30,14 @@ from audit.claims import (
     Condition,
     LoadedClaim,
     blocks,
+    conditions_read,
     inherit,
     validate_claim,
 )
 from audit.documents import LineDict, LineList, file_kind, locate, parse_yaml, read_text
 from audit.errors import AuditError, SpecError, SpecErrors
 from audit.messages import described, did_you_mean, format_path, must_be, one_line, show
+from audit.params import aggregate_space, difference_space, kind_space
 
 __all__ = [
     "MAX_RUNS_PER_CLAIM",
@@ -575,9 +578,74 @@ def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError
     for (_, block), bpath in zip(blocks(model), part_paths, strict=True):
         if block.kind == "consistency":
             _check_consistency(block, bpath, err)
+        else:
+            _check_reachable(model, block, bpath, err)
     if model.contrast:
         _check_contrast(model, err)
     return errors
+
+
+def _declared_space(model: Any, condition: str, metric: str | None) -> tuple[str, Any] | None:
+    """Return (solver, the values its declared metric takes) of a condition, or None."""
+    from audit import registry
+
+    cond = model.conditions.get(condition)
+    try:
+        info = registry.get_solver(cond.solver) if cond is not None else None
+    except Exception:  # an unknown solver is reported by the reference checks
+        return None
+    declared = info.metric(metric) if info is not None and metric is not None else None
+    if declared is None:
+        return None
+    return f"{info.name} declares {metric!r} {declared.kind}", kind_space(declared.kind)
+
+
+def _interval(space: tuple[float, float]) -> str:
+    """Return `[0, 1]`, `[0, inf)`, `(-inf, 100]`."""
+    lo, hi = space
+    return (f"{'(' if math.isinf(lo) else '['}{lo:g}, {hi:g}{')' if math.isinf(hi) else ']'}")
+
+
+def _check_reachable(model: Any, block: Any, path: list[Any], err: Any) -> None:
+    """Check that a block's band or least difference meets the values its statistic can take.
+
+    A band in percent on a success rate (`range: [50, 100]`) can never be reached: its
+    interval lies in [0, 1] (found from outside). Only a band wholly outside is refused, one
+    that extends past an end ([0.9, 1.1]) is not; the space is the metrics' declared kinds'.
+    """
+    how = block.aggregate or "mean"
+    if block.kind == "value":
+        found = _declared_space(model, block.condition, block.metric)
+        if found is None:
+            return
+        why, space = found[0], aggregate_space(found[1], how)
+    elif block.kind == "comparison":
+        names = conditions_read(block)
+        found_all = [_declared_space(model, n, block.metric) for n in names]
+        if any(f is None for f in found_all):
+            return
+        space = difference_space([f[1] for f in found_all], how, block.difference)
+        why = (f"the {block.difference.replace('_', ' ')} difference of {how}s, as "
+               + "; ".join(dict.fromkeys(f[0] for f in found_all)))
+    elif block.kind == "sensitivity":
+        found = _declared_space(model, block.condition, block.metric)
+        if found is None:
+            return
+        lo, hi = aggregate_space(found[1], how)
+        width = hi - lo
+        if block.min_difference > width:
+            err([*path, "min_difference"], f"at most {width:g}, the largest difference of "
+                f"two {how}s in {_interval((lo, hi))} ({found[0]})",
+                show(block.min_difference))
+        return
+    else:
+        return
+    lo, hi = block.expect.band()
+    if hi < space[0] or lo > space[1]:
+        field = "range" if block.expect.range is not None else "value"
+        err([*path, "expect", field], f"a band that meets {_interval(space)}, the values the "
+            f"{how if block.kind == 'value' else 'difference'} can take ({why})",
+            f"the band {_interval((lo, hi))}")
 
 
 def _check_contrast(model: Any, err: Any) -> None:

@@ -20,6 +20,7 @@ from audit import stats
 from audit.cache import finite
 from audit.claims import conditions_read
 from audit.errors import EvaluationError
+from audit.params import difference_space
 from audit.results import Evidence, Item, Part, Published, Tolerance, sanitize
 
 __all__ = [
@@ -167,23 +168,14 @@ def _outcome(verdict: str, observed: Any, published: Any, band: Any,
 def band_of(expect: Any) -> tuple[list[float], dict[str, Any], float | list[float]]:
     """Return (band [lo, hi], tolerance dict, published value) of a numeric expectation."""
     tol = expect.tolerance
-    if expect.value is not None:
-        v = float(expect.value)
-        if tol.absolute is not None:
-            half, tdict = tol.absolute, {"absolute": tol.absolute}
-        else:
-            half, tdict = tol.relative * abs(v), {"relative": tol.relative}
-        return [v - half, v + half], {**tdict, "reason": expect.reason}, v
-    lo, hi = (float(x) for x in expect.range)
-    tdict: dict[str, Any] = {"range": [lo, hi]}
+    band = list(expect.band())  # the one rule, which validation reads too
+    tdict: dict[str, Any] = {} if expect.value is not None else {
+        "range": [float(x) for x in expect.range]}
     if tol is not None:
-        if tol.absolute is not None:
-            lo, hi = lo - tol.absolute, hi + tol.absolute
-            tdict["absolute"] = tol.absolute
-        else:
-            lo, hi = lo - tol.relative * abs(lo), hi + tol.relative * abs(hi)
-            tdict["relative"] = tol.relative
-    return [lo, hi], {**tdict, "reason": expect.reason}, [float(x) for x in expect.range]
+        tdict.update({"absolute": tol.absolute} if tol.absolute is not None
+                     else {"relative": tol.relative})
+    published = float(expect.value) if expect.value is not None else tdict["range"]
+    return band, {**tdict, "reason": expect.reason}, published
 
 
 def stated(claim: Any) -> Outcome | None:
@@ -998,18 +990,12 @@ def _value_space(sample: CellSample) -> tuple[float, float]:
 
 def _difference_space(samples: Sequence[CellSample], how: str, diff: str
                       ) -> tuple[float, float]:
-    """Return the values a difference of aggregates can take, given the metrics' kinds.
+    """Return the values a difference of aggregates can take, given the samples' metrics.
 
-    Rates (0/1 runs, fractions) lie in [0, 1], so their absolute difference in [-1, 1]; any
-    non-negative metric (those and counts) has a ratio >= 0, a relative reduction <= 100 %
-    and a relative increase >= -100 %. A sum grows with the runs: no bound for it.
+    `audit.params.difference_space` of each sample's values (validation reads the same rule
+    from the declared kinds).
     """
-    if how == "sum" or not all(s.binary or s.fraction or s.kind == "count" for s in samples):
-        return -math.inf, math.inf
-    rates = all(s.binary or s.fraction for s in samples)
-    return {"absolute": (-1.0, 1.0) if rates else (-math.inf, math.inf),
-            "ratio": (0.0, math.inf), "relative_reduction": (-math.inf, 100.0),
-            "relative_increase": (-100.0, math.inf)}.get(diff, (-math.inf, math.inf))
+    return difference_space([_value_space(s) for s in samples], how, diff)
 
 
 def _clipped(ci: stats.Interval, space: tuple[float, float]) -> stats.Interval:

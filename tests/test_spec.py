@@ -631,3 +631,17 @@ def test_pairing_refuses_only_what_the_evaluation_would(write_claim, solver, map
     text = (PAIRED.replace("SOLVER", solver).replace("maps: A", f"maps: {maps_a}")
             .replace("maps: B", f"maps: {maps_b}") + block)
     assert len(spec.load_claims([write_claim(text)])) == 1
+
+
+@pytest.mark.parametrize("expect", [
+    # A band past an end still meets the rates a run can give: not refused.
+    "expect: {range: [0.9, 1.1], reason: r}",
+    "expect: {value: 1.0, tolerance: {absolute: 0.5}, reason: r}",
+    "expect: {range: [1, 5], reason: r}",  # touches 1, a rate every run can reach
+])
+def test_a_band_that_meets_the_rates_is_accepted(write_claim, expect) -> None:
+    # astar_under_slip declares success a fraction of its trials, in [0, 1].
+    text = (PAIRED.replace("toy_normal", "astar_under_slip").replace("SOLVER", "astar")
+            .replace("maps: A", "maps: [1]").replace("maps: B", "maps: [1]")
+            + f"kind: value\ncondition: a\nmetric: success\n{expect}\n")
+    assert len(spec.load_claims([write_claim(text)])) == 1

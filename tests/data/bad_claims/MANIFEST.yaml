@@ -976,3 +976,21 @@
   expect: two or more runs on the instances 'a' and 'b' both run
   category: references
   defect: a significance test of one seed on one map (a single run)
+- file: range-outside-rate.yaml
+  line: 12
+  field: expect.range
+  expect: a band that meets [0, 1]
+  category: bounds
+  defect: a band in percent on a success rate, wholly outside the values a rate takes
+- file: sensitivity-beyond-rate.yaml
+  line: 14
+  field: min_difference
+  expect: at most 1, the largest difference of two means in [0, 1]
+  category: bounds
+  defect: a least difference in percent between two success rates, which can never be reached
+- file: comparison-beyond-rate.yaml
+  line: 15
+  field: expect.value
+  expect: a band that meets [-1, 1]
+  category: bounds
+  defect: an absolute difference of two success rates in percentage points

@@ -8,4 +8,4 @@ conditions:
   m: {solver: q_learning, maps: [1], params: {gamma: 1.5}}
 condition: m
 metric: success
-expect: {value: 12.5, tolerance: {absolute: 0.1}, reason: rounding}
+expect: {range: [0.5, 1], reason: a rate}
