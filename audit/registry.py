@@ -103,6 +103,11 @@ class SolverInfo:
     #: scores the claim's own runs under an alternative instead of running them again.
     rescore: Mapping[str, Callable[[Mapping[str, Any], Mapping[str, Any]],
                                    Mapping[str, Any]]] = field(default_factory=dict)
+    #: check_params(params) -> [(name, expected, got)]: the rules across parameters its
+    #: `Param`s cannot say (Q-learning's epsilon_min <= epsilon_start), judged on the
+    #: defaults with a claim's parameters over them, each of which its declaration accepts.
+    #: Claim validation reports each at the line of parameter `name`; None: no such rule.
+    check_params: Callable[[Mapping[str, Any]], Iterable[tuple[str, str, str]]] | None = None
 
     def __post_init__(self) -> None:
         # One declaration, two views: derive whichever side the solver did not give.

@@ -710,8 +710,12 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
             err([*base, "solver"], *_expected_from(exc, "a registered solver"))
             continue
         infos[name] = info
+        before = len(errors)
         for key, value in cond.params.items():
             _check_param(info, key, value, [*base, "params", key], err)
+        if len(errors) == before:  # the rules judge values their declarations accept
+            for key, expected, got in _rules_broken(info, cond.params, [*base, "solver"], err):
+                err([*base, "params", key], expected, got)
         try:
             domain = plugins.get_domain(info.domain)
         except AuditError as exc:
@@ -746,6 +750,9 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         _check_block(block, list(block.path), refs.names, infos, err)
         _check_pairing(block, list(block.path), runs, infos, err)
         cond = refs.conditions.get(block.conditions[0][1]) if block.conditions else None
+        info = infos.get(block.conditions[0][1]) if block.conditions else None
+        if block.kind == "sensitivity" and cond is not None and info is not None:
+            _check_settings_rules(block, cond, info, err)
         if block.kind == "sensitivity" and cond is not None and block.parameter in cond.params:
             # The settings replace the condition's own value: a pinned value the claim
             # states and never runs (found from outside).
@@ -812,6 +819,44 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | 
     if sound is not None and seen is not None:
         sound[seen] = digest_
     return digest_
+
+
+def _rules_broken(info: Any, params: dict[str, Any], where: list[Any],
+                  err: Any = None) -> list[tuple[str, str, str]]:
+    """Return the rules across parameters (`SolverInfo.check_params`) `params` break.
+
+    A check that raises is reported at `where` through `err` (None: not again, it was).
+    """
+    if info.check_params is None:
+        return []
+    try:
+        return [(str(k), str(e), str(g))
+                for k, e, g in info.check_params({**dict(info.defaults), **params})]
+    except Exception as exc:  # a plugin's check is plugin code: report, never crash
+        if err is None:
+            return []
+        err(where, f"parameters {info.name}'s check_params can check", f"{described(exc)} "
+            "(raised by the solver's check_params, which must return its problems: a defect "
+            "of the plugin)")
+        return []
+
+
+def _check_settings_rules(block: _Refs, cond: Condition, info: Any, err: Any) -> None:
+    """Check each setting of a sensitivity block against the solver's rules across parameters.
+
+    A setting its declaration accepts may still break a rule with the condition's other
+    parameters (epsilon_start: 0.0 under the default epsilon_min 0.01): both runs must run.
+    """
+    for i, setting in enumerate(block.settings):
+        param = info.param(block.parameter or "")
+        if param is None or param.check(setting) is not None:
+            continue  # reported as the setting's own defect
+        params = {**cond.params, block.parameter: setting}
+        # (A check that raises is reported once, at the condition's solver.)
+        for key, expected, got in _rules_broken(info, params, [*block.path, "settings", i]):
+            err([*block.path, "settings", i], f"a setting under which {key} is {expected} "
+                f"(it is {got})", show(setting))
+            break
 
 
 def _labels(domain: Any, instances: Sequence[Any]) -> list[str] | None:

@@ -293,7 +293,7 @@ def test_solve_refuses_values_valid_alone_but_not_together(capsys) -> None:
             "--param", "epsilon_start=0.5", "--param", "epsilon_min=0.9"]
     assert cli.main(argv) == ExitCode.USAGE
     (line,) = capsys.readouterr().err.splitlines()
-    assert "'epsilon_min' must be <= 'epsilon_start'" in line
+    assert "'epsilon_min' must be a number <= epsilon_start (0.5) (got 0.9)" in line
 
 
 def test_solve_refuses_a_huge_map_before_building_it(capsys) -> None:

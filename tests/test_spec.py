@@ -645,3 +645,47 @@ def test_a_band_that_meets_the_rates_is_accepted(write_claim, expect) -> None:
             .replace("maps: A", "maps: [1]").replace("maps: B", "maps: [1]")
             + f"kind: value\ncondition: a\nmetric: success\n{expect}\n")
     assert len(spec.load_claims([write_claim(text)])) == 1
+
+
+SWEEP = """\
+id: w
+title: t
+source: {paper: p, location: l}
+statement: s
+kind: sensitivity
+seeds: 3
+conditions:
+  ql: {solver: q_learning, maps: [1], params: {episodes: 50}}
+condition: ql
+metric: success
+parameter: epsilon_start
+settings: [0.0, 1.0]
+min_difference: 0.1
+"""
+
+
+def test_a_setting_that_breaks_a_rule_across_parameters_is_refused(write_claim) -> None:
+    # epsilon_start: 0.0 is in its declared [0, 1], but under the default epsilon_min 0.01
+    # the run would raise when it starts.
+    (line,) = _errors(write_claim(SWEEP))
+    assert ":12: settings[0]: expected a setting under which epsilon_min is a number <= " \
+           "epsilon_start (0) (it is 0.01), got 0.0" in line, line
+    assert len(spec.load_claims([write_claim(SWEEP.replace("0.0, 1.0", "0.5, 1.0"))])) == 1
+
+
+def test_a_plugin_rule_that_raises_is_reported_not_raised(write_claim, monkeypatch) -> None:
+    from dataclasses import replace as copy
+
+    from audit import plugins
+
+    info = plugins.get_solver("q_learning")
+
+    def broken(params):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(plugins, "get_solver",
+                        lambda name: copy(info, check_params=broken) if name == "q_learning"
+                        else info)
+    (line,) = _errors(write_claim(SWEEP.replace("0.0, 1.0", "0.5, 1.0")))
+    assert "conditions.ql.solver: expected parameters q_learning's check_params can check, " \
+           "got RuntimeError: boom" in line, line

@@ -994,3 +994,9 @@
   expect: a band that meets [-1, 1]
   category: bounds
   defect: an absolute difference of two success rates in percentage points
+- file: epsilon-min-above-start.yaml
+  line: 13
+  field: conditions.ql.params.epsilon_min
+  expect: a number <= epsilon_start (0.2)
+  category: references
+  defect: Q-learning's exploration floor above its start (a rule across parameters, SolverInfo.check_params)

@@ -157,32 +157,39 @@ def per_episode(seconds: float, default_episodes: int) -> Callable[[Mapping[str,
     return cost
 
 
-def _refuse(declared: tuple[Param, ...], params: Mapping[str, Any]) -> None:
-    """Raise ValueError for the first parameter outside its declaration."""
+ParamRules = Callable[[Mapping[str, Any]], list[tuple[str, str, str]]]
+
+
+def _refuse(declared: tuple[Param, ...], params: Mapping[str, Any],
+            rules: ParamRules | None = None) -> None:
+    """Raise ValueError for the first parameter outside its declaration or its rules."""
     problems = check_params(declared, params)
+    if not problems and rules is not None:
+        problems = list(rules({**{p.name: p.default for p in declared}, **params}))
     if problems:
         name, expected, got = problems[0]
         raise ValueError(f"'{name}' must be {expected} (got {got})")
 
 
-def _checked(fn: Callable[..., dict], declared: tuple[Param, ...]) -> Callable[..., dict]:
+def _checked(fn: Callable[..., dict], declared: tuple[Param, ...],
+             rules: ParamRules | None = None) -> Callable[..., dict]:
     """Return `fn` refusing any parameter value its declaration refuses (never a fallback)."""
 
     @functools.wraps(fn)
     def run(grid: GridMap, *, seed: int | None = None, **params: Any) -> dict:
-        _refuse(declared, params)
+        _refuse(declared, params, rules)
         return fn(grid, seed=seed, **params)
 
     return run
 
 
-def _checked_batch(fn: Callable[..., list[dict]],
-                   declared: tuple[Param, ...]) -> Callable[..., list[dict]]:
+def _checked_batch(fn: Callable[..., list[dict]], declared: tuple[Param, ...],
+                   rules: ParamRules | None = None) -> Callable[..., list[dict]]:
     """Return the batch `fn` refusing what its declaration refuses."""
 
     @functools.wraps(fn)
     def run(grids: list[GridMap], seeds: list[int], **params: Any) -> list[dict]:
-        _refuse(declared, params)
+        _refuse(declared, params, rules)
         return fn(grids, seeds, **params)
 
     return run
@@ -196,7 +203,9 @@ def declare(name: str, fn: Callable[..., dict], declared: tuple[Param, ...],
     runs by the module that defines `fn`, the one whose imports are the solver's code.
     """
     batch = info.pop("batch", None)
+    rules = info.get("check_params")  # the same rules at run time as at validation
     return SolverInfo(
-        name=name, fn=_checked(fn, declared), domain=DOMAIN, params=declared,
-        metric_info=metrics, batch=_checked_batch(batch, declared) if batch else None, **info,
+        name=name, fn=_checked(fn, declared, rules), domain=DOMAIN, params=declared,
+        metric_info=metrics, batch=_checked_batch(batch, declared, rules) if batch else None,
+        **info,
     )

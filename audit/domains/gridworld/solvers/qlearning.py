@@ -32,6 +32,7 @@ from audit.domains.gridworld.solvers.declarations import (
     turns_rescorer,
     with_effort,
 )
+from audit.messages import show
 from audit.params import Metric, Param
 
 __all__ = ["QL_DEFAULTS", "QL_HYPER", "QL_METRICS", "QL_PARAMS", "QL_SECONDS_PER_EPISODE",
@@ -74,6 +75,18 @@ QL_PARAMS: tuple[Param, ...] = (
     TURN_DEF,
     *RULE_PARAMS,
 )
+def _rules(params: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+    """Return the rule across Q-learning's parameters a run breaks: ε's floor above its start.
+
+    QLConfig refuses it when the run starts; declared here, a claim file is refused at
+    validation, at the line of `epsilon_min`, before anything runs (found from outside).
+    """
+    floor, start = params["epsilon_min"], params["epsilon_start"]
+    if floor > start:
+        return [("epsilon_min", f"a number <= epsilon_start ({start:g})", show(floor))]
+    return []
+
+
 QL_METRICS = (RATE, DISTANCE, TURNS, REACHED, VISITS, EPISODES_RUN,
               Metric("train_success", "fraction", "fraction",
                      "Fraction of training episodes that reached the goal"),
@@ -120,7 +133,7 @@ def batch_q_learning(grids: list[GridMap], seeds: list[int], **params: Any) -> l
 Q_LEARNING = declare(
     "q_learning", run_q_learning, QL_PARAMS, QL_METRICS, deterministic=False,
     capabilities=capabilities(8, "model-free"), batch=batch_q_learning,
-    rescore={"turn_definition": turns_rescorer("reached")},
+    rescore={"turn_definition": turns_rescorer("reached")}, check_params=_rules,
     cost=per_episode(QL_SECONDS_PER_EPISODE, QL_DEFAULTS["episodes"]),
     description="Tabular Q-learning on the policy-iteration state and reward (the [Re] §7.2)")
 SOLVERS = (Q_LEARNING,)
