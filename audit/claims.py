@@ -157,6 +157,19 @@ class Expect(_Model):
                               f"relative: {self.tolerance.relative!r}")
         return self
 
+    def band(self) -> tuple[float, float]:
+        """Return the band [lo, hi] the expectation states, its tolerance applied."""
+        tol = self.tolerance
+        if self.value is not None:
+            half = tol.absolute if tol.absolute is not None else tol.relative * abs(self.value)
+            return float(self.value) - half, float(self.value) + half
+        lo, hi = (float(x) for x in self.range)
+        if tol is not None and tol.absolute is not None:
+            return lo - tol.absolute, hi + tol.absolute
+        if tol is not None:
+            return lo - tol.relative * abs(lo), hi + tol.relative * abs(hi)
+        return lo, hi
+
 
 class Expected(_Model):
     """The outcome a claim is known to have (counted as expected, like pytest's xfail)."""
@@ -337,6 +350,16 @@ class ConsistencyBlock(_BlockBase):
             raise _spec_error("mean, median, min, max or sum for a consistency check", value)
         return value
 
+    @field_validator("metric")
+    @classmethod
+    def _no_metric(cls, value: Any) -> Any:
+        # Nothing runs for it: a metric was read by nothing and validated silently (found
+        # from outside).
+        if value is not None:
+            raise _spec_error("no 'metric' on a consistency check (it recomputes published "
+                              "numbers; nothing runs)", value)
+        return value
+
     @field_validator("item")
     @classmethod
     def _item_given(cls, value: Any, info: ValidationInfo) -> Any:
@@ -420,6 +443,16 @@ class SignificanceClaim(_ClaimBase, SignificanceBlock):
 
 class ConsistencyClaim(_ClaimBase, ConsistencyBlock):
     """A consistency claim."""
+
+    @field_validator("conditions", "seeds")
+    @classmethod
+    def _nothing_runs(cls, value: Any, info: ValidationInfo) -> Any:
+        # Conditions (and their seeds) no block reads validated silently, as if they ran.
+        if value:
+            raise _spec_error(f"no '{info.field_name}' on a consistency claim (it recomputes "
+                              "published numbers; nothing runs)",
+                              list(value) if isinstance(value, dict) else value)
+        return value
 
 
 class SensitivityClaim(_ClaimBase, SensitivityBlock):

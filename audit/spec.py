@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextvars
 import fnmatch
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,12 +30,14 @@ from audit.claims import (
     Condition,
     LoadedClaim,
     blocks,
+    conditions_read,
     inherit,
     validate_claim,
 )
 from audit.documents import LineDict, LineList, file_kind, locate, parse_yaml, read_text
 from audit.errors import AuditError, SpecError, SpecErrors
-from audit.messages import described, did_you_mean, format_path, one_line, show
+from audit.messages import described, did_you_mean, format_path, must_be, one_line, show
+from audit.params import aggregate_space, difference_space, kind_space
 
 __all__ = [
     "MAX_RUNS_PER_CLAIM",
@@ -447,6 +450,8 @@ class _Refs:
     parameter: str | None = None
     settings: tuple[Any, ...] = ()
     metric_checked: bool = True  # False in salvage: a missing metric is not reported there
+    listed: bool = False  # a comparison's baselines given as a list (`baseline[i]`)
+    per: str | None = None  # a comparison's pairing: "map" or "instance" pair by instance
 
 
 @dataclass(frozen=True)
@@ -467,6 +472,8 @@ def _block_refs(block: Any, path: tuple[Any, ...]) -> _Refs | None:
     elif block.kind == "comparison":
         base = [block.baseline] if isinstance(block.baseline, str) else block.baseline
         conds = (("method", block.method), *(("baseline", b) for b in base))
+        return _Refs(block.kind, path, block.metric, conds,
+                     listed=not isinstance(block.baseline, str), per=block.per)
     elif block.kind == "significance":
         conds = (("a", block.a), ("b", block.b))
     else:
@@ -499,7 +506,8 @@ def _raw_block_refs(raw: Any, path: tuple[Any, ...], metric: Any) -> _Refs | Non
         tuple(settings) if isinstance(settings, list) else (),
         # An absent metric is not reported from salvage: it is most often a misspelt key
         # (`metrc`) that pydantic has reported with a "did you mean".
-        metric_checked=False,
+        metric_checked=False, listed=isinstance(raw.get("baseline"), list),
+        per=raw.get("per", "map") if kind == "comparison" else None,
     )
 
 
@@ -570,9 +578,74 @@ def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError
     for (_, block), bpath in zip(blocks(model), part_paths, strict=True):
         if block.kind == "consistency":
             _check_consistency(block, bpath, err)
+        else:
+            _check_reachable(model, block, bpath, err)
     if model.contrast:
         _check_contrast(model, err)
     return errors
+
+
+def _declared_space(model: Any, condition: str, metric: str | None) -> tuple[str, Any] | None:
+    """Return (solver, the values its declared metric takes) of a condition, or None."""
+    from audit import registry
+
+    cond = model.conditions.get(condition)
+    try:
+        info = registry.get_solver(cond.solver) if cond is not None else None
+    except Exception:  # an unknown solver is reported by the reference checks
+        return None
+    declared = info.metric(metric) if info is not None and metric is not None else None
+    if declared is None:
+        return None
+    return f"{info.name} declares {metric!r} {declared.kind}", kind_space(declared.kind)
+
+
+def _interval(space: tuple[float, float]) -> str:
+    """Return `[0, 1]`, `[0, inf)`, `(-inf, 100]`."""
+    lo, hi = space
+    return (f"{'(' if math.isinf(lo) else '['}{lo:g}, {hi:g}{')' if math.isinf(hi) else ']'}")
+
+
+def _check_reachable(model: Any, block: Any, path: list[Any], err: Any) -> None:
+    """Check that a block's band or least difference meets the values its statistic can take.
+
+    A band in percent on a success rate (`range: [50, 100]`) can never be reached: its
+    interval lies in [0, 1] (found from outside). Only a band wholly outside is refused, one
+    that extends past an end ([0.9, 1.1]) is not; the space is the metrics' declared kinds'.
+    """
+    how = block.aggregate or "mean"
+    if block.kind == "value":
+        found = _declared_space(model, block.condition, block.metric)
+        if found is None:
+            return
+        why, space = found[0], aggregate_space(found[1], how)
+    elif block.kind == "comparison":
+        names = conditions_read(block)
+        found_all = [_declared_space(model, n, block.metric) for n in names]
+        if any(f is None for f in found_all):
+            return
+        space = difference_space([f[1] for f in found_all], how, block.difference)
+        why = (f"the {block.difference.replace('_', ' ')} difference of {how}s, as "
+               + "; ".join(dict.fromkeys(f[0] for f in found_all)))
+    elif block.kind == "sensitivity":
+        found = _declared_space(model, block.condition, block.metric)
+        if found is None:
+            return
+        lo, hi = aggregate_space(found[1], how)
+        width = hi - lo
+        if block.min_difference > width:
+            err([*path, "min_difference"], f"at most {width:g}, the largest difference of "
+                f"two {how}s in {_interval((lo, hi))} ({found[0]})",
+                show(block.min_difference))
+        return
+    else:
+        return
+    lo, hi = block.expect.band()
+    if hi < space[0] or lo > space[1]:
+        field = "range" if block.expect.range is not None else "value"
+        err([*path, "expect", field], f"a band that meets {_interval(space)}, the values the "
+            f"{how if block.kind == 'value' else 'difference'} can take ({why})",
+            f"the band {_interval((lo, hi))}")
 
 
 def _check_contrast(model: Any, err: Any) -> None:
@@ -626,17 +699,23 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         errors.append(SpecError(file, line, prefix + format_path(shown), expected, got))
 
     infos: dict[str, Any] = {}
+    # Per valid condition: the instance labels its samples are paired by, runs per instance.
+    runs: dict[str, tuple[list[str], int]] = {}
     total_runs = 0
     for name, cond in refs.conditions.items():
         base = ["conditions", name]
         try:
             info = plugins.get_solver(cond.solver)
         except AuditError as exc:
-            err([*base, "solver"], "a registered solver", one_line(exc))
+            err([*base, "solver"], *_expected_from(exc, "a registered solver"))
             continue
         infos[name] = info
+        before = len(errors)
         for key, value in cond.params.items():
             _check_param(info, key, value, [*base, "params", key], err)
+        if len(errors) == before:  # the rules judge values their declarations accept
+            for key, expected, got in _rules_broken(info, cond.params, [*base, "solver"], err):
+                err([*base, "params", key], expected, got)
         try:
             domain = plugins.get_domain(info.domain)
         except AuditError as exc:
@@ -644,8 +723,10 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
             continue
         listed: dict[str, int] = {}
         repeated = False
+        sound = True
         for i, spec in enumerate(cond.instances):
             d = _check_instance(domain, spec, [*base, "instances", i], err)
+            sound = sound and d is not None
             if d is not None and d in listed and not repeated:
                 # The same instance twice would count its runs twice: as two strata of the
                 # permutation test, twice the runs of an interval (found from outside: a
@@ -659,12 +740,19 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
         seeds = 1 if info.deterministic else (cond.seeds or refs.seeds
                                               or plugins.default_seeds(info.domain))
         total_runs += len(cond.instances) * seeds
+        labels = _labels(domain, cond.instances) if sound else None
+        if labels is not None:
+            runs[name] = (labels, seeds)
     if total_runs > MAX_RUNS_PER_CLAIM:
         err(["conditions"], f"at most {MAX_RUNS_PER_CLAIM} runs per claim",
             f"{show(total_runs)} runs")
     for block in refs.blocks:
         _check_block(block, list(block.path), refs.names, infos, err)
+        _check_pairing(block, list(block.path), runs, infos, err)
         cond = refs.conditions.get(block.conditions[0][1]) if block.conditions else None
+        info = infos.get(block.conditions[0][1]) if block.conditions else None
+        if block.kind == "sensitivity" and cond is not None and info is not None:
+            _check_settings_rules(block, cond, info, err)
         if block.kind == "sensitivity" and cond is not None and block.parameter in cond.params:
             # The settings replace the condition's own value: a pinned value the claim
             # states and never runs (found from outside).
@@ -728,7 +816,7 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | 
     try:
         instance = domain.load_map(spec)
     except ValueError as exc:  # the documented answer to a bad spec
-        err(path, f"a {domain.name} instance", one_line(exc))
+        err(path, *_expected_from(exc, f"a {domain.name} instance", within=True))
         return None
     except (TypeError, KeyError) as exc:  # a spec of the wrong shape, or the plugin's bug
         err(path, f"a {domain.name} instance", f"{described(exc)} (raised by the domain's "
@@ -743,6 +831,116 @@ def _check_instance(domain: Any, spec: Any, path: list[Any], err: Any) -> str | 
     if sound is not None and seen is not None:
         sound[seen] = digest_
     return digest_
+
+
+def _rules_broken(info: Any, params: dict[str, Any], where: list[Any],
+                  err: Any = None) -> list[tuple[str, str, str]]:
+    """Return the rules across parameters (`SolverInfo.check_params`) `params` break.
+
+    A check that raises is reported at `where` through `err` (None: not again, it was).
+    """
+    if info.check_params is None:
+        return []
+    try:
+        return [(str(k), str(e), str(g))
+                for k, e, g in info.check_params({**dict(info.defaults), **params})]
+    except Exception as exc:  # a plugin's check is plugin code: report, never crash
+        if err is None:
+            return []
+        err(where, f"parameters {info.name}'s check_params can check", f"{described(exc)} "
+            "(raised by the solver's check_params, which must return its problems: a defect "
+            "of the plugin)")
+        return []
+
+
+def _check_settings_rules(block: _Refs, cond: Condition, info: Any, err: Any) -> None:
+    """Check each setting of a sensitivity block against the solver's rules across parameters.
+
+    A setting its declaration accepts may still break a rule with the condition's other
+    parameters (epsilon_start: 0.0 under the default epsilon_min 0.01): both runs must run.
+    """
+    for i, setting in enumerate(block.settings):
+        param = info.param(block.parameter or "")
+        if param is None or param.check(setting) is not None:
+            continue  # reported as the setting's own defect
+        params = {**cond.params, block.parameter: setting}
+        # (A check that raises is reported once, at the condition's solver.)
+        for key, expected, got in _rules_broken(info, params, [*block.path, "settings", i]):
+            err([*block.path, "settings", i], f"a setting under which {key} is {expected} "
+                f"(it is {got})", show(setting))
+            break
+
+
+def _labels(domain: Any, instances: Sequence[Any]) -> list[str] | None:
+    """Return the labels a condition's samples are paired by (None: the domain fails)."""
+    try:
+        return [str(domain.map_label(spec)) for spec in instances]
+    except Exception:  # a plugin's defect: the plan reports it when it loads the instance
+        return None
+
+
+def _pairing_text(name: str, labels: list[str]) -> str:
+    """Return `'b' on ['map 3', 'map 4']`, a condition and the instances it runs."""
+    return f"{name!r} on {show(labels)}"
+
+
+def _check_pairing(block: _Refs, path: list[Any], runs: dict[str, tuple[list[str], int]],
+                   infos: dict[str, Any], err: Any) -> None:
+    """Check that the conditions a block pairs by instance share one, with runs enough.
+
+    The evaluation pairs a comparison per instance, and a significance test's strata, by
+    the instances both conditions ran: none in common failed after every run ("'baseline'
+    must share maps with the method"), and a test with fewer than two runs a side on them
+    ("'a' and 'b' must each have two or more runs"), with no file or line (found from
+    outside). Exactly what the evaluation refuses is refused here: it pairs by label.
+    """
+    refs = block.conditions
+    if block.kind == "comparison" and block.per in ("map", "instance"):
+        first, role = (refs[0][1] if refs and refs[0][0] == "method" else None), "the method"
+        others = [([i] if block.listed else [], name) for i, (f, name) in
+                  enumerate(r for r in refs if r[0] == "baseline")]
+        field = "baseline"
+    elif block.kind == "significance" and len(refs) == 2:
+        first, role, others, field = refs[0][1], "'a'", [([], refs[1][1])], "b"
+    else:
+        return
+    if first not in runs:
+        return
+    first_labels, first_seeds = runs[first]
+    for index, name in others:
+        if name == first or name not in runs:
+            continue  # itself, or not a valid condition: reported by _check_block
+        labels, seeds = runs[name]
+        shared = [m for m in first_labels if m in set(labels)]
+        if not shared:
+            err([*path, field, *index], f"a condition that shares an instance with {role} "
+                f"({_pairing_text(first, first_labels)}): they are paired by instance",
+                _pairing_text(name, labels))
+            continue
+        if block.kind != "significance":
+            continue
+        for role_field, cond, per in (("a", first, first_seeds), ("b", name, seeds)):
+            n = len(shared) * per
+            if n < 2:
+                why = (f"{infos[cond].name} is deterministic, one run per instance"
+                       if infos[cond].deterministic else f"{per} seed per instance")
+                err([*path, role_field], "two or more runs on the instances 'a' and 'b' both "
+                    f"run, to permute ({why}: give more seeds or instances)",
+                    f"{n} run of {cond!r} on {show(shared)}")
+
+
+def _expected_from(exc: BaseException, what: str, *, within: bool = False) -> tuple[str, str]:
+    """Return (expected, got) of a located line from an error `'x' must be X (got Y)`.
+
+    `within`: the error's field is a part of the value (a map spec's 'map'), named in the
+    expected phrase; else it is the value itself. Any other message is quoted as it is.
+    """
+    text = one_line(exc)
+    parts = must_be(text)
+    if parts is None:
+        return what, text
+    field, expected, got = parts
+    return (f"{what} with {field!r} {expected}" if within else expected), got
 
 
 def _check_param(info: Any, key: str, value: Any, path: list[Any], err: Any) -> None:
@@ -829,3 +1027,10 @@ def _check_block(block: _Refs, path: list[Any], conds: tuple[str, ...] | None,
                     _check_param(info, block.parameter, setting, [*path, "settings", i], err)
     if block.kind == "significance" and len(refs) == 2 and refs[0][1] == refs[1][1]:
         err([*path, "b"], "a condition other than 'a'", show(refs[1][1]))
+    if block.kind == "comparison" and refs and refs[0][0] == "method":
+        # A baseline that is the method compares its runs with themselves: a difference of
+        # exactly 0 (relative: 0 %), whatever the runs (found from outside).
+        for i, (_, name) in enumerate(refs[1:]):
+            if name == refs[0][1]:
+                err([*path, "baseline", *([i] if block.listed else [])],
+                    "a condition other than 'method'", show(name))

@@ -219,8 +219,8 @@ decimals: 1
     # ... and it hid the misspelt solver of the same condition.
     (VALUE_CLAIM.replace("toy_const, maps: [1]", "toy_cnst, maps: [1], params: {a: {b: 1}}"),
      ["conditions.m.params.a: expected a valid boolean or a valid integer or a valid number "
-      "or a valid string or a valid list, got {'b': 1}", "conditions.m.solver: expected a "
-      "registered solver"]),
+      "or a valid string or a valid list, got {'b': 1}", "conditions.m.solver: expected one "
+      "of ["]),
     # Items as a mapping were also "items: expected a valid list", items as a list "a valid
     # dictionary": the branch of the other type.
     (CONSISTENCY.replace("ITEMS", "{a: x}"), ["items.a: expected a valid number, got 'x'"]),
@@ -247,6 +247,20 @@ def test_a_value_of_the_wrong_shape_gets_the_useful_line_only(write_claim, text,
     assert len(lines) == len(expected), lines
     for line, want in zip(lines, expected, strict=True):
         assert want in line, lines
+
+
+@pytest.mark.parametrize(("old", "new", "want"), [
+    # Found from outside: the lookup's own sentence was pasted in as the value, "expected a
+    # registered solver, got 'solver' must be one of [...] (got 'qlearning')".
+    ("toy_const", "toy_cnst", ":7: conditions.m.solver: expected one of ['astar', "),
+    ("toy_const", "toy_cnst", " (did you mean 'toy_const'?), got 'toy_cnst'"),
+    # ... and "expected a toy instance, got 'map' must be between 1 and 4 (got 0)".
+    ("maps: [1]", "maps: [0]", ":7: conditions.m.maps[0]: expected a toy instance with 'map' "
+     "between 1 and 4, got 0"),
+])
+def test_a_lookup_error_is_split_into_expected_and_got(write_claim, old, new, want) -> None:
+    (line,) = _errors(write_claim(VALUE_CLAIM.replace(old, new)))
+    assert want in line and line.count("got ") == 1, line
 
 
 def test_salvage_survives_a_part_missing_its_parameter(write_claim) -> None:
@@ -648,3 +662,88 @@ def test_a_quoted_threshold_in_scientific_notation_stays_text(write_claim) -> No
     (line,) = _errors(path)
     assert line.endswith(":7: conditions.pi.params.theta: expected a number in (0, inf), "
                          "got '1e-9'")
+
+
+PAIRED = """\
+id: p
+title: t
+source: {paper: p, location: l}
+statement: s
+seeds: 5
+conditions:
+  a: {solver: toy_normal, maps: A}
+  b: {solver: SOLVER, maps: B}
+"""
+
+
+@pytest.mark.parametrize(("solver", "maps_a", "maps_b", "block"), [
+    # Pooled, a comparison pairs no instance: disjoint instances are what it compares.
+    ("toy_normal", "[1]", "[2]", "kind: comparison\nmethod: a\nbaseline: b\nmetric: score\n"
+     "difference: absolute\nper: pooled\nexpect: {range: [0, 1], reason: r}\n"),
+    # A deterministic solver on two shared maps is two runs: the test can permute them.
+    ("toy_const", "[1, 2]", "[2, 1, 3]", "kind: significance\na: a\nb: b\nmetric: score\n"
+     "expect: significant\n"),
+])
+def test_pairing_refuses_only_what_the_evaluation_would(write_claim, solver, maps_a, maps_b,
+                                                         block) -> None:
+    text = (PAIRED.replace("SOLVER", solver).replace("maps: A", f"maps: {maps_a}")
+            .replace("maps: B", f"maps: {maps_b}") + block)
+    assert len(spec.load_claims([write_claim(text)])) == 1
+
+
+@pytest.mark.parametrize("expect", [
+    # A band past an end still meets the rates a run can give: not refused.
+    "expect: {range: [0.9, 1.1], reason: r}",
+    "expect: {value: 1.0, tolerance: {absolute: 0.5}, reason: r}",
+    "expect: {range: [1, 5], reason: r}",  # touches 1, a rate every run can reach
+])
+def test_a_band_that_meets_the_rates_is_accepted(write_claim, expect) -> None:
+    # astar_under_slip declares success a fraction of its trials, in [0, 1].
+    text = (PAIRED.replace("toy_normal", "astar_under_slip").replace("SOLVER", "astar")
+            .replace("maps: A", "maps: [1]").replace("maps: B", "maps: [1]")
+            + f"kind: value\ncondition: a\nmetric: success\n{expect}\n")
+    assert len(spec.load_claims([write_claim(text)])) == 1
+
+
+SWEEP = """\
+id: w
+title: t
+source: {paper: p, location: l}
+statement: s
+kind: sensitivity
+seeds: 3
+conditions:
+  ql: {solver: q_learning, maps: [1], params: {episodes: 50}}
+condition: ql
+metric: success
+parameter: epsilon_start
+settings: [0.0, 1.0]
+min_difference: 0.1
+"""
+
+
+def test_a_setting_that_breaks_a_rule_across_parameters_is_refused(write_claim) -> None:
+    # epsilon_start: 0.0 is in its declared [0, 1], but under the default epsilon_min 0.01
+    # the run would raise when it starts.
+    (line,) = _errors(write_claim(SWEEP))
+    assert ":12: settings[0]: expected a setting under which epsilon_min is a number <= " \
+           "epsilon_start (0) (it is 0.01), got 0.0" in line, line
+    assert len(spec.load_claims([write_claim(SWEEP.replace("0.0, 1.0", "0.5, 1.0"))])) == 1
+
+
+def test_a_plugin_rule_that_raises_is_reported_not_raised(write_claim, monkeypatch) -> None:
+    from dataclasses import replace as copy
+
+    from audit import plugins
+
+    info = plugins.get_solver("q_learning")
+
+    def broken(params):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(plugins, "get_solver",
+                        lambda name: copy(info, check_params=broken) if name == "q_learning"
+                        else info)
+    (line,) = _errors(write_claim(SWEEP.replace("0.0, 1.0", "0.5, 1.0")))
+    assert "conditions.ql.solver: expected parameters q_learning's check_params can check, " \
+           "got RuntimeError: boom" in line, line

@@ -934,3 +934,69 @@
     - {line: 11, field: expect.tolerence, expect: "did you mean 'tolerance'"}
   category: model
   defect: a misspelt field and a wrong metric name; both are reported at once
+- file: comparison-baseline-equals-method.yaml
+  line: 11
+  field: baseline[1]
+  expect: a condition other than 'method'
+  category: references
+  defect: a comparison of a condition against itself (a difference of exactly 0)
+- file: consistency-conditions.yaml
+  line: 11
+  field: conditions
+  expect: no 'conditions' on a consistency claim
+  category: model
+  defect: conditions on a consistency claim, which runs nothing
+- file: consistency-metric.yaml
+  line: 11
+  field: metric
+  expect: no 'metric' on a consistency check
+  category: model
+  defect: a metric on a consistency claim, which reads published numbers only
+- file: comparison-maps-disjoint.yaml
+  line: 11
+  field: baseline
+  expect: a condition that shares an instance with the method
+  category: references
+  defect: a comparison per map whose method and baseline run no map in common
+- file: significance-maps-disjoint.yaml
+  line: 12
+  field: b
+  expect: a condition that shares an instance with 'a'
+  category: references
+  defect: a significance test whose conditions run no map in common (no stratum to permute in)
+- file: significance-one-run.yaml
+  line: 12
+  field: b
+  expect: toy_const is deterministic, one run per instance
+  category: references
+  defect: a significance test against a deterministic solver on one map (a single run)
+- file: significance-one-seed.yaml
+  line: 10
+  field: a
+  expect: two or more runs on the instances 'a' and 'b' both run
+  category: references
+  defect: a significance test of one seed on one map (a single run)
+- file: range-outside-rate.yaml
+  line: 12
+  field: expect.range
+  expect: a band that meets [0, 1]
+  category: bounds
+  defect: a band in percent on a success rate, wholly outside the values a rate takes
+- file: sensitivity-beyond-rate.yaml
+  line: 14
+  field: min_difference
+  expect: at most 1, the largest difference of two means in [0, 1]
+  category: bounds
+  defect: a least difference in percent between two success rates, which can never be reached
+- file: comparison-beyond-rate.yaml
+  line: 15
+  field: expect.value
+  expect: a band that meets [-1, 1]
+  category: bounds
+  defect: an absolute difference of two success rates in percentage points
+- file: epsilon-min-above-start.yaml
+  line: 13
+  field: conditions.ql.params.epsilon_min
+  expect: a number <= epsilon_start (0.2)
+  category: references
+  defect: Q-learning's exploration floor above its start (a rule across parameters, SolverInfo.check_params)
