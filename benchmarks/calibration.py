@@ -312,7 +312,7 @@ def cells(quick: bool = False) -> Iterator[Cell]:
                  "gamma (skewness 1), 10 seeds against a deterministic condition at their "
                  "mean")):
             yield Cell("false positives, arms of different sizes (significance, alpha 0.05)",
-                       f"{text} x {maps} map{'s' * (maps > 1)}, map effects", "<= 6 %",
+                       f"{text} x {maps} map{'s, map effects' if maps > 1 else ''}", "<= 6 %",
                        (None, 0.06), _unequal(dist, arms, maps))
         for pooled in (False, True):
             yield Cell("power at a stated effect (0.4 sd, 10 seeds x 4 maps, map effects)",
