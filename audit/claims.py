@@ -286,6 +286,15 @@ class SignificanceBlock(_BlockBase):
                               "is for expect: not significant)", value)
         return value
 
+    # The permutation and Welch tests compare means: a median, sd or max was accepted and
+    # then ignored, the means tested in its name (found from outside).
+    @field_validator("aggregate")
+    @classmethod
+    def _means_only(cls, value: Any) -> Any:
+        if value not in (None, "mean"):
+            raise _spec_error("aggregate: mean (a significance test compares means)", value)
+        return value
+
     @field_validator("min_difference")
     @classmethod
     def _minimum_for_a_difference(cls, value: Any, info: ValidationInfo) -> Any:

@@ -973,7 +973,11 @@ def delta_t_interval(
     df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
     half = float(sps.t.ppf(0.5 + level / 2, df)) * math.sqrt(var)
     name = "t" if len(cells) == 1 else "delta-method t (Welch-Satterthwaite df)"
-    if np.any(binary):
+    flags = [bool(binary)] * len(cells) if np.ndim(binary) == 0 else [bool(b) for b in binary]
+    held = [False] * len(cells) if fixed is None else [bool(f) for f in fixed]
+    # Named only where a sampled 0/1 cell took it: a deterministic baseline whose known
+    # values were 0 and 1 was labelled so, with no such variance used (found from outside).
+    if any(b and not f for b, f in zip(flags, held, strict=True)):
         name += ", Agresti-Caffo variances"
     return Interval(estimate - half, estimate + half, name, float(df))
 

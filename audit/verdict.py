@@ -561,15 +561,21 @@ def _df_ratio(ci: stats.Interval, total: int) -> float:
     return max(ci.df / (total - 1), 1.0 / (total - 1))
 
 
-def _decide_advice(needed: int, n_per_map: int) -> str:
+def _decide_advice(needed: int, n_per_map: int, dropped: int = 0) -> str:
     """Return the reason's advice on seeds, from the band decision's power at the band's centre.
 
     Where the seeds run already give that power, more seeds are not the advice: the truth
     may sit nearer an edge than the centre, or the runs show less spread than they have.
+    `n_per_map` counts the runs kept on the map with fewest; with `dropped` runs it is not
+    the seeds run ("the 7 seeds per map run" where 10 were run and 7 kept, found from
+    outside).
     """
+    unit = "runs with a value per map" if dropped else "seeds per map"
     if needed > n_per_map:
-        return f"; about {needed} seeds per map give {POWER_TARGET:.0%} power to decide"
-    return (f"; the {n_per_map} seeds per map run already give {POWER_TARGET:.0%} power to "
+        return f"; about {needed} {unit} give {POWER_TARGET:.0%} power to decide"
+    kept = (f"the {n_per_map} runs with a value on the map with fewest ({dropped} dropped) "
+            "already give" if dropped else f"the {n_per_map} seeds per map run already give")
+    return (f"; {kept} {POWER_TARGET:.0%} power to "
             f"decide if the truth is at the band's centre (about {needed} would), so it is "
             f"this sample, not the design, that leaves it undecided")
 
@@ -851,7 +857,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
     else:
         ev["seeds_needed"] = None
     if verdict == INCONCLUSIVE and ev.get("seeds_needed") and not _drops_decide(ev):
-        reason += _decide_advice(ev["seeds_needed"], sample.n_per_map)
+        reason += _decide_advice(ev["seeds_needed"], sample.n_per_map, sample.dropped)
     return _outcome(verdict, estimate, published, band, tol, ev, _map_items(sample, how), reason)
 
 
@@ -971,7 +977,8 @@ def evaluate_comparison(
                               estimate=estimate, space=space, every=every))
         ev["sd"] = _spread(samples)
     if verdict == INCONCLUSIVE and ev.get("seeds_needed") and not _drops_decide(ev):
-        reason += _decide_advice(ev["seeds_needed"], method.n_per_map)
+        reason += _decide_advice(ev["seeds_needed"], method.n_per_map,
+                                 sum(c.dropped for c in samples))
     ev["mean_method"] = float(np.mean(method.pooled()))
     # Each baseline counts once, as in the statistic (the aggregate over (instance, baseline)
     # units): pooling their runs weighted a baseline of 20 runs ten times one of 2.

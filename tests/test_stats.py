@@ -708,3 +708,18 @@ def test_a_stratum_arm_of_one_run_permutes_the_difference_itself() -> None:
     a = stats.stratified_permutation_test(xs, ys, studentise=True, rng=np.random.default_rng(0))
     b = stats.stratified_permutation_test(xs, ys, rng=np.random.default_rng(0))
     assert not a.studentised and a.p_value == b.p_value
+
+
+def test_agresti_caffo_is_named_only_where_a_sampled_binary_cell_took_it() -> None:
+    # Found from outside: a continuous method against a deterministic baseline whose known
+    # values were 0 and 1 read "Agresti-Caffo variances"; none was used.
+    def diff(*cells, axis=-1):
+        return np.mean(cells[0], axis=axis) - np.mean(cells[1], axis=axis)
+
+    method, base = np.linspace(0.2, 0.9, 10), np.array([1.0])
+    plain = stats.delta_t_interval([method, base], diff, binary=[False, True],
+                                   fixed=[False, True])
+    assert "Agresti" not in plain.method
+    rates = stats.delta_t_interval([np.r_[np.ones(7), np.zeros(3)], base], diff,
+                                   binary=[True, True], fixed=[False, True])
+    assert rates.method.endswith("Agresti-Caffo variances")

@@ -960,3 +960,12 @@ def test_a_deterministic_side_is_tested_by_welchs_one_sample_t() -> None:
     assert hits >= 36  # power about 0.99
     assert out.evidence.p_kind.startswith("Welch's t-test against the deterministic")
     assert out.evidence.permutations is None and "Welch's t against" in out.reason
+
+
+def test_seeds_advice_counts_the_runs_kept_when_runs_were_dropped() -> None:
+    # Found from outside: "the 7 seeds per map run already give 80% power" where 10 seeds
+    # were run per map and 7 kept on one of them.
+    kept = verdict._decide_advice(5, 7, dropped=3)
+    assert "the 7 runs with a value on the map with fewest (3 dropped) already give" in kept
+    assert "about 9 runs with a value per map give" in verdict._decide_advice(9, 7, dropped=3)
+    assert "the 7 seeds per map run already give" in verdict._decide_advice(5, 7)

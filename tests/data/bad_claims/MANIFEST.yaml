@@ -423,6 +423,12 @@
   expect: "no 'margin' with expect: significant"
   category: model
   defect: an equivalence margin on a claim of a difference (was ignored silently)
+- file: significance-aggregate-median.yaml
+  line: 15
+  field: aggregate
+  expect: "aggregate: mean (a significance test compares means)"
+  category: model
+  defect: a significance test of medians, which tested means in its name
 - file: min-difference-with-not-significant.yaml
   line: 15
   field: min_difference
