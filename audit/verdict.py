@@ -923,6 +923,16 @@ def evaluate_comparison(
 
     if any(it["value"] is None for it in items):
         bad = [it["label"] for it in items if it["value"] is None]
+        by_name = {b.condition: b for b in baselines}
+        if all(not by_name[it["condition"]].deterministic for it in items
+               if it["value"] is None) and not method.deterministic:
+            # Sampled runs whose baseline mean happened to be 0 (no success on a map in 10
+            # seeds at p = 0.3): a sampling accident, not a defect of the claim, which was
+            # an error 3 % of the time (found from outside).
+            return _outcome(INCONCLUSIVE, None, published, band, tol, ev, items, (
+                f"the {diff.replace('_', ' ')} is undefined for {', '.join(bad)}: the "
+                "baseline's aggregate is 0 in these runs, so no interval can be taken; more "
+                "seeds, or an absolute difference, would define it"))
         raise EvaluationError(f"'difference' must be finite (got undefined for {bad}; "
                               "a baseline of 0?)")
     estimate, ci, exact = _ci(flat, overall, rng, how=how, fixed=flat_fixed, binary=binary,

@@ -969,3 +969,18 @@ def test_seeds_advice_counts_the_runs_kept_when_runs_were_dropped() -> None:
     assert "the 7 runs with a value on the map with fewest (3 dropped) already give" in kept
     assert "about 9 runs with a value per map give" in verdict._decide_advice(9, 7, dropped=3)
     assert "the 7 seeds per map run already give" in verdict._decide_advice(5, 7)
+
+
+def test_a_sampled_baseline_of_zero_is_inconclusive_not_an_error() -> None:
+    # Found from outside: a relative increase of rates over a baseline at p = 0.3, 10 seeds,
+    # was an error 3 % of the time: by chance a map's baseline had no success.
+    b = _block("comparison", method="m", baseline="b", metric="x",
+               difference="relative_increase", expect={"range": [10, 30], "reason": "r"})
+    m = CellSample("m", False, ["map 1", "map 2"], [np.r_[np.ones(4), np.zeros(6)],
+                                                    np.r_[np.ones(3), np.zeros(7)]],
+                   kind="binary")
+    base = CellSample("b", False, ["map 1", "map 2"], [np.zeros(10),
+                                                       np.r_[np.ones(3), np.zeros(7)]],
+                      kind="binary")
+    out = verdict.evaluate_comparison(b, m, [base], np.random.default_rng(0))
+    assert out.verdict == INCONCLUSIVE and "undefined for map 1 vs b" in out.reason
