@@ -257,6 +257,20 @@ def _broadcast_concat(arrays: Sequence[np.ndarray]) -> np.ndarray:
     return np.concatenate([np.broadcast_to(a, (*lead, a.shape[-1])) for a in arrays], axis=-1)
 
 
+def _over_maps(cells: Sequence[np.ndarray], how: str, axis: int = -1) -> Any:
+    """Return the aggregate of one condition's cells (one per map) as one sample.
+
+    A mean weighs each map equally, as it does when every map kept its seeds: where runs
+    were dropped unevenly, the pooled mean weighed maps by the runs they kept, and the
+    target moved with the drops (maps at -0.41 and 9.73, 9 of the second's 30 runs dropped:
+    3.77 where the maps' mean is 4.66; found from outside). Cells of equal size keep the
+    pooled mean itself, the same number.
+    """
+    if how == "mean" and len({c.shape[-1] for c in cells}) > 1:
+        return np.mean(_stack_last([np.mean(c, axis=axis) for c in cells]), axis=-1)
+    return stats.aggregate(_broadcast_concat(cells), how, axis=axis)
+
+
 def _stack_last(values: Sequence[Any]) -> np.ndarray:
     """Stack scalars or (batch,) arrays into (..., k)."""
     return np.stack(np.broadcast_arrays(*[np.asarray(v, dtype=float) for v in values]), axis=-1)
@@ -835,7 +849,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
     band, tol, published = band_of(block.expect)
 
     def statistic(*cells: np.ndarray, axis: int = -1) -> Any:
-        return stats.aggregate(_broadcast_concat(cells), how, axis=axis)
+        return _over_maps(cells, how, axis=axis)
 
     fixed = [sample.deterministic] * len(sample.values)
     estimate, ci, exact = _ci(sample.values, statistic, rng, how=how, fixed=fixed, band=band,
@@ -899,8 +913,8 @@ def evaluate_comparison(
 
     def unit_stat(k: int) -> Callable[..., Any]:
         def statistic(*cells: np.ndarray, axis: int = -1) -> Any:
-            m = stats.aggregate(_broadcast_concat(cells[:k]), how, axis=axis)
-            b = stats.aggregate(_broadcast_concat(cells[k:]), how, axis=axis)
+            m = _over_maps(cells[:k], how, axis=axis)
+            b = _over_maps(cells[k:], how, axis=axis)
             return difference(m, b, diff)
         return statistic
 
@@ -1340,8 +1354,8 @@ def evaluate_sensitivity(
     k = len(x.values)
 
     def statistic(*cells: np.ndarray, axis: int = -1) -> Any:
-        return (stats.aggregate(_broadcast_concat(cells[:k]), how, axis=axis)
-                - stats.aggregate(_broadcast_concat(cells[k:]), how, axis=axis))
+        return (_over_maps(cells[:k], how, axis=axis)
+                - _over_maps(cells[k:], how, axis=axis))
 
     fixed = [x.deterministic] * k + [y.deterministic] * len(y.values)
     estimate, interval, exact = _ci([*x.values, *y.values], statistic, rng, how=how,

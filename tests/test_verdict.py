@@ -984,3 +984,25 @@ def test_a_sampled_baseline_of_zero_is_inconclusive_not_an_error() -> None:
                       kind="binary")
     out = verdict.evaluate_comparison(b, m, [base], np.random.default_rng(0))
     assert out.verdict == INCONCLUSIVE and "undefined for map 1 vs b" in out.reason
+
+
+def test_a_mean_over_maps_weighs_each_map_equally_whatever_it_lost() -> None:
+    # Found from outside: maps at -0.41 and 9.73 with 9 of the second's 30 runs dropped read
+    # 3.77 (maps weighed by the runs they kept); without the drops it read 4.66.
+    rng = np.random.default_rng(12)
+    a, bmap = rng.normal(-0.41, 1, 30), rng.normal(9.73, 1, 30)
+    b = _block("value", condition="m", metric="x", missing="drop",
+               expect={"range": [4.0, 5.4], "reason": "r"})
+    full = verdict.evaluate_value(b, _sample("m", [a, bmap]), np.random.default_rng(0))
+    kept = CellSample("m", False, ["map 1", "map 2"], [a, bmap[:21]], dropped=9)
+    out = verdict.evaluate_value(b, kept, np.random.default_rng(0))
+    assert out.observed == pytest.approx((a.mean() + bmap[:21].mean()) / 2)
+    assert full.observed == pytest.approx((a.mean() + bmap.mean()) / 2)
+    lo, hi = out.evidence.ci
+    assert lo < out.observed < hi
+    # A comparison's pooled side and a sensitivity's setting weigh maps the same way.
+    c = _block("comparison", method="m", baseline="b", metric="x", difference="absolute",
+               per="pooled", expect={"range": [0.0, 10.0], "reason": "r"})
+    base = CellSample("b", False, ["map 1", "map 2"], [np.zeros(30), np.zeros(30)])
+    comp = verdict.evaluate_comparison(c, kept, [base], np.random.default_rng(0))
+    assert comp.observed == pytest.approx(out.observed)
