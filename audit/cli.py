@@ -853,6 +853,25 @@ def _solve_params(info: Any, items: list[str]) -> dict[str, Any]:
     return params
 
 
+def _check_rules(info: Any, params: dict[str, Any]) -> None:
+    """Refuse `--param` values that break the solver's declared rules across parameters.
+
+    As validation refuses them in a claim (found from outside: a plugin solver's rule was
+    left to its code, and `audit solve` ran lo=5, hi=2 to a negative width).
+    """
+    if info.check_params is None:
+        return
+    try:
+        broken = list(info.check_params({**dict(info.defaults), **params}))
+    except Exception as exc:  # plugin code: one line, never a traceback
+        raise UsageError(f"'{info.name}' must declare a check_params that returns its "
+                         f"problems (got {described(exc)} raised by it: a defect of the "
+                         "plugin)") from None
+    if broken:
+        key, expected, got = broken[0]
+        raise UsageError(f"'--param {key}' must be {expected} (got {got})")
+
+
 @app.command()
 def solve(
     solver: Annotated[str, typer.Argument(metavar="SOLVER", help="A registered solver name.")],
@@ -882,6 +901,7 @@ def solve(
         raise UsageError(f"'--seed' must be a seed index between 0 and 999 (got {show(seed)})")
     seed = 0 if seed is None else seed
     params = _solve_params(info, param or [])
+    _check_rules(info, params)
     spec = _parse_value(map_spec, "--map")
     problems = domain.check_instance(spec)
     if problems:

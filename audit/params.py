@@ -339,8 +339,14 @@ def difference_space(spaces: Sequence[Space], how: str, diff: str) -> Space:
 
     Rates (0/1 runs, fractions) lie in [0, 1], so their absolute difference in [-1, 1]; any
     non-negative metric (those and counts) has a ratio >= 0, a relative reduction <= 100 %
-    and a relative increase >= -100 %. A sum grows with the runs: no bound for it.
+    and a relative increase >= -100 %. A sum grows with the runs: no bound for it; an sd
+    across units is >= 0.
     """
+    if how == "std":
+        # The sd across units of per-unit differences: any spread >= 0, whatever bounds
+        # each difference (relative reductions of 100 and -80 have an sd of 127; the cut to
+        # 100 held a band [0, 100] that the interval left, found from outside).
+        return 0.0, math.inf
     if how == "sum" or not all(lo >= 0 for lo, _ in spaces):
         return _ANYWHERE
     rates = all(hi <= 1 for _, hi in spaces)

@@ -580,6 +580,11 @@ def _check_claim(model: Any, raw: Any, file: str, prefix: str) -> list[SpecError
             _check_consistency(block, bpath, err)
         else:
             _check_reachable(model, block, bpath, err)
+        if block.kind == "significance" and block.aggregate not in (None, "mean") and bpath:
+            # The model refuses it on the block itself; a part inherits it from its claim
+            # (found from outside: the part then tested means in the median's name).
+            err([*bpath, "aggregate"], "mean for a significance test, which compares means "
+                "(this part inherits the claim's aggregate)", show(block.aggregate))
     if model.contrast:
         _check_contrast(model, err)
     return errors
@@ -627,6 +632,22 @@ def _check_reachable(model: Any, block: Any, path: list[Any], err: Any) -> None:
         space = difference_space([f[1] for f in found_all], how, block.difference)
         why = (f"the {block.difference.replace('_', ' ')} difference of {how}s, as "
                + "; ".join(dict.fromkeys(f[0] for f in found_all)))
+    elif block.kind == "significance":
+        found_all = [_declared_space(model, n, block.metric) for n in (block.a, block.b)]
+        if any(f is None for f in found_all):
+            return
+        lo = max(f[1][0] for f in found_all)
+        hi = min(f[1][1] for f in found_all)
+        width = hi - lo
+        for field in ("margin", "min_difference"):
+            value = getattr(block, field, None)
+            # A margin of 1.5 on two rates made "no difference" an equivalence any data
+            # pass, and a least difference of 2 one no test could find (found from outside).
+            if value is not None and value >= width:
+                err([*path, field], f"below {width:g}, the widest difference of two means in "
+                    f"{_interval((lo, hi))} ({'; '.join(dict.fromkeys(f[0] for f in found_all))})",
+                    show(value))
+        return
     elif block.kind == "sensitivity":
         found = _declared_space(model, block.condition, block.metric)
         if found is None:
@@ -922,11 +943,12 @@ def _check_pairing(block: _Refs, path: list[Any], runs: dict[str, tuple[list[str
         for role_field, cond, per in (("a", first, first_seeds), ("b", name, seeds)):
             n = len(shared) * per
             if n < 2:
-                why = (f"{infos[cond].name} is deterministic, one run per instance"
-                       if infos[cond].deterministic else f"{per} seed per instance")
+                # Seeds cannot add runs to a deterministic solver (found from outside).
+                why = (f"{infos[cond].name} is deterministic, one run per instance: give "
+                       "more instances" if infos[cond].deterministic
+                       else f"{per} seed per instance: give more seeds or instances")
                 err([*path, role_field], "two or more runs on the instances 'a' and 'b' both "
-                    f"run, to permute ({why}: give more seeds or instances)",
-                    f"{n} run of {cond!r} on {show(shared)}")
+                    f"run, to permute ({why})", f"{n} run of {cond!r} on {show(shared)}")
 
 
 def _expected_from(exc: BaseException, what: str, *, within: bool = False) -> tuple[str, str]:

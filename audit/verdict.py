@@ -1085,8 +1085,14 @@ def _difference_test(a: CellSample, b: CellSample, xs: Sequence[np.ndarray],
     (3.8 % and 2.6 %; power 0.29 against 0.31 at a 0.4 sd shift, 5 against 15 seeds on 4
     maps). "welch": one side is deterministic, a known value per map, not a draw to permute
     (the permutation test found a 1 sd shift 11 % of the time at 10 seeds on 2 maps; Welch's
-    one-sample t 99 %).
+    one-sample t 99 %). A stochastic side with one run on some map has no variance there:
+    the permutation test alone.
     """
+    sampled = [c for s_, cells in ((a, xs), (b, ys)) if not s_.deterministic for c in cells]
+    if any(c.size < 2 for c in sampled):
+        # One run on a map of a stochastic side has no variance to studentise by or to
+        # read Welch's t from (it errored, found from outside): the permutation test alone.
+        return "permutation"
     if a.deterministic != b.deterministic:
         return "welch"
     if a.deterministic or (a.binary and b.binary):
@@ -1184,7 +1190,9 @@ def evaluate_significance(
         caveat = (f"but with {nx} and {ny} runs the test cannot reach alpha: its smallest "
                   f"possible p is {floor:.4g} ({partitions:g} arrangements of the runs)"
                   + (f"; with {reachable} seeds per map in each condition it could"
-                     if reachable is not None else ""))
+                     if reachable is not None and not (a.deterministic or b.deterministic)
+                     else "; with more maps it could" if a.deterministic and b.deterministic
+                     else ""))
         reason = f"{not_below}, {caveat}"
     elif block.expect == "significant":
         verdict = REPRODUCED if significant and direction_ok else NOT_REPRODUCED

@@ -304,7 +304,30 @@ def test_solve_refuses_values_valid_alone_but_not_together(capsys) -> None:
             "--param", "epsilon_start=0.5", "--param", "epsilon_min=0.9"]
     assert cli.main(argv) == ExitCode.USAGE
     (line,) = capsys.readouterr().err.splitlines()
-    assert "'epsilon_min' must be a number <= epsilon_start (0.5) (got 0.9)" in line
+    assert "'--param epsilon_min' must be a number <= epsilon_start (0.5) (got 0.9)" in line
+
+
+@pytest.mark.parametrize("rule, message", [
+    (lambda p: [("value", "a number <= 5", repr(p["value"]))] if p["value"] > 5 else [],
+     "'--param value' must be a number <= 5 (got 9.0)"),
+    (lambda p: {}["boom"], "'toy_const' must declare a check_params that returns its problems"
+                           " (got KeyError: 'boom' raised by it: a defect of the plugin)"),
+])
+def test_solve_applies_a_plugin_solvers_rules(monkeypatch, capsys, rule, message) -> None:
+    # Found from outside: only the grid world's run-time wrapper held its rules, so
+    # `audit solve` ran a plugin solver's lo=5, hi=2 to a negative width.
+    from dataclasses import replace
+
+    from audit import plugins
+
+    plugins.load()
+    info = plugins.get_solver("toy_const")
+    monkeypatch.setattr(plugins, "get_solver", lambda name: replace(info, check_params=rule)
+                        if name == "toy_const" else info)
+    argv = ["solve", "toy_const", "--map", "1", "--param", "value=9"]
+    assert cli.main(argv) == ExitCode.USAGE
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.endswith(message)
 
 
 def test_solve_refuses_a_huge_map_before_building_it(capsys) -> None:

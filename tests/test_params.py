@@ -128,3 +128,15 @@ def test_normalize_gives_a_float_parameter_its_float_form() -> None:
     assert Param("k", int, 2).normalize(3) == 3 and Param("b", bool, True).normalize(True)
     listed = Param("w", float, [1.0], sequence=True)
     assert [type(v) for v in listed.normalize([1, 2.5])] == [float, float]
+
+
+def test_an_sd_across_units_of_bounded_differences_is_unbounded_above() -> None:
+    # Found from outside: the sd of per-map relative reductions was cut to 100 (each
+    # reduction's bound), so a band [0, 100] held an interval [16.8, 179.6] cut to
+    # [16.8, 100] (reproduced, where it is inconclusive), and a band [150, 1000] was refused.
+    from audit.params import difference_space
+
+    pos = [(0.0, math.inf), (0.0, math.inf)]
+    assert difference_space(pos, "std", "relative_reduction") == (0.0, math.inf)
+    assert difference_space([(0.0, 1.0)] * 2, "std", "absolute") == (0.0, math.inf)
+    assert difference_space(pos, "mean", "relative_reduction") == (-math.inf, 100.0)

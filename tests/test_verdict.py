@@ -1006,3 +1006,15 @@ def test_a_mean_over_maps_weighs_each_map_equally_whatever_it_lost() -> None:
     base = CellSample("b", False, ["map 1", "map 2"], [np.zeros(30), np.zeros(30)])
     comp = verdict.evaluate_comparison(c, kept, [base], np.random.default_rng(0))
     assert comp.observed == pytest.approx(out.observed)
+
+
+def test_one_run_per_map_against_several_is_the_permutation_test_alone() -> None:
+    # Found from outside: seeds 1 on 3 maps against 5 errored, "'xs' and 'ys' must hold two
+    # or more values per stratum", from Welch's test, which has no variance there.
+    b = _block("significance", a="a", b="b", metric="x", expect="significant")
+    rng = np.random.default_rng(13)
+    one = _sample("a", [[1.0], [2.0], [3.0]])
+    five = _sample("b", [rng.normal(0, 1, 5), rng.normal(1, 1, 5), rng.normal(2, 1, 5)])
+    out = verdict.evaluate_significance(b, one, five, np.random.default_rng(0))
+    assert out.verdict in (REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE)
+    assert out.evidence.p_kind == "permutation" and out.evidence.p_welch is None

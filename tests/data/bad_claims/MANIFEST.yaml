@@ -994,6 +994,24 @@
   expect: at most 1, the largest difference of two means in [0, 1]
   category: bounds
   defect: a least difference in percent between two success rates, which can never be reached
+- file: significance-margin-beyond-rate.yaml
+  line: 15
+  field: margin
+  expect: below 1, the widest difference of two means in [0, 1]
+  category: bounds
+  defect: an equivalence margin wider than any difference of two rates, which any data pass
+- file: significance-min-difference-beyond-rate.yaml
+  line: 15
+  field: min_difference
+  expect: below 1, the widest difference of two means in [0, 1]
+  category: bounds
+  defect: a least difference of interest no two rates can have
+- file: significance-part-inherits-median.yaml
+  line: 14
+  field: parts[0].aggregate
+  expect: mean for a significance test, which compares means
+  category: model
+  defect: a significance part inheriting a median, which tested means in its name
 - file: comparison-beyond-rate.yaml
   line: 15
   field: expect.value
