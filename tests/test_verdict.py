@@ -1018,3 +1018,14 @@ def test_one_run_per_map_against_several_is_the_permutation_test_alone() -> None
     out = verdict.evaluate_significance(b, one, five, np.random.default_rng(0))
     assert out.verdict in (REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE)
     assert out.evidence.p_kind == "permutation" and out.evidence.p_welch is None
+
+
+def test_a_test_of_deterministic_sides_is_not_advised_more_seeds() -> None:
+    # Found from outside: astar against astar read "with 3 seeds per map in each condition
+    # it could"; seeds cannot add runs to a deterministic solver.
+    b = _block("significance", a="a", b="b", metric="x", expect="significant")
+    a = _sample("a", [[1.0], [2.0]], True)
+    c = _sample("b", [[0.0], [1.5]], True)
+    out = verdict.evaluate_significance(b, a, c, np.random.default_rng(0))
+    assert out.verdict == INCONCLUSIVE and out.reason.endswith("with more maps it could")
+    assert "seeds per map" not in out.reason
