@@ -770,6 +770,7 @@ def _check_refs(refs: _ClaimRefs, raw: Any, file: str, prefix: str) -> list[Spec
     for block in refs.blocks:
         _check_block(block, list(block.path), refs.names, infos, err)
         _check_pairing(block, list(block.path), runs, infos, err)
+        _check_same_runs(block, list(block.path), refs.conditions, runs, infos, err)
         cond = refs.conditions.get(block.conditions[0][1]) if block.conditions else None
         info = infos.get(block.conditions[0][1]) if block.conditions else None
         if block.kind == "sensitivity" and cond is not None and info is not None:
@@ -903,6 +904,41 @@ def _labels(domain: Any, instances: Sequence[Any]) -> list[str] | None:
 def _pairing_text(name: str, labels: list[str]) -> str:
     """Return `'b' on ['map 3', 'map 4']`, a condition and the instances it runs."""
     return f"{name!r} on {show(labels)}"
+
+
+def _check_same_runs(block: _Refs, path: list[Any], conditions: Any,
+                     runs: dict[str, tuple[list[str], int]], infos: dict[str, Any],
+                     err: Any) -> None:
+    """Refuse two sides of a comparison or test that are the same runs under two names.
+
+    A baseline that is its method by name is refused by the model; by content (the same
+    solver, parameters with its defaults, instances and seeds) it compared the runs with
+    themselves: exactly 0, or a test of a sample against itself, p = 0.9988 (found from
+    outside).
+    """
+    if block.kind not in ("comparison", "significance") or len(block.conditions) < 2:
+        return
+    import json
+
+    def identity(name: str) -> tuple[Any, ...] | None:
+        info, cond = infos.get(name), conditions.get(name)
+        if info is None or cond is None or name not in runs:
+            return None
+        merged = {**dict(info.defaults), **cond.params}
+        labels, seeds = runs[name]
+        return (info.name, json.dumps(merged, sort_keys=True, default=str),
+                tuple(sorted(labels)), 1 if info.deterministic else seeds)
+
+    (_, first), *others = block.conditions
+    first_id = identity(first)
+    if first_id is None:
+        return
+    listed = block.kind == "comparison" and block.listed
+    for i, (field, name) in enumerate(others):
+        if name != first and identity(name) == first_id:
+            where = [*path, field, i] if listed else [*path, field]
+            err(where, f"a condition with runs of its own ({name!r} runs what {first!r} "
+                "runs: the same solver, parameters, instances and seeds)", show(name))
 
 
 def _check_pairing(block: _Refs, path: list[Any], runs: dict[str, tuple[list[str], int]],

@@ -183,7 +183,7 @@ kind: comparison
 seeds: 6
 conditions:
   a: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
-  b: {solver: toy_normal, maps: [1], params: {mean: 0.0}}
+  b: {solver: toy_normal, maps: [1], params: {mean: 0.0}, seeds: 7}
 method: a
 baseline: b
 metric: score

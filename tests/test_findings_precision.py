@@ -234,7 +234,7 @@ kind: comparison
 seeds: 6
 conditions:
   a: {_cond("synth_learner")}
-  b: {_cond("synth_learner")}
+  b: {{solver: synth_learner, instances: [{{level: 0}}], seeds: 7}}
 method: a
 baseline: b
 metric: score

@@ -380,7 +380,7 @@ def _ruled_world():
 def _comparison(write_claim, method: str, baseline: str) -> Any:
     body = (f"id: c\nkind: comparison\nseeds: 4\nconditions:\n"
             f"  m: {{solver: {method}, maps: [1, 2]}}\n"
-            f"  b: {{solver: {baseline}, maps: [1, 2]}}\n"
+            f"  b: {{solver: {baseline}, maps: [1, 2], seeds: 5}}\n"
             "method: m\nbaseline: b\nmetric: score\ndifference: absolute\n"
             "expect: {range: [-0.5, 0.5], reason: r}\n")
     return spec.load_claims([write_claim(HEAD + body)])

@@ -1012,6 +1012,12 @@
   expect: mean for a significance test, which compares means
   category: model
   defect: a significance part inheriting a median, which tested means in its name
+- file: significance-same-runs.yaml
+  line: 12
+  field: b
+  expect: "a condition with runs of its own ('b' runs what 'a' runs"
+  category: model
+  defect: b the same solver, parameters, instances and seeds as a under another name
 - file: comparison-beyond-rate.yaml
   line: 15
   field: expect.value
