@@ -513,7 +513,7 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
                     unmatched = next((f"not comparable: {why}" for (_, block), conds, swapped
                                       in zip(claim_blocks, cp.samples, per_block, strict=True)
                                       if (why := _unmatched(block, conds, swapped, claim))
-                                      is not None), None)
+                                      is not None), None) or _rule_broken(per_block)
                 except PluginError as exc:  # the alternative's fault, not the claim's
                     unmatched = str(exc)
                 if unmatched is not None:  # nothing to run: it cannot be evaluated
@@ -521,6 +521,30 @@ def _choice_variants(cp: Any, planner: Any) -> list[Any]:
                     meta["unrunnable"] = unmatched
                 out.append(Variant("fragile_spec", f"{choice.name}={alt!r}", per_block, meta))
     return out
+
+
+def _rule_broken(per_block: list[dict[str, Any]]) -> str | None:
+    """Return why an alternative's runs would break their solver's rules, else None.
+
+    A choice's alternative is checked against its parameter's declaration, not against the
+    claim's other parameters: `lo: 5` beside a claim's `hi: 2` ran to negative widths and
+    read as reproduced (found from outside). Such a variant is not run, and says why.
+    """
+    for swapped in per_block:
+        for name, rc in swapped.items():
+            check = rc.info.check_params
+            if check is None:
+                continue
+            try:
+                broken = list(check({**dict(rc.info.defaults), **rc.params}))
+            except Exception as exc:  # plugin code: the plugin's defect, said in one line
+                raise PluginError(f"'{rc.info.name}' must declare a check_params that returns "
+                                  f"its problems (got {type(exc).__name__}: {exc})") from exc
+            if broken:
+                key, expected, got = broken[0]
+                return (f"not runnable: under it {name} ({rc.info.name}) breaks its rule "
+                        f"'{key}' must be {expected} (got {got}) (not run)")
+    return None
 
 
 def _compared(block: Any) -> list[tuple[str, str]]:

@@ -411,3 +411,39 @@ def test_an_alternative_both_sides_take_is_run(write_claim) -> None:
     (v,) = [v for v in planning.plan(claims, sensitivity=True).claims[0].variants
             if v.label == "rule='b'"]
     assert "unrunnable" not in v.meta and set(v.replace[0]) == {"m", "b"}
+
+
+# ------------------------------------------- an alternative that breaks a solver's rule
+
+def _bounded(instance: dict[str, Any], *, seed: int | None, lo: float = 0.0,
+             hi: float = 1.0) -> dict[str, Any]:
+    rng = np.random.default_rng([instance["id"], int(seed or 0)])
+    return {"score": float(rng.uniform(lo, hi))}
+
+
+BOUNDED = registry.SolverInfo(
+    "sweep_bounded", _bounded, "sweeptest", deterministic=False,
+    params=(Param("lo", float, 0.0, "low end"), Param("hi", float, 1.0, "high end")),
+    metric_info=(Metric("score"),),
+    check_params=lambda p: [("lo", f"a number <= hi ({p['hi']:g})", repr(p["lo"]))]
+    if p["lo"] > p["hi"] else [])
+
+
+def test_an_alternative_that_breaks_a_solvers_rule_is_not_run(write_claim) -> None:
+    # Found from outside: a choice's alternative lo: 5 beside the claim's hi: 2 ran to
+    # negative widths and the claim read as reproduced under it, no finding said so.
+    CHOICES.append(registry.Choice("lo", 0.0, "r", (5.0,), solvers=("sweep_bounded",)))
+    registry.register_solver(BOUNDED, replace=True)
+    try:
+        body = ("id: c\nkind: value\nseeds: 4\nconditions:\n"
+                "  m: {solver: sweep_bounded, maps: [1, 2], params: {hi: 2.0}}\n"
+                "condition: m\nmetric: score\nexpect: {range: [0, 2], reason: r}\n")
+        claims = spec.load_claims([write_claim(HEAD + body)])
+        (v,) = [v for v in planning.plan(claims, sensitivity=True).claims[0].variants
+                if v.label == "lo=5.0"]
+        assert not any(v.replace)
+        assert "breaks its rule 'lo' must be a number <= hi (2) (got 5.0)" in \
+            v.meta["unrunnable"]
+    finally:
+        CHOICES.pop()
+        registry.unregister("sweep_bounded")
