@@ -32,6 +32,7 @@ from audit.plan import (
     mismatched_capabilities,
 )
 from audit.results import ClaimResult, Finding, PAdjusted, Part
+from audit.verdict import MAX_DROPPED_SHARE
 
 __all__ = [
     "CHECKS",
@@ -357,6 +358,10 @@ def underpowered(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
             continue
         if _decided(block, outcome.verdict, ev):
             continue
+        if (ev.dropped_share or 0.0) > MAX_DROPPED_SHARE:
+            # The share of runs dropped leaves it open, and its reason says so: "no feasible
+            # number of seeds reaches 80%" beside it was false advice (found from outside).
+            continue
         stochastic = [rc for rc in cp.samples[i].values() if not rc.info.deterministic]
         if any(len(rc.seeds) == 1 for rc in stochastic):
             out.append(Finding(kind="underpowered", severity="low", message=(
@@ -366,8 +371,15 @@ def underpowered(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
         pw, what, need = ev.power, ev.power_effect, ev.seeds_needed
         if pw is None or not math.isfinite(pw) or pw >= POWER_TARGET:
             continue
-        seeds = len(stochastic[0].seeds)
-        if ev.dropped_runs:
+        counts = list(dict.fromkeys(len(rc.seeds) for rc in stochastic))
+        seeds = counts[0]
+        if len(counts) > 1:
+            # Arms of different sizes: "power 0.29 at 30 seeds per map ... about 29 are
+            # needed" named one arm's and read as a contradiction (found from outside).
+            names = " and ".join(str(c) for c in counts)
+            at = f"at {names} seeds per map in its conditions"
+            unit = "seeds per map in each condition"
+        elif ev.dropped_runs:
             # The power is that of the runs kept, not of the seeds run: "power 0.10 at 15
             # seeds per map; about 7 are needed" read as a contradiction (2 per map kept).
             at = (f"on the {ev.n} runs with a value ({ev.dropped_runs} dropped of "

@@ -427,12 +427,16 @@ def effect_size(x: Any, y: Any) -> tuple[str, float]:
     return ("hedges_g", hedges_g(x, y))
 
 
-def _power_engine(proportions: bool) -> Any:
-    """Return the statsmodels power class suited to the effect size."""
+def _power_engine(proportions: bool, one_sample: bool = False) -> Any:
+    """Return the statsmodels power class suited to the effect size and the design."""
     # statsmodels imports its warning classes on the first failed solve, and that import sets
     # "always" filters ahead of every other: imported here, before a caller's "ignore".
     import statsmodels.tools.sm_exceptions  # noqa: F401
 
+    if one_sample:
+        from statsmodels.stats.power import TTestPower
+
+        return TTestPower()
     if proportions:
         from statsmodels.stats.power import NormalIndPower
 
@@ -450,8 +454,13 @@ def power(
     alpha: float = 0.05,
     proportions: bool = False,
     alternative: str = "two-sided",
+    one_sample: bool = False,
 ) -> float:
-    """Return the power of a two-sample test to detect `effect` with n1 and n2 runs."""
+    """Return the power of a two-sample test to detect `effect` with n1 and n2 runs.
+
+    `one_sample`: the test of n1 runs against known values (a deterministic side), the
+    one-sample t-test's power; n2 is not read.
+    """
     if n1 < 2:
         raise ValueError(f"'n1' must be at least 2 (got {n1!r})")
     n2 = n1 if n2 is None else n2
@@ -463,12 +472,15 @@ def power(
     alt = {"two-sided": "two-sided", "greater": "larger", "less": "larger"}[alternative]
     # Imported before the filter: statsmodels' first import puts "always" filters for its
     # warnings ahead of any already set, which would beat the "ignore" below.
-    engine = _power_engine(proportions)
+    engine = _power_engine(proportions, one_sample)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        value = engine.power(
-            effect_size=effect, nobs1=n1, alpha=alpha, ratio=n2 / n1, alternative=alt
-        )
+        if one_sample:
+            value = engine.power(effect_size=effect, nobs=n1, alpha=alpha, alternative=alt)
+        else:
+            value = engine.power(
+                effect_size=effect, nobs1=n1, alpha=alpha, ratio=n2 / n1, alternative=alt
+            )
     return float(min(max(value, 0.0), 1.0))
 
 
@@ -480,26 +492,37 @@ def seeds_for_power(
     proportions: bool = False,
     alternative: str = "two-sided",
     limit: int = 1_000_000,
+    one_sample: bool = False,
 ) -> int | None:
-    """Return the runs per condition for `target` power, or None if no count reaches it."""
+    """Return the runs per condition for `target` power, or None if no count reaches it.
+
+    `one_sample`: the runs of the one sampled side against known values.
+    """
     effect = abs(float(effect))
     if math.isinf(effect):
         return 2
     if effect == 0 or not math.isfinite(effect):
         return None
     alt = {"two-sided": "two-sided", "greater": "larger", "less": "larger"}[alternative]
-    engine = _power_engine(proportions)  # imported before the filter, as in `power`
+    # Imported before the filter, as in `power`.
+    engine = _power_engine(proportions, one_sample)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            n = engine.solve_power(
-                effect_size=effect, power=target, alpha=alpha, ratio=1.0, alternative=alt
-            )
+            if one_sample:
+                n = engine.solve_power(effect_size=effect, power=target, alpha=alpha,
+                                       alternative=alt)
+            else:
+                n = engine.solve_power(
+                    effect_size=effect, power=target, alpha=alpha, ratio=1.0,
+                    alternative=alt
+                )
     except Exception:  # statsmodels' root finder gives up on extreme inputs
         return None
     n = float(np.atleast_1d(n)[0])
     if not math.isfinite(n) and power(effect, 2, alpha=alpha, proportions=proportions,
-                                      alternative=alternative) >= target:
+                                      alternative=alternative,
+                                      one_sample=one_sample) >= target:
         return 2  # the root finder gives up on huge effects that two runs already detect
     if not math.isfinite(n) or n > limit:
         return None
@@ -857,15 +880,30 @@ def stratified_proportion_interval(cells: Sequence[np.ndarray], *, level: float 
     if len(cells) == 1:
         return proportion_interval(round(x), round(n), level=level)
     tilde = (counts + 1.0) / (sizes + 2.0)
-    overall = (x + len(cells)) / (n + 2.0 * len(cells))
-    stratified = float(np.sum((sizes / n) ** 2 * tilde * (1 - tilde) / sizes))
-    deff = stratified / (overall * (1 - overall) / n)
-    n_eff = n / deff
+    w, rate, overall = _map_weights(sizes), x / n, (x + len(cells)) / (n + 2.0 * len(cells))
+    if w is not None:  # maps of unequal sizes (runs dropped): each map weighs the same
+        rate, overall = float(np.mean(counts / sizes)), float(np.mean(tilde))
+    stratified = float(np.sum((sizes / n if w is None else w) ** 2 * tilde * (1 - tilde)
+                              / sizes))
+    n_eff = overall * (1 - overall) / stratified  # N / deff, the design effect's
     from statsmodels.stats.proportion import proportion_confint
 
-    lo, hi = proportion_confint(x / n * n_eff, n_eff, alpha=1 - level, method="wilson")
-    return Interval(*_holding(lo, hi, x / n), f"Wilson, stratified by map (effective sample "
+    lo, hi = proportion_confint(rate * n_eff, n_eff, alpha=1 - level, method="wilson")
+    return Interval(*_holding(lo, hi, rate), f"Wilson, stratified by map (effective sample "
                     f"size {n_eff:.3g} from {n:.0f} runs)")
+
+
+def _map_weights(sizes: np.ndarray) -> np.ndarray | None:
+    """Return equal weights 1/H where the maps' run counts differ, else None (n_h / N).
+
+    Runs dropped unevenly made the pooled rate weigh each map by what it kept, while the
+    claim's mean weighs maps equally (`verdict._over_maps`): the interval was centred off
+    its own estimate (found from outside). Equal counts keep the pooled form, the same
+    number.
+    """
+    if np.all(sizes == sizes[0]):
+        return None
+    return np.full(sizes.size, 1.0 / sizes.size)
 
 
 def variance_df(x: np.ndarray) -> float:
@@ -911,8 +949,14 @@ def fraction_interval(cells: Sequence[np.ndarray], *, level: float = 0.95) -> In
     if sizes.min() < 2:
         return Interval(math.nan, math.nan, "Korn-Graubard (a map with one run has no spread)")
     n = float(sizes.sum())
-    p = float(sum(c.sum() for c in cells) / n)
-    terms = np.array([(c.size / n) ** 2 * np.var(c, ddof=1) / c.size for c in cells])
+    w = _map_weights(sizes)
+    if w is None:
+        p = float(sum(c.sum() for c in cells) / n)
+        w = sizes / n
+    else:  # maps of unequal sizes (runs dropped): each map weighs the same
+        p = float(np.mean([c.mean() for c in cells]))
+    terms = np.array([wi ** 2 * np.var(c, ddof=1) / c.size for wi, c in zip(w, cells,
+                                                                             strict=True)])
     var = float(terms.sum())
     if var == 0 or not 0 < p < 1:
         return Interval(math.nan, math.nan, "Korn-Graubard (no spread within a map)")

@@ -799,14 +799,24 @@ def _shift_power(effect: float | None, what: str, samples: Sequence[CellSample],
     out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": None,
                            "power_effect": None}
     sd = _within_sd(samples)
-    if effect is None or not math.isfinite(effect) or not sd or n1 < 2 or n2 < 2:
+    # A deterministic side is known values, not a sample: the test is Welch's one-sample t
+    # of the other side's runs, and so is its power (a two-sample model with that side's
+    # one run per map read 0.27 where the test decided 99 % of the time, found from outside).
+    fixed = [s.deterministic for s in samples[:2]]
+    one_sample = fixed[0] != fixed[1]
+    if one_sample:
+        n1 = n2 if fixed[0] else n1
+    if effect is None or not math.isfinite(effect) or not sd or n1 < 2 or (
+            n2 < 2 and not one_sample):
         return out
     d = abs(effect) / sd
     out["effect_size"] = {"name": "effect of interest / pooled within-map sd", "value": d}
     out["power_effect"] = f"{what} {abs(effect):.6g} (standardised {d:.3g})"
-    out["power"] = stats.power(d, n1, n2, alpha=alpha, alternative=alternative)
+    out["power"] = stats.power(d, n1, n2, alpha=alpha, alternative=alternative,
+                               one_sample=one_sample)
     out["power_target"] = POWER_TARGET
-    need = stats.seeds_for_power(d, alpha=alpha, target=POWER_TARGET, alternative=alternative)
+    need = stats.seeds_for_power(d, alpha=alpha, target=POWER_TARGET, alternative=alternative,
+                                 one_sample=one_sample)
     out["seeds_needed"] = None if need is None else math.ceil(need / max(n_maps, 1))
     return out
 
@@ -1166,7 +1176,8 @@ def evaluate_significance(
                     or (block.direction == "less" and res.statistic < 0))
     margin = getattr(block, "margin", None)
     equivalence = None
-    p_text = f"p = {p_value:.4g}{_P_NOTES[test] if not mid_p else ' (mid-p)'}"
+    note = " (mid-p)" if mid_p and test == "permutation" else _P_NOTES[test]
+    p_text = f"p = {p_value:.4g}{note}"
     not_below = f"{p_text} >= alpha = {block.alpha}"
     caveat = ""  # why the p-value did not decide the claim, shown beside it in the report
     # The smallest p any data could give: the observed arrangement of the runs alone (half
@@ -1244,14 +1255,17 @@ def evaluate_significance(
         "statistic": res.statistic,
         "statistic_name": "weighted sum over maps of mean(a) - mean(b)" if res.strata > 1
         else "mean(a) - mean(b)", "strata": res.strata,
-        "p_value": p_value, "p_kind": "mid-p" if mid_p else _P_KINDS[test],
+        # (A count's permutation p is a mid-p; beside Welch's, the larger is named, not it.)
+        "p_value": p_value, "p_kind": ("mid-p" if mid_p and test == "permutation"
+                                       else _P_KINDS[test]),
         "p_permutation": None if test == "welch" else res.p_value,
         "p_welch": None if welch is None else welch.p_value,
         "welch_df": None if welch is None or not math.isfinite(welch.df) else welch.df,
         "p_mc_se": res.mc_se, "p_interval": [lo, hi],
         "p_level": P_LEVEL, "permutations": None if test == "welch" else res.permutations,
         "permutations_tried": tried or None,
-        "exact_test": res.exact, "alpha": block.alpha, "alternative": block.alternative,
+        "exact_test": None if test == "welch" else res.exact, "alpha": block.alpha,
+        "alternative": block.alternative,
         "unstable_p": unstable, "significant": significant, "caveat": caveat or None,
         "aggregate": res.statistic, "mean_a": float(np.mean(np.concatenate(xs))),
         "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": None,

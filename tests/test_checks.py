@@ -150,6 +150,10 @@ def test_underpowered_on_dropped_runs_counts_the_runs_kept(write_claim) -> None:
     (found,) = checks.underpowered(dropped, ctx)
     assert "on the 5 runs with a value (3 dropped of 4 seeds per map run)" in found.message
     assert "runs per map with a value are needed" in found.message
+    # Where the share dropped decides the block (over 25 %), more seeds are no advice: it
+    # read "no feasible number of seeds reaches 80%" (found from outside).
+    decided = replace(c, evidence=replace(c.evidence, n=5, dropped_runs=3, dropped_share=0.4))
+    assert checks.underpowered(decided, ctx) == []
 
 
 _NOT_SIGNIFICANT = """\
@@ -497,3 +501,25 @@ def test_an_erring_part_of_an_alternative_gives_its_reason() -> None:
     (f,) = checks.sensitivity_error(res, None)
     assert f.message.endswith("unknown: b: no runs") and f.severity == "low"
     assert checks.fragile_spec(res, None) == []
+
+
+def test_underpowered_names_both_arms_when_they_differ_in_seeds(write_claim) -> None:
+    # Found from outside: "power 0.29 at 30 seeds per map ... about 29 seeds per map are
+    # needed" named one arm of 30 against 4.
+    body = """\
+id: unequal-arms
+kind: significance
+seeds: 12
+conditions:
+  a: {solver: toy_normal, maps: [1]}
+  b: {solver: toy_normal, maps: [1], params: {mean: 0.05}, seeds: 4}
+a: a
+b: b
+metric: score
+expect: significant
+min_difference: 0.5
+"""
+    (c,) = _verify(write_claim, body)
+    (msg,) = [f.message for f in c.findings if f.kind == "underpowered"]
+    assert "at 12 and 4 seeds per map in its conditions" in msg
+    assert "seeds per map in each condition are needed" in msg

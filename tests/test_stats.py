@@ -350,8 +350,26 @@ def test_stratified_wilson_is_narrower_when_the_maps_differ() -> None:
 def test_stratified_wilson_holds_the_rate_inside_zero_one(strata) -> None:
     cells = [np.array([1.0] * round(n * f) + [0.0] * (n - round(n * f))) for n, f in strata]
     ci = stats.stratified_proportion_interval(cells)
-    rate = sum(c.sum() for c in cells) / sum(c.size for c in cells)
+    rate = _map_mean(cells)
     assert 0.0 <= ci.low <= rate + 1e-12 and rate - 1e-12 <= ci.high <= 1.0
+
+
+def _map_mean(cells) -> float:
+    """Return the pooled mean of maps of equal sizes, else the maps' mean (each the same)."""
+    if len({c.size for c in cells}) == 1:
+        return sum(c.sum() for c in cells) / sum(c.size for c in cells)
+    return float(np.mean([c.mean() for c in cells]))
+
+
+def test_proportion_intervals_weigh_maps_equally_when_their_runs_differ() -> None:
+    # Found from outside: with 45 % of one map's runs dropped, the Korn-Graubard interval
+    # was centred on the pooled mean (maps weighed by runs kept) while the claim's mean
+    # weighs maps equally: 0.670 observed outside its own [0.530, 0.661].
+    hi, lo = np.r_[np.ones(190), np.zeros(10)], np.r_[np.ones(1), np.zeros(9)]
+    mean = (hi.mean() + lo.mean()) / 2  # 0.525, where the pooled mean is 0.91
+    for interval in (stats.stratified_proportion_interval, stats.fraction_interval):
+        ci = interval([hi, lo])
+        assert ci.low < mean < ci.high, interval.__name__
 
 
 def test_stratified_wilson_covers_success_rates_that_differ_by_map() -> None:
@@ -414,7 +432,7 @@ def test_fraction_interval_needs_spread_within_every_map(cells) -> None:
 def test_fraction_interval_holds_the_mean_inside_zero_one(maps) -> None:
     cells = [np.array(m, dtype=float) / 100 for m in maps]
     ci = stats.fraction_interval(cells)
-    mean = sum(c.sum() for c in cells) / sum(c.size for c in cells)
+    mean = _map_mean(cells)
     if all(np.ptp(c) > 0 for c in cells):
         assert math.isfinite(ci.low) and math.isfinite(ci.high)
     if math.isfinite(ci.low):

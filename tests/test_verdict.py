@@ -1029,3 +1029,36 @@ def test_a_test_of_deterministic_sides_is_not_advised_more_seeds() -> None:
     out = verdict.evaluate_significance(b, a, c, np.random.default_rng(0))
     assert out.verdict == INCONCLUSIVE and out.reason.endswith("with more maps it could")
     assert "seeds per map" not in out.reason
+
+
+def test_the_power_against_a_deterministic_side_is_the_one_sample_tests() -> None:
+    # Found from outside: a two-sample model with the deterministic side's one run per map
+    # read 0.27 where the test decided 98.7 % of the time (10 seeds, 2 maps, 1 sd).
+    from statsmodels.stats.power import TTestPower
+
+    b = _block("significance", a="a", b="b", metric="x", expect="significant",
+               min_difference=1.0)
+    rng = np.random.default_rng(14)
+    a = _sample("a", [rng.normal(0, 1, 10), rng.normal(3, 1, 10)])
+    fixed = _sample("b", [[0.0], [3.0]], True)
+    ev = verdict.evaluate_significance(b, a, fixed, rng).evidence
+    d = 1.0 / ev.sd
+    assert ev.power == pytest.approx(TTestPower().power(effect_size=d, nobs=20, alpha=0.05))
+    assert ev.power > 0.75  # 0.27 from the two-sample model
+
+
+def test_the_p_kind_names_the_test_that_gave_p() -> None:
+    # Found from outside: counts with unequal arms read "p = 0.0868 (mid-p)" where the p was
+    # Welch's; a Welch test against a deterministic side read "exact test: yes".
+    b = _block("significance", a="a", b="b", metric="x", expect="significant")
+    rng = np.random.default_rng(15)
+    a = CellSample("a", False, ["m1"], [rng.poisson(3, 5).astype(float)], kind="count")
+    c = CellSample("b", False, ["m1"], [rng.poisson(3, 15).astype(float)], kind="count")
+    out = verdict.evaluate_significance(b, a, c, np.random.default_rng(0))
+    assert out.evidence.p_kind.startswith("the larger of") and "(mid-p)" not in out.reason
+    two = CellSample("a", False, ["m1", "m2"], [rng.poisson(3, 5).astype(float),
+                                                rng.poisson(3, 5).astype(float)], kind="count")
+    fixed = CellSample("b", True, ["m1", "m2"], [np.array([3.0]), np.array([3.0])],
+                       kind="count")
+    ev = verdict.evaluate_significance(b, two, fixed, np.random.default_rng(0)).evidence
+    assert ev.p_kind.startswith("Welch's t-test") and ev.exact_test is None
