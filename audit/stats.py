@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -666,30 +666,54 @@ def stratified_permutation_test(
         total, exact, plus = null.size, True, 0
     else:
         null_parts = []
-        rows = max(1, _BATCH_ELEMENTS // sum(x.size + y.size for x, y in zip(xa, ya,
-                                                                               strict=True)))
-        done = 0
-        while done < permutations:
-            b = min(rows, permutations - done)
-            stat = np.zeros(b)
-            for wi, x, y in zip(w, xa, ya, strict=True):
-                data = np.concatenate([x, y])
-                d = np.tile(data, (b, 1))
-                rng.permuted(d, axis=1, out=d)
+        for batch in _permuted(xa, ya, permutations, rng):
+            stat = np.zeros(batch[0].shape[0])
+            for wi, x, d in zip(w, xa, batch, strict=True):
                 stat += wi * (d[:, :x.size].mean(axis=1) - d[:, x.size:].mean(axis=1))
             null_parts.append(stat)
-            done += b
         null = np.concatenate(null_parts)
         total, exact, plus = permutations, False, 1  # the observed arrangement counts once
-    less = np.count_nonzero(null < observed - gamma)
-    greater = np.count_nonzero(null > observed + gamma)
+    p = _tail_p(null, observed, gamma, total, plus, mid_p, alternative)
+    return PermutationResult(observed, p, n_max if exact else total, exact, alternative,
+                             mid_p=mid_p, strata=len(xa))
+
+
+def _permuted(xa: list[np.ndarray], ya: list[np.ndarray], permutations: int,
+              rng: np.random.Generator) -> Iterator[list[np.ndarray]]:
+    """Yield batches of within-stratum permutations: per stratum a (batch, n_s) array.
+
+    One `Generator.permuted` call per stratum and batch, strata in order, so a statistic
+    computed from the batches sees the same draws whatever it computes.
+    """
+    rows = max(1, _BATCH_ELEMENTS // sum(x.size + y.size for x, y in zip(xa, ya, strict=True)))
+    done = 0
+    while done < permutations:
+        b = min(rows, permutations - done)
+        batch = []
+        for x, y in zip(xa, ya, strict=True):
+            d = np.tile(np.concatenate([x, y]), (b, 1))
+            rng.permuted(d, axis=1, out=d)
+            batch.append(d)
+        yield batch
+        done += b
+
+
+def _tail_p(null: np.ndarray, observed: float, gamma: float, total: int, plus: int,
+            mid_p: bool, alternative: str) -> float:
+    """Return the permutation p of `observed` among `null`, ties within `gamma` as ties.
+
+    `plus` is 1 where the null was sampled (the observed arrangement counts once), 0 where
+    it was enumerated; with `mid_p` a tie counts one half.
+    """
+    with np.errstate(invalid="ignore"):  # +-inf of a studentised statistic compares fine
+        less = np.count_nonzero(null < observed - gamma)
+        greater = np.count_nonzero(null > observed + gamma)
     equal = null.size - less - greater
     tie = 0.5 if mid_p else 1.0
     p_less = (less + tie * (equal + plus)) / (total + plus)
     p_greater = (greater + tie * (equal + plus)) / (total + plus)
     p = {"less": p_less, "greater": p_greater, "two-sided": 2 * min(p_less, p_greater)}[alternative]
-    return PermutationResult(observed, float(min(max(p, 0.0), 1.0)), n_max if exact else total,
-                             exact, alternative, mid_p=mid_p, strata=len(xa))
+    return float(min(max(p, 0.0), 1.0))
 
 
 def _enumerate_null(xs: list[np.ndarray], ys: list[np.ndarray], w: np.ndarray) -> np.ndarray:
@@ -724,35 +748,16 @@ def _studentised_test(
         null = _enumerate_studentised(xa, ya, w)
         total, exact, plus = null.size, True, 0
     else:
-        null_parts = []
-        rows = max(1, _BATCH_ELEMENTS // sum(x.size + y.size for x, y in zip(xa, ya,
-                                                                               strict=True)))
-        done = 0
-        while done < permutations:
-            b = min(rows, permutations - done)
-            parts = []
-            for x, y in zip(xa, ya, strict=True):
-                d = np.tile(np.concatenate([x, y]), (b, 1))
-                rng.permuted(d, axis=1, out=d)
-                parts.append(_arm_moments(d, x.size))
-            null_parts.append(_statistic(parts, w))
-            done += b
-        null = np.concatenate(null_parts)
+        null = np.concatenate([
+            _statistic([_arm_moments(d, x.size) for x, d in zip(xa, batch, strict=True)], w)
+            for batch in _permuted(xa, ya, permutations, rng)])
         total, exact, plus = permutations, False, 1  # the observed arrangement counts once
     # A tolerance for numerically distinct but theoretically equal statistics (scipy's).
     gamma = (abs(np.finfo(float).eps * 100 * observed) if math.isfinite(observed) else 0.0) \
         + 1e-12
-    with np.errstate(invalid="ignore"):
-        less = np.count_nonzero(null < observed - gamma)
-        greater = np.count_nonzero(null > observed + gamma)
-    equal = null.size - less - greater
-    tie = 0.5 if mid_p else 1.0
-    p_less = (less + tie * (equal + plus)) / (total + plus)
-    p_greater = (greater + tie * (equal + plus)) / (total + plus)
-    p = {"less": p_less, "greater": p_greater, "two-sided": 2 * min(p_less, p_greater)}[alternative]
-    return PermutationResult(effect, float(min(max(p, 0.0), 1.0)), n_max if exact else total,
-                             exact, alternative, mid_p=mid_p, strata=len(xa),
-                             studentised=True)
+    p = _tail_p(null, observed, gamma, total, plus, mid_p, alternative)
+    return PermutationResult(effect, p, n_max if exact else total, exact, alternative,
+                             mid_p=mid_p, strata=len(xa), studentised=True)
 
 
 def _arm_moments(d: np.ndarray, n1: int) -> tuple[np.ndarray, ...]:

@@ -1092,11 +1092,12 @@ def _difference_test(a: CellSample, b: CellSample, xs: Sequence[np.ndarray],
     sd 3 against 30 at sd 1, equal means: 31 % at alpha 0.05, found from outside): p is the
     larger of the studentised permutation test's (valid in large samples, 10 % there) and
     Welch's (4 %, but 7 % on 5 lognormal runs against 15), so it holds where either does
-    (3.8 % and 2.6 %; power 0.29 against 0.31 at a 0.4 sd shift, 5 against 15 seeds on 4
-    maps). "welch": one side is deterministic, a known value per map, not a draw to permute
-    (the permutation test found a 1 sd shift 11 % of the time at 10 seeds on 2 maps; Welch's
-    one-sample t 99 %). A stochastic side with one run on some map has no variance there:
-    the permutation test alone.
+    (4.0 % and 3.0 % in the calibration table; power 0.29 against 0.31 at a 0.4 sd shift, 5
+    against 15 seeds on 4 maps). Arms of different shapes on skewed runs still lose it
+    (docs/statistics.md). "welch": one side is deterministic, a known value per map, not a
+    draw to permute (the permutation test found a 1 sd shift 11 % of the time at 10 seeds on
+    2 maps; Welch's one-sample t 99 %). A stochastic side with one run on some map has no
+    variance there: the permutation test alone.
     """
     sampled = [c for s_, cells in ((a, xs), (b, ys)) if not s_.deterministic for c in cells]
     if any(c.size < 2 for c in sampled):
