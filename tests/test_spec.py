@@ -373,21 +373,28 @@ def test_an_instance_many_claims_name_is_built_once_per_load(write_claim,
     assert [re.search(r"maps\[\d\]", line)[0] for line in _errors(bad)] == ["maps[0]", "maps[1]"]
 
 
-def test_a_failing_instance_check_is_reported_not_raised(write_claim) -> None:
+def _checked_by(write_claim, domain: str, check: object) -> str:
+    """Return the one error of a claim on a domain whose instances `check` checks."""
     from audit import registry
+
+    registry.register_domain(registry.DomainInfo(domain, lambda s: s, lambda m: "d", str,
+                                                 check_instance=check))
+    registry.register_solver(registry.SolverInfo(
+        f"{domain}_solver", lambda m, *, seed=None: {"score": 1.0}, domain, True,
+        metrics=("score",)), replace=True)
+    try:
+        (line,) = _errors(write_claim(VALUE_CLAIM.replace("toy_const", f"{domain}_solver")))
+    finally:
+        registry.unregister(f"{domain}_solver")
+    return line
+
+
+def test_a_failing_instance_check_is_reported_not_raised(write_claim) -> None:
 
     def broken(spec_: object) -> list[tuple[str, str]]:
         raise RuntimeError("plugin bug")
 
-    registry.register_domain(registry.DomainInfo("brokendom", lambda s: s, lambda m: "d", str,
-                                                 check_instance=broken))
-    registry.register_solver(registry.SolverInfo(
-        "broken_check", lambda m, *, seed=None: {"score": 1.0}, "brokendom", True,
-        metrics=("score",)), replace=True)
-    try:
-        (line,) = _errors(write_claim(VALUE_CLAIM.replace("toy_const", "broken_check")))
-    finally:
-        registry.unregister("broken_check")
+    line = _checked_by(write_claim, "brokendom", broken)
     assert "conditions.m.maps[0]" in line and "plugin bug" in line
     # Found from outside: the line blamed the claim file; it says whose code raised.
     assert "raised by the domain's check_instance" in line and "defect of the plugin" in line
@@ -398,17 +405,7 @@ def test_an_instance_check_of_the_wrong_shape_is_reported_not_raised(write_claim
                                                                      answer) -> None:
     # Found from outside: a check_instance returning "oops" was exit 3, "not enough values
     # to unpack (expected 2, got 1)", naming neither the hook nor the plugin.
-    from audit import registry
-
-    registry.register_domain(registry.DomainInfo("oddcheck", lambda s: s, lambda m: "d", str,
-                                                 check_instance=lambda spec_: answer))
-    registry.register_solver(registry.SolverInfo(
-        "odd_check", lambda m, *, seed=None: {"score": 1.0}, "oddcheck", True,
-        metrics=("score",)), replace=True)
-    try:
-        (line,) = _errors(write_claim(VALUE_CLAIM.replace("toy_const", "odd_check")))
-    finally:
-        registry.unregister("odd_check")
+    line = _checked_by(write_claim, "oddcheck", lambda spec_: answer)
     assert "conditions.m.maps[0]" in line and "check_instance" in line
     assert "(expected, got) text pairs" in line and "defect of the plugin" in line
 
