@@ -390,7 +390,6 @@ def _checked_by(write_claim, domain: str, check: object) -> str:
 
 
 def test_a_failing_instance_check_is_reported_not_raised(write_claim) -> None:
-
     def broken(spec_: object) -> list[tuple[str, str]]:
         raise RuntimeError("plugin bug")
 
