@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextvars
 import fnmatch
+import json
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -918,7 +919,6 @@ def _check_same_runs(block: _Refs, path: list[Any], conditions: Any,
     """
     if block.kind not in ("comparison", "significance") or len(block.conditions) < 2:
         return
-    import json
 
     def identity(name: str) -> tuple[Any, ...] | None:
         info, cond = infos.get(name), conditions.get(name)
