@@ -68,6 +68,16 @@ def pytest_configure(config: pytest.Config) -> None:
     config.stash[_SEEN_IDS] = {}
 
 
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    """Say why `--audit` ran nothing: pytest's bare "no tests ran" named no claim files."""
+    if not session.config.getoption("audit", default=False) or session.testscollected:
+        return
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    if reporter is not None:  # (found from outside: exit 5 and not a word more)
+        paths = " ".join(str(a) for a in session.config.args) or "."
+        reporter.write_line(f"audit: no claim files (*.yaml, *.yml) under {paths}")
+
+
 # Claim id -> where it was first collected: ids are unique across files, as `audit verify`
 # requires (the plugin ran two files of one id as two passing items).
 _SEEN_IDS = pytest.StashKey[dict[str, str]]()

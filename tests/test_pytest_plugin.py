@@ -184,3 +184,11 @@ def test_an_all_claims_failure_shows_each_parts_evidence() -> None:
              {**part, "label": "slip 0.1", "verdict": "not reproduced"}]}}))
     assert text == ("not reproduced (expected reproduced); slip 0.0: reproduced (0.01, band "
                     "[0, 0.05]); slip 0.1: not reproduced (0.2625, band [0, 0.05])")
+
+
+def test_a_folder_without_claims_says_so(pytester: pytest.Pytester, claims_dir: Path) -> None:
+    # Found from outside: `pytest --audit empty/` was exit 5 with "no tests ran" alone.
+    pytester.mkdir("empty")
+    result = pytester.runpytest("--audit", "empty")
+    assert result.ret == pytest.ExitCode.NO_TESTS_COLLECTED
+    result.stdout.fnmatch_lines(["audit: no claim files (*.yaml, *.yml) under empty"])
