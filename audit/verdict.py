@@ -476,6 +476,18 @@ def _tail(distance: float, half: float, ci: stats.Interval) -> float:
     return float(sps.t.sf(z, ci.df) if ci.df else sps.norm.sf(z))
 
 
+def _runs_per_map(sample: CellSample) -> int:
+    """Return the runs per map the band's power reads the interval's spread at: their mean.
+
+    The interval rests on every run kept; read at the fewest on any map (2 where 22 were
+    kept over 4 maps) the spread came out too small, and "about 5 runs per map are needed"
+    stood beside a power of 0.48 at 5.5 (found from outside). Equal maps: their count.
+    """
+    if not sample.dropped:
+        return sample.n_per_map
+    return max(1, round(sum(v.size for v in sample.values) / max(len(sample.values), 1)))
+
+
 def _band_power(ci: stats.Interval, band: Sequence[float], n_per_map: int, strata: int,
                 how: str = "mean", *, estimate: float | None = None,
                 space: tuple[float, float] = (-math.inf, math.inf),
@@ -799,6 +811,13 @@ def _shift_power(effect: float | None, what: str, samples: Sequence[CellSample],
     out: dict[str, Any] = {"power": None, "seeds_needed": None, "power_target": None,
                            "power_effect": None}
     sd = _within_sd(samples)
+    if not sd and samples and all(s.binary for s in samples):
+        # 0/1 runs that all agree (0 of 12 in both arms) still have a binomial spread: the
+        # Agresti-Caffo rate's, p~(1 - p~) with one success and one failure added; the
+        # power at min_difference was silently missing (found from outside).
+        runs = np.concatenate([v for s in samples for v in s.values])
+        tilde = (float(runs.sum()) + 1.0) / (runs.size + 2.0)
+        sd = math.sqrt(tilde * (1.0 - tilde))
     # A deterministic side is known values, not a sample: the test is Welch's one-sample t
     # of the other side's runs, and so is its power (a two-sample model with that side's
     # one run per map read 0.27 where the test decided 99 % of the time, found from outside).
@@ -806,6 +825,11 @@ def _shift_power(effect: float | None, what: str, samples: Sequence[CellSample],
     one_sample = fixed[0] != fixed[1]
     if one_sample:
         n1 = n2 if fixed[0] else n1
+    if effect is not None and math.isfinite(effect) and not sd:
+        # Said, not silently left out: no spread to standardise the effect by.
+        out["power_effect"] = (f"{what} {abs(effect):.6g}: no power, every run agrees "
+                               "(no spread to read it from)")
+        return out
     if effect is None or not math.isfinite(effect) or not sd or n1 < 2 or (
             n2 < 2 and not one_sample):
         return out
@@ -875,7 +899,7 @@ def evaluate_value(block: Any, sample: CellSample, rng: np.random.Generator) -> 
     if not exact:
         # A success rate is decided by its Wilson interval: the binomial's power, exactly.
         rate = sample.binary and how == "mean" and ci.method.startswith("Wilson")
-        ev.update(_band_power(ci, band, sample.n_per_map, len(sample.values),
+        ev.update(_band_power(ci, band, _runs_per_map(sample), len(sample.values),
                               "rate" if rate else how, estimate=estimate,
                               space=_value_space(sample)))
     else:
@@ -1006,7 +1030,7 @@ def evaluate_comparison(
         ev["p_outside"] = min(tested) if tested else None
     if not exact:
         # A difference of sds is not one sd's chi-square interval: the means' model for it.
-        ev.update(_band_power(ci, band, method.n_per_map, n_maps,
+        ev.update(_band_power(ci, band, _runs_per_map(method), n_maps,
                               how if how in ("sum", "min", "max") else "mean",
                               estimate=estimate, space=space, every=every))
         ev["sd"] = _spread(samples)
@@ -1262,7 +1286,9 @@ def evaluate_significance(
         "p_permutation": None if test == "welch" else res.p_value,
         "p_welch": None if welch is None else welch.p_value,
         "welch_df": None if welch is None or not math.isfinite(welch.df) else welch.df,
-        "p_mc_se": res.mc_se, "p_interval": [lo, hi],
+        # Welch's p is analytic: no Monte-Carlo error to show ("± 0", found from outside).
+        "p_mc_se": None if test == "welch" else res.mc_se,
+        "p_interval": None if test == "welch" else [lo, hi],
         "p_level": P_LEVEL, "permutations": None if test == "welch" else res.permutations,
         "permutations_tried": tried or None,
         "exact_test": None if test == "welch" else res.exact, "alpha": block.alpha,

@@ -1062,3 +1062,36 @@ def test_the_p_kind_names_the_test_that_gave_p() -> None:
                        kind="count")
     ev = verdict.evaluate_significance(b, two, fixed, np.random.default_rng(0)).evidence
     assert ev.p_kind.startswith("Welch's t-test") and ev.exact_test is None
+
+
+def test_seeds_needed_agrees_with_the_power_when_runs_were_dropped() -> None:
+    # Found from outside: "power 0.48 on the 22 runs with a value ... about 5 runs per map
+    # with a value are needed for 80%" at 5.5 per map: the spread was read at the fewest.
+    rng = np.random.default_rng(16)
+    values = [rng.normal(10, 2, 10), rng.normal(10, 2, 10), rng.normal(10, 2, 9),
+              rng.normal(10, 2, 3)]
+    s = CellSample("m", False, [f"map {i}" for i in range(1, 5)], values, dropped=8)
+    b = _block("value", condition="m", metric="x", missing="drop",
+               expect={"value": 10.0, "tolerance": {"absolute": 1.2}, "reason": "r"})
+    ev = verdict.evaluate_value(b, s, np.random.default_rng(0)).evidence
+    assert ev.power is not None and ev.seeds_needed is not None
+    kept = sum(v.size for v in values) / len(values)  # 8 (the fewest: 3)
+    assert (ev.power < 0.8) == (ev.seeds_needed > kept), (ev.power, ev.seeds_needed)
+
+
+def test_a_stated_minimum_gets_its_power_on_zero_one_runs_that_all_agree() -> None:
+    # Found from outside: 0 successes in both arms (6 seeds x 2 maps) with min_difference 0.2
+    # gave no power, no seeds needed and no finding; the binomial spread is not zero.
+    b = _block("significance", a="a", b="b", metric="x", expect="significant",
+               min_difference=0.2)
+    zeros = [np.zeros(6), np.zeros(6)]
+    a = CellSample("a", False, ["m1", "m2"], zeros, kind="binary")
+    c = CellSample("b", False, ["m1", "m2"], [np.zeros(6), np.zeros(6)], kind="binary")
+    ev = verdict.evaluate_significance(b, a, c, np.random.default_rng(0)).evidence
+    assert ev.power is not None and ev.power < 0.8 and ev.seeds_needed > 6
+    d = _block("significance", a="a", b="b", metric="x", expect="significant",
+               min_difference=0.2)
+    same = verdict.evaluate_significance(d, _sample("a", [[1.0, 1.0], [1.0, 1.0]]),
+                                         _sample("b", [[1.0, 1.0], [1.0, 1.0]]),
+                                         np.random.default_rng(0)).evidence
+    assert same.power is None and "every run agrees" in same.power_effect
