@@ -248,7 +248,13 @@ def zero_variance(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
             if not flat or _proportion_covered(block, rc, per_map):
                 continue
             n = min(len(per_map[j]) for j in flat)
-            shown = ", ".join(sorted({f"{per_map[j][0]:.6g}" for j in flat}))
+            # Each instance with its own value, in the instances' order: "one value (15.07,
+            # 18.73) ... (map 1, map 3)" listed two values sorted apart from their maps and
+            # read as one value that was two (found from outside).
+            values = {f"{per_map[j][0]:.6g}" for j in flat}
+            shown = (f"one value ({next(iter(values))})" if len(values) == 1 else
+                     "one value per instance (" + ", ".join(
+                         f"{rc.labels[j]}: {per_map[j][0]:.6g}" for j in flat) + ")")
             bound = 1.0 - 0.05 ** (1.0 / n)  # Clopper–Pearson upper bound at 0 of n
             if len(flat) < len(per_map):
                 where = ", ".join(rc.labels[j] for j in flat)
@@ -258,14 +264,14 @@ def zero_variance(result: ClaimResult, ctx: CheckContext) -> list[Finding]:
                         if decided_each else "so the interval counts no spread there and "
                         "rests on the other instances' runs")
                 out.append(Finding(kind="zero_variance", severity="low", message=(
-                    f"{_prefix(result, label)}'{block.metric}' of {rc.name} takes one value "
-                    f"({shown}) in all {n} runs on {len(flat)} of its {len(per_map)} "
+                    f"{_prefix(result, label)}'{block.metric}' of {rc.name} takes {shown} "
+                    f"in all {n} runs on {len(flat)} of its {len(per_map)} "
                     f"instances ({where}), though it varies on the others: {n} seeds bound "
                     f"the chance of another value there only to below {bound:.0%} (95 %); "
                     f"the spread on those instances cannot be estimated, {then}")))
                 continue
-            head = (f"{_prefix(result, label)}'{block.metric}' of {rc.name} takes one value "
-                    f"({shown}) in all {n} runs on each map")
+            head = (f"{_prefix(result, label)}'{block.metric}' of {rc.name} takes {shown} "
+                    f"in all {n} runs on each map")
             if _ignores_seed(ctx, rc):
                 why = ("; every metric its runs report is the same whatever the seed, so the "
                        "solver appears to ignore its seed (declare it deterministic, or draw "

@@ -523,3 +523,23 @@ min_difference: 0.5
     (msg,) = [f.message for f in c.findings if f.kind == "underpowered"]
     assert "at 12 and 4 seeds per map in its conditions" in msg
     assert "seeds per map in each condition are needed" in msg
+
+
+def test_zero_variance_names_each_instance_with_its_own_value(write_claim) -> None:
+    # Found from outside: "takes one value (15.0711, 18.7279) in all 6 runs on 2 of its 4
+    # instances (map 1, map 3)": two values, sorted apart from their maps (map 1 was 18.73).
+    body = """\
+id: flat-by-map
+kind: value
+seeds: 4
+conditions:
+  m: {solver: toy_normal, maps: [2, 1], params: {sd: 0.0, mean: 5.0}}
+condition: m
+metric: score
+expect: {range: [4, 7], reason: r}
+"""
+    (c,) = _verify(write_claim, body)
+    msgs = [f.message for f in c.findings if f.kind == "zero_variance"]
+    assert msgs, [f.message for f in c.findings]
+    assert "takes one value per instance (map 2: 6, map 1: 5) in all 4 runs on each map" \
+        in msgs[0]
