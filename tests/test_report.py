@@ -849,7 +849,8 @@ def test_the_header_says_how_many_calibration_cells_meet_their_target() -> None:
         doc="docs/statistics.md"))
     (item,) = [m for m in _header(results).meta if m.label == "Statistics"]
     # The averages alone would hide the nine cells that miss.
-    assert "false positives 5.1 %" in item.value and "62 of 71 cells on target" in item.value
+    assert "false positives 5.1 %" in item.value
+    assert item.value.startswith("62 of 71 calibration cells on target; ")
     # Found from outside: "coverage 95 %" read as every cell's, where they ran 81.7-100 %.
     assert "coverage 94.2 % on average (81.7–100 % across cells)" in item.value
 
@@ -877,7 +878,7 @@ def test_the_report_carries_its_statistics_document_and_links_it_beside_itself(
     assert (out / "statistics.md").read_bytes() == doc.read_bytes()
     page = (out / "index.html").read_text("utf-8")
     markdown = (out / "report.md").read_text("utf-8")
-    assert '<a href="statistics.md">calibrated:' in page and "](statistics.md)" in markdown
+    assert '<a href="statistics.md">62 of' in page and "](statistics.md)" in markdown
     assert "file:" not in page and "file:" not in markdown
 
 

@@ -644,15 +644,20 @@ def _header(results: Results, damaged: int = 0) -> HeaderVM:
     if calib is not None and calib.false_positives is not None:
         meta += (MetaItem(
             "Statistics",
-            f"calibrated: false positives {fmt_num(100 * calib.false_positives, 2)} %, "
-            f"coverage {fmt_num(100 * calib.coverage, 3)} %"
+            # Not "calibrated": 10 cells miss their target (found from outside); the cells
+            # on target first, then the averages with their ranges.
+            (f"{calib.cells_met} of {calib.cells} calibration cells on target; "
+             if calib.cells and calib.cells_met is not None else "calibration: ")
+            + f"false positives {fmt_num(100 * calib.false_positives, 2)} %"
+            + (f" on average ({fmt_num(100 * calib.false_positives_range[0], 2)}–"
+               f"{fmt_num(100 * calib.false_positives_range[1], 2)} %)"
+               if calib.false_positives_range else "")
+            + f", coverage {fmt_num(100 * calib.coverage, 3)} %"
             # A mean of cells from 81.7 % to 100 % read as "95 %" everywhere (found from outside).
             + (f" on average ({fmt_num(100 * calib.coverage_range[0], 3)}–"
                f"{fmt_num(100 * calib.coverage_range[1], 3)} % across cells)"
                if calib.coverage_range else "")
-            # The averages hide the misses: say how many cells meet their targets.
-            + (f"; {calib.cells_met} of {calib.cells} cells on target"
-               if calib.cells and calib.cells_met is not None else ""),
+,
             title=f"{calib.cells_met} of {calib.cells} cells meet their target "
                   f"over at least {calib.reps} replicates each ({calib.command}; the table: "
                   f"{calib.doc or 'docs/statistics.md'} of audit's source)",
