@@ -774,6 +774,11 @@ def test_an_all_of_claim_without_its_own_band_shows_none() -> None:
                         evidence=Evidence(parts=(part,)))
     labels = [row.label for row in _evidence(claim)]
     assert "Band" not in labels and "Published" not in labels and "Part: p" in labels
+    # Nor a significance test, which has neither (found from outside: "Band — —").
+    test = ClaimResult(id="s", kind="significance", verdict="reproduced",
+                       evidence=Evidence(p_value=0.01, alpha=0.05))
+    labels = [row.label for row in _evidence(test)]
+    assert "Band" not in labels and "Published" not in labels
 
 
 def test_a_part_downgraded_by_holm_says_so() -> None:

@@ -878,8 +878,9 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
     observed = claim.observed
     if observed is not None and observed != ev.aggregate:
         rows.append(EvidenceRow("Observed", fmt_value(observed, unit, digits)))
-    # An all-of claim's parts each have theirs: none of its own read "Band — —".
-    if claim.kind != "all" or claim.published is not None or claim.band is not None:
+    # An all-of claim's parts each have theirs, and a significance test has none: a row of
+    # nothing read "Band — —" (found from outside).
+    if claim.published is not None or claim.band is not None:
         rows.append(EvidenceRow("Published", fmt_value(claim.published, unit, digits)))
         rows.append(EvidenceRow("Band", fmt_claim_band(claim.kind, claim.band, unit, digits),
                                 _fmt_tolerance(claim.tolerance, unit)))
