@@ -263,6 +263,7 @@ class Evidence(Record):
     # the sample
     deterministic: bool | None = None
     seeds_run: int | None = None  # the fewest runs on any instance
+    seeds_by_condition: Mapping[str, int] | None = None  # where conditions' seeds differ
     n: int | None = None
     dropped_runs: int | None = None  # runs without a finite value, every condition's
     # The largest share of one condition's runs dropped, and that condition: a share pooled

@@ -728,6 +728,9 @@ def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
         # of 8 runs were dropped read "1 seed" (found from outside).
         "seeds_run": min(_seeds_run(s) for s in ([s for s in samples if not s.deterministic]
                                                  or samples)),
+        # Where stochastic conditions ran different seeds, each one's ("8 seeds" read for
+        # 20 against 8, found from outside).
+        "seeds_by_condition": _seeds_by_condition(samples),
         "n": n,
         "dropped_runs": dropped,
         "dropped_share": share,
@@ -735,6 +738,12 @@ def _base_evidence(samples: Sequence[CellSample]) -> dict[str, Any]:
         "ci_level": CI_LEVEL,
         "metric_kind": _kind_text(samples),
     }
+
+
+def _seeds_by_condition(samples: Sequence[CellSample]) -> dict[str, int] | None:
+    """Return each stochastic condition's seeds per map where they differ, else None."""
+    seeds = {s.condition: _seeds_run(s) for s in samples if not s.deterministic}
+    return seeds if len(set(seeds.values())) > 1 else None
 
 
 def _seeds_run(sample: CellSample) -> int:

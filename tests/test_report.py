@@ -1111,3 +1111,14 @@ def test_a_part_decided_item_by_item_cites_its_items_not_the_aggregate() -> None
                 evidence=Evidence(require="every", ci=(-0.73, 0.35)))
     assert _part_why(part) == f"no longer on any map: inconclusive ({reason})"
     assert f"decided item by item: {reason}" in _outcome_note(part, part.evidence.ci)
+
+
+def test_the_sample_row_names_each_conditions_seeds_where_they_differ() -> None:
+    # Found from outside: 20 seeds against 8 read "Sample 8 seeds · n = 56".
+    from audit.report.viewmodels import _evidence
+    from audit.results import Evidence
+
+    claim = ClaimResult(id="s", kind="significance", verdict="reproduced", evidence=Evidence(
+        seeds_run=8, n=56, seeds_by_condition={"heur": 20, "zero": 8}, p_value=0.01))
+    (row,) = [r for r in _evidence(claim) if r.label == "Sample"]
+    assert row.value.startswith("20 (heur) and 8 (zero) seeds per map · n = 56")

@@ -936,6 +936,9 @@ def _evidence(claim: ClaimResult) -> tuple[EvidenceRow, ...]:
                          if p.evidence.seeds_run is not None})
         if len(spread) > 1:
             parts.append(f"{fmt_num(spread[0])}–{fmt_num(spread[-1])} seeds (by part)")
+        elif ev.seeds_by_condition:
+            parts.append(" and ".join(f"{fmt_num(k)} ({name})" for name, k in
+                                      ev.seeds_by_condition.items()) + " seeds per map")
         elif seeds is not None:
             parts.append(f"{fmt_num(seeds)} seed{'' if seeds == 1 else 's'}")
         if claim.kind == "all" and claim.runs:
