@@ -292,8 +292,11 @@ def bootstrap_ci(
     BCa for one varying sample, the percentile interval for several; samples are
     resampled independently (strata). A statistic of constant samples is returned exactly
     as (value, value), never as a NaN interval; constant samples among varying ones are
-    held fixed, which is what resampling them would do anyway. The interval carries the
-    Monte-Carlo range of each endpoint (`Interval.mc`).
+    held fixed, which is what resampling them would do anyway. A sample given twice (the
+    same array object: a method shared by two baselines) is one sample, resampled once:
+    drawn apart, its copies averaged each other's noise away and a median comparison with
+    two baselines covered 90 % (found from outside). The interval carries the Monte-Carlo
+    range of each endpoint (`Interval.mc`).
     """
     arrays = [_as_1d(s, f"samples[{i}]") for i, s in enumerate(samples)]
     if not arrays:
@@ -301,7 +304,10 @@ def bootstrap_ci(
     if not 0 < level < 1:
         raise ValueError(f"'level' must be in (0, 1) (got {level!r})")
     value = float(statistic(*arrays, axis=-1))
-    varying = [i for i, a in enumerate(arrays) if a.size > 1 and np.ptp(a) > 0]
+    first: dict[int, int] = {}
+    owner = [first.setdefault(id(s), i) for i, s in enumerate(samples)]
+    varying = [i for i, a in enumerate(arrays)
+               if owner[i] == i and a.size > 1 and np.ptp(a) > 0]
     if not varying:
         return Interval(value, value, "constant sample (zero spread)")
     from scipy import stats
@@ -310,6 +316,9 @@ def bootstrap_ci(
         full: list[np.ndarray] = list(arrays)
         for i, r in zip(varying, resampled, strict=True):
             full[i] = r
+        for j, o in enumerate(owner):
+            if o != j:
+                full[j] = full[o]
         return statistic(*full, axis=axis)
 
     methods = ["BCa", "percentile"] if len(varying) == 1 else ["percentile"]

@@ -1046,10 +1046,11 @@ def evaluate_comparison(
     if verdict == INCONCLUSIVE and ev.get("seeds_needed") and not _drops_decide(ev):
         reason += _decide_advice(ev["seeds_needed"], method.n_per_map,
                                  sum(c.dropped for c in samples))
-    ev["mean_method"] = float(np.mean(method.pooled()))
+    # Weighed over maps as the statistic is (equal maps: the pooled mean, the same number).
+    ev["mean_method"] = float(_over_maps(method.values, "mean"))
     # Each baseline counts once, as in the statistic (the aggregate over (instance, baseline)
     # units): pooling their runs weighted a baseline of 20 runs ten times one of 2.
-    ev["mean_baseline"] = float(np.mean([np.mean(b.pooled()) for b in baselines]))
+    ev["mean_baseline"] = float(np.mean([_over_maps(b.values, "mean") for b in baselines]))
     return _outcome(verdict, estimate, published, band, tol, ev, items, reason)
 
 
@@ -1132,10 +1133,9 @@ def _difference_test(a: CellSample, b: CellSample, xs: Sequence[np.ndarray],
     2 maps; Welch's one-sample t 99 %). A stochastic side with one run on some map has no
     variance there: the permutation test alone.
     """
-    sampled = [c for s_, cells in ((a, xs), (b, ys)) if not s_.deterministic for c in cells]
-    if any(c.size < 2 for c in sampled):
-        # One run on a map of a stochastic side has no variance to studentise by or to
-        # read Welch's t from (it errored, found from outside): the permutation test alone.
+    if not _welch_strata(a, b, xs, ys):
+        # No map where each stochastic side has two runs: no variance to read Welch's t
+        # from (it errored, found from outside): the permutation test alone.
         return "permutation"
     if a.deterministic != b.deterministic:
         return "welch"
@@ -1144,6 +1144,20 @@ def _difference_test(a: CellSample, b: CellSample, xs: Sequence[np.ndarray],
     if any(x.size != y.size for x, y in zip(xs, ys, strict=True)):
         return "both"
     return "permutation"
+
+
+def _welch_strata(a: CellSample, b: CellSample, xs: Sequence[np.ndarray],
+                  ys: Sequence[np.ndarray]) -> list[int]:
+    """Return the maps where each stochastic side has two or more runs: Welch's strata.
+
+    A map where a side kept one run has no variance there. Welch's test on the other maps
+    still tests the same null (equal means on every map), so as the guard beside the
+    permutation test over all maps it keeps the level: left out of it entirely, one map
+    with a single run let the permutation test alone decide, 32 % false positives at 5
+    seeds (sd 3) against 30 (sd 1) (found from outside).
+    """
+    return [h for h, (x, y) in enumerate(zip(xs, ys, strict=True))
+            if (a.deterministic or x.size >= 2) and (b.deterministic or y.size >= 2)]
 
 
 def _settle_p(
@@ -1189,7 +1203,9 @@ def evaluate_significance(
     test = _difference_test(a, b, xs, ys)
     welch = None
     if test != "permutation":
-        welch = stats.stratified_welch_test(xs, ys, alternative=block.alternative,
+        keep = _welch_strata(a, b, xs, ys)
+        welch = stats.stratified_welch_test([xs[h] for h in keep], [ys[h] for h in keep],
+                                            alternative=block.alternative,
                                             fixed_x=a.deterministic, fixed_y=b.deterministic)
     if test == "welch":
         res = stats.PermutationResult(welch.statistic, welch.p_value, 0, True,
@@ -1303,8 +1319,8 @@ def evaluate_significance(
         "exact_test": None if test == "welch" else res.exact, "alpha": block.alpha,
         "alternative": block.alternative,
         "unstable_p": unstable, "significant": significant, "caveat": caveat or None,
-        "aggregate": res.statistic, "mean_a": float(np.mean(np.concatenate(xs))),
-        "mean_b": float(np.mean(np.concatenate(ys))), "p_adjusted": None,
+        "aggregate": res.statistic, "mean_a": float(_over_maps(xs, "mean")),
+        "mean_b": float(_over_maps(ys, "mean")), "p_adjusted": None,
         "sd": _spread([a, b]),
         # Only a 'not significant' claim is sunk by a (false) significant result.
         "p_outside": p_value if block.expect == "not significant" else None,
@@ -1449,8 +1465,8 @@ def evaluate_sensitivity(
                **_resampling(interval),
                "exact": exact, "parameter": block.parameter, "settings": list(block.settings),
                "min_difference": m, "seeds_needed": None,
-               "aggregate_x": float(stats.aggregate(x.pooled(), how)),
-               "aggregate_y": float(stats.aggregate(y.pooled(), how))})
+               "aggregate_x": float(_over_maps(x.values, how)),
+               "aggregate_y": float(_over_maps(y.values, how))})
     if not exact:
         ev.update(_refute_power(interval, m, min(x.n_per_map, y.n_per_map), len(x.maps),
                                 block.direction is not None))

@@ -741,3 +741,18 @@ def test_agresti_caffo_is_named_only_where_a_sampled_binary_cell_took_it() -> No
     rates = stats.delta_t_interval([np.r_[np.ones(7), np.zeros(3)], base], diff,
                                    binary=[True, True], fixed=[False, True])
     assert rates.method.endswith("Agresti-Caffo variances")
+
+
+def test_a_sample_given_twice_is_resampled_once() -> None:
+    # Found from outside: a median comparison's method cell, shared by two baselines, was
+    # resampled apart for each, and the interval narrowed (coverage 90 % against 96.5 %).
+    rng = np.random.default_rng(18)
+    m, b1, b2 = rng.normal(0, 3, 15), rng.normal(0, 0.3, 15), rng.normal(0, 0.3, 15)
+
+    def two(x, y, x2, z, axis=-1):
+        return ((np.median(x, axis=axis) - np.median(y, axis=axis))
+                + (np.median(x2, axis=axis) - np.median(z, axis=axis))) / 2
+
+    shared = stats.bootstrap_ci([m, b1, m, b2], two, rng=np.random.default_rng(1))
+    copied = stats.bootstrap_ci([m, b1, m.copy(), b2], two, rng=np.random.default_rng(1))
+    assert shared.high - shared.low > 1.1 * (copied.high - copied.low)  # 1.0 before

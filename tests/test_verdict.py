@@ -1006,6 +1006,8 @@ def test_a_mean_over_maps_weighs_each_map_equally_whatever_it_lost() -> None:
     base = CellSample("b", False, ["map 1", "map 2"], [np.zeros(30), np.zeros(30)])
     comp = verdict.evaluate_comparison(c, kept, [base], np.random.default_rng(0))
     assert comp.observed == pytest.approx(out.observed)
+    # The evidence's means beside it are weighed the same way (found from outside).
+    assert comp.evidence.mean_method == pytest.approx(out.observed)
 
 
 def test_one_run_per_map_against_several_is_the_permutation_test_alone() -> None:
@@ -1095,3 +1097,20 @@ def test_a_stated_minimum_gets_its_power_on_zero_one_runs_that_all_agree() -> No
                                          _sample("b", [[1.0, 1.0], [1.0, 1.0]]),
                                          np.random.default_rng(0)).evidence
     assert same.power is None and "every run agrees" in same.power_effect
+
+
+def test_one_map_with_a_single_run_keeps_welchs_guard_on_the_others() -> None:
+    # Found from outside: 5 seeds at sd 3 (one map keeping 1 run) against 30 at sd 1, equal
+    # means on 4 maps, was significant 32 % of the time: the single run switched Welch off.
+    b = _block("significance", a="a", b="b", metric="x", expect="significant",
+               permutations=999)
+    rng = np.random.default_rng(17)
+    reps, hits = 150, 0
+    for _ in range(reps):
+        a = _sample("a", [rng.normal(0, 3, 5), rng.normal(1, 3, 5), rng.normal(2, 3, 5),
+                          rng.normal(3, 3, 1)])
+        c = _sample("b", [rng.normal(m, 1, 30) for m in range(4)])
+        out = verdict.evaluate_significance(b, a, c, rng, max_permutations=999)
+        hits += out.evidence.significant
+    assert hits / reps < 0.12  # 32 % before
+    assert out.evidence.p_welch is not None
