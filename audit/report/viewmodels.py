@@ -656,8 +656,7 @@ def _header(results: Results, damaged: int = 0) -> HeaderVM:
             # A mean of cells from 81.7 % to 100 % read as "95 %" everywhere (found from outside).
             + (f" on average ({fmt_num(100 * calib.coverage_range[0], 3)}–"
                f"{fmt_num(100 * calib.coverage_range[1], 3)} % across cells)"
-               if calib.coverage_range else "")
-,
+               if calib.coverage_range else ""),
             title=f"{calib.cells_met} of {calib.cells} cells meet their target "
                   f"over at least {calib.reps} replicates each ({calib.command}; the table: "
                   f"{calib.doc or 'docs/statistics.md'} of audit's source)",
