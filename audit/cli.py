@@ -859,10 +859,8 @@ def _check_rules(info: Any, params: dict[str, Any]) -> None:
     As validation refuses them in a claim (found from outside: a plugin solver's rule was
     left to its code, and `audit solve` ran lo=5, hi=2 to a negative width).
     """
-    if info.check_params is None:
-        return
     try:
-        broken = list(info.check_params({**dict(info.defaults), **params}))
+        broken = info.rules_broken(params)
     except Exception as exc:  # plugin code: one line, never a traceback
         raise UsageError(f"'{info.name}' must declare a check_params that returns its "
                          f"problems (got {described(exc)} raised by it: a defect of the "

@@ -532,11 +532,8 @@ def _rule_broken(per_block: list[dict[str, Any]]) -> str | None:
     """
     for swapped in per_block:
         for name, rc in swapped.items():
-            check = rc.info.check_params
-            if check is None:
-                continue
             try:
-                broken = list(check({**dict(rc.info.defaults), **rc.params}))
+                broken = rc.info.rules_broken(rc.params)
             except Exception as exc:  # plugin code: the plugin's defect, said in one line
                 raise PluginError(f"'{rc.info.name}' must declare a check_params that returns "
                                   f"its problems (got {type(exc).__name__}: {exc})") from exc

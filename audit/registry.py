@@ -134,6 +134,18 @@ class SolverInfo:
         """Return the declaration of parameter `name`, or None."""
         return next((p for p in self.params if p.name == name), None)
 
+    def rules_broken(self, params: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+        """Return the (name, expected, got) of each rule across parameters `params` break.
+
+        The rules are `check_params`'s, judged on the defaults with `params` over them (none
+        without it). What the plugin's check raises propagates: each caller says in its
+        own words that it is the plugin's defect.
+        """
+        if self.check_params is None:
+            return []
+        return [(str(k), str(e), str(g))
+                for k, e, g in self.check_params({**dict(self.defaults), **params})]
+
     def metric(self, name: str) -> Metric | None:
         """Return the declaration of metric `name`, or None."""
         return next((m for m in self.metric_info if m.name == name), None)

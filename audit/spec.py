@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import contextvars
 import fnmatch
-import json
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -862,11 +861,8 @@ def _rules_broken(info: Any, params: dict[str, Any], where: list[Any],
 
     A check that raises is reported at `where` through `err` (None: not again, it was).
     """
-    if info.check_params is None:
-        return []
     try:
-        return [(str(k), str(e), str(g))
-                for k, e, g in info.check_params({**dict(info.defaults), **params})]
+        return info.rules_broken(params)
     except Exception as exc:  # a plugin's check is plugin code: report, never crash
         if err is None:
             return []
@@ -926,7 +922,7 @@ def _check_same_runs(block: _Refs, path: list[Any], conditions: Any,
             return None
         merged = {**dict(info.defaults), **cond.params}
         labels, seeds = runs[name]
-        return (info.name, json.dumps(merged, sort_keys=True, default=str),
+        return (info.name, canonical_json(merged),
                 tuple(sorted(labels)), 1 if info.deterministic else seeds)
 
     (_, first), *others = block.conditions

@@ -1153,25 +1153,40 @@ def stratified_tost(xs: Sequence[Any], ys: Sequence[Any], margin: float, *,
     xa, ya = _strata(xs, "xs"), _strata(ys, "ys")
     if not margin > 0:
         raise ValueError(f"'margin' must be positive (got {margin!r})")
-    w = stratum_weights(xa, ya)
-    est, terms, dfs = 0.0, [], []
-    for wi, x, y in zip(w, xa, ya, strict=True):
-        est += wi * (x.mean() - y.mean())
-        for c in (x, y):
-            if c.size < 2:
-                raise ValueError("'xs' and 'ys' must hold two or more values per stratum")
-            terms.append(wi * wi * _cell_variance(c, binary) / c.size)
-            dfs.append(c.size - 1)
-    var = float(sum(terms))
+    est, var, df = _stratified_shift(xa, ya, binary=binary)
     if var == 0:
         p = 0.0 if abs(est) < margin else 1.0
         return EquivalenceResult(float(est), p, margin, math.inf, p < alpha, alpha)
-    df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
     se = math.sqrt(var)
     p_low = float(sps.t.sf((est + margin) / se, df))
     p_upp = float(sps.t.cdf((est - margin) / se, df))
     p = max(p_low, p_upp)
     return EquivalenceResult(float(est), p, float(margin), float(df), p < alpha, alpha)
+
+
+def _stratified_shift(xa: list[np.ndarray], ya: list[np.ndarray], *, binary: bool = False,
+                      fixed: tuple[bool, bool] = (False, False)) -> tuple[float, float, float]:
+    """Return (weighted shift, its Welch variance, Welch–Satterthwaite df) over strata.
+
+    The shift is `stratum_weights`' sum of per-stratum mean differences, its variance the
+    sum of w^2 s^2 / n over the cells (Agresti–Caffo for `binary`); a `fixed` side is known
+    values, with no variance. The df is inf where the variance is 0.
+    """
+    est, terms, dfs = 0.0, [], []
+    for wi, x, y in zip(stratum_weights(xa, ya), xa, ya, strict=True):
+        est += wi * (x.mean() - y.mean())
+        for c, held in zip((x, y), fixed, strict=True):
+            if held:
+                continue
+            if c.size < 2:
+                raise ValueError("'xs' and 'ys' must hold two or more values per stratum"
+                                 + (" on a side that is not fixed" if any(fixed) else ""))
+            terms.append(wi * wi * _cell_variance(c, binary) / c.size)
+            dfs.append(c.size - 1)
+    var = float(sum(terms))
+    if var == 0:
+        return float(est), var, math.inf
+    return float(est), var, var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
 
 
 @dataclass(frozen=True)
@@ -1205,24 +1220,11 @@ def stratified_welch_test(xs: Sequence[Any], ys: Sequence[Any], *,
     if len(xa) != len(ya):
         raise ValueError(f"'ys' must have one stratum per stratum of 'xs' (got {len(ya)} "
                          f"for {len(xa)})")
-    w = stratum_weights(xa, ya)
-    est, terms, dfs = 0.0, [], []
-    for wi, x, y in zip(w, xa, ya, strict=True):
-        est += wi * (x.mean() - y.mean())
-        for c, fixed in ((x, fixed_x), (y, fixed_y)):
-            if fixed:
-                continue
-            if c.size < 2:
-                raise ValueError("'xs' and 'ys' must hold two or more values per stratum "
-                                 "on a side that is not fixed")
-            terms.append(wi * wi * float(np.var(c, ddof=1)) / c.size)
-            dfs.append(c.size - 1)
-    var = float(sum(terms))
+    est, var, df = _stratified_shift(xa, ya, fixed=(fixed_x, fixed_y))
     if var == 0:
         p = {"two-sided": float(est == 0), "greater": float(est <= 0),
              "less": float(est >= 0)}[alternative]
         return WelchResult(float(est), p, math.inf, alternative)
-    df = var ** 2 / sum(t * t / d for t, d in zip(terms, dfs, strict=True))
     t = est / math.sqrt(var)
     p = {"two-sided": 2 * float(sps.t.sf(abs(t), df)), "greater": float(sps.t.sf(t, df)),
          "less": float(sps.t.cdf(t, df))}[alternative]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -917,21 +918,33 @@ def test_a_bootstrap_t_interval_reads_its_spread_on_its_own_degrees_of_freedom()
     assert power_boot == pytest.approx(power_t, abs=0.1)
 
 
+def _significant_share(draw, *, seed: int, reps: int = 150) -> tuple[float, Any]:
+    """Return the share of `reps` null designs `draw(rng)` -> (a, b) called significant.
+
+    With the last replicate's evidence. 999 permutations each: a level check, not a p.
+    """
+    b = _block("significance", a="a", b="b", metric="x", expect="significant",
+               permutations=999)
+    rng = np.random.default_rng(seed)
+    hits = 0
+    for _ in range(reps):
+        a, c = draw(rng)
+        out = verdict.evaluate_significance(b, a, c, rng, max_permutations=999)
+        hits += out.evidence.significant
+    return hits / reps, out.evidence
+
+
 def test_unequal_arms_with_unequal_spreads_hold_the_level() -> None:
     # Found from outside: 4 seeds at sd 3 against 30 at sd 1, equal means, 2 maps, was
     # called significant 31.5 % of the time at alpha 0.05 (the tool's own Welch interval
     # excluded 0 3.3 % of the time).
-    b = _block("significance", a="a", b="b", metric="x", expect="significant",
-               permutations=999)
-    rng = np.random.default_rng(7)
-    reps, hits = 150, 0
-    for _ in range(reps):
-        a = CellSample("a", False, ["m1", "m2"], [rng.normal(0, 3, 4), rng.normal(2, 3, 4)])
-        c = CellSample("b", False, ["m1", "m2"], [rng.normal(0, 1, 30), rng.normal(2, 1, 30)])
-        out = verdict.evaluate_significance(b, a, c, rng, max_permutations=999)
-        hits += out.evidence.significant
-    assert hits / reps < 0.12  # about 31 % before; 3.8 +- 0.6 % measured on 1000 (stats)
-    ev = out.evidence
+    def draw(rng):
+        return (CellSample("a", False, ["m1", "m2"], [rng.normal(0, 3, 4), rng.normal(2, 3, 4)]),
+                CellSample("b", False, ["m1", "m2"], [rng.normal(0, 1, 30),
+                                                      rng.normal(2, 1, 30)]))
+
+    share, ev = _significant_share(draw, seed=7)
+    assert share < 0.12  # about 31 % before; 3.8 +- 0.6 % measured on 1000 (stats)
     assert ev.p_value == max(ev.p_permutation, ev.p_welch) and ev.welch_df is not None
     assert ev.p_kind.startswith("the larger of a studentised permutation test")
 
@@ -1102,15 +1115,11 @@ def test_a_stated_minimum_gets_its_power_on_zero_one_runs_that_all_agree() -> No
 def test_one_map_with_a_single_run_keeps_welchs_guard_on_the_others() -> None:
     # Found from outside: 5 seeds at sd 3 (one map keeping 1 run) against 30 at sd 1, equal
     # means on 4 maps, was significant 32 % of the time: the single run switched Welch off.
-    b = _block("significance", a="a", b="b", metric="x", expect="significant",
-               permutations=999)
-    rng = np.random.default_rng(17)
-    reps, hits = 150, 0
-    for _ in range(reps):
-        a = _sample("a", [rng.normal(0, 3, 5), rng.normal(1, 3, 5), rng.normal(2, 3, 5),
-                          rng.normal(3, 3, 1)])
-        c = _sample("b", [rng.normal(m, 1, 30) for m in range(4)])
-        out = verdict.evaluate_significance(b, a, c, rng, max_permutations=999)
-        hits += out.evidence.significant
-    assert hits / reps < 0.12  # 32 % before
-    assert out.evidence.p_welch is not None
+    def draw(rng):
+        return (_sample("a", [rng.normal(0, 3, 5), rng.normal(1, 3, 5), rng.normal(2, 3, 5),
+                              rng.normal(3, 3, 1)]),
+                _sample("b", [rng.normal(m, 1, 30) for m in range(4)]))
+
+    share, ev = _significant_share(draw, seed=17)
+    assert share < 0.12  # 32 % before
+    assert ev.p_welch is not None
